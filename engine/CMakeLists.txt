@@ -1,0 +1,18 @@
+add_library(shaker_engine
+  src/particles.cpp
+  src/restitution_calibration.cpp
+  src/cell_list.cpp
+  src/kd_tree_list.cpp
+  src/initial_state.cpp
+  src/h5_file.cpp
+  src/run_output.cpp
+  src/digest.cpp
+  ${SHAKER_BUILD_INFO})
+add_dependencies(shaker_engine shaker_build_info)
+# Eigen's AVX-512 paths trip a false positive in GCC 12.
+set_source_files_properties(src/restitution_calibration.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+target_include_directories(shaker_engine PUBLIC include ${NANOFLANN_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR}
+  PRIVATE ${HDF5_INCLUDE_DIRS})
+target_include_directories(shaker_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(shaker_engine PUBLIC TBB::tbb Eigen3::Eigen ${HDF5_C_LIBRARIES} ${XXHASH_LIBRARY})
+target_compile_definitions(shaker_engine PUBLIC ${HDF5_DEFINITIONS})

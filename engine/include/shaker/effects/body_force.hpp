@@ -1,0 +1,18 @@
+#pragma once
+// Uniform body force (gravity, in any direction: the tilted-table generalisation of the
+// paper). NoBodyForce compiles to nothing in the kick.
+#include <type_traits>
+
+namespace shaker {
+
+struct NoBodyForce {};
+
+struct UniformGravity {
+  double gx = 0;
+  double gy = 0;
+};
+
+template <class F>
+inline constexpr bool has_body_force = !std::is_same_v<F, NoBodyForce>;
+
+}  // namespace shaker

@@ -1,0 +1,50 @@
+#pragma once
+// Full Verlet list in compressed-row form: row i holds every j != i closer than the
+// cutoff (contact distance 1 plus skin) when the list was built, sorted by j. A full list
+// lets each particle gather its own force, so sums run in a fixed order whatever the
+// thread count; at the paper's densities a disk has ~0.2 pairs, so the doubled pair work
+// is cheap next to the per-particle integration.
+#include <cstdint>
+#include <vector>
+
+#include "shaker/state/box.hpp"
+#include "shaker/state/particles.hpp"
+
+namespace shaker {
+
+struct NeighborList {
+  std::vector<std::uint32_t> offsets;    // size N + 1
+  std::vector<std::uint32_t> neighbors;  // size offsets[N]
+  double cutoff = 0;
+
+  std::size_t rows() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+  std::size_t pairs() const { return neighbors.size() / 2; }
+};
+
+enum class NeighborMethod { cell_list, kd_tree };
+
+// Builds `out` for the current positions. x (and y if periodic) must lie in the box.
+void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out);
+void build_kd_tree_list(const Particles& p, const Box& box, double cutoff, NeighborList& out);
+
+inline void build_neighbor_list(NeighborMethod method, const Particles& p, const Box& box,
+                                double cutoff, NeighborList& out) {
+  if (method == NeighborMethod::cell_list)
+    build_cell_list(p, box, cutoff, out);
+  else
+    build_kd_tree_list(p, box, cutoff, out);
+}
+
+// Permutation new_to_old that orders particles by cell (row-major in y, then x), stable
+// within a cell, so that particles close in space are close in memory.
+std::vector<std::uint32_t> cell_order(const Particles& p, const Box& box, double cell_size);
+
+// Squared distance with the box's periodicity.
+inline double squared_distance(const Particles& p, const Box& box, std::size_t i, std::size_t j) {
+  const double dx = Box::minimum_image(p.x[i] - p.x[j], box.lx);
+  double dy = p.y[i] - p.y[j];
+  if (box.periodic_y) dy = Box::minimum_image(dy, box.ly);
+  return dx * dx + dy * dy;
+}
+
+}  // namespace shaker

@@ -1,0 +1,54 @@
+#pragma once
+// Horizontal pressure p_xx = [ sum_i m vx_i^2 + sum_pairs x_ij F_ij,x ] / (Lx Ly): the
+// kinetic part sampled, the collisional virial integrated over every step of the window.
+#include "shaker/io/run_output.hpp"
+#include "shaker/observe/sample_view.hpp"
+#include "shaker/observe/window.hpp"
+#include "shaker/sim/pair_needs.hpp"
+#include "shaker/util/parallel.hpp"
+
+namespace shaker {
+
+class PressureObserver {
+ public:
+  static constexpr PairNeeds pair_needs{.virial = true};
+
+  void sample(const SampleView& s, RunOutput& out) {
+    window_.open_if_due(s.ledger, s.in_window);
+    const double mean_vx = sum(s, [&](std::size_t i) { return s.vx[i]; }) / s.vx.size();
+    const double kinetic = sum(s, [&](std::size_t i) { return (s.vx[i] - mean_vx) * (s.vx[i] - mean_vx); }) / s.box.area();
+    out.append("pxx_kinetic", kinetic);
+    if (s.in_window) {
+      kinetic_sum_ += kinetic;
+      ++samples_;
+    }
+  }
+
+  void summarize(const SampleView& s, Summary& summary) const {
+    const double kinetic = samples_ ? kinetic_sum_ / samples_ : 0.0;
+    const double elapsed = window_.elapsed(s.ledger);
+    const double virial = elapsed > 0 ? (s.ledger.pairs.virial_xx_time_integral -
+                                         window_.start().pairs.virial_xx_time_integral) / (elapsed * s.box.area())
+                                      : 0.0;
+    summary.add("pxx", kinetic + virial);
+    summary.add("pxx kinetic", kinetic);
+    summary.add("pxx collisional", virial);
+  }
+
+ private:
+  template <class F>
+  static double sum(const SampleView& s, F f) {
+    return reduce_blocks(
+        s.vx.size(), 0.0,
+        [&](std::size_t b, std::size_t e, double a) {
+          for (std::size_t i = b; i < e; ++i) a += f(i);
+          return a;
+        },
+        [](double a, double b) { return a + b; });
+  }
+  MeasurementWindow window_;
+  double kinetic_sum_ = 0;
+  std::uint64_t samples_ = 0;
+};
+
+}  // namespace shaker

@@ -1,0 +1,65 @@
+#pragma once
+// Vertical profiles over the window: number density n(y), and Tx(y), Ty(y) with each
+// bin's own mean velocity subtracted.
+#include <cmath>
+#include <vector>
+
+#include "shaker/io/run_output.hpp"
+#include "shaker/observe/sample_view.hpp"
+#include "shaker/sim/pair_needs.hpp"
+
+namespace shaker {
+
+class ProfileObserver {
+ public:
+  static constexpr PairNeeds pair_needs{};
+
+  explicit ProfileObserver(double bin_width = 1) : bin_width_(bin_width) {}
+
+  void sample(const SampleView& s, RunOutput&) {
+    if (!s.in_window) return;
+    const std::size_t bins = std::max<std::size_t>(1, std::size_t(std::ceil(s.box.ly / bin_width_)));
+    if (count_.empty()) {
+      for (auto* v : {&count_, &vx_, &vy_, &vx2_, &vy2_}) v->assign(bins, 0.0);
+    }
+    // Serial: a sample is rare next to the steps between samples.
+    for (std::size_t i = 0; i < s.vx.size(); ++i) {
+      const double y = s.particles.y[i];
+      const std::size_t b = std::min(bins - 1, std::size_t(std::max(0.0, y / bin_width_)));
+      count_[b] += 1;
+      vx_[b] += s.vx[i];
+      vy_[b] += s.vy[i];
+      vx2_[b] += s.vx[i] * s.vx[i];
+      vy2_[b] += s.vy[i] * s.vy[i];
+    }
+    ++samples_;
+  }
+
+  void summarize(const SampleView& s, Summary&) const {}
+
+  void write(const SampleView& s, RunOutput& out) const {
+    const std::size_t bins = count_.size();
+    std::vector<double> y(bins), n(bins), tx(bins), ty(bins);
+    for (std::size_t b = 0; b < bins; ++b) {
+      y[b] = (b + 0.5) * bin_width_;
+      const double width = std::min(bin_width_, s.box.ly - b * bin_width_);
+      n[b] = samples_ ? count_[b] / (samples_ * s.box.lx * width) : 0.0;
+      const double c = count_[b];
+      tx[b] = c > 0 ? vx2_[b] / c - (vx_[b] / c) * (vx_[b] / c) : NAN;
+      ty[b] = c > 0 ? vy2_[b] / c - (vy_[b] / c) * (vy_[b] / c) : NAN;
+    }
+    h5::Handle g = out.group("/profiles");
+    h5::write_array(g.get(), "y", y);
+    h5::write_array(g.get(), "density", n);
+    h5::write_array(g.get(), "temperature_x", tx);
+    h5::write_array(g.get(), "temperature_y", ty);
+    h5::set_attribute(g.get(), "samples", static_cast<std::int64_t>(samples_));
+  }
+
+ private:
+  double bin_width_;
+  std::vector<double> count_, vx_, vy_, vx2_, vy2_;
+  std::uint64_t samples_ = 0;
+};
+
+}  // namespace shaker

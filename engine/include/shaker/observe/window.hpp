@@ -1,0 +1,22 @@
+#pragma once
+// The measurement window of a run: the ledger when it opened (t = t_equil).
+#include <optional>
+
+#include "shaker/sim/ledger.hpp"
+
+namespace shaker {
+
+class MeasurementWindow {
+ public:
+  void open_if_due(const Ledger& now, bool in_window) {
+    if (in_window && !start_) start_ = now;
+  }
+  bool open() const { return start_.has_value(); }
+  const Ledger& start() const { return *start_; }
+  double elapsed(const Ledger& now) const { return start_ ? now.time - start_->time : 0.0; }
+
+ private:
+  std::optional<Ledger> start_;
+};
+
+}  // namespace shaker

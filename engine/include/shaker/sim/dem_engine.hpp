@@ -1,0 +1,318 @@
+#pragma once
+// The time-stepped soft-disk engine. One step:
+//   1. kick + drift over all N   v += dt f (+ g); x += dt v; largest displacement since the
+//                                last list build (the first kick is dt / 2)
+//   2. walls                     only the disks listed near each wall at the last build
+//   3. neighbor list             rebuilt when the largest displacement exceeds skin / 2
+//   4. forces                    only the disks that have neighbors; pair tallies
+// Velocities are stored at half steps (velocity Verlet in its kick-drift-kick form with the
+// two half kicks merged); synchronized_velocities() gives v(t).
+//
+// The walls, the body force and the pair tallies are template parameters: what a scene
+// leaves out is not compiled in and holds no state.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "shaker/contact/linear_spring_dashpot.hpp"
+#include "shaker/effects/body_force.hpp"
+#include "shaker/neighbor/neighbor_list.hpp"
+#include "shaker/sim/ledger.hpp"
+#include "shaker/sim/pair_needs.hpp"
+#include "shaker/sim/phase_timer.hpp"
+#include "shaker/state/box.hpp"
+#include "shaker/state/particles.hpp"
+#include "shaker/util/parallel.hpp"
+#include "shaker/walls/horizontal_wall.hpp"
+
+namespace shaker {
+
+struct EngineSettings {
+  Box box;
+  LinearSpringDashpot law;
+  double dt = 0;
+  double skin = 0.3;
+  NeighborMethod neighbor_method = NeighborMethod::cell_list;
+  int reorder_every = 10;  // neighbor builds between reorderings by cell; 0 = never
+};
+
+struct Empty {};
+
+template <class BottomWall, class TopWall, class BodyForce, PairNeeds needs>
+class DemEngine {
+ public:
+  DemEngine(const EngineSettings& settings, Particles initial, BottomWall bottom = {}, TopWall top = {},
+            BodyForce body_force = {})
+      : s_(settings), p_(std::move(initial)), bottom_(bottom), top_(top), body_force_(body_force) {
+    if (!(s_.dt > 0)) throw std::invalid_argument("time step must be positive");
+    if (!(s_.skin > 0)) throw std::invalid_argument("skin " + std::to_string(s_.skin) + " must be positive");
+    const double cutoff = 1 + s_.skin;
+    if (s_.box.lx < 3 * cutoff || (s_.box.periodic_y && s_.box.ly < 3 * cutoff))
+      throw std::invalid_argument("box side shorter than 3 (1 + skin) = " + std::to_string(3 * cutoff));
+    rebuild();
+    ledger_.pairs += compute_forces();
+  }
+
+  // Advances by `n` steps.
+  void run(std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k) step();
+  }
+
+  void step() {
+    double max_disp2;
+    {
+      ScopedTimer t(times_.integrate);
+      max_disp2 = kick_drift(first_step_ ? 0.5 * s_.dt : s_.dt);
+      first_step_ = false;
+    }
+    ++ledger_.steps;
+    ledger_.time = ledger_.steps * s_.dt;
+    if (max_disp2 > s_.skin * s_.skin)
+      throw std::runtime_error("a disk moved farther than the skin (" + std::to_string(s_.skin) +
+                               ") since the last neighbor build: the time step is too large for the speeds present");
+    {
+      ScopedTimer t(times_.walls);
+      max_disp2 = std::max(max_disp2, apply_walls());
+    }
+    if (4 * max_disp2 > s_.skin * s_.skin) {
+      ScopedTimer t(times_.neighbors);
+      rebuild();
+    }
+    ScopedTimer t(times_.forces);
+    ledger_.pairs += compute_forces();
+  }
+
+  // v(t) = v(t - dt/2) + dt/2 f(t)/m (+ g dt/2): the velocities at the current time.
+  void synchronized_velocities(std::vector<double>& vx, std::vector<double>& vy) const {
+    const std::size_t n = p_.size();
+    vx.resize(n);
+    vy.resize(n);
+    const double h = first_step_ ? 0.0 : 0.5 * s_.dt;  // before the first step v is synchronized
+    for_each_block(n, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        vx[i] = p_.vx[i] + h * p_.fx[i];
+        vy[i] = p_.vy[i] + h * p_.fy[i];
+        if constexpr (has_body_force<BodyForce>) {
+          vx[i] += h * body_force_.gx;
+          vy[i] += h * body_force_.gy;
+        }
+      }
+    });
+  }
+
+  // Elastic energy stored in the current overlaps.
+  double potential_energy() const {
+    return reduce_blocks(
+        p_.size(), 0.0,
+        [&](std::size_t b, std::size_t e, double acc) {
+          for (std::size_t i = b; i < e; ++i)
+            for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
+              const std::uint32_t j = list_.neighbors[m];
+              const double r2 = squared_distance(p_, s_.box, i, j);
+              if (i < j && r2 < 1) acc += s_.law.potential_energy(1 - std::sqrt(r2));
+            }
+          return acc;
+        },
+        [](double a, double b) { return a + b; });
+  }
+
+  const Particles& particles() const { return p_; }
+  const Ledger& ledger() const { return ledger_; }
+  const PhaseTimes& phase_times() const { return times_; }
+  const NeighborList& neighbor_list() const { return list_; }
+  const EngineSettings& settings() const { return s_; }
+  double time() const { return ledger_.time; }
+  std::uint64_t steps() const { return ledger_.steps; }
+
+ private:
+  double kick_drift(double kick) {
+    const std::size_t n = p_.size();
+    double* __restrict x = p_.x.data();
+    double* __restrict y = p_.y.data();
+    double* __restrict vx = p_.vx.data();
+    double* __restrict vy = p_.vy.data();
+    const double* __restrict fx = p_.fx.data();
+    const double* __restrict fy = p_.fy.data();
+    const double* __restrict xr = x_ref_.data();
+    const double* __restrict yr = y_ref_.data();
+    const double dt = s_.dt;
+    double gx = 0, gy = 0;
+    if constexpr (has_body_force<BodyForce>) {
+      gx = body_force_.gx;
+      gy = body_force_.gy;
+    }
+    return reduce_blocks(
+        n, 0.0,
+        [=](std::size_t b, std::size_t e, double acc) {
+          for (std::size_t i = b; i < e; ++i) {
+            double ax = fx[i], ay = fy[i];
+            if constexpr (has_body_force<BodyForce>) {
+              ax += gx;
+              ay += gy;
+            }
+            vx[i] += kick * ax;
+            vy[i] += kick * ay;
+            x[i] += dt * vx[i];
+            y[i] += dt * vy[i];
+            const double dx = x[i] - xr[i], dy = y[i] - yr[i];
+            const double d2 = dx * dx + dy * dy;
+            acc = d2 > acc ? d2 : acc;
+          }
+          return acc;
+        },
+        [](double a, double b) { return std::max(a, b); });
+  }
+
+  // Returns the largest squared displacement since the last build among the moved disks.
+  double apply_walls() {
+    double max_disp2 = 0;
+    auto resolve = [&](const auto& wall, const std::vector<std::uint32_t>& candidates, std::uint64_t& hits,
+                       double& injected) {
+      WallTally tally;
+      wall.apply(p_, candidates, ledger_.steps, tally);
+      hits += tally.hits;
+      injected += tally.injected_energy;
+      for (const std::uint32_t i : candidates) {
+        const double dx = p_.x[i] - x_ref_[i], dy = p_.y[i] - y_ref_[i];
+        max_disp2 = std::max(max_disp2, dx * dx + dy * dy);
+      }
+    };
+    if constexpr (is_wall<BottomWall>)
+      resolve(bottom_, bottom_candidates_, ledger_.bottom_wall_hits, ledger_.bottom_wall_injected);
+    if constexpr (is_wall<TopWall>)
+      resolve(top_, top_candidates_, ledger_.top_wall_hits, ledger_.top_wall_injected);
+    return max_disp2;
+  }
+
+  void rebuild() {
+    ++ledger_.neighbor_builds;
+    const std::size_t n = p_.size();
+    for_each_block(n, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        p_.x[i] = Box::wrap(p_.x[i], s_.box.lx);
+        if (s_.box.periodic_y) p_.y[i] = Box::wrap(p_.y[i], s_.box.ly);
+      }
+    });
+    const double cutoff = 1 + s_.skin;
+    std::vector<std::uint32_t> new_to_old;
+    if (s_.reorder_every > 0 && (ledger_.neighbor_builds - 1) % s_.reorder_every == 0) {
+      new_to_old = cell_order(p_, s_.box, cutoff);
+      p_.permute(new_to_old);
+    }
+    if constexpr (needs.contacts) old_list_.swap(list_);
+    build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_);
+    if constexpr (needs.contacts) transfer_contact_flags(new_to_old);
+
+    x_ref_ = p_.x;
+    y_ref_ = p_.y;
+    active_.clear();
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (list_.offsets[i + 1] > list_.offsets[i]) {
+        active_.push_back(i);
+      } else {
+        p_.fx[i] = 0;
+        p_.fy[i] = 0;
+      }
+    }
+    // Between builds no disk moves more than skin / 2 plus one step, which the step()
+    // guard keeps below skin / 2: disks farther than the skin from a wall cannot reach it.
+    auto select = [&](const auto& wall, std::vector<std::uint32_t>& out) {
+      out.clear();
+      for (std::uint32_t i = 0; i < n; ++i)
+        if (wall.plane.gap(p_.y[i]) < s_.skin) out.push_back(i);
+    };
+    if constexpr (is_wall<BottomWall>) select(bottom_, bottom_candidates_);
+    if constexpr (is_wall<TopWall>) select(top_, top_candidates_);
+  }
+
+  // A contact begun is a pair touching now that was not touching at the previous step.
+  // The flags live with the list entries; a rebuild carries them over to the new list.
+  void transfer_contact_flags(const std::vector<std::uint32_t>& new_to_old) {
+    auto& flags = contact_flags_;
+    auto& old_flags = old_contact_flags_;
+    flags.swap(old_flags);
+    flags.assign(list_.neighbors.size(), 0);
+    if (old_list_.rows() != list_.rows()) return;  // first build: nothing touches yet
+    const bool permuted = !new_to_old.empty();
+    for_each_block(list_.rows(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = b; i < e; ++i) {
+        const std::uint32_t oi = permuted ? new_to_old[i] : static_cast<std::uint32_t>(i);
+        const auto row_begin = old_list_.neighbors.begin() + old_list_.offsets[oi];
+        const auto row_end = old_list_.neighbors.begin() + old_list_.offsets[oi + 1];
+        for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
+          const std::uint32_t j = list_.neighbors[m];
+          const std::uint32_t oj = permuted ? new_to_old[j] : j;
+          const auto it = std::lower_bound(row_begin, row_end, oj);
+          if (it != row_end && *it == oj) flags[m] = old_flags[it - old_list_.neighbors.begin()];
+        }
+      }
+    });
+  }
+
+  PairTally compute_forces() {
+    const double dt = s_.dt;
+    const LinearSpringDashpot law = s_.law;
+    const Box box = s_.box;
+    auto body = [&](std::size_t b, std::size_t e, PairTally acc) {
+      for (std::size_t k = b; k < e; ++k) {
+        const std::uint32_t i = active_[k];
+        double fx = 0, fy = 0;
+        for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
+          const std::uint32_t j = list_.neighbors[m];
+          const double dx = Box::minimum_image(p_.x[i] - p_.x[j], box.lx);
+          double dy = p_.y[i] - p_.y[j];
+          if (box.periodic_y) dy = Box::minimum_image(dy, box.ly);
+          const double r2 = dx * dx + dy * dy;
+          const bool touching = r2 < 1;
+          if constexpr (needs.contacts) {
+            if (touching && !contact_flags_[m] && i < j) ++acc.contacts_begun;
+            contact_flags_[m] = touching;
+          }
+          if (!touching) continue;
+          const double r = std::sqrt(r2);
+          const double nx = dx / r, ny = dy / r;
+          const double approach = -((p_.vx[i] - p_.vx[j]) * nx + (p_.vy[i] - p_.vy[j]) * ny);
+          const ContactForce c = law.evaluate(1 - r, approach);
+          fx += c.normal_force * nx;
+          fy += c.normal_force * ny;
+          if (i < j) {
+            if constexpr (needs.dissipation) acc.dissipated_energy += c.dissipation * dt;
+            if constexpr (needs.virial) {
+              acc.virial_xx_time_integral += dx * c.normal_force * nx * dt;
+              acc.virial_yy_time_integral += dy * c.normal_force * ny * dt;
+            }
+          }
+        }
+        p_.fx[i] = fx;
+        p_.fy[i] = fy;
+      }
+      return acc;
+    };
+    return reduce_blocks(active_.size(), PairTally{}, body,
+                         [](PairTally a, const PairTally& b) { return a += b; }, 1024);
+  }
+
+  EngineSettings s_;
+  Particles p_;
+  BottomWall bottom_;
+  TopWall top_;
+  BodyForce body_force_;
+  Ledger ledger_;
+  PhaseTimes times_;
+  bool first_step_ = true;
+
+  NeighborList list_;
+  std::vector<double> x_ref_, y_ref_;
+  std::vector<std::uint32_t> active_;  // disks with at least one neighbor
+  [[no_unique_address]] std::conditional_t<is_wall<BottomWall>, std::vector<std::uint32_t>, Empty> bottom_candidates_;
+  [[no_unique_address]] std::conditional_t<is_wall<TopWall>, std::vector<std::uint32_t>, Empty> top_candidates_;
+  [[no_unique_address]] std::conditional_t<needs.contacts, NeighborList, Empty> old_list_;
+  [[no_unique_address]] std::conditional_t<needs.contacts, std::vector<std::uint8_t>, Empty> contact_flags_;
+  [[no_unique_address]] std::conditional_t<needs.contacts, std::vector<std::uint8_t>, Empty> old_contact_flags_;
+};
+
+}  // namespace shaker

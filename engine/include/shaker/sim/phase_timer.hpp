@@ -1,0 +1,25 @@
+#pragma once
+// Wall-clock seconds spent in each phase of the step, for the benchmarks.
+#include <chrono>
+
+namespace shaker {
+
+struct PhaseTimes {
+  double integrate = 0, walls = 0, neighbors = 0, forces = 0;
+  double total() const { return integrate + walls + neighbors + forces; }
+};
+
+// Adds the lifetime of the scope to `slot`.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& slot) : slot_(slot), start_(std::chrono::steady_clock::now()) {}
+  ~ScopedTimer() { slot_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+ private:
+  double& slot_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace shaker

@@ -1,0 +1,105 @@
+// Cell-list builder: bin particles into cells no smaller than the cutoff, then search the
+// 3 x 3 block of cells around each particle.
+#include <algorithm>
+#include <numeric>
+
+#include "shaker/neighbor/neighbor_list.hpp"
+#include "shaker/util/parallel.hpp"
+
+namespace shaker {
+
+namespace {
+
+struct CellGrid {
+  int nx = 1, ny = 1;
+  double inv_wx = 1, inv_wy = 1;
+
+  CellGrid(const Box& box, double cell_size) {
+    nx = std::max(1, static_cast<int>(box.lx / cell_size));
+    ny = std::max(1, static_cast<int>(box.ly / cell_size));
+    inv_wx = nx / box.lx;
+    inv_wy = ny / box.ly;
+  }
+  // Particles pushed slightly past a wall during a step are binned into the edge cell.
+  int cx(double x) const { return std::clamp(static_cast<int>(x * inv_wx), 0, nx - 1); }
+  int cy(double y) const { return std::clamp(static_cast<int>(std::floor(y * inv_wy)), 0, ny - 1); }
+  int cell(double x, double y) const { return cy(y) * nx + cx(x); }
+  int cells() const { return nx * ny; }
+};
+
+// Counting sort of particle indices by cell.
+struct Binning {
+  std::vector<std::uint32_t> start;   // size cells + 1
+  std::vector<std::uint32_t> sorted;  // particle indices, cell by cell, stable
+};
+
+Binning bin(const Particles& p, const CellGrid& grid) {
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> cell_of(n);
+  for_each_block(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) cell_of[i] = grid.cell(p.x[i], p.y[i]);
+  });
+  Binning out;
+  out.start.assign(grid.cells() + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++out.start[cell_of[i] + 1];
+  std::partial_sum(out.start.begin(), out.start.end(), out.start.begin());
+  std::vector<std::uint32_t> fill(out.start.begin(), out.start.end() - 1);
+  out.sorted.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out.sorted[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> cell_order(const Particles& p, const Box& box, double cell_size) {
+  return bin(p, CellGrid(box, cell_size)).sorted;
+}
+
+void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out) {
+  const CellGrid grid(box, cutoff);
+  const Binning cells = bin(p, grid);
+  const std::size_t n = p.size();
+  const double rc2 = cutoff * cutoff;
+  // With fewer than 3 cells along a periodic axis the stencil would visit a cell twice.
+  const int sx = grid.nx >= 3 ? 1 : 0;
+  const int sy = (!box.periodic_y || grid.ny >= 3) ? 1 : 0;
+
+  // Visits every candidate j of particle i once, in a fixed order.
+  auto for_candidates = [&](std::size_t i, auto&& visit) {
+    const int cx = grid.cx(p.x[i]), cy = grid.cy(p.y[i]);
+    for (int dy = -sy; dy <= sy; ++dy) {
+      int y = cy + dy;
+      if (box.periodic_y) y = (y + grid.ny) % grid.ny;
+      else if (y < 0 || y >= grid.ny) continue;
+      for (int dx = -sx; dx <= sx; ++dx) {
+        const int x = (cx + dx + grid.nx) % grid.nx;
+        const int c = y * grid.nx + x;
+        for (std::uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) {
+          const std::uint32_t j = cells.sorted[k];
+          if (j != i && squared_distance(p, box, i, j) < rc2) visit(j);
+        }
+      }
+    }
+  };
+
+  out.cutoff = cutoff;
+  out.offsets.assign(n + 1, 0);
+  for_each_block(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      std::uint32_t count = 0;
+      for_candidates(i, [&](std::uint32_t) { ++count; });
+      out.offsets[i + 1] = count;
+    }
+  });
+  std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
+  out.neighbors.resize(out.offsets[n]);
+  for_each_block(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      std::uint32_t k = out.offsets[i];
+      for_candidates(i, [&](std::uint32_t j) { out.neighbors[k++] = j; });
+      std::sort(out.neighbors.begin() + out.offsets[i], out.neighbors.begin() + k);
+    }
+  });
+}
+
+}  // namespace shaker

@@ -1,0 +1,206 @@
+#include "shaker/io/h5_file.hpp"
+
+#include <stdexcept>
+#include <algorithm>
+
+namespace shaker::h5 {
+
+namespace {
+
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw std::runtime_error("HDF5 error: " + what);
+}
+hid_t check_id(hid_t id, const std::string& what) {
+  if (id < 0) throw std::runtime_error("HDF5 error: " + what);
+  return id;
+}
+
+void close_id(hid_t id) {
+  if (id < 0 || H5Iis_valid(id) <= 0) return;
+  switch (H5Iget_type(id)) {
+    case H5I_FILE: H5Fclose(id); break;
+    case H5I_GROUP: H5Gclose(id); break;
+    case H5I_DATASET: H5Dclose(id); break;
+    case H5I_DATASPACE: H5Sclose(id); break;
+    case H5I_DATATYPE: H5Tclose(id); break;
+    case H5I_ATTR: H5Aclose(id); break;
+    case H5I_GENPROP_LST: H5Pclose(id); break;
+    default: break;
+  }
+}
+
+Handle scalar_attribute(hid_t loc, const std::string& name, hid_t type) {
+  if (H5Aexists(loc, name.c_str()) > 0) check(H5Adelete(loc, name.c_str()), "delete attribute " + name);
+  Handle space(check_id(H5Screate(H5S_SCALAR), "dataspace"));
+  return Handle(check_id(H5Acreate2(loc, name.c_str(), type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                         "create attribute " + name));
+}
+
+template <class T>
+void write_1d(hid_t loc, const std::string& name, std::span<const T> values, hid_t file_type, hid_t mem_type) {
+  const hsize_t dims[1] = {values.size()};
+  Handle space(check_id(H5Screate_simple(1, dims, nullptr), "dataspace"));
+  Handle set(check_id(H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "create dataset " + name));
+  if (!values.empty()) check(H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "write " + name);
+}
+
+template <class T>
+std::vector<T> read_1d(hid_t loc, const std::string& name, hid_t mem_type) {
+  Handle set(check_id(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "open dataset " + name));
+  Handle space(check_id(H5Dget_space(set.get()), "dataspace of " + name));
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  std::vector<T> out(static_cast<std::size_t>(n));
+  if (n > 0) check(H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + name);
+  return out;
+}
+
+}  // namespace
+
+Handle& Handle::operator=(Handle&& o) noexcept {
+  if (this != &o) {
+    close_id(id_);
+    id_ = o.id_;
+    o.id_ = H5I_INVALID_HID;
+  }
+  return *this;
+}
+Handle::~Handle() { close_id(id_); }
+
+File File::create(const std::string& path) {
+  File f;
+  f.h_ = Handle(check_id(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), "create " + path));
+  return f;
+}
+
+File File::open_read(const std::string& path) {
+  File f;
+  f.h_ = Handle(check_id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path));
+  return f;
+}
+
+File File::open_write(const std::string& path) {
+  File f;
+  f.h_ = Handle(check_id(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + path));
+  return f;
+}
+
+void File::flush() const { check(H5Fflush(h_.get(), H5F_SCOPE_GLOBAL), "flush"); }
+
+Handle group(hid_t file, const std::string& path) {
+  if (H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0)
+    return Handle(check_id(H5Gopen2(file, path.c_str(), H5P_DEFAULT), "open group " + path));
+  Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
+  H5Pset_create_intermediate_group(lcpl.get(), 1);
+  return Handle(check_id(H5Gcreate2(file, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), "create group " + path));
+}
+
+void set_attribute(hid_t loc, const std::string& name, double value) {
+  Handle a = scalar_attribute(loc, name, H5T_IEEE_F64LE);
+  check(H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
+}
+void set_attribute(hid_t loc, const std::string& name, std::int64_t value) {
+  Handle a = scalar_attribute(loc, name, H5T_STD_I64LE);
+  check(H5Awrite(a.get(), H5T_NATIVE_INT64, &value), "write attribute " + name);
+}
+void set_attribute(hid_t loc, const std::string& name, const std::string& value) {
+  Handle type(H5Tcopy(H5T_C_S1));
+  H5Tset_size(type.get(), std::max<std::size_t>(1, value.size()));
+  H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
+  Handle a = scalar_attribute(loc, name, type.get());
+  check(H5Awrite(a.get(), type.get(), value.data()), "write attribute " + name);
+}
+
+double read_double_attribute(hid_t loc, const std::string& name) {
+  Handle a(check_id(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "open attribute " + name));
+  double v = 0;
+  check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
+  return v;
+}
+std::string read_string_attribute(hid_t loc, const std::string& name) {
+  Handle a(check_id(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "open attribute " + name));
+  Handle type(H5Aget_type(a.get()));
+  std::string v(H5Tget_size(type.get()), '\0');
+  check(H5Aread(a.get(), type.get(), v.data()), "read attribute " + name);
+  return v.substr(0, v.find('\0'));
+}
+
+void write_array(hid_t loc, const std::string& name, std::span<const double> v) {
+  write_1d(loc, name, v, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+}
+void write_array(hid_t loc, const std::string& name, std::span<const std::uint32_t> v) {
+  write_1d(loc, name, v, H5T_STD_U32LE, H5T_NATIVE_UINT32);
+}
+void write_array(hid_t loc, const std::string& name, std::span<const std::uint64_t> v) {
+  write_1d(loc, name, v, H5T_STD_U64LE, H5T_NATIVE_UINT64);
+}
+void write_matrix(hid_t loc, const std::string& name, std::span<const double> values, std::size_t rows,
+                  std::size_t cols) {
+  const hsize_t dims[2] = {rows, cols};
+  Handle space(check_id(H5Screate_simple(2, dims, nullptr), "dataspace"));
+  Handle set(check_id(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "create dataset " + name));
+  if (!values.empty())
+    check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "write " + name);
+}
+std::vector<double> read_doubles(hid_t loc, const std::string& name) { return read_1d<double>(loc, name, H5T_NATIVE_DOUBLE); }
+std::vector<std::uint32_t> read_uint32s(hid_t loc, const std::string& name) {
+  return read_1d<std::uint32_t>(loc, name, H5T_NATIVE_UINT32);
+}
+std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name) {
+  return read_1d<std::uint64_t>(loc, name, H5T_NATIVE_UINT64);
+}
+
+AppendableDataset::AppendableDataset(hid_t loc, const std::string& name, std::size_t width, std::size_t chunk_rows,
+                                     bool compress)
+    : width_(width) {
+  const int rank = width == 0 ? 1 : 2;
+  const hsize_t dims[2] = {0, width};
+  const hsize_t max_dims[2] = {H5S_UNLIMITED, width};
+  const hsize_t chunk[2] = {std::max<std::size_t>(1, chunk_rows), std::max<std::size_t>(1, width)};
+  Handle space(check_id(H5Screate_simple(rank, dims, max_dims), "dataspace"));
+  Handle props(H5Pcreate(H5P_DATASET_CREATE));
+  check(H5Pset_chunk(props.get(), rank, chunk), "chunk " + name);
+  if (compress) {
+    H5Pset_shuffle(props.get());
+    H5Pset_deflate(props.get(), 4);
+  }
+  set_ = Handle(check_id(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, props.get(), H5P_DEFAULT),
+                         "create dataset " + name));
+}
+
+AppendableDataset AppendableDataset::reopen(hid_t loc, const std::string& name) {
+  AppendableDataset d;
+  d.set_ = Handle(check_id(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "open dataset " + name));
+  Handle space(H5Dget_space(d.set_.get()));
+  hsize_t dims[2] = {0, 0};
+  const int rank = H5Sget_simple_extent_dims(space.get(), dims, nullptr);
+  d.rows_ = dims[0];
+  d.width_ = rank == 2 ? dims[1] : 0;
+  return d;
+}
+
+void AppendableDataset::append(std::span<const double> row) {
+  const std::size_t w = std::max<std::size_t>(1, width_);
+  if (row.size() != w) throw std::logic_error("row of wrong width");
+  const int rank = width_ == 0 ? 1 : 2;
+  const hsize_t new_dims[2] = {rows_ + 1, width_};
+  check(H5Dset_extent(set_.get(), new_dims), "extend");
+  Handle file_space(H5Dget_space(set_.get()));
+  const hsize_t start[2] = {rows_, 0};
+  const hsize_t count[2] = {1, width_};
+  check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), "select");
+  const hsize_t mem_dims[1] = {w};
+  Handle mem_space(H5Screate_simple(1, mem_dims, nullptr));
+  check(H5Dwrite(set_.get(), H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(), H5P_DEFAULT, row.data()), "append");
+  ++rows_;
+  (void)rank;
+}
+
+void AppendableDataset::truncate(std::size_t rows) {
+  const hsize_t dims[2] = {rows, width_};
+  check(H5Dset_extent(set_.get(), dims), "truncate");
+  rows_ = rows;
+}
+
+}  // namespace shaker::h5
