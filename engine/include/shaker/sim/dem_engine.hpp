@@ -203,7 +203,7 @@ class DemEngine {
       new_to_old = cell_order(p_, s_.box, cutoff);
       p_.permute(new_to_old);
     }
-    if constexpr (needs.contacts) old_list_.swap(list_);
+    if constexpr (needs.contacts) std::swap(old_list_, list_);
     build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_);
     if constexpr (needs.contacts) transfer_contact_flags(new_to_old);
 

@@ -1,0 +1,45 @@
+#pragma once
+// Optional particle snapshots (positions, velocities at the sample time, ids) under
+// /snapshots/NNNNNN, with the time as an attribute; XDMF-free so h5py reads them directly.
+#include <cstdio>
+#include <vector>
+
+#include "shaker/io/run_output.hpp"
+#include "shaker/observe/sample_view.hpp"
+#include "shaker/sim/pair_needs.hpp"
+
+namespace shaker {
+
+class SnapshotObserver {
+ public:
+  static constexpr PairNeeds pair_needs{};
+  static constexpr bool field_cadence = true;
+
+  // interval 0: no snapshots.
+  explicit SnapshotObserver(double interval = 0) : interval_(interval) {}
+
+  void sample(const SampleView& s, RunOutput& out) {
+    if (interval_ <= 0 || s.ledger.time + 1e-9 < next_) return;
+    next_ = s.ledger.time + interval_;
+    char name[32];
+    std::snprintf(name, sizeof name, "/snapshots/%06zu", count_++);
+    h5::Handle g = out.group(name);
+    h5::set_attribute(g.get(), "time", s.ledger.time);
+    std::vector<double> x(s.particles.size());
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = Box::wrap(s.particles.x[i], s.box.lx);
+    h5::write_array(g.get(), "x", x);
+    h5::write_array(g.get(), "y", s.particles.y);
+    h5::write_array(g.get(), "vx", s.vx);
+    h5::write_array(g.get(), "vy", s.vy);
+    h5::write_array(g.get(), "id", s.particles.id);
+  }
+
+  void summarize(const SampleView&, Summary&) const {}
+
+ private:
+  double interval_;
+  double next_ = 0;
+  std::size_t count_ = 0;
+};
+
+}  // namespace shaker

@@ -1,0 +1,122 @@
+#pragma once
+// Runs a configured engine with a tuple of observers to t_end: samples, progress, output,
+// summary. Shared by every scenario executable, so they all report the same names.
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <tuple>
+#include <vector>
+
+#include "progress.hpp"
+#include "scene_options.hpp"
+#include "shaker/io/run_output.hpp"
+#include "shaker/observe/sample_view.hpp"
+#include "shaker/sim/pair_needs.hpp"
+#include "shaker/sim/phase_timer.hpp"
+#include "shaker/util/digest.hpp"
+
+namespace shaker {
+
+// The pair tallies a tuple of observers needs, for the engine's template argument.
+template <class Tuple>
+struct PairNeedsOf;
+template <class... Obs>
+struct PairNeedsOf<std::tuple<Obs...>> {
+  static constexpr PairNeeds value = (PairNeeds{} | ... | Obs::pair_needs);
+};
+
+template <class Obs>
+constexpr bool samples_field() {
+  if constexpr (requires { Obs::field_cadence; }) return Obs::field_cadence;
+  return false;
+}
+
+// Set by SIGINT / SIGTERM: the run stops at the next sample and keeps its .partial file.
+inline std::atomic<bool> stop_requested{false};
+
+inline void install_stop_handlers() {
+  auto handler = [](int) { stop_requested = true; };
+  std::signal(SIGINT, handler);
+  std::signal(SIGTERM, handler);
+}
+
+struct RunResult {
+  bool completed = false;
+  Summary summary;
+};
+
+template <class Engine, class... Obs>
+RunResult run_scene(const SceneOptions& o, Engine& engine, std::tuple<Obs...>& observers, RunOutput& out) {
+  const double dt = engine.settings().dt;
+  const auto steps_per = [&](double interval) { return std::max<std::uint64_t>(1, std::llround(interval / dt)); };
+  const std::uint64_t total_steps = static_cast<std::uint64_t>(std::ceil(o.t_end / dt - 1e-9));
+  const std::uint64_t sample_steps = steps_per(o.sample_every);
+  const std::uint64_t field_steps = steps_per(o.rho_every);
+  const std::uint64_t equil_step = static_cast<std::uint64_t>(std::ceil(o.t_equil / dt - 1e-9));
+
+  std::vector<double> vx, vy;
+  auto view = [&]() {
+    engine.synchronized_velocities(vx, vy);
+    return SampleView{engine.particles(), vx, vy, engine.settings().box, engine.ledger(), engine.steps() >= equil_step};
+  };
+  auto sample = [&](bool thermo, bool field) {
+    const SampleView v = view();
+    if (thermo) out.append("time", engine.time());
+    std::apply([&](auto&... obs) {
+      auto one = [&](auto& ob) {
+        if (samples_field<std::decay_t<decltype(ob)>>() ? field : thermo) ob.sample(v, out);
+      };
+      (one(obs), ...);
+    }, observers);
+  };
+
+  Progress progress(o.t_end, engine.particles().size(), o.quiet);
+  const auto start_steps = engine.steps();
+  sample(true, true);
+  while (engine.steps() < total_steps && !stop_requested) {
+    const std::uint64_t s = engine.steps();
+    const std::uint64_t next = std::min({total_steps, (s / sample_steps + 1) * sample_steps,
+                                         (s / field_steps + 1) * field_steps});
+    engine.run(next - s);
+    const bool thermo = engine.steps() % sample_steps == 0 || engine.steps() == total_steps;
+    const bool field = engine.steps() % field_steps == 0;
+    sample(thermo, field);
+    out.flush_if_due();
+    progress.update(engine.time(), engine.steps() - start_steps, engine.ledger().pairs.contacts_begun);
+  }
+  progress.done();
+
+  RunResult result;
+  result.completed = engine.steps() >= total_steps;
+  const double wall = progress.elapsed();
+  const auto& l = engine.ledger();
+  Summary& s = result.summary;
+  s.add("simulated time", engine.time());
+  s.add("steps", static_cast<double>(l.steps));
+  const SampleView v = view();
+  std::apply([&](auto&... obs) { (obs.summarize(v, s), ...); }, observers);
+  std::apply([&](auto&... obs) {
+    auto write = [&](auto& ob) {
+      if constexpr (requires { ob.write(v, out); }) ob.write(v, out);
+    };
+    (write(obs), ...);
+  }, observers);
+  const double particle_steps = double(engine.steps() - start_steps) * engine.particles().size();
+  s.add("neighbor builds", static_cast<double>(l.neighbor_builds));
+  s.add("wall seconds", wall);
+  s.add("particle-steps/s", particle_steps / wall);
+  s.add("collisions/s", l.pairs.contacts_begun / wall);
+  s.add("wall seconds per time unit", wall / (engine.time() > 0 ? engine.time() : 1));
+  const PhaseTimes& t = engine.phase_times();
+  s.add("seconds integrate", t.integrate);
+  s.add("seconds walls", t.walls);
+  s.add("seconds neighbors", t.neighbors);
+  s.add("seconds forces", t.forces);
+  s.add("state digest", hex_digest(state_digest(engine.particles(), engine.settings().box, l.steps)));
+  h5::Handle g = out.group("/summary");
+  s.write(g.get());
+  return result;
+}
+
+}  // namespace shaker

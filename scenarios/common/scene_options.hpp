@@ -1,0 +1,64 @@
+#pragma once
+// The flags every scenario executable shares (so scripts can rely on them), their
+// validation, and how they become engine settings.
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "shaker/contact/restitution_calibration.hpp"
+#include "shaker/neighbor/neighbor_list.hpp"
+#include "shaker/state/box.hpp"
+
+namespace shaker {
+
+struct SceneOptions {
+  // Box and population: give --n or --n0.
+  std::optional<std::size_t> n;
+  std::optional<double> n0;
+  double lx = 20, ly = 100;
+  // Contact law.
+  double q = 0.02;
+  double tc = 0.01;
+  double steps_per_contact = 20;
+  // Walls.
+  double wall_temperature = 1;
+  std::string bottom_wall = "thermal";
+  double initial_temperature = 1;
+  // Times.
+  double t_end = 1000;
+  double t_equil = 200;
+  double sample_every = 1;
+  double rho_every = 10;
+  double rho_bin = 4;
+  double profile_bin = 1;
+  // Numerics.
+  double skin = 0.3;
+  std::string neighbor = "cells";
+  int reorder_every = 10;
+  std::uint64_t seed = 1;
+  int threads = 0;  // 0: all cores
+  // Output.
+  std::string out;
+  bool overwrite = false;
+  bool quiet = false;
+
+  std::size_t particle_count() const;
+  double density() const { return particle_count() / (lx * ly); }
+  Box box() const { return {lx, ly, false}; }
+  ContactSpec contact() const { return {1 - 2 * q, tc, steps_per_contact}; }
+  NeighborMethod neighbor_method() const;
+};
+
+// Registers the shared flags on `app`, with defaults, units and a --config file option.
+void add_scene_options(CLI::App& app, SceneOptions& o);
+
+// Throws std::invalid_argument with a one-line message naming the offending value.
+void validate(const SceneOptions& o);
+
+// Parses argv into `o`. Returns an exit code if the program should stop (help, or a bad
+// flag, reported on one line), or nullopt to go on.
+std::optional<int> parse_scene_options(CLI::App& app, int argc, char** argv);
+
+}  // namespace shaker

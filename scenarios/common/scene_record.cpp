@@ -1,0 +1,53 @@
+#include "scene_record.hpp"
+
+#include <tbb/global_control.h>
+
+#include "shaker/util/build_info.hpp"
+
+namespace shaker {
+
+void record_scene(RunOutput& out, const SceneOptions& o, const EngineSettings& settings, const ContactSpec& contact,
+                  const std::string& config_text) {
+  h5::Handle root = out.group("/");
+  h5::set_attribute(root.get(), "program", std::string("shaker"));
+  h5::set_attribute(root.get(), "version", std::string(build_version()));
+  h5::set_attribute(root.get(), "git_commit", std::string(build_commit()));
+  h5::set_attribute(root.get(), "compiler", std::string(build_compiler()));
+  h5::set_attribute(root.get(), "engine", std::string("dem"));
+  // The exact flags as a config file: `--config` with this text reproduces the run.
+  h5::set_attribute(root.get(), "config", config_text);
+
+  h5::Handle p = out.group("/parameters");
+  h5::set_attribute(p.get(), "n", static_cast<std::int64_t>(o.particle_count()));
+  h5::set_attribute(p.get(), "n0", o.density());
+  h5::set_attribute(p.get(), "lx", o.lx);
+  h5::set_attribute(p.get(), "ly", o.ly);
+  h5::set_attribute(p.get(), "q", o.q);
+  h5::set_attribute(p.get(), "restitution", contact.restitution);
+  h5::set_attribute(p.get(), "tc", o.tc);
+  h5::set_attribute(p.get(), "steps_per_contact", o.steps_per_contact);
+  h5::set_attribute(p.get(), "dt", settings.dt);
+  h5::set_attribute(p.get(), "wall_temperature", o.wall_temperature);
+  h5::set_attribute(p.get(), "bottom_wall", o.bottom_wall);
+  h5::set_attribute(p.get(), "t_end", o.t_end);
+  h5::set_attribute(p.get(), "t_equil", o.t_equil);
+  h5::set_attribute(p.get(), "sample_every", o.sample_every);
+  h5::set_attribute(p.get(), "rho_every", o.rho_every);
+  h5::set_attribute(p.get(), "skin", o.skin);
+  h5::set_attribute(p.get(), "neighbor", o.neighbor);
+  h5::set_attribute(p.get(), "seed", static_cast<std::int64_t>(o.seed));
+  h5::set_attribute(p.get(), "threads",
+                    static_cast<std::int64_t>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+
+  const PhaseStatistics e = discrete_restitution_over_phases(settings.law, settings.dt);
+  h5::Handle c = out.group("/contact");
+  h5::set_attribute(c.get(), "stiffness", settings.law.stiffness);
+  h5::set_attribute(c.get(), "damping", settings.law.damping);
+  h5::set_attribute(c.get(), "restitution_requested", contact.restitution);
+  h5::set_attribute(c.get(), "restitution_scheme_mean", e.mean);
+  h5::set_attribute(c.get(), "restitution_scheme_min", e.min);
+  h5::set_attribute(c.get(), "restitution_scheme_max", e.max);
+  out.flush();
+}
+
+}  // namespace shaker
