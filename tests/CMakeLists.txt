@@ -1,0 +1,27 @@
+# One executable per file; each is one ctest entry. Labels: `slow` for long validations
+# (not in the default suite, see README).
+add_library(shaker_test_main OBJECT test_main.cpp)
+target_link_libraries(shaker_test_main PUBLIC doctest::doctest)
+
+function(shaker_test name)
+  cmake_parse_arguments(T "" "" "LABELS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE shaker_engine shaker_test_main doctest::doctest)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME ${name} COMMAND ${name})
+  if(T_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()
+
+foreach(t IN ITEMS restitution_test thermal_wall_test neighbor_list_test conservation_test
+                   determinism_test power_balance_test)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
+    shaker_test(${t})
+  endif()
+endforeach()
+
+add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)
+add_test(NAME output_layout_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_layout_test.sh $<TARGET_FILE:shaker-box> ${CMAKE_CURRENT_SOURCE_DIR})
