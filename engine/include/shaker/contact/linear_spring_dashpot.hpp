@@ -10,23 +10,24 @@
 
 namespace shaker {
 
-// Force of one contact and the power it removes from the relative motion.
+// Force of one contact, and its non-conservative part: the force beyond the spring's,
+// f - k overlap. That is gamma v while the dashpot acts, and -k overlap while the clamp
+// holds f at zero (the spring energy the clamp never gives back). Its work is the energy
+// the contact dissipates.
 struct ContactForce {
-  double normal_force;  // >= 0, along the line of centres, pushing the disks apart
-  double dissipation;   // power lost: (f - k overlap) * approach_speed, >= 0 (see below)
+  double normal_force;       // >= 0, along the line of centres, pushing the disks apart
+  double dissipative_force;  // f - k overlap
 };
 
 struct LinearSpringDashpot {
   double stiffness = 0;  // k
   double damping = 0;    // gamma, force per unit approach speed
 
-  // Pure function of the contact geometry. The lost power is the work of the
-  // non-conservative part of the force: gamma v^2 while the dashpot acts, and while the
-  // clamp holds f at zero the spring energy that the spring never gives back.
+  // Pure function of the contact geometry.
   ContactForce evaluate(double overlap, double approach_speed) const {
     const double elastic = stiffness * overlap;
     const double f = std::max(0.0, elastic + damping * approach_speed);
-    return {f, (f - elastic) * approach_speed};
+    return {f, f - elastic};
   }
 
   double potential_energy(double overlap) const { return 0.5 * stiffness * overlap * overlap; }

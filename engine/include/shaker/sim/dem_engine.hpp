@@ -253,14 +253,19 @@ class DemEngine {
     });
   }
 
+  // Dissipated energy: the work of the non-conservative contact forces, summed per disk
+  // as -dt F_i^d . v_i(t) with the synchronized velocity. With v(t) (not v(t + dt/2)) this
+  // is exactly the damping's share of velocity Verlet's discrete work sum (trapezoidal
+  // work summed by parts), so the energy ledger closes to the spring's O(dt^2) error.
   PairTally compute_forces() {
     const double dt = s_.dt;
+    const double h = first_step_ ? 0.0 : 0.5 * dt;
     const LinearSpringDashpot law = s_.law;
     const Box box = s_.box;
     auto body = [&](std::size_t b, std::size_t e, PairTally acc) {
       for (std::size_t k = b; k < e; ++k) {
         const std::uint32_t i = active_[k];
-        double fx = 0, fy = 0;
+        double fx = 0, fy = 0, fdx = 0, fdy = 0;
         for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
           const std::uint32_t j = list_.neighbors[m];
           const double dx = Box::minimum_image(p_.x[i] - p_.x[j], box.lx);
@@ -279,9 +284,12 @@ class DemEngine {
           const ContactForce c = law.evaluate(1 - r, approach);
           fx += c.normal_force * nx;
           fy += c.normal_force * ny;
-          if (i < j) {
-            if constexpr (needs.dissipation) acc.dissipated_energy += c.dissipation * dt;
-            if constexpr (needs.virial) {
+          if constexpr (needs.dissipation) {
+            fdx += c.dissipative_force * nx;
+            fdy += c.dissipative_force * ny;
+          }
+          if constexpr (needs.virial) {
+            if (i < j) {
               acc.virial_xx_time_integral += dx * c.normal_force * nx * dt;
               acc.virial_yy_time_integral += dy * c.normal_force * ny * dt;
             }
@@ -289,6 +297,14 @@ class DemEngine {
         }
         p_.fx[i] = fx;
         p_.fy[i] = fy;
+        if constexpr (needs.dissipation) {
+          double vx = p_.vx[i] + h * fx, vy = p_.vy[i] + h * fy;
+          if constexpr (has_body_force<BodyForce>) {
+            vx += h * body_force_.gx;
+            vy += h * body_force_.gy;
+          }
+          acc.dissipated_energy -= dt * (fdx * vx + fdy * vy);
+        }
       }
       return acc;
     };
