@@ -15,12 +15,12 @@ function(shaker_test name)
   endif()
 endfunction()
 
-foreach(t IN ITEMS restitution_test thermal_wall_test neighbor_list_test conservation_test
-                   determinism_test power_balance_test)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
-    shaker_test(${t})
-  endif()
-endforeach()
+shaker_test(restitution_test)
+shaker_test(thermal_wall_test)
+shaker_test(neighbor_list_test)
+shaker_test(conservation_test)
+shaker_test(determinism_test)
+shaker_test(power_balance_test)
 
 add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME output_layout_test

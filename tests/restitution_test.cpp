@@ -88,6 +88,7 @@ struct EngineCollision {
   double restitution = 0;
   std::uint64_t contacts_begun = 0;
   std::uint64_t steps = 0;
+  bool separated = false;
 };
 
 // Two disks head-on along x at approach speed 1, the gap at the first position being
@@ -109,15 +110,16 @@ EngineCollision collide_in_engine(const LinearSpringDashpot& law, double dt, dou
     return squared_distance(q, box, 0, 1);
   };
   // Before the contact the first half kick sees f = 0, so it does not matter.
-  for (int k = 0; k < 100000; ++k) {
+  bool separated = false;
+  for (int k = 0; k < 100000 && !separated; ++k) {
     engine.step();
-    if (engine.ledger().pairs.contacts_begun >= 1 && distance2() > 1) break;
+    separated = engine.ledger().pairs.contacts_begun >= 1 && distance2() > 1;
   }
   const Particles& q = engine.particles();
   // Reordering may swap the indices; the ids say which disk started on the left.
   const std::size_t left = q.id[0] == 0 ? 0 : 1, right = 1 - left;
   // Free flight after the contact: the half-step velocity is the velocity.
-  return {q.vx[right] - q.vx[left], engine.ledger().pairs.contacts_begun, engine.steps()};
+  return {q.vx[right] - q.vx[left], engine.ledger().pairs.contacts_begun, engine.steps(), separated};
 }
 
 }  // namespace
@@ -135,6 +137,7 @@ TEST_CASE("a head-on collision in the engine has the restitution of the discrete
           const double model = discrete_restitution(law, dt, phase);
           INFO("alpha " << alpha << " t_c " << tc << " t_c/dt " << spc << " phase " << phase << " engine "
                         << c.restitution << " model " << model << " after " << c.steps << " steps");
+          CHECK(c.separated);
           CHECK(c.contacts_begun == 1);
           CHECK(c.restitution > 0);
           CHECK(std::abs(c.restitution - model) < 1e-9);

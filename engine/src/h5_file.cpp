@@ -88,11 +88,21 @@ File File::open_write(const std::string& path) {
 void File::flush() const { check(H5Fflush(h_.get(), H5F_SCOPE_GLOBAL), "flush"); }
 
 Handle group(hid_t file, const std::string& path) {
-  if (H5Lexists(file, path.c_str(), H5P_DEFAULT) > 0)
-    return Handle(check_id(H5Gopen2(file, path.c_str(), H5P_DEFAULT), "open group " + path));
-  Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
-  H5Pset_create_intermediate_group(lcpl.get(), 1);
-  return Handle(check_id(H5Gcreate2(file, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), "create group " + path));
+  // H5Lexists needs every parent to exist, so walk down one component at a time.
+  Handle current(check_id(H5Gopen2(file, "/", H5P_DEFAULT), "open root group"));
+  std::size_t begin = 0;
+  while (begin < path.size()) {
+    std::size_t end = path.find('/', begin);
+    if (end == std::string::npos) end = path.size();
+    const std::string name = path.substr(begin, end - begin);
+    begin = end + 1;
+    if (name.empty()) continue;
+    const hid_t next = H5Lexists(current.get(), name.c_str(), H5P_DEFAULT) > 0
+                           ? H5Gopen2(current.get(), name.c_str(), H5P_DEFAULT)
+                           : H5Gcreate2(current.get(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    current = Handle(check_id(next, "group " + path));
+  }
+  return current;
 }
 
 void set_attribute(hid_t loc, const std::string& name, double value) {

@@ -1,0 +1,325 @@
+// Neighbor lists (neighbor/neighbor_list.hpp) against an O(N^2) oracle: both builders on
+// static configurations, the engine's list through many rebuilds, the builders'
+// interchangeability, and identities kept through reordering.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "shaker/util/digest.hpp"
+#include "support/small_scenes.hpp"
+
+using namespace shaker;
+using namespace shaker::testing;
+
+namespace {
+
+using PairSet = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+
+// Every ordered pair (i, j), i != j, closer than the cutoff (minimum image), sorted.
+PairSet brute_force_pairs(const Particles& p, const Box& box, double cutoff) {
+  PairSet out;
+  const double rc2 = cutoff * cutoff;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = 0; j < p.size(); ++j)
+      if (i != j && squared_distance(p, box, i, j) < rc2) out.emplace_back(i, j);
+  return out;
+}
+
+PairSet list_pairs(const NeighborList& list) {
+  PairSet out;
+  for (std::uint32_t i = 0; i < list.rows(); ++i)
+    for (std::uint32_t m = list.offsets[i]; m < list.offsets[i + 1]; ++m) out.emplace_back(i, list.neighbors[m]);
+  return out;
+}
+
+bool in_row(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
+  const auto b = list.neighbors.begin() + list.offsets[i], e = list.neighbors.begin() + list.offsets[i + 1];
+  return std::binary_search(b, e, j);
+}
+
+// Shape of a compressed-row list: N rows, consistent offsets, rows strictly ascending and
+// free of self pairs, and j in row i iff i in row j.
+void check_structure(const NeighborList& list, std::size_t n) {
+  REQUIRE(list.offsets.size() == n + 1);
+  CHECK(list.offsets[0] == 0);
+  CHECK(list.offsets[n] == list.neighbors.size());
+  std::size_t unsorted = 0, self = 0, asymmetric = 0, out_of_range = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    REQUIRE(list.offsets[i] <= list.offsets[i + 1]);
+    for (std::uint32_t m = list.offsets[i]; m < list.offsets[i + 1]; ++m) {
+      const std::uint32_t j = list.neighbors[m];
+      if (j >= n) {
+        ++out_of_range;
+        continue;
+      }
+      if (m > list.offsets[i] && !(list.neighbors[m - 1] < j)) ++unsorted;
+      if (j == i) ++self;
+      if (!in_row(list, j, i)) ++asymmetric;
+    }
+  }
+  CHECK(out_of_range == 0);
+  CHECK(unsorted == 0);
+  CHECK(self == 0);
+  CHECK(asymmetric == 0);
+  CHECK(list.neighbors.size() % 2 == 0);
+}
+
+// Number of pairs the list and the oracle disagree on (both directions).
+std::size_t mismatches(const PairSet& a, const PairSet& b) {
+  PairSet diff;
+  std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(diff));
+  return diff.size();
+}
+
+const char* method_name(NeighborMethod m) { return m == NeighborMethod::cell_list ? "cell_list" : "kd_tree"; }
+
+constexpr NeighborMethod methods[] = {NeighborMethod::cell_list, NeighborMethod::kd_tree};
+
+// Disks on and just inside the periodic edges, next to each other across them, so that a
+// pair is found only through the minimum image.
+void put_disks_on_edges(Particles& p, const Box& box) {
+  REQUIRE(p.size() >= 8);
+  const double lx = box.lx, ly = box.ly;
+  const double near_top = box.periodic_y ? ly - 1e-12 : ly - 0.5;
+  const double near_bottom = box.periodic_y ? 0.0 : 0.5;
+  const double xs[8] = {0.0, std::nextafter(lx, 0.0), 0.3, lx - 0.4, 0.0, lx - 0.2, 0.6, lx - 0.6};
+  const double ys[8] = {5.0, 5.0, 5.5, 5.2, near_bottom, near_top, near_top, near_bottom};
+  for (int k = 0; k < 8; ++k) {
+    p.x[k] = xs[k];
+    p.y[k] = ys[k];
+  }
+}
+
+void check_builders_against_oracle(const Particles& p, const Box& box, double cutoff, const std::string& what) {
+  const PairSet oracle = brute_force_pairs(p, box, cutoff);
+  for (const NeighborMethod method : methods) {
+    INFO(what << ", " << method_name(method) << ", cutoff " << cutoff);
+    NeighborList list;
+    build_neighbor_list(method, p, box, cutoff, list);
+    check_structure(list, p.size());
+    CHECK(list.cutoff == cutoff);
+    const PairSet found = list_pairs(list);
+    INFO("pairs found " << found.size() / 2 << ", oracle " << oracle.size() / 2);
+    CHECK(mismatches(found, oracle) == 0);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("both builders find exactly the oracle's pairs in initial states") {
+  const double cutoff = 1.3;
+  for (const bool periodic_y : {false, true})
+    for (const double phi : {0.05, 0.3, 0.7})
+      for (const std::uint64_t seed : {3ull, 11ull}) {
+        const Box box{20, 30, periodic_y};
+        const auto n = static_cast<std::size_t>(phi * box.area() / (M_PI / 4));
+        Particles p = initial_state({n, 1.0, seed}, box);
+        put_disks_on_edges(p, box);
+        check_builders_against_oracle(p, box, cutoff,
+                                      "initial state phi " + std::to_string(phi) + " n " + std::to_string(n) +
+                                          " seed " + std::to_string(seed) + (periodic_y ? " periodic y" : " walls"));
+      }
+}
+
+TEST_CASE("both builders find exactly the oracle's pairs among overlapping random points") {
+  // Uniform points overlap freely: many more neighbors per disk than a gas, several per
+  // cell, and disks pushed slightly past a wall as a drift leaves them.
+  for (const bool periodic_y : {false, true})
+    for (const double cutoff : {1.3, 1.05, 2.0}) {
+      const std::uint64_t seed = 1000 + static_cast<std::uint64_t>(100 * cutoff) + periodic_y;
+      std::mt19937_64 gen(seed);
+      std::uniform_real_distribution<double> u01(0.0, 1.0);
+      const Box box{17.3, 12.1, periodic_y};
+      Particles p;
+      p.resize(900);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        p.x[i] = box.lx * u01(gen);
+        p.y[i] = periodic_y ? box.ly * u01(gen) : 0.45 + (box.ly - 0.9) * u01(gen);
+      }
+      put_disks_on_edges(p, box);
+      check_builders_against_oracle(p, box, cutoff,
+                                    "uniform points seed " + std::to_string(seed) + (periodic_y ? " periodic y" : " walls"));
+    }
+}
+
+TEST_CASE("both builders are exact in the narrowest box the engine accepts") {
+  // The engine refuses sides below 3 (1 + skin): this is three cells across, the fewest
+  // for which the cell stencil visits no cell twice.
+  const double cutoff = 1.3;
+  const Box box{3 * cutoff, 3 * cutoff, true};
+  const std::uint64_t seed = 5;
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Particles p;
+  p.resize(40);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] = box.lx * u01(gen);
+    p.y[i] = box.ly * u01(gen);
+  }
+  check_builders_against_oracle(p, box, cutoff, "narrow box seed " + std::to_string(seed));
+}
+
+namespace {
+
+struct RebuildStats {
+  std::uint64_t rebuilds_checked = 0;
+  std::size_t wrong_builds = 0, missing_contacts = 0;
+  std::uint64_t first_bad_step = 0;
+};
+
+// After every step: each touching pair is in the list; after every rebuild: the list is
+// the oracle's at 1 + skin for the positions it was built from (still the current ones:
+// forces do not move disks).
+template <class Engine>
+RebuildStats follow_rebuilds(Engine& engine, std::uint64_t steps) {
+  RebuildStats s;
+  const Box box = engine.settings().box;
+  const double cutoff = 1 + engine.settings().skin;
+  std::uint64_t builds = engine.ledger().neighbor_builds;
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    engine.step();
+    const Particles& p = engine.particles();
+    const NeighborList& list = engine.neighbor_list();
+    if (engine.ledger().neighbor_builds != builds) {
+      builds = engine.ledger().neighbor_builds;
+      ++s.rebuilds_checked;
+      const PairSet found = list_pairs(list);
+      if (list.rows() != p.size() || mismatches(found, brute_force_pairs(p, box, cutoff)) != 0) {
+        if (s.wrong_builds++ == 0 && s.missing_contacts == 0) s.first_bad_step = engine.steps();
+      }
+    }
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+      for (std::uint32_t j = i + 1; j < p.size(); ++j)
+        if (squared_distance(p, box, i, j) < 1 && !(in_row(list, i, j) && in_row(list, j, i))) {
+          if (s.missing_contacts++ == 0 && s.wrong_builds == 0) s.first_bad_step = engine.steps();
+        }
+  }
+  return s;
+}
+
+SmallScene dense_scene(NeighborMethod method) {
+  SmallScene scene;
+  scene.n = 600;
+  scene.lx = 20;
+  scene.ly = 40;
+  scene.steps_per_contact = 10;  // larger dt: more rebuilds per step
+  scene.neighbor = method;
+  scene.seed = 21;
+  return scene;
+}
+
+}  // namespace
+
+TEST_CASE("the engine's neighbor list is exact after every rebuild and valid after every step") {
+  const std::uint64_t steps = 2500;
+  for (const NeighborMethod method : methods)
+    for (const bool periodic : {false, true}) {
+      const SmallScene scene = dense_scene(method);
+      INFO(method_name(method) << (periodic ? " periodic box" : " thermal box") << " seed " << scene.seed << " n "
+                               << scene.n << " box " << scene.lx << " x " << scene.ly);
+      RebuildStats s;
+      std::uint64_t contacts = 0;
+      if (periodic) {
+        auto engine = scene.periodic_box();
+        s = follow_rebuilds(engine, steps);
+        contacts = engine.ledger().pairs.contacts_begun;
+      } else {
+        auto engine = scene.thermal_box();
+        s = follow_rebuilds(engine, steps);
+        contacts = engine.ledger().pairs.contacts_begun;
+      }
+      std::printf("%s %s: %llu rebuilds checked, %llu contacts, %zu wrong builds, %zu missing contacts\n",
+                  method_name(method), periodic ? "periodic" : "thermal", (unsigned long long)s.rebuilds_checked,
+                  (unsigned long long)contacts, s.wrong_builds, s.missing_contacts);
+      INFO("first bad step " << s.first_bad_step);
+      CHECK(s.rebuilds_checked >= 20);
+      CHECK(contacts > 100);
+      CHECK(s.wrong_builds == 0);
+      CHECK(s.missing_contacts == 0);
+    }
+}
+
+TEST_CASE("cell list and k-d tree give bitwise identical trajectories") {
+  // Rows are sorted by j in both, so the force sums run in the same order.
+  const std::uint64_t steps = 5000;
+  for (const bool periodic : {false, true}) {
+    std::uint64_t digest[2], builds[2], contacts[2];
+    for (int k = 0; k < 2; ++k) {
+      const SmallScene scene = dense_scene(methods[k]);
+      INFO("seed " << scene.seed << (periodic ? " periodic" : " thermal"));
+      if (periodic) {
+        auto e = scene.periodic_box();
+        e.run(steps);
+        digest[k] = state_digest(e.particles(), e.settings().box, e.steps());
+        builds[k] = e.ledger().neighbor_builds;
+        contacts[k] = e.ledger().pairs.contacts_begun;
+      } else {
+        auto e = scene.thermal_box();
+        e.run(steps);
+        digest[k] = state_digest(e.particles(), e.settings().box, e.steps());
+        builds[k] = e.ledger().neighbor_builds;
+        contacts[k] = e.ledger().pairs.contacts_begun;
+      }
+    }
+    std::printf("%s, %llu steps: cell_list %s, kd_tree %s (%llu builds, %llu contacts)\n",
+                periodic ? "periodic" : "thermal", (unsigned long long)steps, hex_digest(digest[0]).c_str(),
+                hex_digest(digest[1]).c_str(), (unsigned long long)builds[0], (unsigned long long)contacts[0]);
+    INFO((periodic ? "periodic" : "thermal") << " cell_list " << hex_digest(digest[0]) << " kd_tree "
+                                             << hex_digest(digest[1]));
+    CHECK(digest[0] == digest[1]);
+    CHECK(builds[0] == builds[1]);
+    CHECK(contacts[0] == contacts[1]);
+    CHECK(contacts[0] > 100);
+  }
+}
+
+TEST_CASE("reordering at every rebuild keeps particle identities") {
+  SmallScene scene = dense_scene(NeighborMethod::cell_list);
+  INFO("seed " << scene.seed);
+  auto run_with = [&](int reorder_every, std::uint64_t steps) {
+    EngineSettings s = scene.settings();
+    s.reorder_every = reorder_every;
+    ThermalBox e(s, scene.initial(), {{0.0, 1.0}, {scene.wall_temperature, {scene.seed}}}, {{scene.ly, -1.0}, {}});
+    e.run(steps);
+    return e;
+  };
+
+  auto reordered = run_with(1, 3000);
+  const Particles& p = reordered.particles();
+  std::vector<std::uint32_t> ids = p.id;
+  const bool moved = !std::is_sorted(ids.begin(), ids.end());
+  std::sort(ids.begin(), ids.end());
+  std::size_t wrong = 0;
+  for (std::uint32_t k = 0; k < ids.size(); ++k) wrong += ids[k] != k;
+  INFO("builds " << reordered.ledger().neighbor_builds);
+  CHECK(p.size() == scene.n);
+  CHECK(wrong == 0);
+  CHECK(moved);  // otherwise the permutation check above is vacuous
+  CHECK(reordered.ledger().neighbor_builds > 20);
+
+  // Over a short run (before round-off differences from the changed summation order can
+  // grow) each id must be where the same disk is in an unreordered run.
+  auto a = run_with(1, 300), b = run_with(0, 300);
+  std::vector<double> ax(scene.n), ay(scene.n);
+  for (std::size_t i = 0; i < scene.n; ++i) {
+    ax[a.particles().id[i]] = Box::wrap(a.particles().x[i], scene.lx);
+    ay[a.particles().id[i]] = a.particles().y[i];
+  }
+  double worst = 0;
+  for (std::size_t i = 0; i < scene.n; ++i) {
+    REQUIRE(b.particles().id[i] == i);
+    double dx = Box::minimum_image(ax[i] - b.particles().x[i], scene.lx);
+    worst = std::max({worst, std::abs(dx), std::abs(ay[i] - b.particles().y[i])});
+  }
+  std::printf("reorder_every 1 vs 0 after 300 steps (%llu builds): worst position difference by id %.3e\n",
+              (unsigned long long)a.ledger().neighbor_builds, worst);
+  INFO("builds " << a.ledger().neighbor_builds << ", worst position difference by id " << worst);
+  CHECK(a.ledger().neighbor_builds > 2);
+  CHECK(worst < 1e-9);
+}

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Runs a short scene and checks its HDF5 file against docs/output.md and the physics it
+# must respect (mass in rho(x, t) and n(y), conserved P_x), with h5py and h5dump.
+set -euo pipefail
+box=$1
+here=$2
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+"$box" --n0 0.15 --lx 24 --ly 30 --t-end 20 --t-equil 5 --sample-every 0.5 --rho-every 2 --rho-bin 3 \
+  --snapshot-every 10 --seed 3 --quiet --out "$dir/run.h5" >"$dir/stdout"
+h5dump -H "$dir/run.h5" >/dev/null
+/usr/bin/python3 "$here/check_output.py" "$dir/run.h5" "$dir/stdout"
