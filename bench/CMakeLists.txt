@@ -1,0 +1,2 @@
+add_executable(shaker-bench-throughput throughput.cpp)
+target_link_libraries(shaker-bench-throughput PRIVATE shaker_engine CLI11::CLI11)

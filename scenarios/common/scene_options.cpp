@@ -22,7 +22,7 @@ void require(bool ok, const std::string& message) {
 
 std::size_t SceneOptions::particle_count() const {
   if (n) return *n;
-  return static_cast<std::size_t>(std::llround(*n0 * lx * ly));
+  return static_cast<std::size_t>(std::llround(n0.value_or(default_density) * lx * ly));
 }
 
 NeighborMethod SceneOptions::neighbor_method() const {
@@ -32,7 +32,7 @@ NeighborMethod SceneOptions::neighbor_method() const {
 void add_scene_options(CLI::App& app, SceneOptions& o) {
   app.set_config("--config", "", "read flags from a TOML/INI file (key = value, keys as the long flags)");
   auto* n = app.add_option("--n", o.n, "number of disks");
-  auto* n0 = app.add_option("--n0", o.n0, "global number density N / (Lx Ly) [1/sigma^2]");
+  auto* n0 = app.add_option("--n0", o.n0, "global number density N / (Lx Ly) [1/sigma^2] (default 0.15)");
   n->excludes(n0);
   app.add_option("--lx", o.lx, "box width, periodic [sigma]")->capture_default_str();
   app.add_option("--ly", o.ly, "box height, between the walls [sigma]")->capture_default_str();
@@ -69,7 +69,6 @@ void add_scene_options(CLI::App& app, SceneOptions& o) {
 }
 
 void validate(const SceneOptions& o) {
-  require(o.n || o.n0, "give the number of disks with --n or the density with --n0");
   require(o.lx >= 1, "--lx " + str(o.lx) + " is below one diameter");
   require(o.ly >= 1, "--ly " + str(o.ly) + " is below one diameter");
   require(o.lx >= 3 * (1 + o.skin), "--lx " + str(o.lx) + " is below 3 (1 + skin) = " + str(3 * (1 + o.skin)) +

@@ -14,10 +14,11 @@
 namespace shaker {
 
 struct SceneOptions {
-  // Box and population: give --n or --n0.
+  // Box and population: --n or --n0 (default n0 = 0.15, the paper's density). The default
+  // box (A = 2) is the smallest that shows the paper's profiles with many threads' worth of disks.
   std::optional<std::size_t> n;
   std::optional<double> n0;
-  double lx = 20, ly = 100;
+  double lx = 200, ly = 100;
   // Contact law.
   double q = 0.02;
   double tc = 0.01;
@@ -27,8 +28,8 @@ struct SceneOptions {
   std::string bottom_wall = "thermal";
   double initial_temperature = 1;
   // Times.
-  double t_end = 1000;
-  double t_equil = 200;
+  double t_end = 2000;
+  double t_equil = 500;
   double sample_every = 1;
   double rho_every = 10;
   double rho_bin = 4;
@@ -44,6 +45,7 @@ struct SceneOptions {
   bool overwrite = false;
   bool quiet = false;
 
+  static constexpr double default_density = 0.15;
   std::size_t particle_count() const;
   double density() const { return particle_count() / (lx * ly); }
   Box box() const { return {lx, ly, false}; }

@@ -42,6 +42,11 @@ struct EngineSettings {
 
 struct Empty {};
 
+// A disk with neighbors costs several times a kick-drift: smaller blocks, and parallel
+// from fewer disks on.
+inline constexpr std::size_t force_grain = 256;
+inline constexpr std::size_t force_serial_below = 2048;
+
 template <class BottomWall, class TopWall, class BodyForce, PairNeeds needs>
 class DemEngine {
  public:
@@ -309,7 +314,8 @@ class DemEngine {
       return acc;
     };
     return reduce_blocks(active_.size(), PairTally{}, body,
-                         [](PairTally a, const PairTally& b) { return a += b; }, 1024);
+                         [](PairTally a, const PairTally& b) { return a += b; }, force_grain,
+                         force_serial_below);
   }
 
   EngineSettings s_;

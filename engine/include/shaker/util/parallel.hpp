@@ -1,40 +1,61 @@
 #pragma once
 // The one place where loops over particles become parallel.
 //
-// Every loop splits [0, n) into blocks whose boundaries depend on n and the grain only
-// (tbb::simple_partitioner), never on the number of threads, and sums are combined in a
-// fixed tree (tbb::parallel_deterministic_reduce). Together with -ffp-contract=off this
-// makes every trajectory bitwise identical for any thread count, including 1, which is the
-// serial path used for debugging.
+// Every loop splits [0, n) into fixed blocks of `grain` elements, whose boundaries depend
+// on n and the grain only, never on the number of threads. Reductions compute one partial
+// result per block and join the partials in block order on the calling thread. With
+// -ffp-contract=off this makes every trajectory bitwise identical for any thread count.
+// Loops shorter than `serial_below` run the same blocks on the calling thread: for small
+// systems waking the workers costs more than the loop (one body, serial or parallel).
 #include <cstddef>
+#include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 
 namespace shaker {
 
-inline constexpr std::size_t default_grain = 4096;
+inline constexpr std::size_t default_grain = 1024;
+inline constexpr std::size_t serial_below = 8192;
+
+namespace detail {
+template <class BlockBody>
+void for_blocks(std::size_t blocks, bool serial, const BlockBody& body) {
+  if (serial || blocks == 1) {
+    for (std::size_t k = 0; k < blocks; ++k) body(k);
+    return;
+  }
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, blocks, 1),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t k = r.begin(); k < r.end(); ++k) body(k);
+      },
+      tbb::simple_partitioner());
+}
+}  // namespace detail
 
 // body(begin, end) for consecutive blocks of [0, n).
 template <class Body>
-void for_each_block(std::size_t n, const Body& body, std::size_t grain = default_grain) {
+void for_each_block(std::size_t n, const Body& body, std::size_t grain = default_grain,
+                    std::size_t serial_limit = serial_below) {
   if (n == 0) return;
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, n, grain),
-      [&](const tbb::blocked_range<std::size_t>& r) { body(r.begin(), r.end()); },
-      tbb::simple_partitioner());
+  const std::size_t blocks = (n + grain - 1) / grain;
+  detail::for_blocks(blocks, n < serial_limit, [&](std::size_t k) { body(k * grain, std::min(n, (k + 1) * grain)); });
 }
 
-// acc = body(begin, end, acc) per block, blocks joined with join(a, b) in a fixed order.
+// acc_k = body(begin, end, identity) per block; returns join(...join(join(identity, acc_0), acc_1)..., acc_last).
 template <class T, class Body, class Join>
-T reduce_blocks(std::size_t n, T identity, const Body& body, const Join& join,
-                std::size_t grain = default_grain) {
+T reduce_blocks(std::size_t n, T identity, const Body& body, const Join& join, std::size_t grain = default_grain,
+                std::size_t serial_limit = serial_below) {
   if (n == 0) return identity;
-  return tbb::parallel_deterministic_reduce(
-      tbb::blocked_range<std::size_t>(0, n, grain), identity,
-      [&](const tbb::blocked_range<std::size_t>& r, T acc) { return body(r.begin(), r.end(), acc); },
-      join, tbb::simple_partitioner());
+  const std::size_t blocks = (n + grain - 1) / grain;
+  std::vector<T> partial(blocks, identity);
+  detail::for_blocks(blocks, n < serial_limit, [&](std::size_t k) {
+    partial[k] = body(k * grain, std::min(n, (k + 1) * grain), identity);
+  });
+  T total = identity;
+  for (const T& p : partial) total = join(total, p);
+  return total;
 }
 
 }  // namespace shaker
