@@ -7,6 +7,7 @@ add_library(shaker_engine
   src/h5_file.cpp
   src/run_output.cpp
   src/digest.cpp
+  src/checkpoint.cpp
   ${SHAKER_BUILD_INFO})
 add_dependencies(shaker_engine shaker_build_info)
 # Eigen's AVX-512 paths trip a false positive in GCC 12.

@@ -25,3 +25,4 @@ shaker_test(power_balance_test)
 add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME output_layout_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_layout_test.sh $<TARGET_FILE:shaker-box> ${CMAKE_CURRENT_SOURCE_DIR})
+add_test(NAME resume_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box>)

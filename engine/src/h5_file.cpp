@@ -7,6 +7,16 @@ namespace shaker::h5 {
 
 namespace {
 
+// Errors are reported by the exceptions below, in one line; HDF5's own stack dump would
+// bury them.
+void silence_library_errors() {
+  static const bool once = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)once;
+}
+
 void check(herr_t status, const std::string& what) {
   if (status < 0) throw std::runtime_error("HDF5 error: " + what);
 }
@@ -68,18 +78,21 @@ Handle& Handle::operator=(Handle&& o) noexcept {
 Handle::~Handle() { close_id(id_); }
 
 File File::create(const std::string& path) {
+  silence_library_errors();
   File f;
   f.h_ = Handle(check_id(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), "create " + path));
   return f;
 }
 
 File File::open_read(const std::string& path) {
+  silence_library_errors();
   File f;
   f.h_ = Handle(check_id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path));
   return f;
 }
 
 File File::open_write(const std::string& path) {
+  silence_library_errors();
   File f;
   f.h_ = Handle(check_id(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + path));
   return f;
@@ -88,8 +101,9 @@ File File::open_write(const std::string& path) {
 void File::flush() const { check(H5Fflush(h_.get(), H5F_SCOPE_GLOBAL), "flush"); }
 
 Handle group(hid_t file, const std::string& path) {
-  // H5Lexists needs every parent to exist, so walk down one component at a time.
-  Handle current(check_id(H5Gopen2(file, "/", H5P_DEFAULT), "open root group"));
+  // H5Lexists needs every parent to exist, so walk down one component at a time, from the
+  // root for an absolute path, else from `file` itself (a file or a group).
+  Handle current(check_id(H5Gopen2(file, path.starts_with('/') ? "/" : ".", H5P_DEFAULT), "open group"));
   std::size_t begin = 0;
   while (begin < path.size()) {
     std::size_t end = path.find('/', begin);
@@ -127,6 +141,13 @@ double read_double_attribute(hid_t loc, const std::string& name) {
   check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
   return v;
 }
+std::int64_t read_int_attribute(hid_t loc, const std::string& name) {
+  Handle a(check_id(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "open attribute " + name));
+  std::int64_t v = 0;
+  check(H5Aread(a.get(), H5T_NATIVE_INT64, &v), "read attribute " + name);
+  return v;
+}
+
 std::string read_string_attribute(hid_t loc, const std::string& name) {
   Handle a(check_id(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "open attribute " + name));
   Handle type(H5Aget_type(a.get()));
@@ -144,6 +165,9 @@ void write_array(hid_t loc, const std::string& name, std::span<const std::uint32
 void write_array(hid_t loc, const std::string& name, std::span<const std::uint64_t> v) {
   write_1d(loc, name, v, H5T_STD_U64LE, H5T_NATIVE_UINT64);
 }
+void write_array(hid_t loc, const std::string& name, std::span<const std::uint8_t> v) {
+  write_1d(loc, name, v, H5T_STD_U8LE, H5T_NATIVE_UINT8);
+}
 void write_matrix(hid_t loc, const std::string& name, std::span<const double> values, std::size_t rows,
                   std::size_t cols) {
   const hsize_t dims[2] = {rows, cols};
@@ -160,6 +184,12 @@ std::vector<std::uint32_t> read_uint32s(hid_t loc, const std::string& name) {
 std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name) {
   return read_1d<std::uint64_t>(loc, name, H5T_NATIVE_UINT64);
 }
+
+std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name) {
+  return read_1d<std::uint8_t>(loc, name, H5T_NATIVE_UINT8);
+}
+bool exists(hid_t loc, const std::string& name) { return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0; }
+void remove(hid_t loc, const std::string& name) { check(H5Ldelete(loc, name.c_str(), H5P_DEFAULT), "delete " + name); }
 
 AppendableDataset::AppendableDataset(hid_t loc, const std::string& name, std::size_t width, std::size_t chunk_rows,
                                      bool compress)

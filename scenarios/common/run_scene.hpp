@@ -10,6 +10,7 @@
 
 #include "progress.hpp"
 #include "scene_options.hpp"
+#include "shaker/io/checkpoint.hpp"
 #include "shaker/io/run_output.hpp"
 #include "shaker/observe/sample_view.hpp"
 #include "shaker/sim/pair_needs.hpp"
@@ -47,7 +48,37 @@ struct RunResult {
 };
 
 template <class Engine, class... Obs>
-RunResult run_scene(const SceneOptions& o, Engine& engine, std::tuple<Obs...>& observers, RunOutput& out) {
+void save_checkpoint(const std::string& config, const Engine& engine, const std::tuple<Obs...>& observers,
+                     RunOutput& out) {
+  out.flush();
+  write_checkpoint(checkpoint_path_for(out.path()), {config, engine.state(), out.row_counts()}, [&](hid_t file) {
+    std::apply([&](const auto&... obs) {
+      auto one = [&](const auto& ob) {
+        h5::Handle g = h5::group(file, std::string("/observers/") + std::decay_t<decltype(ob)>::name);
+        ob.save(g.get());
+      };
+      (one(obs), ...);
+    }, observers);
+  });
+}
+
+template <class... Obs>
+void load_observers(hid_t checkpoint, std::tuple<Obs...>& observers, RunOutput& out) {
+  std::apply([&](auto&... obs) {
+    auto one = [&](auto& ob) {
+      h5::Handle g = h5::group(checkpoint, std::string("/observers/") + std::decay_t<decltype(ob)>::name);
+      ob.load(g.get(), out);
+    };
+    (one(obs), ...);
+  }, observers);
+}
+
+// Runs to o.t_end. A run that continues a checkpoint (`resumed`) does not repeat the
+// sample taken at the checkpoint. Checkpoints every o.checkpoint_every wall seconds and
+// when stopped by a signal.
+template <class Engine, class... Obs>
+RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& engine, std::tuple<Obs...>& observers,
+                    RunOutput& out, bool resumed) {
   const double dt = engine.settings().dt;
   const auto steps_per = [&](double interval) { return std::max<std::uint64_t>(1, std::llround(interval / dt)); };
   const std::uint64_t total_steps = static_cast<std::uint64_t>(std::ceil(o.t_end / dt - 1e-9));
@@ -73,7 +104,9 @@ RunResult run_scene(const SceneOptions& o, Engine& engine, std::tuple<Obs...>& o
 
   Progress progress(o.t_end, engine.particles().size(), o.quiet);
   const auto start_steps = engine.steps();
-  sample(true, true);
+  const auto start_collisions = engine.ledger().pairs.contacts_begun;
+  if (!resumed) sample(true, true);
+  double last_checkpoint = 0;
   while (engine.steps() < total_steps && !stop_requested) {
     const std::uint64_t s = engine.steps();
     const std::uint64_t next = std::min({total_steps, (s / sample_steps + 1) * sample_steps,
@@ -83,12 +116,20 @@ RunResult run_scene(const SceneOptions& o, Engine& engine, std::tuple<Obs...>& o
     const bool field = engine.steps() % field_steps == 0;
     sample(thermo, field);
     out.flush_if_due();
-    progress.update(engine.time(), engine.steps() - start_steps, engine.ledger().pairs.contacts_begun);
+    progress.update(engine.time(), engine.steps() - start_steps, engine.ledger().pairs.contacts_begun - start_collisions);
+    if (o.checkpoint_every > 0 && progress.elapsed() - last_checkpoint >= o.checkpoint_every) {
+      save_checkpoint(config, engine, observers, out);
+      last_checkpoint = progress.elapsed();
+    }
   }
   progress.done();
 
   RunResult result;
   result.completed = engine.steps() >= total_steps;
+  if (!result.completed) {
+    save_checkpoint(config, engine, observers, out);
+    return result;
+  }
   const double wall = progress.elapsed();
   const auto& l = engine.ledger();
   Summary& s = result.summary;
@@ -106,7 +147,7 @@ RunResult run_scene(const SceneOptions& o, Engine& engine, std::tuple<Obs...>& o
   s.add("neighbor builds", static_cast<double>(l.neighbor_builds));
   s.add("wall seconds", wall);
   s.add("particle-steps/s", particle_steps / wall);
-  s.add("collisions/s", l.pairs.contacts_begun / wall);
+  s.add("collisions/s", (l.pairs.contacts_begun - start_collisions) / wall);
   s.add("wall seconds per time unit", wall / (engine.time() > 0 ? engine.time() : 1));
   const PhaseTimes& t = engine.phase_times();
   s.add("seconds integrate", t.integrate);

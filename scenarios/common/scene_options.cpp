@@ -1,11 +1,18 @@
 #include "scene_options.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <unistd.h>
+#include <vector>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
 #include "shaker/init/initial_state.hpp"
+#include "shaker/io/checkpoint.hpp"
 
 namespace shaker {
 
@@ -66,6 +73,9 @@ void add_scene_options(CLI::App& app, SceneOptions& o) {
   app.add_option("--out", o.out, "output HDF5 file")->required();
   app.add_flag("--overwrite", o.overwrite, "replace an existing output file once the run completes");
   app.add_flag("--quiet", o.quiet, "no progress on stderr");
+  app.add_flag("--resume", o.resume, "continue the stopped run whose output is --out, from its checkpoint");
+  app.add_option("--checkpoint-every", o.checkpoint_every, "wall seconds between checkpoints (0: only when stopped)")
+      ->capture_default_str();
 }
 
 void validate(const SceneOptions& o) {
@@ -93,12 +103,15 @@ void validate(const SceneOptions& o) {
   require(o.skin > 0, "--skin " + str(o.skin) + " must be positive");
   require(o.reorder_every >= 0, "--reorder-every " + std::to_string(o.reorder_every) + " is negative");
   require(o.threads >= 0, "--threads " + std::to_string(o.threads) + " is negative");
+  require(o.checkpoint_every >= 0, "--checkpoint-every " + str(o.checkpoint_every) + " is negative");
   require(o.sample_every >= o.tc / o.steps_per_contact,
           "--sample-every " + str(o.sample_every) + " is shorter than the time step");
   calibrated_law(o.contact());  // refuses an unstable time step
 }
 
-std::optional<int> parse_scene_options(CLI::App& app, int argc, char** argv) {
+namespace {
+
+std::optional<int> parse_into(CLI::App& app, int argc, const char* const* argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -108,6 +121,74 @@ std::optional<int> parse_scene_options(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "%s: error: %s\n", app.get_name().c_str(), e.what());
     return 2;
+  }
+  return std::nullopt;
+}
+
+// key=value lines of a CLI11 config text, without the keys a resumed run may change.
+std::map<std::string, std::string> trajectory_keys(const std::string& config) {
+  static const std::set<std::string> free = {"t-end", "threads", "quiet", "resume", "checkpoint-every",
+                                             "overwrite", "config"};
+  std::map<std::string, std::string> keys;
+  std::istringstream in(config);
+  for (std::string line; std::getline(in, line);) {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    const std::string key = line.substr(0, eq);
+    if (!free.count(key)) keys[key] = line.substr(eq + 1);
+  }
+  return keys;
+}
+
+// Every flag in effect as a config file. Unset optional flags (written as an empty
+// string) are left out so that the text parses back to the same options.
+std::string config_text_of(const CLI::App& app) {
+  std::istringstream in(app.config_to_str(true, false));
+  std::string text;
+  for (std::string line; std::getline(in, line);)
+    if (line.size() < 3 || line.compare(line.size() - 3, 3, "=\"\"") != 0) text += line + "\n";
+  return text;
+}
+
+}  // namespace
+
+std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
+                                       const SceneOptions& o, std::string& config_text) {
+  CLI::App first;
+  declare(first);
+  if (auto code = parse_into(first, argc, argv)) return code;
+  config_text = config_text_of(first);
+  if (!o.resume) return std::nullopt;
+
+  // Parse again on top of the checkpointed run's flags.
+  const std::string name = first.get_name();
+  std::string stored;
+  try {
+    stored = read_checkpoint_config(checkpoint_path_for(o.out));
+  } catch (const std::exception&) {
+    std::fprintf(stderr, "%s: error: --resume: no checkpoint %s\n", name.c_str(), checkpoint_path_for(o.out).c_str());
+    return 2;
+  }
+  const auto file = std::filesystem::temp_directory_path() / ("shaker-resume-" + std::to_string(::getpid()) + ".ini");
+  { std::ofstream(file) << stored; }
+  std::vector<std::string> args(argv, argv + argc);
+  args.insert(args.end(), {"--config", file.string()});
+  std::vector<const char*> cargs;
+  for (const auto& a : args) cargs.push_back(a.c_str());
+  CLI::App second;
+  declare(second);
+  auto code = parse_into(second, static_cast<int>(cargs.size()), cargs.data());
+  std::filesystem::remove(file);
+  if (code) return code;
+  config_text = config_text_of(second);
+  const auto was = trajectory_keys(stored), now = trajectory_keys(config_text);
+  for (const auto& [key, value] : now) {
+    const auto it = was.find(key);
+    if (it == was.end() || it->second != value) {
+      std::fprintf(stderr, "%s: error: --resume: --%s %s differs from the checkpointed run's %s\n", name.c_str(),
+                   key.c_str(), value.c_str(), it == was.end() ? "(unset)" : it->second.c_str());
+      return 2;
+    }
   }
   return std::nullopt;
 }

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -44,6 +45,8 @@ struct SceneOptions {
   std::string out;
   bool overwrite = false;
   bool quiet = false;
+  bool resume = false;
+  double checkpoint_every = 600;  // wall seconds
 
   static constexpr double default_density = 0.15;
   std::size_t particle_count() const;
@@ -59,8 +62,12 @@ void add_scene_options(CLI::App& app, SceneOptions& o);
 // Throws std::invalid_argument with a one-line message naming the offending value.
 void validate(const SceneOptions& o);
 
-// Parses argv into `o`. Returns an exit code if the program should stop (help, or a bad
-// flag, reported on one line), or nullopt to go on.
-std::optional<int> parse_scene_options(CLI::App& app, int argc, char** argv);
+// Parses argv into the options registered on `app`. Returns an exit code if the program
+// should stop (help, or a bad flag, reported on one line), or nullopt to go on. With
+// --resume, the flags of the checkpointed run are the defaults, and only the flags that
+// do not change the trajectory (--t-end, --threads, --quiet, --checkpoint-every) may
+// differ from them; `config_text` receives the flags in effect.
+std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
+                                       const SceneOptions& o, std::string& config_text);
 
 }  // namespace shaker

@@ -40,7 +40,8 @@ class File {
   Handle h_;
 };
 
-// Opens the group at `path` (e.g. "/profiles"), creating it if needed.
+// Opens the group at `path` (e.g. "/profiles", or "window" relative to the group `file`),
+// creating it if needed.
 Handle group(hid_t file, const std::string& path);
 
 void set_attribute(hid_t loc, const std::string& name, double value);
@@ -48,17 +49,22 @@ void set_attribute(hid_t loc, const std::string& name, std::int64_t value);
 void set_attribute(hid_t loc, const std::string& name, const std::string& value);
 
 double read_double_attribute(hid_t loc, const std::string& name);
+std::int64_t read_int_attribute(hid_t loc, const std::string& name);
 std::string read_string_attribute(hid_t loc, const std::string& name);
 
 void write_array(hid_t loc, const std::string& name, std::span<const double> values);
 void write_array(hid_t loc, const std::string& name, std::span<const std::uint32_t> values);
 void write_array(hid_t loc, const std::string& name, std::span<const std::uint64_t> values);
+void write_array(hid_t loc, const std::string& name, std::span<const std::uint8_t> values);
 // Row-major rows x cols.
 void write_matrix(hid_t loc, const std::string& name, std::span<const double> values, std::size_t rows,
                   std::size_t cols);
 std::vector<double> read_doubles(hid_t loc, const std::string& name);
 std::vector<std::uint32_t> read_uint32s(hid_t loc, const std::string& name);
 std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name);
+std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name);
+bool exists(hid_t loc, const std::string& name);
+void remove(hid_t loc, const std::string& name);
 
 // A double dataset of shape (rows, width) that grows by whole rows (width 0: 1D).
 class AppendableDataset {

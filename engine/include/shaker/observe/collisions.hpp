@@ -11,12 +11,16 @@ namespace shaker {
 class CollisionObserver {
  public:
   static constexpr PairNeeds pair_needs{.contacts = true};
+  static constexpr const char* name = "collisions";
 
   void sample(const SampleView& s, RunOutput& out) {
     window_.open_if_due(s.ledger, s.in_window);
     out.append("collisions", static_cast<double>(s.ledger.pairs.contacts_begun));
     out.append("bottom_wall_hits", static_cast<double>(s.ledger.bottom_wall_hits));
   }
+
+  void save(hid_t g) const { window_.save(g); }
+  void load(hid_t g, RunOutput&) { window_.load(g); }
 
   void summarize(const SampleView& s, Summary& summary) const {
     const double elapsed = window_.elapsed(s.ledger);

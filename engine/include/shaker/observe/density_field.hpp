@@ -14,6 +14,7 @@ class DensityFieldObserver {
  public:
   static constexpr PairNeeds pair_needs{};
   static constexpr bool field_cadence = true;  // sampled at the field interval
+  static constexpr const char* name = "density_field";
 
   explicit DensityFieldObserver(double bin_width = 4) : bin_width_(bin_width) {}
 
@@ -38,6 +39,8 @@ class DensityFieldObserver {
   }
 
   void summarize(const SampleView&, Summary&) const {}
+  void save(hid_t) const {}
+  void load(hid_t, RunOutput& out) { wrote_axis_ = h5::exists(out.file(), "/rho_xt/x"); }
 
  private:
   double bin_width_;

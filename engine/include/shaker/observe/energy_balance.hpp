@@ -11,12 +11,16 @@ namespace shaker {
 class EnergyBalanceObserver {
  public:
   static constexpr PairNeeds pair_needs{.dissipation = true};
+  static constexpr const char* name = "energy_balance";
 
   void sample(const SampleView& s, RunOutput& out) {
     window_.open_if_due(s.ledger, s.in_window);
     out.append("injected_energy", injected(s.ledger));
     out.append("dissipated_energy", s.ledger.pairs.dissipated_energy);
   }
+
+  void save(hid_t g) const { window_.save(g); }
+  void load(hid_t g, RunOutput&) { window_.load(g); }
 
   void summarize(const SampleView& s, Summary& summary) const {
     const double elapsed = window_.elapsed(s.ledger);

@@ -12,6 +12,7 @@ namespace shaker {
 class PressureObserver {
  public:
   static constexpr PairNeeds pair_needs{.virial = true};
+  static constexpr const char* name = "pressure";
 
   void sample(const SampleView& s, RunOutput& out) {
     window_.open_if_due(s.ledger, s.in_window);
@@ -22,6 +23,17 @@ class PressureObserver {
       kinetic_sum_ += kinetic;
       ++samples_;
     }
+  }
+
+  void save(hid_t g) const {
+    window_.save(g);
+    h5::set_attribute(g, "kinetic_sum", kinetic_sum_);
+    h5::set_attribute(g, "samples", static_cast<std::int64_t>(samples_));
+  }
+  void load(hid_t g, RunOutput&) {
+    window_.load(g);
+    kinetic_sum_ = h5::read_double_attribute(g, "kinetic_sum");
+    samples_ = h5::read_int_attribute(g, "samples");
   }
 
   void summarize(const SampleView& s, Summary& summary) const {

@@ -13,6 +13,7 @@ namespace shaker {
 class ProfileObserver {
  public:
   static constexpr PairNeeds pair_needs{};
+  static constexpr const char* name = "profiles";
 
   explicit ProfileObserver(double bin_width = 1) : bin_width_(bin_width) {}
 
@@ -35,7 +36,24 @@ class ProfileObserver {
     ++samples_;
   }
 
-  void summarize(const SampleView& s, Summary&) const {}
+  void summarize(const SampleView&, Summary&) const {}
+
+  void save(hid_t g) const {
+    h5::write_array(g, "count", count_);
+    h5::write_array(g, "vx", vx_);
+    h5::write_array(g, "vy", vy_);
+    h5::write_array(g, "vx2", vx2_);
+    h5::write_array(g, "vy2", vy2_);
+    h5::set_attribute(g, "samples", static_cast<std::int64_t>(samples_));
+  }
+  void load(hid_t g, RunOutput&) {
+    count_ = h5::read_doubles(g, "count");
+    vx_ = h5::read_doubles(g, "vx");
+    vy_ = h5::read_doubles(g, "vy");
+    vx2_ = h5::read_doubles(g, "vx2");
+    vy2_ = h5::read_doubles(g, "vy2");
+    samples_ = h5::read_int_attribute(g, "samples");
+  }
 
   void write(const SampleView& s, RunOutput& out) const {
     const std::size_t bins = count_.size();

@@ -14,6 +14,7 @@ class SnapshotObserver {
  public:
   static constexpr PairNeeds pair_needs{};
   static constexpr bool field_cadence = true;
+  static constexpr const char* name = "snapshots";
 
   // interval 0: no snapshots.
   explicit SnapshotObserver(double interval = 0) : interval_(interval) {}
@@ -35,6 +36,22 @@ class SnapshotObserver {
   }
 
   void summarize(const SampleView&, Summary&) const {}
+
+  void save(hid_t g) const {
+    h5::set_attribute(g, "next", next_);
+    h5::set_attribute(g, "count", static_cast<std::int64_t>(count_));
+  }
+  // Drops the snapshots a stopped run wrote after its checkpoint.
+  void load(hid_t g, RunOutput& out) {
+    next_ = h5::read_double_attribute(g, "next");
+    count_ = h5::read_int_attribute(g, "count");
+    for (std::size_t k = count_;; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/snapshots/%06zu", k);
+      if (!h5::exists(out.file(), "/snapshots") || !h5::exists(out.file(), name)) break;
+      h5::remove(out.file(), name);
+    }
+  }
 
  private:
   double interval_;

@@ -13,6 +13,7 @@ namespace shaker {
 class TemperatureObserver {
  public:
   static constexpr PairNeeds pair_needs{};
+  static constexpr const char* name = "temperature";
 
   void sample(const SampleView& s, RunOutput& out) {
     struct Sums { double vx = 0, vy = 0, vx2 = 0, vy2 = 0; };
@@ -41,6 +42,16 @@ class TemperatureObserver {
       sum_ty_ += ty;
       ++samples_;
     }
+  }
+
+  void save(hid_t g) const {
+    h5::write_array(g, "sums", std::vector<double>{sum_t_, sum_tx_, sum_ty_});
+    h5::set_attribute(g, "samples", static_cast<std::int64_t>(samples_));
+  }
+  void load(hid_t g, RunOutput&) {
+    const auto s = h5::read_doubles(g, "sums");
+    sum_t_ = s.at(0), sum_tx_ = s.at(1), sum_ty_ = s.at(2);
+    samples_ = h5::read_int_attribute(g, "samples");
   }
 
   void summarize(const SampleView&, Summary& summary) const {

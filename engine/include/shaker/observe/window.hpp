@@ -2,6 +2,8 @@
 // The measurement window of a run: the ledger when it opened (t = t_equil).
 #include <optional>
 
+#include "shaker/io/checkpoint.hpp"
+#include "shaker/io/h5_file.hpp"
 #include "shaker/sim/ledger.hpp"
 
 namespace shaker {
@@ -14,6 +16,19 @@ class MeasurementWindow {
   bool open() const { return start_.has_value(); }
   const Ledger& start() const { return *start_; }
   double elapsed(const Ledger& now) const { return start_ ? now.time - start_->time : 0.0; }
+
+  void save(hid_t g) const {
+    if (!start_) return;
+    h5::Handle w = h5::group(g, "window");
+    write_ledger(w.get(), *start_);
+  }
+  void load(hid_t g) {
+    start_.reset();
+    if (h5::exists(g, "window")) {
+      h5::Handle w = h5::group(g, "window");
+      start_ = read_ledger(w.get());
+    }
+  }
 
  private:
   std::optional<Ledger> start_;

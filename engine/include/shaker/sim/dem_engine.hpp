@@ -21,6 +21,7 @@
 #include "shaker/contact/linear_spring_dashpot.hpp"
 #include "shaker/effects/body_force.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
+#include "shaker/sim/engine_state.hpp"
 #include "shaker/sim/ledger.hpp"
 #include "shaker/sim/pair_needs.hpp"
 #include "shaker/sim/phase_timer.hpp"
@@ -53,13 +54,32 @@ class DemEngine {
   DemEngine(const EngineSettings& settings, Particles initial, BottomWall bottom = {}, TopWall top = {},
             BodyForce body_force = {})
       : s_(settings), p_(std::move(initial)), bottom_(bottom), top_(top), body_force_(body_force) {
-    if (!(s_.dt > 0)) throw std::invalid_argument("time step must be positive");
-    if (!(s_.skin > 0)) throw std::invalid_argument("skin " + std::to_string(s_.skin) + " must be positive");
-    const double cutoff = 1 + s_.skin;
-    if (s_.box.lx < 3 * cutoff || (s_.box.periodic_y && s_.box.ly < 3 * cutoff))
-      throw std::invalid_argument("box side shorter than 3 (1 + skin) = " + std::to_string(3 * cutoff));
+    check_settings();
     rebuild();
     ledger_.pairs += compute_forces();
+  }
+
+  // Continues from a saved state (same settings and walls as the run that saved it).
+  DemEngine(const EngineSettings& settings, EngineState saved, BottomWall bottom = {}, TopWall top = {},
+            BodyForce body_force = {})
+      : s_(settings), p_(std::move(saved.particles)), bottom_(bottom), top_(top), body_force_(body_force),
+        ledger_(saved.ledger), first_step_(saved.first_step), list_(std::move(saved.list)),
+        x_ref_(std::move(saved.x_ref)), y_ref_(std::move(saved.y_ref)) {
+    check_settings();
+    if (list_.rows() != p_.size() || x_ref_.size() != p_.size() || y_ref_.size() != p_.size())
+      throw std::invalid_argument("saved engine state is inconsistent");
+    if constexpr (needs.contacts) {
+      if (saved.contact_flags.size() != list_.neighbors.size())
+        throw std::invalid_argument("saved engine state lacks contact flags");
+      contact_flags_ = std::move(saved.contact_flags);
+    }
+    select_from_list();
+  }
+
+  EngineState state() const {
+    EngineState s{p_, x_ref_, y_ref_, list_, {}, ledger_, first_step_};
+    if constexpr (needs.contacts) s.contact_flags = contact_flags_;
+    return s;
   }
 
   // Advances by `n` steps.
@@ -214,24 +234,39 @@ class DemEngine {
 
     x_ref_ = p_.x;
     y_ref_ = p_.y;
-    active_.clear();
     for (std::uint32_t i = 0; i < n; ++i) {
-      if (list_.offsets[i + 1] > list_.offsets[i]) {
-        active_.push_back(i);
-      } else {
+      if (list_.offsets[i + 1] == list_.offsets[i]) {
         p_.fx[i] = 0;
         p_.fy[i] = 0;
       }
     }
+    select_from_list();
+  }
+
+  // The disks the force loop and the wall kernels visit, from the list and the positions
+  // at the last build.
+  void select_from_list() {
+    const std::size_t n = p_.size();
+    active_.clear();
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (list_.offsets[i + 1] > list_.offsets[i]) active_.push_back(i);
     // Between builds no disk moves more than skin / 2 plus one step, which the step()
     // guard keeps below skin / 2: disks farther than the skin from a wall cannot reach it.
     auto select = [&](const auto& wall, std::vector<std::uint32_t>& out) {
       out.clear();
       for (std::uint32_t i = 0; i < n; ++i)
-        if (wall.plane.gap(p_.y[i]) < s_.skin) out.push_back(i);
+        if (wall.plane.gap(y_ref_[i]) < s_.skin) out.push_back(i);
     };
     if constexpr (is_wall<BottomWall>) select(bottom_, bottom_candidates_);
     if constexpr (is_wall<TopWall>) select(top_, top_candidates_);
+  }
+
+  void check_settings() const {
+    if (!(s_.dt > 0)) throw std::invalid_argument("time step must be positive");
+    if (!(s_.skin > 0)) throw std::invalid_argument("skin " + std::to_string(s_.skin) + " must be positive");
+    const double cutoff = 1 + s_.skin;
+    if (s_.box.lx < 3 * cutoff || (s_.box.periodic_y && s_.box.ly < 3 * cutoff))
+      throw std::invalid_argument("box side shorter than 3 (1 + skin) = " + std::to_string(3 * cutoff));
   }
 
   // A contact begun is a pair touching now that was not touching at the previous step.

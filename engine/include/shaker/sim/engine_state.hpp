@@ -1,0 +1,24 @@
+#pragma once
+// Everything a DemEngine needs to continue a trajectory bit for bit: the particles, the
+// neighbor list with its reference positions and contact flags, and the ledger. The
+// list is kept rather than rebuilt because rebuild times and reordering decide the order
+// of force sums, and with it the last bits of the trajectory.
+#include <cstdint>
+#include <vector>
+
+#include "shaker/neighbor/neighbor_list.hpp"
+#include "shaker/sim/ledger.hpp"
+#include "shaker/state/particles.hpp"
+
+namespace shaker {
+
+struct EngineState {
+  Particles particles;
+  std::vector<double> x_ref, y_ref;
+  NeighborList list;
+  std::vector<std::uint8_t> contact_flags;  // empty when the scene counts no collisions
+  Ledger ledger;
+  bool first_step = true;
+};
+
+}  // namespace shaker

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# A run stopped by a signal and continued with --resume ends bitwise where the same run
+# uninterrupted ends: same state digest, same time series, same window averages.
+set -euo pipefail
+box=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+args=(--lx 40 --t-end 600 --t-equil 50 --snapshot-every 100 --seed 5 --quiet)
+
+"$box" "${args[@]}" --out "$dir/straight.h5" >"$dir/straight.txt"
+
+"$box" "${args[@]}" --out "$dir/stopped.h5" >/dev/null 2>"$dir/stop.err" &
+pid=$!
+sleep 1
+kill -TERM "$pid"
+rc=0
+wait "$pid" || rc=$?
+if [[ $rc -ne 130 || ! -e $dir/stopped.h5.checkpoint || -e $dir/stopped.h5 ]]; then
+  echo "FAIL: the run was not stopped mid-way (rc $rc): make it longer"; cat "$dir/stop.err"; exit 1
+fi
+echo "ok: stopped -> $(cat "$dir/stop.err")"
+
+# Changing the physics on resume is refused.
+if "$box" --out "$dir/stopped.h5" --resume --q 0.03 2>"$dir/refused.err"; then
+  echo "FAIL: --resume accepted a different --q"; exit 1
+fi
+echo "ok: $(cat "$dir/refused.err")"
+
+"$box" --out "$dir/stopped.h5" --resume --quiet --threads 1 >"$dir/resumed.txt"
+[[ ! -e $dir/stopped.h5.checkpoint && ! -e $dir/stopped.h5.partial ]] || { echo "FAIL: leftovers after resume"; exit 1; }
+
+/usr/bin/python3 - "$dir/straight.h5" "$dir/stopped.h5" <<'PY'
+import sys
+import h5py
+import numpy as np
+a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
+timing = {"wall seconds", "particle-steps/s", "collisions/s", "wall seconds per time unit"}
+bad = [k for k in a["summary"].attrs if not k.startswith("seconds") and k not in timing
+       and a["summary"].attrs[k] != b["summary"].attrs[k]]
+def datasets(f):
+    out = []
+    f.visititems(lambda name, obj: out.append(name) if isinstance(obj, h5py.Dataset) else None)
+    return sorted(out)
+if datasets(a) != datasets(b):
+    bad.append("dataset lists differ")
+bad += [n for n in datasets(a) if n in b and not np.array_equal(a[n][:], b[n][:])]
+print("state digest", a["summary"].attrs["state digest"], b["summary"].attrs["state digest"])
+if bad:
+    print("FAIL: differ:", bad)
+    sys.exit(1)
+print("ok: resumed run equals the uninterrupted one in every dataset and summary value")
+PY
+echo "3 passed, 0 failed"
