@@ -21,6 +21,7 @@ shaker_test(neighbor_list_test)
 shaker_test(conservation_test)
 shaker_test(determinism_test)
 shaker_test(power_balance_test)
+shaker_test(gravity_test)
 
 add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME output_layout_test
