@@ -23,7 +23,9 @@ struct CellGrid {
   // Particles pushed slightly past a wall during a step are binned into the edge cell.
   int cx(double x) const { return std::clamp(static_cast<int>(x * inv_wx), 0, nx - 1); }
   int cy(double y) const { return std::clamp(static_cast<int>(std::floor(y * inv_wy)), 0, ny - 1); }
-  int cell(double x, double y) const { return cy(y) * nx + cx(x); }
+  // Column-major: the paper's boxes are wide, so neighbors in the next column of cells
+  // are ~ny cells away in memory rather than ~nx.
+  int cell(double x, double y) const { return cx(x) * ny + cy(y); }
   int cells() const { return nx * ny; }
 };
 
@@ -73,7 +75,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
       else if (y < 0 || y >= grid.ny) continue;
       for (int dx = -sx; dx <= sx; ++dx) {
         const int x = (cx + dx + grid.nx) % grid.nx;
-        const int c = y * grid.nx + x;
+        const int c = x * grid.ny + y;
         for (std::uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) {
           const std::uint32_t j = cells.sorted[k];
           if (j != i && squared_distance(p, box, i, j) < rc2) visit(j);
@@ -82,24 +84,28 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     }
   };
 
+  // One pass: each block of particles gathers its rows into its own buffer; the buffers
+  // are then laid end to end.
   out.cutoff = cutoff;
   out.offsets.assign(n + 1, 0);
+  const std::size_t grain = default_grain;
+  std::vector<std::vector<std::uint32_t>> block_rows((n + grain - 1) / grain);
   for_each_block(n, [&](std::size_t b, std::size_t e) {
+    std::vector<std::uint32_t>& rows = block_rows[b / grain];
+    rows.reserve(8 * (e - b));
     for (std::size_t i = b; i < e; ++i) {
-      std::uint32_t count = 0;
-      for_candidates(i, [&](std::uint32_t) { ++count; });
-      out.offsets[i + 1] = count;
+      const std::size_t first = rows.size();
+      for_candidates(i, [&](std::uint32_t j) { rows.push_back(j); });
+      std::sort(rows.begin() + first, rows.end());
+      out.offsets[i + 1] = static_cast<std::uint32_t>(rows.size() - first);
     }
-  });
+  }, grain);
   std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
   out.neighbors.resize(out.offsets[n]);
-  for_each_block(n, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) {
-      std::uint32_t k = out.offsets[i];
-      for_candidates(i, [&](std::uint32_t j) { out.neighbors[k++] = j; });
-      std::sort(out.neighbors.begin() + out.offsets[i], out.neighbors.begin() + k);
-    }
-  });
+  for_each_block(n, [&](std::size_t b, std::size_t) {
+    const auto& rows = block_rows[b / grain];
+    std::copy(rows.begin(), rows.end(), out.neighbors.begin() + out.offsets[b]);
+  }, grain);
 }
 
 }  // namespace shaker

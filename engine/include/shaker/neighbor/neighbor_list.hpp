@@ -35,7 +35,7 @@ inline void build_neighbor_list(NeighborMethod method, const Particles& p, const
     build_kd_tree_list(p, box, cutoff, out);
 }
 
-// Permutation new_to_old that orders particles by cell (row-major in y, then x), stable
+// Permutation new_to_old that orders particles by cell (column by column along x), stable
 // within a cell, so that particles close in space are close in memory.
 std::vector<std::uint32_t> cell_order(const Particles& p, const Box& box, double cell_size);
 

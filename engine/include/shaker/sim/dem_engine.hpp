@@ -88,22 +88,22 @@ class DemEngine {
   }
 
   void step() {
-    double max_disp2;
+    Displacement moved;
     {
       ScopedTimer t(times_.integrate);
-      max_disp2 = kick_drift(first_step_ ? 0.5 * s_.dt : s_.dt);
+      moved = kick_drift(first_step_ ? 0.5 * s_.dt : s_.dt);
       first_step_ = false;
     }
     ++ledger_.steps;
     ledger_.time = ledger_.steps * s_.dt;
-    if (max_disp2 > s_.skin * s_.skin)
+    if (moved.beyond_skin)
       throw std::runtime_error("a disk moved farther than the skin (" + std::to_string(s_.skin) +
                                ") since the last neighbor build: the time step is too large for the speeds present");
     {
       ScopedTimer t(times_.walls);
-      max_disp2 = std::max(max_disp2, apply_walls());
+      moved = moved | apply_walls();
     }
-    if (4 * max_disp2 > s_.skin * s_.skin) {
+    if (moved.beyond_half_skin) {
       ScopedTimer t(times_.neighbors);
       rebuild();
     }
@@ -154,46 +154,64 @@ class DemEngine {
   std::uint64_t steps() const { return ledger_.steps; }
 
  private:
-  double kick_drift(double kick) {
-    const std::size_t n = p_.size();
-    double* __restrict x = p_.x.data();
-    double* __restrict y = p_.y.data();
-    double* __restrict vx = p_.vx.data();
-    double* __restrict vy = p_.vy.data();
-    const double* __restrict fx = p_.fx.data();
-    const double* __restrict fy = p_.fy.data();
-    const double* __restrict xr = x_ref_.data();
-    const double* __restrict yr = y_ref_.data();
+  // How far the disks have strayed from their positions at the last list build.
+  struct Displacement {
+    bool beyond_half_skin = false;  // the list must be rebuilt
+    bool beyond_skin = false;       // a wall or a pair may have been missed: dt too large
+    Displacement operator|(Displacement o) const {
+      return {beyond_half_skin || o.beyond_half_skin, beyond_skin || o.beyond_skin};
+    }
+  };
+
+  Displacement kick_drift(double kick) {
     const double dt = s_.dt;
+    const double half2 = 0.25 * s_.skin * s_.skin, full2 = s_.skin * s_.skin;
     double gx = 0, gy = 0;
     if constexpr (has_body_force<BodyForce>) {
       gx = body_force_.gx;
       gy = body_force_.gy;
     }
     return reduce_blocks(
-        n, 0.0,
-        [=](std::size_t b, std::size_t e, double acc) {
-          for (std::size_t i = b; i < e; ++i) {
-            double ax = fx[i], ay = fy[i];
-            if constexpr (has_body_force<BodyForce>) {
-              ax += gx;
-              ay += gy;
-            }
-            vx[i] += kick * ax;
-            vy[i] += kick * ay;
-            x[i] += dt * vx[i];
-            y[i] += dt * vy[i];
-            const double dx = x[i] - xr[i], dy = y[i] - yr[i];
-            const double d2 = dx * dx + dy * dy;
-            acc = d2 > acc ? d2 : acc;
-          }
-          return acc;
+        p_.size(), Displacement{},
+        [&](std::size_t b, std::size_t e, Displacement) {
+          const int flags = kick_drift_block<has_body_force<BodyForce>>(
+              p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), p_.fx.data(), p_.fy.data(), x_ref_.data(),
+              y_ref_.data(), b, e, kick, dt, gx, gy, half2, full2);
+          return Displacement{(flags & 1) != 0, (flags & 2) != 0};
         },
-        [](double a, double b) { return std::max(a, b); });
+        [](Displacement a, Displacement b) { return a | b; });
   }
 
-  // Returns the largest squared displacement since the last build among the moved disks.
-  double apply_walls() {
+  // The hot loop, a plain function of restrict pointers so that it vectorizes (the
+  // displacement test is an integer or-reduction; a floating-point max would not).
+  // Returns bit 0: some disk beyond half2 from its reference, bit 1: beyond full2.
+  template <bool with_body_force>
+  static int kick_drift_block(double* __restrict x, double* __restrict y, double* __restrict vx,
+                              double* __restrict vy, const double* __restrict fx, const double* __restrict fy,
+                              const double* __restrict xr, const double* __restrict yr, std::size_t b,
+                              std::size_t e, double kick, double dt, double gx, double gy, double half2,
+                              double full2) {
+    int half = 0, full = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      double ax = fx[i], ay = fy[i];
+      if constexpr (with_body_force) {
+        ax += gx;
+        ay += gy;
+      }
+      vx[i] += kick * ax;
+      vy[i] += kick * ay;
+      x[i] += dt * vx[i];
+      y[i] += dt * vy[i];
+      const double dx = x[i] - xr[i], dy = y[i] - yr[i];
+      const double d2 = dx * dx + dy * dy;
+      half |= d2 > half2;
+      full |= d2 > full2;
+    }
+    return half | (full << 1);
+  }
+
+  // Reports whether a disk the walls moved is now beyond half the skin.
+  Displacement apply_walls() {
     double max_disp2 = 0;
     auto resolve = [&](const auto& wall, const std::vector<std::uint32_t>& candidates, std::uint64_t& hits,
                        double& injected) {
@@ -210,7 +228,7 @@ class DemEngine {
       resolve(bottom_, bottom_candidates_, ledger_.bottom_wall_hits, ledger_.bottom_wall_injected);
     if constexpr (is_wall<TopWall>)
       resolve(top_, top_candidates_, ledger_.top_wall_hits, ledger_.top_wall_injected);
-    return max_disp2;
+    return {4 * max_disp2 > s_.skin * s_.skin, false};
   }
 
   void rebuild() {
@@ -302,26 +320,48 @@ class DemEngine {
     const double h = first_step_ ? 0.0 : 0.5 * dt;
     const LinearSpringDashpot law = s_.law;
     const Box box = s_.box;
-    auto body = [&](std::size_t b, std::size_t e, PairTally acc) {
+    // Raw pointers in locals: the contact flags are bytes, and a byte store may alias
+    // anything, which would make the compiler reload every vector's data pointer.
+    const double* __restrict x = p_.x.data();
+    const double* __restrict y = p_.y.data();
+    const double* __restrict vx = p_.vx.data();
+    const double* __restrict vy = p_.vy.data();
+    double* __restrict force_x = p_.fx.data();
+    double* __restrict force_y = p_.fy.data();
+    const std::uint32_t* __restrict offsets = list_.offsets.data();
+    const std::uint32_t* __restrict neighbors = list_.neighbors.data();
+    const std::uint32_t* __restrict active = active_.data();
+    std::uint8_t* __restrict flags = nullptr;
+    if constexpr (needs.contacts) flags = contact_flags_.data();
+    auto body = [=, this](std::size_t b, std::size_t e, PairTally acc) {
+      // Locals again, for the closure's own members.
+      const double lx = box.lx, ly = box.ly, k_spring = law.stiffness, gamma = law.damping, step = dt, half = h;
+      const bool periodic_y = box.periodic_y;
+      const LinearSpringDashpot contact{k_spring, gamma};
+      const std::uint32_t* __restrict rows = offsets;
+      const std::uint32_t* __restrict cols = neighbors;
       for (std::size_t k = b; k < e; ++k) {
-        const std::uint32_t i = active_[k];
+        const std::uint32_t i = active[k];
+        const double xi = x[i], yi = y[i];
         double fx = 0, fy = 0, fdx = 0, fdy = 0;
-        for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
-          const std::uint32_t j = list_.neighbors[m];
-          const double dx = Box::minimum_image(p_.x[i] - p_.x[j], box.lx);
-          double dy = p_.y[i] - p_.y[j];
-          if (box.periodic_y) dy = Box::minimum_image(dy, box.ly);
+        for (std::uint32_t m = rows[i]; m < rows[i + 1]; ++m) {
+          const std::uint32_t j = cols[m];
+          const double dx = Box::minimum_image(xi - x[j], lx);
+          double dy = yi - y[j];
+          if (periodic_y) dy = Box::minimum_image(dy, ly);
           const double r2 = dx * dx + dy * dy;
           const bool touching = r2 < 1;
           if constexpr (needs.contacts) {
-            if (touching && !contact_flags_[m] && i < j) ++acc.contacts_begun;
-            contact_flags_[m] = touching;
+            if (touching != static_cast<bool>(flags[m])) {  // rare: a contact begins or ends
+              flags[m] = touching;
+              acc.contacts_begun += touching && i < j;
+            }
           }
           if (!touching) continue;
           const double r = std::sqrt(r2);
           const double nx = dx / r, ny = dy / r;
-          const double approach = -((p_.vx[i] - p_.vx[j]) * nx + (p_.vy[i] - p_.vy[j]) * ny);
-          const ContactForce c = law.evaluate(1 - r, approach);
+          const double approach = -((vx[i] - vx[j]) * nx + (vy[i] - vy[j]) * ny);
+          const ContactForce c = contact.evaluate(1 - r, approach);
           fx += c.normal_force * nx;
           fy += c.normal_force * ny;
           if constexpr (needs.dissipation) {
@@ -330,20 +370,20 @@ class DemEngine {
           }
           if constexpr (needs.virial) {
             if (i < j) {
-              acc.virial_xx_time_integral += dx * c.normal_force * nx * dt;
-              acc.virial_yy_time_integral += dy * c.normal_force * ny * dt;
+              acc.virial_xx_time_integral += dx * c.normal_force * nx * step;
+              acc.virial_yy_time_integral += dy * c.normal_force * ny * step;
             }
           }
         }
-        p_.fx[i] = fx;
-        p_.fy[i] = fy;
+        force_x[i] = fx;
+        force_y[i] = fy;
         if constexpr (needs.dissipation) {
-          double vx = p_.vx[i] + h * fx, vy = p_.vy[i] + h * fy;
+          double vxi = vx[i] + half * fx, vyi = vy[i] + half * fy;
           if constexpr (has_body_force<BodyForce>) {
-            vx += h * body_force_.gx;
-            vy += h * body_force_.gy;
+            vxi += half * body_force_.gx;
+            vyi += half * body_force_.gy;
           }
-          acc.dissipated_energy -= dt * (fdx * vx + fdy * vy);
+          acc.dissipated_energy -= step * (fdx * vxi + fdy * vyi);
         }
       }
       return acc;

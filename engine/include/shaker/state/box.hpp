@@ -10,8 +10,12 @@ struct Box {
   bool periodic_y = false;
 
   double area() const { return lx * ly; }
-  // Minimum-image separation along a periodic axis of length l.
-  static double minimum_image(double d, double l) { return d - l * std::nearbyint(d / l); }
+  // Minimum-image separation along a periodic axis of length l, for |d| < 3 l / 2: between
+  // list builds positions stray at most skin / 2 outside the box, and l >= 3 (1 + skin).
+  static double minimum_image(double d, double l) {
+    const double half = 0.5 * l;
+    return d > half ? d - l : (d < -half ? d + l : d);
+  }
   static double wrap(double x, double l) { return x - l * std::floor(x / l); }
 };
 
