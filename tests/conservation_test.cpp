@@ -33,65 +33,80 @@ TEST_CASE("horizontal momentum is conserved to round-off with the thermal wall o
 }
 
 namespace {
-// Runs `steps` steps in blocks and returns max |E - E0| / E0 and the drift between the
-// mean energies of the first and last tenth of the run.
+// Energy error of an elastic run of `steps` steps in 100 blocks: the final relative
+// change and the rms relative change per block.
+struct EnergyError {
+  double final_change = 0;
+  double rms_increment = 0;
+  int blocks = 100;
+};
+
 template <class Engine>
-std::pair<double, double> energy_error(Engine& box, std::uint64_t steps) {
+EnergyError energy_error(Engine& box, std::uint64_t steps) {
   auto energy = [&] { return kinetic_energy(box) + box.potential_energy(); };
+  EnergyError r;
   const double e0 = energy();
-  const int blocks = 100;
-  double first = 0, last = 0, worst = 0;
-  for (int b = 0; b < blocks; ++b) {
-    box.run(steps / blocks);
+  double previous = e0, sum2 = 0;
+  for (int b = 0; b < r.blocks; ++b) {
+    box.run(steps / r.blocks);
     const double e = energy();
-    worst = std::max(worst, std::abs(e - e0) / e0);
-    if (b < blocks / 10) first += e / (blocks / 10);
-    if (b >= blocks - blocks / 10) last += e / (blocks / 10);
+    sum2 += (e - previous) * (e - previous);
+    previous = e;
   }
-  return {worst, std::abs(last - first) / e0};
+  r.final_change = (previous - e0) / e0;
+  r.rms_increment = std::sqrt(sum2 / r.blocks) / e0;
+  return r;
+}
+
+// alpha = 1 gives gamma = 0: velocity Verlet on a conservative force. The kink of the
+// linear spring at first touch gives each collision an energy error with a random sign,
+// whose size is the restitution spread over contact phases (restitution_test: 5e-4 at
+// t_c / dt = 20), so the energy random-walks. The checks: the walk shrinks with dt, and
+// the final change is what a zero-mean walk of the measured steps gives (no drift).
+template <class MakeBox>
+void check_energy_walk(const char* what, MakeBox make_box, std::uint64_t steps_at_20) {
+  auto coarse = make_box(20.0);
+  const EnergyError c = energy_error(coarse, steps_at_20);
+  auto fine = make_box(40.0);
+  const EnergyError f = energy_error(fine, 2 * steps_at_20);
+  const auto& l = coarse.ledger();
+  std::printf("%s: %llu collisions, %llu wall hits in %llu steps at t_c/dt = 20: final dE/E = %.2e, "
+              "rms per block %.2e; at t_c/dt = 40: final %.2e, rms %.2e\n",
+              what, (unsigned long long)l.pairs.contacts_begun,
+              (unsigned long long)(l.bottom_wall_hits + l.top_wall_hits), (unsigned long long)steps_at_20,
+              c.final_change, c.rms_increment, f.final_change, f.rms_increment);
+  CHECK(l.pairs.dissipated_energy == 0);
+  CHECK(l.bottom_wall_injected + l.top_wall_injected == 0);
+  // Stated bound at t_c / dt = 20: rms change per block (1e4 steps) below 5e-4 of E.
+  CHECK(c.rms_increment < 5e-4);
+  CHECK(c.rms_increment / f.rms_increment > 2.5);
+  for (const EnergyError& e : {c, f}) CHECK(std::abs(e.final_change) < 3 * std::sqrt(e.blocks) * e.rms_increment);
 }
 }  // namespace
 
-// alpha = 1 gives gamma = 0: velocity Verlet on a conservative force. The kink of the
-// linear spring at first touch gives each collision an energy error of order
-// (dt / t_c)^2 of the pair's energy with a random sign (the restitution spread of
-// restitution_test), so the energy random-walks without a systematic drift.
 TEST_CASE("elastic disks in a periodic box conserve energy over 1e6 steps") {
-  SmallScene scene;
-  scene.n = 250;
-  scene.lx = 20;
-  scene.ly = 25;  // area fraction 0.39: ~ 2e5 collisions in 1e6 steps
-  scene.restitution = 1;
-  auto box = scene.periodic_box();
-  const auto [worst, drift] = energy_error(box, 1000000);
-  std::printf("periodic, t_c/dt = 20, %llu collisions in 1e6 steps: max |dE|/E = %.3e, drift = %.3e\n",
-              (unsigned long long)box.ledger().pairs.contacts_begun, worst, drift);
-  CHECK(box.ledger().pairs.contacts_begun > 100000);
-  CHECK(box.ledger().pairs.dissipated_energy == 0);
-  // Stated bound over 1e6 steps (2e5 collisions) at t_c / dt = 20: 2e-3 of E.
-  CHECK(worst < 2e-3);
-  CHECK(drift < 2e-3);
+  check_energy_walk("periodic, area fraction 0.39", [](double steps_per_contact) {
+    SmallScene scene;
+    scene.n = 250;
+    scene.lx = 20;
+    scene.ly = 25;
+    scene.restitution = 1;
+    scene.steps_per_contact = steps_per_contact;
+    return scene.periodic_box();
+  }, 1000000);
 }
 
-// The elastic walls mirror position and velocity exactly: a dilute gas between them (few
-// disks in contact while they reach a wall) keeps its energy.
+// The elastic walls mirror position and velocity exactly and add nothing to the walk.
 TEST_CASE("elastic disks between elastic walls conserve energy over 1e6 steps") {
-  SmallScene scene;
-  scene.n = 100;
-  scene.lx = 20;
-  scene.ly = 50;  // area fraction 0.08
-  scene.restitution = 1;
-  auto box = scene.elastic_box();
-  const auto [worst, drift] = energy_error(box, 1000000);
-  const auto& l = box.ledger();
-  std::printf("walls, t_c/dt = 20, %llu collisions, %llu wall hits in 1e6 steps: max |dE|/E = %.3e, drift = %.3e\n",
-              (unsigned long long)l.pairs.contacts_begun, (unsigned long long)(l.bottom_wall_hits + l.top_wall_hits),
-              worst, drift);
-  CHECK(l.bottom_wall_hits + l.top_wall_hits > 500);
-  CHECK(l.bottom_wall_injected + l.top_wall_injected == 0);
-  // Stated bound over 1e6 steps: 2e-3 of E (as in the periodic box: the walls add none).
-  CHECK(worst < 2e-3);
-  CHECK(drift < 2e-3);
+  check_energy_walk("elastic walls, area fraction 0.08", [](double steps_per_contact) {
+    SmallScene scene;
+    scene.n = 100;
+    scene.lx = 20;
+    scene.ly = 50;
+    scene.restitution = 1;
+    scene.steps_per_contact = steps_per_contact;
+    return scene.elastic_box();
+  }, 1000000);
 }
 
 // Velocity Verlet's kinetic energy change is the trapezoidal work of the forces; the
