@@ -38,8 +38,11 @@ struct Scene {
   std::uint64_t seed = 1;
 };
 
-// A relaxed state is cached per N so that each measurement starts from the same
-// steady-state-like configuration, not from the lattice.
+// The steady state takes ~500 time units to form (the profiles relax across Ly, whatever
+// Lx). A box of `tile_n` disks is relaxed once and copied side by side along x to make
+// larger boxes, so that every N starts near the steady state at little cost.
+constexpr std::size_t tile_n = 1536;
+
 Particles relaxed(const Scene& s, double t_relax) {
   const ContactSpec c{1 - 2 * s.q, s.tc, s.spc};
   const Box box{s.lx, s.ly, false};
@@ -47,6 +50,21 @@ Particles relaxed(const Scene& s, double t_relax) {
            initial_state({s.n, 1.0, s.seed}, box), {{0.0, 1.0}, {1.0, {s.seed}}}, {{s.ly, -1.0}, {}});
   e.run(static_cast<std::uint64_t>(t_relax / c.time_step()));
   return e.particles();
+}
+
+Particles tiled(const Particles& tile, double tile_lx, std::size_t copies) {
+  Particles p;
+  p.resize(tile.size() * copies);
+  for (std::size_t c = 0; c < copies; ++c)
+    for (std::size_t i = 0; i < tile.size(); ++i) {
+      const std::size_t k = c * tile.size() + i;
+      p.x[k] = Box::wrap(tile.x[i], tile_lx) + c * tile_lx;
+      p.y[k] = tile.y[i];
+      p.vx[k] = tile.vx[i];
+      p.vy[k] = tile.vy[i];
+      p.fx[k] = p.fy[k] = 0;
+    }
+  return p;
 }
 
 Sample measure(const Scene& s, const Particles& start, int threads, std::uint64_t steps) {
@@ -79,7 +97,7 @@ int main(int argc, char** argv) {
   std::vector<int> threads{1, 2};
   double particle_steps = 2e8;
   int repeat = 3;
-  double t_relax = 50;
+  double t_relax = 600;
   std::string json;
   double skin = 0.3;
   app.add_option("--skin", skin, "Verlet skin")->capture_default_str();
@@ -87,7 +105,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads, "thread counts")->capture_default_str();
   app.add_option("--particle-steps", particle_steps, "work per measurement (steps = this / N)")->capture_default_str();
   app.add_option("--repeat", repeat, "repeats; medians are reported")->capture_default_str();
-  app.add_option("--t-relax", t_relax, "relaxation before measuring, from the lattice start")->capture_default_str();
+  app.add_option("--t-relax", t_relax, "relaxation before measuring, from the lattice start (of a 1536-disk tile)")
+      ->capture_default_str();
   app.add_option("--json", json, "append the results as JSON lines to this file");
   CLI11_PARSE(app, argc, argv);
 
@@ -97,10 +116,14 @@ int main(int argc, char** argv) {
               "integ%", "walls%", "neigh%", "force%", "steps/bld");
   std::ofstream js;
   if (!json.empty()) js.open(json, std::ios::app);
+  Scene tile_scene{tile_n, tile_n / (0.15 * 100)};
+  tile_scene.skin = skin;
+  const Particles tile = relaxed(tile_scene, t_relax);
   for (const std::size_t n : ns) {
     Scene scene{n, n / (0.15 * 100)};
     scene.skin = skin;
-    const Particles start = relaxed(scene, t_relax);
+    // Tiles of the relaxed box where N allows; otherwise this N relaxes on its own.
+    const Particles start = n % tile_n == 0 ? tiled(tile, tile_scene.lx, n / tile_n) : relaxed(scene, t_relax);
     const auto steps = std::max<std::uint64_t>(100, static_cast<std::uint64_t>(particle_steps / n));
     std::map<int, std::vector<Sample>> runs;
     for (int r = 0; r < repeat; ++r)

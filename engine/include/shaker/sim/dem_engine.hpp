@@ -12,6 +12,7 @@
 // leaves out is not compiled in and holds no state.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -74,6 +75,9 @@ class DemEngine {
       contact_flags_ = std::move(saved.contact_flags);
     }
     select_from_list();
+    forced_.assign((active_.size() + force_grain - 1) / force_grain, {});
+    for (std::size_t k = 0; k < active_.size(); ++k)
+      if (p_.fx[active_[k]] != 0 || p_.fy[active_[k]] != 0) forced_[k / force_grain].push_back(active_[k]);
   }
 
   EngineState state() const {
@@ -252,12 +256,9 @@ class DemEngine {
 
     x_ref_ = p_.x;
     y_ref_ = p_.y;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if (list_.offsets[i + 1] == list_.offsets[i]) {
-        p_.fx[i] = 0;
-        p_.fy[i] = 0;
-      }
-    }
+    std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
+    std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
+    for (auto& f : forced_) f.clear();
     select_from_list();
   }
 
@@ -266,8 +267,11 @@ class DemEngine {
   void select_from_list() {
     const std::size_t n = p_.size();
     active_.clear();
-    for (std::uint32_t i = 0; i < n; ++i)
+    row_of_.resize(list_.neighbors.size());
+    for (std::uint32_t i = 0; i < n; ++i) {
       if (list_.offsets[i + 1] > list_.offsets[i]) active_.push_back(i);
+      std::fill(row_of_.begin() + list_.offsets[i], row_of_.begin() + list_.offsets[i + 1], i);
+    }
     // Between builds no disk moves more than skin / 2 plus one step, which the step()
     // guard keeps below skin / 2: disks farther than the skin from a wall cannot reach it.
     auto select = [&](const auto& wall, std::vector<std::uint32_t>& out) {
@@ -311,86 +315,112 @@ class DemEngine {
     });
   }
 
+  // Forces in two passes per block of disks with neighbors. At the paper's densities
+  // under 1% of list entries touch, so the first pass is a branch-free scan of every
+  // entry's distance (which also books contacts begun, as a change of the entry's touching
+  // flag), and the second computes forces for the touching entries only. Entries stay in
+  // row order, so each disk sums its contacts in the order of its sorted row.
+  //
   // Dissipated energy: the work of the non-conservative contact forces, summed per disk
   // as -dt F_i^d . v_i(t) with the synchronized velocity. With v(t) (not v(t + dt/2)) this
   // is exactly the damping's share of velocity Verlet's discrete work sum (trapezoidal
   // work summed by parts), so the energy ledger closes to the spring's O(dt^2) error.
   PairTally compute_forces() {
-    const double dt = s_.dt;
-    const double h = first_step_ ? 0.0 : 0.5 * dt;
-    const LinearSpringDashpot law = s_.law;
-    const Box box = s_.box;
-    // Raw pointers in locals: the contact flags are bytes, and a byte store may alias
-    // anything, which would make the compiler reload every vector's data pointer.
-    const double* __restrict x = p_.x.data();
-    const double* __restrict y = p_.y.data();
-    const double* __restrict vx = p_.vx.data();
-    const double* __restrict vy = p_.vy.data();
-    double* __restrict force_x = p_.fx.data();
-    double* __restrict force_y = p_.fy.data();
-    const std::uint32_t* __restrict offsets = list_.offsets.data();
-    const std::uint32_t* __restrict neighbors = list_.neighbors.data();
-    const std::uint32_t* __restrict active = active_.data();
-    std::uint8_t* __restrict flags = nullptr;
-    if constexpr (needs.contacts) flags = contact_flags_.data();
-    auto body = [=, this](std::size_t b, std::size_t e, PairTally acc) {
-      // Locals again, for the closure's own members.
-      const double lx = box.lx, ly = box.ly, k_spring = law.stiffness, gamma = law.damping, step = dt, half = h;
-      const bool periodic_y = box.periodic_y;
-      const LinearSpringDashpot contact{k_spring, gamma};
-      const std::uint32_t* __restrict rows = offsets;
-      const std::uint32_t* __restrict cols = neighbors;
-      for (std::size_t k = b; k < e; ++k) {
-        const std::uint32_t i = active[k];
-        const double xi = x[i], yi = y[i];
-        double fx = 0, fy = 0, fdx = 0, fdy = 0;
-        for (std::uint32_t m = rows[i]; m < rows[i + 1]; ++m) {
-          const std::uint32_t j = cols[m];
-          const double dx = Box::minimum_image(xi - x[j], lx);
-          double dy = yi - y[j];
-          if (periodic_y) dy = Box::minimum_image(dy, ly);
-          const double r2 = dx * dx + dy * dy;
-          const bool touching = r2 < 1;
-          if constexpr (needs.contacts) {
-            if (touching != static_cast<bool>(flags[m])) {  // rare: a contact begins or ends
-              flags[m] = touching;
-              acc.contacts_begun += touching && i < j;
-            }
-          }
-          if (!touching) continue;
-          const double r = std::sqrt(r2);
-          const double nx = dx / r, ny = dy / r;
-          const double approach = -((vx[i] - vx[j]) * nx + (vy[i] - vy[j]) * ny);
-          const ContactForce c = contact.evaluate(1 - r, approach);
-          fx += c.normal_force * nx;
-          fy += c.normal_force * ny;
-          if constexpr (needs.dissipation) {
-            fdx += c.dissipative_force * nx;
-            fdy += c.dissipative_force * ny;
-          }
-          if constexpr (needs.virial) {
-            if (i < j) {
-              acc.virial_xx_time_integral += dx * c.normal_force * nx * step;
-              acc.virial_yy_time_integral += dy * c.normal_force * ny * step;
-            }
-          }
-        }
-        force_x[i] = fx;
-        force_y[i] = fy;
-        if constexpr (needs.dissipation) {
-          double vxi = vx[i] + half * fx, vyi = vy[i] + half * fy;
-          if constexpr (has_body_force<BodyForce>) {
-            vxi += half * body_force_.gx;
-            vyi += half * body_force_.gy;
-          }
-          acc.dissipated_energy -= step * (fdx * vxi + fdy * vyi);
-        }
-      }
+    if constexpr (!needs.contacts) touching_.resize(list_.neighbors.size());
+    forced_.resize((active_.size() + force_grain - 1) / force_grain);
+    auto body = [this](std::size_t kb, std::size_t ke, PairTally acc) {
+      const std::uint32_t first = active_[kb], last = active_[ke - 1];
+      const std::uint32_t m0 = list_.offsets[first], m1 = list_.offsets[last + 1];
+      std::uint8_t* touching;
+      if constexpr (needs.contacts)
+        touching = contact_flags_.data();
+      else
+        touching = touching_.data();
+      acc.contacts_begun += scan_distances(m0, m1, touching);
+      // Only the disks that had a force need it cleared (all forces are zeroed at builds).
+      std::vector<std::uint32_t>& forced = forced_[kb / force_grain];
+      for (const std::uint32_t i : forced) p_.fx[i] = p_.fy[i] = 0;
+      forced.clear();
+      add_contact_forces(m0, m1, touching, forced, acc);
       return acc;
     };
     return reduce_blocks(active_.size(), PairTally{}, body,
                          [](PairTally a, const PairTally& b) { return a += b; }, force_grain,
                          force_serial_below);
+  }
+
+  // touching[m] = (entry m overlaps); returns the contacts begun (i < j, was not touching).
+  std::uint64_t scan_distances(std::uint32_t m0, std::uint32_t m1, std::uint8_t* __restrict touching) const {
+    const double* __restrict x = p_.x.data();
+    const double* __restrict y = p_.y.data();
+    const std::uint32_t* __restrict row = row_of_.data();
+    const std::uint32_t* __restrict col = list_.neighbors.data();
+    const double lx = s_.box.lx, ly = s_.box.ly;
+    const bool periodic_y = s_.box.periodic_y;
+    std::uint64_t begun = 0;
+    for (std::uint32_t m = m0; m < m1; ++m) {
+      const std::uint32_t i = row[m], j = col[m];
+      const double dx = Box::minimum_image(x[i] - x[j], lx);
+      double dy = y[i] - y[j];
+      if (periodic_y) dy = Box::minimum_image(dy, ly);
+      const std::uint8_t now = dx * dx + dy * dy < 1;
+      if constexpr (needs.contacts) begun += now & (touching[m] ^ 1) & (i < j);
+      touching[m] = now;
+    }
+    return begun;
+  }
+
+  // Forces of the touching entries in [m0, m1), disk by disk.
+  void add_contact_forces(std::uint32_t m0, std::uint32_t m1, const std::uint8_t* touching,
+                          std::vector<std::uint32_t>& forced, PairTally& acc) {
+    const double dt = s_.dt;
+    const double h = first_step_ ? 0.0 : 0.5 * dt;
+    const LinearSpringDashpot law = s_.law;
+    const double lx = s_.box.lx, ly = s_.box.ly;
+    const bool periodic_y = s_.box.periodic_y;
+    std::uint32_t m = m0;
+    while (true) {
+      const void* next = m < m1 ? std::memchr(touching + m, 1, m1 - m) : nullptr;
+      if (!next) return;
+      m = static_cast<std::uint32_t>(static_cast<const std::uint8_t*>(next) - touching);
+      const std::uint32_t i = row_of_[m];
+      forced.push_back(i);
+      const std::uint32_t row_end = list_.offsets[i + 1];
+      double fx = 0, fy = 0, fdx = 0, fdy = 0;
+      for (; m < row_end; ++m) {
+        if (!touching[m]) continue;
+        const std::uint32_t j = list_.neighbors[m];
+        const double dx = Box::minimum_image(p_.x[i] - p_.x[j], lx);
+        double dy = p_.y[i] - p_.y[j];
+        if (periodic_y) dy = Box::minimum_image(dy, ly);
+        const double r = std::sqrt(dx * dx + dy * dy);
+        const double nx = dx / r, ny = dy / r;
+        const double approach = -((p_.vx[i] - p_.vx[j]) * nx + (p_.vy[i] - p_.vy[j]) * ny);
+        const ContactForce c = law.evaluate(1 - r, approach);
+        fx += c.normal_force * nx;
+        fy += c.normal_force * ny;
+        if constexpr (needs.dissipation) {
+          fdx += c.dissipative_force * nx;
+          fdy += c.dissipative_force * ny;
+        }
+        if constexpr (needs.virial) {
+          if (i < j) {
+            acc.virial_xx_time_integral += dx * c.normal_force * nx * dt;
+            acc.virial_yy_time_integral += dy * c.normal_force * ny * dt;
+          }
+        }
+      }
+      p_.fx[i] = fx;
+      p_.fy[i] = fy;
+      if constexpr (needs.dissipation) {
+        double vx = p_.vx[i] + h * fx, vy = p_.vy[i] + h * fy;
+        if constexpr (has_body_force<BodyForce>) {
+          vx += h * body_force_.gx;
+          vy += h * body_force_.gy;
+        }
+        acc.dissipated_energy -= dt * (fdx * vx + fdy * vy);
+      }
+    }
   }
 
   EngineSettings s_;
@@ -405,6 +435,10 @@ class DemEngine {
   NeighborList list_;
   std::vector<double> x_ref_, y_ref_;
   std::vector<std::uint32_t> active_;  // disks with at least one neighbor
+  std::vector<std::uint32_t> row_of_;  // the disk whose row holds each list entry
+  std::vector<std::vector<std::uint32_t>> forced_;  // per force block: disks given a force
+  // Which entries touch now: the contact flags themselves when collisions are counted.
+  [[no_unique_address]] std::conditional_t<needs.contacts, Empty, std::vector<std::uint8_t>> touching_;
   [[no_unique_address]] std::conditional_t<is_wall<BottomWall>, std::vector<std::uint32_t>, Empty> bottom_candidates_;
   [[no_unique_address]] std::conditional_t<is_wall<TopWall>, std::vector<std::uint32_t>, Empty> top_candidates_;
   [[no_unique_address]] std::conditional_t<needs.contacts, NeighborList, Empty> old_list_;
