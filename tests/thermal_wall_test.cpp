@@ -167,7 +167,7 @@ TEST_CASE("thermal wall: disks short of the plane and disks not in the candidate
   const Particles before = p;
   const Wall<ThermalRule> wall{{0.0, 1.0}, {1.0, {1}}};
   WallTally tally;
-  wall.apply(p, {0, 1}, 0, tally);  // disk 2 is past the plane but not a candidate
+  wall.apply(p, std::vector<std::uint32_t>{0, 1}, 0, tally);  // disk 2 is past the plane but not a candidate
   CHECK(tally.hits == 1);
   CHECK(p.y[0] == before.y[0]);
   CHECK(p.vy[0] == before.vy[0]);
@@ -209,7 +209,7 @@ TEST_CASE("specular top wall mirrors about ly - 0.5") {
   p.vx = {0.1, -0.2, 0.3, 0.4};
   const Particles before = p;
   WallTally tally;
-  top.apply(p, {0, 1, 2, 3}, 5, tally);
+  top.apply(p, std::vector<std::uint32_t>{0, 1, 2, 3}, 5, tally);
   CHECK(tally.hits == 2);
   CHECK(tally.injected_energy == 0);
   for (int i : {0, 1, 3}) {

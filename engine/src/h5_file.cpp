@@ -162,27 +162,12 @@ void write_array(hid_t loc, const std::string& name, std::span<const double> v) 
 void write_array(hid_t loc, const std::string& name, std::span<const std::uint32_t> v) {
   write_1d(loc, name, v, H5T_STD_U32LE, H5T_NATIVE_UINT32);
 }
-void write_array(hid_t loc, const std::string& name, std::span<const std::uint64_t> v) {
-  write_1d(loc, name, v, H5T_STD_U64LE, H5T_NATIVE_UINT64);
-}
 void write_array(hid_t loc, const std::string& name, std::span<const std::uint8_t> v) {
   write_1d(loc, name, v, H5T_STD_U8LE, H5T_NATIVE_UINT8);
-}
-void write_matrix(hid_t loc, const std::string& name, std::span<const double> values, std::size_t rows,
-                  std::size_t cols) {
-  const hsize_t dims[2] = {rows, cols};
-  Handle space(check_id(H5Screate_simple(2, dims, nullptr), "dataspace"));
-  Handle set(check_id(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                      "create dataset " + name));
-  if (!values.empty())
-    check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "write " + name);
 }
 std::vector<double> read_doubles(hid_t loc, const std::string& name) { return read_1d<double>(loc, name, H5T_NATIVE_DOUBLE); }
 std::vector<std::uint32_t> read_uint32s(hid_t loc, const std::string& name) {
   return read_1d<std::uint32_t>(loc, name, H5T_NATIVE_UINT32);
-}
-std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name) {
-  return read_1d<std::uint64_t>(loc, name, H5T_NATIVE_UINT64);
 }
 
 std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name) {
@@ -223,7 +208,6 @@ AppendableDataset AppendableDataset::reopen(hid_t loc, const std::string& name) 
 void AppendableDataset::append(std::span<const double> row) {
   const std::size_t w = std::max<std::size_t>(1, width_);
   if (row.size() != w) throw std::logic_error("row of wrong width");
-  const int rank = width_ == 0 ? 1 : 2;
   const hsize_t new_dims[2] = {rows_ + 1, width_};
   check(H5Dset_extent(set_.get(), new_dims), "extend");
   Handle file_space(H5Dget_space(set_.get()));
@@ -234,7 +218,6 @@ void AppendableDataset::append(std::span<const double> row) {
   Handle mem_space(H5Screate_simple(1, mem_dims, nullptr));
   check(H5Dwrite(set_.get(), H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(), H5P_DEFAULT, row.data()), "append");
   ++rows_;
-  (void)rank;
 }
 
 void AppendableDataset::truncate(std::size_t rows) {

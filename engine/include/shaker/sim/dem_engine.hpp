@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -216,23 +217,39 @@ class DemEngine {
 
   // Reports whether a disk the walls moved is now beyond half the skin.
   Displacement apply_walls() {
-    double max_disp2 = 0;
+    const double half2 = 0.25 * s_.skin * s_.skin;
+    bool beyond_half_skin = false;
+    struct Block {
+      WallTally tally;
+      bool beyond_half_skin = false;
+    };
     auto resolve = [&](const auto& wall, const std::vector<std::uint32_t>& candidates, std::uint64_t& hits,
                        double& injected) {
-      WallTally tally;
-      wall.apply(p_, candidates, ledger_.steps, tally);
-      hits += tally.hits;
-      injected += tally.injected_energy;
-      for (const std::uint32_t i : candidates) {
-        const double dx = p_.x[i] - x_ref_[i], dy = p_.y[i] - y_ref_[i];
-        max_disp2 = std::max(max_disp2, dx * dx + dy * dy);
-      }
+      const Block r = reduce_blocks(
+          candidates.size(), Block{},
+          [&](std::size_t b, std::size_t e, Block acc) {
+            wall.apply(p_, std::span(candidates).subspan(b, e - b), ledger_.steps, acc.tally);
+            for (std::size_t k = b; k < e; ++k) {
+              const std::uint32_t i = candidates[k];
+              const double dx = p_.x[i] - x_ref_[i], dy = p_.y[i] - y_ref_[i];
+              acc.beyond_half_skin |= dx * dx + dy * dy > half2;
+            }
+            return acc;
+          },
+          [](Block a, const Block& b) {
+            return Block{{a.tally.hits + b.tally.hits, a.tally.injected_energy + b.tally.injected_energy},
+                         a.beyond_half_skin || b.beyond_half_skin};
+          },
+          default_grain, 2 * default_grain);
+      hits += r.tally.hits;
+      injected += r.tally.injected_energy;
+      beyond_half_skin |= r.beyond_half_skin;
     };
     if constexpr (is_wall<BottomWall>)
       resolve(bottom_, bottom_candidates_, ledger_.bottom_wall_hits, ledger_.bottom_wall_injected);
     if constexpr (is_wall<TopWall>)
       resolve(top_, top_candidates_, ledger_.top_wall_hits, ledger_.top_wall_injected);
-    return {4 * max_disp2 > s_.skin * s_.skin, false};
+    return {beyond_half_skin, false};
   }
 
   void rebuild() {

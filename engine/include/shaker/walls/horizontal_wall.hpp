@@ -7,6 +7,7 @@
 // moment of impact with the rule's speed (for the elastic rule: mirrored position and
 // velocity). The kernel touches only the candidates near the wall, never all N.
 #include <cstdint>
+#include <span>
 #include <type_traits>
 #include <vector>
 
@@ -33,8 +34,7 @@ struct Wall {
   Rule rule;
 
   // Resolves the contacts of the candidate disks after a drift of step `step`.
-  void apply(Particles& p, const std::vector<std::uint32_t>& candidates, std::uint64_t step,
-             WallTally& tally) const {
+  void apply(Particles& p, std::span<const std::uint32_t> candidates, std::uint64_t step, WallTally& tally) const {
     for (const std::uint32_t i : candidates) {
       const double g = plane.gap(p.y[i]);
       if (g >= 0) continue;
