@@ -86,26 +86,16 @@ void check_energy_walk(const char* what, MakeBox make_box, std::uint64_t steps_a
 
 TEST_CASE("elastic disks in a periodic box conserve energy over 1e6 steps") {
   check_energy_walk("periodic, area fraction 0.39", [](double steps_per_contact) {
-    SmallScene scene;
-    scene.n = 250;
-    scene.lx = 20;
-    scene.ly = 25;
-    scene.restitution = 1;
-    scene.steps_per_contact = steps_per_contact;
-    return scene.periodic_box();
+    return SmallScene{.n = 250, .lx = 20, .ly = 25, .restitution = 1, .steps_per_contact = steps_per_contact}
+        .periodic_box();
   }, 1000000);
 }
 
 // The elastic walls mirror position and velocity exactly and add nothing to the walk.
 TEST_CASE("elastic disks between elastic walls conserve energy over 1e6 steps") {
   check_energy_walk("elastic walls, area fraction 0.08", [](double steps_per_contact) {
-    SmallScene scene;
-    scene.n = 100;
-    scene.lx = 20;
-    scene.ly = 50;
-    scene.restitution = 1;
-    scene.steps_per_contact = steps_per_contact;
-    return scene.elastic_box();
+    return SmallScene{.n = 100, .lx = 20, .ly = 50, .restitution = 1, .steps_per_contact = steps_per_contact}
+        .elastic_box();
   }, 1000000);
 }
 
@@ -114,13 +104,8 @@ TEST_CASE("elastic disks between elastic walls conserve energy over 1e6 steps") 
 // spring's trapezoidal error, second order in dt / t_c.
 TEST_CASE("the energy ledger closes to second order: injected - dissipated = change of energy") {
   auto mismatch = [](double steps_per_contact) {
-    SmallScene scene;
-    scene.n = 400;
-    scene.lx = 20;
-    scene.ly = 50;
-    scene.restitution = 0.9;
-    scene.steps_per_contact = steps_per_contact;
-    auto box = scene.thermal_box();
+    auto box = SmallScene{.n = 400, .lx = 20, .ly = 50, .restitution = 0.9, .steps_per_contact = steps_per_contact}
+                   .thermal_box();
     auto energy = [&] { return kinetic_energy(box) + box.potential_energy(); };
     const double e0 = energy();
     box.run(static_cast<std::uint64_t>(5000 * steps_per_contact));  // t = 5
