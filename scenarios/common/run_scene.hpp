@@ -79,17 +79,20 @@ void load_observers(hid_t checkpoint, std::tuple<Obs...>& observers, RunOutput& 
 template <class Engine, class... Obs>
 RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& engine, std::tuple<Obs...>& observers,
                     RunOutput& out, bool resumed) {
-  const double dt = engine.settings().dt;
-  const auto steps_per = [&](double interval) { return std::max<std::uint64_t>(1, std::llround(interval / dt)); };
-  const std::uint64_t total_steps = static_cast<std::uint64_t>(std::ceil(o.t_end / dt - 1e-9));
-  const std::uint64_t sample_steps = steps_per(o.sample_every);
-  const std::uint64_t field_steps = steps_per(o.rho_every);
-  const std::uint64_t equil_step = static_cast<std::uint64_t>(std::ceil(o.t_equil / dt - 1e-9));
+  // Samples fall on the grids k * sample_every and k * rho_every; both engines advance to
+  // a time, the DEM to the nearest step.
+  const double tol = 1e-9 * std::max(1.0, o.t_end);
+  const auto next_index = [&](double interval) {
+    return static_cast<std::uint64_t>(std::floor(engine.time() / interval + 1e-9)) + 1;
+  };
+  std::uint64_t next_thermo = next_index(o.sample_every), next_field = next_index(o.rho_every);
+  const auto in_window = [&] { return engine.time() >= o.t_equil - tol; };
+  const auto finished = [&] { return engine.time() >= o.t_end - tol; };
 
   std::vector<double> vx, vy;
   auto view = [&]() {
     engine.synchronized_velocities(vx, vy);
-    return SampleView{engine.particles(), vx, vy, engine.settings().box, engine.ledger(), engine.steps() >= equil_step};
+    return SampleView{engine.particles(), vx, vy, engine.settings().box, engine.ledger(), in_window()};
   };
   auto sample = [&](bool thermo, bool field) {
     const SampleView v = view();
@@ -107,13 +110,14 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
   const auto start_collisions = engine.ledger().pairs.contacts_begun;
   if (!resumed) sample(true, true);
   double last_checkpoint = 0;
-  while (engine.steps() < total_steps && !stop_requested) {
-    const std::uint64_t s = engine.steps();
-    const std::uint64_t next = std::min({total_steps, (s / sample_steps + 1) * sample_steps,
-                                         (s / field_steps + 1) * field_steps});
-    engine.run(next - s);
-    const bool thermo = engine.steps() % sample_steps == 0 || engine.steps() == total_steps;
-    const bool field = engine.steps() % field_steps == 0;
+  while (!finished() && !stop_requested) {
+    const double t_thermo = next_thermo * o.sample_every, t_field = next_field * o.rho_every;
+    const double t_next = std::min({o.t_end, t_thermo, t_field});
+    engine.advance_to(t_next);
+    const bool thermo = t_next == t_thermo || t_next == o.t_end;
+    const bool field = t_next == t_field;
+    if (t_next == t_thermo) ++next_thermo;
+    if (field) ++next_field;
     sample(thermo, field);
     out.flush_if_due();
     progress.update(engine.time(), engine.steps() - start_steps, engine.ledger().pairs.contacts_begun - start_collisions);
@@ -125,7 +129,7 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
   progress.done();
 
   RunResult result;
-  result.completed = engine.steps() >= total_steps;
+  result.completed = finished();
   if (!result.completed) {
     save_checkpoint(config, engine, observers, out);
     return result;

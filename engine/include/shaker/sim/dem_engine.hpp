@@ -92,6 +92,13 @@ class DemEngine {
     for (std::uint64_t k = 0; k < n; ++k) step();
   }
 
+  // Advances to the step nearest to time t (the run loop's interface, shared with the
+  // event-driven engine).
+  void advance_to(double t) {
+    const auto target = static_cast<std::uint64_t>(std::llround(t / s_.dt));
+    if (target > ledger_.steps) run(target - ledger_.steps);
+  }
+
   void step() {
     Displacement moved;
     {
