@@ -10,3 +10,14 @@ trap 'rm -rf "$dir"' EXIT
   --snapshot-every 10 --seed 3 --quiet --out "$dir/run.h5" >"$dir/stdout"
 h5dump -H "$dir/run.h5" >/dev/null
 /usr/bin/python3 "$here/check_output.py" "$dir/run.h5" "$dir/stdout"
+
+# The stored config reproduces the run: same flags from the file, same state digest.
+/usr/bin/python3 -c "
+import sys, h5py
+c = h5py.File(sys.argv[1])['/'].attrs['config']
+open(sys.argv[2], 'w').write(c.decode() if isinstance(c, bytes) else c)" "$dir/run.h5" "$dir/run.ini"
+"$box" --config "$dir/run.ini" --out "$dir/again.h5" >"$dir/again.txt"
+first=$(grep '^state digest' "$dir/stdout")
+again=$(grep '^state digest' "$dir/again.txt")
+if [[ "$first" != "$again" ]]; then echo "FAIL: config replay gave $again, not $first"; exit 1; fi
+echo "ok: the stored config replays the run ($first)"
