@@ -8,6 +8,9 @@ add_library(shaker_engine
   src/run_output.cpp
   src/digest.cpp
   src/checkpoint.cpp
+  src/ed/cell_grid.cpp
+  src/ed/ed_settings.cpp
+  src/ed/ed_engine.cpp
   ${SHAKER_BUILD_INFO})
 add_dependencies(shaker_engine shaker_build_info)
 # Eigen's AVX-512 paths trip a false positive in GCC 12.

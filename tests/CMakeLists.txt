@@ -22,8 +22,11 @@ shaker_test(conservation_test)
 shaker_test(determinism_test)
 shaker_test(power_balance_test)
 shaker_test(gravity_test)
+shaker_test(ed_engine_test)
 
 add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME output_layout_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_layout_test.sh $<TARGET_FILE:shaker-box> ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME resume_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box>)
+shaker_test(haff_validation_test)
+set_tests_properties(haff_validation_test PROPERTIES LABELS validation)

@@ -1,0 +1,87 @@
+#pragma once
+// Cells of the event-driven engine: a grid of cells no narrower than a disk diameter, so
+// that two disks can touch only if their cells are neighbors (3 x 3 block), and a doubly
+// linked list of the disks in each cell, so that a disk that crosses into the next cell
+// moves in O(1) (Rapaport, The Art of Molecular Dynamics Simulation, sec. 14.3). Periodic
+// in x, and in y when the box is; otherwise the rows of cells end at the walls.
+#include <cstdint>
+#include <vector>
+
+#include "shaker/state/box.hpp"
+
+namespace shaker::ed {
+
+class CellGrid {
+ public:
+  static constexpr std::uint32_t none = 0xFFFFFFFFu;
+  // Cells are a little wider than a diameter: a disk that round-off leaves a hair outside
+  // its cell still finds every disk it can touch in the 3 x 3 block.
+  static constexpr double margin = 1 + 1e-6;
+
+  CellGrid() = default;
+  // The widest cells no narrower than `side` (>= 1) that tile the box, but at least 3
+  // along every side that has room for 3 cells of one diameter. Throws
+  // std::invalid_argument if a periodic side holds fewer than 3 cells of one diameter (the
+  // 3 x 3 block would visit a cell twice) or the box has no room for a disk between the
+  // walls.
+  CellGrid(const Box& box, double side);
+  static void check_fits(const Box& box);
+
+  // Puts every disk in the cell that holds (x[i], y[i]) (clamped to the grid).
+  void assign(const std::vector<double>& x, const std::vector<double>& y);
+
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  int column(std::uint32_t cell) const { return static_cast<int>(cell) % nx_; }
+  int row(std::uint32_t cell) const { return static_cast<int>(cell) / nx_; }
+  std::uint32_t cell_of(std::uint32_t i) const { return cell_of_[i]; }
+
+  // Sides of a column / row. The last one ends exactly at the box edge.
+  double x_lo(int cx) const { return cx * wx_; }
+  double x_hi(int cx) const { return cx + 1 == nx_ ? lx_ : (cx + 1) * wx_; }
+  double y_lo(int cy) const { return cy * wy_; }
+  double y_hi(int cy) const { return cy + 1 == ny_ ? ly_ : (cy + 1) * wy_; }
+
+  // The cell next to `cell` along axis (0: x, 1: y) in `direction` (+1 or -1), and whether
+  // that step wraps through the periodic boundary. Not for a step through a wall.
+  struct Step {
+    std::uint32_t cell;
+    bool wrapped;
+  };
+  Step neighbor(std::uint32_t cell, int axis, int direction) const;
+
+  // Moves disk i from its cell to `cell`.
+  void move(std::uint32_t i, std::uint32_t cell);
+
+  // f(j) for every disk j in the 3 x 3 block of cells around `cell`, i included.
+  template <class F>
+  void for_each_near(std::uint32_t cell, F&& f) const {
+    const int cx = column(cell), cy = row(cell);
+    // Wrapped by comparison, not %: this runs at every event.
+    const int columns[3] = {cx == 0 ? nx_ - 1 : cx - 1, cx, cx + 1 == nx_ ? 0 : cx + 1};
+    for (int dy = -1; dy <= 1; ++dy) {
+      int y = cy + dy;
+      if (y < 0 || y >= ny_) {
+        if (!periodic_y_) continue;
+        y = y < 0 ? ny_ - 1 : 0;
+      }
+      const std::uint32_t* row_heads = head_.data() + static_cast<std::size_t>(y) * nx_;
+      for (const int x : columns)
+        for (std::uint32_t j = row_heads[x]; j != none; j = next_[j]) f(j);
+    }
+  }
+
+  std::size_t memory_bytes() const;
+
+ private:
+  void link(std::uint32_t i, std::uint32_t cell);
+  void unlink(std::uint32_t i);
+
+  int nx_ = 0, ny_ = 0;
+  double wx_ = 0, wy_ = 0, lx_ = 0, ly_ = 0;
+  bool periodic_y_ = false;
+  std::vector<std::uint32_t> head_;                 // first disk of each cell
+  std::vector<std::uint32_t> next_, prev_, cell_of_;  // per disk
+};
+
+}  // namespace shaker::ed

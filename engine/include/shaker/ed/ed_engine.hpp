@@ -1,0 +1,125 @@
+#pragma once
+// The exact event-driven (EDMD) engine for smooth inelastic hard disks: the reference the
+// soft-disk DEM is checked against (style guide item 11). Serial.
+//
+// Disks fly straight between events; an event is a disk-disk collision, a wall hit or a
+// disk leaving its cell. The standard efficient scheme (Rapaport, The Art of Molecular
+// Dynamics Simulation, ch. 14; Poschel & Schwager, Computational Granular Dynamics, ch. 3):
+//   - cells no narrower than a diameter, so a disk is paired only with the 3 x 3 block of
+//     cells around it, and cell exits are events;
+//   - one priority queue of predicted events with lazy invalidation by per-disk event
+//     counters, and per-disk time stamps: a disk is moved to the current time only when it
+//     takes part in an event;
+//   - cost per event O(log N) (the queue) plus the disks of one 3 x 3 block.
+// Free-flight algebra lives in free_flight.hpp, the collision law in collision_rule.hpp,
+// the queues in event_queue.hpp; this class only keeps the books.
+//
+// Inelastic collapse (infinitely many collisions in finite time) is cut by the TC model
+// of Luding & McNamara, Granular Matter 1, 113 (1998): a disk-disk collision is elastic if
+// either disk collided (with a disk or a wall) less than tc_time before.
+//
+// Observables go to the same Ledger as the DEM's, with the same meaning (see ledger()).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "shaker/ed/cell_grid.hpp"
+#include "shaker/ed/ed_settings.hpp"
+#include "shaker/ed/event_queue.hpp"
+#include "shaker/sim/ledger.hpp"
+#include "shaker/state/particles.hpp"
+#include "shaker/walls/wall_rules.hpp"
+
+namespace shaker {
+
+// Counts of what the engine did, beyond the Ledger's collisions and wall hits.
+struct EdEventCounts {
+  std::uint64_t events = 0;          // processed: collisions + wall hits + cell exits + grazes
+  std::uint64_t cell_exits = 0;
+  std::uint64_t grazes = 0;          // predicted contacts that round-off turned into a miss
+  std::uint64_t made_elastic = 0;    // collisions the TC model made elastic (alpha < 1 only)
+  std::uint64_t stale_events = 0;    // popped and discarded as invalidated
+  std::uint64_t compactions = 0;     // of the queue, dropping stale entries
+};
+
+template <ed::EventQueue Queue>
+class BasicEdEngine {
+ public:
+  // `initial`: non-overlapping disks (shaker::initial_state), x wrapped into [0, lx)
+  // (and y into [0, ly) if periodic). Throws std::invalid_argument on bad settings or
+  // overlapping / misplaced disks, naming the value.
+  BasicEdEngine(const EdSettings& settings, Particles initial);
+
+  // Processes every event up to time t (inclusive), then brings every disk to time t.
+  // Splitting a run into more calls does not change the trajectory. Throws
+  // std::runtime_error if the run stalls (EdSettings::stall_events) or, with
+  // check_overlaps, on an overlap; the engine is then left mid-run.
+  void advance_to(double t);
+
+  double time() const { return ledger_.time; }
+  // Positions (wrapped into the box) and velocities at time(); fx, fy are zero.
+  const Particles& particles() const { return view_; }
+  // Velocities at time() (hard disks: the velocities themselves).
+  void synchronized_velocities(std::vector<double>& vx, std::vector<double>& vy) const;
+  // ledger.time: time(); pairs.contacts_begun: disk-disk collisions; pairs.dissipated_energy:
+  // kinetic energy lost in them; pairs.virial_xx_time_integral: sum over collisions of
+  // x_ij dP_x,i (the DEM's time integral of sum x_ij F_ij,x, which for impulsive forces is
+  // this sum; same for yy); wall hits and the kinetic energy the walls gave. steps and
+  // neighbor_builds stay 0.
+  const Ledger& ledger() const { return ledger_; }
+  std::uint64_t events() const { return counts_.events; }
+  std::uint64_t collisions_made_elastic() const { return counts_.made_elastic; }
+  const EdEventCounts& event_counts() const { return counts_; }
+  const EdSettings& settings() const { return s_; }
+  std::size_t queue_size() const { return queue_.size(); }
+  std::size_t memory_bytes() const;
+
+ private:
+  // A disk's motion since its last event: position at its own time t, velocity.
+  struct Flight {
+    double x, y, vx, vy, t;
+    double exit_time;  // of its pending cell exit: no event of this disk is later
+  };
+
+  void check_initial_state() const;
+  void schedule_all();
+  void process(const ed::Event& e);
+  void collide(std::uint32_t i, std::uint32_t j, double now);
+  void hit_wall(std::uint32_t i, bool bottom, double now);
+  void exit_cell(std::uint32_t i, int axis, double now);
+  void reschedule(std::uint32_t i, std::uint32_t skip_partner);
+  void schedule_exit_and_walls(std::uint32_t i);
+  void schedule_pairs(std::uint32_t i, std::uint32_t skip_partner, bool only_higher);
+  void stream(std::uint32_t i, double now);
+  // Relative position r_i - r_j at time `now`, minimum image.
+  void separation(std::uint32_t i, std::uint32_t j, double now, double& dx, double& dy) const;
+  bool is_valid(const ed::Event& e) const;
+  void compact_queue();
+  void guard_progress(double now);
+  void check_overlaps_of(std::uint32_t i, double now) const;
+  void refresh_view();
+
+  EdSettings s_;
+  ThermalRule thermal_;
+  std::vector<Flight> flight_;
+  std::vector<std::uint32_t> stamp_;        // events each disk has taken part in
+  std::vector<double> last_collision_;      // for the TC model
+  std::vector<std::uint64_t> bottom_hits_;  // per disk: the thermal wall's draw counter
+  ed::CellGrid grid_;
+  Queue queue_;
+  Particles view_;
+  Ledger ledger_;
+  EdEventCounts counts_;
+  std::size_t compact_above_ = 0;  // queue size that triggers a compaction
+  double stall_mark_ = 0;
+  std::uint64_t events_at_mark_ = 0;
+};
+
+using EdEngine = BasicEdEngine<ed::EventHeap>;
+// The same engine on the linear-scan queue: the tests' oracle for the heap.
+using ReferenceEdEngine = BasicEdEngine<ed::ReferenceEventQueue>;
+
+extern template class BasicEdEngine<ed::EventHeap>;
+extern template class BasicEdEngine<ed::ReferenceEventQueue>;
+
+}  // namespace shaker

@@ -1,0 +1,42 @@
+#pragma once
+// One scheduled event of the event-driven engine and the total order the queues keep.
+//
+// Events are never removed when they become obsolete (lazy invalidation, Rapaport, The Art
+// of Molecular Dynamics Simulation, sec. 14.3): each carries the event counters (stamps) of
+// the disks it involves as they were when it was predicted, and is discarded when popped
+// if a disk has taken part in another event since.
+#include <cstdint>
+#include <tuple>
+
+namespace shaker::ed {
+
+// What `partner` holds besides a disk index.
+enum EventPartner : std::uint32_t {
+  bottom_wall = 0xFFFFFFFFu,
+  top_wall = 0xFFFFFFFEu,
+  cell_exit_x = 0xFFFFFFFDu,
+  cell_exit_y = 0xFFFFFFFCu,
+  first_special_partner = cell_exit_y,  // disk indices are below this
+};
+
+struct Event {
+  double time = 0;
+  std::uint32_t i = 0;        // the disk whose prediction this is
+  std::uint32_t partner = 0;  // the other disk, or an EventPartner
+  // Event counters of i and of the partner disk when predicted. 32 bits: a counter wraps
+  // only after 2^32 events of one disk, and an entry never outlives its disk's next cell
+  // exit (ed_engine.cpp), so a wrapped counter cannot revive a stale entry.
+  std::uint32_t stamp_i = 0, stamp_partner = 0;
+
+  bool is_pair() const { return partner < first_special_partner; }
+};
+
+// Earlier first; ties by a fixed key (disk, partner, stamps), so that the processing order,
+// and with it the trajectory, is a function of the initial state only. Total: two events
+// that compare equal are equal in every field.
+inline bool earlier(const Event& a, const Event& b) {
+  return std::tie(a.time, a.i, a.partner, a.stamp_i, a.stamp_partner) <
+         std::tie(b.time, b.i, b.partner, b.stamp_i, b.stamp_partner);
+}
+
+}  // namespace shaker::ed

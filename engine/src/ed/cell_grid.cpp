@@ -1,0 +1,98 @@
+#include "shaker/ed/cell_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace shaker::ed {
+
+namespace {
+// Cells of at least `cell` (times the margin) across `length`, at least 3 where cells of
+// one diameter allow it.
+int cells_along(double length, double cell) {
+  const int widest = static_cast<int>(std::floor(length / (cell * CellGrid::margin)));
+  const int narrowest = static_cast<int>(std::floor(length / CellGrid::margin));
+  return std::min(narrowest, std::max(3, widest));
+}
+}  // namespace
+
+void CellGrid::check_fits(const Box& box) {
+  if (!(cells_along(box.lx, 1) >= 3) || (box.periodic_y && !(cells_along(box.ly, 1) >= 3))) {
+    std::ostringstream m;
+    m << "box " << box.lx << " x " << box.ly << " is narrower than 3 cells of " << margin
+      << " along a periodic side (event-driven engine)";
+    throw std::invalid_argument(m.str());
+  }
+  if (!box.periodic_y && !(box.ly >= 1)) {
+    std::ostringstream m;
+    m << "box height ly = " << box.ly << " leaves no room for a disk between the walls";
+    throw std::invalid_argument(m.str());
+  }
+}
+
+CellGrid::CellGrid(const Box& box, double side) : lx_(box.lx), ly_(box.ly), periodic_y_(box.periodic_y) {
+  check_fits(box);
+  nx_ = cells_along(box.lx, side);
+  ny_ = std::max(1, cells_along(box.ly, side));
+  wx_ = box.lx / nx_;
+  wy_ = box.ly / ny_;
+  head_.assign(static_cast<std::size_t>(nx_) * ny_, none);
+}
+
+void CellGrid::assign(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = x.size();
+  std::fill(head_.begin(), head_.end(), none);
+  next_.assign(n, none);
+  prev_.assign(n, none);
+  cell_of_.assign(n, none);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = std::clamp(static_cast<int>(std::floor(x[i] / wx_)), 0, nx_ - 1);
+    const int cy = std::clamp(static_cast<int>(std::floor(y[i] / wy_)), 0, ny_ - 1);
+    link(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(cy * nx_ + cx));
+  }
+}
+
+CellGrid::Step CellGrid::neighbor(std::uint32_t cell, int axis, int direction) const {
+  int cx = column(cell), cy = row(cell);
+  bool wrapped = false;
+  if (axis == 0) {
+    cx += direction;
+    wrapped = cx < 0 || cx >= nx_;
+    cx = (cx + nx_) % nx_;
+  } else {
+    cy += direction;
+    wrapped = cy < 0 || cy >= ny_;
+    cy = (cy + ny_) % ny_;
+  }
+  return {static_cast<std::uint32_t>(cy * nx_ + cx), wrapped};
+}
+
+void CellGrid::move(std::uint32_t i, std::uint32_t cell) {
+  unlink(i);
+  link(i, cell);
+}
+
+void CellGrid::link(std::uint32_t i, std::uint32_t cell) {
+  cell_of_[i] = cell;
+  prev_[i] = none;
+  next_[i] = head_[cell];
+  if (head_[cell] != none) prev_[head_[cell]] = i;
+  head_[cell] = i;
+}
+
+void CellGrid::unlink(std::uint32_t i) {
+  const std::uint32_t cell = cell_of_[i];
+  if (prev_[i] != none)
+    next_[prev_[i]] = next_[i];
+  else
+    head_[cell] = next_[i];
+  if (next_[i] != none) prev_[next_[i]] = prev_[i];
+  next_[i] = prev_[i] = cell_of_[i] = none;
+}
+
+std::size_t CellGrid::memory_bytes() const {
+  return (head_.capacity() + next_.capacity() + prev_.capacity() + cell_of_.capacity()) * sizeof(std::uint32_t);
+}
+
+}  // namespace shaker::ed

@@ -1,0 +1,396 @@
+// Event bookkeeping of the event-driven engine: what happens at each kind of event and
+// which predictions it renews. The geometry is in free_flight.hpp, the collision law in
+// collision_rule.hpp.
+//
+// Why the queue stays small: every disk's pending cell exit bounds its other predictions.
+// A prediction later than the exit of either disk it involves would be invalidated by that
+// exit (every event of a disk bumps its counter) before it comes due, so it is never
+// pushed, and in a flowing gas stale entries die within one cell-crossing time. In a cold
+// dense cluster disks barely move, exits are far off, and the stale predictions of its
+// rapid collisions would pile up: the queue is then compacted (stale entries dropped)
+// whenever it has doubled since the last compaction, O(1) amortized per push.
+#include "shaker/ed/ed_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "shaker/ed/collision_rule.hpp"
+#include "shaker/ed/free_flight.hpp"
+
+namespace shaker {
+
+namespace {
+
+using ed::Event;
+using ed::never;
+
+constexpr std::uint32_t no_disk = ed::CellGrid::none;
+// Overlap the checking build and the initial-state check tolerate (round-off of contact).
+constexpr double overlap_tolerance = 1e-9;
+// The clock counts as stalled while it advances by no more than this, relative.
+constexpr double stall_resolution = 1e-12;
+
+// Into [0, l): Box::wrap can round a tiny negative x up to l itself.
+double wrap_into(double x, double l) {
+  const double w = Box::wrap(x, l);
+  return w < l ? w : 0.0;
+}
+
+}  // namespace
+
+template <ed::EventQueue Queue>
+BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, Particles initial)
+    : s_(validated(settings)),
+      thermal_{settings.wall_temperature, CounterRng{settings.seed}},
+      grid_(settings.box, settings.cell_side),
+      view_(std::move(initial)) {
+  const std::size_t n = view_.x.size();
+  if (view_.y.size() != n || view_.vx.size() != n || view_.vy.size() != n || view_.id.size() != n)
+    throw std::invalid_argument("initial particle arrays have different lengths");
+  if (n >= ed::first_special_partner)
+    throw std::invalid_argument("too many disks for 32-bit event partners: " + std::to_string(n));
+  const Box& box = s_.box;
+  flight_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    double x = view_.x[i], y = view_.y[i];
+    const double vx = view_.vx[i], vy = view_.vy[i];
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(vx) || !std::isfinite(vy))
+      throw std::invalid_argument("initial disk " + std::to_string(i) + " has a non-finite position or velocity");
+    x = wrap_into(x, box.lx);
+    if (box.periodic_y) {
+      y = wrap_into(y, box.ly);
+    } else if (!(y >= 0.5 - overlap_tolerance && y <= box.ly - 0.5 + overlap_tolerance)) {
+      std::ostringstream m;
+      m << "initial disk " << i << " at y = " << y << " crosses a wall (centres must lie in [0.5, " << box.ly - 0.5
+        << "])";
+      throw std::invalid_argument(m.str());
+    }
+    view_.x[i] = x;
+    view_.y[i] = y;
+    flight_[i] = {x, y, vx, vy, 0.0, never};
+  }
+  view_.fx.assign(n, 0.0);
+  view_.fy.assign(n, 0.0);
+  stamp_.assign(n, 0);
+  last_collision_.assign(n, -never);
+  bottom_hits_.assign(n, 0);
+  grid_.assign(view_.x, view_.y);
+  check_initial_state();
+  schedule_all();
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::check_initial_state() const {
+  const double closest2 = (1 - overlap_tolerance) * (1 - overlap_tolerance);
+  for (std::uint32_t i = 0; i < flight_.size(); ++i)
+    grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
+      if (j <= i) return;
+      double dx, dy;
+      separation(i, j, 0.0, dx, dy);
+      if (dx * dx + dy * dy < closest2) {
+        std::ostringstream m;
+        m << "initial disks " << i << " and " << j << " overlap (distance " << std::sqrt(dx * dx + dy * dy)
+          << " < 1)";
+        throw std::invalid_argument(m.str());
+      }
+    });
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::schedule_all() {
+  queue_.clear();
+  // Every disk's exit time first: the pair predictions are bounded by both disks' exits.
+  for (std::uint32_t i = 0; i < flight_.size(); ++i) schedule_exit_and_walls(i);
+  for (std::uint32_t i = 0; i < flight_.size(); ++i) schedule_pairs(i, no_disk, true);
+  compact_above_ = 2 * queue_.size() + 4 * flight_.size() + 1024;
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::advance_to(double t) {
+  if (!(t >= time()) || !std::isfinite(t)) {
+    std::ostringstream m;
+    m << "advance_to(" << t << "): the target time must be finite and not before the engine's time " << time();
+    throw std::invalid_argument(m.str());
+  }
+  while (!queue_.empty() && queue_.top().time <= t) {
+    const Event e = queue_.top();
+    queue_.pop();
+    if (!is_valid(e)) {
+      ++counts_.stale_events;
+      continue;
+    }
+    guard_progress(e.time);
+    process(e);
+    if (queue_.size() > compact_above_) compact_queue();
+  }
+  ledger_.time = t;
+  refresh_view();
+}
+
+// Drops the stale entries; the next compaction when the queue has doubled again (and not
+// before it holds a few entries per disk more than a live queue of a gas does).
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::compact_queue() {
+  queue_.remove_if([this](const Event& e) { return !is_valid(e); });
+  ++counts_.compactions;
+  compact_above_ = 2 * queue_.size() + 4 * flight_.size() + 1024;
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::synchronized_velocities(std::vector<double>& vx, std::vector<double>& vy) const {
+  vx = view_.vx;
+  vy = view_.vy;
+}
+
+template <ed::EventQueue Queue>
+std::size_t BasicEdEngine<Queue>::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(flight_) + bytes(stamp_) + bytes(last_collision_) + bytes(bottom_hits_) + grid_.memory_bytes() +
+         queue_.memory_bytes() + bytes(view_.x) + bytes(view_.y) + bytes(view_.vx) + bytes(view_.vy) +
+         bytes(view_.fx) + bytes(view_.fy) + bytes(view_.id);
+}
+
+template <ed::EventQueue Queue>
+bool BasicEdEngine<Queue>::is_valid(const Event& e) const {
+  return stamp_[e.i] == e.stamp_i && (!e.is_pair() || stamp_[e.partner] == e.stamp_partner);
+}
+
+// A collapse that the TC model did not cut (tc_time = 0, or too short for the round-off of
+// the clock) would repeat events at one time for ever: stop it with a message instead.
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::guard_progress(double now) {
+  if (now > stall_mark_ + stall_resolution * std::max(1.0, std::abs(stall_mark_))) {
+    stall_mark_ = now;
+    events_at_mark_ = counts_.events;
+    return;
+  }
+  if (counts_.events - events_at_mark_ >= s_.stall_events) {
+    std::ostringstream m;
+    m << "event-driven run stalled at t = " << now << ": " << counts_.events - events_at_mark_
+      << " events without the clock advancing by " << stall_resolution
+      << " relative (inelastic collapse; TC time is " << s_.tc_time << ")";
+    throw std::runtime_error(m.str());
+  }
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::process(const Event& e) {
+  ++counts_.events;
+  switch (e.partner) {
+    case ed::bottom_wall: hit_wall(e.i, true, e.time); break;
+    case ed::top_wall: hit_wall(e.i, false, e.time); break;
+    case ed::cell_exit_x: exit_cell(e.i, 0, e.time); break;
+    case ed::cell_exit_y: exit_cell(e.i, 1, e.time); break;
+    default: collide(e.i, e.partner, e.time);
+  }
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::collide(std::uint32_t i, std::uint32_t j, double now) {
+  stream(i, now);
+  stream(j, now);
+  Flight& a = flight_[i];
+  Flight& b = flight_[j];
+  double dx, dy;
+  separation(i, j, now, dx, dy);
+  const double r = std::sqrt(dx * dx + dy * dy);
+  const double nx = dx / r, ny = dy / r;
+  const double normal_velocity = (a.vx - b.vx) * nx + (a.vy - b.vy) * ny;
+  if (!(normal_velocity < 0)) {
+    // Predicted as a touch, separating at contact by round-off: nothing happens, and the
+    // other predictions of both disks still hold.
+    ++counts_.grazes;
+    return;
+  }
+  // TC model (Luding & McNamara 1998): still "in contact" with a previous partner.
+  const double tc = s_.tc_time;
+  const bool in_contact = tc > 0 && (now - last_collision_[i] < tc || now - last_collision_[j] < tc);
+  const double restitution = in_contact ? 1.0 : s_.restitution;
+  if (in_contact && s_.restitution < 1) ++counts_.made_elastic;
+  const ed::CollisionOutcome out = ed::inelastic_collision(nx, ny, normal_velocity, restitution);
+  a.vx += out.dvx;
+  a.vy += out.dvy;
+  b.vx -= out.dvx;
+  b.vy -= out.dvy;
+
+  PairTally& pairs = ledger_.pairs;
+  ++pairs.contacts_begun;
+  pairs.dissipated_energy += out.dissipated;
+  // Impulse on i times x_ij: the time integral of x_ij F_ij,x over the collision.
+  pairs.virial_xx_time_integral += dx * out.dvx;
+  pairs.virial_yy_time_integral += dy * out.dvy;
+
+  last_collision_[i] = last_collision_[j] = now;
+  ++stamp_[i];
+  ++stamp_[j];
+  schedule_exit_and_walls(i);
+  schedule_exit_and_walls(j);
+  schedule_pairs(i, no_disk, false);
+  schedule_pairs(j, i, false);
+  if (s_.check_overlaps) {
+    check_overlaps_of(i, now);
+    check_overlaps_of(j, now);
+  }
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::hit_wall(std::uint32_t i, bool bottom, double now) {
+  stream(i, now);
+  Flight& f = flight_[i];
+  const double incoming = bottom ? -f.vy : f.vy;
+  double outgoing = incoming;
+  if (bottom) {
+    // The draw's counter is the disk's own count of bottom hits: a pure function of
+    // (seed, id, hit number), whatever else happens in the run.
+    if (s_.thermal_bottom) outgoing = thermal_.outgoing_speed(incoming, view_.id[i], bottom_hits_[i]);
+    ++bottom_hits_[i];
+  }
+  f.vy = bottom ? outgoing : -outgoing;
+  // On the contact plane exactly: round-off of the flight never accumulates into the wall.
+  f.y = bottom ? 0.5 : s_.box.ly - 0.5;
+  const double injected = 0.5 * (outgoing * outgoing - incoming * incoming);
+  if (bottom) {
+    ++ledger_.bottom_wall_hits;
+    ledger_.bottom_wall_injected += injected;
+  } else {
+    ++ledger_.top_wall_hits;
+    ledger_.top_wall_injected += injected;
+  }
+  // A wall hit counts as a collision for the TC model: a disk squeezed between a wall and
+  // a neighbor must not collapse either.
+  last_collision_[i] = now;
+  reschedule(i, no_disk);
+  if (s_.check_overlaps) check_overlaps_of(i, now);
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::exit_cell(std::uint32_t i, int axis, double now) {
+  stream(i, now);
+  Flight& f = flight_[i];
+  const int direction = (axis == 0 ? f.vx : f.vy) > 0 ? 1 : -1;
+  const ed::CellGrid::Step step = grid_.neighbor(grid_.cell_of(i), axis, direction);
+  // Through the periodic boundary: the coordinate follows the cell.
+  if (step.wrapped) (axis == 0 ? f.x : f.y) -= direction * (axis == 0 ? s_.box.lx : s_.box.ly);
+  grid_.move(i, step.cell);
+  ++counts_.cell_exits;
+  reschedule(i, no_disk);
+  if (s_.check_overlaps) check_overlaps_of(i, now);
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::reschedule(std::uint32_t i, std::uint32_t skip_partner) {
+  ++stamp_[i];
+  schedule_exit_and_walls(i);
+  schedule_pairs(i, skip_partner, false);
+}
+
+// Disk i is at its own time. Its exit is always pushed; a wall hit only if it comes first.
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::schedule_exit_and_walls(std::uint32_t i) {
+  Flight& f = flight_[i];
+  const std::uint32_t cell = grid_.cell_of(i);
+  const int cx = grid_.column(cell), cy = grid_.row(cell);
+  const bool periodic_y = s_.box.periodic_y;
+  const bool y_exit_allowed = periodic_y || (f.vy < 0 ? cy > 0 : cy + 1 < grid_.ny());
+  const ed::CellExit exit = ed::cell_exit(f.x, f.y, f.vx, f.vy, grid_.x_lo(cx), grid_.x_hi(cx), grid_.y_lo(cy),
+                                          grid_.y_hi(cy), y_exit_allowed);
+  f.exit_time = f.t + exit.time;
+  if (exit.time < never)
+    queue_.push({f.exit_time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, stamp_[i], 0});
+  if (periodic_y) return;
+  double arrival = never;
+  std::uint32_t wall = ed::bottom_wall;
+  if (f.vy < 0) {
+    arrival = ed::wall_arrival_time(f.y - 0.5, -f.vy);
+  } else if (f.vy > 0) {
+    arrival = ed::wall_arrival_time(s_.box.ly - 0.5 - f.y, f.vy);
+    wall = ed::top_wall;
+  }
+  if (arrival < never && f.t + arrival <= f.exit_time) queue_.push({f.t + arrival, i, wall, stamp_[i], 0});
+}
+
+// Contacts of disk i (at its own time) with the disks of its 3 x 3 block, each bounded by
+// the exits of both disks. `only_higher`: the initial pass, which sees each pair once.
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::schedule_pairs(std::uint32_t i, std::uint32_t skip_partner, bool only_higher) {
+  const Flight& a = flight_[i];
+  const double now = a.t;
+  grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
+    if (j == i || j == skip_partner || (only_higher && j < i)) return;
+    const Flight& b = flight_[j];
+    double dx, dy;
+    separation(i, j, now, dx, dy);
+    const double dt = ed::contact_time(dx, dy, a.vx - b.vx, a.vy - b.vy);
+    if (dt == never) return;
+    const double t = now + dt;
+    if (t <= std::min(a.exit_time, b.exit_time)) queue_.push({t, i, j, stamp_[i], stamp_[j]});
+  });
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::stream(std::uint32_t i, double now) {
+  Flight& f = flight_[i];
+  const double dt = now - f.t;
+  f.x += f.vx * dt;
+  f.y += f.vy * dt;
+  f.t = now;
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::separation(std::uint32_t i, std::uint32_t j, double now, double& dx, double& dy) const {
+  const Flight& a = flight_[i];
+  const Flight& b = flight_[j];
+  dx = Box::minimum_image((a.x + a.vx * (now - a.t)) - (b.x + b.vx * (now - b.t)), s_.box.lx);
+  dy = (a.y + a.vy * (now - a.t)) - (b.y + b.vy * (now - b.t));
+  if (s_.box.periodic_y) dy = Box::minimum_image(dy, s_.box.ly);
+}
+
+// The checking build's invariant after an event of disk i: no overlap with a neighbor or
+// a wall, and i inside its cell, each beyond round-off.
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::check_overlaps_of(std::uint32_t i, double now) const {
+  const double closest2 = (1 - overlap_tolerance) * (1 - overlap_tolerance);
+  auto fail = [&](const std::string& what) {
+    std::ostringstream m;
+    m << "overlap check failed at t = " << now << ", event " << counts_.events << ": " << what;
+    throw std::runtime_error(m.str());
+  };
+  grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
+    if (j == i) return;
+    double dx, dy;
+    separation(i, j, now, dx, dy);
+    if (dx * dx + dy * dy < closest2)
+      fail("disks " + std::to_string(i) + " and " + std::to_string(j) + " at distance " +
+           std::to_string(std::sqrt(dx * dx + dy * dy)));
+  });
+  const Flight& f = flight_[i];
+  const double y = f.y + f.vy * (now - f.t), x = f.x + f.vx * (now - f.t);
+  if (!s_.box.periodic_y && !(y >= 0.5 - overlap_tolerance && y <= s_.box.ly - 0.5 + overlap_tolerance))
+    fail("disk " + std::to_string(i) + " at y = " + std::to_string(y) + " crosses a wall");
+  const std::uint32_t cell = grid_.cell_of(i);
+  const int cx = grid_.column(cell), cy = grid_.row(cell);
+  if (!(x >= grid_.x_lo(cx) - overlap_tolerance && x <= grid_.x_hi(cx) + overlap_tolerance &&
+        y >= grid_.y_lo(cy) - overlap_tolerance && y <= grid_.y_hi(cy) + overlap_tolerance))
+    fail("disk " + std::to_string(i) + " has left its cell");
+}
+
+template <ed::EventQueue Queue>
+void BasicEdEngine<Queue>::refresh_view() {
+  const double t = time();
+  const Box& box = s_.box;
+  for (std::size_t i = 0; i < flight_.size(); ++i) {
+    const Flight& f = flight_[i];
+    view_.x[i] = wrap_into(f.x + f.vx * (t - f.t), box.lx);
+    const double y = f.y + f.vy * (t - f.t);
+    view_.y[i] = box.periodic_y ? wrap_into(y, box.ly) : y;
+    view_.vx[i] = f.vx;
+    view_.vy[i] = f.vy;
+  }
+}
+
+template class BasicEdEngine<ed::EventHeap>;
+template class BasicEdEngine<ed::ReferenceEventQueue>;
+
+}  // namespace shaker

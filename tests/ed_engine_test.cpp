@@ -1,0 +1,610 @@
+// The event-driven hard-disk engine (engine/include/shaker/ed): free-flight algebra, the
+// binary collision, conservation laws, no overlaps, determinism, the energy ledger, the TC
+// model against inelastic collapse, the thermal wall, bad input; and, as information, its
+// speed at the paper's geometry (physics.md; Argentina, Clerc & Soto, PRL 89, 044301).
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "shaker/ed/ed_engine.hpp"
+#include "shaker/ed/free_flight.hpp"
+#include "shaker/init/initial_state.hpp"
+
+using namespace shaker;
+
+namespace {
+
+double kinetic_energy(const Particles& p) {
+  double k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) k += 0.5 * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+  return k;
+}
+
+double momentum_x(const Particles& p) {
+  double s = 0;
+  for (double v : p.vx) s += v;
+  return s;
+}
+
+// A gas from initial_state: n disks at initial temperature 1 in a box.
+struct EdScene {
+  std::size_t n = 300;
+  double lx = 20, ly = 50;
+  bool periodic_y = false;
+  double restitution = 1;
+  bool thermal_bottom = true;
+  std::uint64_t seed = 11;       // initial state
+  std::uint64_t wall_seed = 11;  // thermal wall draws
+  bool check_overlaps = false;
+
+  Box box() const { return {lx, ly, periodic_y}; }
+  EdSettings settings() const {
+    EdSettings s;
+    s.box = box();
+    s.restitution = restitution;
+    s.thermal_bottom = thermal_bottom;
+    s.seed = wall_seed;
+    s.check_overlaps = check_overlaps;
+    return s;
+  }
+  Particles initial() const { return initial_state({n, 1.0, seed}, box()); }
+  EdEngine engine() const { return EdEngine(settings(), initial()); }
+};
+
+// Two disks in an otherwise empty periodic box.
+Particles two_disks(double x0, double y0, double vx0, double vy0, double x1, double y1, double vx1, double vy1) {
+  Particles p;
+  p.resize(2);
+  p.x = {x0, x1};
+  p.y = {y0, y1};
+  p.vx = {vx0, vx1};
+  p.vy = {vy0, vy1};
+  return p;
+}
+
+// Smallest distance between any two disks (O(N^2) oracle, minimum image).
+double closest_pair(const Particles& p, const Box& box) {
+  double best = 1e300;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const double dx = Box::minimum_image(p.x[i] - p.x[j], box.lx);
+      double dy = p.y[i] - p.y[j];
+      if (box.periodic_y) dy = Box::minimum_image(dy, box.ly);
+      best = std::min(best, dx * dx + dy * dy);
+    }
+  return std::sqrt(best);
+}
+
+bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+bool same_state(const Particles& a, const Particles& b) {
+  return bitwise_equal(a.x, b.x) && bitwise_equal(a.y, b.y) && bitwise_equal(a.vx, b.vx) && bitwise_equal(a.vy, b.vy);
+}
+
+bool same_ledger(const Ledger& a, const Ledger& b) {
+  return a.time == b.time && a.pairs.contacts_begun == b.pairs.contacts_begun &&
+         a.pairs.dissipated_energy == b.pairs.dissipated_energy &&
+         a.pairs.virial_xx_time_integral == b.pairs.virial_xx_time_integral &&
+         a.pairs.virial_yy_time_integral == b.pairs.virial_yy_time_integral &&
+         a.bottom_wall_hits == b.bottom_wall_hits && a.top_wall_hits == b.top_wall_hits &&
+         a.bottom_wall_injected == b.bottom_wall_injected && a.top_wall_injected == b.top_wall_injected;
+}
+
+// Kolmogorov-Smirnov distance from the flux-weighted Maxwellian (Rayleigh) CDF
+// F(v) = 1 - exp(-v^2 / 2T), and the asymptotic 1% critical value 1.63 / sqrt(n)
+// (Smirnov's limit distribution; Press et al., Numerical Recipes, 14.3).
+double ks_distance_rayleigh(std::vector<double> v, double temperature) {
+  std::sort(v.begin(), v.end());
+  const double n = static_cast<double>(v.size());
+  double d = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const double f = 1 - std::exp(-v[i] * v[i] / (2 * temperature));
+    d = std::max({d, (i + 1) / n - f, f - i / n});
+  }
+  return d;
+}
+double ks_critical_1pct(std::size_t n) { return 1.63 / std::sqrt(static_cast<double>(n)); }
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- free-flight algebra
+
+TEST_CASE("free flight: contact, wall and cell-exit times") {
+  using namespace shaker::ed;
+  // Head-on at distance 3, closing at 2: contact after (3 - 1) / 2.
+  CHECK(contact_time(-3, 0, 2, 0) == doctest::Approx(1.0).epsilon(1e-15));
+  CHECK(contact_time(3, 0, 2, 0) == never);   // receding
+  CHECK(contact_time(-3, 2, 1, 0) == never);  // passes at impact parameter 2 > 1
+  // Oblique: impact parameter 0.6, contact when the x separation is 0.8.
+  CHECK(contact_time(-3, 0.6, 1, 0) == doctest::Approx(2.2).epsilon(1e-14));
+  // Touching by round-off and approaching: now.
+  CHECK(contact_time(-(1 - 1e-15), 0, 1, 0) == 0);
+  CHECK(wall_arrival_time(2.0, 4.0) == 0.5);
+  CHECK(wall_arrival_time(-1e-16, 1.0) == 0);
+  CHECK(wall_arrival_time(1.0, -1.0) == never);
+  const CellExit e = cell_exit(0.5, 0.9, 1.0, 1.0, 0, 1, 0, 1, true);
+  CHECK(e.axis == 1);
+  CHECK(e.direction == 1);
+  CHECK(e.time == doctest::Approx(0.1));
+  CHECK(cell_exit(0.5, 0.9, 1.0, 1.0, 0, 1, 0, 1, false).axis == 0);  // y side is a wall
+  CHECK(cell_exit(0.5, 0.5, 0, 0, 0, 1, 0, 1, true).time == never);
+}
+
+// ---------------------------------------------------------------- (4) binary collision
+
+TEST_CASE("two disks head-on: outgoing / incoming normal speed is alpha") {
+  for (const double alpha : {1.0, 0.96, 0.7, 0.3, 0.05}) {
+    INFO("alpha " << alpha);
+    EdSettings s;
+    s.box = {10, 10, true};
+    s.restitution = alpha;
+    EdEngine e(s, two_disks(3, 5, 0.7, 0, 5, 5, -0.3, 0));
+    e.advance_to(1.5);  // contact at t = 1
+    const Particles& p = e.particles();
+    CHECK(e.ledger().pairs.contacts_begun == 1);
+    const double outgoing = p.vx[1] - p.vx[0];  // separating speed along n
+    CHECK(std::abs(outgoing / 1.0 - alpha) < 1e-12);
+    CHECK(std::abs(p.vx[0] + p.vx[1] - 0.4) < 1e-15);
+    CHECK(p.vy[0] == 0);
+    CHECK(p.vy[1] == 0);
+    // Positions: they touched at x = 3.7 and 4.7 at t = 1 and flew for 0.5 since.
+    CHECK(std::abs(p.x[0] - (3.7 + 0.5 * p.vx[0])) < 1e-14);
+    CHECK(std::abs(p.x[1] - (4.7 + 0.5 * p.vx[1])) < 1e-14);
+    const double lost = 0.5 * (0.49 + 0.09) - kinetic_energy(p);
+    CHECK(std::abs(e.ledger().pairs.dissipated_energy - lost) < 1e-15);
+    CHECK(std::abs(e.ledger().pairs.dissipated_energy - 0.25 * (1 - alpha * alpha)) < 1e-15);
+    // Virial: x_ij dP_x,i = (-1) * (-(1 + alpha)/2) = (1 + alpha) / 2.
+    CHECK(std::abs(e.ledger().pairs.virial_xx_time_integral - 0.5 * (1 + alpha)) < 1e-15);
+    CHECK(e.ledger().pairs.virial_yy_time_integral == 0);
+  }
+}
+
+TEST_CASE("an oblique collision keeps the tangential velocity and scales the normal one by alpha") {
+  // Disk 0 from (3, 5) at (1, 0.2) onto disk 1 at rest at (5, 5.6).
+  for (const double alpha : {1.0, 0.8, 0.4}) {
+    INFO("alpha " << alpha);
+    EdSettings s;
+    s.box = {12, 12, true};
+    s.restitution = alpha;
+    const double vx0 = 1, vy0 = 0.2;
+    EdEngine e(s, two_disks(3, 5, vx0, vy0, 5, 5.6, 0, 0));
+    // Contact time from |(-2 + t, -0.6 + 0.2 t)| = 1.
+    const double t_c = ed::contact_time(-2, -0.6, vx0, vy0);
+    e.advance_to(t_c + 0.25);
+    const Particles& p = e.particles();
+    REQUIRE(e.ledger().pairs.contacts_begun == 1);
+    const double rx = -2 + vx0 * t_c, ry = -0.6 + vy0 * t_c;  // r_0 - r_1 at contact
+    const double r = std::hypot(rx, ry), nx = rx / r, ny = ry / r;
+    const double vn_in = vx0 * nx + vy0 * ny, vt_in = -vx0 * ny + vy0 * nx;
+    const double dvx = p.vx[0] - p.vx[1], dvy = p.vy[0] - p.vy[1];
+    const double vn_out = dvx * nx + dvy * ny, vt_out = -dvx * ny + dvy * nx;
+    INFO("vn in " << vn_in << " out " << vn_out << ", vt in " << vt_in << " out " << vt_out);
+    CHECK(std::abs(vt_out - vt_in) < 1e-14);
+    CHECK(std::abs(-vn_out / vn_in - alpha) < 1e-12);
+    CHECK(std::abs(p.vx[0] + p.vx[1] - vx0) < 1e-15);
+    CHECK(std::abs(p.vy[0] + p.vy[1] - vy0) < 1e-15);
+  }
+}
+
+// ---------------------------------------------------------------- (1) energy, elastic
+
+namespace {
+// Largest relative energy change over `blocks` checkpoints up to t_end.
+double worst_energy_change(EdEngine& e, double t_end, int blocks) {
+  const double e0 = kinetic_energy(e.particles());
+  double worst = 0;
+  for (int b = 1; b <= blocks; ++b) {
+    e.advance_to(t_end * b / blocks);
+    worst = std::max(worst, std::abs(kinetic_energy(e.particles()) - e0) / e0);
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("elastic disks conserve energy to round-off: periodic box and elastic walls") {
+  SUBCASE("periodic, area fraction 0.39") {
+    EdScene scene;
+    scene.n = 250;
+    scene.lx = 20;
+    scene.ly = 25;
+    scene.periodic_y = true;
+    INFO("seed " << scene.seed);
+    EdEngine e = scene.engine();
+    const double worst = worst_energy_change(e, 1000, 50);
+    std::printf("ED periodic elastic, N = 250: %llu collisions, %llu events, max |dE/E| = %.2e\n",
+                (unsigned long long)e.ledger().pairs.contacts_begun, (unsigned long long)e.events(), worst);
+    CHECK(e.ledger().pairs.contacts_begun > 300000);
+    CHECK(e.ledger().pairs.dissipated_energy == 0);
+    CHECK(worst < 1e-10);
+  }
+  SUBCASE("elastic walls, area fraction 0.24") {
+    EdScene scene;
+    scene.n = 300;
+    scene.lx = 20;
+    scene.ly = 50;
+    scene.thermal_bottom = false;
+    INFO("seed " << scene.seed);
+    EdEngine e = scene.engine();
+    const double worst = worst_energy_change(e, 1500, 50);
+    const Ledger& l = e.ledger();
+    std::printf("ED elastic walls, N = 300: %llu collisions, %llu wall hits, max |dE/E| = %.2e\n",
+                (unsigned long long)l.pairs.contacts_begun, (unsigned long long)(l.bottom_wall_hits + l.top_wall_hits),
+                worst);
+    CHECK(l.pairs.contacts_begun > 100000);
+    CHECK(l.bottom_wall_hits > 1000);
+    CHECK(l.top_wall_hits > 1000);
+    CHECK(l.bottom_wall_injected == 0);
+    CHECK(l.top_wall_injected == 0);
+    CHECK(worst < 1e-10);
+  }
+}
+
+// ---------------------------------------------------------------- (2) P_x, thermal wall
+
+TEST_CASE("horizontal momentum is conserved to round-off with the thermal wall on") {
+  EdScene scene;
+  scene.n = 600;
+  scene.lx = 30;
+  scene.ly = 30;
+  scene.restitution = 0.95;
+  INFO("seed " << scene.seed << " wall seed " << scene.wall_seed);
+  EdEngine e = scene.engine();
+  const double p0 = momentum_x(e.particles());
+  double worst = 0;
+  for (int b = 1; b <= 50; ++b) {
+    e.advance_to(10.0 * b);
+    worst = std::max(worst, std::abs(momentum_x(e.particles()) - p0));
+  }
+  std::printf("ED thermal wall: P_x drift %.2e over %llu collisions and %llu wall hits\n", worst,
+              (unsigned long long)e.ledger().pairs.contacts_begun, (unsigned long long)e.ledger().bottom_wall_hits);
+  CHECK(e.ledger().bottom_wall_hits > 1000);
+  CHECK(e.ledger().pairs.contacts_begun > 10000);
+  CHECK(worst < 1e-11);
+}
+
+// ---------------------------------------------------------------- (3) no overlaps
+
+TEST_CASE("no overlap ever: the checking build, dense, dilute and a cluster under the lid") {
+  struct Case {
+    const char* what;
+    EdScene scene;
+    double t_end;
+  };
+  EdScene dense;  // area fraction 0.70, periodic, nearly elastic
+  dense.n = 356;
+  dense.lx = 20;
+  dense.ly = 20;
+  dense.periodic_y = true;
+  dense.restitution = 0.98;
+  dense.check_overlaps = true;
+  EdScene dilute;  // area fraction 0.05 between a thermal floor and an elastic lid
+  dilute.n = 100;
+  dilute.lx = 40;
+  dilute.ly = 40;
+  dilute.restitution = 0.8;
+  dilute.check_overlaps = true;
+  EdScene cluster;  // a cold dense cluster forms under the lid: TC bursts, disks squeezed on the wall
+  cluster.n = 200;
+  cluster.lx = 20;
+  cluster.ly = 30;
+  cluster.restitution = 0.8;
+  cluster.check_overlaps = true;
+  for (const Case& c : {Case{"dense", dense, 100.0}, Case{"dilute", dilute, 2000.0}, Case{"cluster", cluster, 500.0}}) {
+    INFO(c.what << ", seed " << c.scene.seed);
+    EdEngine e = c.scene.engine();
+    double closest = 1e300;
+    for (int b = 1; b <= 20; ++b) {
+      // Throws from inside on the first overlap beyond 1e-9.
+      REQUIRE_NOTHROW(e.advance_to(c.t_end * b / 20));
+      closest = std::min(closest, closest_pair(e.particles(), e.settings().box));
+    }
+    double lowest = 1e300, highest = -1e300;
+    for (double y : e.particles().y) {
+      lowest = std::min(lowest, y);
+      highest = std::max(highest, y);
+    }
+    std::printf("ED overlap check, %s: %llu collisions, %llu made elastic, %llu events checked, "
+                "closest pair at samples %.12f\n",
+                c.what, (unsigned long long)e.ledger().pairs.contacts_begun,
+                (unsigned long long)e.collisions_made_elastic(), (unsigned long long)e.events(), closest);
+    CHECK(e.ledger().pairs.contacts_begun > 1000);
+    CHECK(closest > 1 - 1e-9);
+    if (!c.scene.periodic_y) {
+      CHECK(lowest >= 0.5 - 1e-9);
+      CHECK(highest <= c.scene.ly - 0.5 + 1e-9);
+    }
+  }
+}
+
+// ---------------------------------------------------------------- (5) determinism
+
+TEST_CASE("same seed, same trajectory; another seed, another one") {
+  EdScene scene;
+  scene.n = 400;
+  scene.restitution = 0.9;
+  INFO("seed " << scene.seed << " wall seed " << scene.wall_seed);
+  auto run = [](const EdScene& s, int calls) {
+    EdEngine e = s.engine();
+    for (int k = 1; k <= calls; ++k) e.advance_to(200.0 * k / calls);
+    return e;
+  };
+  const EdEngine a = run(scene, 1), b = run(scene, 1);
+  CHECK(a.ledger().pairs.contacts_begun > 10000);
+  CHECK(same_state(a.particles(), b.particles()));
+  CHECK(same_ledger(a.ledger(), b.ledger()));
+  CHECK(a.events() == b.events());
+  // Splitting the run into many advance_to calls changes nothing.
+  const EdEngine chunked = run(scene, 37);
+  CHECK(same_state(a.particles(), chunked.particles()));
+  CHECK(same_ledger(a.ledger(), chunked.ledger()));
+  EdScene other_wall = scene, other_start = scene;
+  other_wall.wall_seed += 1;
+  other_start.seed += 1;
+  CHECK(!same_state(a.particles(), run(other_wall, 1).particles()));
+  CHECK(!same_state(a.particles(), run(other_start, 1).particles()));
+}
+
+TEST_CASE("the heap gives bitwise the trajectory of the linear-scan reference queue") {
+  for (const bool periodic : {false, true}) {
+    EdScene scene;
+    scene.n = 120;
+    scene.lx = 15;
+    scene.ly = 20;
+    scene.periodic_y = periodic;
+    scene.restitution = 0.85;
+    INFO(std::string(periodic ? "periodic" : "walls") << ", seed " << scene.seed);
+    EdEngine fast(scene.settings(), scene.initial());
+    ReferenceEdEngine oracle(scene.settings(), scene.initial());
+    fast.advance_to(150);
+    oracle.advance_to(150);
+    std::printf("ED heap vs reference queue (%s): %llu collisions, %llu events\n", periodic ? "periodic" : "walls",
+                (unsigned long long)fast.ledger().pairs.contacts_begun, (unsigned long long)fast.events());
+    CHECK(fast.ledger().pairs.contacts_begun > 2000);
+    CHECK(fast.events() == oracle.events());
+    CHECK(same_state(fast.particles(), oracle.particles()));
+    CHECK(same_ledger(fast.ledger(), oracle.ledger()));
+  }
+}
+
+// ---------------------------------------------------------------- (6) energy ledger
+
+TEST_CASE("energy ledger closes to round-off: injected - dissipated = change of kinetic energy") {
+  EdScene scene;  // dense and cold under the lid: the TC model acts too
+  scene.n = 200;
+  scene.lx = 20;
+  scene.ly = 30;
+  scene.restitution = 0.8;
+  INFO("seed " << scene.seed << " wall seed " << scene.wall_seed);
+  EdEngine e = scene.engine();
+  const double k0 = kinetic_energy(e.particles());
+  double worst = 0;
+  for (int b = 1; b <= 20; ++b) {
+    e.advance_to(25.0 * b);
+    const Ledger& l = e.ledger();
+    const double booked = l.bottom_wall_injected + l.top_wall_injected - l.pairs.dissipated_energy;
+    worst = std::max(worst, std::abs(kinetic_energy(e.particles()) - k0 - booked) / l.pairs.dissipated_energy);
+  }
+  const Ledger& l = e.ledger();
+  std::printf("ED energy ledger: %llu collisions (%llu made elastic), injected %.4f, dissipated %.4f, "
+              "worst mismatch / dissipated %.2e\n",
+              (unsigned long long)l.pairs.contacts_begun, (unsigned long long)e.collisions_made_elastic(),
+              l.bottom_wall_injected, l.pairs.dissipated_energy, worst);
+  CHECK(l.pairs.dissipated_energy > 10);
+  CHECK(l.bottom_wall_injected > 10);
+  CHECK(l.top_wall_injected == 0);
+  CHECK(worst < 1e-11);
+}
+
+// ---------------------------------------------------------------- (7) TC model
+
+TEST_CASE("TC model: a dense, strongly inelastic gas runs to the end; without TC it stalls and says so") {
+  EdScene scene;  // area fraction 0.6 in a small periodic box, alpha = 0.3
+  scene.n = 150;
+  scene.lx = 14;
+  scene.ly = 14;
+  scene.periodic_y = true;
+  scene.restitution = 0.3;
+  scene.check_overlaps = true;
+  INFO("seed " << scene.seed);
+  SUBCASE("TC on") {
+    EdEngine e = scene.engine();
+    const double t_end = 200;
+    REQUIRE_NOTHROW(e.advance_to(t_end));
+    const double temperature = kinetic_energy(e.particles()) / scene.n;
+    std::printf("ED alpha = 0.3, area fraction 0.6, TC %.0e: %llu collisions, %llu made elastic, T %.3e at t = %g\n",
+                e.settings().tc_time, (unsigned long long)e.ledger().pairs.contacts_begun,
+                (unsigned long long)e.collisions_made_elastic(), temperature, e.time());
+    CHECK(e.time() == t_end);
+    CHECK(e.collisions_made_elastic() > 0);
+    CHECK(e.collisions_made_elastic() < e.ledger().pairs.contacts_begun);
+  }
+  SUBCASE("TC off") {
+    EdSettings s = scene.settings();
+    s.tc_time = 0;
+    EdEngine e(s, scene.initial());
+    std::string message;
+    try {
+      e.advance_to(200);
+    } catch (const std::runtime_error& error) {
+      message = error.what();
+    }
+    std::printf("ED alpha = 0.3 without TC: %s\n", message.c_str());
+    CHECK(message.find("stalled") != std::string::npos);
+    CHECK(message.find('\n') == std::string::npos);
+    CHECK(e.time() < 200);
+  }
+}
+
+namespace {
+// Three disks in a row: the first runs into the middle one, the third waits a little
+// further. For alpha < 7 - 4 sqrt(3) = 0.072 the three collide infinitely often in finite
+// time and end as one cluster (McNamara & Young, Phys. Fluids A 4, 496 (1992)).
+Particles three_in_a_row() {
+  Particles p;
+  p.resize(3);
+  p.x = {10, 12, 13.1};
+  p.y = {5, 5, 5};
+  p.vx = {1, 0, 0};
+  p.vy = {0, 0, 0};
+  return p;
+}
+}  // namespace
+
+TEST_CASE("TC model: the three-disk collapse is cut short") {
+  EdSettings s;
+  s.box = {40, 10, true};
+  s.restitution = 0.05;
+  EdEngine with_tc(s, three_in_a_row());
+  with_tc.advance_to(10);
+  s.tc_time = 0;
+  EdEngine without(s, three_in_a_row());
+  without.advance_to(10);  // ends when round-off makes the three velocities equal
+  const Particles& a = with_tc.particles();
+  const Particles& b = without.particles();
+  std::printf("ED three-disk collapse: %llu collisions with TC (%llu made elastic), %llu without; "
+              "v without TC %.17g %.17g %.17g\n",
+              (unsigned long long)with_tc.ledger().pairs.contacts_begun,
+              (unsigned long long)with_tc.collisions_made_elastic(),
+              (unsigned long long)without.ledger().pairs.contacts_begun, b.vx[0], b.vx[1], b.vx[2]);
+  CHECK(with_tc.collisions_made_elastic() > 0);
+  CHECK(without.collisions_made_elastic() == 0);
+  // Without TC: a collapse, many collisions, one cluster moving at P / 3.
+  CHECK(without.ledger().pairs.contacts_begun > 3 * with_tc.ledger().pairs.contacts_begun);
+  for (int i = 0; i < 3; ++i) CHECK(std::abs(b.vx[i] - 1.0 / 3) < 1e-12);
+  // With TC the cluster does not form: the disks keep different velocities.
+  CHECK(std::abs(a.vx[2] - a.vx[0]) > 1e-6);
+  CHECK(std::abs(momentum_x(a) - 1) < 1e-15);
+}
+
+// ---------------------------------------------------------------- (8) thermal wall
+
+TEST_CASE("thermal wall through the engine: one hit per disk, outgoing v_y Rayleigh at T_wall") {
+  // M disks in columns 1.5 apart, falling onto the floor from just above it with v_x = 0:
+  // each hits the wall once before t_end and nothing else happens to it (no neighbor in
+  // reach, the lid far out of reach), so its v_y at t_end is its thermal draw.
+  constexpr std::size_t m = 20000;
+  for (const double temperature : {1.0, 2.5}) {
+    const std::uint64_t input_seed = 5, wall_seed = temperature == 1.0 ? 21 : 22;
+    INFO("T " << temperature << " input seed " << input_seed << " wall seed " << wall_seed);
+    std::mt19937_64 gen(input_seed);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    Particles p;
+    p.resize(m);
+    for (std::size_t i = 0; i < m; ++i) {
+      p.x[i] = 1.5 * i + 0.5;
+      p.y[i] = 0.5 + 0.01 * u01(gen);
+      p.vx[i] = 0;
+      p.vy[i] = -(0.5 + u01(gen));  // arrives before t = 0.02
+    }
+    EdSettings s;
+    s.box = {1.5 * m, 4, false};
+    s.wall_temperature = temperature;
+    s.seed = wall_seed;
+    EdEngine e(s, p);
+    e.advance_to(0.03);
+    const Particles& out = e.particles();
+    CHECK(e.ledger().bottom_wall_hits == m);
+    CHECK(e.ledger().top_wall_hits == 0);
+    CHECK(e.ledger().pairs.contacts_begun == 0);
+    const ThermalRule rule{temperature, {wall_seed}};
+    std::size_t not_the_draw = 0;
+    double injected = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+      // The first hit of disk i draws with counter 0: (seed, id, hit number).
+      if (out.vy[i] != rule.outgoing_speed(-p.vy[i], out.id[i], 0)) ++not_the_draw;
+      injected += 0.5 * (out.vy[i] * out.vy[i] - p.vy[i] * p.vy[i]);
+    }
+    CHECK(not_the_draw == 0);
+    CHECK(out.vx == p.vx);
+    CHECK(std::abs(e.ledger().bottom_wall_injected - injected) < 1e-9 * std::abs(injected));
+    const double d = ks_distance_rayleigh(out.vy, temperature), crit = ks_critical_1pct(m);
+    const double d_wrong = ks_distance_rayleigh(out.vy, 1.1 * temperature);
+    std::printf("ED thermal wall T = %.1f, M = %zu: KS D = %.5f (1%% critical %.5f); against 1.1 T: %.5f\n",
+                temperature, m, d, crit, d_wrong);
+    CHECK(d < crit);
+    CHECK(d_wrong > crit);  // the check has power
+  }
+}
+
+// ---------------------------------------------------------------- bad input
+
+TEST_CASE("bad settings and states are rejected with std::invalid_argument") {
+  EdScene scene;
+  scene.n = 50;
+  auto rejects = [&](EdSettings s, Particles p) { CHECK_THROWS_AS(EdEngine(s, std::move(p)), std::invalid_argument); };
+  for (const double alpha : {0.0, -0.5, 1.0000001, std::nan("")}) {
+    INFO("alpha " << alpha);
+    EdSettings s = scene.settings();
+    s.restitution = alpha;
+    rejects(s, scene.initial());
+  }
+  EdSettings s = scene.settings();
+  s.tc_time = -1;
+  rejects(s, scene.initial());
+  s = scene.settings();
+  s.wall_temperature = 0;
+  rejects(s, scene.initial());
+  s = scene.settings();
+  s.box.lx = 2.9;  // fewer than 3 cells across a periodic side
+  rejects(s, two_disks(0.5, 1, 0, 0, 2, 1, 0, 0));
+  s = scene.settings();
+  s.box.periodic_y = true;
+  s.box.ly = 2.5;
+  rejects(s, two_disks(0.5, 1, 0, 0, 2, 1, 0, 0));
+  s = scene.settings();
+  rejects(s, two_disks(5, 5, 0, 0, 5.5, 5, 0, 0));  // overlapping
+  rejects(s, two_disks(5, 0.3, 0, 0, 9, 5, 0, 0));  // through the floor
+  Particles bad = two_disks(5, 5, 0, 0, 9, 5, 0, 0);
+  bad.vy.pop_back();
+  rejects(s, bad);
+  try {
+    EdEngine(s, two_disks(5, 5, 0, 0, 5.5, 5, 0, 0));
+  } catch (const std::invalid_argument& error) {
+    std::printf("rejected: %s\n", error.what());
+  }
+  EdEngine e(s, scene.initial());
+  e.advance_to(1);
+  CHECK_THROWS_AS(e.advance_to(0.5), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------- speed (information)
+
+TEST_CASE("speed at the paper's geometry (information, not a check)") {
+  // Fig. 2-3 geometry scaled to N = 15360: lx = 1024, ly = 100, n0 = 0.15, alpha = 0.96.
+  EdScene scene;
+  scene.n = 15360;
+  scene.lx = 1024;
+  scene.ly = 100;
+  scene.restitution = 0.96;
+  INFO("seed " << scene.seed);
+  EdEngine e = scene.engine();
+  e.advance_to(5);  // leave the lattice start
+  const std::uint64_t c0 = e.ledger().pairs.contacts_begun, n0 = e.events();
+  const auto start = std::chrono::steady_clock::now();
+  e.advance_to(45);
+  const double wall = seconds_since(start);
+  const double collisions = double(e.ledger().pairs.contacts_begun - c0), events = double(e.events() - n0);
+  const EdEventCounts& k = e.event_counts();
+  std::printf("ED speed, N = 15360 (1024 x 100, n0 = 0.15, alpha = 0.96), t = 5..45, one core: "
+              "%.3g collisions/s, %.3g events/s (%.2f events per collision; %.0f%% cell exits, "
+              "%.2f stale pops per event), %.0f bytes per disk, queue %.1f entries per disk, "
+              "TC made %.1e of collisions elastic\n",
+              collisions / wall, events / wall, events / collisions, 100.0 * k.cell_exits / k.events,
+              double(k.stale_events) / k.events, double(e.memory_bytes()) / scene.n,
+              double(e.queue_size()) / scene.n, double(k.made_elastic) / e.ledger().pairs.contacts_begun);
+  CHECK(collisions > 0);
+}

@@ -1,0 +1,91 @@
+// Validation: homogeneous cooling of inelastic disks follows Haff's law,
+//   T(t) = T0 / (1 + t / tau)^2,   1 / tau = (1 - alpha^2) n g2 sqrt(pi T0) / 2,
+// with the Enskog collision frequency of hard disks, omega = 2 n g2 sqrt(pi T) (each
+// collision counted for both partners), and Henderson's contact value
+// g2 = (1 - 7 phi / 16) / (1 - phi)^2 (Mol. Phys. 30, 971 (1975)). Derivation: a collision
+// loses (1 - alpha^2) (g.n)^2 / 4, whose collision-weighted mean is (1 - alpha^2) T for a
+// Maxwellian, so dT/dt = -(1 - alpha^2) omega T / 2 (Haff, J. Fluid Mech. 134, 401 (1983);
+// Brilliantov & Poschel, Kinetic Theory of Granular Gases, ch. 6).
+//
+// Both engines start from the same elastic equilibrium (so the pair structure is that of
+// the gas, not of the lattice start) and are followed to t = tau, where T = T0 / 4, well
+// before the clustering instability of this box. Agreement within 3% is asked of each
+// engine, and between them within their combined statistical error.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "shaker/ed/ed_engine.hpp"
+#include "support/small_scenes.hpp"
+
+using namespace shaker;
+using namespace shaker::testing;
+
+namespace {
+
+constexpr double alpha = 0.9;
+
+double henderson_g2(double phi) { return (1 - 7 * phi / 16) / ((1 - phi) * (1 - phi)); }
+
+template <class Engine>
+double temperature(const Engine& e) {
+  std::vector<double> vx, vy;
+  e.synchronized_velocities(vx, vy);
+  double mx = 0, my = 0, k = 0;
+  for (std::size_t i = 0; i < vx.size(); ++i) mx += vx[i] / vx.size(), my += vy[i] / vx.size();
+  for (std::size_t i = 0; i < vx.size(); ++i) k += 0.5 * ((vx[i] - mx) * (vx[i] - mx) + (vy[i] - my) * (vy[i] - my));
+  return k / vx.size();
+}
+
+// The state after an elastic run of t_equilibrate, as a new initial state (x wrapped).
+Particles equilibrated(const SmallScene& scene, double t_equilibrate) {
+  const Box box{scene.lx, scene.ly, true};
+  EdSettings s{box, 1.0};
+  EdEngine e(s, scene.initial(true));
+  e.advance_to(t_equilibrate);
+  return e.particles();
+}
+
+}  // namespace
+
+TEST_CASE("homogeneous cooling: both engines follow Haff's law with the Enskog frequency") {
+  const std::vector<double> times{2, 5, 10, 20, 40};
+  const int seeds = 4;
+  SmallScene scene;
+  scene.n = 8000;
+  scene.lx = scene.ly = 250;  // area fraction 0.1
+  scene.restitution = alpha;
+  const double n = scene.n / (scene.lx * scene.ly), phi = M_PI / 4 * n;
+  const double g2 = henderson_g2(phi);
+
+  std::vector<double> ed_mean(times.size()), dem_mean(times.size()), ed_var(times.size()), dem_var(times.size());
+  for (int seed = 1; seed <= seeds; ++seed) {
+    scene.seed = seed;
+    INFO("seed " << seed);
+    const Particles start = equilibrated(scene, 20);
+    EdEngine ed(EdSettings{Box{scene.lx, scene.ly, true}, alpha}, start);
+    PeriodicBox dem(scene.settings(true), start);
+    const double t0 = temperature(ed);
+    const double inv_tau = (1 - alpha * alpha) * n * g2 * std::sqrt(M_PI * t0) / 2;
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      ed.advance_to(times[k]);
+      dem.advance_to(times[k]);
+      const double haff = t0 / std::pow(1 + times[k] * inv_tau, 2);
+      const double re = temperature(ed) / haff, rd = temperature(dem) / haff;
+      ed_mean[k] += re / seeds, dem_mean[k] += rd / seeds;
+      ed_var[k] += re * re / seeds, dem_var[k] += rd * rd / seeds;
+    }
+    if (seed == 1) std::printf("phi = %.3f, g2 = %.4f, T0 = %.4f, tau = %.2f\n", phi, g2, t0, 1 / inv_tau);
+  }
+  std::printf("%6s %10s %10s %10s %10s\n", "t", "ED/Haff", "err", "DEM/Haff", "err");
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const double ed_err = std::sqrt(std::max(0.0, ed_var[k] - ed_mean[k] * ed_mean[k]) / (seeds - 1));
+    const double dem_err = std::sqrt(std::max(0.0, dem_var[k] - dem_mean[k] * dem_mean[k]) / (seeds - 1));
+    std::printf("%6g %10.4f %10.4f %10.4f %10.4f\n", times[k], ed_mean[k], ed_err, dem_mean[k], dem_err);
+    CHECK(std::abs(ed_mean[k] - 1) < 0.03);
+    CHECK(std::abs(dem_mean[k] - 1) < 0.03);
+    CHECK(std::abs(ed_mean[k] - dem_mean[k]) < 3 * std::hypot(ed_err, dem_err) + 0.005);
+  }
+}
