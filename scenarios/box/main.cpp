@@ -1,5 +1,7 @@
 // shaker-box: the paper's vibrated box. Thermal bottom wall, elastic top wall, periodic
-// in x; optional gravity (the tilted-table generalisation). A tall narrow box measures
+// in x; optional gravity (the tilted-table generalisation). --engine dem (soft disks,
+// default) or ed (the event-driven hard-disk reference), with the same observers and
+// output. A tall narrow box measures
 // the equation of state p_xx(n0); a wide one shows the phase separation in rho(x, t).
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -14,6 +16,7 @@
 #include "common/run_scene.hpp"
 #include "common/scene_options.hpp"
 #include "common/scene_record.hpp"
+#include "shaker/ed/ed_engine.hpp"
 #include "shaker/init/initial_state.hpp"
 #include "shaker/io/checkpoint.hpp"
 #include "shaker/observe/collisions.hpp"
@@ -35,10 +38,40 @@ struct BoxExtras {
   double snapshot_every = 0;
 };
 
+using Observers = std::tuple<TemperatureObserver, PressureObserver, CollisionObserver, EnergyBalanceObserver,
+                             ProfileObserver, DensityFieldObserver, SnapshotObserver>;
+
+Observers make_observers(const SceneOptions& o, const BoxExtras& extras) {
+  return {TemperatureObserver{},         PressureObserver{},
+          CollisionObserver{},           EnergyBalanceObserver{},
+          ProfileObserver{o.profile_bin}, DensityFieldObserver{o.rho_bin},
+          SnapshotObserver{extras.snapshot_every}};
+}
+
+// Runs `engine` to t_end with the box's observers, then reports.
+template <class Engine>
+int run_to_end(const SceneOptions& o, const std::string& config, Engine& engine, Observers& observers,
+               RunOutput& out) {
+  install_stop_handlers();
+  RunResult r = run_scene(o, config, engine, observers, out, o.resume);
+  if (!r.completed) {
+    if constexpr (is_checkpointable<Engine>)
+      std::fprintf(stderr, "shaker-box: stopped at t = %g; continue with: shaker-box --out %s --resume\n",
+                   engine.time(), o.out.c_str());
+    else
+      std::fprintf(stderr, "shaker-box: stopped at t = %g; partial output in %s (event-driven runs cannot be resumed)\n",
+                   engine.time(), out.partial_path().c_str());
+    return 130;
+  }
+  out.finish();
+  std::filesystem::remove(checkpoint_path_for(o.out));
+  r.summary.print(stdout);
+  std::printf("output: %s\n", o.out.c_str());
+  return 0;
+}
+
 template <class BottomRule, class BodyForce>
-int run(const SceneOptions& o, const BoxExtras& extras, const std::string& config) {
-  using Observers = std::tuple<TemperatureObserver, PressureObserver, CollisionObserver, EnergyBalanceObserver,
-                               ProfileObserver, DensityFieldObserver, SnapshotObserver>;
+int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& config) {
   static constexpr PairNeeds needs = PairNeedsOf<Observers>::value;
   using Bottom = Wall<BottomRule>;
   using Top = Wall<SpecularRule>;
@@ -52,10 +85,7 @@ int run(const SceneOptions& o, const BoxExtras& extras, const std::string& confi
   const Top top{{o.ly, -1.0}, {}};
   BodyForce body_force{};
   if constexpr (has_body_force<BodyForce>) body_force = {extras.gravity[0], extras.gravity[1]};
-  Observers observers{TemperatureObserver{},         PressureObserver{},
-                      CollisionObserver{},           EnergyBalanceObserver{},
-                      ProfileObserver{o.profile_bin}, DensityFieldObserver{o.rho_bin},
-                      SnapshotObserver{extras.snapshot_every}};
+  Observers observers = make_observers(o, extras);
 
   std::unique_ptr<RunOutput> out;
   std::unique_ptr<Engine> engine;
@@ -70,19 +100,21 @@ int run(const SceneOptions& o, const BoxExtras& extras, const std::string& confi
     engine = std::make_unique<Engine>(
         settings, initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()), bottom, top, body_force);
   }
-  record_scene(*out, o, settings, contact, config);
-  install_stop_handlers();
-  RunResult r = run_scene(o, config, *engine, observers, *out, o.resume);
-  if (!r.completed) {
-    std::fprintf(stderr, "shaker-box: stopped at t = %g; continue with: shaker-box --out %s --resume\n",
-                 engine->time(), o.out.c_str());
-    return 130;
-  }
-  out->finish();
-  std::filesystem::remove(checkpoint_path_for(o.out));
-  r.summary.print(stdout);
-  std::printf("output: %s\n", o.out.c_str());
-  return 0;
+  record_scene(*out, o, config);
+  record_contact_law(*out, settings, contact);
+  return run_to_end(o, config, *engine, observers, *out);
+}
+
+int run_ed(const SceneOptions& o, const BoxExtras& extras, const std::string& config) {
+  if (!extras.gravity.empty()) throw std::invalid_argument("--gravity needs --engine dem");
+  if (o.resume) throw std::invalid_argument("--resume: event-driven runs have no checkpoints");
+  const EdSettings settings{o.box(), o.contact().restitution, o.tc_model_time, o.wall_temperature,
+                            o.bottom_wall == "thermal", o.seed};
+  Observers observers = make_observers(o, extras);
+  RunOutput out(o.out, o.overwrite);
+  EdEngine engine(settings, initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()));
+  record_scene(out, o, config);
+  return run_to_end(o, config, engine, observers, out);
 }
 
 }  // namespace
@@ -107,11 +139,13 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--resume: no partial output " + o.out + ".partial");
     const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    if (o.engine == "ed") return run_ed(o, extras, config);
     const bool thermal = o.bottom_wall == "thermal";
     if (extras.gravity.empty())
-      return thermal ? run<ThermalRule, NoBodyForce>(o, extras, config) : run<SpecularRule, NoBodyForce>(o, extras, config);
-    return thermal ? run<ThermalRule, UniformGravity>(o, extras, config)
-                   : run<SpecularRule, UniformGravity>(o, extras, config);
+      return thermal ? run_dem<ThermalRule, NoBodyForce>(o, extras, config)
+                     : run_dem<SpecularRule, NoBodyForce>(o, extras, config);
+    return thermal ? run_dem<ThermalRule, UniformGravity>(o, extras, config)
+                   : run_dem<SpecularRule, UniformGravity>(o, extras, config);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "shaker-box: error: %s\n", e.what());
     return 1;

@@ -5,13 +5,13 @@
 
 namespace shaker {
 
-Progress::Progress(double t_end, std::size_t particles, bool quiet)
-    : t_end_(t_end), n_(particles), quiet_(quiet), terminal_(isatty(STDERR_FILENO)), start_(Clock::now()),
+Progress::Progress(double t_end, const char* work_name, bool quiet)
+    : t_end_(t_end), work_name_(work_name), quiet_(quiet), terminal_(isatty(STDERR_FILENO)), start_(Clock::now()),
       last_(start_) {}
 
 double Progress::elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
-void Progress::update(double t, std::uint64_t steps, std::uint64_t collisions) {
+void Progress::update(double t, double work, std::uint64_t collisions) {
   if (quiet_) return;
   const auto now = Clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();
@@ -20,8 +20,8 @@ void Progress::update(double t, std::uint64_t steps, std::uint64_t collisions) {
   const double wall = elapsed();
   const double fraction = t / t_end_;
   const double eta = fraction > 0 ? wall * (1 - fraction) / fraction : 0;
-  std::fprintf(stderr, "%st = %.6g / %.6g (%.1f%%)  ETA %.0f s  %.3g particle-steps/s  %.3g collisions/s%s",
-               terminal_ ? "\r" : "", t, t_end_, 100 * fraction, eta, steps * double(n_) / wall, collisions / wall,
+  std::fprintf(stderr, "%st = %.6g / %.6g (%.1f%%)  ETA %.0f s  %.3g %s/s  %.3g collisions/s%s",
+               terminal_ ? "\r" : "", t, t_end_, 100 * fraction, eta, work / wall, work_name_, collisions / wall,
                terminal_ ? "   " : "\n");
   std::fflush(stderr);
 }

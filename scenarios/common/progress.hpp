@@ -8,15 +8,16 @@ namespace shaker {
 
 class Progress {
  public:
-  Progress(double t_end, std::size_t particles, bool quiet);
-  void update(double t, std::uint64_t steps, std::uint64_t collisions);
+  // `work_name`: what update()'s work counts, shown as a rate (e.g. "particle-steps").
+  Progress(double t_end, const char* work_name, bool quiet);
+  void update(double t, double work, std::uint64_t collisions);
   void done();
   double elapsed() const;
 
  private:
   using Clock = std::chrono::steady_clock;
   double t_end_;
-  std::size_t n_;
+  const char* work_name_;
   bool quiet_, terminal_;
   Clock::time_point start_, last_;
 };

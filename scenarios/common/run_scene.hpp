@@ -47,6 +47,22 @@ struct RunResult {
   Summary summary;
 };
 
+// The time-stepped engine counts steps and keeps phase timers and a checkpointable
+// state; the event-driven one counts events.
+template <class Engine>
+constexpr bool is_time_stepped = requires(const Engine& e) { e.phase_times(); };
+template <class Engine>
+constexpr bool is_checkpointable = requires(const Engine& e) { e.state(); };
+
+// Work done so far: particle-steps (time-stepped) or events (event-driven).
+template <class Engine>
+double work_done(const Engine& e) {
+  if constexpr (is_time_stepped<Engine>)
+    return double(e.steps()) * e.particles().size();
+  else
+    return double(e.events());
+}
+
 template <class Engine, class... Obs>
 void save_checkpoint(const std::string& config, const Engine& engine, const std::tuple<Obs...>& observers,
                      RunOutput& out) {
@@ -105,8 +121,8 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
     }, observers);
   };
 
-  Progress progress(o.t_end, engine.particles().size(), o.quiet);
-  const auto start_steps = engine.steps();
+  Progress progress(o.t_end, is_time_stepped<Engine> ? "particle-steps" : "events", o.quiet);
+  const double start_work = work_done(engine);
   const auto start_collisions = engine.ledger().pairs.contacts_begun;
   if (!resumed) sample(true, true);
   double last_checkpoint = 0;
@@ -120,10 +136,13 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
     if (field) ++next_field;
     sample(thermo, field);
     out.flush_if_due();
-    progress.update(engine.time(), engine.steps() - start_steps, engine.ledger().pairs.contacts_begun - start_collisions);
-    if (o.checkpoint_every > 0 && progress.elapsed() - last_checkpoint >= o.checkpoint_every) {
-      save_checkpoint(config, engine, observers, out);
-      last_checkpoint = progress.elapsed();
+    progress.update(engine.time(), work_done(engine) - start_work,
+                    engine.ledger().pairs.contacts_begun - start_collisions);
+    if constexpr (is_checkpointable<Engine>) {
+      if (o.checkpoint_every > 0 && progress.elapsed() - last_checkpoint >= o.checkpoint_every) {
+        save_checkpoint(config, engine, observers, out);
+        last_checkpoint = progress.elapsed();
+      }
     }
   }
   progress.done();
@@ -131,14 +150,15 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
   RunResult result;
   result.completed = finished();
   if (!result.completed) {
-    save_checkpoint(config, engine, observers, out);
+    if constexpr (is_checkpointable<Engine>) save_checkpoint(config, engine, observers, out);
+    out.flush();
     return result;
   }
   const double wall = progress.elapsed();
   const auto& l = engine.ledger();
   Summary& s = result.summary;
   s.add("simulated time", engine.time());
-  s.add("steps", static_cast<double>(l.steps));
+  if constexpr (is_time_stepped<Engine>) s.add("steps", static_cast<double>(l.steps));
   const SampleView v = view();
   std::apply([&](auto&... obs) { (obs.summarize(v, s), ...); }, observers);
   std::apply([&](auto&... obs) {
@@ -147,17 +167,24 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
     };
     (write(obs), ...);
   }, observers);
-  const double particle_steps = double(engine.steps() - start_steps) * engine.particles().size();
-  s.add("neighbor builds", static_cast<double>(l.neighbor_builds));
+  const double work = work_done(engine) - start_work;
   s.add("wall seconds", wall);
-  s.add("particle-steps/s", particle_steps / wall);
   s.add("collisions/s", (l.pairs.contacts_begun - start_collisions) / wall);
   s.add("wall seconds per time unit", wall / (engine.time() > 0 ? engine.time() : 1));
-  const PhaseTimes& t = engine.phase_times();
-  s.add("seconds integrate", t.integrate);
-  s.add("seconds walls", t.walls);
-  s.add("seconds neighbors", t.neighbors);
-  s.add("seconds forces", t.forces);
+  if constexpr (is_time_stepped<Engine>) {
+    s.add("neighbor builds", static_cast<double>(l.neighbor_builds));
+    s.add("particle-steps/s", work / wall);
+    const PhaseTimes& t = engine.phase_times();
+    s.add("seconds integrate", t.integrate);
+    s.add("seconds walls", t.walls);
+    s.add("seconds neighbors", t.neighbors);
+    s.add("seconds forces", t.forces);
+  } else {
+    s.add("events", static_cast<double>(engine.events()));
+    s.add("events/s", work / wall);
+    s.add("collisions made elastic", static_cast<double>(engine.collisions_made_elastic()));
+    s.add("memory bytes per particle", double(engine.memory_bytes()) / engine.particles().size());
+  }
   s.add("state digest", hex_digest(state_digest(engine.particles(), engine.settings().box, l.steps)));
   h5::Handle g = out.group("/summary");
   s.write(g.get());

@@ -43,6 +43,12 @@ void add_scene_options(CLI::App& app, SceneOptions& o) {
   n->excludes(n0);
   app.add_option("--lx", o.lx, "box width, periodic [sigma]")->capture_default_str();
   app.add_option("--ly", o.ly, "box height, between the walls [sigma]")->capture_default_str();
+  app.add_option("--engine", o.engine, "dem: soft disks (time-stepped, parallel); ed: hard disks (event-driven, serial)")
+      ->check(CLI::IsMember({"dem", "ed"}))
+      ->capture_default_str();
+  app.add_option("--tc-model-time", o.tc_model_time,
+                 "ed: a collision within this time of a disk's previous one is elastic (TC model, Luding & McNamara 1998)")
+      ->capture_default_str();
   app.add_option("--q", o.q, "dissipation: restitution alpha = 1 - 2 q, q in [0, 0.5)")->capture_default_str();
   app.add_option("--tc", o.tc, "contact time t_c [sigma sqrt(m / T_wall)]")->capture_default_str();
   app.add_option("--steps-per-contact", o.steps_per_contact, "time steps per contact time: dt = t_c / this")
@@ -106,7 +112,8 @@ void validate(const SceneOptions& o) {
   require(o.checkpoint_every >= 0, "--checkpoint-every " + str(o.checkpoint_every) + " is negative");
   require(o.sample_every >= o.tc / o.steps_per_contact,
           "--sample-every " + str(o.sample_every) + " is shorter than the time step");
-  calibrated_law(o.contact());  // refuses an unstable time step
+  require(o.tc_model_time >= 0, "--tc-model-time " + str(o.tc_model_time) + " is negative");
+  if (o.engine == "dem") calibrated_law(o.contact());  // refuses an unstable time step
 }
 
 namespace {

@@ -20,6 +20,9 @@ struct SceneOptions {
   std::optional<std::size_t> n;
   std::optional<double> n0;
   double lx = 200, ly = 100;
+  // Engine: the soft-disk DEM or the event-driven hard-disk reference.
+  std::string engine = "dem";
+  double tc_model_time = 1e-5;  // event-driven: TC model time
   // Contact law.
   double q = 0.02;
   double tc = 0.01;

@@ -6,14 +6,13 @@
 
 namespace shaker {
 
-void record_scene(RunOutput& out, const SceneOptions& o, const EngineSettings& settings, const ContactSpec& contact,
-                  const std::string& config_text) {
+void record_scene(RunOutput& out, const SceneOptions& o, const std::string& config_text) {
   h5::Handle root = out.group("/");
   h5::set_attribute(root.get(), "program", std::string("shaker"));
   h5::set_attribute(root.get(), "version", std::string(build_version()));
   h5::set_attribute(root.get(), "git_commit", std::string(build_commit()));
   h5::set_attribute(root.get(), "compiler", std::string(build_compiler()));
-  h5::set_attribute(root.get(), "engine", std::string("dem"));
+  h5::set_attribute(root.get(), "engine", o.engine);
   // The exact flags as a config file: `--config` with this text reproduces the run.
   h5::set_attribute(root.get(), "config", config_text);
 
@@ -23,10 +22,11 @@ void record_scene(RunOutput& out, const SceneOptions& o, const EngineSettings& s
   h5::set_attribute(p.get(), "lx", o.lx);
   h5::set_attribute(p.get(), "ly", o.ly);
   h5::set_attribute(p.get(), "q", o.q);
-  h5::set_attribute(p.get(), "restitution", contact.restitution);
+  h5::set_attribute(p.get(), "restitution", o.contact().restitution);
   h5::set_attribute(p.get(), "tc", o.tc);
   h5::set_attribute(p.get(), "steps_per_contact", o.steps_per_contact);
-  h5::set_attribute(p.get(), "dt", settings.dt);
+  h5::set_attribute(p.get(), "dt", o.contact().time_step());
+  h5::set_attribute(p.get(), "tc_model_time", o.tc_model_time);
   h5::set_attribute(p.get(), "wall_temperature", o.wall_temperature);
   h5::set_attribute(p.get(), "bottom_wall", o.bottom_wall);
   h5::set_attribute(p.get(), "t_end", o.t_end);
@@ -39,6 +39,10 @@ void record_scene(RunOutput& out, const SceneOptions& o, const EngineSettings& s
   h5::set_attribute(p.get(), "threads",
                     static_cast<std::int64_t>(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
 
+  out.flush();
+}
+
+void record_contact_law(RunOutput& out, const EngineSettings& settings, const ContactSpec& contact) {
   const PhaseStatistics e = discrete_restitution_over_phases(settings.law, settings.dt);
   h5::Handle c = out.group("/contact");
   h5::set_attribute(c.get(), "stiffness", settings.law.stiffness);

@@ -9,7 +9,9 @@
 
 namespace shaker {
 
-void record_scene(RunOutput& out, const SceneOptions& o, const EngineSettings& settings, const ContactSpec& contact,
-                  const std::string& config_text);
+// What every engine's run records.
+void record_scene(RunOutput& out, const SceneOptions& o, const std::string& config_text);
+// The soft-disk contact law: coefficients and the restitution of the scheme as integrated.
+void record_contact_law(RunOutput& out, const EngineSettings& settings, const ContactSpec& contact);
 
 }  // namespace shaker
