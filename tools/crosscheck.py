@@ -1,0 +1,131 @@
+#!/usr/bin/python3
+"""Cross-validation of the soft-disk DEM against the event-driven hard-disk reference.
+
+Runs shaker-box with --engine ed and --engine dem at several contact times t_c, with
+independent seeds, in the paper's tall narrow box (physics.md: Lx << Ly, too narrow for the
+instability), and compares p_xx, the mean temperature, the collision rate per particle and
+the profiles n(y), Tx(y), Ty(y). Error bars are standard errors over seeds (each seed's
+window is several thousand time units, longer than the temperature's slow wander). Prints
+a table per q, writes all of it to an HDF5 file, and exits non-zero if at the smallest t_c
+the DEM differs from ED by more than 3 combined standard errors (plus `--allowance`).
+
+Usage: /usr/bin/python3 tools/crosscheck.py BUILD_BIN_DIR OUT.h5 [--quick]
+"""
+import argparse
+import concurrent.futures
+import os
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+SCALARS = ["pxx", "mean temperature", "collision rate per particle"]
+PROFILES = ["density", "temperature_x", "temperature_y"]
+
+
+def run(box, out, engine, q, tc, seed, args):
+    cmd = [box, "--engine", engine, "--lx", str(args.lx), "--ly", "100", "--n0", "0.15", "--q", str(q),
+           "--tc", str(tc), "--t-end", str(args.t_end), "--t-equil", str(args.t_equil), "--seed", str(seed),
+           "--threads", "1", "--quiet", "--rho-every", str(args.t_end), "--profile-bin", "2", "--out", out]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    with h5py.File(out, "r") as f:
+        s = f["/summary"].attrs
+        values = {k: float(s[k]) for k in SCALARS}
+        values["wall seconds per time unit"] = float(s["wall seconds per time unit"])
+        for name in PROFILES:
+            values[name] = f["/profiles/" + name][:]
+        values["y"] = f["/profiles/y"][:]
+    return values
+
+
+def mean_and_error(samples, key):
+    a = np.array([s[key] for s in samples])
+    return a.mean(axis=0), a.std(axis=0, ddof=1) / np.sqrt(len(a))
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("bin")
+    p.add_argument("out")
+    p.add_argument("--quick", action="store_true", help="fewer seeds and shorter runs (a smoke test)")
+    p.add_argument("--allowance", type=float, default=0.005, help="relative allowance added to 3 sigma")
+    args = p.parse_args()
+    args.lx = 20
+    args.t_end, args.t_equil = (2500, 500) if args.quick else (6000, 1000)
+    seeds_ed, seeds_dem = (4, 3) if args.quick else (8, 4)
+    tcs = [0.02, 0.01] if args.quick else [0.02, 0.01, 0.005]
+    qs = [0.02] if args.quick else [0.02, 0.005]
+    box = os.path.join(args.bin, "shaker-box")
+
+    failures = []
+    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp, h5py.File(args.out + ".partial", "w") as h5, \
+            concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count()) as pool:
+        h5.attrs["lx"], h5.attrs["ly"], h5.attrs["n0"] = args.lx, 100, 0.15
+        h5.attrs["t_end"], h5.attrs["t_equil"] = args.t_end, args.t_equil
+        jobs = {}
+        for q in qs:
+            for seed in range(1, seeds_ed + 1):
+                jobs[(q, "ed", 0, seed)] = pool.submit(run, box, f"{tmp}/ed-{q}-{seed}.h5", "ed", q, 0.01, seed, args)
+            for tc in tcs:
+                for seed in range(1, seeds_dem + 1):
+                    jobs[(q, "dem", tc, seed)] = pool.submit(run, box, f"{tmp}/dem-{q}-{tc}-{seed}.h5", "dem", q, tc,
+                                                             seed, args)
+        results = {k: v.result() for k, v in jobs.items()}
+
+        for q in qs:
+            ed = [results[(q, "ed", 0, s)] for s in range(1, seeds_ed + 1)]
+            g = h5.create_group(f"q={q}")
+            print(f"\nq = {q}: ED {seeds_ed} seeds, DEM {seeds_dem} seeds per t_c, window {args.t_end - args.t_equil}")
+            print(f"{'quantity':28s} {'t_c':>7s} {'ED':>10s} {'DEM':>10s} {'diff %':>8s} {'err %':>7s} "
+                  f"{'cost DEM/ED':>11s}")
+            ed_cost = np.mean([r["wall seconds per time unit"] for r in ed])
+            for key in SCALARS:
+                e_mean, e_err = mean_and_error(ed, key)
+                diffs = []
+                for tc in tcs:
+                    dem = [results[(q, "dem", tc, s)] for s in range(1, seeds_dem + 1)]
+                    d_mean, d_err = mean_and_error(dem, key)
+                    diff, err = (d_mean - e_mean) / e_mean, np.hypot(d_err, e_err) / e_mean
+                    cost = np.mean([r["wall seconds per time unit"] for r in dem]) / ed_cost
+                    diffs.append(abs(diff))
+                    print(f"{key:28s} {tc:7.3f} {e_mean:10.5g} {d_mean:10.5g} {100 * diff:8.2f} {100 * err:7.2f} "
+                          f"{cost:11.1f}")
+                    row = g.create_group(f"{key}/tc={tc}")
+                    row.attrs.update({"ed": e_mean, "ed_error": e_err, "dem": d_mean, "dem_error": d_err,
+                                      "relative_difference": diff, "relative_error": err, "cost_ratio": cost})
+                    if tc == tcs[-1] and abs(diff) > 3 * err + args.allowance:
+                        failures.append(f"q={q} {key} at t_c={tc}: {100 * diff:.2f}% +- {100 * err:.2f}%")
+                # Order of convergence from the two smallest t_c, where both differences stand out.
+                if len(tcs) >= 2 and diffs[-1] > 0 and diffs[-2] > 0:
+                    order = np.log(diffs[-2] / diffs[-1]) / np.log(tcs[-2] / tcs[-1])
+                    g[key].attrs["order_estimate"] = order
+                    print(f"{'':28s} order of convergence (noisy where the difference is within error): {order:.2f}")
+            for name in PROFILES:
+                e_mean, e_err = mean_and_error(ed, name)
+                for tc in tcs:
+                    dem = [results[(q, "dem", tc, s)] for s in range(1, seeds_dem + 1)]
+                    d_mean, d_err = mean_and_error(dem, name)
+                    ok = np.isfinite(e_mean) & np.isfinite(d_mean) & (np.hypot(e_err, d_err) > 0)
+                    z = (d_mean - e_mean)[ok] / np.hypot(e_err, d_err)[ok]
+                    chi2 = float(np.mean(z ** 2))
+                    print(f"profile {name:20s} {tc:7.3f}   mean (diff / err)^2 over {ok.sum()} bins: {chi2:6.2f}")
+                    pg = g.create_group(f"profiles/{name}/tc={tc}")
+                    pg["y"], pg["ed"], pg["ed_error"] = ed[0]["y"], e_mean, e_err
+                    pg["dem"], pg["dem_error"] = d_mean, d_err
+                    pg.attrs["mean_squared_z"] = chi2
+                    if tc == tcs[-1] and chi2 > 4:
+                        failures.append(f"q={q} profile {name} at t_c={tc}: mean z^2 = {chi2:.2f}")
+        h5.attrs["failures"] = "; ".join(failures)
+    os.replace(args.out + ".partial", args.out)
+    print(f"\nwrote {args.out}")
+    for f in failures:
+        print("FAIL:", f)
+    print(f"{int(not failures)} passed, {int(bool(failures))} failed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
