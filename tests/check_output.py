@@ -17,6 +17,9 @@ def check(condition, what):
 with h5py.File(path, "r") as f:
     for attr in ["program", "version", "git_commit", "config", "engine"]:
         check(attr in f.attrs, f"root attribute {attr}")
+    engine = f.attrs["engine"]
+    engine = engine.decode() if isinstance(engine, bytes) else engine
+    print(f"engine: {engine}")
     p = f["/parameters"].attrs
     n, lx, ly = int(p["n"]), p["lx"], p["ly"]
     ts = f["/timeseries"]
@@ -45,15 +48,16 @@ with h5py.File(path, "r") as f:
         if ": " in line:
             k, v = line.rstrip("\n").split(": ", 1)
             printed[k] = v
-    for key in ["simulated time", "steps", "collisions", "collision rate per particle", "mean temperature", "pxx",
-                "injected power", "dissipated power", "wall seconds", "particle-steps/s", "collisions/s",
-                "state digest"]:
+    own = ["steps", "particle-steps/s"] if engine == "dem" else ["events", "events/s", "collisions made elastic"]
+    for key in ["simulated time", "collisions", "collision rate per particle", "mean temperature", "pxx",
+                "injected power", "dissipated power", "wall seconds", "collisions/s", "state digest"] + own:
         check(key in summary and key in printed, f"summary has '{key}' in file and on stdout")
     check(abs(float(printed["pxx"]) - summary["pxx"]) <= 1e-9 * abs(summary["pxx"]), "printed p_xx equals stored")
     check(printed["state digest"] == summary["state digest"].decode() if isinstance(summary["state digest"], bytes)
           else printed["state digest"] == summary["state digest"], "printed digest equals stored")
-    check(abs(f["/contact"].attrs["restitution_scheme_mean"] - p["restitution"]) < 1e-4,
-          "scheme restitution equals the requested one")
+    if engine == "dem":
+        check(abs(f["/contact"].attrs["restitution_scheme_mean"] - p["restitution"]) < 1e-4,
+              "scheme restitution equals the requested one")
 
 print(f"{len(failures) == 0 and 1 or 0} passed, {len(failures) and 1 or 0} failed")
 sys.exit(1 if failures else 0)

@@ -11,6 +11,11 @@ trap 'rm -rf "$dir"' EXIT
 h5dump -H "$dir/run.h5" >/dev/null
 /usr/bin/python3 "$here/check_output.py" "$dir/run.h5" "$dir/stdout"
 
+# The event-driven engine writes the same layout.
+"$box" --engine ed --n0 0.15 --lx 24 --ly 30 --t-end 20 --t-equil 5 --sample-every 0.5 --rho-every 2 --rho-bin 3 \
+  --snapshot-every 10 --seed 3 --quiet --out "$dir/ed.h5" >"$dir/ed.stdout"
+/usr/bin/python3 "$here/check_output.py" "$dir/ed.h5" "$dir/ed.stdout"
+
 # The stored config reproduces the run: same flags from the file, same state digest.
 /usr/bin/python3 -c "
 import sys, h5py
