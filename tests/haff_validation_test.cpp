@@ -19,6 +19,7 @@
 
 #include "shaker/ed/ed_engine.hpp"
 #include "support/small_scenes.hpp"
+#include "support/validation_table.hpp"
 
 using namespace shaker;
 using namespace shaker::testing;
@@ -79,13 +80,15 @@ TEST_CASE("homogeneous cooling: both engines follow Haff's law with the Enskog f
     }
     if (seed == 1) std::printf("phi = %.3f, g2 = %.4f, T0 = %.4f, tau = %.2f\n", phi, g2, t0, 1 / inv_tau);
   }
-  std::printf("%6s %10s %10s %10s %10s\n", "t", "ED/Haff", "err", "DEM/Haff", "err");
+  std::vector<ValidationRow> rows;
   for (std::size_t k = 0; k < times.size(); ++k) {
+    // Standard errors of the means over seeds: sqrt(population variance / (seeds - 1)).
     const double ed_err = std::sqrt(std::max(0.0, ed_var[k] - ed_mean[k] * ed_mean[k]) / (seeds - 1));
     const double dem_err = std::sqrt(std::max(0.0, dem_var[k] - dem_mean[k] * dem_mean[k]) / (seeds - 1));
-    std::printf("%6g %10.4f %10.4f %10.4f %10.4f\n", times[k], ed_mean[k], ed_err, dem_mean[k], dem_err);
+    rows.push_back({"T / T_Haff at t = " + std::to_string(int(times[k])), ed_mean[k], ed_err, dem_mean[k], dem_err, 1});
     CHECK(std::abs(ed_mean[k] - 1) < 0.03);
     CHECK(std::abs(dem_mean[k] - 1) < 0.03);
     CHECK(std::abs(ed_mean[k] - dem_mean[k]) < 3 * std::hypot(ed_err, dem_err) + 0.005);
   }
+  report_validation("haff_cooling", rows);
 }

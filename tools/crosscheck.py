@@ -55,7 +55,9 @@ def main():
     args.lx = 20
     args.t_end, args.t_equil = (2500, 500) if args.quick else (6000, 1000)
     seeds_ed, seeds_dem = (4, 3) if args.quick else (8, 4)
-    tcs = [0.02, 0.01] if args.quick else [0.02, 0.01, 0.005]
+    # Long contact times make the soft-disk error stand out of the statistical error, so
+    # that its order can be measured; short ones show the convergence.
+    tcs = [0.02, 0.01] if args.quick else [0.08, 0.04, 0.02, 0.01, 0.005]
     qs = [0.02] if args.quick else [0.02, 0.005]
     box = os.path.join(args.bin, "shaker-box")
 
@@ -84,13 +86,14 @@ def main():
             ed_cost = np.mean([r["wall seconds per time unit"] for r in ed])
             for key in SCALARS:
                 e_mean, e_err = mean_and_error(ed, key)
-                diffs = []
+                significant = []  # (t_c, |difference|) where it exceeds twice its error
                 for tc in tcs:
                     dem = [results[(q, "dem", tc, s)] for s in range(1, seeds_dem + 1)]
                     d_mean, d_err = mean_and_error(dem, key)
                     diff, err = (d_mean - e_mean) / e_mean, np.hypot(d_err, e_err) / e_mean
                     cost = np.mean([r["wall seconds per time unit"] for r in dem]) / ed_cost
-                    diffs.append(abs(diff))
+                    if abs(diff) > 2 * err:
+                        significant.append((tc, abs(diff)))
                     print(f"{key:28s} {tc:7.3f} {e_mean:10.5g} {d_mean:10.5g} {100 * diff:8.2f} {100 * err:7.2f} "
                           f"{cost:11.1f}")
                     row = g.create_group(f"{key}/tc={tc}")
@@ -98,11 +101,16 @@ def main():
                                       "relative_difference": diff, "relative_error": err, "cost_ratio": cost})
                     if tc == tcs[-1] and abs(diff) > 3 * err + args.allowance:
                         failures.append(f"q={q} {key} at t_c={tc}: {100 * diff:.2f}% +- {100 * err:.2f}%")
-                # Order of convergence from the two smallest t_c, where both differences stand out.
-                if len(tcs) >= 2 and diffs[-1] > 0 and diffs[-2] > 0:
-                    order = np.log(diffs[-2] / diffs[-1]) / np.log(tcs[-2] / tcs[-1])
+                # Order of convergence: slope of log |difference| against log t_c over the
+                # contact times where the difference stands out of the statistical error.
+                if len(significant) >= 2:
+                    t, d = np.log([a for a, _ in significant]), np.log([b for _, b in significant])
+                    order = float(np.polyfit(t, d, 1)[0])
                     g[key].attrs["order_estimate"] = order
-                    print(f"{'':28s} order of convergence (noisy where the difference is within error): {order:.2f}")
+                    print(f"{'':28s} order of convergence {order:.2f} (from t_c = "
+                          f"{', '.join(str(a) for a, _ in significant)})")
+                else:
+                    print(f"{'':28s} order of convergence: the difference stands out at fewer than 2 t_c")
             for name in PROFILES:
                 e_mean, e_err = mean_and_error(ed, name)
                 for tc in tcs:
