@@ -1,10 +1,11 @@
 #pragma once
 // The time-stepped soft-disk engine. One step:
-//   1. kick + drift over all N   v += dt f (+ g); x += dt v; largest displacement since the
-//                                last list build (the first kick is dt / 2)
+//   1. kick + drift over all N   v += dt f (+ g); x += dt v; has any disk moved more than
+//                                skin / 2 since the last list build (the first kick is dt / 2)
 //   2. walls                     only the disks listed near each wall at the last build
-//   3. neighbor list             rebuilt when the largest displacement exceeds skin / 2
-//   4. forces                    only the disks that have neighbors; pair tallies
+//   3. neighbor list             rebuilt when a disk has moved more than skin / 2
+//   4. forces                    a distance scan of the list entries of the disks that have
+//                                neighbors, then forces and pair tallies of touching entries
 // Velocities are stored at half steps (velocity Verlet in its kick-drift-kick form with the
 // two half kicks merged); synchronized_velocities() gives v(t).
 //
@@ -45,8 +46,8 @@ struct EngineSettings {
 
 struct Empty {};
 
-// A disk with neighbors costs several times a kick-drift: smaller blocks, and parallel
-// from fewer disks on.
+// A disk with neighbors costs more than a kick-drift (its list entries): smaller blocks,
+// and parallel from fewer disks on.
 inline constexpr std::size_t force_grain = 256;
 inline constexpr std::size_t force_serial_below = 2048;
 
