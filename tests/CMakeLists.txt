@@ -10,6 +10,7 @@ function(shaker_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT SHAKER_VALIDATION_DIR=${CMAKE_BINARY_DIR}/validation)
   if(T_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
   endif()
@@ -30,3 +31,15 @@ add_test(NAME output_layout_test
 add_test(NAME resume_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box>)
 shaker_test(haff_validation_test)
 set_tests_properties(haff_validation_test PROPERTIES LABELS validation)
+shaker_test(eos_validation_test)
+set_tests_properties(eos_validation_test PROPERTIES LABELS validation)
+# DEM against the event-driven reference in the paper's tall narrow box: a quick smoke
+# version in the default suite, the full one (several t_c, both q, error bars from seeds)
+# under the validation label.
+add_test(NAME crosscheck_quick_test
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/crosscheck.py ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_BINARY_DIR}/validation/crosscheck-quick.h5 --quick)
+add_test(NAME crosscheck_validation_test
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/crosscheck.py ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_BINARY_DIR}/validation/crosscheck.h5)
+set_tests_properties(crosscheck_validation_test PROPERTIES LABELS validation)
