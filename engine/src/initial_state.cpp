@@ -75,7 +75,7 @@ Particles initial_state(const InitialStateSpec& spec, const Box& box) {
   p.resize(spec.n);
   const double jitter = std::max(0.0, 0.5 * lat.room()) * (1 - 1e-9);
   const double sd = std::sqrt(spec.temperature);
-  double px = 0;
+  double px = 0, py = 0;
   for (std::uint32_t i = 0; i < spec.n; ++i) {
     const int row = sites[i] / lat.columns, col = sites[i] % lat.columns;
     const auto [u1, u2] = rng.uniform_pair(RandomStream::initial_positions, i, 1);
@@ -91,8 +91,13 @@ Particles initial_state(const InitialStateSpec& spec, const Box& box) {
     p.vx[i] = rho * std::cos(2 * M_PI * w2);
     p.vy[i] = rho * std::sin(2 * M_PI * w2);
     px += p.vx[i];
+    py += p.vy[i];
   }
+  // Zero total momentum along every periodic axis: P_x always, P_y when no wall takes
+  // it up (otherwise the whole gas drifts).
   for (auto& v : p.vx) v -= px / spec.n;
+  if (box.periodic_y)
+    for (auto& v : p.vy) v -= py / spec.n;
   return p;
 }
 

@@ -17,7 +17,7 @@ struct InitialStateSpec {
 // n disks on a random subset of the sites of the widest triangular lattice that holds
 // them in the box (walls at y = 0 and y = ly unless periodic), each displaced at random
 // within the room its site leaves, so that no two overlap. Velocities Maxwellian with
-// zero total momentum. Throws std::invalid_argument if the disks do not fit.
+// zero total momentum along the periodic axes. Throws std::invalid_argument if the disks do not fit.
 Particles initial_state(const InitialStateSpec& spec, const Box& box);
 
 // Largest area fraction initial_state accepts; denser states cannot be reached by
