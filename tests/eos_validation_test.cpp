@@ -66,6 +66,7 @@
 
 #include "shaker/ed/ed_engine.hpp"
 #include "support/small_scenes.hpp"
+#include "support/validation_table.hpp"
 
 using namespace shaker;
 using namespace shaker::testing;
@@ -302,6 +303,7 @@ TEST_CASE("elastic disks: hard-disk equation of state, equipartition and Maxwell
       seed_list(dem_seeds_coarse).c_str(), seed_list(dem_seeds_fine).c_str(), dem_blocks * 25);
   std::printf("%5s %-14s %9s %8s %9s %9s %9s %8s | %9s %8s %9s | %9s %9s %8s\n", "phi", "engine", "Z", "err",
               "expected", "Z/exp-1", "tol", "T", "Henderson", "Z/H-1", "Z/Luding-1", "DEM/ED-1", "BH shift", "err");
+  std::vector<ValidationRow> table;
   for (std::size_t f = 0; f < fractions.size(); ++f) {
     const double phi = fractions[f];
     const double zh = henderson_z(phi), zl = luding_z(phi);
@@ -333,6 +335,9 @@ TEST_CASE("elastic disks: hard-disk equation of state, equipartition and Maxwell
       CHECK(std::abs(vs_ed - shift) <= 3 * vs_ed_err + allowance);
       dem_dev.push_back(vs_ed);
       dem_dev_err.push_back(vs_ed_err);
+      char quantity[64];
+      std::snprintf(quantity, sizeof quantity, "Z at phi %.2f, t_c %g", phi, dem.contact_time);
+      table.push_back({quantity, ed.z.mean, ed.z.err, dem.z.mean, dem.z.err, zh});
     }
     std::printf(
         "%5.2f DEM / ED - 1: %+.4f (t_c = 0.01), %+.4f (t_c = 0.005), ratio %.2f (first order: 2), "
@@ -345,6 +350,7 @@ TEST_CASE("elastic disks: hard-disk equation of state, equipartition and Maxwell
     }
   }
 
+  report_validation("equation_of_state", table);
   std::printf("\nEquipartition (Tx - Ty) / T, expected 0\n%5s %-14s %10s %9s\n", "phi", "engine", "value", "err");
   for (std::size_t f = 0; f < fractions.size(); ++f)
     for (const EngineResult& r : results[f]) {

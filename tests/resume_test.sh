@@ -3,9 +3,15 @@
 # uninterrupted ends: same state digest, same time series, same window averages.
 set -euo pipefail
 box=$1
+engine=${2:-dem}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-args=(--lx 40 --t-end 600 --t-equil 50 --snapshot-every 100 --seed 5 --quiet)
+# Long enough (several seconds) to be stopped mid-way.
+if [[ $engine == dem ]]; then
+  args=(--engine dem --lx 40 --t-end 600 --t-equil 50 --snapshot-every 100 --seed 5 --quiet)
+else
+  args=(--engine ed --lx 3000 --t-end 300 --t-equil 50 --snapshot-every 100 --rho-every 20 --seed 5 --quiet)
+fi
 
 "$box" "${args[@]}" --out "$dir/straight.h5" >"$dir/straight.txt"
 
@@ -27,6 +33,7 @@ fi
 echo "ok: $(cat "$dir/refused.err")"
 
 "$box" --out "$dir/stopped.h5" --resume --quiet --threads 1 >"$dir/resumed.txt"
+echo "ok: resumed ($engine)"
 [[ ! -e $dir/stopped.h5.checkpoint && ! -e $dir/stopped.h5.partial ]] || { echo "FAIL: leftovers after resume"; exit 1; }
 
 /usr/bin/python3 - "$dir/straight.h5" "$dir/stopped.h5" <<'PY'
@@ -34,7 +41,8 @@ import sys
 import h5py
 import numpy as np
 a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
-timing = {"wall seconds", "particle-steps/s", "collisions/s", "wall seconds per time unit"}
+timing = {"wall seconds", "particle-steps/s", "collisions/s", "wall seconds per time unit", "events/s",
+          "memory bytes per particle"}
 bad = [k for k in a["summary"].attrs if not k.startswith("seconds") and k not in timing
        and a["summary"].attrs[k] != b["summary"].attrs[k]]
 def datasets(f):

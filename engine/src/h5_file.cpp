@@ -170,6 +170,12 @@ std::vector<std::uint32_t> read_uint32s(hid_t loc, const std::string& name) {
   return read_1d<std::uint32_t>(loc, name, H5T_NATIVE_UINT32);
 }
 
+void write_array(hid_t loc, const std::string& name, std::span<const std::uint64_t> v) {
+  write_1d(loc, name, v, H5T_STD_U64LE, H5T_NATIVE_UINT64);
+}
+std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name) {
+  return read_1d<std::uint64_t>(loc, name, H5T_NATIVE_UINT64);
+}
 std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name) {
   return read_1d<std::uint8_t>(loc, name, H5T_NATIVE_UINT8);
 }

@@ -55,12 +55,8 @@ int run_to_end(const SceneOptions& o, const std::string& config, Engine& engine,
   install_stop_handlers();
   RunResult r = run_scene(o, config, engine, observers, out, o.resume);
   if (!r.completed) {
-    if constexpr (is_checkpointable<Engine>)
-      std::fprintf(stderr, "shaker-box: stopped at t = %g; continue with: shaker-box --out %s --resume\n",
-                   engine.time(), o.out.c_str());
-    else
-      std::fprintf(stderr, "shaker-box: stopped at t = %g; partial output in %s (event-driven runs cannot be resumed)\n",
-                   engine.time(), out.partial_path().c_str());
+    std::fprintf(stderr, "shaker-box: stopped at t = %g; continue with: shaker-box --out %s --resume\n",
+                 engine.time(), o.out.c_str());
     return 130;
   }
   out.finish();
@@ -92,8 +88,9 @@ int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& c
   if (o.resume) {
     LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(o.out));
     out = RunOutput::resume(o.out);
-    out->truncate(saved.content.output_rows);
-    engine = std::make_unique<Engine>(settings, std::move(saved.content.engine), bottom, top, body_force);
+    out->truncate(saved.output_rows);
+    h5::Handle state = h5::group(saved.file.id(), "/engine");
+    engine = std::make_unique<Engine>(settings, read_dem_state(state.get()), bottom, top, body_force);
     load_observers(saved.file.id(), observers, *out);
   } else {
     out = std::make_unique<RunOutput>(o.out, o.overwrite);
@@ -107,14 +104,25 @@ int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& c
 
 int run_ed(const SceneOptions& o, const BoxExtras& extras, const std::string& config) {
   if (!extras.gravity.empty()) throw std::invalid_argument("--gravity needs --engine dem");
-  if (o.resume) throw std::invalid_argument("--resume: event-driven runs have no checkpoints");
   const EdSettings settings{o.box(), o.contact().restitution, o.tc_model_time, o.wall_temperature,
                             o.bottom_wall == "thermal", o.seed};
   Observers observers = make_observers(o, extras);
-  RunOutput out(o.out, o.overwrite);
-  EdEngine engine(settings, initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()));
-  record_scene(out, o, config);
-  return run_to_end(o, config, engine, observers, out);
+  std::unique_ptr<RunOutput> out;
+  std::unique_ptr<EdEngine> engine;
+  if (o.resume) {
+    LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(o.out));
+    out = RunOutput::resume(o.out);
+    out->truncate(saved.output_rows);
+    h5::Handle state = h5::group(saved.file.id(), "/engine");
+    engine = std::make_unique<EdEngine>(settings, read_ed_state(state.get()));
+    load_observers(saved.file.id(), observers, *out);
+  } else {
+    out = std::make_unique<RunOutput>(o.out, o.overwrite);
+    engine = std::make_unique<EdEngine>(settings,
+                                        initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()));
+  }
+  record_scene(*out, o, config);
+  return run_to_end(o, config, *engine, observers, *out);
 }
 
 }  // namespace

@@ -67,7 +67,9 @@ template <class Engine, class... Obs>
 void save_checkpoint(const std::string& config, const Engine& engine, const std::tuple<Obs...>& observers,
                      RunOutput& out) {
   out.flush();
-  write_checkpoint(checkpoint_path_for(out.path()), {config, engine.state(), out.row_counts()}, [&](hid_t file) {
+  write_checkpoint(checkpoint_path_for(out.path()), config, out.row_counts(), [&](hid_t file) {
+    h5::Handle e = h5::group(file, "/engine");
+    write_engine_state(e.get(), engine.state());
     std::apply([&](const auto&... obs) {
       auto one = [&](const auto& ob) {
         h5::Handle g = h5::group(file, std::string("/observers/") + std::decay_t<decltype(ob)>::name);

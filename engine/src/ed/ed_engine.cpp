@@ -82,6 +82,62 @@ BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, Particles initia
 }
 
 template <ed::EventQueue Queue>
+BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, EdState saved)
+    : s_(validated(settings)),
+      thermal_{settings.wall_temperature, CounterRng{settings.seed}},
+      grid_(settings.box, settings.cell_side),
+      ledger_(saved.ledger),
+      counts_(saved.counts),
+      compact_above_(saved.compact_above),
+      stall_mark_(saved.stall_mark),
+      events_at_mark_(saved.events_at_mark) {
+  const std::size_t n = saved.x.size();
+  for (const std::size_t size : {saved.y.size(), saved.vx.size(), saved.vy.size(), saved.t.size(),
+                                 saved.exit_time.size(), saved.id.size(), saved.stamp.size(), saved.cell.size(),
+                                 saved.last_collision.size(), saved.bottom_hits.size()})
+    if (size != n) throw std::invalid_argument("saved event-driven state is inconsistent");
+  flight_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    flight_[i] = {saved.x[i], saved.y[i], saved.vx[i], saved.vy[i], saved.t[i], saved.exit_time[i]};
+  stamp_ = std::move(saved.stamp);
+  last_collision_ = std::move(saved.last_collision);
+  bottom_hits_ = std::move(saved.bottom_hits);
+  view_.resize(n);
+  view_.id = std::move(saved.id);
+  // Membership is what matters, not the order within a cell: pair predictions do not
+  // depend on the order they are made in, and the queue pops in its total order.
+  grid_.assign(saved.x, saved.y);
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (grid_.cell_of(i) != saved.cell[i]) grid_.move(i, saved.cell[i]);
+  queue_.assign(std::move(saved.queue));
+  refresh_view();
+}
+
+template <ed::EventQueue Queue>
+EdState BasicEdEngine<Queue>::state() const {
+  EdState s;
+  const std::size_t n = flight_.size();
+  for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.t, &s.exit_time}) v->resize(n);
+  s.cell.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Flight& f = flight_[i];
+    s.x[i] = f.x, s.y[i] = f.y, s.vx[i] = f.vx, s.vy[i] = f.vy, s.t[i] = f.t, s.exit_time[i] = f.exit_time;
+    s.cell[i] = grid_.cell_of(i);
+  }
+  s.id = view_.id;
+  s.stamp = stamp_;
+  s.last_collision = last_collision_;
+  s.bottom_hits = bottom_hits_;
+  s.queue = queue_.entries();
+  s.ledger = ledger_;
+  s.counts = counts_;
+  s.compact_above = compact_above_;
+  s.stall_mark = stall_mark_;
+  s.events_at_mark = events_at_mark_;
+  return s;
+}
+
+template <ed::EventQueue Queue>
 void BasicEdEngine<Queue>::check_initial_state() const {
   const double closest2 = (1 - overlap_tolerance) * (1 - overlap_tolerance);
   for (std::uint32_t i = 0; i < flight_.size(); ++i)

@@ -42,6 +42,21 @@ struct EdEventCounts {
   std::uint64_t compactions = 0;     // of the queue, dropping stale entries
 };
 
+// Everything an event-driven run needs to continue bit for bit: each disk's flight since
+// its last event (at its own time), event counters, TC and thermal-wall counters, cell,
+// the pending events, and the books.
+struct EdState {
+  std::vector<double> x, y, vx, vy, t, exit_time;
+  std::vector<std::uint32_t> id, stamp, cell;
+  std::vector<double> last_collision;
+  std::vector<std::uint64_t> bottom_hits;
+  std::vector<ed::Event> queue;
+  Ledger ledger;
+  EdEventCounts counts;
+  std::uint64_t compact_above = 0, events_at_mark = 0;
+  double stall_mark = 0;
+};
+
 template <ed::EventQueue Queue>
 class BasicEdEngine {
  public:
@@ -49,6 +64,9 @@ class BasicEdEngine {
   // (and y into [0, ly) if periodic). Throws std::invalid_argument on bad settings or
   // overlapping / misplaced disks, naming the value.
   BasicEdEngine(const EdSettings& settings, Particles initial);
+  // Continues a saved run (same settings).
+  BasicEdEngine(const EdSettings& settings, EdState saved);
+  EdState state() const;
 
   // Processes every event up to time t (inclusive), then brings every disk to time t.
   // Splitting a run into more calls does not change the trajectory. Throws

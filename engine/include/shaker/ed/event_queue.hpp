@@ -46,6 +46,13 @@ class EventHeap {
     std::erase_if(heap_, stale);
     std::make_heap(heap_.begin(), heap_.end(), later);
   }
+  // For checkpoints: the entries in no particular order, and a queue holding them. Pops
+  // follow the total order `earlier`, so a restored queue pops what the saved one would.
+  std::vector<Event> entries() const { return heap_; }
+  void assign(std::vector<Event> entries) {
+    heap_ = std::move(entries);
+    std::make_heap(heap_.begin(), heap_.end(), later);
+  }
 
  private:
   static bool later(const Event& a, const Event& b) { return earlier(b, a); }
@@ -70,6 +77,8 @@ class ReferenceEventQueue {
   void remove_if(Stale stale) {
     std::erase_if(events_, stale);
   }
+  std::vector<Event> entries() const { return events_; }
+  void assign(std::vector<Event> entries) { events_ = std::move(entries); }
 
  private:
   std::vector<Event> events_;

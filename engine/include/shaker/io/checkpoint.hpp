@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 
+#include "shaker/ed/ed_engine.hpp"
 #include "shaker/io/h5_file.hpp"
 #include "shaker/sim/engine_state.hpp"
 
@@ -17,20 +18,22 @@ inline std::string checkpoint_path_for(const std::string& out) { return out + ".
 void write_ledger(hid_t loc, const Ledger& l);
 Ledger read_ledger(hid_t loc);
 
-struct CheckpointContent {
-  std::string config;  // the run's flags as a config file
-  EngineState engine;
-  std::map<std::string, std::size_t> output_rows;
-};
+// The engines' states, in the group `loc`.
+void write_engine_state(hid_t loc, const EngineState& s);
+void write_engine_state(hid_t loc, const EdState& s);
+EngineState read_dem_state(hid_t loc);
+EdState read_ed_state(hid_t loc);
 
-// `save_observers(file)` adds the observers' state under /observers.
-void write_checkpoint(const std::string& path, const CheckpointContent& c,
-                      const std::function<void(hid_t)>& save_observers);
+// `save_state(file)` adds the engine's state under /engine and the observers' under
+// /observers.
+void write_checkpoint(const std::string& path, const std::string& config,
+                      const std::map<std::string, std::size_t>& output_rows,
+                      const std::function<void(hid_t)>& save_state);
 
-// Reads everything but the observers, which load themselves from `file()` of the result.
 struct LoadedCheckpoint {
-  h5::File file;
-  CheckpointContent content;
+  h5::File file;  // engine and observers load themselves from it
+  std::string config;
+  std::map<std::string, std::size_t> output_rows;
 };
 LoadedCheckpoint read_checkpoint(const std::string& path);
 std::string read_checkpoint_config(const std::string& path);

@@ -55,9 +55,11 @@ std::string read_string_attribute(hid_t loc, const std::string& name);
 void write_array(hid_t loc, const std::string& name, std::span<const double> values);
 void write_array(hid_t loc, const std::string& name, std::span<const std::uint32_t> values);
 void write_array(hid_t loc, const std::string& name, std::span<const std::uint8_t> values);
+void write_array(hid_t loc, const std::string& name, std::span<const std::uint64_t> values);
 std::vector<double> read_doubles(hid_t loc, const std::string& name);
 std::vector<std::uint32_t> read_uint32s(hid_t loc, const std::string& name);
 std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name);
+std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name);
 bool exists(hid_t loc, const std::string& name);
 void remove(hid_t loc, const std::string& name);
 
