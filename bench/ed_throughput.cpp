@@ -10,30 +10,18 @@
 
 #include "shaker/ed/ed_engine.hpp"
 #include "shaker/init/initial_state.hpp"
+#include "relaxed_tile.hpp"
 #include "shaker/util/build_info.hpp"
 
 using namespace shaker;
+using shaker::bench::tile_n;
+using shaker::bench::tiled;
 
 namespace {
 
-constexpr std::size_t tile_n = 1536;
 constexpr double ly = 100, n0 = 0.15, alpha = 0.96;
 
 EdSettings settings_for(std::size_t n) { return EdSettings{Box{n / (n0 * ly), ly, false}, alpha}; }
-
-Particles tiled(const Particles& tile, double tile_lx, std::size_t copies) {
-  Particles p;
-  p.resize(tile.size() * copies);
-  for (std::size_t c = 0; c < copies; ++c)
-    for (std::size_t i = 0; i < tile.size(); ++i) {
-      const std::size_t k = c * tile.size() + i;
-      p.x[k] = tile.x[i] + c * tile_lx;
-      p.y[k] = tile.y[i];
-      p.vx[k] = tile.vx[i];
-      p.vy[k] = tile.vy[i];
-    }
-  return p;
-}
 
 }  // namespace
 

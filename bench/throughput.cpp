@@ -17,9 +17,12 @@
 #include "shaker/init/initial_state.hpp"
 #include "shaker/sim/dem_engine.hpp"
 #include "shaker/util/build_info.hpp"
+#include "relaxed_tile.hpp"
 #include "shaker/walls/wall_rules.hpp"
 
 using namespace shaker;
+using shaker::bench::tile_n;
+using shaker::bench::tiled;
 
 namespace {
 
@@ -38,11 +41,6 @@ struct Scene {
   std::uint64_t seed = 1;
 };
 
-// The steady state takes ~500 time units to form (the profiles relax across Ly, whatever
-// Lx). A box of `tile_n` disks is relaxed once and copied side by side along x to make
-// larger boxes, so that every N starts near the steady state at little cost.
-constexpr std::size_t tile_n = 1536;
-
 Particles relaxed(const Scene& s, double t_relax) {
   const ContactSpec c{1 - 2 * s.q, s.tc, s.spc};
   const Box box{s.lx, s.ly, false};
@@ -50,21 +48,6 @@ Particles relaxed(const Scene& s, double t_relax) {
            initial_state({s.n, 1.0, s.seed}, box), {{0.0, 1.0}, {1.0, {s.seed}}}, {{s.ly, -1.0}, {}});
   e.run(static_cast<std::uint64_t>(t_relax / c.time_step()));
   return e.particles();
-}
-
-Particles tiled(const Particles& tile, double tile_lx, std::size_t copies) {
-  Particles p;
-  p.resize(tile.size() * copies);
-  for (std::size_t c = 0; c < copies; ++c)
-    for (std::size_t i = 0; i < tile.size(); ++i) {
-      const std::size_t k = c * tile.size() + i;
-      p.x[k] = Box::wrap(tile.x[i], tile_lx) + c * tile_lx;
-      p.y[k] = tile.y[i];
-      p.vx[k] = tile.vx[i];
-      p.vy[k] = tile.vy[i];
-      p.fx[k] = p.fy[k] = 0;
-    }
-  return p;
 }
 
 Sample measure(const Scene& s, const Particles& start, int threads, std::uint64_t steps) {

@@ -17,8 +17,11 @@
 #include "shaker/ed/ed_engine.hpp"
 #include "shaker/ed/free_flight.hpp"
 #include "shaker/init/initial_state.hpp"
+#include "support/ks_test.hpp"
 
 using namespace shaker;
+using shaker::testing::ks_critical_1pct;
+using shaker::testing::ks_distance_rayleigh;
 
 namespace {
 
@@ -99,21 +102,6 @@ bool same_ledger(const Ledger& a, const Ledger& b) {
          a.bottom_wall_hits == b.bottom_wall_hits && a.top_wall_hits == b.top_wall_hits &&
          a.bottom_wall_injected == b.bottom_wall_injected && a.top_wall_injected == b.top_wall_injected;
 }
-
-// Kolmogorov-Smirnov distance from the flux-weighted Maxwellian (Rayleigh) CDF
-// F(v) = 1 - exp(-v^2 / 2T), and the asymptotic 1% critical value 1.63 / sqrt(n)
-// (Smirnov's limit distribution; Press et al., Numerical Recipes, 14.3).
-double ks_distance_rayleigh(std::vector<double> v, double temperature) {
-  std::sort(v.begin(), v.end());
-  const double n = static_cast<double>(v.size());
-  double d = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const double f = 1 - std::exp(-v[i] * v[i] / (2 * temperature));
-    d = std::max({d, (i + 1) / n - f, f - i / n});
-  }
-  return d;
-}
-double ks_critical_1pct(std::size_t n) { return 1.63 / std::sqrt(static_cast<double>(n)); }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

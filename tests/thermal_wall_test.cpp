@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "support/ks_test.hpp"
 #include "support/small_scenes.hpp"
 
 using namespace shaker;
@@ -43,23 +44,6 @@ Impacts impacts(std::size_t m, std::uint64_t seed, double dt = 1e-3) {
   std::iota(s.all.begin(), s.all.end(), 0u);
   return s;
 }
-
-// Kolmogorov-Smirnov distance of a sample from the flux-weighted Maxwellian (Rayleigh)
-// CDF F(v) = 1 - exp(-v^2 / 2T).
-double ks_distance_rayleigh(std::vector<double> v, double temperature) {
-  std::sort(v.begin(), v.end());
-  const double n = static_cast<double>(v.size());
-  double d = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const double f = 1 - std::exp(-v[i] * v[i] / (2 * temperature));
-    d = std::max({d, (i + 1) / n - f, f - i / n});
-  }
-  return d;
-}
-
-// Asymptotic one-sample KS critical value at the 1% level, 1.63 / sqrt(n)
-// (Smirnov's limit distribution; e.g. Press et al., Numerical Recipes, 14.3).
-double ks_critical_1pct(std::size_t n) { return 1.63 / std::sqrt(static_cast<double>(n)); }
 
 }  // namespace
 
