@@ -7,7 +7,9 @@ instability), and compares p_xx, the mean temperature, the collision rate per pa
 the profiles n(y), Tx(y), Ty(y). Error bars are standard errors over seeds (each seed's
 window is several thousand time units, longer than the temperature's slow wander). Prints
 a table per q, writes all of it to an HDF5 file, and exits non-zero if at the smallest t_c
-the DEM differs from ED by more than 3 combined standard errors (plus `--allowance`).
+the DEM differs from ED by more than 3 combined standard errors (plus `--allowance`), or a
+profile's mean squared deviation in units of its error exceeds twice what equal profiles
+give.
 
 Usage: /usr/bin/python3 tools/crosscheck.py BUILD_BIN_DIR OUT.h5 [--quick]
 """
@@ -54,10 +56,13 @@ def main():
     args = p.parse_args()
     args.lx = 20
     args.t_end, args.t_equil = (2500, 500) if args.quick else (6000, 1000)
-    seeds_ed, seeds_dem = (4, 3) if args.quick else (8, 4)
+    # Seeds where they are cheap: ED costs ~1/10 to 1/80 of the DEM, and the DEM at long t_c
+    # ~1/10 of the DEM at short t_c, so long-t_c differences get the smallest error bars.
+    seeds_ed = 4 if args.quick else 24
     # Long contact times make the soft-disk error stand out of the statistical error, so
     # that its order can be measured; short ones show the convergence.
     tcs = [0.02, 0.01] if args.quick else [0.08, 0.04, 0.02, 0.01, 0.005]
+    seeds_dem = {tc: 4 for tc in tcs} if args.quick else {0.08: 16, 0.04: 16, 0.02: 8, 0.01: 6, 0.005: 6}
     qs = [0.02] if args.quick else [0.02, 0.005]
     box = os.path.join(args.bin, "shaker-box")
 
@@ -72,7 +77,7 @@ def main():
             for seed in range(1, seeds_ed + 1):
                 jobs[(q, "ed", 0, seed)] = pool.submit(run, box, f"{tmp}/ed-{q}-{seed}.h5", "ed", q, 0.01, seed, args)
             for tc in tcs:
-                for seed in range(1, seeds_dem + 1):
+                for seed in range(1, seeds_dem[tc] + 1):
                     jobs[(q, "dem", tc, seed)] = pool.submit(run, box, f"{tmp}/dem-{q}-{tc}-{seed}.h5", "dem", q, tc,
                                                              seed, args)
         results = {k: v.result() for k, v in jobs.items()}
@@ -80,7 +85,7 @@ def main():
         for q in qs:
             ed = [results[(q, "ed", 0, s)] for s in range(1, seeds_ed + 1)]
             g = h5.create_group(f"q={q}")
-            print(f"\nq = {q}: ED {seeds_ed} seeds, DEM {seeds_dem} seeds per t_c, window {args.t_end - args.t_equil}")
+            print(f"\nq = {q}: ED {seeds_ed} seeds, DEM seeds per t_c {seeds_dem}, window {args.t_end - args.t_equil}")
             print(f"{'quantity':28s} {'t_c':>7s} {'ED':>10s} {'DEM':>10s} {'diff %':>8s} {'err %':>7s} "
                   f"{'cost DEM/ED':>11s}")
             ed_cost = np.mean([r["wall seconds per time unit"] for r in ed])
@@ -88,7 +93,7 @@ def main():
                 e_mean, e_err = mean_and_error(ed, key)
                 significant = []  # (t_c, |difference|) where it exceeds twice its error
                 for tc in tcs:
-                    dem = [results[(q, "dem", tc, s)] for s in range(1, seeds_dem + 1)]
+                    dem = [results[(q, "dem", tc, s)] for s in range(1, seeds_dem[tc] + 1)]
                     d_mean, d_err = mean_and_error(dem, key)
                     diff, err = (d_mean - e_mean) / e_mean, np.hypot(d_err, e_err) / e_mean
                     cost = np.mean([r["wall seconds per time unit"] for r in dem]) / ed_cost
@@ -114,18 +119,25 @@ def main():
             for name in PROFILES:
                 e_mean, e_err = mean_and_error(ed, name)
                 for tc in tcs:
-                    dem = [results[(q, "dem", tc, s)] for s in range(1, seeds_dem + 1)]
+                    dem = [results[(q, "dem", tc, s)] for s in range(1, seeds_dem[tc] + 1)]
                     d_mean, d_err = mean_and_error(dem, name)
                     ok = np.isfinite(e_mean) & np.isfinite(d_mean) & (np.hypot(e_err, d_err) > 0)
                     z = (d_mean - e_mean)[ok] / np.hypot(e_err, d_err)[ok]
                     chi2 = float(np.mean(z ** 2))
-                    print(f"profile {name:20s} {tc:7.3f}   mean (diff / err)^2 over {ok.sum()} bins: {chi2:6.2f}")
+                    # With errors estimated from k seeds, z is Student-t distributed with
+                    # ~k - 1 degrees of freedom (the DEM's error dominates): E[z^2] = nu / (nu - 2).
+                    nu = seeds_dem[tc] - 1
+                    expected = nu / (nu - 2) if nu > 2 else float("inf")
+                    print(f"profile {name:20s} {tc:7.3f}   mean (diff / err)^2 over {ok.sum()} bins: {chi2:6.2f}"
+                          f" (expected {expected:.2f} if equal)")
                     pg = g.create_group(f"profiles/{name}/tc={tc}")
                     pg["y"], pg["ed"], pg["ed_error"] = ed[0]["y"], e_mean, e_err
                     pg["dem"], pg["dem_error"] = d_mean, d_err
                     pg.attrs["mean_squared_z"] = chi2
-                    if tc == tcs[-1] and chi2 > 4:
-                        failures.append(f"q={q} profile {name} at t_c={tc}: mean z^2 = {chi2:.2f}")
+                    pg.attrs["mean_squared_z_expected"] = expected
+                    if tc == tcs[-1] and chi2 > 2 * expected:
+                        failures.append(f"q={q} profile {name} at t_c={tc}: mean z^2 = {chi2:.2f}, "
+                                        f"expected {expected:.2f}")
         h5.attrs["failures"] = "; ".join(failures)
     os.replace(args.out + ".partial", args.out)
     print(f"\nwrote {args.out}")

@@ -48,6 +48,15 @@ Observers make_observers(const SceneOptions& o, const BoxExtras& extras) {
           SnapshotObserver{extras.snapshot_every}};
 }
 
+// A stopped run's output, cut back to its checkpoint, with the observers' state loaded.
+std::unique_ptr<RunOutput> reopen_stopped_run(const SceneOptions& o, const LoadedCheckpoint& saved,
+                                              Observers& observers) {
+  auto out = RunOutput::resume(o.out);
+  out->truncate(saved.output_rows);
+  load_observers(saved.file.id(), observers, *out);
+  return out;
+}
+
 // Runs `engine` to t_end with the box's observers, then reports.
 template <class Engine>
 int run_to_end(const SceneOptions& o, const std::string& config, Engine& engine, Observers& observers,
@@ -86,12 +95,10 @@ int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& c
   std::unique_ptr<RunOutput> out;
   std::unique_ptr<Engine> engine;
   if (o.resume) {
-    LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(o.out));
-    out = RunOutput::resume(o.out);
-    out->truncate(saved.output_rows);
+    const LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(o.out));
+    out = reopen_stopped_run(o, saved, observers);
     h5::Handle state = h5::group(saved.file.id(), "/engine");
     engine = std::make_unique<Engine>(settings, read_dem_state(state.get()), bottom, top, body_force);
-    load_observers(saved.file.id(), observers, *out);
   } else {
     out = std::make_unique<RunOutput>(o.out, o.overwrite);
     engine = std::make_unique<Engine>(
@@ -110,12 +117,10 @@ int run_ed(const SceneOptions& o, const BoxExtras& extras, const std::string& co
   std::unique_ptr<RunOutput> out;
   std::unique_ptr<EdEngine> engine;
   if (o.resume) {
-    LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(o.out));
-    out = RunOutput::resume(o.out);
-    out->truncate(saved.output_rows);
+    const LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(o.out));
+    out = reopen_stopped_run(o, saved, observers);
     h5::Handle state = h5::group(saved.file.id(), "/engine");
     engine = std::make_unique<EdEngine>(settings, read_ed_state(state.get()));
-    load_observers(saved.file.id(), observers, *out);
   } else {
     out = std::make_unique<RunOutput>(o.out, o.overwrite);
     engine = std::make_unique<EdEngine>(settings,
