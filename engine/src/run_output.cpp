@@ -32,7 +32,7 @@ void Summary::write(hid_t loc) const {
 }
 
 RunOutput::RunOutput(const std::string& path, bool overwrite, double flush_seconds)
-    : path_(path), overwrite_(overwrite), flush_seconds_(flush_seconds), last_flush_(now_seconds()) {
+    : path_(path), flush_seconds_(flush_seconds), last_flush_(now_seconds()) {
   namespace fs = std::filesystem;
   if (fs::exists(path) && !overwrite)
     throw std::invalid_argument("output " + path + " exists (use --overwrite to replace it)");
@@ -45,7 +45,6 @@ RunOutput::RunOutput(const std::string& path, bool overwrite, double flush_secon
 std::unique_ptr<RunOutput> RunOutput::resume(const std::string& path, double flush_seconds) {
   std::unique_ptr<RunOutput> out(new RunOutput());
   out->path_ = path;
-  out->overwrite_ = true;
   out->flush_seconds_ = flush_seconds;
   out->last_flush_ = now_seconds();
   out->file_ = h5::File::open_write(out->partial_path());

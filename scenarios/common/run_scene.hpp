@@ -47,12 +47,10 @@ struct RunResult {
   Summary summary;
 };
 
-// The time-stepped engine counts steps and keeps phase timers and a checkpointable
-// state; the event-driven one counts events.
+// The time-stepped engine counts steps and keeps phase timers; the event-driven one
+// counts events.
 template <class Engine>
 constexpr bool is_time_stepped = requires(const Engine& e) { e.phase_times(); };
-template <class Engine>
-constexpr bool is_checkpointable = requires(const Engine& e) { e.state(); };
 
 // Work done so far: particle-steps (time-stepped) or events (event-driven).
 template <class Engine>
@@ -140,11 +138,9 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
     out.flush_if_due();
     progress.update(engine.time(), work_done(engine) - start_work,
                     engine.ledger().pairs.contacts_begun - start_collisions);
-    if constexpr (is_checkpointable<Engine>) {
-      if (o.checkpoint_every > 0 && progress.elapsed() - last_checkpoint >= o.checkpoint_every) {
-        save_checkpoint(config, engine, observers, out);
-        last_checkpoint = progress.elapsed();
-      }
+    if (o.checkpoint_every > 0 && progress.elapsed() - last_checkpoint >= o.checkpoint_every) {
+      save_checkpoint(config, engine, observers, out);
+      last_checkpoint = progress.elapsed();
     }
   }
   progress.done();
@@ -152,8 +148,7 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
   RunResult result;
   result.completed = finished();
   if (!result.completed) {
-    if constexpr (is_checkpointable<Engine>) save_checkpoint(config, engine, observers, out);
-    out.flush();
+    save_checkpoint(config, engine, observers, out);
     return result;
   }
   const double wall = progress.elapsed();

@@ -56,7 +56,6 @@ class RunOutput {
  private:
   RunOutput() = default;
   std::string path_;
-  bool overwrite_ = false;
   double flush_seconds_ = 5;
   double last_flush_ = 0;
   h5::File file_;
