@@ -1,4 +1,12 @@
+find_package(nlohmann_json REQUIRED)
+
+# What the benchmarks share: the paper's scene and its relaxed steady state, the machine
+# description and the JSON reports.
+add_library(shaker_bench_support STATIC support/paper_scene.cpp support/report.cpp)
+target_include_directories(shaker_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shaker_bench_support PUBLIC shaker_engine nlohmann_json::nlohmann_json)
+
 add_executable(shaker-bench-throughput throughput.cpp)
-target_link_libraries(shaker-bench-throughput PRIVATE shaker_engine CLI11::CLI11)
+target_link_libraries(shaker-bench-throughput PRIVATE shaker_bench_support CLI11::CLI11)
 add_executable(shaker-bench-ed ed_throughput.cpp)
-target_link_libraries(shaker-bench-ed PRIVATE shaker_engine CLI11::CLI11)
+target_link_libraries(shaker-bench-ed PRIVATE shaker_bench_support CLI11::CLI11)

@@ -1,28 +1,23 @@
 // shaker-bench-throughput: particle-steps/s and collisions/s of the DEM in the paper's
-// geometry (Ly = 100, n0 = 0.15, q = 0.02) for given N and thread counts, with the
-// neighbor build, forces, walls and integration timed apart. Medians over --repeat runs,
-// thread counts interleaved within each repeat so their ratio is taken in one run.
+// geometry (Ly = 100, q = 0.02) for given N, densities n0 and thread counts, with the
+// neighbor build, forces, walls and integration timed apart, and the engine's memory per
+// disk. Medians over --repeat runs; thread counts are interleaved within each repeat so
+// their ratio is taken in one run.
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
-#include <algorithm>
-#include <cmath>
+#include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <map>
+#include <numeric>
 #include <vector>
 
-#include "shaker/contact/restitution_calibration.hpp"
-#include "shaker/init/initial_state.hpp"
-#include "shaker/sim/dem_engine.hpp"
-#include "shaker/util/build_info.hpp"
-#include "relaxed_tile.hpp"
-#include "shaker/walls/wall_rules.hpp"
+#include "support/paper_scene.hpp"
+#include "support/report.hpp"
 
 using namespace shaker;
-using shaker::bench::tile_n;
-using shaker::bench::tiled;
+using namespace shaker::bench;
 
 namespace {
 
@@ -30,46 +25,32 @@ constexpr PairNeeds box_tallies{true, true, true};  // what shaker-box computes
 using Engine = DemEngine<Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, box_tallies>;
 
 struct Sample {
-  double wall = 0, particle_steps_per_s = 0, collisions_per_s = 0;
+  double wall = 0, particle_steps_per_s = 0, collisions_per_s = 0, bytes_per_disk = 0;
   PhaseTimes phases;
   std::uint64_t builds = 0;
 };
 
-struct Scene {
-  std::size_t n;
-  double lx, ly = 100, q = 0.02, tc = 0.01, spc = 20, skin = 0.3;
-  std::uint64_t seed = 1;
-};
-
-Particles relaxed(const Scene& s, double t_relax) {
-  const ContactSpec c{1 - 2 * s.q, s.tc, s.spc};
-  const Box box{s.lx, s.ly, false};
-  Engine e({box, calibrated_law(c), c.time_step(), s.skin, NeighborMethod::cell_list, 10},
-           initial_state({s.n, 1.0, s.seed}, box), {{0.0, 1.0}, {1.0, {s.seed}}}, {{s.ly, -1.0}, {}});
-  e.run(static_cast<std::uint64_t>(t_relax / c.time_step()));
-  return e.particles();
-}
-
-Sample measure(const Scene& s, const Particles& start, int threads, std::uint64_t steps) {
+Sample measure(const PaperScene& s, const Particles& start, int threads, std::uint64_t steps) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  const ContactSpec c{1 - 2 * s.q, s.tc, s.spc};
-  const Box box{s.lx, s.ly, false};
-  Engine e({box, calibrated_law(c), c.time_step(), s.skin, NeighborMethod::cell_list, 10}, start,
-           {{0.0, 1.0}, {1.0, {s.seed}}}, {{s.ly, -1.0}, {}});
+  const std::size_t n = start.size();
+  Engine e(s.settings(n), start, s.thermal_bottom(), s.elastic_top());
   const auto t0 = std::chrono::steady_clock::now();
   e.run(steps);
   Sample r;
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.particle_steps_per_s = double(steps) * s.n / r.wall;
+  r.particle_steps_per_s = double(steps) * n / r.wall;
   r.collisions_per_s = e.ledger().pairs.contacts_begun / r.wall;
+  r.bytes_per_disk = double(e.memory_bytes()) / n;
   r.phases = e.phase_times();
   r.builds = e.ledger().neighbor_builds;
   return r;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+template <class F>
+double median_of(const std::vector<Sample>& runs, F f) {
+  std::vector<double> v;
+  for (const auto& s : runs) v.push_back(f(s));
+  return median(v);
 }
 
 }  // namespace
@@ -77,62 +58,67 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   CLI::App app{"shaker-bench-throughput: DEM throughput in the paper's geometry", "shaker-bench-throughput"};
   std::vector<std::size_t> ns{15360, 153600};
-  std::vector<int> threads{1, 2};
+  std::vector<double> densities{0.15};
+  std::vector<int> threads(tbb::info::default_concurrency());
+  std::iota(threads.begin(), threads.end(), 1);
   double particle_steps = 2e8;
   int repeat = 3;
   double t_relax = 600;
-  std::string json;
-  double skin = 0.3;
-  app.add_option("--skin", skin, "Verlet skin")->capture_default_str();
+  std::string json, cache;
+  PaperScene base;
   app.add_option("--n", ns, "particle counts (Lx = N / (n0 Ly))")->capture_default_str();
-  app.add_option("--threads", threads, "thread counts")->capture_default_str();
+  app.add_option("--n0", densities, "global densities N / (Lx Ly)")->capture_default_str();
+  app.add_option("--threads", threads, "thread counts (default 1 .. all cores)")->capture_default_str();
+  app.add_option("--skin", base.skin, "Verlet skin")->capture_default_str();
   app.add_option("--particle-steps", particle_steps, "work per measurement (steps = this / N)")->capture_default_str();
-  app.add_option("--repeat", repeat, "repeats; medians are reported")->capture_default_str();
-  app.add_option("--t-relax", t_relax, "relaxation before measuring, from the lattice start (of a 1536-disk tile)")
-      ->capture_default_str();
-  app.add_option("--json", json, "append the results as JSON lines to this file");
+  app.add_option("--repeat", repeat, "repeats; medians are reported")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--t-relax", t_relax, "relaxation of the starting state, from the lattice start")->capture_default_str();
+  app.add_option("--cache", cache, "directory keeping relaxed starting states between runs");
+  app.add_option("--json", json, "write the results as a JSON report to this file");
   CLI11_PARSE(app, argc, argv);
 
-  std::printf("# shaker %s (%s), %s, %s; %d hardware threads\n", build_version(), build_commit(), build_compiler(),
-              build_flags(), tbb::info::default_concurrency());
-  std::printf("%8s %7s %14s %12s %8s %8s %8s %8s %8s %10s\n", "N", "threads", "p-steps/s", "coll/s", "eff",
-              "integ%", "walls%", "neigh%", "force%", "steps/bld");
-  std::ofstream js;
-  if (!json.empty()) js.open(json, std::ios::app);
-  Scene tile_scene{tile_n, tile_n / (0.15 * 100)};
-  tile_scene.skin = skin;
-  const Particles tile = relaxed(tile_scene, t_relax);
-  for (const std::size_t n : ns) {
-    Scene scene{n, n / (0.15 * 100)};
-    scene.skin = skin;
-    // Tiles of the relaxed box where N allows; otherwise this N relaxes on its own.
-    const Particles start = n % tile_n == 0 ? tiled(tile, tile_scene.lx, n / tile_n) : relaxed(scene, t_relax);
-    const auto steps = std::max<std::uint64_t>(100, static_cast<std::uint64_t>(particle_steps / n));
-    std::map<int, std::vector<Sample>> runs;
-    for (int r = 0; r < repeat; ++r)
-      for (const int t : threads) runs[t].push_back(measure(scene, start, t, steps));
-    double base = 0;
-    for (const int t : threads) {
-      std::vector<double> ps, cs, fi, fw, fn, ff;
-      for (const auto& s : runs[t]) {
-        ps.push_back(s.particle_steps_per_s);
-        cs.push_back(s.collisions_per_s);
-        const double tot = s.phases.total();
-        fi.push_back(100 * s.phases.integrate / tot);
-        fw.push_back(100 * s.phases.walls / tot);
-        fn.push_back(100 * s.phases.neighbors / tot);
-        ff.push_back(100 * s.phases.forces / tot);
+  print_build_line("shaker-bench-throughput");
+  std::printf("%8s %6s %7s %12s %11s %9s %6s %7s %7s %7s %7s %10s %10s\n", "N", "n0", "threads", "p-steps/s",
+              "coll/s", "s/t-unit", "eff", "integ%", "walls%", "neigh%", "force%", "steps/bld", "bytes/disk");
+  nlohmann::json results = nlohmann::json::array();
+  for (const double n0 : densities)
+    for (const std::size_t n : ns) {
+      PaperScene scene = base;
+      scene.n0 = n0;
+      const Particles start = steady_state(scene, n, t_relax, cache);
+      const auto steps = std::max<std::uint64_t>(100, static_cast<std::uint64_t>(particle_steps / n));
+      std::map<int, std::vector<Sample>> runs;
+      for (int r = 0; r < repeat; ++r)
+        for (const int t : threads) runs[t].push_back(measure(scene, start, t, steps));
+      double base_rate = 0;
+      for (const int t : threads) {
+        const auto& rs = runs[t];
+        const double p = median_of(rs, [](const Sample& s) { return s.particle_steps_per_s; });
+        const double c = median_of(rs, [](const Sample& s) { return s.collisions_per_s; });
+        auto share = [&](double PhaseTimes::*phase) {
+          return median_of(rs, [&](const Sample& s) { return 100 * s.phases.*phase / s.phases.total(); });
+        };
+        if (t == threads.front()) base_rate = p / t;
+        const double eff = p / (base_rate * t);
+        const double per_time_unit = n / (scene.dt() * p);  // wall seconds per unit of simulated time
+        const double steps_per_build = double(steps) / rs.front().builds;
+        const double bytes = rs.front().bytes_per_disk;
+        std::printf("%8zu %6.3g %7d %12.4g %11.4g %9.3g %6.3f %7.1f %7.1f %7.1f %7.1f %10.1f %10.0f\n", n, n0, t, p,
+                    c, per_time_unit, eff, share(&PhaseTimes::integrate), share(&PhaseTimes::walls),
+                    share(&PhaseTimes::neighbors), share(&PhaseTimes::forces), steps_per_build, bytes);
+        results.push_back({{"n", n}, {"n0", n0}, {"threads", t}, {"particle_steps_per_s", p},
+                           {"collisions_per_s", c}, {"wall_seconds_per_time_unit", per_time_unit},
+                           {"efficiency", eff}, {"integrate_share", share(&PhaseTimes::integrate) / 100},
+                           {"walls_share", share(&PhaseTimes::walls) / 100},
+                           {"neighbors_share", share(&PhaseTimes::neighbors) / 100},
+                           {"forces_share", share(&PhaseTimes::forces) / 100},
+                           {"steps_per_build", steps_per_build}, {"bytes_per_disk", bytes}, {"steps", steps},
+                           {"repeats", repeat}});
       }
-      const double p = median(ps);
-      if (t == threads.front()) base = p / t;
-      const double eff = p / (base * t);
-      std::printf("%8zu %7d %14.4g %12.4g %8.3f %8.1f %8.1f %8.1f %8.1f %10.1f\n", n, t, p, median(cs), eff,
-                  median(fi), median(fw), median(fn), median(ff), double(steps) / runs[t].front().builds);
-      if (js)
-        js << "{\"bench\":\"throughput\",\"n\":" << n << ",\"threads\":" << t << ",\"particle_steps_per_s\":" << p
-           << ",\"collisions_per_s\":" << median(cs) << ",\"efficiency\":" << eff << ",\"commit\":\""
-           << build_commit() << "\"}\n";
     }
-  }
+  write_report(json, "throughput",
+               {{"q", base.q}, {"ly", base.ly}, {"tc", base.tc}, {"steps_per_contact", base.steps_per_contact},
+                {"skin", base.skin}, {"t_relax", t_relax}, {"particle_steps", particle_steps}},
+               results);
   return 0;
 }

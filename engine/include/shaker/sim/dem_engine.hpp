@@ -158,6 +158,21 @@ class DemEngine {
         [](double a, double b) { return a + b; });
   }
 
+  // Bytes held by the engine's arrays (capacities), for the benchmarks' memory per disk.
+  std::size_t memory_bytes() const {
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    auto list_bytes = [&](const NeighborList& l) { return bytes(l.offsets) + bytes(l.neighbors); };
+    std::size_t total = bytes(p_.x) + bytes(p_.y) + bytes(p_.vx) + bytes(p_.vy) + bytes(p_.fx) + bytes(p_.fy) +
+                        bytes(p_.id) + list_bytes(list_) + bytes(x_ref_) + bytes(y_ref_) + bytes(active_) +
+                        bytes(row_of_);
+    for (const auto& f : forced_) total += bytes(f);
+    if constexpr (!needs.contacts) total += bytes(touching_);
+    if constexpr (needs.contacts) total += list_bytes(old_list_) + bytes(contact_flags_) + bytes(old_contact_flags_);
+    if constexpr (is_wall<BottomWall>) total += bytes(bottom_candidates_);
+    if constexpr (is_wall<TopWall>) total += bytes(top_candidates_);
+    return total;
+  }
+
   const Particles& particles() const { return p_; }
   const Ledger& ledger() const { return ledger_; }
   const PhaseTimes& phase_times() const { return times_; }

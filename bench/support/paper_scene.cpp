@@ -1,0 +1,92 @@
+#include "paper_scene.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "shaker/init/initial_state.hpp"
+#include "shaker/io/h5_file.hpp"
+
+namespace shaker::bench {
+
+namespace {
+
+using RelaxEngine = DemEngine<Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, PairNeeds{}>;
+
+Particles relax(PaperScene scene, std::size_t n, double t_relax) {
+  scene.skin = 0.3;
+  scene.neighbor_method = NeighborMethod::cell_list;
+  RelaxEngine e(scene.settings(n), initial_state({n, 1.0, scene.seed}, scene.box(n)), scene.thermal_bottom(),
+                scene.elastic_top());
+  e.run(static_cast<std::uint64_t>(t_relax / scene.dt()));
+  return e.particles();
+}
+
+// Everything the relaxed state depends on, as a file name.
+std::string cache_name(const PaperScene& s, std::size_t n, double t_relax) {
+  std::ostringstream name;
+  name << "steady-n" << n << "-n0_" << s.n0 << "-ly_" << s.ly << "-q_" << s.q << "-tc_" << s.tc << "-spc_"
+       << s.steps_per_contact << "-t_" << t_relax << "-seed_" << s.seed << ".h5";
+  return name.str();
+}
+
+void save(const Particles& p, const std::filesystem::path& path) {
+  // Written beside the final name and renamed, so a cache file is never partial.
+  const auto tmp = path.string() + ".partial";
+  std::filesystem::remove(tmp);
+  {
+    const h5::File f = h5::File::create(tmp);
+    h5::write_array(f.id(), "x", p.x);
+    h5::write_array(f.id(), "y", p.y);
+    h5::write_array(f.id(), "vx", p.vx);
+    h5::write_array(f.id(), "vy", p.vy);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+Particles load(const std::filesystem::path& path) {
+  const h5::File f = h5::File::open_read(path.string());
+  Particles p;
+  const auto x = h5::read_doubles(f.id(), "x");
+  p.resize(x.size());
+  p.x = x;
+  p.y = h5::read_doubles(f.id(), "y");
+  p.vx = h5::read_doubles(f.id(), "vx");
+  p.vy = h5::read_doubles(f.id(), "vy");
+  return p;
+}
+
+Particles relaxed_cached(const PaperScene& scene, std::size_t n, double t_relax, const std::string& cache_dir) {
+  if (cache_dir.empty()) return relax(scene, n, t_relax);
+  const std::filesystem::path path = std::filesystem::path(cache_dir) / cache_name(scene, n, t_relax);
+  if (std::filesystem::exists(path)) return load(path);
+  std::fprintf(stderr, "# relaxing %zu disks at n0 = %g for %g time units (cached in %s)\n", n, scene.n0, t_relax,
+               path.c_str());
+  std::filesystem::create_directories(cache_dir);
+  Particles p = relax(scene, n, t_relax);
+  save(p, path);
+  return p;
+}
+
+}  // namespace
+
+Particles tiled(const Particles& tile, double tile_lx, std::size_t copies) {
+  Particles p;
+  p.resize(tile.size() * copies);
+  for (std::size_t c = 0; c < copies; ++c)
+    for (std::size_t i = 0; i < tile.size(); ++i) {
+      const std::size_t k = c * tile.size() + i;
+      p.x[k] = Box::wrap(tile.x[i], tile_lx) + c * tile_lx;
+      p.y[k] = tile.y[i];
+      p.vx[k] = tile.vx[i];
+      p.vy[k] = tile.vy[i];
+    }
+  return p;
+}
+
+Particles steady_state(const PaperScene& scene, std::size_t n, double t_relax, const std::string& cache_dir) {
+  if (n % tile_n != 0) return relaxed_cached(scene, n, t_relax, cache_dir);
+  return tiled(relaxed_cached(scene, tile_n, t_relax, cache_dir), scene.lx(tile_n), n / tile_n);
+}
+
+}  // namespace shaker::bench

@@ -1,0 +1,53 @@
+#pragma once
+// The benchmarks' scene: the paper's vibrated box (physics.md) at a chosen density, and
+// its steady state as the starting point of every measurement.
+//
+// The steady state takes ~500 time units to form (the profiles relax across Ly, whatever
+// Lx), so a narrow tile of 1536 disks is relaxed once per density and copies of it are laid
+// side by side along x to make wide boxes. Relaxing costs seconds to a minute; with a cache
+// directory the tile is stored there and later benchmarks of the same scene load it.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "shaker/contact/restitution_calibration.hpp"
+#include "shaker/sim/dem_engine.hpp"
+#include "shaker/state/box.hpp"
+#include "shaker/state/particles.hpp"
+#include "shaker/walls/wall_rules.hpp"
+
+namespace shaker::bench {
+
+inline constexpr std::size_t tile_n = 1536;  // disks in the relaxed tile
+
+struct PaperScene {
+  double n0 = 0.15;  // global number density N / (Lx Ly)
+  double ly = 100;
+  double q = 0.02;  // restitution 1 - 2q
+  double tc = 0.01;
+  double steps_per_contact = 20;
+  double skin = 0.3;
+  NeighborMethod neighbor_method = NeighborMethod::cell_list;
+  std::uint64_t seed = 1;
+
+  double lx(std::size_t n) const { return n / (n0 * ly); }
+  Box box(std::size_t n) const { return {lx(n), ly, false}; }
+  ContactSpec contact() const { return {1 - 2 * q, tc, steps_per_contact}; }
+  double dt() const { return contact().time_step(); }
+  EngineSettings settings(std::size_t n) const {
+    return {box(n), calibrated_law(contact()), dt(), skin, neighbor_method, 10};
+  }
+  Wall<ThermalRule> thermal_bottom() const { return {{0.0, 1.0}, {1.0, {seed}}}; }
+  Wall<SpecularRule> elastic_top() const { return {{ly, -1.0}, {}}; }
+};
+
+// The steady state of `scene` with n disks: the relaxed tile repeated along x when n is a
+// multiple of tile_n, otherwise n disks relaxed on their own. The relaxation always uses
+// the cell-list builder and skin 0.3 (they change the state only by round-off), so every
+// neighbor setting starts from the same state. `cache_dir` empty: no cache.
+Particles steady_state(const PaperScene& scene, std::size_t n, double t_relax, const std::string& cache_dir);
+
+// `copies` copies of `tile` (a box of width tile_lx) side by side, forces zero.
+Particles tiled(const Particles& tile, double tile_lx, std::size_t copies);
+
+}  // namespace shaker::bench

@@ -1,0 +1,25 @@
+#pragma once
+// What every benchmark reports besides its figures: the machine and build they were
+// measured on, medians of repeated runs, and a JSON document written so that an existing
+// report is never replaced by a partial one.
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace shaker::bench {
+
+// CPU model, logical cores, memory, OS, compiler, flags, commit, date.
+nlohmann::json machine_description();
+
+double median(std::vector<double> v);
+
+// Writes {"bench", "machine", "parameters", "results"} to `path` (through a temporary
+// file renamed at the end). Empty path: nothing.
+void write_report(const std::string& path, const std::string& bench, const nlohmann::json& parameters,
+                  const nlohmann::json& results);
+
+// One line naming the build, printed first by every benchmark.
+void print_build_line(const char* what);
+
+}  // namespace shaker::bench
