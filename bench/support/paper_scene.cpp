@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "shaker/init/initial_state.hpp"
-#include "shaker/io/h5_file.hpp"
+#include "state_file.hpp"
 
 namespace shaker::bench {
 
@@ -30,41 +30,15 @@ std::string cache_name(const PaperScene& s, std::size_t n, double t_relax) {
   return name.str();
 }
 
-void save(const Particles& p, const std::filesystem::path& path) {
-  // Written beside the final name and renamed, so a cache file is never partial.
-  const auto tmp = path.string() + ".partial";
-  std::filesystem::remove(tmp);
-  {
-    const h5::File f = h5::File::create(tmp);
-    h5::write_array(f.id(), "x", p.x);
-    h5::write_array(f.id(), "y", p.y);
-    h5::write_array(f.id(), "vx", p.vx);
-    h5::write_array(f.id(), "vy", p.vy);
-  }
-  std::filesystem::rename(tmp, path);
-}
-
-Particles load(const std::filesystem::path& path) {
-  const h5::File f = h5::File::open_read(path.string());
-  Particles p;
-  const auto x = h5::read_doubles(f.id(), "x");
-  p.resize(x.size());
-  p.x = x;
-  p.y = h5::read_doubles(f.id(), "y");
-  p.vx = h5::read_doubles(f.id(), "vx");
-  p.vy = h5::read_doubles(f.id(), "vy");
-  return p;
-}
-
 Particles relaxed_cached(const PaperScene& scene, std::size_t n, double t_relax, const std::string& cache_dir) {
   if (cache_dir.empty()) return relax(scene, n, t_relax);
   const std::filesystem::path path = std::filesystem::path(cache_dir) / cache_name(scene, n, t_relax);
-  if (std::filesystem::exists(path)) return load(path);
+  if (std::filesystem::exists(path)) return load_state(path);
   std::fprintf(stderr, "# relaxing %zu disks at n0 = %g for %g time units (cached in %s)\n", n, scene.n0, t_relax,
                path.c_str());
   std::filesystem::create_directories(cache_dir);
   Particles p = relax(scene, n, t_relax);
-  save(p, path);
+  save_state(p, path);
   return p;
 }
 
