@@ -16,3 +16,8 @@ add_executable(shaker-bench-effects effects/effects.cpp)
 target_link_libraries(shaker-bench-effects PRIVATE shaker_bench_support shaker_scene)
 add_executable(shaker-bench-effects-bare effects/bare.cpp)
 target_link_libraries(shaker-bench-effects-bare PRIVATE shaker_bench_support shaker_scene)
+add_executable(shaker-bench-peer peer.cpp lammps_scene.cpp)
+target_link_libraries(shaker-bench-peer PRIVATE shaker_bench_support CLI11::CLI11)
+
+add_executable(shaker-bench-neighbors neighbors.cpp)
+target_link_libraries(shaker-bench-neighbors PRIVATE shaker_bench_support CLI11::CLI11)

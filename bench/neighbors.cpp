@@ -1,0 +1,115 @@
+// shaker-bench-neighbors: the two neighbor-list builders (cell list, nanoflann k-d tree)
+// and the Verlet skin. A larger skin means fewer list builds but longer lists to scan at
+// every step; the best skin balances the two and depends on the density and the speeds.
+// For each density, builder and skin: particle-steps/s, steps between builds, the cost of
+// one build per disk, and list entries per disk. Runs interleaved within each repeat,
+// from one relaxed state per density; medians over repeats.
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <tuple>
+#include <vector>
+
+#include "support/paper_scene.hpp"
+#include "support/report.hpp"
+
+using namespace shaker;
+using namespace shaker::bench;
+
+namespace {
+
+constexpr PairNeeds box_tallies{true, true, true};  // what shaker-box computes
+using Engine = DemEngine<Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, box_tallies>;
+
+struct Sample {
+  double particle_steps_per_s, steps_per_build, build_ns_per_disk, entries_per_disk, neighbor_share;
+};
+
+Sample measure(const PaperScene& s, const Particles& start, std::uint64_t steps) {
+  const std::size_t n = start.size();
+  Engine e(s.settings(n), start, s.thermal_bottom(), s.elastic_top());
+  const PhaseTimes before = e.phase_times();
+  const auto builds_before = e.ledger().neighbor_builds;
+  const auto t0 = std::chrono::steady_clock::now();
+  e.run(steps);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto builds = e.ledger().neighbor_builds - builds_before;
+  const double build_seconds = e.phase_times().neighbors - before.neighbors;
+  return {double(steps) * n / wall, double(steps) / std::max<std::uint64_t>(builds, 1),
+          builds ? 1e9 * build_seconds / (double(builds) * n) : 0.0,
+          double(e.neighbor_list().neighbors.size()) / n, build_seconds / wall};
+}
+
+const char* method_name(NeighborMethod m) { return m == NeighborMethod::cell_list ? "cells" : "kd-tree"; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"shaker-bench-neighbors: neighbor-list builders and the Verlet skin", "shaker-bench-neighbors"};
+  std::size_t n = 15360;
+  std::vector<double> densities{0.05, 0.15, 0.3};
+  std::vector<double> skins{0.1, 0.15, 0.2, 0.3, 0.5, 0.8};
+  int threads = 1, repeat = 3;
+  double particle_steps = 1e8, t_relax = 600;
+  std::string json, cache;
+  app.add_option("--n", n, "particle count (Lx = N / (n0 Ly))")->capture_default_str();
+  app.add_option("--n0", densities, "global densities")->capture_default_str();
+  app.add_option("--skin", skins, "Verlet skins")->capture_default_str();
+  app.add_option("--threads", threads, "threads")->capture_default_str();
+  app.add_option("--particle-steps", particle_steps, "work per measurement (steps = this / N)")->capture_default_str();
+  app.add_option("--repeat", repeat, "repeats; medians are reported")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--t-relax", t_relax, "relaxation of the starting states")->capture_default_str();
+  app.add_option("--cache", cache, "directory keeping relaxed starting states between runs");
+  app.add_option("--json", json, "write the results as a JSON report to this file");
+  CLI11_PARSE(app, argc, argv);
+  for (const double skin : skins)
+    if (!(skin > 0)) {
+      std::fprintf(stderr, "shaker-bench-neighbors: --skin %g must be positive\n", skin);
+      return 2;
+    }
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+
+  print_build_line("shaker-bench-neighbors");
+  std::printf("# N = %zu, %d thread(s), %d repeats\n", n, threads, repeat);
+  std::printf("%6s %8s %6s %12s %10s %14s %13s %8s\n", "n0", "builder", "skin", "p-steps/s", "steps/bld",
+              "ns/disk/build", "entries/disk", "neigh%");
+  const auto steps = std::max<std::uint64_t>(100, std::uint64_t(particle_steps / n));
+  nlohmann::json results = nlohmann::json::array();
+  for (const double n0 : densities) {
+    PaperScene scene;
+    scene.n0 = n0;
+    const Particles start = steady_state(scene, n, t_relax, cache);
+    using Key = std::tuple<NeighborMethod, double>;
+    std::map<Key, std::vector<Sample>> runs;
+    for (int r = 0; r < repeat; ++r)
+      for (const auto method : {NeighborMethod::cell_list, NeighborMethod::kd_tree})
+        for (const double skin : skins) {
+          PaperScene s = scene;
+          s.neighbor_method = method;
+          s.skin = skin;
+          runs[{method, skin}].push_back(measure(s, start, steps));
+        }
+    for (const auto& [key, samples] : runs) {
+      const auto [method, skin] = key;
+      auto med = [&](double Sample::*field) {
+        std::vector<double> v;
+        for (const auto& x : samples) v.push_back(x.*field);
+        return median(v);
+      };
+      const Sample m{med(&Sample::particle_steps_per_s), med(&Sample::steps_per_build),
+                     med(&Sample::build_ns_per_disk), med(&Sample::entries_per_disk), med(&Sample::neighbor_share)};
+      std::printf("%6.3g %8s %6.2f %12.4g %10.1f %14.1f %13.3f %8.1f\n", n0, method_name(method), skin,
+                  m.particle_steps_per_s, m.steps_per_build, m.build_ns_per_disk, m.entries_per_disk,
+                  100 * m.neighbor_share);
+      results.push_back({{"n0", n0}, {"builder", method_name(method)}, {"skin", skin},
+                         {"particle_steps_per_s", m.particle_steps_per_s}, {"steps_per_build", m.steps_per_build},
+                         {"build_ns_per_disk", m.build_ns_per_disk}, {"entries_per_disk", m.entries_per_disk},
+                         {"neighbors_share", m.neighbor_share}});
+    }
+  }
+  write_report(json, "neighbors", {{"n", n}, {"threads", threads}, {"steps", steps}, {"repeats", repeat}}, results);
+  return 0;
+}
