@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
       PaperScene scene = base;
       scene.n0 = n0;
       const Particles start = steady_state(scene, n, t_relax, cache);
-      const auto steps = std::max<std::uint64_t>(100, static_cast<std::uint64_t>(particle_steps / n));
+      // At least 1000 steps, so that every run includes several list builds.
+      const auto steps = std::max<std::uint64_t>(1000, static_cast<std::uint64_t>(particle_steps / n));
       std::map<int, std::vector<Sample>> runs;
       for (int r = 0; r < repeat; ++r)
         for (const int t : threads) runs[t].push_back(measure(scene, start, t, steps));

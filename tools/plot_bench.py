@@ -1,0 +1,218 @@
+#!/usr/bin/python3
+"""Plots and tabulates one benchmark-suite run (the directory tools/bench writes).
+
+Reads the JSON reports there (throughput, density, ed, ed_density, effects, neighbors,
+peer, and accuracy/ if present), writes scaling.png, density.png, effects.png,
+neighbors.png, peer.png and report.md beside them. Missing reports are skipped.
+
+Usage: /usr/bin/python3 tools/plot_bench.py RESULTS_DIR
+"""
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def load(d, name):
+    path = os.path.join(d, name + ".json")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def g(x, digits=3):
+    return f"{x:.{digits}g}"
+
+
+def throughput_section(rep, d, md):
+    res = rep["results"]
+    ns = sorted({r["n"] for r in res})
+    threads = sorted({r["threads"] for r in res})
+    md.append("## DEM throughput: weak scaling in N, strong scaling in threads\n")
+    md.append(table(["N", "threads", "particle-steps/s", "collisions/s", "wall s per time unit", "efficiency",
+                     "bytes/disk"],
+                    [[r["n"], r["threads"], g(r["particle_steps_per_s"]), g(r["collisions_per_s"]),
+                      g(r["wall_seconds_per_time_unit"]), f"{r['efficiency']:.2f}", f"{r['bytes_per_disk']:.0f}"]
+                     for r in res]))
+    by = {(r["n"], r["threads"]): r for r in res}
+    small = [n for n in ns if 1e4 <= n < 1e5]
+    large = [n for n in ns if n >= 1e6]
+    if small and large:
+        for t in threads:
+            a, b = by[(small[0], t)]["particle_steps_per_s"], by[(large[-1], t)]["particle_steps_per_s"]
+            md.append(f"- {t} thread(s): throughput per disk changes by {100 * (b / a - 1):+.0f}% from N = "
+                      f"{small[0]} to {large[-1]} (target: within 20%).\n")
+    for n in ns:
+        if n >= 1e5 and (n, threads[-1]) in by and len(threads) > 1:
+            md.append(f"- Parallel efficiency at N = {n}, {threads[-1]} threads: "
+                      f"{by[(n, threads[-1])]['efficiency']:.2f} (target at 2 threads, N = 153600: 0.90).\n")
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4))
+    for t in threads:
+        pts = [(n, by[(n, t)]["particle_steps_per_s"]) for n in ns if (n, t) in by]
+        ax1.plot(*zip(*pts), "o-", label=f"{t} thread(s)")
+    ax1.set(xscale="log", xlabel="N", ylabel="particle-steps/s", title="weak scaling (Lx grows with N)")
+    ax1.set_ylim(bottom=0)
+    ax1.legend()
+    for n in ns:
+        pts = [(t, by[(n, t)]["efficiency"]) for t in threads if (n, t) in by]
+        ax2.plot(*zip(*pts), "o-", label=f"N = {n}")
+    ax2.axhline(0.9, color="grey", ls=":")
+    ax2.set(xlabel="threads", ylabel="parallel efficiency", title="strong scaling", ylim=(0, 1.1))
+    ax2.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "scaling.png"), dpi=120)
+    md.append("\n![scaling](scaling.png)\n")
+
+
+def density_section(dem, ed, d, md):
+    md.append("## Cost against density (N = 15360): DEM and event-driven reference\n")
+    rows = []
+    fig, ax = plt.subplots(figsize=(6, 4))
+    if dem:
+        res = dem["results"]
+        for t in sorted({r["threads"] for r in res}):
+            pts = sorted((r["n0"], r["wall_seconds_per_time_unit"] / r["n"]) for r in res if r["threads"] == t)
+            ax.plot(*zip(*pts), "o-", label=f"DEM, {t} thread(s)")
+        rows += [["DEM", r["n0"], r["threads"], g(r["particle_steps_per_s"]), g(r["collisions_per_s"]),
+                  g(r["wall_seconds_per_time_unit"] / r["n"])] for r in res]
+    if ed:
+        res = ed["results"]
+        pts = sorted((r["n0"], r["wall_seconds_per_time_unit"] / r["n"]) for r in res)
+        ax.plot(*zip(*pts), "s-", label="event-driven (serial)")
+        rows += [["ED", r["n0"], 1, "", g(r["collisions_per_s"]), g(r["wall_seconds_per_time_unit"] / r["n"])]
+                 for r in res]
+    md.append(table(["engine", "n0", "threads", "particle-steps/s", "collisions/s",
+                     "wall s per disk per time unit"], rows))
+    ax.set(yscale="log", xlabel="n0", ylabel="wall s per disk per unit time", title="cost against density")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "density.png"), dpi=120)
+    md.append("\n![density](density.png)\n")
+
+
+def ed_section(rep, md):
+    md.append("## Event-driven reference (serial), paper's scene\n")
+    md.append(table(["N", "n0", "collisions/s", "events/s", "wall s per time unit", "bytes/disk"],
+                    [[r["n"], r["n0"], g(r["collisions_per_s"]), g(r["events_per_s"]),
+                      g(r["wall_seconds_per_time_unit"]), f"{r['bytes_per_disk']:.0f}"] for r in rep["results"]]))
+
+
+def effects_section(rep, d, md):
+    res = rep["results"]
+    p = rep["parameters"]
+    md.append(f"## Effect costs (N = {p['n']}, {p['threads']} thread(s), {p['repeats']} repeats)\n")
+    md.append(table(["scene", "particle-steps/s", "throughput vs bare", "range over repeats", "step cost added"],
+                    [[r["scene"], g(r["particle_steps_per_s"]), f"{r['throughput_vs_bare']:.3f}",
+                      f"{min(r['throughput_vs_bare_all']):.3f} - {max(r['throughput_vs_bare_all']):.3f}",
+                      f"{100 * r['step_cost_added']:+.1f}%"] for r in res]))
+    md.append("\nThe last row is the bare scene in a program built without any effect's code; the step cost "
+              "it adds is measured against the first row.\n")
+    fig, ax = plt.subplots(figsize=(7, 4))
+    names = [r["scene"] for r in res][::-1]
+    ax.barh(names, [r["throughput_vs_bare"] for r in res][::-1])
+    ax.axvline(1, color="grey", ls=":")
+    ax.set(xlabel="throughput relative to the bare scene", xlim=(0.5, 1.1))
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "effects.png"), dpi=120)
+    md.append("\n![effects](effects.png)\n")
+
+
+def neighbors_section(rep, d, md):
+    res = rep["results"]
+    dens = sorted({r["n0"] for r in res})
+    md.append("## Neighbor lists: builders and skins\n")
+    best = []
+    fig, axes = plt.subplots(1, len(dens), figsize=(4 * len(dens), 3.6), squeeze=False)
+    for ax, n0 in zip(axes[0], dens):
+        for b in ("cells", "kd-tree"):
+            pts = sorted((r["skin"], r["particle_steps_per_s"]) for r in res if r["n0"] == n0 and r["builder"] == b)
+            if pts:
+                ax.plot(*zip(*pts), "o-", label=b)
+                top = max(pts, key=lambda p: p[1])
+                best.append([n0, b, top[0], g(top[1])])
+        ax.set(title=f"n0 = {n0}", xlabel="skin", ylabel="particle-steps/s")
+        ax.set_ylim(bottom=0)
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "neighbors.png"), dpi=120)
+    md.append(table(["n0", "builder", "skin", "particle-steps/s", "steps per build", "ns per disk per build",
+                     "list entries per disk"],
+                    [[r["n0"], r["builder"], r["skin"], g(r["particle_steps_per_s"]), f"{r['steps_per_build']:.0f}",
+                      f"{r['build_ns_per_disk']:.0f}", f"{r['entries_per_disk']:.2f}"] for r in res]))
+    md.append("\nFastest skin per density and builder:\n\n")
+    md.append(table(["n0", "builder", "best skin", "particle-steps/s"], best))
+    md.append("\n![neighbors](neighbors.png)\n")
+
+
+def peer_section(rep, d, md):
+    md.append("## Peer: LAMMPS on the same scene\n")
+    res = rep.get("results", [])
+    if not res:
+        md.append(rep.get("skipped", "not run") + "\n")
+        return
+    keys = list(res[0].keys())
+    md.append(table(keys, [[g(r[k]) if isinstance(r[k], float) else r[k] for k in keys] for r in res]))
+    ratio_key = next((k for k in keys if "ratio" in k), None)
+    if ratio_key:
+        fig, ax = plt.subplots(figsize=(6, 3.6))
+        labels = [f"N={r.get('n')}, {r.get('threads', r.get('ranks'))}" for r in res]
+        ax.bar(labels, [r[ratio_key] for r in res])
+        ax.axhline(3, color="grey", ls=":", label="target 3x")
+        ax.set(ylabel="shaker / LAMMPS particle-steps/s")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(d, "peer.png"), dpi=120)
+        md.append("\n![peer](peer.png)\n")
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    d = sys.argv[1]
+    reports = {name: load(d, name) for name in
+               ("throughput", "density", "ed", "ed_density", "effects", "neighbors", "peer")}
+    first = next((r for r in reports.values() if r), None)
+    if first is None:
+        sys.exit(f"plot_bench: no benchmark reports in {d}")
+    m = first["machine"]
+    md = ["# shaker benchmark report\n",
+          f"Machine: {m['cpu']}, {m['logical_cores']} logical cores, {m['memory']}, {m['os']}. "
+          f"Build: shaker {m['shaker_version']} ({m['commit']}), {m['compiler']}, `{m['flags']}`. "
+          f"Started {m['date']}. Figures are medians of repeated runs; ratios are taken within one run.\n"]
+    if reports["throughput"]:
+        throughput_section(reports["throughput"], d, md)
+    if reports["density"] or reports["ed_density"]:
+        density_section(reports["density"], reports["ed_density"], d, md)
+    if reports["ed"]:
+        ed_section(reports["ed"], md)
+    if reports["effects"]:
+        effects_section(reports["effects"], d, md)
+    if reports["neighbors"]:
+        neighbors_section(reports["neighbors"], d, md)
+    if reports["peer"]:
+        peer_section(reports["peer"], d, md)
+    acc = os.path.join(d, "accuracy")
+    if os.path.isdir(acc):
+        md.append("## Accuracy against cost\n")
+        md.append("See [accuracy/](accuracy/) (table, JSON and the Pareto plot).\n")
+        for f in sorted(os.listdir(acc)):
+            if f.endswith(".png"):
+                md.append(f"\n![{f}](accuracy/{f})\n")
+    with open(os.path.join(d, "report.md"), "w") as f:
+        f.write("\n".join(md))
+    print(f"plot_bench: wrote {os.path.join(d, 'report.md')}")
+
+
+if __name__ == "__main__":
+    main()
