@@ -16,35 +16,23 @@ Usage: /usr/bin/python3 tools/crosscheck.py BUILD_BIN_DIR OUT.h5 [--quick]
 import argparse
 import concurrent.futures
 import os
-import subprocess
 import sys
 import tempfile
 
 import h5py
 import numpy as np
 
-SCALARS = ["pxx", "mean temperature", "collision rate per particle"]
-PROFILES = ["density", "temperature_x", "temperature_y"]
+from shaker_runs import PROFILES, SCALARS, mean_and_error, profile_mean_z2, run_box
+
+
+def tall_box_flags(engine, q, tc, seed, lx, t_end, t_equil):
+    """shaker-box flags of one run in the tall narrow box (Ly = 100, n0 = 0.15), serial."""
+    return {"engine": engine, "lx": lx, "ly": 100, "n0": 0.15, "q": q, "tc": tc, "t-end": t_end,
+            "t-equil": t_equil, "seed": seed, "threads": 1, "quiet": True, "rho-every": t_end, "profile-bin": 2}
 
 
 def run(box, out, engine, q, tc, seed, args):
-    cmd = [box, "--engine", engine, "--lx", str(args.lx), "--ly", "100", "--n0", "0.15", "--q", str(q),
-           "--tc", str(tc), "--t-end", str(args.t_end), "--t-equil", str(args.t_equil), "--seed", str(seed),
-           "--threads", "1", "--quiet", "--rho-every", str(args.t_end), "--profile-bin", "2", "--out", out]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with h5py.File(out, "r") as f:
-        s = f["/summary"].attrs
-        values = {k: float(s[k]) for k in SCALARS}
-        values["wall seconds per time unit"] = float(s["wall seconds per time unit"])
-        for name in PROFILES:
-            values[name] = f["/profiles/" + name][:]
-        values["y"] = f["/profiles/y"][:]
-    return values
-
-
-def mean_and_error(samples, key):
-    a = np.array([s[key] for s in samples])
-    return a.mean(axis=0), a.std(axis=0, ddof=1) / np.sqrt(len(a))
+    return run_box(box, out, tall_box_flags(engine, q, tc, seed, args.lx, args.t_end, args.t_equil))
 
 
 def main():
@@ -121,14 +109,8 @@ def main():
                 for tc in tcs:
                     dem = [results[(q, "dem", tc, s)] for s in range(1, seeds_dem[tc] + 1)]
                     d_mean, d_err = mean_and_error(dem, name)
-                    ok = np.isfinite(e_mean) & np.isfinite(d_mean) & (np.hypot(e_err, d_err) > 0)
-                    z = (d_mean - e_mean)[ok] / np.hypot(e_err, d_err)[ok]
-                    chi2 = float(np.mean(z ** 2))
-                    # With errors estimated from k seeds, z is Student-t distributed with
-                    # ~k - 1 degrees of freedom (the DEM's error dominates): E[z^2] = nu / (nu - 2).
-                    nu = seeds_dem[tc] - 1
-                    expected = nu / (nu - 2) if nu > 2 else float("inf")
-                    print(f"profile {name:20s} {tc:7.3f}   mean (diff / err)^2 over {ok.sum()} bins: {chi2:6.2f}"
+                    chi2, expected, bins = profile_mean_z2(dem, ed, name)
+                    print(f"profile {name:20s} {tc:7.3f}   mean (diff / err)^2 over {bins} bins: {chi2:6.2f}"
                           f" (expected {expected:.2f} if equal)")
                     pg = g.create_group(f"profiles/{name}/tc={tc}")
                     pg["y"], pg["ed"], pg["ed_error"] = ed[0]["y"], e_mean, e_err
