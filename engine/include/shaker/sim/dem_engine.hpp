@@ -1,6 +1,7 @@
 #pragma once
 // The time-stepped soft-disk engine. One step:
-//   1. kick + drift over all N   v += dt f (+ g); x += dt v; has any disk moved more than
+//   1. kick + drift              v += dt f for the disks with a contact force; over all N
+//                                (v += dt g;) x += dt v; has any disk moved more than
 //                                skin / 2 since the last list build (the first kick is dt / 2)
 //   2. walls                     only the disks listed near each wall at the last build
 //   3. neighbor list             rebuilt when a disk has moved more than skin / 2
@@ -191,43 +192,57 @@ class DemEngine {
     }
   };
 
+  // The contact forces act on the few disks that touch (under 1% of list entries at the
+  // paper's densities), so they are kicked apart, from the per-block lists of disks given a
+  // force; the stream over all N then only drifts (and applies the body force). A disk
+  // without force gets the same bits either way (v + kick * 0 = v), and the stream reads
+  // two arrays fewer, which matters once they no longer fit in the caches.
   Displacement kick_drift(double kick) {
+    kick_forced(kick);
     const double dt = s_.dt;
     const double half2 = 0.25 * s_.skin * s_.skin, full2 = s_.skin * s_.skin;
     double gx = 0, gy = 0;
     if constexpr (has_body_force<BodyForce>) {
-      gx = body_force_.gx;
-      gy = body_force_.gy;
+      gx = kick * body_force_.gx;
+      gy = kick * body_force_.gy;
     }
     return reduce_blocks(
         p_.size(), Displacement{},
         [&](std::size_t b, std::size_t e, Displacement) {
-          const int flags = kick_drift_block<has_body_force<BodyForce>>(
-              p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), p_.fx.data(), p_.fy.data(), x_ref_.data(),
-              y_ref_.data(), b, e, kick, dt, gx, gy, half2, full2);
+          const int flags = drift_block<has_body_force<BodyForce>>(p_.x.data(), p_.y.data(), p_.vx.data(),
+                                                                   p_.vy.data(), x_ref_.data(), y_ref_.data(), b, e,
+                                                                   dt, gx, gy, half2, full2);
           return Displacement{(flags & 1) != 0, (flags & 2) != 0};
         },
         [](Displacement a, Displacement b) { return a | b; });
+  }
+
+  // v += kick f for the disks the last force computation gave a force.
+  void kick_forced(double kick) {
+    for_each_block(
+        active_.size(),
+        [&](std::size_t b, std::size_t) {
+          for (const std::uint32_t i : forced_[b / force_grain]) {
+            p_.vx[i] += kick * p_.fx[i];
+            p_.vy[i] += kick * p_.fy[i];
+          }
+        },
+        force_grain, force_serial_below);
   }
 
   // The hot loop, a plain function of restrict pointers so that it vectorizes (the
   // displacement test is an integer or-reduction; a floating-point max would not).
   // Returns bit 0: some disk beyond half2 from its reference, bit 1: beyond full2.
   template <bool with_body_force>
-  static int kick_drift_block(double* __restrict x, double* __restrict y, double* __restrict vx,
-                              double* __restrict vy, const double* __restrict fx, const double* __restrict fy,
-                              const double* __restrict xr, const double* __restrict yr, std::size_t b,
-                              std::size_t e, double kick, double dt, double gx, double gy, double half2,
-                              double full2) {
+  static int drift_block(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
+                         const double* __restrict xr, const double* __restrict yr, std::size_t b, std::size_t e,
+                         double dt, double kick_gx, double kick_gy, double half2, double full2) {
     int half = 0, full = 0;
     for (std::size_t i = b; i < e; ++i) {
-      double ax = fx[i], ay = fy[i];
       if constexpr (with_body_force) {
-        ax += gx;
-        ay += gy;
+        vx[i] += kick_gx;
+        vy[i] += kick_gy;
       }
-      vx[i] += kick * ax;
-      vy[i] += kick * ay;
       x[i] += dt * vx[i];
       y[i] += dt * vy[i];
       const double dx = x[i] - xr[i], dy = y[i] - yr[i];
