@@ -89,7 +89,9 @@ LammpsTiming run_lammps(const LammpsJob& job) {
   const int rc = std::system(cmd.str().c_str());
   std::string error;
   const LammpsTiming t = parse_log(log, error);
-  if (!error.empty()) throw std::runtime_error("LAMMPS: " + error + " (log " + log + ")");
+  if (!error.empty())
+    throw std::runtime_error("LAMMPS: " + error + " (log " + log + ")" +
+                             (job.thermal_every > 0 ? "; the thermal wall needs Debian's python3-lammps" : ""));
   if (rc != 0 || t.steps == 0) throw std::runtime_error("LAMMPS run failed: " + cmd.str());
   return t;
 }

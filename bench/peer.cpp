@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <vector>
 
@@ -41,6 +42,15 @@ struct Cell {
   std::vector<double> shaker, lammps, lammps_elastic, ratio;
   std::map<std::string, std::vector<double>> share;  // LAMMPS's breakdown, thermal-wall runs
 };
+
+// The machine is shared: a busy one slows MPI ranks that wait on each other far more than
+// threads, so the load is printed beside the figures.
+void print_load(const char* when) {
+  std::ifstream in("/proc/loadavg");
+  double one = 0, five = 0;
+  in >> one >> five;
+  std::printf("# load average %s: %.2f (1 min), %.2f (5 min)\n", when, one, five);
+}
 
 std::string make_temp_dir() {
   std::string path = (std::filesystem::temp_directory_path() / "shaker-peer-XXXXXX").string();
@@ -85,6 +95,7 @@ int main(int argc, char** argv) {
   std::printf("# LAMMPS: gran/hooke kn = %.10g, gamma_n = %.10g, limit_damping; thermal-wall callback every %d "
               "steps; files in %s\n",
               law.kn, law.gamma_n, wall_every, work_dir.c_str());
+  print_load("before");
   std::printf("%8s %7s %12s %12s %12s %7s %6s %6s %6s %7s %6s\n", "N", "thr/rk", "shaker", "LAMMPS", "LAMMPS-el",
               "ratio", "Pair%", "Neigh%", "Comm%", "Modify%", "Other%");
 
@@ -130,6 +141,7 @@ int main(int argc, char** argv) {
     }
     std::fflush(stdout);
   }
+  print_load("after");
   write_report(json, "peer",
                {{"n0", scene.n0}, {"q", scene.q}, {"ly", scene.ly}, {"tc", scene.tc},
                 {"steps_per_contact", scene.steps_per_contact}, {"skin", scene.skin}, {"t_relax", t_relax},
