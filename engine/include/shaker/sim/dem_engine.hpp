@@ -217,17 +217,22 @@ class DemEngine {
         [](Displacement a, Displacement b) { return a | b; });
   }
 
-  // v += kick f for the disks the last force computation gave a force.
+  // v += kick f for the disks the last force computation gave a force. They are few
+  // (~1% of N in the paper's states), so the loop runs on the calling thread unless they
+  // are many: a parallel region would cost more than it saves.
   void kick_forced(double kick) {
+    std::size_t forced = 0;
+    for (const auto& f : forced_) forced += f.size();
     for_each_block(
-        active_.size(),
-        [&](std::size_t b, std::size_t) {
-          for (const std::uint32_t i : forced_[b / force_grain]) {
-            p_.vx[i] += kick * p_.fx[i];
-            p_.vy[i] += kick * p_.fy[i];
-          }
+        forced_.size(),
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t k = b; k < e; ++k)
+            for (const std::uint32_t i : forced_[k]) {
+              p_.vx[i] += kick * p_.fx[i];
+              p_.vy[i] += kick * p_.fy[i];
+            }
         },
-        force_grain, force_serial_below);
+        1, forced < serial_below ? forced_.size() + 1 : 0);
   }
 
   // The hot loop, a plain function of restrict pointers so that it vectorizes (the
