@@ -16,7 +16,7 @@
 using namespace shaker;
 using namespace shaker::bench;
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-ed: event-driven reference throughput in the paper's geometry", "shaker-bench-ed"};
   std::vector<std::size_t> ns{15360, 153600};
   std::vector<double> densities{0.15};
@@ -79,4 +79,8 @@ int main(int argc, char** argv) {
   write_report(json, "ed", {{"q", base.q}, {"ly", base.ly}, {"t_relax", t_relax}, {"collisions", collisions_target}},
                results);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return shaker::bench::run_benchmark("shaker-bench-ed", [&] { return run(argc, argv); });
 }

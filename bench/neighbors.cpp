@@ -47,7 +47,7 @@ const char* method_name(NeighborMethod m) { return m == NeighborMethod::cell_lis
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-neighbors: neighbor-list builders and the Verlet skin", "shaker-bench-neighbors"};
   std::size_t n = 15360;
   std::vector<double> densities{0.05, 0.15, 0.3};
@@ -112,4 +112,8 @@ int main(int argc, char** argv) {
   }
   write_report(json, "neighbors", {{"n", n}, {"threads", threads}, {"steps", steps}, {"repeats", repeat}}, results);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return shaker::bench::run_benchmark("shaker-bench-neighbors", [&] { return run(argc, argv); });
 }

@@ -55,7 +55,7 @@ double median_of(const std::vector<Sample>& runs, F f) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-throughput: DEM throughput in the paper's geometry", "shaker-bench-throughput"};
   std::vector<std::size_t> ns{15360, 153600};
   std::vector<double> densities{0.15};
@@ -122,4 +122,8 @@ int main(int argc, char** argv) {
                 {"skin", base.skin}, {"t_relax", t_relax}, {"particle_steps", particle_steps}},
                results);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return shaker::bench::run_benchmark("shaker-bench-throughput", [&] { return run(argc, argv); });
 }

@@ -11,12 +11,13 @@
 
 #include "effects/timed_run.hpp"
 #include "support/paper_scene.hpp"
+#include "support/report.hpp"
 #include "support/state_file.hpp"
 
 using namespace shaker;
 using namespace shaker::bench;
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-effects-bare: the bare scene, built without any optional effect",
                "shaker-bench-effects-bare"};
   std::string start;
@@ -35,4 +36,8 @@ int main(int argc, char** argv) {
                                                           scene.elastic_top());
   std::printf("%.6g\n", timed_run(e, std::tuple<>{}, steps, {}));
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return shaker::bench::run_benchmark("shaker-bench-effects-bare", [&] { return run(argc, argv); });
 }

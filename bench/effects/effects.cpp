@@ -97,7 +97,7 @@ double run_without_effect_code(const Setup& s, const std::filesystem::path& stat
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-effects: the cost of each optional effect", "shaker-bench-effects"};
   std::size_t n = 15360;
   int threads = 1, repeat = 5;
@@ -160,4 +160,8 @@ int main(int argc, char** argv) {
                 {"gravity", weak_gravity.gy}},
                results);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return shaker::bench::run_benchmark("shaker-bench-effects", [&] { return run(argc, argv); });
 }

@@ -4,6 +4,8 @@
 // report is never replaced by a partial one.
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -21,5 +23,17 @@ void write_report(const std::string& path, const std::string& bench, const nlohm
 
 // One line naming the build, printed first by every benchmark.
 void print_build_line(const char* what);
+
+// A benchmark's main: an error (bad input, a state the engine refuses) becomes one line
+// naming the program and exit status 1.
+template <class Main>
+int run_benchmark(const char* program, Main&& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 1;
+  }
+}
 
 }  // namespace shaker::bench

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The benchmark pipeline end to end at toy sizes: every benchmark writes a JSON report with
+# the machine description and positive figures, the effect benchmark reaches the program
+# built without effect code, and tools/plot_bench.py turns the reports into the report.
+# The figures themselves are the benchmarks' business (tools/bench), not this test's.
+set -euo pipefail
+bin=$1 src=$2
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+common=(--t-relax 20 --repeat 1 --cache "$dir/cache")
+"$bin/shaker-bench-throughput" --n 1536 3072 --threads 1 2 --particle-steps 1e6 "${common[@]}" \
+  --json "$dir/throughput.json" >/dev/null
+"$bin/shaker-bench-throughput" --n 1536 --n0 0.05 0.3 --threads 1 --particle-steps 1e6 "${common[@]}" \
+  --json "$dir/density.json" >/dev/null
+"$bin/shaker-bench-ed" --n 1536 --n0 0.05 0.3 --collisions 2e4 --t-relax 20 --repeat 1 \
+  --json "$dir/ed_density.json" >/dev/null
+"$bin/shaker-bench-effects" --n 1536 --particle-steps 3e6 "${common[@]}" --json "$dir/effects.json" >/dev/null
+"$bin/shaker-bench-neighbors" --n 1536 --n0 0.15 --skin 0.2 0.4 --particle-steps 1e6 "${common[@]}" \
+  --json "$dir/neighbors.json" >/dev/null
+if "$bin/shaker-bench-neighbors" --skin -1 >"$dir/err" 2>&1; then
+  echo "FAIL: a negative skin was accepted" >&2; exit 1
+fi
+grep -q "skin -1" "$dir/err" || { echo "FAIL: the error does not name the skin: $(cat "$dir/err")" >&2; exit 1; }
+
+/usr/bin/python3 - "$dir" <<'PY'
+import json, os, sys
+d = sys.argv[1]
+expect = {"throughput": "particle_steps_per_s", "density": "particle_steps_per_s", "ed_density": "collisions_per_s",
+          "effects": "particle_steps_per_s", "neighbors": "particle_steps_per_s"}
+for name, key in expect.items():
+    rep = json.load(open(os.path.join(d, name + ".json")))
+    assert rep["machine"]["cpu"] and rep["machine"]["commit"], name
+    assert rep["results"] and all(r[key] > 0 for r in rep["results"]), name
+scenes = [r["scene"] for r in json.load(open(os.path.join(d, "effects.json")))["results"]]
+assert scenes[0].startswith("bare") and "without effect code" in scenes[-1], scenes
+assert len({(r["n"], r["threads"]) for r in json.load(open(os.path.join(d, "throughput.json")))["results"]}) == 4
+PY
+/usr/bin/python3 "$src/tools/plot_bench.py" "$dir" >/dev/null
+for section in "DEM throughput" "Cost against density" "Effect costs" "Neighbor lists"; do
+  grep -q "$section" "$dir/report.md" || { echo "FAIL: report.md lacks '$section'" >&2; exit 1; }
+done
+for png in scaling density effects neighbors; do
+  [[ -s "$dir/$png.png" ]] || { echo "FAIL: no $png.png" >&2; exit 1; }
+done
+echo "bench pipeline: all reports and plots written"
