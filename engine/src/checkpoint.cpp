@@ -67,6 +67,7 @@ void write_engine_state(hid_t e, const EngineState& s) {
   h5::set_attribute(e, "list_cutoff", s.list.cutoff);
   h5::write_array(e, "contact_flags", s.contact_flags);
   h5::set_attribute(e, "first_step", static_cast<std::int64_t>(s.first_step));
+  h5::set_attribute(e, "displacement_bound", s.displacement_bound);
   h5::Handle l = h5::group(e, "ledger");
   write_ledger(l.get(), s.ledger);
 }
@@ -81,6 +82,7 @@ EngineState read_dem_state(hid_t e) {
   s.list.cutoff = h5::read_double_attribute(e, "list_cutoff");
   s.contact_flags = h5::read_uint8s(e, "contact_flags");
   s.first_step = h5::read_int_attribute(e, "first_step") != 0;
+  s.displacement_bound = h5::read_double_attribute(e, "displacement_bound");
   h5::Handle l = h5::group(e, "ledger");
   s.ledger = read_ledger(l.get());
   return s;

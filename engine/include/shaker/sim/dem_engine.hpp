@@ -13,6 +13,7 @@
 // The walls, the body force and the pair tallies are template parameters: what a scene
 // leaves out is not compiled in and holds no state.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -67,7 +68,8 @@ class DemEngine {
   DemEngine(const EngineSettings& settings, EngineState saved, BottomWall bottom = {}, TopWall top = {},
             BodyForce body_force = {})
       : s_(settings), p_(std::move(saved.particles)), bottom_(bottom), top_(top), body_force_(body_force),
-        ledger_(saved.ledger), first_step_(saved.first_step), list_(std::move(saved.list)),
+        ledger_(saved.ledger), first_step_(saved.first_step), displacement_bound_(saved.displacement_bound),
+        list_(std::move(saved.list)),
         x_ref_(std::move(saved.x_ref)), y_ref_(std::move(saved.y_ref)) {
     check_settings();
     if (list_.rows() != p_.size() || x_ref_.size() != p_.size() || y_ref_.size() != p_.size())
@@ -84,7 +86,7 @@ class DemEngine {
   }
 
   EngineState state() const {
-    EngineState s{p_, x_ref_, y_ref_, list_, {}, ledger_, first_step_};
+    EngineState s{p_, x_ref_, y_ref_, list_, {}, ledger_, first_step_, displacement_bound_};
     if constexpr (needs.contacts) s.contact_flags = contact_flags_;
     return s;
   }
@@ -102,22 +104,28 @@ class DemEngine {
   }
 
   void step() {
-    Displacement moved;
+    const double half_skin = 0.5 * s_.skin;
     {
       ScopedTimer t(times_.integrate);
-      moved = kick_drift(first_step_ ? 0.5 * s_.dt : s_.dt);
+      const double fastest = std::sqrt(kick_drift(first_step_ ? 0.5 * s_.dt : s_.dt));
       first_step_ = false;
+      // Inflated by far more than the round-off of x += dt v, so that it stays a bound.
+      displacement_bound_ += s_.dt * fastest * (1 + 1e-9);
     }
     ++ledger_.steps;
     ledger_.time = ledger_.steps * s_.dt;
-    if (moved.beyond_skin)
-      throw std::runtime_error("a disk moved farther than the skin (" + std::to_string(s_.skin) +
-                               ") since the last neighbor build: the time step is too large for the speeds present");
     {
       ScopedTimer t(times_.walls);
-      moved = moved | apply_walls();
+      displacement_bound_ = std::max(displacement_bound_, apply_walls());
     }
-    if (moved.beyond_half_skin) {
+    if (displacement_bound_ > half_skin) {
+      ScopedTimer t(times_.integrate);
+      displacement_bound_ = largest_displacement();
+      if (displacement_bound_ > s_.skin)
+        throw std::runtime_error("a disk moved farther than the skin (" + std::to_string(s_.skin) +
+                                 ") since the last neighbor build: the time step is too large for the speeds present");
+    }
+    if (displacement_bound_ > half_skin) {
       ScopedTimer t(times_.neighbors);
       rebuild();
     }
@@ -183,38 +191,31 @@ class DemEngine {
   std::uint64_t steps() const { return ledger_.steps; }
 
  private:
-  // How far the disks have strayed from their positions at the last list build.
-  struct Displacement {
-    bool beyond_half_skin = false;  // the list must be rebuilt
-    bool beyond_skin = false;       // a wall or a pair may have been missed: dt too large
-    Displacement operator|(Displacement o) const {
-      return {beyond_half_skin || o.beyond_half_skin, beyond_skin || o.beyond_skin};
-    }
-  };
-
   // The contact forces act on the few disks that touch (under 1% of list entries at the
   // paper's densities), so they are kicked apart, from the per-block lists of disks given a
   // force; the stream over all N then only drifts (and applies the body force). A disk
-  // without force gets the same bits either way (v + kick * 0 = v), and the stream reads
-  // two arrays fewer, which matters once they no longer fit in the caches.
-  Displacement kick_drift(double kick) {
+  // without force gets the same bits either way (v + kick * 0 = v). The stream reads four
+  // arrays and writes two: the displacements since the list build are not computed at
+  // every step. It returns the largest |v|^2, and the step keeps a bound on every
+  // displacement (the largest displacement at the last exact check, plus dt |v|_max per
+  // step since); only when the bound passes skin / 2 are the displacements computed, and
+  // the list is rebuilt at the first step where one exceeds skin / 2, as with a check at
+  // every step.
+  double kick_drift(double kick) {
     kick_forced(kick);
     const double dt = s_.dt;
-    const double half2 = 0.25 * s_.skin * s_.skin, full2 = s_.skin * s_.skin;
     double gx = 0, gy = 0;
     if constexpr (has_body_force<BodyForce>) {
       gx = kick * body_force_.gx;
       gy = kick * body_force_.gy;
     }
     return reduce_blocks(
-        p_.size(), Displacement{},
-        [&](std::size_t b, std::size_t e, Displacement) {
-          const int flags = drift_block<has_body_force<BodyForce>>(p_.x.data(), p_.y.data(), p_.vx.data(),
-                                                                   p_.vy.data(), x_ref_.data(), y_ref_.data(), b, e,
-                                                                   dt, gx, gy, half2, full2);
-          return Displacement{(flags & 1) != 0, (flags & 2) != 0};
+        p_.size(), 0.0,
+        [&](std::size_t b, std::size_t e, double) {
+          return drift_block<has_body_force<BodyForce>>(p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), b, e,
+                                                        dt, gx, gy);
         },
-        [](Displacement a, Displacement b) { return a | b; });
+        [](double a, double b) { return std::max(a, b); });
   }
 
   // v += kick f for the disks the last force computation gave a force. They are few
@@ -235,14 +236,15 @@ class DemEngine {
         1, forced < serial_below ? forced_.size() + 1 : 0);
   }
 
-  // The hot loop, a plain function of restrict pointers so that it vectorizes (the
-  // displacement test is an integer or-reduction; a floating-point max would not).
-  // Returns bit 0: some disk beyond half2 from its reference, bit 1: beyond full2.
+  // The hot loop, a plain function of restrict pointers so that it vectorizes. Returns
+  // the largest |v|^2 of the block. The maximum is taken over the bit patterns as
+  // integers, which order like the values for non-negative doubles: an integer maximum
+  // vectorizes, a floating-point one does not without -ffast-math.
   template <bool with_body_force>
-  static int drift_block(double* __restrict x, double* __restrict y, double* __restrict vx, double* __restrict vy,
-                         const double* __restrict xr, const double* __restrict yr, std::size_t b, std::size_t e,
-                         double dt, double kick_gx, double kick_gy, double half2, double full2) {
-    int half = 0, full = 0;
+  static double drift_block(double* __restrict x, double* __restrict y, double* __restrict vx,
+                            double* __restrict vy, std::size_t b, std::size_t e, double dt, double kick_gx,
+                            double kick_gy) {
+    std::int64_t fastest = 0;
     for (std::size_t i = b; i < e; ++i) {
       if constexpr (with_body_force) {
         vx[i] += kick_gx;
@@ -250,21 +252,38 @@ class DemEngine {
       }
       x[i] += dt * vx[i];
       y[i] += dt * vy[i];
-      const double dx = x[i] - xr[i], dy = y[i] - yr[i];
-      const double d2 = dx * dx + dy * dy;
-      half |= d2 > half2;
-      full |= d2 > full2;
+      fastest = std::max(fastest, std::bit_cast<std::int64_t>(vx[i] * vx[i] + vy[i] * vy[i]));
     }
-    return half | (full << 1);
+    return std::bit_cast<double>(fastest);
   }
 
-  // Reports whether a disk the walls moved is now beyond half the skin.
-  Displacement apply_walls() {
-    const double half2 = 0.25 * s_.skin * s_.skin;
-    bool beyond_half_skin = false;
+  // The largest distance of a disk from its position at the last list build.
+  double largest_displacement() const {
+    const double d2 = reduce_blocks(
+        p_.size(), 0.0,
+        [&](std::size_t b, std::size_t e, double acc) {
+          const double* __restrict x = p_.x.data();
+          const double* __restrict y = p_.y.data();
+          const double* __restrict xr = x_ref_.data();
+          const double* __restrict yr = y_ref_.data();
+          std::int64_t largest = std::bit_cast<std::int64_t>(acc);  // as in drift_block
+          for (std::size_t i = b; i < e; ++i) {
+            const double dx = x[i] - xr[i], dy = y[i] - yr[i];
+            largest = std::max(largest, std::bit_cast<std::int64_t>(dx * dx + dy * dy));
+          }
+          return std::bit_cast<double>(largest);
+        },
+        [](double a, double b) { return std::max(a, b); });
+    return std::sqrt(d2);
+  }
+
+  // Resolves the wall contacts; returns the largest displacement since the list build of
+  // the disks near the walls (those the walls may have moved), after the walls.
+  double apply_walls() {
+    double largest2 = 0;
     struct Block {
       WallTally tally;
-      bool beyond_half_skin = false;
+      double largest2 = 0;
     };
     auto resolve = [&](const auto& wall, const std::vector<std::uint32_t>& candidates, std::uint64_t& hits,
                        double& injected) {
@@ -275,28 +294,29 @@ class DemEngine {
             for (std::size_t k = b; k < e; ++k) {
               const std::uint32_t i = candidates[k];
               const double dx = p_.x[i] - x_ref_[i], dy = p_.y[i] - y_ref_[i];
-              acc.beyond_half_skin |= dx * dx + dy * dy > half2;
+              acc.largest2 = std::max(acc.largest2, dx * dx + dy * dy);
             }
             return acc;
           },
           [](Block a, const Block& b) {
             return Block{{a.tally.hits + b.tally.hits, a.tally.injected_energy + b.tally.injected_energy},
-                         a.beyond_half_skin || b.beyond_half_skin};
+                         std::max(a.largest2, b.largest2)};
           },
           default_grain, 2 * default_grain);
       hits += r.tally.hits;
       injected += r.tally.injected_energy;
-      beyond_half_skin |= r.beyond_half_skin;
+      largest2 = std::max(largest2, r.largest2);
     };
     if constexpr (is_wall<BottomWall>)
       resolve(bottom_, bottom_candidates_, ledger_.bottom_wall_hits, ledger_.bottom_wall_injected);
     if constexpr (is_wall<TopWall>)
       resolve(top_, top_candidates_, ledger_.top_wall_hits, ledger_.top_wall_injected);
-    return {beyond_half_skin, false};
+    return std::sqrt(largest2);
   }
 
   void rebuild() {
     ++ledger_.neighbor_builds;
+    displacement_bound_ = 0;
     const std::size_t n = p_.size();
     for_each_block(n, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
@@ -491,6 +511,7 @@ class DemEngine {
   Ledger ledger_;
   PhaseTimes times_;
   bool first_step_ = true;
+  double displacement_bound_ = 0;  // >= every disk's distance from its position at the list build
 
   NeighborList list_;
   std::vector<double> x_ref_, y_ref_;

@@ -19,6 +19,7 @@ struct EngineState {
   std::vector<std::uint8_t> contact_flags;  // empty when the scene counts no collisions
   Ledger ledger;
   bool first_step = true;
+  double displacement_bound = 0;  // bound on every disk's displacement since the list build
 };
 
 }  // namespace shaker
