@@ -1,10 +1,12 @@
 #pragma once
 // The time-stepped soft-disk engine. One step:
 //   1. kick + drift              v += dt f for the disks with a contact force; over all N
-//                                (v += dt g;) x += dt v; has any disk moved more than
-//                                skin / 2 since the last list build (the first kick is dt / 2)
+//                                (v += dt g;) x += dt v and the largest |v| (the first
+//                                kick is dt / 2)
 //   2. walls                     only the disks listed near each wall at the last build
-//   3. neighbor list             rebuilt when a disk has moved more than skin / 2
+//   3. neighbor list             rebuilt when a disk has moved more than skin / 2 since
+//                                the last build (checked exactly only when a bound from
+//                                the largest speeds says it may have)
 //   4. forces                    a distance scan of the list entries of the disks that have
 //                                neighbors, then forces and pair tallies of touching entries
 // Velocities are stored at half steps (velocity Verlet in its kick-drift-kick form with the
