@@ -60,7 +60,7 @@ std::string make_temp_dir() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-peer: shaker against LAMMPS on the paper's scene", "shaker-bench-peer"};
   std::vector<std::size_t> ns{15360, 153600};
   std::vector<int> threads{1, 2};
@@ -83,7 +83,13 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   if (!lammps_available()) {
-    std::printf("# shaker-bench-peer: lmp or mpirun not on PATH, peer comparison skipped\n");
+    const char* why = "lmp or mpirun not on PATH, peer comparison skipped";
+    std::printf("# shaker-bench-peer: %s\n", why);
+    if (!json.empty())  // a report that says so, for tools/plot_bench.py
+      std::ofstream(json) << nlohmann::json{{"bench", "peer"}, {"machine", machine_description()}, {"skipped", why},
+                                            {"results", nlohmann::json::array()}}
+                                 .dump(1)
+                          << '\n';
     return 0;
   }
   print_build_line("shaker-bench-peer");
@@ -131,13 +137,16 @@ int main(int argc, char** argv) {
       std::printf("%8zu %7d %12.4g %12.4g %12.4g %7.1f %6.1f %6.1f %6.1f %7.1f %6.1f\n", n, t, median(c.shaker),
                   median(c.lammps), median(c.lammps_elastic), median(c.ratio), share("Pair"), share("Neigh"),
                   share("Comm"), share("Modify"), share("Other"));
-      nlohmann::json breakdown;
-      for (const auto& [name, v] : c.share) breakdown[name] = median(v) / 100;
-      results.push_back({{"n", n}, {"threads", t}, {"shaker_particle_steps_per_s", median(c.shaker)},
+      nlohmann::json row{{"n", n},
+                         {"threads", t},
+                         {"shaker_particle_steps_per_s", median(c.shaker)},
                          {"lammps_particle_steps_per_s", median(c.lammps)},
                          {"lammps_elastic_particle_steps_per_s", median(c.lammps_elastic)},
-                         {"ratio", median(c.ratio)}, {"lammps_breakdown", breakdown}, {"steps", steps},
-                         {"repeats", repeat}});
+                         {"ratio", median(c.ratio)},
+                         {"steps", steps},
+                         {"repeats", repeat}};
+      for (const auto& [name, v] : c.share) row["lammps_" + name + "_share"] = median(v) / 100;
+      results.push_back(row);
     }
     std::fflush(stdout);
   }
@@ -150,4 +159,8 @@ int main(int argc, char** argv) {
                results);
   if (temporary) std::filesystem::remove_all(work_dir);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return shaker::bench::run_benchmark("shaker-bench-peer", [&] { return run(argc, argv); });
 }
