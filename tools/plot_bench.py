@@ -161,19 +161,21 @@ def peer_section(rep, d, md):
     if not res:
         md.append(rep.get("skipped", "not run") + "\n")
         return
-    keys = list(res[0].keys())
-    md.append(table(keys, [[g(r[k]) if isinstance(r[k], float) else r[k] for k in keys] for r in res]))
-    ratio_key = next((k for k in keys if "ratio" in k), None)
-    if ratio_key:
-        fig, ax = plt.subplots(figsize=(6, 3.6))
-        labels = [f"N={r.get('n')}, {r.get('threads', r.get('ranks'))}" for r in res]
-        ax.bar(labels, [r[ratio_key] for r in res])
-        ax.axhline(3, color="grey", ls=":", label="target 3x")
-        ax.set(ylabel="shaker / LAMMPS particle-steps/s")
-        ax.legend()
-        fig.tight_layout()
-        fig.savefig(os.path.join(d, "peer.png"), dpi=120)
-        md.append("\n![peer](peer.png)\n")
+    md.append(table(["N", "threads / ranks", "shaker particle-steps/s", "LAMMPS (thermal wall)", "LAMMPS (elastic walls)",
+                     "shaker / LAMMPS", "LAMMPS Pair / Neigh / Comm / Modify / Other %"],
+                    [[r["n"], r["threads"], g(r["shaker_particle_steps_per_s"]), g(r["lammps_particle_steps_per_s"]),
+                      g(r["lammps_elastic_particle_steps_per_s"]), f"{r['ratio']:.1f}",
+                      " / ".join(f"{100 * r['lammps_' + k + '_share']:.0f}"
+                                 for k in ("Pair", "Neigh", "Comm", "Modify", "Other"))] for r in res]))
+    md.append("\nTarget: shaker at least 3x LAMMPS at 1 and 2 threads.\n")
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    ax.bar([f"N={r['n']}\n{r['threads']} thr/rank" for r in res], [r["ratio"] for r in res])
+    ax.axhline(3, color="grey", ls=":", label="target 3x")
+    ax.set(ylabel="shaker / LAMMPS particle-steps/s")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "peer.png"), dpi=120)
+    md.append("\n![peer](peer.png)\n")
 
 
 def main():
