@@ -4,7 +4,7 @@ find_package(nlohmann_json REQUIRED)
 # description and the JSON reports.
 add_library(shaker_bench_support STATIC support/paper_scene.cpp support/report.cpp support/state_file.cpp)
 target_include_directories(shaker_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shaker_bench_support PUBLIC shaker_engine nlohmann_json::nlohmann_json)
+target_link_libraries(shaker_bench_support PUBLIC shaker_scene nlohmann_json::nlohmann_json)
 
 add_executable(shaker-bench-throughput throughput.cpp)
 target_link_libraries(shaker-bench-throughput PRIVATE shaker_bench_support CLI11::CLI11)

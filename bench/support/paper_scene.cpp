@@ -14,7 +14,7 @@ namespace {
 using RelaxEngine = DemEngine<Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, PairNeeds{}>;
 
 Particles relax(PaperScene scene, std::size_t n, double t_relax) {
-  scene.skin = 0.3;
+  scene.skin = PaperScene{}.skin;
   scene.neighbor_method = NeighborMethod::cell_list;
   RelaxEngine e(scene.settings(n), initial_state({n, 1.0, scene.seed}, scene.box(n)), scene.thermal_bottom(),
                 scene.elastic_top());

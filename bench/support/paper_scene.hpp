@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <string>
 
+#include "common/scene_options.hpp"
 #include "shaker/contact/restitution_calibration.hpp"
 #include "shaker/sim/dem_engine.hpp"
 #include "shaker/state/box.hpp"
@@ -20,15 +21,16 @@ namespace shaker::bench {
 
 inline constexpr std::size_t tile_n = 1536;  // disks in the relaxed tile
 
+// shaker-box's defaults, so that the figures are those of the scene users run.
 struct PaperScene {
-  double n0 = 0.15;  // global number density N / (Lx Ly)
-  double ly = 100;
-  double q = 0.02;  // restitution 1 - 2q
-  double tc = 0.01;
-  double steps_per_contact = 20;
-  double skin = 0.3;
+  double n0 = SceneOptions::default_density;  // global number density N / (Lx Ly)
+  double ly = SceneOptions{}.ly;
+  double q = SceneOptions{}.q;  // restitution 1 - 2q
+  double tc = SceneOptions{}.tc;
+  double steps_per_contact = SceneOptions{}.steps_per_contact;
+  double skin = SceneOptions{}.skin;
   NeighborMethod neighbor_method = NeighborMethod::cell_list;
-  std::uint64_t seed = 1;
+  std::uint64_t seed = SceneOptions{}.seed;
 
   double lx(std::size_t n) const { return n / (n0 * ly); }
   Box box(std::size_t n) const { return {lx(n), ly, false}; }
@@ -43,8 +45,8 @@ struct PaperScene {
 
 // The steady state of `scene` with n disks: the relaxed tile repeated along x when n is a
 // multiple of tile_n, otherwise n disks relaxed on their own. The relaxation always uses
-// the cell-list builder and skin 0.3 (they change the state only by round-off), so every
-// neighbor setting starts from the same state. `cache_dir` empty: no cache.
+// the cell-list builder and the default skin (they change the state only by round-off),
+// so every neighbor setting starts from the same state. `cache_dir` empty: no cache.
 Particles steady_state(const PaperScene& scene, std::size_t n, double t_relax, const std::string& cache_dir);
 
 // `copies` copies of `tile` (a box of width tile_lx) side by side, forces zero.

@@ -23,9 +23,12 @@ struct SceneOptions {
   // Engine: the soft-disk DEM or the event-driven hard-disk reference.
   std::string engine = "dem";
   double tc_model_time = 1e-5;  // event-driven: TC model time
-  // Contact law.
+  // Contact law. t_c = 0.02 with 20 steps per contact is the cheapest setting that the
+  // accuracy-against-cost sweep (tools/accuracy_cost.py, bench/README.md) puts within 1%
+  // of the hard-disk reference on p_xx and the mean temperature in the paper's tall box
+  // (fit bound with 2 sigma: 0.5%); the deviation grows linearly in t_c.
   double q = 0.02;
-  double tc = 0.01;
+  double tc = 0.02;
   double steps_per_contact = 20;
   // Walls.
   double wall_temperature = 1;
