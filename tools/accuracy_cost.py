@@ -7,9 +7,12 @@ at t_c = 0.01. For each setting, over independent seeds (each seed's window is t
 of time units, longer than the slow temperature wander of physics.md), the relative
 difference DEM - ED of p_xx, the mean temperature and the collision rate per particle,
 with the error combined from both engines' standard errors; the profiles n(y), Tx(y),
-Ty(y) as mean z^2 over bins. Cost: CPU seconds of each child (os.wait4, robust to other
-load) per particle per unit of simulated time, both engines serial; the wall seconds per
-time unit of the runs' summaries are kept beside it.
+Ty(y) as mean z^2 over bins. Cost: CPU seconds of each child (os.wait4) per particle per
+unit of simulated time, both engines serial, from a calibration pass after the accuracy
+runs: two rounds of one run per setting, the settings interleaved so that all meet the
+same load (CPU time resists time-slicing by other work, not its competition for caches
+and memory, which here added up to 20-30%), the least of the rounds taken. The mean over
+the accuracy runs and the wall seconds per time unit of their summaries are kept beside it.
 
 Where the DEM reaches 1%: the differences are fitted against t_c (generalized least
 squares, with the ED reference's error common to every point): diff = a t_c through the
@@ -52,14 +55,15 @@ SHORT = {"pxx": "p_xx", "mean temperature": "T", "collision rate per particle": 
 
 # ---------------------------------------------------------------------------- plans
 def plans(quick):
-    """(tall-box settings, scene settings): dicts of engine, tc, spc, seeds, t_end, t_equil."""
+    """(tall-box settings, scene settings, cost calibration). A setting: engine, tc, spc,
+    seeds, t_end, t_equil; the calibration: t_end of its runs per part, and rounds."""
     def s(engine, tc, spc, seeds, t_end, t_equil):
         return {"engine": engine, "tc": tc, "spc": spc, "seeds": seeds, "t_end": t_end, "t_equil": t_equil}
     if quick:
         tall = [s("ed", None, None, 8, 3000, 500), s("dem", 0.16, 20, 3, 2500, 500),
                 s("dem", 0.04, 20, 3, 2500, 500), s("dem", 0.04, 10, 3, 2500, 500)]
         scene = [s("ed", None, None, 3, 1500, 1000), s("dem", 0.16, 20, 2, 1500, 1000)]
-        return tall, scene
+        return tall, scene, {"tall": 1500, "scene": 1200, "rounds": 1}
     # Per-seed windows of 15000-30000 time units; seeds where the points weigh most in
     # the fit (long t_c: the difference is largest there and the DEM cheapest), and ED's
     # many seeds cost little. Relative error of a mean over a total window tau:
@@ -74,7 +78,8 @@ def plans(quick):
     # The band forms by t ~ 1000 and its density levels off by t ~ 2000 (ED, 8 seeds).
     scene = [s("ed", None, None, 24, 4000, 2000), s("dem", 0.16, 20, 10, 4000, 2000),
              s("dem", 0.04, 20, 10, 4000, 2000), s("dem", 0.01, 20, 8, 4000, 2000)]
-    return tall, scene
+    # Cost calibration: runs of these lengths (t_end), interleaved over the settings.
+    return tall, scene, {"tall": 6000, "scene": 3000, "rounds": 2}
 
 
 def label(st):
@@ -88,7 +93,7 @@ def key_of(st):
 def estimated_cpu(scene_flags, st):
     """Rough CPU seconds of one run (for the order of the jobs and the progress estimate)."""
     n = scene_flags["n0"] * scene_flags["lx"] * scene_flags["ly"]
-    per = 3e-7 if st["engine"] == "ed" else 1.4e-6 + 2.6e-9 * st["spc"] / st["tc"]
+    per = 3e-7 if st["engine"] == "ed" else 1.3e-6 + 3.6e-9 * st["spc"] / st["tc"]
     return n * st["t_end"] * per
 
 
@@ -127,39 +132,53 @@ def one_run(box, run_dir, name, flags, extract, keep_h5):
     return v
 
 
-def run_all(box, run_dir, jobs, tall, scene):
-    """Runs every seed of every setting, longest first, `jobs` at a time; prints progress."""
-    tasks = []  # (part, setting index, seed, name, flags, extract, keep, estimate)
-    for part, scene_flags, settings, base in (("tall", TALL, tall, 1), ("scene", SCENE, scene, 100001)):
+def run_flags(part, st, seed, t_end, t_equil):
+    flags = {"engine": st["engine"], **(TALL if part == "tall" else SCENE), "t-end": t_end,
+             "t-equil": t_equil, "seed": seed, "threads": 1, "quiet": True}
+    if st["engine"] == "dem":
+        flags.update({"tc": st["tc"], "steps-per-contact": st["spc"]})
+    if part == "tall":
+        flags.update({"rho-every": t_end, "profile-bin": 2})
+    else:
+        flags.update({"rho-every": 10, "rho-bin": 4, "profile-bin": 1})
+    return flags
+
+
+def run_all(box, run_dir, jobs, tall, scene, calibration):
+    """Runs every seed of every setting, longest first, then the cost calibration: `rounds`
+    rounds of one short run per setting, the settings interleaved so that each meets the
+    same load of the machine. `jobs` runs at a time; prints progress."""
+    tasks = []  # (result key, name, flags, extract, keep the file, estimated CPU s)
+    for part, settings, base in (("tall", tall, 1), ("scene", scene, 100001)):
         for i, st in enumerate(settings):
+            extract = scene_observables(st["t_equil"]) if part == "scene" else None
             for k in range(st["seeds"]):
                 seed = base + 1000 * i + k
-                flags = {"engine": st["engine"], **scene_flags, "t-end": st["t_end"], "t-equil": st["t_equil"],
-                         "seed": seed, "threads": 1, "quiet": True}
-                if st["engine"] == "dem":
-                    flags.update({"tc": st["tc"], "steps-per-contact": st["spc"]})
-                if part == "tall":
-                    flags.update({"rho-every": st["t_end"], "profile-bin": 2})
-                    extract, keep = None, False
-                else:
-                    flags.update({"rho-every": 10, "rho-bin": 4, "profile-bin": 1})
-                    extract, keep = scene_observables(st["t_equil"]), True
-                name = f"{part}-{key_of(st)}-seed{seed}"
-                tasks.append((part, i, seed, name, flags, extract, keep, estimated_cpu(scene_flags, st)))
+                tasks.append(((part, i), f"{part}-{key_of(st)}-seed{seed}-t{st['t_end']:g}",
+                              run_flags(part, st, seed, st["t_end"], st["t_equil"]), extract, part == "scene",
+                              estimated_cpu(TALL if part == "tall" else SCENE, st)))
     tasks.sort(key=lambda t: -t[-1])
+    for r in range(calibration["rounds"]):
+        order = [(part, i, st) for part, settings in (("tall", tall), ("scene", scene)) for i, st in enumerate(settings)]
+        for part, i, st in (order if r % 2 == 0 else order[::-1]):
+            t_end = calibration[part]
+            seed = 900001 + 50000 * (part == "scene") + 1000 * i + r
+            tasks.append((("cal-" + part, i), f"cal-{part}-{key_of(st)}-seed{seed}-t{t_end:g}",
+                          run_flags(part, st, seed, t_end, t_end / 2), None, False,
+                          estimated_cpu(TALL if part == "tall" else SCENE, {**st, "t_end": t_end})))
     total_est = sum(t[-1] for t in tasks)
     print(f"{len(tasks)} runs, ~{total_est / 60:.0f} CPU minutes estimated, {jobs} at a time", flush=True)
     results, done_est, start = {}, 0.0, time.time()
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
-        futures = {pool.submit(one_run, box, run_dir, t[3], t[4], t[5], t[6]): t for t in tasks}
+        futures = {pool.submit(one_run, box, run_dir, t[1], t[2], t[3], t[4]): t for t in tasks}
         for n, fut in enumerate(concurrent.futures.as_completed(futures), 1):
-            part, i, seed, name, *_, est = futures[fut]
+            key, name, *_, est = futures[fut]
             v = fut.result()
-            results.setdefault((part, i), []).append(v)
+            results.setdefault(key, []).append(v)
             done_est += est
             elapsed = time.time() - start
             left = elapsed / done_est * (total_est - done_est) if done_est > 0 else 0
-            print(f"[{n:3d}/{len(tasks)}] {name:38s} {v['cpu seconds']:7.1f} CPU s"
+            print(f"[{n:3d}/{len(tasks)}] {name:44s} {v['cpu seconds']:7.1f} CPU s"
                   f"{' (cached)' if v['reused'] else ''}   elapsed {elapsed / 60:5.1f} min, ~{left / 60:4.1f} min left",
                   flush=True)
     return results
@@ -232,24 +251,35 @@ def cost_at(model, tc):
 
 
 # ---------------------------------------------------------------------- analysis
-def cost_of(runs):
-    per = [r["cpu seconds"] / (r["n"] * r["t_end"]) for r in runs]
-    return float(np.mean(per)), float(np.mean([r["wall seconds per time unit"] for r in runs]))
+def cpu_per_particle_time(runs):
+    return np.array([r["cpu seconds"] / (r["n"] * r["t_end"]) for r in runs])
+
+
+def cost_of(runs, calibration_runs):
+    """CPU seconds per particle per time unit: the least of the calibration rounds (the load
+    of a shared machine only adds; the rounds interleave the settings, so every setting
+    meets the same load), with the spread over rounds (max / min - 1); the mean over the
+    accuracy runs, which ran setting after setting and so under different loads; the mean
+    wall seconds per time unit of the accuracy runs' summaries."""
+    sweep = cpu_per_particle_time(runs)
+    cal = cpu_per_particle_time(calibration_runs) if calibration_runs else sweep
+    return {"cpu_s_per_particle_time": float(cal.min()), "calibration_spread": float(cal.max() / cal.min() - 1),
+            "calibration_runs": len(calibration_runs), "cpu_s_per_particle_time_sweep": float(sweep.mean()),
+            "wall_s_per_time_unit": float(np.mean([r["wall seconds per time unit"] for r in runs]))}
 
 
 def analyse_part(settings, results, part, extra_keys=()):
     """Per-setting differences against ED (the part's first setting), costs, profile z^2."""
     ed_runs = results[(part, 0)]
-    ed_cost, ed_wall = cost_of(ed_runs)
+    ed_cost = cost_of(ed_runs, results.get(("cal-" + part, 0), []))["cpu_s_per_particle_time"]
     rows = []
     for i, st in enumerate(settings):
         runs = results[(part, i)]
-        cpu, wall = cost_of(runs)
+        cost = cost_of(runs, results.get(("cal-" + part, i), []))
         row = dict(st)
         row.update({"label": label(st), "dt": st["tc"] / st["spc"] if st["engine"] == "dem" else None,
                     "window": st["t_end"] - st["t_equil"], "n": runs[0]["n"],
-                    "cpu_s_per_particle_time": cpu, "cost_relative_to_ed": cpu / ed_cost,
-                    "wall_s_per_time_unit": wall,
+                    **cost, "cost_relative_to_ed": cost["cpu_s_per_particle_time"] / ed_cost,
                     "cpu_seconds_total": float(sum(r["cpu seconds"] for r in runs))})
         for key in list(SCALARS) + list(extra_keys):
             m, e = mean_and_error(runs, key)
@@ -272,23 +302,23 @@ def analyse_part(settings, results, part, extra_keys=()):
     return rows
 
 
-def fits_for(rows, results):
-    """Fits of the spc-20 t_c sweep, per scalar, with crossings of 1%."""
+def fits_for(rows, results, part="tall", keys=SCALARS, models=("linear", "quadratic")):
+    """Fits of the spc-20 t_c sweep of one part, per observable, with crossings of 1%."""
     sweep = [(i, r) for i, r in enumerate(rows) if r["engine"] == "dem" and r["spc"] == 20]
-    ed_runs = results[("tall", 0)]
+    ed_runs = results[(part, 0)]
     out = {}
-    for key in SCALARS:
+    for key in keys:
         e_mean, e_err = mean_and_error(ed_runs, key)
         t = np.array([r["tc"] for _, r in sweep])
-        dm = np.array([mean_and_error(results[("tall", i)], key) for i, _ in sweep])  # (m, 2)
+        dm = np.array([mean_and_error(results[(part, i)], key) for i, _ in sweep])  # (m, 2)
         d = dm[:, 0] / e_mean - 1
         g = dm[:, 0] / e_mean ** 2 * e_err  # ED's error, common to every point
         cov = np.diag((dm[:, 1] / e_mean) ** 2) + np.outer(g, g)
         res = {}
         lin = t <= LINEAR_TC_MAX
-        if lin.sum() >= 2:
+        if lin.sum() >= 2 and "linear" in models:
             res["linear"] = gls(t[lin], d[lin], cov[np.ix_(lin, lin)], [1])
-        if len(t) >= 3:
+        if len(t) >= 3 and "quadratic" in models:
             res["quadratic"] = gls(t, d, cov, [1, 2])
         chosen = None
         for name in ("linear", "quadratic"):
@@ -304,53 +334,55 @@ def fits_for(rows, results):
 
 
 def recommend(rows, fits, scene_rows):
-    """Cheapest setting within 1% on p_xx and T, by the measurement and by the fit."""
+    """Cheapest setting within 1% on p_xx and T, by the measurement and by the fit.
+
+    By the measurement: |diff| + 2 sigma <= 1% for both. By the fit: |fit| + 2 sigma of the
+    fit <= 1% for both, for the 20-steps-per-contact sweep the fit describes (a setting of
+    other steps per contact is not covered: the steps-per-contact sweep only bounds their
+    effect to its own error bars). With the scene: the fit's choice, provided the
+    phase-separating scene's dense-phase density agrees with ED within 2 sigma at every
+    measured t_c up to the first one at or above the choice's.
+    """
     keys = ["pxx", "mean temperature"]
     spc20 = {r["tc"]: r for r in rows if r["engine"] == "dem" and r["spc"] == 20}
 
-    def measured_ok(r):
-        return all(abs(r[k]["diff"]) + 2 * r[k]["diff_error"] <= TARGET for k in keys)
-
-    def spc_consistent(r):
-        """No resolved effect of the steps per contact: within 2 sigma of the spc-20 run."""
-        ref = spc20.get(r["tc"])
-        if ref is None:
-            return False
-        return all(abs(r[k]["mean"] - ref[k]["mean"]) <= 2 * math.hypot(r[k]["error"], ref[k]["error"]) for k in keys)
-
-    def fit_bound(r):
-        """Largest over p_xx and T of |model| + 2 sigma at the setting's t_c (None: no fit)."""
+    def fit_bound(tc):
         worst = 0.0
         for k in keys:
-            f = fits[k]["fits"].get(fits[k]["chosen"]) if fits[k]["chosen"] else None
-            if f is None:
+            if not fits[k]["chosen"]:
                 return None
-            m, e = predict(f, r["tc"])
+            m, e = predict(fits[k]["fits"][fits[k]["chosen"]], tc)
             worst = max(worst, abs(m[0]) + 2 * e[0])
         return worst
 
     for r in rows:
         if r["engine"] != "dem":
             continue
-        r["within_1pc_measured"] = measured_ok(r)
-        b = fit_bound(r) if (r["spc"] == 20 or spc_consistent(r)) else None
-        r["fit_bound_95"] = b
-        r["within_1pc_fit"] = b is not None and b <= TARGET
+        r["within_1pc_measured"] = all(abs(r[k]["diff"]) + 2 * r[k]["diff_error"] <= TARGET for k in keys)
+        r["fit_bound_95"] = fit_bound(r["tc"]) if r["spc"] == 20 else None
+        r["within_1pc_fit"] = r["fit_bound_95"] is not None and r["fit_bound_95"] <= TARGET
+        ref = spc20.get(r["tc"])
+        if r["spc"] != 20 and ref is not None:
+            r["difference_from_20_steps"] = {k: {"diff": (r[k]["mean"] - ref[k]["mean"]) / ref[k]["mean"],
+                                                 "error": math.hypot(r[k]["error"], ref[k]["error"]) / ref[k]["mean"]}
+                                             for k in keys}
     dem = [r for r in rows if r["engine"] == "dem"]
-    by_meas = min((r for r in dem if r["within_1pc_measured"]), key=lambda r: r["cpu_s_per_particle_time"], default=None)
-    by_fit = min((r for r in dem if r["within_1pc_fit"]), key=lambda r: r["cpu_s_per_particle_time"], default=None)
-    default = next((r for r in dem if r["tc"] == 0.01 and r["spc"] == 20), None)
-    # The phase-separating scene: the dense-phase density must agree with ED within 2 sigma
-    # at the recommended t_c or a longer one measured there.
+
+    def cheapest(cond):
+        return min((r for r in dem if cond(r)), key=lambda r: r["cpu_s_per_particle_time"], default=None)
+    by_meas = cheapest(lambda r: r["within_1pc_measured"])
+    by_fit = cheapest(lambda r: r["within_1pc_fit"])
+    default = spc20.get(0.01)
     scene_ok = {r["tc"]: abs(r["dense density"]["diff"]) <= 2 * r["dense density"]["diff_error"]
                 for r in scene_rows if r["engine"] == "dem"}
-    final = None
-    for r in sorted((r for r in dem if r["within_1pc_fit"] or r["within_1pc_measured"]),
-                    key=lambda r: r["cpu_s_per_particle_time"]):
+
+    def scene_supports(r):
         longer = [tc for tc in scene_ok if tc >= r["tc"]]
-        if not scene_ok or (longer and all(scene_ok[tc] for tc in scene_ok if tc <= min(longer))):
-            final = r
-            break
+        return bool(longer) and all(ok for tc, ok in scene_ok.items() if tc <= min(longer))
+    with_scene = cheapest(lambda r: r["within_1pc_fit"] and scene_supports(r))
+    # The largest t_c the fits allow (|fit| + 2 sigma <= 1% for p_xx and T), and its cost.
+    bounds = [fits[k]["fits"][fits[k]["chosen"]]["crossing"]["tc_lower_95"] for k in keys if fits[k]["chosen"]]
+    tc_max = min(bounds) if len(bounds) == len(keys) else None
 
     def brief(r):
         return None if r is None else {"tc": r["tc"], "spc": r["spc"], "dt": r["dt"],
@@ -359,8 +391,9 @@ def recommend(rows, fits, scene_rows):
                                        "cost_relative_to_default": (r["cpu_s_per_particle_time"] /
                                                                     default["cpu_s_per_particle_time"]
                                                                     if default else None)}
-    return {"by_measurement": brief(by_meas), "by_fit": brief(by_fit), "with_scene": brief(final),
-            "current_default": brief(default), "scene_dense_density_agrees": {str(k): v for k, v in scene_ok.items()}}
+    return {"by_measurement": brief(by_meas), "by_fit": brief(by_fit), "with_scene": brief(with_scene),
+            "current_default": brief(default), "largest_tc_within_1pc_by_fit_95": tc_max,
+            "scene_dense_density_agrees": {f"{k:g}": v for k, v in scene_ok.items()}}
 
 
 # ------------------------------------------------------------------------ output
@@ -377,7 +410,7 @@ def print_table(rows, title, keys, names):
     head += " ".join(f"{n:>14s}" for n in names)
     if "profiles" in rows[-1]:
         head += f" {'z2 n/Tx/Ty':>15s}"
-    head += f" {'CPU s/(N t)':>11s} {'x ED':>6s}"
+    head += f" {'CPU s/(N t)':>11s} {'x ED':>6s} {'wall s/t':>9s}"
     print(head)
     for r in rows:
         dem = r["engine"] == "dem"
@@ -388,8 +421,23 @@ def print_table(rows, title, keys, names):
         if "profiles" in rows[-1]:
             z = "/".join(f"{r['profiles'][p]['mean_z2']:.1f}" for p in PROFILES) if dem else "-"
             line += f" {z:>15s}"
-        line += f" {r['cpu_s_per_particle_time']:11.3e} {r['cost_relative_to_ed']:6.1f}"
+        line += f" {r['cpu_s_per_particle_time']:11.3e} {r['cost_relative_to_ed']:6.1f} {r['wall_s_per_time_unit']:9.2e}"
         print(line)
+
+
+def print_fits(fits, cost_model, ed_cost):
+    for key, fk in fits.items():
+        for name, f in fk["fits"].items():
+            terms = " + ".join(f"({100 * b:+.3g} ± {100 * e:.2g})% t_c^{pw}" for b, e, pw in
+                               zip(f["params"], f["param_errors"], f["powers"]))
+            pv = "-" if f["p_value"] is None else f"{f['p_value']:.3f}"
+            mark = " <- used" if name == fk["chosen"] else ""
+            print(f"  {SHORT.get(key, key):13s} {name:9s} over t_c {f['tc_range'][0]:g}-{f['tc_range'][1]:g}: "
+                  f"diff = {terms}; chi2 = {f['chi2']:.2f} / {f['dof']} (p = {pv}){mark}")
+            c = f["crossing"]
+            cost = "" if cost_model is None or not np.isfinite(c["tc"]) else \
+                f", cost {cost_at(cost_model, c['tc']) / ed_cost:.1f}x ED"
+            print(f"  {'':13s} |diff| = 1% at {describe_crossing(c)}{cost}")
 
 
 def describe_crossing(c):
@@ -440,7 +488,8 @@ def plot(path, rows, fits, cost_model, ed_cost, scene_rows, rec, quick):
         a.plot([1], [0], "k*", ms=12, label="ED (reference, exact)")
         a.set(xscale="log", xlabel="CPU cost relative to ED (per particle per time unit)",
               ylabel="DEM - ED [% of ED]", title=f"{key}, tall box")
-        a.legend(fontsize=7)
+        if key == SCALARS[0]:
+            a.legend(fontsize=7, loc="upper right")
     # Pareto front: the 95% bound on the worse of p_xx and T against cost.
     a = ax[1, 0]
     pts = sorted(((r["cost_relative_to_ed"],
@@ -484,7 +533,7 @@ def plot(path, rows, fits, cost_model, ed_cost, scene_rows, rec, quick):
             c = f["crossing"]
             sign = np.sign(predict(f, c["tc"])[0][0])
             hi = min(c["tc_high"], tgrid[-1])
-            a.errorbar([c["tc"]], [100 * TARGET * sign], xerr=[[c["tc"] - c["tc_low"]], [hi - c["tc"]]], fmt="D",
+            a.errorbar([c["tc"]], [100 * TARGET * sign], xerr=[[c["tc"] - c["tc_low"]], [hi - c["tc"]]], fmt="D", ms=8,
                        color=col, mfc="white", capsize=4)
     a.axhspan(-100 * TARGET, 100 * TARGET, color="gray", alpha=0.12)
     a.axhline(0, color="k", lw=0.6)
@@ -548,16 +597,17 @@ def main():
     box = os.path.join(args.bin, "shaker-box")
     run_dir = os.path.join(args.out, "runs-quick" if args.quick else "runs")
     os.makedirs(run_dir, exist_ok=True)
-    tall, scene = plans(args.quick)
-    results = run_all(box, run_dir, args.jobs, tall, scene)
+    tall, scene, calibration = plans(args.quick)
+    results = run_all(box, run_dir, args.jobs, tall, scene, calibration)
 
     rows = analyse_part(tall, results, "tall")
     scene_rows = analyse_part(scene, results, "scene", ("dense density", "dilute density", "contrast"))
     fits = fits_for(rows, results)
+    scene_fits = fits_for(scene_rows, results, "scene", ["pxx", "mean temperature", "dense density"], ("linear",))
     sweep = [r for r in rows if r["engine"] == "dem" and r["spc"] == 20]
     cost_model = fit_cost([r["tc"] for r in sweep], [r["cpu_s_per_particle_time"] for r in sweep])
     ed_cost = rows[0]["cpu_s_per_particle_time"]
-    for key in SCALARS:
+    for key in fits:
         for f in fits[key]["fits"].values():
             c = f["crossing"]
             for q in ("tc", "tc_low", "tc_high", "tc_lower_95"):
@@ -567,21 +617,11 @@ def main():
     print_table(rows, f"Tall box Lx {TALL['lx']}, Ly {TALL['ly']}, n0 {TALL['n0']}, q {TALL['q']} (N = {rows[0]['n']}); "
                 "DEM - ED in % of ED, +- combined standard error; both engines serial",
                 SCALARS, ["dp_xx%", "dT%", "dcoll%"])
-    print(f"  z2 n/Tx/Ty: mean z^2 over profile bins (equal profiles: nu / (nu - 2), nu = DEM seeds - 1)")
-    print("\nFits of the t_c sweep at 20 steps per contact (ED's error common to all points; "
-          "errors inflated by sqrt(chi2/dof) where that exceeds 1;\n"
-          "  crossing: |fit| = 1%, 68% interval where |fit| -+ sigma reach 1%, 95% bound where |fit| + 2 sigma does)")
-    for key in SCALARS:
-        for name, f in fits[key]["fits"].items():
-            terms = " + ".join(f"({100 * b:+.3g} ± {100 * e:.2g})% t_c^{pw}" for b, e, pw in
-                               zip(f["params"], f["param_errors"], f["powers"]))
-            c = f["crossing"]
-            cc = c["cost_relative_to_ed_at_tc"]
-            mark = " <- used" if name == fits[key]["chosen"] else ""
-            print(f"  {SHORT[key]:5s} {name:9s} over t_c {f['tc_range'][0]:g}-{f['tc_range'][1]:g}: diff = {terms}; "
-                  f"chi2 = {f['chi2']:.2f} / {f['dof']} (p = {f['p_value'] if f['p_value'] is None else round(f['p_value'], 3)})"
-                  f"{mark}\n        |diff| = 1% at {describe_crossing(c)}"
-                  f"{'' if cc is None else f', cost {cc:.1f}x ED'}")
+    print("  z2 n/Tx/Ty: mean z^2 over profile bins (equal profiles: nu / (nu - 2), nu = DEM seeds - 1)")
+    print("\nFits of the t_c sweep at 20 steps per contact (GLS, ED's error common to all points; parameter "
+          "errors inflated by sqrt(chi2/dof) where that exceeds 1)\n  crossing: |fit| = 1%; 68% interval: where "
+          "|fit| + sigma and |fit| - sigma reach 1%; 95% bound: where |fit| + 2 sigma does")
+    print_fits(fits, cost_model, ed_cost)
     print(f"  cost model (20 steps per contact): CPU s per particle per time unit = {cost_model[0]:.3g} + "
           f"{cost_model[1]:.3g} / t_c; ED: {ed_cost:.3g}")
 
@@ -592,38 +632,57 @@ def main():
         print(f"  {r['label']:14s} dense density {r['dense density']['mean']:.4f} ± {r['dense density']['error']:.4f} n0,"
               f" dilute {r['dilute density']['mean']:.4f} ± {r['dilute density']['error']:.4f} n0, "
               f"contrast {r['contrast']['mean']:.4f} ± {r['contrast']['error']:.4f}")
+    print("  linear fits through the origin over the scene's t_c:")
+    print_fits(scene_fits, None, None)
 
-    print("\nWithin 1% on p_xx and T (|diff| + 2 sigma <= 1%): ")
+    print("\nCost: CPU s per particle per time unit, calibration (least of the interleaved rounds) against the mean "
+          "of the accuracy runs")
+    for r in rows + scene_rows:
+        print(f"  {('tall ' if r in rows else 'scene ') + r['label']:22s} {r['cpu_s_per_particle_time']:.3e} "
+              f"(rounds spread {100 * r['calibration_spread']:.0f}%)   accuracy runs {r['cpu_s_per_particle_time_sweep']:.3e}"
+              f"   wall s per time unit {r['wall_s_per_time_unit']:.3e}")
+
+    print("\nWithin 1% on p_xx and T: measured |diff| + 2 sigma <= 1%; fit |fit| + 2 sigma <= 1% (20 steps per contact)")
     for r in rows[1:]:
         fb = r["fit_bound_95"]
-        print(f"  {r['label']:16s} measured: {'yes' if r['within_1pc_measured'] else 'no ':3s}   "
-              f"fit: {'-' if fb is None else ('yes' if r['within_1pc_fit'] else 'no')}"
-              f"{'' if fb is None else f' (bound {100 * fb:.2f}%)'}")
+        line = (f"  {r['label']:16s} measured: {'yes' if r['within_1pc_measured'] else 'no ':3s}   "
+                f"fit: {'-' if fb is None else ('yes' if r['within_1pc_fit'] else 'no ')}"
+                f"{'' if fb is None else f' (bound {100 * fb:.2f}%)'}")
+        if "difference_from_20_steps" in r:
+            line += "   against 20 steps per contact: " + ", ".join(
+                f"{SHORT[k]} {100 * v['diff']:+.2f} ± {100 * v['error']:.2f}%" for k, v in r["difference_from_20_steps"].items())
+        print(line)
 
     def say(name, r):
         if r is None:
             return f"{name}: none"
+        rel = r["cost_relative_to_default"]
         return (f"{name}: t_c = {r['tc']:g}, {r['spc']:g} steps per contact (dt = {r['dt']:.3g}), "
-                f"{r['cost_relative_to_ed']:.1f}x ED, {r['cost_relative_to_default']:.2f}x the current default")
+                f"{r['cost_relative_to_ed']:.1f}x ED{'' if rel is None else f', {rel:.2f}x t_c 0.01 at 20 steps'}")
     print("\nRecommendation")
     for name, k in (("cheapest within 1% by measurement", "by_measurement"), ("cheapest within 1% by the fit", "by_fit"),
-                    ("cheapest also agreeing in the phase-separating scene", "with_scene"),
-                    ("current default", "current_default")):
+                    ("the same, the phase-separating scene agreeing", "with_scene"),
+                    ("the default measured against (t_c 0.01, 20 steps per contact)", "current_default")):
         print("  " + say(name, rec[k]))
+    tmax = rec["largest_tc_within_1pc_by_fit_95"]
+    if tmax is not None:
+        print(f"  the fits keep p_xx and T within 1% (95%) up to t_c = {tmax:.3g} at 20 steps per contact "
+              f"({cost_at(cost_model, tmax) / ed_cost:.1f}x ED)")
     print(f"  scene: dense-phase density agrees with ED within 2 sigma at t_c = {rec['scene_dense_density_agrees']}")
 
     elapsed = time.time() - start
     cpu_total = sum(v["cpu seconds"] for runs in results.values() for v in runs)
     doc = {"description": __doc__.split("\n")[0], "quick": args.quick, "command": " ".join(sys.argv),
            "git_commit": git_commit(os.path.dirname(os.path.abspath(__file__))), "machine": machine(),
-           "jobs": args.jobs, "elapsed_wall_s": elapsed, "cpu_seconds_of_runs": cpu_total,
+           "jobs": args.jobs, "elapsed_wall_s_this_invocation": elapsed, "cpu_seconds_of_runs": cpu_total,
            "reused_runs": sum(bool(v["reused"]) for runs in results.values() for v in runs),
            "target": TARGET, "tall_box": {"flags": TALL, "settings": rows},
-           "fits": {k: v for k, v in fits.items()},
+           "fits": fits, "calibration": calibration,
            "cost_model": {"form": "c0 + c1 / t_c (20 steps per contact)", "c0": cost_model[0], "c1": cost_model[1],
                           "ed": ed_cost},
            "phase_scene": {"flags": SCENE, "observable": "dense density: mean over t >= t_equil of the mean of the "
-                           "densest quarter of rho(x) bins (width 4), over n0", "settings": scene_rows},
+                           "densest quarter of rho(x) bins (width 4), over n0", "settings": scene_rows,
+                           "fits": scene_fits},
            "recommendation": rec}
     with open(os.path.join(args.out, "accuracy_cost.json"), "w") as fh:
         json.dump(doc, fh, indent=1, default=lambda o: o.item() if hasattr(o, "item") else str(o))
