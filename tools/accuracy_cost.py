@@ -684,8 +684,11 @@ def main():
                            "densest quarter of rho(x) bins (width 4), over n0", "settings": scene_rows,
                            "fits": scene_fits},
            "recommendation": rec}
-    with open(os.path.join(args.out, "accuracy_cost.json"), "w") as fh:
+    # Written beside its name and renamed: an earlier result is never replaced by a partial one.
+    path = os.path.join(args.out, "accuracy_cost.json")
+    with open(path + ".partial", "w") as fh:
         json.dump(doc, fh, indent=1, default=lambda o: o.item() if hasattr(o, "item") else str(o))
+    os.replace(path + ".partial", path)
     plot(os.path.join(args.out, "accuracy_cost.png"), rows, fits, cost_model, ed_cost, scene_rows, rec, args.quick)
     print(f"\nwrote {args.out}/accuracy_cost.json and accuracy_cost.png; {elapsed / 60:.1f} min wall, "
           f"{cpu_total / 60:.1f} CPU min in runs")
