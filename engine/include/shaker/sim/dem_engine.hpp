@@ -211,11 +211,11 @@ class DemEngine {
       gx = kick * body_force_.gx;
       gy = kick * body_force_.gy;
     }
-    return reduce_blocks(
+    return reduce_any_split(
         p_.size(), 0.0,
-        [&](std::size_t b, std::size_t e, double) {
-          return drift_block<has_body_force<BodyForce>>(p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(), b, e,
-                                                        dt, gx, gy);
+        [&](std::size_t b, std::size_t e, double acc) {
+          return std::max(acc, drift_block<has_body_force<BodyForce>>(p_.x.data(), p_.y.data(), p_.vx.data(),
+                                                                      p_.vy.data(), b, e, dt, gx, gy));
         },
         [](double a, double b) { return std::max(a, b); });
   }
@@ -261,7 +261,7 @@ class DemEngine {
 
   // The largest distance of a disk from its position at the last list build.
   double largest_displacement() const {
-    const double d2 = reduce_blocks(
+    const double d2 = reduce_any_split(
         p_.size(), 0.0,
         [&](std::size_t b, std::size_t e, double acc) {
           const double* __restrict x = p_.x.data();

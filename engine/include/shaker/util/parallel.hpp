@@ -5,6 +5,8 @@
 // on n and the grain only, never on the number of threads. Reductions compute one partial
 // result per block and join the partials in block order on the calling thread. With
 // -ffp-contract=off this makes every trajectory bitwise identical for any thread count.
+// The one exception, reduce_any_split, is for loops whose result cannot depend on the
+// split (elementwise updates with an exact join), and lets TBB choose the chunks.
 // Loops shorter than `serial_below` run the same blocks on the calling thread: for small
 // systems waking the workers costs more than the loop (one body, serial or parallel).
 #include <cstddef>
@@ -12,6 +14,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 namespace shaker {
 
@@ -56,6 +59,19 @@ T reduce_blocks(std::size_t n, T identity, const Body& body, const Join& join, s
   T total = identity;
   for (const T& p : partial) total = join(total, p);
   return total;
+}
+
+// For bodies whose result does not depend on where [0, n) is split: elementwise updates
+// with an exact, order-free join (a maximum, an or). TBB then chooses the chunks, so a
+// short loop costs as few tasks as there are threads rather than one per fixed block.
+template <class T, class Body, class Join>
+T reduce_any_split(std::size_t n, T identity, const Body& body, const Join& join,
+                   std::size_t serial_limit = serial_below) {
+  if (n < serial_limit) return body(0, n, identity);
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n, default_grain), identity,
+      [&](const tbb::blocked_range<std::size_t>& r, T acc) { return body(r.begin(), r.end(), acc); }, join,
+      tbb::auto_partitioner());
 }
 
 }  // namespace shaker
