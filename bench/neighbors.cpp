@@ -21,8 +21,7 @@ using namespace shaker::bench;
 
 namespace {
 
-constexpr PairNeeds box_tallies{true, true, true};  // what shaker-box computes
-using Engine = DemEngine<Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, box_tallies>;
+using Engine = BoxEngine;
 
 struct Sample {
   double particle_steps_per_s, steps_per_build, build_ns_per_disk, entries_per_disk, neighbor_share;

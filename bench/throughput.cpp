@@ -21,8 +21,7 @@ using namespace shaker::bench;
 
 namespace {
 
-constexpr PairNeeds box_tallies{true, true, true};  // what shaker-box computes
-using Engine = DemEngine<Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, box_tallies>;
+using Engine = BoxEngine;
 
 struct Sample {
   double wall = 0, particle_steps_per_s = 0, collisions_per_s = 0, bytes_per_disk = 0;

@@ -43,6 +43,11 @@ struct PaperScene {
   Wall<SpecularRule> elastic_top() const { return {{ly, -1.0}, {}}; }
 };
 
+// The engine shaker-box runs for this scene: thermal bottom wall, elastic top wall, no
+// body force, every pair tally its observers need (collisions, dissipation, virial).
+inline constexpr PairNeeds box_tallies{true, true, true};
+using BoxEngine = DemEngine<Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, box_tallies>;
+
 // The steady state of `scene` with n disks: the relaxed tile repeated along x when n is a
 // multiple of tile_n, otherwise n disks relaxed on their own. The relaxation always uses
 // the cell-list builder and the default skin (they change the state only by round-off),
