@@ -66,20 +66,27 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   const int sx = grid.nx >= 3 ? 1 : 0;
   const int sy = (!box.periodic_y || grid.ny >= 3) ? 1 : 0;
 
-  // Visits every candidate j of particle i once, in a fixed order.
+  // Visits every candidate j of particle i once, in a fixed order. With walls in y the
+  // three cells of a column around i are consecutive in the column-major order, so each
+  // column is one contiguous range of the sorted particles.
   auto for_candidates = [&](std::size_t i, auto&& visit) {
     const int cx = grid.cx(p.x[i]), cy = grid.cy(p.y[i]);
-    for (int dy = -sy; dy <= sy; ++dy) {
-      int y = cy + dy;
-      if (box.periodic_y) y = (y + grid.ny) % grid.ny;
-      else if (y < 0 || y >= grid.ny) continue;
-      for (int dx = -sx; dx <= sx; ++dx) {
-        const int x = (cx + dx + grid.nx) % grid.nx;
-        const int c = x * grid.ny + y;
-        for (std::uint32_t k = cells.start[c]; k < cells.start[c + 1]; ++k) {
-          const std::uint32_t j = cells.sorted[k];
-          if (j != i && squared_distance(p, box, i, j) < rc2) visit(j);
-        }
+    auto visit_range = [&](std::uint32_t begin, std::uint32_t end) {
+      for (std::uint32_t k = begin; k < end; ++k) {
+        const std::uint32_t j = cells.sorted[k];
+        if (j != i && squared_distance(p, box, i, j) < rc2) visit(j);
+      }
+    };
+    for (int dx = -sx; dx <= sx; ++dx) {
+      const int column = ((cx + dx + grid.nx) % grid.nx) * grid.ny;
+      if (!box.periodic_y) {
+        const int y0 = std::max(cy - 1, 0), y1 = std::min(cy + 1, grid.ny - 1);
+        visit_range(cells.start[column + y0], cells.start[column + y1 + 1]);
+        continue;
+      }
+      for (int dy = -sy; dy <= sy; ++dy) {
+        const int c = column + (cy + dy + grid.ny) % grid.ny;
+        visit_range(cells.start[c], cells.start[c + 1]);
       }
     }
   };
