@@ -5,7 +5,6 @@
 
 namespace shaker {
 
-namespace {
 void write_particles(hid_t g, const Particles& p) {
   h5::write_array(g, "x", p.x);
   h5::write_array(g, "y", p.y);
@@ -26,7 +25,6 @@ Particles read_particles(hid_t g) {
   p.id = h5::read_uint32s(g, "id");
   return p;
 }
-}  // namespace
 
 void write_ledger(hid_t loc, const Ledger& l) {
   h5::set_attribute(loc, "steps", static_cast<std::int64_t>(l.steps));

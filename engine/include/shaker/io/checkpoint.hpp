@@ -15,6 +15,10 @@ namespace shaker {
 // Where the checkpoint of the run writing `out` lives.
 inline std::string checkpoint_path_for(const std::string& out) { return out + ".checkpoint"; }
 
+// Every particle array (positions, half-step velocities, forces, ids), in the group `g`.
+void write_particles(hid_t g, const Particles& p);
+Particles read_particles(hid_t g);
+
 void write_ledger(hid_t loc, const Ledger& l);
 Ledger read_ledger(hid_t loc);
 
