@@ -93,11 +93,7 @@ static int run(int argc, char** argv) {
         }
     for (const auto& [key, samples] : runs) {
       const auto [method, skin] = key;
-      auto med = [&](double Sample::*field) {
-        std::vector<double> v;
-        for (const auto& x : samples) v.push_back(x.*field);
-        return median(v);
-      };
+      auto med = [&](double Sample::*field) { return median_of(samples, field); };
       const Sample m{med(&Sample::particle_steps_per_s), med(&Sample::steps_per_build),
                      med(&Sample::build_ns_per_disk), med(&Sample::entries_per_disk), med(&Sample::neighbor_share)};
       std::printf("%6.3g %8s %6.2f %12.4g %10.1f %14.1f %13.3f %8.1f\n", n0, method_name(method), skin,

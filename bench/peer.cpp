@@ -85,11 +85,7 @@ static int run(int argc, char** argv) {
   if (!lammps_available()) {
     const char* why = "lmp or mpirun not on PATH, peer comparison skipped";
     std::printf("# shaker-bench-peer: %s\n", why);
-    if (!json.empty())  // a report that says so, for tools/plot_bench.py
-      std::ofstream(json) << nlohmann::json{{"bench", "peer"}, {"machine", machine_description()}, {"skipped", why},
-                                            {"results", nlohmann::json::array()}}
-                                 .dump(1)
-                          << '\n';
+    write_report(json, "peer", {{"skipped", why}}, nlohmann::json::array());  // says so in the report
     return 0;
   }
   print_build_line("shaker-bench-peer");

@@ -45,13 +45,6 @@ Sample measure(const PaperScene& s, const Particles& start, int threads, std::ui
   return r;
 }
 
-template <class F>
-double median_of(const std::vector<Sample>& runs, F f) {
-  std::vector<double> v;
-  for (const auto& s : runs) v.push_back(f(s));
-  return median(v);
-}
-
 }  // namespace
 
 static int run(int argc, char** argv) {

@@ -159,7 +159,7 @@ def peer_section(rep, d, md):
     md.append("## Peer: LAMMPS on the same scene\n")
     res = rep.get("results", [])
     if not res:
-        md.append(rep.get("skipped", "not run") + "\n")
+        md.append(rep["parameters"].get("skipped", "not run") + "\n")
         return
     md.append(table(["N", "threads / ranks", "shaker particle-steps/s", "LAMMPS (thermal wall)", "LAMMPS (elastic walls)",
                      "shaker / LAMMPS", "LAMMPS Pair / Neigh / Comm / Modify / Other %"],

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,14 @@ namespace shaker::bench {
 nlohmann::json machine_description();
 
 double median(std::vector<double> v);
+
+// The median over repeated runs of one figure, f(run): a member pointer or a function.
+template <class Run, class F>
+double median_of(const std::vector<Run>& runs, F f) {
+  std::vector<double> v;
+  for (const Run& r : runs) v.push_back(std::invoke(f, r));
+  return median(v);
+}
 
 // Writes {"bench", "machine", "parameters", "results"} to `path` (through a temporary
 // file renamed at the end). Empty path: nothing.
