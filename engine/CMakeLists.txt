@@ -6,6 +6,7 @@ add_library(shaker_engine
   src/initial_state.cpp
   src/h5_file.cpp
   src/run_output.cpp
+  src/run_files.cpp
   src/digest.cpp
   src/checkpoint.cpp
   src/ed/cell_grid.cpp

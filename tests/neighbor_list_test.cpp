@@ -165,6 +165,26 @@ TEST_CASE("both builders are exact in the narrowest box the engine accepts") {
   check_builders_against_oracle(p, box, cutoff, "narrow box seed " + std::to_string(seed));
 }
 
+TEST_CASE("both builders are exact where the narrowest box rounds down to two cells") {
+  // 3 (1 + skin) / (1 + skin) rounds below 3 at these skins, so the grid has
+  // two cells across: the stencil must still visit both columns, each once (0.3 is the
+  // ordinary case, three cells).
+  for (const double skin : {0.39, 0.4, 0.48, 0.3}) {
+    const double cutoff = 1 + skin;
+    const Box box{3 * cutoff, 4 * 3 * cutoff, false};
+    INFO("skin " << skin << ": lx / cutoff = " << box.lx / cutoff);
+    std::mt19937_64 gen(77);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    Particles p;
+    p.resize(120);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.x[i] = box.lx * u01(gen);
+      p.y[i] = 0.5 + (box.ly - 1) * u01(gen);
+    }
+    check_builders_against_oracle(p, box, cutoff, "box of 3 cutoffs, skin " + std::to_string(skin));
+  }
+}
+
 namespace {
 
 struct RebuildStats {

@@ -27,7 +27,10 @@ double timed_run(Engine& engine, std::tuple<Obs...> observers, std::uint64_t ste
   const auto every = [&](double interval) { return std::max<std::uint64_t>(1, std::llround(interval / dt)); };
   const std::uint64_t thermo_every = every(defaults.sample_every), field_every = every(defaults.rho_every);
   std::unique_ptr<RunOutput> out;
-  if constexpr (sizeof...(Obs) > 0) out = std::make_unique<RunOutput>(scratch.string(), true);
+  if constexpr (sizeof...(Obs) > 0) {
+    std::filesystem::remove(scratch.string() + ".partial");
+    out = std::make_unique<RunOutput>(scratch.string(), "bench");
+  }
   std::vector<double> vx, vy;
 
   const auto t0 = std::chrono::steady_clock::now();

@@ -62,9 +62,11 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   const Binning cells = bin(p, grid);
   const std::size_t n = p.size();
   const double rc2 = cutoff * cutoff;
-  // With fewer than 3 cells along a periodic axis the stencil would visit a cell twice.
-  const int sx = grid.nx >= 3 ? 1 : 0;
-  const int sy = (!box.periodic_y || grid.ny >= 3) ? 1 : 0;
+  // The stencil's offsets along a periodic axis: -1, 0, 1 with 3 cells or more; with 2
+  // (a box of exactly 3 cutoffs can round down to 2 cells) -1 and 0, which are both
+  // columns, since +1 is the same as -1; with 1 only the cell itself.
+  const int x_first = grid.nx >= 2 ? -1 : 0, x_last = grid.nx >= 3 ? 1 : 0;
+  const int y_first = (!box.periodic_y || grid.ny >= 2) ? -1 : 0, y_last = (!box.periodic_y || grid.ny >= 3) ? 1 : 0;
 
   // Visits every candidate j of particle i once, in a fixed order. With walls in y the
   // three cells of a column around i are consecutive in the column-major order, so each
@@ -77,14 +79,14 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
         if (j != i && squared_distance(p, box, i, j) < rc2) visit(j);
       }
     };
-    for (int dx = -sx; dx <= sx; ++dx) {
+    for (int dx = x_first; dx <= x_last; ++dx) {
       const int column = ((cx + dx + grid.nx) % grid.nx) * grid.ny;
       if (!box.periodic_y) {
         const int y0 = std::max(cy - 1, 0), y1 = std::min(cy + 1, grid.ny - 1);
         visit_range(cells.start[column + y0], cells.start[column + y1 + 1]);
         continue;
       }
-      for (int dy = -sy; dy <= sy; ++dy) {
+      for (int dy = y_first; dy <= y_last; ++dy) {
         const int c = column + (cy + dy + grid.ny) % grid.ny;
         visit_range(cells.start[c], cells.start[c + 1]);
       }

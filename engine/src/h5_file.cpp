@@ -99,6 +99,9 @@ File File::open_write(const std::string& path) {
 }
 
 void File::flush() const { check(H5Fflush(h_.get(), H5F_SCOPE_GLOBAL), "flush"); }
+void File::close() {
+  if (h_.get() >= 0) check(H5Fclose(h_.release()), "close");
+}
 
 Handle group(hid_t file, const std::string& path) {
   // H5Lexists needs every parent to exist, so walk down one component at a time, from the

@@ -1,7 +1,9 @@
 #include "shaker/io/run_output.hpp"
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -10,6 +12,21 @@ namespace shaker {
 namespace {
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Runs HDF5 operations on the output file; a failure becomes an OutputError naming the
+// file and, where the system gave one, its reason (no space left, file too large). HDF5
+// buffers writes, so most failures surface at a flush or close.
+template <class F>
+void writing(const std::string& file, F&& operations) {
+  errno = 0;
+  try {
+    operations();
+  } catch (const std::runtime_error& e) {
+    const int reason = errno;
+    throw OutputError("writing " + file + " failed: " + e.what() +
+                      (reason != 0 ? std::string(" (") + std::strerror(reason) + ")" : std::string()));
+  }
 }
 }  // namespace
 
@@ -31,15 +48,18 @@ void Summary::write(hid_t loc) const {
   }
 }
 
-RunOutput::RunOutput(const std::string& path, bool overwrite, double flush_seconds)
+RunOutput::RunOutput(const std::string& path, const std::string& run_id, double flush_seconds)
     : path_(path), flush_seconds_(flush_seconds), last_flush_(now_seconds()) {
-  namespace fs = std::filesystem;
-  if (fs::exists(path) && !overwrite)
-    throw std::invalid_argument("output " + path + " exists (use --overwrite to replace it)");
-  const fs::path parent = fs::path(path).parent_path();
-  if (!parent.empty()) fs::create_directories(parent);
-  fs::remove(partial_path());
-  file_ = h5::File::create(partial_path());
+  writing(partial_path(), [&] {
+    file_ = h5::File::create(partial_path());
+    h5::Handle root = group("/");
+    h5::set_attribute(root.get(), "run_id", run_id);
+  });
+}
+
+std::string RunOutput::run_id() const {
+  h5::Handle root = group("/");
+  return h5::exists(root.get(), "run_id") ? h5::read_string_attribute(root.get(), "run_id") : std::string();
 }
 
 std::unique_ptr<RunOutput> RunOutput::resume(const std::string& path, double flush_seconds) {
@@ -54,24 +74,29 @@ std::unique_ptr<RunOutput> RunOutput::resume(const std::string& path, double flu
 RunOutput::~RunOutput() = default;
 
 void RunOutput::append(const std::string& name, double value) {
-  const std::string path = name.front() == '/' ? name : "/timeseries/" + name;
-  auto it = sets_.find(path);
-  if (it == sets_.end()) {
-    const auto slash = path.rfind('/');
-    h5::Handle g = group(path.substr(0, slash));
-    it = sets_.emplace(path, h5::AppendableDataset(g.get(), path.substr(slash + 1), 0, 1024, false)).first;
-  }
-  it->second.append(std::span<const double>(&value, 1));
+  writing(partial_path(), [&] {
+    const std::string path = name.front() == '/' ? name : "/timeseries/" + name;
+    auto it = sets_.find(path);
+    if (it == sets_.end()) {
+      const auto slash = path.rfind('/');
+      h5::Handle g = group(path.substr(0, slash));
+      it = sets_.emplace(path, h5::AppendableDataset(g.get(), path.substr(slash + 1), 0, 1024, false)).first;
+    }
+    it->second.append(std::span<const double>(&value, 1));
+  });
 }
 
 void RunOutput::append_row(const std::string& path, std::span<const double> row, std::size_t chunk_rows) {
-  auto it = sets_.find(path);
-  if (it == sets_.end()) {
-    const auto slash = path.rfind('/');
-    h5::Handle g = group(path.substr(0, slash).empty() ? "/" : path.substr(0, slash));
-    it = sets_.emplace(path, h5::AppendableDataset(g.get(), path.substr(slash + 1), row.size(), chunk_rows, true)).first;
-  }
-  it->second.append(row);
+  writing(partial_path(), [&] {
+    auto it = sets_.find(path);
+    if (it == sets_.end()) {
+      const auto slash = path.rfind('/');
+      h5::Handle g = group(path.substr(0, slash).empty() ? "/" : path.substr(0, slash));
+      it = sets_.emplace(path, h5::AppendableDataset(g.get(), path.substr(slash + 1), row.size(), chunk_rows, true))
+               .first;
+    }
+    it->second.append(row);
+  });
 }
 
 std::map<std::string, std::size_t> RunOutput::row_counts() const {
@@ -93,15 +118,20 @@ void RunOutput::flush_if_due() {
 }
 
 void RunOutput::flush() {
-  file_.flush();
+  writing(partial_path(), [&] { file_.flush(); });
   last_flush_ = now_seconds();
 }
 
 void RunOutput::finish() {
   if (finished_) return;
-  sets_.clear();
-  file_ = h5::File();
-  std::filesystem::rename(partial_path(), path_);
+  writing(partial_path(), [&] {
+    file_.flush();
+    sets_.clear();
+    file_.close();
+  });
+  std::error_code ec;
+  std::filesystem::rename(partial_path(), path_, ec);
+  if (ec) throw OutputError("renaming " + partial_path() + " to " + path_ + " failed: " + ec.message());
   finished_ = true;
 }
 

@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "shaker/ed/ed_engine.hpp"
 #include "shaker/init/initial_state.hpp"
 #include "shaker/io/checkpoint.hpp"
+#include "shaker/io/run_files.hpp"
 #include "shaker/observe/collisions.hpp"
 #include "shaker/observe/density_field.hpp"
 #include "shaker/observe/energy_balance.hpp"
@@ -49,34 +51,58 @@ Observers make_observers(const SceneOptions& o, const BoxExtras& extras) {
 }
 
 // A stopped run's output, cut back to its checkpoint, with the observers' state loaded.
-std::unique_ptr<RunOutput> reopen_stopped_run(const SceneOptions& o, const LoadedCheckpoint& saved,
+// Refuses a checkpoint and an output of two different runs.
+std::unique_ptr<RunOutput> reopen_stopped_run(const RunFiles& files, const LoadedCheckpoint& saved,
                                               Observers& observers) {
-  auto out = RunOutput::resume(o.out);
+  auto out = RunOutput::resume(files.out());
+  h5::Handle root = h5::group(saved.file.id(), "/");
+  const std::string saved_id =
+      h5::exists(root.get(), "run_id") ? h5::read_string_attribute(root.get(), "run_id") : std::string();
+  if (saved_id != out->run_id())
+    throw std::invalid_argument("--resume: " + files.checkpoint() + " (run " + saved_id + ") and " + files.partial() +
+                                " (run " + out->run_id() + ") belong to different runs");
   out->truncate(saved.output_rows);
   load_observers(saved.file.id(), observers, *out);
   return out;
 }
 
-// Runs `engine` to t_end with the box's observers, then reports.
+// Runs `engine` to t_end with the box's observers, then reports: the summary (however the
+// run ended) on stdout, what happened to the files on stderr.
 template <class Engine>
 int run_to_end(const SceneOptions& o, const std::string& config, Engine& engine, Observers& observers,
-               RunOutput& out) {
+               RunOutput& out, const RunFiles& files) {
   install_stop_handlers();
-  RunResult r = run_scene(o, config, engine, observers, out, o.resume);
-  if (!r.completed) {
-    std::fprintf(stderr, "shaker-box: stopped at t = %g; continue with: shaker-box --out %s --resume\n",
-                 engine.time(), o.out.c_str());
-    return 130;
-  }
-  out.finish();
-  std::filesystem::remove(checkpoint_path_for(o.out));
+  const RunResult r = run_scene(o, config, engine, observers, out, o.resume);
   r.summary.print(stdout);
-  std::printf("output: %s\n", o.out.c_str());
-  return 0;
+  std::fflush(stdout);
+  switch (r.end) {
+    case RunEnd::completed:
+      std::filesystem::remove(files.checkpoint());
+      std::printf("output: %s\n", files.out().c_str());
+      return 0;
+    case RunEnd::stopped:
+      std::fprintf(stderr, "shaker-box: stopped at t = %g; continue with: shaker-box --out %s --resume\n",
+                   engine.time(), o.out.c_str());
+      return 130;
+    case RunEnd::failed:
+      break;
+  }
+  if (r.checkpoint_time >= 0) {
+    std::fprintf(stderr, "shaker-box: error: %s (the checkpoint at t = %g is kept: shaker-box --out %s --resume)\n",
+                 r.error.c_str(), r.checkpoint_time, o.out.c_str());
+  } else {
+    // Nothing to continue from: keep what was written for inspection, out of the way of a
+    // new run.
+    std::error_code ec;
+    std::filesystem::rename(files.partial(), files.out() + ".failed", ec);
+    std::fprintf(stderr, "shaker-box: error: %s (no checkpoint yet; what was written is in %s.failed)\n",
+                 r.error.c_str(), files.out().c_str());
+  }
+  return 1;
 }
 
 template <class BottomRule, class BodyForce>
-int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& config) {
+int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& config, const RunFiles& files) {
   static constexpr PairNeeds needs = PairNeedsOf<Observers>::value;
   using Bottom = Wall<BottomRule>;
   using Top = Wall<SpecularRule>;
@@ -95,39 +121,38 @@ int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& c
   std::unique_ptr<RunOutput> out;
   std::unique_ptr<Engine> engine;
   if (o.resume) {
-    const LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(o.out));
-    out = reopen_stopped_run(o, saved, observers);
+    const LoadedCheckpoint saved = read_checkpoint(files.checkpoint());
+    out = reopen_stopped_run(files, saved, observers);
     h5::Handle state = h5::group(saved.file.id(), "/engine");
     engine = std::make_unique<Engine>(settings, read_dem_state(state.get()), bottom, top, body_force);
   } else {
-    out = std::make_unique<RunOutput>(o.out, o.overwrite);
+    out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
     engine = std::make_unique<Engine>(
         settings, initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()), bottom, top, body_force);
   }
   record_scene(*out, o, config);
   record_contact_law(*out, settings, contact);
-  return run_to_end(o, config, *engine, observers, *out);
+  return run_to_end(o, config, *engine, observers, *out, files);
 }
 
-int run_ed(const SceneOptions& o, const BoxExtras& extras, const std::string& config) {
-  if (!extras.gravity.empty()) throw std::invalid_argument("--gravity needs --engine dem");
+int run_ed(const SceneOptions& o, const BoxExtras& extras, const std::string& config, const RunFiles& files) {
   const EdSettings settings{o.box(), o.contact().restitution, o.tc_model_time, o.wall_temperature,
                             o.bottom_wall == "thermal", o.seed};
   Observers observers = make_observers(o, extras);
   std::unique_ptr<RunOutput> out;
   std::unique_ptr<EdEngine> engine;
   if (o.resume) {
-    const LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(o.out));
-    out = reopen_stopped_run(o, saved, observers);
+    const LoadedCheckpoint saved = read_checkpoint(files.checkpoint());
+    out = reopen_stopped_run(files, saved, observers);
     h5::Handle state = h5::group(saved.file.id(), "/engine");
     engine = std::make_unique<EdEngine>(settings, read_ed_state(state.get()));
   } else {
-    out = std::make_unique<RunOutput>(o.out, o.overwrite);
+    out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
     engine = std::make_unique<EdEngine>(settings,
                                         initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()));
   }
   record_scene(*out, o, config);
-  return run_to_end(o, config, *engine, observers, *out);
+  return run_to_end(o, config, *engine, observers, *out, files);
 }
 
 }  // namespace
@@ -147,18 +172,22 @@ int main(int argc, char** argv) {
   if (auto code = parse_scene_options(declare, argc, argv, o, config)) return *code;
   try {
     validate(o);
-    if (extras.snapshot_every < 0) throw std::invalid_argument("--snapshot-every must not be negative");
-    if (o.resume && !std::filesystem::exists(o.out + ".partial"))
-      throw std::invalid_argument("--resume: no partial output " + o.out + ".partial");
+    for (const double g : extras.gravity)
+      if (!std::isfinite(g)) throw std::invalid_argument("--gravity " + format_number(g) + " is not a finite number");
+    if (!std::isfinite(extras.snapshot_every) || extras.snapshot_every < 0)
+      throw std::invalid_argument("--snapshot-every " + format_number(extras.snapshot_every) +
+                                  " must be finite and not negative");
+    if (!extras.gravity.empty() && o.engine == "ed") throw std::invalid_argument("--gravity needs --engine dem");
+    const RunFiles files = RunFiles::claim(o.out, o.resume, o.overwrite);
     const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    if (o.engine == "ed") return run_ed(o, extras, config);
+    if (o.engine == "ed") return run_ed(o, extras, config, files);
     const bool thermal = o.bottom_wall == "thermal";
     if (extras.gravity.empty())
-      return thermal ? run_dem<ThermalRule, NoBodyForce>(o, extras, config)
-                     : run_dem<SpecularRule, NoBodyForce>(o, extras, config);
-    return thermal ? run_dem<ThermalRule, UniformGravity>(o, extras, config)
-                   : run_dem<SpecularRule, UniformGravity>(o, extras, config);
+      return thermal ? run_dem<ThermalRule, NoBodyForce>(o, extras, config, files)
+                     : run_dem<SpecularRule, NoBodyForce>(o, extras, config, files);
+    return thermal ? run_dem<ThermalRule, UniformGravity>(o, extras, config, files)
+                   : run_dem<SpecularRule, UniformGravity>(o, extras, config, files);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "shaker-box: error: %s\n", e.what());
     return 1;

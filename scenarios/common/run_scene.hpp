@@ -1,10 +1,16 @@
 #pragma once
 // Runs a configured engine with a tuple of observers to t_end: samples, progress, output,
 // summary. Shared by every scenario executable, so they all report the same names.
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <limits>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -33,18 +39,33 @@ constexpr bool samples_field() {
   return false;
 }
 
-// Set by SIGINT / SIGTERM: the run stops at the next sample and keeps its .partial file.
-inline std::atomic<bool> stop_requested{false};
+// SIGINT / SIGTERM: the first asks the run to stop (within about a second of wall time,
+// with a checkpoint), a second one ends the process at once, keeping the last checkpoint.
+inline std::atomic<int> stop_signals{0};
+inline bool stop_requested() { return stop_signals.load(std::memory_order_relaxed) > 0; }
 
 inline void install_stop_handlers() {
-  auto handler = [](int) { stop_requested = true; };
-  std::signal(SIGINT, handler);
-  std::signal(SIGTERM, handler);
+  static_assert(std::atomic<int>::is_always_lock_free);
+  struct sigaction action {};
+  action.sa_handler = [](int) {
+    if (stop_signals.fetch_add(1) > 0) {
+      static const char message[] = "stopped at once by a second signal; the last checkpoint is kept\n";
+      [[maybe_unused]] const auto written = ::write(STDERR_FILENO, message, sizeof message - 1);
+      ::_exit(130);
+    }
+  };
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
 }
 
+enum class RunEnd { completed, stopped, failed };
+
 struct RunResult {
-  bool completed = false;
-  Summary summary;
+  RunEnd end = RunEnd::failed;
+  Summary summary;            // what the run measured, however it ended
+  std::string error;          // why it failed
+  double checkpoint_time = -1;  // simulated time of the newest checkpoint on disk (-1: none)
 };
 
 // The time-stepped engine counts steps and keeps phase timers; the event-driven one
@@ -61,11 +82,15 @@ double work_done(const Engine& e) {
     return double(e.events());
 }
 
+// The checkpoint carries the run's identity (the .partial's run_id), so that --resume
+// never continues one run's output from another run's state.
 template <class Engine, class... Obs>
 void save_checkpoint(const std::string& config, const Engine& engine, const std::tuple<Obs...>& observers,
-                     RunOutput& out) {
+                     RunOutput& out, const std::string& run_id) {
   out.flush();
   write_checkpoint(checkpoint_path_for(out.path()), config, out.row_counts(), [&](hid_t file) {
+    h5::Handle root = h5::group(file, "/");
+    h5::set_attribute(root.get(), "run_id", run_id);
     h5::Handle e = h5::group(file, "/engine");
     write_engine_state(e.get(), engine.state());
     std::apply([&](const auto&... obs) {
@@ -89,21 +114,80 @@ void load_observers(hid_t checkpoint, std::tuple<Obs...>& observers, RunOutput& 
   }, observers);
 }
 
-// Runs to o.t_end. A run that continues a checkpoint (`resumed`) does not repeat the
-// sample taken at the checkpoint. Checkpoints every o.checkpoint_every wall seconds and
-// when stopped by a signal.
+// Advances `engine` to time t in slices of about a quarter of a wall second, so that a
+// stop request is honoured promptly however long the sampling interval. Returns false if
+// it stopped before t. Slicing leaves the trajectory as it is: for both engines
+// advance_to(a) then advance_to(b) is advance_to(b).
+template <class Engine>
+bool advance_in_slices(Engine& engine, double t, double& slice) {
+  using Clock = std::chrono::steady_clock;
+  for (;;) {
+    if (stop_requested()) return false;
+    double target = engine.time() + slice < t ? engine.time() + slice : t;
+    // A slice ending within two steps of t could land on t's own step, where a stop would
+    // then skip the sample due there.
+    if constexpr (is_time_stepped<Engine>)
+      if (t - target < 2 * engine.settings().dt) target = t;
+    const auto begin = Clock::now();
+    engine.advance_to(target);
+    if (target == t) return true;
+    const double wall = std::chrono::duration<double>(Clock::now() - begin).count();
+    slice *= std::clamp(0.25 / std::max(wall, 1e-4), 0.25, 4.0);
+  }
+}
+
+// The summary lines every engine reports, from the state it is in now.
+template <class Engine, class... Obs>
+Summary summarize_run(const Engine& engine, std::tuple<Obs...>& observers, const SampleView& v, double wall,
+                      double work, std::uint64_t collisions) {
+  const auto& l = engine.ledger();
+  Summary s;
+  s.add("simulated time", engine.time());
+  if constexpr (is_time_stepped<Engine>) s.add("steps", static_cast<double>(l.steps));
+  std::apply([&](auto&... obs) { (obs.summarize(v, s), ...); }, observers);
+  s.add("wall seconds", wall);
+  s.add("collisions/s", collisions / wall);
+  s.add("wall seconds per time unit", wall / (engine.time() > 0 ? engine.time() : 1));
+  if constexpr (is_time_stepped<Engine>) {
+    s.add("neighbor builds", static_cast<double>(l.neighbor_builds));
+    s.add("particle-steps/s", work / wall);
+    const PhaseTimes& t = engine.phase_times();
+    s.add("seconds integrate", t.integrate);
+    s.add("seconds walls", t.walls);
+    s.add("seconds neighbors", t.neighbors);
+    s.add("seconds forces", t.forces);
+  } else {
+    s.add("events", static_cast<double>(engine.events()));
+    s.add("events/s", work / wall);
+    s.add("collisions made elastic", static_cast<double>(engine.collisions_made_elastic()));
+    s.add("memory bytes per particle", double(engine.memory_bytes()) / engine.particles().size());
+  }
+  s.add("state digest", hex_digest(state_digest(engine.particles(), engine.settings().box, l.steps)));
+  return s;
+}
+
+// Runs to o.t_end: the time-stepped engine ends at the first step at or after t_end, the
+// event-driven one at t_end. A run that continues a checkpoint (`resumed`) does not
+// repeat the sample taken at the checkpoint. Checkpoints every o.checkpoint_every wall
+// seconds and when stopped (a signal, or o.stop_at). A completed run's output is finished
+// (renamed into place); a stopped one keeps its .partial and checkpoint; a failed one
+// (an engine error, a failed write) keeps the newest checkpoint written before the
+// failure. The summary is computed however the run ended.
 template <class Engine, class... Obs>
 RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& engine, std::tuple<Obs...>& observers,
                     RunOutput& out, bool resumed) {
-  // Samples fall on the grids k * sample_every and k * rho_every; both engines advance to
-  // a time, the DEM to the nearest step.
+  // Samples fall on the grids k * sample_every and k * rho_every, at the first step at or
+  // after each grid time.
   const double tol = 1e-9 * std::max(1.0, o.t_end);
   const auto next_index = [&](double interval) {
     return static_cast<std::uint64_t>(std::floor(engine.time() / interval + 1e-9)) + 1;
   };
   std::uint64_t next_thermo = next_index(o.sample_every), next_field = next_index(o.rho_every);
   const auto in_window = [&] { return engine.time() >= o.t_equil - tol; };
-  const auto finished = [&] { return engine.time() >= o.t_end - tol; };
+  // A stop time the run has passed (a resumed run's own stop) does not stop it again.
+  const double stop_at =
+      o.stop_at && *o.stop_at > engine.time() ? *o.stop_at : std::numeric_limits<double>::infinity();
+  const std::string run_id = out.run_id();
 
   std::vector<double> vx, vy;
   auto view = [&]() {
@@ -121,70 +205,73 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
     }, observers);
   };
 
+  RunResult result;
+  if (resumed) result.checkpoint_time = engine.time();
   Progress progress(o.t_end, is_time_stepped<Engine> ? "particle-steps" : "events", o.quiet);
   const double start_work = work_done(engine);
   const auto start_collisions = engine.ledger().pairs.contacts_begun;
-  if (!resumed) sample(true, true);
-  double last_checkpoint = 0;
-  while (!finished() && !stop_requested) {
-    const double t_thermo = next_thermo * o.sample_every, t_field = next_field * o.rho_every;
-    const double t_next = std::min({o.t_end, t_thermo, t_field});
-    engine.advance_to(t_next);
-    const bool thermo = t_next == t_thermo || t_next == o.t_end;
-    const bool field = t_next == t_field;
-    if (t_next == t_thermo) ++next_thermo;
-    if (field) ++next_field;
-    sample(thermo, field);
-    out.flush_if_due();
-    progress.update(engine.time(), work_done(engine) - start_work,
-                    engine.ledger().pairs.contacts_begun - start_collisions);
-    if (o.checkpoint_every > 0 && progress.elapsed() - last_checkpoint >= o.checkpoint_every) {
-      save_checkpoint(config, engine, observers, out);
-      last_checkpoint = progress.elapsed();
+  const auto checkpoint = [&] {
+    save_checkpoint(config, engine, observers, out, run_id);
+    result.checkpoint_time = engine.time();
+  };
+  if (resumed && engine.time() >= o.t_end - tol)
+    throw std::invalid_argument("--t-end " + format_number(o.t_end) + " is not after the stopped run's time " +
+                                format_number(engine.time()));
+  try {
+    if (!resumed) sample(true, true);
+    double last_checkpoint = 0, slice = 1e-3;
+    result.end = RunEnd::stopped;
+    for (;;) {
+      const double t_thermo = next_thermo * o.sample_every, t_field = next_field * o.rho_every;
+      const double t_sample = std::min({o.t_end, t_thermo, t_field});
+      if (stop_at < t_sample) {
+        advance_in_slices(engine, stop_at, slice);
+        break;
+      }
+      if (!advance_in_slices(engine, t_sample, slice)) break;
+      const bool thermo = t_sample == t_thermo || t_sample == o.t_end;
+      const bool field = t_sample == t_field;
+      if (t_sample == t_thermo) ++next_thermo;
+      if (field) ++next_field;
+      sample(thermo, field);
+      if (t_sample == o.t_end) {
+        result.end = RunEnd::completed;
+        break;
+      }
+      out.flush_if_due();
+      progress.update(engine.time(), work_done(engine) - start_work,
+                      engine.ledger().pairs.contacts_begun - start_collisions);
+      if (o.checkpoint_every > 0 && progress.elapsed() - last_checkpoint >= o.checkpoint_every) {
+        checkpoint();
+        last_checkpoint = progress.elapsed();
+      }
     }
+    progress.done();
+    if (result.end == RunEnd::stopped) checkpoint();
+  } catch (const std::exception& e) {
+    progress.done();
+    result.end = RunEnd::failed;
+    result.error = e.what();
   }
-  progress.done();
 
-  RunResult result;
-  result.completed = finished();
-  if (!result.completed) {
-    save_checkpoint(config, engine, observers, out);
-    return result;
-  }
-  const double wall = progress.elapsed();
-  const auto& l = engine.ledger();
-  Summary& s = result.summary;
-  s.add("simulated time", engine.time());
-  if constexpr (is_time_stepped<Engine>) s.add("steps", static_cast<double>(l.steps));
   const SampleView v = view();
-  std::apply([&](auto&... obs) { (obs.summarize(v, s), ...); }, observers);
-  std::apply([&](auto&... obs) {
-    auto write = [&](auto& ob) {
-      if constexpr (requires { ob.write(v, out); }) ob.write(v, out);
-    };
-    (write(obs), ...);
-  }, observers);
-  const double work = work_done(engine) - start_work;
-  s.add("wall seconds", wall);
-  s.add("collisions/s", (l.pairs.contacts_begun - start_collisions) / wall);
-  s.add("wall seconds per time unit", wall / (engine.time() > 0 ? engine.time() : 1));
-  if constexpr (is_time_stepped<Engine>) {
-    s.add("neighbor builds", static_cast<double>(l.neighbor_builds));
-    s.add("particle-steps/s", work / wall);
-    const PhaseTimes& t = engine.phase_times();
-    s.add("seconds integrate", t.integrate);
-    s.add("seconds walls", t.walls);
-    s.add("seconds neighbors", t.neighbors);
-    s.add("seconds forces", t.forces);
-  } else {
-    s.add("events", static_cast<double>(engine.events()));
-    s.add("events/s", work / wall);
-    s.add("collisions made elastic", static_cast<double>(engine.collisions_made_elastic()));
-    s.add("memory bytes per particle", double(engine.memory_bytes()) / engine.particles().size());
+  result.summary = summarize_run(engine, observers, v, progress.elapsed(), work_done(engine) - start_work,
+                                 engine.ledger().pairs.contacts_begun - start_collisions);
+  if (result.end != RunEnd::completed) return result;
+  try {
+    std::apply([&](auto&... obs) {
+      auto write = [&](auto& ob) {
+        if constexpr (requires { ob.write(v, out); }) ob.write(v, out);
+      };
+      (write(obs), ...);
+    }, observers);
+    h5::Handle g = out.group("/summary");
+    result.summary.write(g.get());
+    out.finish();
+  } catch (const std::exception& e) {
+    result.end = RunEnd::failed;
+    result.error = e.what();
   }
-  s.add("state digest", hex_digest(state_digest(engine.particles(), engine.settings().box, l.steps)));
-  h5::Handle g = out.group("/summary");
-  s.write(g.get());
   return result;
 }
 

@@ -1,6 +1,10 @@
 #include "scene_options.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstdint>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,33 +15,83 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "shaker/ed/cell_grid.hpp"
 #include "shaker/init/initial_state.hpp"
 #include "shaker/io/checkpoint.hpp"
 
 namespace shaker {
 
-namespace {
-std::string str(double v) {
+std::string format_number(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
 }
+
+namespace {
+std::string str(double v) { return format_number(v); }
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
+}
+void require_finite(double v, const char* flag) {
+  require(std::isfinite(v), std::string(flag) + " " + str(v) + " is not a finite number");
+}
+
+// A rough upper estimate of what a run holds in memory, per disk and per unit of box
+// area (the cell grids), from the engines' measured bytes per disk (bench/README.md).
+constexpr double bytes_per_disk = 600;
+constexpr double bytes_per_unit_area = 16;
+
+double physical_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 0;
 }
 }  // namespace
 
 std::size_t SceneOptions::particle_count() const {
   if (n) return *n;
-  return static_cast<std::size_t>(std::llround(n0.value_or(default_density) * lx * ly));
+  const double count = std::round(n0.value_or(default_density) * lx * ly);
+  // Saturates rather than overflows; validate() refuses counts past the 32-bit ids.
+  return count < 1e18 ? static_cast<std::size_t>(count) : std::size_t(1e18);
 }
 
 NeighborMethod SceneOptions::neighbor_method() const {
   return neighbor == "kdtree" ? NeighborMethod::kd_tree : NeighborMethod::cell_list;
 }
 
+namespace {
+
+// A config file must be text: a binary file would otherwise parse into whatever keys its
+// bytes happen to spell.
+std::string check_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "cannot read " + path;
+  std::size_t line = 1;
+  for (char c; in.get(c);) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') ++line;
+    if (u < 0x20 && c != '\n' && c != '\r' && c != '\t') return path + " is not a text file (byte " +
+                                                                  std::to_string(u) + " on line " +
+                                                                  std::to_string(line) + ")";
+  }
+  return {};
+}
+
+// Seeds are 64-bit: a longer number must not saturate to 2^64 - 1 unnoticed.
+std::string check_seed(const std::string& text) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+    return text + " is not a non-negative integer";
+  errno = 0;
+  std::strtoull(text.c_str(), nullptr, 10);
+  if (errno == ERANGE) return text + " is beyond 2^64 - 1 = 18446744073709551615";
+  return {};
+}
+
+}  // namespace
+
 void add_scene_options(CLI::App& app, SceneOptions& o) {
-  app.set_config("--config", "", "read flags from a TOML/INI file (key = value, keys as the long flags)");
+  app.set_config("--config", "", "read flags from a TOML/INI file (key = value, keys as the long flags)")
+      ->check(CLI::Validator(check_text_file, "TEXT FILE"));
+  app.allow_config_extras(CLI::config_extras_mode::error);
   auto* n = app.add_option("--n", o.n, "number of disks");
   auto* n0 = app.add_option("--n0", o.n0, "global number density N / (Lx Ly) [1/sigma^2] (default 0.15)");
   n->excludes(n0);
@@ -74,7 +128,9 @@ void add_scene_options(CLI::App& app, SceneOptions& o) {
       ->capture_default_str();
   app.add_option("--reorder-every", o.reorder_every, "neighbor builds between reorderings by cell (0: never)")
       ->capture_default_str();
-  app.add_option("--seed", o.seed, "random seed (initial state and thermal wall)")->capture_default_str();
+  app.add_option("--seed", o.seed, "random seed (initial state and thermal wall), 0 to 2^64 - 1")
+      ->check(CLI::Validator(check_seed, "UINT64"))
+      ->capture_default_str();
   app.add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str();
   app.add_option("--out", o.out, "output HDF5 file")->required();
   app.add_flag("--overwrite", o.overwrite, "replace an existing output file once the run completes");
@@ -82,18 +138,47 @@ void add_scene_options(CLI::App& app, SceneOptions& o) {
   app.add_flag("--resume", o.resume, "continue the stopped run whose output is --out, from its checkpoint");
   app.add_option("--checkpoint-every", o.checkpoint_every, "wall seconds between checkpoints (0: only when stopped)")
       ->capture_default_str();
+  app.add_option("--stop-at", o.stop_at,
+                 "stop at this simulated time as SIGINT would (checkpoint, exit status 130), to continue with --resume");
 }
 
 void validate(const SceneOptions& o) {
+  for (const auto& [v, flag] : {std::pair{o.lx, "--lx"}, {o.ly, "--ly"}, {o.q, "--q"}, {o.tc, "--tc"},
+                                {o.steps_per_contact, "--steps-per-contact"}, {o.wall_temperature, "--wall-temperature"},
+                                {o.initial_temperature, "--initial-temperature"}, {o.t_end, "--t-end"},
+                                {o.t_equil, "--t-equil"}, {o.sample_every, "--sample-every"},
+                                {o.rho_every, "--rho-every"}, {o.rho_bin, "--rho-bin"}, {o.profile_bin, "--profile-bin"},
+                                {o.skin, "--skin"}, {o.checkpoint_every, "--checkpoint-every"},
+                                {o.tc_model_time, "--tc-model-time"}})
+    require_finite(v, flag);
+  if (o.n0) require_finite(*o.n0, "--n0");
+  if (o.stop_at) require_finite(*o.stop_at, "--stop-at");
+
   require(o.lx >= 1, "--lx " + str(o.lx) + " is below one diameter");
   require(o.ly >= 1, "--ly " + str(o.ly) + " is below one diameter");
-  require(o.lx >= 3 * (1 + o.skin), "--lx " + str(o.lx) + " is below 3 (1 + skin) = " + str(3 * (1 + o.skin)) +
-                                        ", the narrowest periodic box the neighbor list supports");
+  if (o.engine == "dem")
+    require(o.lx >= 3 * (1 + o.skin), "--lx " + str(o.lx) + " is below 3 (1 + skin) = " + str(3 * (1 + o.skin)) +
+                                          ", the narrowest periodic box the neighbor list supports");
+  else
+    require(o.lx >= ed::CellGrid::periodic_cells_at_least * ed::CellGrid::margin,
+            "--lx " + str(o.lx) + " is below " + std::to_string(ed::CellGrid::periodic_cells_at_least) +
+                " diameters, the narrowest periodic box the event-driven engine supports");
   if (o.n0) require(*o.n0 > 0, "--n0 " + str(*o.n0) + " must be positive");
   require(o.particle_count() > 0, "the box holds no disk (--n " + std::to_string(o.particle_count()) + ")");
+  require(o.particle_count() < std::numeric_limits<std::uint32_t>::max(),
+          std::string(o.n ? "--n " : "--n0 ") + "gives " + std::to_string(o.particle_count()) +
+              " disks, more than the 32-bit disk ids hold");
   const double phi = M_PI / 4 * o.density();
   require(phi <= max_area_fraction, "area fraction " + str(phi) + " (n0 = " + str(o.density()) +
                                         ") is above " + str(max_area_fraction) + " and cannot be packed");
+  const double memory = physical_memory_bytes();
+  const double disks_bytes = bytes_per_disk * o.particle_count(), box_bytes = bytes_per_unit_area * o.lx * o.ly;
+  require(memory == 0 || disks_bytes + box_bytes < 0.8 * memory,
+          std::string(disks_bytes > box_bytes ? (o.n ? "--n " + std::to_string(*o.n) : "--n0 " + str(o.density()))
+                                              : "--lx " + str(o.lx) + " --ly " + str(o.ly)) +
+              " needs about " + str((disks_bytes + box_bytes) / 1e9) + " GB, more than this machine's " +
+              str(memory / 1e9) + " GB can hold");
+
   require(o.q >= 0 && o.q < 0.5, "--q " + str(o.q) + " is outside [0, 0.5)");
   require(o.tc > 0, "--tc " + str(o.tc) + " must be positive");
   require(o.steps_per_contact > 0, "--steps-per-contact " + str(o.steps_per_contact) + " must be positive");
@@ -105,15 +190,36 @@ void validate(const SceneOptions& o) {
   require(o.sample_every > 0, "--sample-every " + str(o.sample_every) + " must be positive");
   require(o.rho_every > 0, "--rho-every " + str(o.rho_every) + " must be positive");
   require(o.rho_bin > 0 && o.rho_bin <= o.lx, "--rho-bin " + str(o.rho_bin) + " must be in (0, lx]");
+  require(o.lx / o.rho_bin < 1e8, "--rho-bin " + str(o.rho_bin) + " gives more than 1e8 bins across --lx " + str(o.lx));
   require(o.profile_bin > 0 && o.profile_bin <= o.ly, "--profile-bin " + str(o.profile_bin) + " must be in (0, ly]");
+  require(o.ly / o.profile_bin < 1e8,
+          "--profile-bin " + str(o.profile_bin) + " gives more than 1e8 bins across --ly " + str(o.ly));
   require(o.skin > 0, "--skin " + str(o.skin) + " must be positive");
   require(o.reorder_every >= 0, "--reorder-every " + std::to_string(o.reorder_every) + " is negative");
   require(o.threads >= 0, "--threads " + std::to_string(o.threads) + " is negative");
   require(o.checkpoint_every >= 0, "--checkpoint-every " + str(o.checkpoint_every) + " is negative");
-  require(o.sample_every >= o.tc / o.steps_per_contact,
-          "--sample-every " + str(o.sample_every) + " is shorter than the time step");
   require(o.tc_model_time >= 0, "--tc-model-time " + str(o.tc_model_time) + " is negative");
-  if (o.engine == "dem") calibrated_law(o.contact());  // refuses an unstable time step
+  if (o.stop_at) require(*o.stop_at > 0, "--stop-at " + str(*o.stop_at) + " must be positive");
+
+  // The window [t_equil, t_end] must hold a sample before the one at t_end, else the
+  // powers, rates and p_xx it averages have no time to average over.
+  const double first_in_window = std::ceil(o.t_equil / o.sample_every - 1e-9) * o.sample_every;
+  require(first_in_window < o.t_end * (1 - 1e-9),
+          "--t-equil " + str(o.t_equil) + " leaves no sample (every " + str(o.sample_every) +
+              ") before --t-end " + str(o.t_end) + ": lower --t-equil or --sample-every");
+
+  if (o.engine != "dem") return;
+  const double dt = o.tc / o.steps_per_contact;
+  require(o.t_end / dt < 9e15, "--t-end " + str(o.t_end) + " needs more than 9e15 steps of " + str(dt));
+  require(o.sample_every >= dt, "--sample-every " + str(o.sample_every) + " is shorter than the time step " + str(dt));
+  require(o.rho_every >= dt, "--rho-every " + str(o.rho_every) + " is shorter than the time step " + str(dt));
+  const double fastest = fastest_impact_speed * std::sqrt(std::max(o.wall_temperature, o.initial_temperature));
+  const double overlap = fastest * o.tc / M_PI;
+  require(overlap <= max_expected_overlap,
+          "--tc " + str(o.tc) + " lets the fastest expected impacts (relative speed " + str(fastest) +
+              ") overlap by " + str(overlap) + " diameters, more than " + str(max_expected_overlap) +
+              ": lower --tc to at most " + str(max_expected_overlap * M_PI / fastest));
+  calibrated_law(o.contact());  // refuses an unstable time step
 }
 
 namespace {
@@ -125,24 +231,74 @@ std::optional<int> parse_into(CLI::App& app, int argc, const char* const* argv) 
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::ConfigError& e) {
+    // CLI11 words an unknown key (or section.key) as "INI was not able to parse <key>".
+    const std::string what = e.what(), prefix = "INI was not able to parse ";
+    std::string key = what.starts_with(prefix) ? what.substr(prefix.size()) : std::string();
+    if (key.ends_with(".++") || key.ends_with(".--"))  // CLI11's marks of a section's start and end
+      std::fprintf(stderr, "%s: error: --config: unknown section [%s] (the flags take no sections)\n",
+                   app.get_name().c_str(), key.substr(0, key.size() - 3).c_str());
+    else if (!key.empty())
+      std::fprintf(stderr, "%s: error: --config: unknown key %s (keys are the long flags, without --)\n",
+                   app.get_name().c_str(), key.c_str());
+    else
+      std::fprintf(stderr, "%s: error: --config: %s\n", app.get_name().c_str(), what.c_str());
+    return 2;
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "%s: error: %s\n", app.get_name().c_str(), e.what());
     return 2;
   }
+  // CLI11 reads an empty value as 0 (`--q ''` would run an elastic gas).
+  for (const CLI::Option* option : app.get_options()) {
+    for (const std::string& value : option->results())
+      if (value.find_first_not_of(" \t") == std::string::npos && option->get_type_size() != 0) {
+        std::fprintf(stderr, "%s: error: %s has an empty value\n", app.get_name().c_str(),
+                     option->get_name().c_str());
+        return 2;
+      }
+  }
   return std::nullopt;
 }
 
-// key=value lines of a CLI11 config text, without the keys a resumed run may change.
-std::map<std::string, std::string> trajectory_keys(const std::string& config) {
+// A value as the comparison of a resumed run's flags sees it: numbers (and lists of
+// them) by value, so that 200.0 is 200; anything else as written.
+std::string canonical_value(const std::string& text) {
+  std::string out, token;
+  auto flush = [&]() -> bool {
+    if (token.empty()) return true;
+    char* end = nullptr;
+    const double v = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() + token.size()) return false;
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g", v);
+    out += buffer;
+    out += ' ';
+    token.clear();
+    return true;
+  };
+  for (const char c : text) {
+    if (c == '[' || c == ']' || c == ',' || c == ' ' || c == '"') {
+      if (!flush()) return text;
+    } else {
+      token += c;
+    }
+  }
+  return flush() ? out : text;
+}
+
+// key=value lines of a CLI11 config text, without the keys a resumed run may change:
+// key -> (value as written, value as compared).
+std::map<std::string, std::pair<std::string, std::string>> trajectory_keys(const std::string& config) {
   static const std::set<std::string> free = {"t-end", "threads", "quiet", "resume", "checkpoint-every",
-                                             "overwrite", "config"};
-  std::map<std::string, std::string> keys;
+                                             "overwrite", "config", "stop-at"};
+  std::map<std::string, std::pair<std::string, std::string>> keys;
   std::istringstream in(config);
   for (std::string line; std::getline(in, line);) {
     const auto eq = line.find('=');
     if (eq == std::string::npos) continue;
     const std::string key = line.substr(0, eq);
-    if (!free.count(key)) keys[key] = line.substr(eq + 1);
+    const std::string value = line.substr(eq + 1);
+    if (!free.count(key)) keys[key] = {value, canonical_value(value)};
   }
   return keys;
 }
@@ -169,15 +325,26 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
 
   // Parse again on top of the checkpointed run's flags.
   const std::string name = first.get_name();
+  const std::string checkpoint = checkpoint_path_for(o.out);
   std::string stored;
   try {
-    stored = read_checkpoint_config(checkpoint_path_for(o.out));
-  } catch (const std::exception&) {
-    std::fprintf(stderr, "%s: error: --resume: no checkpoint %s\n", name.c_str(), checkpoint_path_for(o.out).c_str());
+    stored = read_checkpoint_config(checkpoint);
+  } catch (const std::exception& e) {
+    if (!std::filesystem::exists(checkpoint))
+      std::fprintf(stderr, "%s: error: --resume: no checkpoint %s\n", name.c_str(), checkpoint.c_str());
+    else
+      std::fprintf(stderr, "%s: error: --resume: %s\n", name.c_str(), e.what());
     return 2;
   }
+  // The stopped run's own --stop-at is spent; a new one may be given.
+  std::string defaults;
+  {
+    std::istringstream in(stored);
+    for (std::string line; std::getline(in, line);)
+      if (!line.starts_with("stop-at=")) defaults += line + "\n";
+  }
   const auto file = std::filesystem::temp_directory_path() / ("shaker-resume-" + std::to_string(::getpid()) + ".ini");
-  { std::ofstream(file) << stored; }
+  { std::ofstream(file) << defaults; }
   std::vector<std::string> args(argv, argv + argc);
   args.insert(args.end(), {"--config", file.string()});
   std::vector<const char*> cargs;
@@ -191,9 +358,9 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
   const auto was = trajectory_keys(stored), now = trajectory_keys(config_text);
   for (const auto& [key, value] : now) {
     const auto it = was.find(key);
-    if (it == was.end() || it->second != value) {
+    if (it == was.end() || it->second.second != value.second) {
       std::fprintf(stderr, "%s: error: --resume: --%s %s differs from the checkpointed run's %s\n", name.c_str(),
-                   key.c_str(), value.c_str(), it == was.end() ? "(unset)" : it->second.c_str());
+                   key.c_str(), value.first.c_str(), it == was.end() ? "(unset)" : it->second.first.c_str());
       return 2;
     }
   }

@@ -53,6 +53,7 @@ struct SceneOptions {
   bool quiet = false;
   bool resume = false;
   double checkpoint_every = 600;  // wall seconds
+  std::optional<double> stop_at;  // stop as a signal would once the simulated time reaches it
 
   static constexpr double default_density = 0.15;
   std::size_t particle_count() const;
@@ -65,8 +66,24 @@ struct SceneOptions {
 // Registers the shared flags on `app`, with defaults, units and a --config file option.
 void add_scene_options(CLI::App& app, SceneOptions& o);
 
-// Throws std::invalid_argument with a one-line message naming the offending value.
+// Throws std::invalid_argument with a one-line message naming the offending value and the
+// flag to change. Every numeric value must be finite; the box must fit in this machine's
+// memory, its disks in the 32-bit ids; the window after t_equil must hold a sample before
+// t_end; the contact time must keep the largest expected overlap below
+// max_expected_overlap; the chosen engine must be able to run the box.
 void validate(const SceneOptions& o);
+
+// The relative normal speed of the fastest impacts a run is expected to see, in units of
+// sqrt(T): two disks leaving the thermal wall head-on, each in the far tail (4 thermal
+// speeds) of the flux-weighted Maxwellian.
+inline constexpr double fastest_impact_speed = 4;
+// The largest overlap (in diameters) the contact time may give at that speed,
+// t_c v / pi for the linear spring. Past half a diameter a third disk can be pushed into the
+// pair and the soft-disk model no longer stands for hard grains.
+inline constexpr double max_expected_overlap = 0.5;
+
+// Shortest decimal text of v, as the messages print numbers.
+std::string format_number(double v);
 
 // Parses argv into the options registered on `app`. Returns an exit code if the program
 // should stop (help, or a bad flag, reported on one line), or nullopt to go on. With

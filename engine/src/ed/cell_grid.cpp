@@ -8,19 +8,20 @@
 namespace shaker::ed {
 
 namespace {
-// Cells of at least `cell` (times the margin) across `length`, at least 3 where cells of
-// one diameter allow it.
-int cells_along(double length, double cell) {
+// Cells of at least `cell` (times the margin) across `length`, at least `fewest` where
+// cells of one diameter allow it.
+int cells_along(double length, double cell, int fewest) {
   const int widest = static_cast<int>(std::floor(length / (cell * CellGrid::margin)));
   const int narrowest = static_cast<int>(std::floor(length / CellGrid::margin));
-  return std::min(narrowest, std::max(3, widest));
+  return std::min(narrowest, std::max(fewest, widest));
 }
 }  // namespace
 
 void CellGrid::check_fits(const Box& box) {
-  if (!(cells_along(box.lx, 1) >= 3) || (box.periodic_y && !(cells_along(box.ly, 1) >= 3))) {
+  const int fewest = periodic_cells_at_least;
+  if (!(cells_along(box.lx, 1, fewest) >= fewest) || (box.periodic_y && !(cells_along(box.ly, 1, fewest) >= fewest))) {
     std::ostringstream m;
-    m << "box " << box.lx << " x " << box.ly << " is narrower than 3 cells of " << margin
+    m << "box " << box.lx << " x " << box.ly << " is narrower than " << fewest << " cells of " << margin
       << " along a periodic side (event-driven engine)";
     throw std::invalid_argument(m.str());
   }
@@ -33,8 +34,8 @@ void CellGrid::check_fits(const Box& box) {
 
 CellGrid::CellGrid(const Box& box, double side) : lx_(box.lx), ly_(box.ly), periodic_y_(box.periodic_y) {
   check_fits(box);
-  nx_ = cells_along(box.lx, side);
-  ny_ = std::max(1, cells_along(box.ly, side));
+  nx_ = cells_along(box.lx, side, periodic_cells_at_least);
+  ny_ = std::max(1, cells_along(box.ly, side, box.periodic_y ? periodic_cells_at_least : 3));
   wx_ = box.lx / nx_;
   wy_ = box.ly / ny_;
   head_.assign(static_cast<std::size_t>(nx_) * ny_, none);

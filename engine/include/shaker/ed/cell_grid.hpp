@@ -18,12 +18,18 @@ class CellGrid {
   // its cell still finds every disk it can touch in the 3 x 3 block.
   static constexpr double margin = 1 + 1e-6;
 
+  // Along a periodic side, with 3 cells the 3 x 3 block holds both images of a neighbor
+  // across the seam, and a pair's collision is predicted for one image only: the other
+  // image's collision is missed. From 4 cells on, a disk meets every neighbor through one
+  // image while it stays in its cell.
+  static constexpr int periodic_cells_at_least = 4;
+
   CellGrid() = default;
-  // The widest cells no narrower than `side` (>= 1) that tile the box, but at least 3
-  // along every side that has room for 3 cells of one diameter. Throws
-  // std::invalid_argument if a periodic side holds fewer than 3 cells of one diameter (the
-  // 3 x 3 block would visit a cell twice) or the box has no room for a disk between the
-  // walls.
+  // The widest cells no narrower than `side` (>= 1) that tile the box, but at least
+  // periodic_cells_at_least along a periodic side and 3 along a walled one, where cells of
+  // one diameter allow it. Throws std::invalid_argument if a periodic side holds fewer than
+  // periodic_cells_at_least cells of one diameter or the box has no room for a disk
+  // between the walls.
   CellGrid(const Box& box, double side);
   static void check_fits(const Box& box);
 

@@ -22,6 +22,11 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   ~Handle();
   hid_t get() const { return id_; }
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
 
  private:
   hid_t id_ = H5I_INVALID_HID;
@@ -35,6 +40,7 @@ class File {
   File() = default;
   hid_t id() const { return h_.get(); }
   void flush() const;
+  void close();  // throws if the file could not be written out completely
 
  private:
   Handle h_;

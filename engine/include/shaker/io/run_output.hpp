@@ -1,10 +1,13 @@
 #pragma once
 // The HDF5 file of one run (layout in docs/output.md). It is written as <path>.partial and
-// renamed to <path> only when the run completes, so an existing result is never replaced
-// by a partial one; a killed run leaves the .partial file with everything flushed so far.
+// renamed to <path> only when the run completes and every write, flush and close has
+// succeeded, so an existing result is never replaced by a partial or damaged one; a killed
+// run leaves the .partial file with everything flushed so far. Whether <path> may be
+// replaced, and who owns these files, is RunFiles' business (run_files.hpp).
 #include <map>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,10 +30,16 @@ struct Summary {
   void write(hid_t loc) const;
 };
 
+// A failed write, flush or close of the output, with the file and the system's reason.
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class RunOutput {
  public:
-  // Refuses an existing `path` unless overwrite; the file itself appears only at finish().
-  RunOutput(const std::string& path, bool overwrite, double flush_seconds = 5);
+  // Creates <path>.partial (which must not exist) for the run `run_id`; the file <path>
+  // itself appears only at finish().
+  RunOutput(const std::string& path, const std::string& run_id, double flush_seconds = 5);
   // Opens a run's .partial file to continue it.
   static std::unique_ptr<RunOutput> resume(const std::string& path, double flush_seconds = 5);
   ~RunOutput();
@@ -48,9 +57,11 @@ class RunOutput {
 
   void flush_if_due();
   void flush();
-  // Flushes, closes and renames <path>.partial to <path>.
+  // Flushes, closes and renames <path>.partial to <path>; throws OutputError (and leaves
+  // <path> as it was) if any of that fails.
   void finish();
   const std::string& path() const { return path_; }
+  std::string run_id() const;
   std::string partial_path() const { return path_ + ".partial"; }
 
  private:

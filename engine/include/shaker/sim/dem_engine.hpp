@@ -98,10 +98,15 @@ class DemEngine {
     for (std::uint64_t k = 0; k < n; ++k) step();
   }
 
-  // Advances to the step nearest to time t (the run loop's interface, shared with the
-  // event-driven engine).
+  // Advances to the first step at or after time t (the run loop's interface, shared with
+  // the event-driven engine, which stops at t exactly). A t within 1e-6 dt past a step
+  // counts as that step, so that times on a grid of multiples of dt, which carry round-off
+  // from the division, are not pushed one step on.
   void advance_to(double t) {
-    const auto target = static_cast<std::uint64_t>(std::llround(t / s_.dt));
+    const double steps = t / s_.dt;
+    if (!(steps < 9e15))  // also refuses NaN; 9e15 < 2^53: step counts stay exact in a double
+      throw std::invalid_argument("advance_to(" + std::to_string(t) + "): not a finite time within 9e15 steps");
+    const auto target = static_cast<std::uint64_t>(std::max(0.0, std::ceil(steps - 1e-6)));
     if (target > ledger_.steps) run(target - ledger_.steps);
   }
 
