@@ -9,7 +9,9 @@ failures=0
 
 # expect_refusal PATTERN ARGS...: the run must fail, print one stderr line matching PATTERN
 # and create no output.
+checks=2  # the two cases at the end
 expect_refusal() {
+  checks=$((checks + 1))
   local pattern=$1; shift
   local out="$dir/refused.h5"
   rm -f "$out" "$out.partial"
@@ -40,6 +42,34 @@ expect_refusal "threads -2"     "${base[@]}" --n0 0.1 --threads -2
 expect_refusal "--frobnicate"   "${base[@]}" --n0 0.1 --frobnicate 3
 expect_refusal "n0"             "${base[@]}" --n0 0.1 --n 40
 expect_refusal "neighbor"       "${base[@]}" --n0 0.1 --neighbor octree
+# Non-finite and empty values, on every numeric flag a user types.
+for flag in --lx --ly --n0 --q --tc --steps-per-contact --wall-temperature --initial-temperature --t-equil \
+            --sample-every --rho-every --rho-bin --profile-bin --skin --checkpoint-every --tc-model-time --stop-at; do
+  others=()
+  for pair in "--lx 20" "--ly 20" "--n0 0.1" "--t-equil 0"; do [[ $pair == "$flag "* ]] || others+=($pair); done
+  expect_refusal "$flag nan is not a finite number" --t-end 1 "${others[@]}" "$flag" nan
+  expect_refusal "$flag" --t-end 1 "${others[@]}" "$flag" ''
+done
+expect_refusal "t-end inf is not a finite number" --n0 0.1 --lx 20 --ly 20 --t-end inf --t-equil 0
+expect_refusal "gravity inf"    "${base[@]}" --n0 0.1 --gravity 0 inf
+expect_refusal "gravity nan"    "${base[@]}" --n0 0.1 --gravity nan 0
+expect_refusal "q has an empty value" "${base[@]}" --n0 0.1 --q ''
+expect_refusal "seed.*beyond 2^64" "${base[@]}" --n0 0.1 --seed 18446744073709551616
+expect_refusal "seed.*not a non-negative integer" "${base[@]}" --n0 0.1 --seed -3
+# Physics and machine limits, each naming the flag to change.
+expect_refusal "tc 0.5 lets the fastest expected impacts" "${base[@]}" --n0 0.1 --tc 0.5
+expect_refusal "lx 3.5 is below 4 diameters" --engine ed --n0 0.1 --lx 3.5 --ly 20 --t-end 1 --t-equil 0
+expect_refusal "t-equil 9.5 leaves no sample" --n0 0.1 --lx 20 --ly 20 --t-end 10 --t-equil 9.5
+expect_refusal "more than the 32-bit disk ids hold" "${base[@]}" --n 5000000000
+expect_refusal "lx 1e+09 --ly 1e+07 needs about" --n 100 --lx 1e9 --ly 1e7 --t-end 1 --t-equil 0
+expect_refusal "rho-every 1e-05 is shorter than the time step" "${base[@]}" --n0 0.1 --rho-every 1e-5
+# Config files: unknown keys and sections, and files that are not text.
+printf 'lx = 20\nfrobnicate = 3\n' >"$dir/unknown.toml"
+expect_refusal "unknown key frobnicate" "${base[@]}" --n0 0.1 --config "$dir/unknown.toml"
+printf 'lx = 20\n[physics]\nq = 0.1\n' >"$dir/section.toml"
+expect_refusal "unknown section \[physics\]" "${base[@]}" --n0 0.1 --config "$dir/section.toml"
+head -c 256 "$box" >"$dir/binary.toml"
+expect_refusal "is not a text file" "${base[@]}" --n0 0.1 --config "$dir/binary.toml"
 
 # An existing result is never replaced without --overwrite.
 existing="$dir/existing.h5"
@@ -59,5 +89,5 @@ else
   echo "ok: --overwrite replaced the file with a completed run"
 fi
 
-echo "$((15 - failures)) passed, $failures failed"
+echo "$((checks - failures)) passed, $failures failed"
 [[ $failures -eq 0 ]]

@@ -1,12 +1,11 @@
 #!/usr/bin/env bash
-# A run stopped by a signal and continued with --resume ends bitwise where the same run
+# A run stopped mid-way (by --stop-at, which takes the path of a signal) and continued with --resume ends bitwise where the same run
 # uninterrupted ends: same state digest, same time series, same window averages.
 set -euo pipefail
 box=$1
 engine=${2:-dem}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-# Long enough (several seconds) to be stopped mid-way.
 if [[ $engine == dem ]]; then
   args=(--engine dem --lx 40 --t-end 600 --t-equil 50 --snapshot-every 100 --seed 5 --quiet)
 else
@@ -15,14 +14,11 @@ fi
 
 "$box" "${args[@]}" --out "$dir/straight.h5" >"$dir/straight.txt"
 
-"$box" "${args[@]}" --out "$dir/stopped.h5" >/dev/null 2>"$dir/stop.err" &
-pid=$!
-sleep 1
-kill -TERM "$pid"
+# --stop-at takes the path a signal takes, at a simulated time between samples.
 rc=0
-wait "$pid" || rc=$?
+"$box" "${args[@]}" --out "$dir/stopped.h5" --stop-at 123.4567 >/dev/null 2>"$dir/stop.err" || rc=$?
 if [[ $rc -ne 130 || ! -e $dir/stopped.h5.checkpoint || -e $dir/stopped.h5 ]]; then
-  echo "FAIL: the run was not stopped mid-way (rc $rc): make it longer"; cat "$dir/stop.err"; exit 1
+  echo "FAIL: the run was not stopped mid-way (rc $rc)"; cat "$dir/stop.err"; exit 1
 fi
 echo "ok: stopped -> $(cat "$dir/stop.err")"
 

@@ -8,9 +8,12 @@ namespace shaker::h5 {
 namespace {
 
 // Errors are reported by the exceptions below, in one line; HDF5's own stack dump would
-// bury them.
+// bury them. HDF5's exit handler is not installed: when a write has failed (disk full)
+// the file cannot be closed, and the handler then crashes closing it again at exit. Every
+// file is closed by its owner, so there is nothing left for the handler to do.
 void silence_library_errors() {
   static const bool once = [] {
+    H5dont_atexit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return true;
   }();
@@ -183,6 +186,7 @@ std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name) {
   return read_1d<std::uint8_t>(loc, name, H5T_NATIVE_UINT8);
 }
 bool exists(hid_t loc, const std::string& name) { return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0; }
+bool has_attribute(hid_t loc, const std::string& name) { return H5Aexists(loc, name.c_str()) > 0; }
 void remove(hid_t loc, const std::string& name) { check(H5Ldelete(loc, name.c_str(), H5P_DEFAULT), "delete " + name); }
 
 AppendableDataset::AppendableDataset(hid_t loc, const std::string& name, std::size_t width, std::size_t chunk_rows,

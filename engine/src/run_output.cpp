@@ -59,7 +59,7 @@ RunOutput::RunOutput(const std::string& path, const std::string& run_id, double 
 
 std::string RunOutput::run_id() const {
   h5::Handle root = group("/");
-  return h5::exists(root.get(), "run_id") ? h5::read_string_attribute(root.get(), "run_id") : std::string();
+  return h5::has_attribute(root.get(), "run_id") ? h5::read_string_attribute(root.get(), "run_id") : std::string();
 }
 
 std::unique_ptr<RunOutput> RunOutput::resume(const std::string& path, double flush_seconds) {

@@ -57,7 +57,7 @@ std::unique_ptr<RunOutput> reopen_stopped_run(const RunFiles& files, const Loade
   auto out = RunOutput::resume(files.out());
   h5::Handle root = h5::group(saved.file.id(), "/");
   const std::string saved_id =
-      h5::exists(root.get(), "run_id") ? h5::read_string_attribute(root.get(), "run_id") : std::string();
+      h5::has_attribute(root.get(), "run_id") ? h5::read_string_attribute(root.get(), "run_id") : std::string();
   if (saved_id != out->run_id())
     throw std::invalid_argument("--resume: " + files.checkpoint() + " (run " + saved_id + ") and " + files.partial() +
                                 " (run " + out->run_id() + ") belong to different runs");

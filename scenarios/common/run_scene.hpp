@@ -118,8 +118,10 @@ void load_observers(hid_t checkpoint, std::tuple<Obs...>& observers, RunOutput& 
 // stop request is honoured promptly however long the sampling interval. Returns false if
 // it stopped before t. Slicing leaves the trajectory as it is: for both engines
 // advance_to(a) then advance_to(b) is advance_to(b).
-template <class Engine>
-bool advance_in_slices(Engine& engine, double t, double& slice) {
+// `between_slices()` runs after every slice that ends before t (periodic checkpoints
+// between distant samples).
+template <class Engine, class F>
+bool advance_in_slices(Engine& engine, double t, double& slice, F&& between_slices) {
   using Clock = std::chrono::steady_clock;
   for (;;) {
     if (stop_requested()) return false;
@@ -133,6 +135,7 @@ bool advance_in_slices(Engine& engine, double t, double& slice) {
     if (target == t) return true;
     const double wall = std::chrono::duration<double>(Clock::now() - begin).count();
     slice *= std::clamp(0.25 / std::max(wall, 1e-4), 0.25, 4.0);
+    between_slices();
   }
 }
 
@@ -214,21 +217,28 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
     save_checkpoint(config, engine, observers, out, run_id);
     result.checkpoint_time = engine.time();
   };
+  double last_checkpoint = 0;
+  const auto checkpoint_if_due = [&] {
+    if (o.checkpoint_every > 0 && progress.elapsed() - last_checkpoint >= o.checkpoint_every) {
+      checkpoint();
+      last_checkpoint = progress.elapsed();
+    }
+  };
   if (resumed && engine.time() >= o.t_end - tol)
     throw std::invalid_argument("--t-end " + format_number(o.t_end) + " is not after the stopped run's time " +
                                 format_number(engine.time()));
   try {
     if (!resumed) sample(true, true);
-    double last_checkpoint = 0, slice = 1e-3;
+    double slice = 1e-3;
     result.end = RunEnd::stopped;
     for (;;) {
       const double t_thermo = next_thermo * o.sample_every, t_field = next_field * o.rho_every;
       const double t_sample = std::min({o.t_end, t_thermo, t_field});
       if (stop_at < t_sample) {
-        advance_in_slices(engine, stop_at, slice);
+        advance_in_slices(engine, stop_at, slice, checkpoint_if_due);
         break;
       }
-      if (!advance_in_slices(engine, t_sample, slice)) break;
+      if (!advance_in_slices(engine, t_sample, slice, checkpoint_if_due)) break;
       const bool thermo = t_sample == t_thermo || t_sample == o.t_end;
       const bool field = t_sample == t_field;
       if (t_sample == t_thermo) ++next_thermo;
@@ -241,10 +251,7 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
       out.flush_if_due();
       progress.update(engine.time(), work_done(engine) - start_work,
                       engine.ledger().pairs.contacts_begun - start_collisions);
-      if (o.checkpoint_every > 0 && progress.elapsed() - last_checkpoint >= o.checkpoint_every) {
-        checkpoint();
-        last_checkpoint = progress.elapsed();
-      }
+      checkpoint_if_due();
     }
     progress.done();
     if (result.end == RunEnd::stopped) checkpoint();

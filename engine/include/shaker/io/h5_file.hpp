@@ -66,7 +66,8 @@ std::vector<double> read_doubles(hid_t loc, const std::string& name);
 std::vector<std::uint32_t> read_uint32s(hid_t loc, const std::string& name);
 std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name);
 std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name);
-bool exists(hid_t loc, const std::string& name);
+bool exists(hid_t loc, const std::string& name);  // a link (group or dataset)
+bool has_attribute(hid_t loc, const std::string& name);
 void remove(hid_t loc, const std::string& name);
 
 // A double dataset of shape (rows, width) that grows by whole rows (width 0: 1D).

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Signals: a SIGTERM stops a run within a bounded wall time even when its next sample is
+# far away, with a checkpoint that continues bitwise; a second signal ends it at once,
+# keeping the last checkpoint. Nothing here waits a fixed time: the runs are endless
+# (t_end 1e9) and are polled.
+set -u
+box=$1
+engine=${2:-dem}
+dir=$(mktemp -d)
+trap 'kill -9 ${pid:-} 2>/dev/null; rm -rf "$dir"' EXIT
+failures=0 passed=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+ok() { echo "ok: $*"; passed=$((passed + 1)); }
+args=(--engine "$engine" --lx 40 --ly 40 --n0 0.1 --t-equil 0 --sample-every 1e5 --rho-every 1e5 --seed 4 --quiet)
+
+# wait_for_exit PID SECONDS: sets rc to the exit status, or to 124 (after a SIGKILL) if the
+# process still runs after SECONDS.
+wait_for_exit() {
+  local deadline=$((SECONDS + $2))
+  while kill -0 "$1" 2>/dev/null && ((SECONDS < deadline)); do sleep 0.1; done
+  if kill -0 "$1" 2>/dev/null; then kill -9 "$1"; wait "$1"; rc=124; return; fi
+  wait "$1"; rc=$?
+}
+started() { for _ in $(seq 600); do [[ -e $1 ]] && return 0; sleep 0.1; done; return 1; }
+
+# One SIGTERM: the next sample is 1e5 time units away, yet the run stops promptly.
+"$box" "${args[@]}" --t-end 1e9 --out "$dir/one.h5" >/dev/null 2>"$dir/one.err" &
+pid=$!
+started "$dir/one.h5.partial" || fail "the run did not start"
+kill -TERM "$pid"
+wait_for_exit "$pid" 60
+if [[ $rc -eq 130 && -e $dir/one.h5.checkpoint ]]; then ok "SIGTERM -> $(cat "$dir/one.err")"; else fail "SIGTERM -> rc $rc"; fi
+stopped_at=$(sed -n 's/.*stopped at t = \([0-9.e+-]*\);.*/\1/p' "$dir/one.err")
+
+# The checkpoint, taken between samples, continues exactly: resumed to a t_end just past
+# the stop, the run equals one that never stopped.
+t_end=$(/usr/bin/python3 -c "import math; print(math.floor(float('${stopped_at:-0}')) + 3)")
+"$box" --out "$dir/one.h5" --resume --t-end "$t_end" --quiet >"$dir/resumed.txt" 2>"$dir/resumed.err"
+"$box" "${args[@]}" --t-end "$t_end" --out "$dir/straight.h5" >"$dir/straight.txt" 2>&1
+a=$(grep '^state digest' "$dir/resumed.txt"); b=$(grep '^state digest' "$dir/straight.txt")
+if [[ -n $a && $a == "$b" ]]; then
+  ok "stopped at t = $stopped_at, resumed to $t_end: $a, as the run that never stopped"
+else
+  fail "resumed '$a' against uninterrupted '$b' (t_end $t_end): $(cat "$dir/resumed.err")"
+fi
+
+# Two signals: the process is stopped (SIGSTOP) while SIGINT and SIGTERM arrive, so both
+# are handled one after the other when it continues: the second ends it at once.
+"$box" "${args[@]}" --t-end 1e9 --out "$dir/two.h5" --checkpoint-every 1e-9 >/dev/null 2>"$dir/two.err" &
+pid=$!
+started "$dir/two.h5.checkpoint" || fail "the run wrote no checkpoint"
+kill -STOP "$pid"; kill -INT "$pid"; kill -TERM "$pid"; kill -CONT "$pid"
+wait_for_exit "$pid" 60
+if [[ $rc -eq 130 ]] && grep -q "stopped at once by a second signal" "$dir/two.err" && [[ -e $dir/two.h5.checkpoint ]]; then
+  ok "two signals -> $(tail -1 "$dir/two.err"), checkpoint kept"
+else
+  fail "two signals -> rc $rc: $(cat "$dir/two.err")"
+fi
+if "$box" --out "$dir/two.h5" --resume --t-end "$t_end" --quiet >/dev/null 2>"$dir/two-resume.err" ||
+   grep -q "not after the stopped run's time" "$dir/two-resume.err"; then
+  ok "the checkpoint a second signal left is usable"
+else
+  fail "resume after two signals: $(cat "$dir/two-resume.err")"
+fi
+
+echo "$passed passed, $failures failed"
+[[ $failures -eq 0 ]]
