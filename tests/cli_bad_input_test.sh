@@ -33,6 +33,8 @@ expect_refusal "q 0.5"          "${base[@]}" --n0 0.1 --q 0.5
 expect_refusal "q -0.1"         "${base[@]}" --n0 0.1 --q -0.1
 expect_refusal "lx 0.5"         --n0 0.1 --lx 0.5 --ly 20 --t-end 1
 expect_refusal "ly 0.8"         --n0 0.1 --lx 20 --ly 0.8 --t-end 1
+expect_refusal "ly 1 leaves the disks no room" --n 5 --lx 20 --ly 1 --t-end 1 --t-equil 0
+expect_refusal "ly 1.001 leaves a gap of 0.001" --n 5 --lx 20 --ly 1.001 --t-end 1 --t-equil 0
 expect_refusal "tc -1"          "${base[@]}" --n0 0.1 --tc -1
 expect_refusal "t-end 0"        --n0 0.1 --lx 20 --ly 20 --t-end 0
 expect_refusal "n0 -0.2"        "${base[@]}" --n0 -0.2

@@ -75,6 +75,7 @@ int run_to_end(const SceneOptions& o, const std::string& config, Engine& engine,
   const RunResult r = run_scene(o, config, engine, observers, out, o.resume);
   r.summary.print(stdout);
   std::fflush(stdout);
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "shaker-box: warning: %s\n", w.c_str());
   switch (r.end) {
     case RunEnd::completed:
       std::filesystem::remove(files.checkpoint());

@@ -21,6 +21,7 @@
 #include "shaker/observe/sample_view.hpp"
 #include "shaker/sim/pair_needs.hpp"
 #include "shaker/sim/phase_timer.hpp"
+#include "shaker/sim/watchdog.hpp"
 #include "shaker/util/digest.hpp"
 
 namespace shaker {
@@ -65,6 +66,7 @@ struct RunResult {
   RunEnd end = RunEnd::failed;
   Summary summary;            // what the run measured, however it ended
   std::string error;          // why it failed
+  std::vector<std::string> warnings;  // what the summary's figures need to be read with
   double checkpoint_time = -1;  // simulated time of the newest checkpoint on disk (-1: none)
 };
 
@@ -163,11 +165,16 @@ Summary summarize_run(const Engine& engine, std::tuple<Obs...>& observers, const
     s.add("events", static_cast<double>(engine.events()));
     s.add("events/s", work / wall);
     s.add("collisions made elastic", static_cast<double>(engine.collisions_made_elastic()));
+    s.add("share made elastic", double(engine.collisions_made_elastic()) / double(std::max<std::uint64_t>(1, l.pairs.contacts_begun)));
     s.add("memory bytes per particle", double(engine.memory_bytes()) / engine.particles().size());
   }
   s.add("state digest", hex_digest(state_digest(engine.particles(), engine.settings().box, l.steps)));
   return s;
 }
+
+// Above this share of collisions made elastic by the TC model, a run warns that its
+// figures are no longer those of plain inelastic hard disks.
+inline constexpr double max_share_made_elastic = 1e-3;
 
 // Runs to o.t_end: the time-stepped engine ends at the first step at or after t_end, the
 // event-driven one at t_end. A run that continues a checkpoint (`resumed`) does not
@@ -197,8 +204,16 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
     engine.synchronized_velocities(vx, vy);
     return SampleView{engine.particles(), vx, vy, engine.settings().box, engine.ledger(), in_window()};
   };
+  Watchdog watchdog(std::max(o.wall_temperature, o.initial_temperature));
+  const auto watch = [&](const SampleView& v) {
+    const std::uint64_t count = is_time_stepped<Engine> ? engine.ledger().steps : work_done(engine);
+    watchdog.check_state(v.particles, v.vx, v.vy,
+                         watchdog_where(count, engine.time(), is_time_stepped<Engine> ? "step" : "event"));
+    if constexpr (!is_time_stepped<Engine>) watchdog.check_event_rate(count, engine.time(), v.particles.size());
+  };
   auto sample = [&](bool thermo, bool field) {
     const SampleView v = view();
+    watch(v);
     if (thermo) out.append("time", engine.time());
     std::apply([&](auto&... obs) {
       auto one = [&](auto& ob) {
@@ -224,6 +239,10 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
       last_checkpoint = progress.elapsed();
     }
   };
+  const auto between_slices = [&] {
+    watch(view());
+    checkpoint_if_due();
+  };
   if (resumed && engine.time() >= o.t_end - tol)
     throw std::invalid_argument("--t-end " + format_number(o.t_end) + " is not after the stopped run's time " +
                                 format_number(engine.time()));
@@ -235,10 +254,10 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
       const double t_thermo = next_thermo * o.sample_every, t_field = next_field * o.rho_every;
       const double t_sample = std::min({o.t_end, t_thermo, t_field});
       if (stop_at < t_sample) {
-        advance_in_slices(engine, stop_at, slice, checkpoint_if_due);
+        advance_in_slices(engine, stop_at, slice, between_slices);
         break;
       }
-      if (!advance_in_slices(engine, t_sample, slice, checkpoint_if_due)) break;
+      if (!advance_in_slices(engine, t_sample, slice, between_slices)) break;
       const bool thermo = t_sample == t_thermo || t_sample == o.t_end;
       const bool field = t_sample == t_field;
       if (t_sample == t_thermo) ++next_thermo;
@@ -264,6 +283,14 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
   const SampleView v = view();
   result.summary = summarize_run(engine, observers, v, progress.elapsed(), work_done(engine) - start_work,
                                  engine.ledger().pairs.contacts_begun - start_collisions);
+  if constexpr (!is_time_stepped<Engine>) {
+    const double share = double(engine.collisions_made_elastic()) /
+                         double(std::max<std::uint64_t>(1, engine.ledger().pairs.contacts_begun));
+    if (share > max_share_made_elastic)
+      result.warnings.push_back("the TC model made " + format_number(share) +
+                                " of the collisions elastic (above " + format_number(max_share_made_elastic) +
+                                "): the gas is near inelastic collapse, and its figures are those of the TC model");
+  }
   if (result.end != RunEnd::completed) return result;
   try {
     std::apply([&](auto&... obs) {

@@ -155,7 +155,7 @@ void validate(const SceneOptions& o) {
   if (o.stop_at) require_finite(*o.stop_at, "--stop-at");
 
   require(o.lx >= 1, "--lx " + str(o.lx) + " is below one diameter");
-  require(o.ly >= 1, "--ly " + str(o.ly) + " is below one diameter");
+  require(o.ly > 1, "--ly " + str(o.ly) + " leaves the disks no room to move between the walls (needs > 1)");
   if (o.engine == "dem")
     require(o.lx >= 3 * (1 + o.skin), "--lx " + str(o.lx) + " is below 3 (1 + skin) = " + str(3 * (1 + o.skin)) +
                                           ", the narrowest periodic box the neighbor list supports");
@@ -214,6 +214,12 @@ void validate(const SceneOptions& o) {
   require(o.sample_every >= dt, "--sample-every " + str(o.sample_every) + " is shorter than the time step " + str(dt));
   require(o.rho_every >= dt, "--rho-every " + str(o.rho_every) + " is shorter than the time step " + str(dt));
   const double fastest = fastest_impact_speed * std::sqrt(std::max(o.wall_temperature, o.initial_temperature));
+  // A wall reflects a disk where a hard disk would be; if the gap between a disk and the
+  // two walls is shorter than a step of a fast disk, the reflection lands past the other
+  // wall.
+  require(o.ly - 1 >= fastest * dt, "--ly " + str(o.ly) + " leaves a gap of " + str(o.ly - 1) +
+                                        " between a disk and the walls, less than one step of a fast disk (" +
+                                        str(fastest * dt) + "): raise --ly, or shorten the step");
   const double overlap = fastest * o.tc / M_PI;
   require(overlap <= max_expected_overlap,
           "--tc " + str(o.tc) + " lets the fastest expected impacts (relative speed " + str(fastest) +

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <sstream>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,7 @@
 #include "shaker/sim/ledger.hpp"
 #include "shaker/sim/pair_needs.hpp"
 #include "shaker/sim/phase_timer.hpp"
+#include "shaker/sim/watchdog.hpp"
 #include "shaker/state/box.hpp"
 #include "shaker/state/particles.hpp"
 #include "shaker/util/parallel.hpp"
@@ -46,6 +48,9 @@ struct EngineSettings {
   double skin = 0.3;
   NeighborMethod neighbor_method = NeighborMethod::cell_list;
   int reorder_every = 10;  // neighbor builds between reorderings by cell; 0 = never
+  // The watchdog stops the run when two disks overlap by more than this (diameters): past
+  // it a third disk can be pushed into the pair, and disks can pass through each other.
+  double overlap_limit = 0.5;
 };
 
 struct Empty {};
@@ -115,6 +120,7 @@ class DemEngine {
     {
       ScopedTimer t(times_.integrate);
       const double fastest = std::sqrt(kick_drift(first_step_ ? 0.5 * s_.dt : s_.dt));
+      if (!std::isfinite(fastest)) throw_non_finite(p_, p_.vx, p_.vy, watchdog_where(ledger_.steps + 1, time()));
       first_step_ = false;
       // Inflated by far more than the round-off of x += dt v, so that it stays a bound.
       displacement_bound_ += s_.dt * fastest * (1 + 1e-9);
@@ -138,6 +144,7 @@ class DemEngine {
     }
     ScopedTimer t(times_.forces);
     ledger_.pairs += compute_forces();
+    if (1 - closest_distance() > s_.overlap_limit) throw_overlap();
   }
 
   // v(t) = v(t - dt/2) + dt/2 f(t)/m (+ g dt/2): the velocities at the current time.
@@ -415,6 +422,7 @@ class DemEngine {
   PairTally compute_forces() {
     if constexpr (!needs.contacts) touching_.resize(list_.neighbors.size());
     forced_.resize((active_.size() + force_grain - 1) / force_grain);
+    closest_.assign(forced_.size(), 1.0);
     auto body = [this](std::size_t kb, std::size_t ke, PairTally acc) {
       const std::uint32_t first = active_[kb], last = active_[ke - 1];
       const std::uint32_t m0 = list_.offsets[first], m1 = list_.offsets[last + 1];
@@ -428,7 +436,7 @@ class DemEngine {
       std::vector<std::uint32_t>& forced = forced_[kb / force_grain];
       for (const std::uint32_t i : forced) p_.fx[i] = p_.fy[i] = 0;
       forced.clear();
-      add_contact_forces(m0, m1, touching, forced, acc);
+      closest_[kb / force_grain] = add_contact_forces(m0, m1, touching, forced, acc);
       return acc;
     };
     return reduce_blocks(active_.size(), PairTally{}, body,
@@ -457,9 +465,11 @@ class DemEngine {
     return begun;
   }
 
-  // Forces of the touching entries in [m0, m1), disk by disk.
-  void add_contact_forces(std::uint32_t m0, std::uint32_t m1, const std::uint8_t* touching,
-                          std::vector<std::uint32_t>& forced, PairTally& acc) {
+  // Forces of the touching entries in [m0, m1), disk by disk; returns the smallest
+  // distance between centres among them (1 if none touch), for the watchdog.
+  double add_contact_forces(std::uint32_t m0, std::uint32_t m1, const std::uint8_t* touching,
+                            std::vector<std::uint32_t>& forced, PairTally& acc) {
+    double closest = 1;
     const double dt = s_.dt;
     const double h = first_step_ ? 0.0 : 0.5 * dt;
     const LinearSpringDashpot law = s_.law;
@@ -468,7 +478,7 @@ class DemEngine {
     std::uint32_t m = m0;
     while (true) {
       const void* next = m < m1 ? std::memchr(touching + m, 1, m1 - m) : nullptr;
-      if (!next) return;
+      if (!next) return closest;
       m = static_cast<std::uint32_t>(static_cast<const std::uint8_t*>(next) - touching);
       const std::uint32_t i = row_of_[m];
       forced.push_back(i);
@@ -481,6 +491,7 @@ class DemEngine {
         double dy = p_.y[i] - p_.y[j];
         if (periodic_y) dy = Box::minimum_image(dy, ly);
         const double r = std::sqrt(dx * dx + dy * dy);
+        closest = std::min(closest, r);
         const double nx = dx / r, ny = dy / r;
         const double approach = -((p_.vx[i] - p_.vx[j]) * nx + (p_.vy[i] - p_.vy[j]) * ny);
         const ContactForce c = law.evaluate(1 - r, approach);
@@ -510,6 +521,32 @@ class DemEngine {
     }
   }
 
+  double closest_distance() const {
+    double closest = 1;
+    for (const double c : closest_) closest = std::min(closest, c);
+    return closest;
+  }
+
+  // Names the most overlapping pair: reached only when the run stops.
+  [[noreturn]] void throw_overlap() const {
+    double worst = 1;
+    std::uint32_t wi = 0, wj = 0;
+    for (std::uint32_t i = 0; i < p_.size(); ++i)
+      for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
+        const std::uint32_t j = list_.neighbors[m];
+        const double dx = Box::minimum_image(p_.x[i] - p_.x[j], s_.box.lx);
+        double dy = p_.y[i] - p_.y[j];
+        if (s_.box.periodic_y) dy = Box::minimum_image(dy, s_.box.ly);
+        const double r = std::sqrt(dx * dx + dy * dy);
+        if (r < worst) worst = r, wi = i, wj = j;
+      }
+    std::ostringstream m;
+    m << watchdog_where(ledger_.steps, time()) << "disks " << p_.id[wi] << " and " << p_.id[wj] << " overlap by "
+      << 1 - worst << " diameters, past the limit " << s_.overlap_limit << " (relative speed "
+      << std::hypot(p_.vx[wi] - p_.vx[wj], p_.vy[wi] - p_.vy[wj]) << "): the contact is too soft for these speeds";
+    throw WatchdogError(m.str());
+  }
+
   EngineSettings s_;
   Particles p_;
   BottomWall bottom_;
@@ -525,6 +562,7 @@ class DemEngine {
   std::vector<std::uint32_t> active_;  // disks with at least one neighbor
   std::vector<std::uint32_t> row_of_;  // the disk whose row holds each list entry
   std::vector<std::vector<std::uint32_t>> forced_;  // per force block: disks given a force
+  std::vector<double> closest_;                     // per force block: closest pair's distance
   // Which entries touch now: the contact flags themselves when collisions are counted.
   [[no_unique_address]] std::conditional_t<needs.contacts, Empty, std::vector<std::uint8_t>> touching_;
   [[no_unique_address]] std::conditional_t<is_wall<BottomWall>, std::vector<std::uint32_t>, Empty> bottom_candidates_;
