@@ -1,7 +1,9 @@
 #include "shaker/contact/restitution_calibration.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -10,13 +12,108 @@ namespace shaker {
 namespace {
 constexpr double reduced_mass = 0.5;
 constexpr double close_packed_factor = 3.0;
-constexpr int calibration_phases = 1024;
 
-std::string format(double v) {
+// Below this many steps per contact even alpha = 1 (the softest spring, k = mu (pi/t_c)^2)
+// is unstable for close-packed disks: 3 k dt^2 / mu = 3 (pi dt/t_c)^2 must stay below 4.
+const double stable_steps_per_contact = M_PI * std::sqrt(close_packed_factor) / 2;
+
+// <e^2> of the undamped scheme within this of 1 counts as elastic: the phase average is a
+// sum over ~t_c/dt rounded steps, off by ~1e-14 at 1e5 steps per contact, where the true
+// gain is far smaller (calibration_corners_test).
+constexpr double elastic_round_off = 1e-12;
+
+std::string format(double v, int digits = 6) {
   std::ostringstream s;
-  s.precision(6);
+  s.precision(digits);
   s << v;
   return s.str();
+}
+
+// v > 0 rounded up to `digits` significant digits, so that a lower limit quoted in a
+// message can be used as given.
+double round_up(double v, int digits) {
+  const double scale = std::pow(10.0, digits - 1 - std::floor(std::log10(v)));
+  return std::ceil(v * scale) / scale;
+}
+
+// Largest gamma whose close-packed step map has spectral radius <= 1. With X = 3 k dt^2/mu
+// and Y = 3 gamma dt/mu the map's characteristic polynomial is z^2 - (2 - X - Y) z + 1 - Y;
+// Jury's conditions give |1 - Y| <= 1 and X + 2 Y <= 4, so Y <= 2 - X / 2 (the first is
+// then implied). Negative when even the undamped map is unstable (X > 4).
+double stable_damping_limit(double stiffness, double dt) {
+  const double x = close_packed_factor * stiffness * dt * dt / reduced_mass;
+  return (2 - x / 2) * reduced_mass / (close_packed_factor * dt);
+}
+
+double mean_square_at(double stiffness, double damping, double dt) {
+  return phase_averaged_restitution({stiffness, damping}, dt).mean_square;
+}
+
+double tolerance(double restitution) { return restitution == 1 ? elastic_round_off : 0; }
+
+// Whether calibrate finds a stable gamma for this restitution: <e^2> falls monotonically
+// with gamma on [0, stable_damping_limit] (restitution_test checks it phase by phase), so
+// the limit's <e^2> is the lowest reachable.
+bool reachable(double restitution, double contact_time, double steps_per_contact) {
+  const double dt = contact_time / steps_per_contact;
+  const LinearSpringDashpot law = continuous_time_law(restitution, contact_time);
+  const double limit = stable_damping_limit(law.stiffness, dt);
+  if (!(limit >= 0)) return false;
+  return mean_square_at(law.stiffness, limit, dt) <= restitution * restitution + tolerance(restitution);
+}
+
+// Fewest steps per contact at which anything is accepted. Just above the stability bound
+// the damping it allows is too weak to undo the undamped scheme's gain (5% at 2.72 steps),
+// so even alpha = 1 would heat; reachable(1) turns true at ~2.76, by bisection.
+double fewest_steps_per_contact() {
+  static const double fewest = [] {
+    double lo = stable_steps_per_contact, hi = 3;  // lo refused, hi accepted
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (reachable(1, 1, mid) ? hi : lo) = mid;
+    }
+    return hi;
+  }();
+  return fewest;
+}
+
+void check_spec(const ContactSpec& spec) {
+  const double q = (1 - spec.restitution) / 2;
+  if (!(spec.restitution > 0 && spec.restitution <= 1))
+    throw std::invalid_argument("restitution " + format(spec.restitution) + " (--q " + format(q) +
+                                ") outside (0, 1]: --q must be in [0, 0.5)");
+  if (!(spec.contact_time > 0 && std::isfinite(spec.contact_time)))
+    throw std::invalid_argument("contact time " + format(spec.contact_time) + " (--tc) must be positive and finite");
+  if (!(spec.steps_per_contact > 0))
+    throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) +
+                                " (--steps-per-contact) must be positive");
+  if (!(spec.steps_per_contact <= max_steps_per_contact))
+    throw std::invalid_argument("--steps-per-contact " + format(spec.steps_per_contact) + " is above " +
+                                format(max_steps_per_contact) +
+                                ", the most the calibration resolves in well under a second (the phase spread "
+                                "is negligible long before); lower --steps-per-contact");
+  if (!(spec.steps_per_contact > stable_steps_per_contact))
+    throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) +
+                                " gives an unstable time step for close-packed disks at any restitution "
+                                "(needs at least " +
+                                format(round_up(fewest_steps_per_contact(), 4)) + "); raise --steps-per-contact");
+  if (!(spec.steps_per_contact >= fewest_steps_per_contact()))
+    throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) +
+                                " is too few at any restitution: with a time step stable for close-packed disks even "
+                                "an elastic gas heats (needs at least " +
+                                format(round_up(fewest_steps_per_contact(), 4)) + "); raise --steps-per-contact");
+}
+
+[[noreturn]] void refuse_unreachable(const ContactSpec& spec) {
+  const double q = (1 - spec.restitution) / 2;
+  const double lowest = lowest_restitution(spec.steps_per_contact);
+  const double quoted = round_up(lowest, 4);
+  // (1 - quoted) / 2 is at most the largest accepted q and has few digits.
+  throw std::invalid_argument("--q " + format(q, 9) + " (restitution " + format(spec.restitution, 9) +
+                              ") is below the lowest restitution " + format(quoted) +
+                              " the scheme reaches at --steps-per-contact " + format(spec.steps_per_contact) +
+                              " with a time step stable for close-packed disks; lower --q to at most " +
+                              format((1 - quoted) / 2, 12) + " or raise --steps-per-contact");
 }
 }  // namespace
 
@@ -50,12 +147,80 @@ double discrete_restitution(const LinearSpringDashpot& law, double dt, double ph
 
 PhaseStatistics discrete_restitution_over_phases(const LinearSpringDashpot& law, double dt,
                                                  int phases) {
-  PhaseStatistics s{0, 1e300, -1e300};
+  PhaseStatistics s{0, 0, 1e300, -1e300};
   for (int p = 0; p < phases; ++p) {
     const double e = discrete_restitution(law, dt, (p + 0.5) / phases);
     s.mean += e / phases;
+    s.mean_square += e * e / phases;
     s.min = std::min(s.min, e);
     s.max = std::max(s.max, e);
+  }
+  return s;
+}
+
+PhaseStatistics phase_averaged_restitution(const LinearSpringDashpot& law, double dt) {
+  // At unit impact speed the first overlapping position is gap (phase - 1) dt with
+  // half-step velocity -1; from there, while the contact lasts and the force is not
+  // clamped, the state z_j = (gap_j, w_{j-1/2}) evolves by the linear step map, so
+  // z_j = u_j + phase d_j. The collision ends at the first j where either
+  //   gap_j >= 0 (the disks separate), or
+  //   f_j = -k gap_j - gamma w_{j-1/2} < 0 (the clamp: then w > 0, f only falls as the gap
+  //   opens, and the disks fly apart at w_{j-1/2}),
+  // and either way e = w_{j-1/2}: linear in the phase on the set of phases that end at j.
+  // The phases still in contact after j steps are an interval (each step keeps those
+  // where two linear functions have a sign), so the leavers are at most two intervals,
+  // and e is integrated exactly on each. e is continuous across the pieces: a gap reaching
+  // 0 from below or a force reaching 0 from above leaves w unchanged by the next step.
+  const double k = law.stiffness, gamma = law.damping;
+  // gamma >= 0 is what makes the clamp final (w > 0 there).
+  if (!(k > 0 && gamma >= 0 && dt > 0 && std::isfinite(k) && std::isfinite(gamma) && std::isfinite(dt)))
+    throw std::invalid_argument("phase_averaged_restitution needs k > 0, gamma >= 0, dt > 0: k " + format(k) +
+                                ", gamma " + format(gamma) + ", dt " + format(dt));
+  double ug = -dt, uw = -1, dg = dt, dw = 0;
+  double lo = 0, hi = 1;  // phases still in contact
+  PhaseStatistics s{0, 0, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  auto leave = [&](double a, double b) {
+    if (!(b > a)) return;
+    const double ea = uw + a * dw, eb = uw + b * dw;
+    s.mean += (b - a) * (ea + eb) / 2;
+    s.mean_square += (b - a) * (ea * ea + ea * eb + eb * eb) / 3;
+    s.min = std::min({s.min, ea, eb});
+    s.max = std::max({s.max, ea, eb});
+  };
+  // Restricts [clo, chi] to the phases where c0 + c1 phase is negative (or, with
+  // negative = false, non-negative); the boundary itself has measure zero.
+  auto keep = [](double& clo, double& chi, double c0, double c1, bool negative) {
+    const double s0 = negative ? c0 : -c0, s1 = negative ? c1 : -c1;  // keep s0 + s1 phase < 0
+    if (s1 > 0)
+      chi = std::min(chi, -s0 / s1);
+    else if (s1 < 0)
+      clo = std::max(clo, -s0 / s1);
+    else if (!(s0 < 0))
+      chi = clo;
+  };
+  // A contact lasts ~t_c/dt steps, and never much more: past the clamp no phase is
+  // followed, and before it the stable step map brings the disks apart within a period.
+  const double most_steps = 100 * M_PI / (std::sqrt(k / reduced_mass) * dt) + 1000;
+  for (long j = 1; lo < hi; ++j) {
+    if (!(j <= most_steps))
+      throw std::runtime_error("binary collision did not end within " + format(most_steps) +
+                               " steps: stiffness " + format(k) + ", damping " + format(gamma) + ", dt " + format(dt));
+    double clo = lo, chi = hi;
+    keep(clo, chi, ug, dg, true);                                 // gap < 0
+    const double fu = -k * ug - gamma * uw, fd = -k * dg - gamma * dw;
+    keep(clo, chi, fu, fd, false);                                // f >= 0
+    if (!(chi > clo)) {
+      leave(lo, hi);
+      break;
+    }
+    leave(lo, clo);
+    leave(chi, hi);
+    lo = clo;
+    hi = chi;
+    uw += dt * fu / reduced_mass;
+    dw += dt * fd / reduced_mass;
+    ug += dt * uw;
+    dg += dt * dw;
   }
   return s;
 }
@@ -70,37 +235,78 @@ double step_map_spectral_radius(const LinearSpringDashpot& law, double dt, doubl
   return m.eigenvalues().cwiseAbs().maxCoeff();
 }
 
-LinearSpringDashpot calibrated_law(const ContactSpec& spec) {
-  if (!(spec.restitution > 0 && spec.restitution <= 1))
-    throw std::invalid_argument("restitution " + format(spec.restitution) + " outside (0, 1]");
-  if (!(spec.contact_time > 0))
-    throw std::invalid_argument("contact time " + format(spec.contact_time) + " must be positive");
-  if (!(spec.steps_per_contact > 0))
-    throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) + " must be positive");
-
-  const double dt = spec.time_step();
-  LinearSpringDashpot law = continuous_time_law(spec.restitution, spec.contact_time);
-  if (step_map_spectral_radius(law, dt, close_packed_factor) > 1 + 1e-12)
-    throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) +
-                                " gives an unstable time step for close-packed disks (needs >= 3)");
-  if (spec.restitution == 1) return law;  // gamma = 0: conservative, see header
-
-  // Restitution falls monotonically with gamma; bracket then bisect.
-  auto mean_at = [&](double gamma) {
-    LinearSpringDashpot trial{law.stiffness, gamma};
-    return discrete_restitution_over_phases(trial, dt, calibration_phases).mean;
-  };
-  double lo = 0, hi = law.damping;
-  while (mean_at(hi) > spec.restitution) hi *= 2;
-  for (int it = 0; it < 60 && hi - lo > 1e-14 * hi; ++it) {
+double lowest_restitution(double steps_per_contact) {
+  check_spec({1, 1, steps_per_contact});
+  // Whether a restitution is reachable is monotonic in it (restitution_test checks it on
+  // a grid): a lower one needs more damping and also a stiffer spring, which lowers the
+  // stability limit on the damping. Bisection in log(alpha) down to 1e-130, below
+  // which alpha^2 leaves the normal doubles.
+  double lo = -300, hi = 0;  // log(alpha): lo refused, hi accepted
+  if (reachable(std::exp(lo), 1, steps_per_contact)) return std::exp(lo);
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, -lo); ++it) {
     const double mid = 0.5 * (lo + hi);
-    (mean_at(mid) > spec.restitution ? lo : hi) = mid;
+    (reachable(std::exp(mid), 1, steps_per_contact) ? hi : lo) = mid;
   }
-  law.damping = 0.5 * (lo + hi);
+  return std::exp(hi);
+}
+
+Calibration calibrate(const ContactSpec& spec) {
+  check_spec(spec);
+  const double alpha = spec.restitution, target = alpha * alpha;
+  const double dt = spec.time_step();
+  LinearSpringDashpot law = continuous_time_law(alpha, spec.contact_time);
+  const double limit = stable_damping_limit(law.stiffness, dt);
+  if (!(limit >= 0)) refuse_unreachable(spec);
+
+  // The bracket is [0, limit]. Why it ends there and not at a doubling: for
+  // gamma dt / mu >= 1 the first kick alone reverses the approach, w = gamma dt / mu - 1 +
+  // (1 - phase) k dt^2 / mu >= 0, after which the force f = -k gap - gamma w is negative
+  // (the disks separate or the clamp holds), so every phase leaves at that w, which grows
+  // with gamma: <e^2> is lowest at or before gamma dt / mu = 1 and a target below that
+  // minimum can never be bracketed. Few steps per contact turn earlier (down to ~0.63 at
+  // 3 to 5 steps), but always well after the stability limit there; on [0, limit] every
+  // phase's e falls with gamma (restitution_test), so bisection there has exactly one root.
+  const double at_zero = mean_square_at(law.stiffness, 0, dt);
+  if (at_zero <= target + tolerance(alpha)) {
+    law.damping = 0;  // the undamped scheme already loses at least what is asked
+  } else {
+    // Within the tolerance above target, bisection ends at the limit.
+    if (!(mean_square_at(law.stiffness, limit, dt) <= target + tolerance(alpha))) refuse_unreachable(spec);
+    double lo = 0, hi = limit;  // <e^2>(lo) > target >= <e^2>(hi)
+    for (int it = 0; it < 200; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (!(mid > lo && mid < hi)) break;
+      (mean_square_at(law.stiffness, mid, dt) > target ? lo : hi) = mid;
+    }
+    const double f_lo = mean_square_at(law.stiffness, lo, dt) - target;
+    const double f_hi = mean_square_at(law.stiffness, hi, dt) - target;
+    law.damping = std::abs(f_lo) < std::abs(f_hi) ? lo : hi;
+  }
   if (step_map_spectral_radius(law, dt, close_packed_factor) > 1 + 1e-12)
     throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) +
-                                " gives an unstable time step once damped");
-  return law;
+                                " gives an unstable time step for close-packed disks once damped; raise "
+                                "--steps-per-contact");
+
+  Calibration c;
+  c.law = law;
+  c.restitution = phase_averaged_restitution(law, dt);
+  const double loss = 1 - target;
+  c.spread_fraction = loss > 0 ? c.restitution.variance() / loss : 0;
+  if (c.spread_fraction > spread_warning_fraction) {
+    const double q = (1 - alpha) / 2;
+    c.warning = "--q " + format(q) + " at --steps-per-contact " + format(spec.steps_per_contact) +
+                ": the restitution's spread over contact phases, var(e) = " + format(c.restitution.variance(), 3) +
+                ", is " + format(100 * c.spread_fraction, 3) + "% of the energy loss 1 - alpha^2 = " +
+                format(loss, 3) +
+                "; the loss is matched, but collisions differ by more than they dissipate and <e> = " +
+                format(c.restitution.mean, 10) + " is below alpha = " + format(alpha, 10) +
+                "; raise --steps-per-contact or --q";
+  }
+  return c;
 }
+
+LinearSpringDashpot calibrated_law(const ContactSpec& spec) { return calibrate(spec).law; }
+
+std::optional<std::string> calibration_warning(const ContactSpec& spec) { return calibrate(spec).warning; }
 
 }  // namespace shaker
