@@ -17,6 +17,7 @@ function(shaker_test name)
 endfunction()
 
 shaker_test(restitution_test)
+shaker_test(calibration_corners_test)
 shaker_test(thermal_wall_test)
 shaker_test(neighbor_list_test)
 shaker_test(conservation_test)
