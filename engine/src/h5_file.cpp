@@ -1,7 +1,9 @@
 #include "shaker/io/h5_file.hpp"
 
-#include <stdexcept>
 #include <algorithm>
+#include <optional>
+#include <stdexcept>
+#include <type_traits>
 
 namespace shaker::h5 {
 
@@ -55,14 +57,75 @@ void write_1d(hid_t loc, const std::string& name, std::span<const T> values, hid
   if (!values.empty()) check(H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "write " + name);
 }
 
+std::uint64_t size_of_file(hid_t loc) {
+  Handle f(check_id(H5Iget_file_id(loc), "file of an object"));
+  hsize_t size = 0;
+  check(H5Fget_filesize(f.get(), &size), "size of a file");
+  return size;
+}
+
+// The number of values of the 1D (or scalar) dataset `set`, after checking its type class
+// and, unless it is chunked and `bound_chunked` is false, that the file can hold them: a
+// damaged or crafted extent must fail here, not in an allocation of its size.
+std::size_t checked_length(hid_t set, const std::string& name, H5T_class_t type_class, bool bound_chunked) {
+  Handle space(check_id(H5Dget_space(set), "dataspace of " + name));
+  std::size_t n = 0;
+  switch (H5Sget_simple_extent_type(space.get())) {
+    case H5S_SCALAR: n = 1; break;
+    case H5S_NULL: n = 0; break;
+    case H5S_SIMPLE: {
+      if (H5Sget_simple_extent_ndims(space.get()) != 1) throw std::runtime_error("dataset " + name + " is not 1D");
+      hsize_t dims[1] = {0};
+      check(H5Sget_simple_extent_dims(space.get(), dims, nullptr), "extent of " + name);
+      n = dims[0];
+      break;
+    }
+    default: throw std::runtime_error("HDF5 error: dataspace of " + name);
+  }
+  Handle type(check_id(H5Dget_type(set), "type of " + name));
+  if (H5Tget_class(type.get()) != type_class)
+    throw std::runtime_error("dataset " + name + (type_class == H5T_FLOAT ? " does not hold floating-point numbers"
+                                                                          : " does not hold integers"));
+  Handle props(check_id(H5Dget_create_plist(set), "properties of " + name));
+  const std::size_t value_bytes = H5Tget_size(type.get());
+  const std::uint64_t file_bytes = size_of_file(set);
+  if ((bound_chunked || H5Pget_layout(props.get()) != H5D_CHUNKED) && value_bytes > 0 &&
+      n > file_bytes / value_bytes)
+    throw std::runtime_error("dataset " + name + " claims " + std::to_string(n) + " values, more than the " +
+                             std::to_string(file_bytes) + "-byte file holds");
+  return n;
+}
+
 template <class T>
-std::vector<T> read_1d(hid_t loc, const std::string& name, hid_t mem_type) {
+constexpr H5T_class_t class_of() {
+  return std::is_floating_point_v<T> ? H5T_FLOAT : H5T_INTEGER;
+}
+
+// `count`: the length the dataset must have (checked before allocating); none: any.
+template <class T>
+std::vector<T> read_1d(hid_t loc, const std::string& name, hid_t mem_type, std::optional<std::size_t> count = {}) {
   Handle set(check_id(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "open dataset " + name));
-  Handle space(check_id(H5Dget_space(set.get()), "dataspace of " + name));
-  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
-  std::vector<T> out(static_cast<std::size_t>(n));
+  const std::size_t n = checked_length(set.get(), name, class_of<T>(), false);
+  if (count && n != *count)
+    throw std::runtime_error("dataset " + name + " has " + std::to_string(n) + " values, expected " +
+                             std::to_string(*count));
+  std::vector<T> out(n);
   if (n > 0) check(H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + name);
   return out;
+}
+
+// An attribute holding one value of the type class `type_class` (H5T_NO_CLASS: any number).
+Handle scalar_to_read(hid_t loc, const std::string& name, H5T_class_t type_class) {
+  Handle a(check_id(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "open attribute " + name));
+  Handle space(check_id(H5Aget_space(a.get()), "dataspace of attribute " + name));
+  if (H5Sget_simple_extent_npoints(space.get()) != 1)
+    throw std::runtime_error("attribute " + name + " does not hold exactly one value");
+  Handle type(check_id(H5Aget_type(a.get()), "type of attribute " + name));
+  const H5T_class_t c = H5Tget_class(type.get());
+  const bool number = c == H5T_INTEGER || c == H5T_FLOAT;
+  if (type_class == H5T_NO_CLASS ? !number : c != type_class)
+    throw std::runtime_error("attribute " + name + " is of the wrong type");
+  return a;
 }
 
 }  // namespace
@@ -77,10 +140,12 @@ Handle& Handle::operator=(Handle&& o) noexcept {
 }
 Handle::~Handle() { close_id(id_); }
 
-File File::create(const std::string& path) {
+File File::create(const std::string& path, std::size_t user_block) {
   silence_library_errors();
+  Handle props(check_id(H5Pcreate(H5P_FILE_CREATE), "file creation properties"));
+  if (user_block > 0) check(H5Pset_userblock(props.get(), user_block), "user block of " + path);
   File f;
-  f.h_ = Handle(check_id(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), "create " + path));
+  f.h_ = Handle(check_id(H5Fcreate(path.c_str(), H5F_ACC_EXCL, props.get(), H5P_DEFAULT), "create " + path));
   return f;
 }
 
@@ -98,7 +163,30 @@ File File::open_write(const std::string& path) {
   return f;
 }
 
+File File::open_image(const std::string& name, std::span<const char> image) {
+  silence_library_errors();
+  Handle props(check_id(H5Pcreate(H5P_FILE_ACCESS), "file access properties"));
+  // Read-only, no backing store: nothing is ever written back to `name`.
+  check(H5Pset_fapl_core(props.get(), 1 << 16, false), "in-memory driver");
+  check(H5Pset_file_image(props.get(), const_cast<char*>(image.data()), image.size()), "image of " + name);
+  // The in-memory driver refuses an image whose name opens as a file on disk; "<name>/"
+  // never does (it is not a directory: the caller read it as a file), and file_name()
+  // drops the '/' again.
+  const std::string image_name = name + "/";
+  File f;
+  f.h_ = Handle(check_id(H5Fopen(image_name.c_str(), H5F_ACC_RDONLY, props.get()), "open " + name));
+  return f;
+}
+
 void File::flush() const { check(H5Fflush(h_.get(), H5F_SCOPE_GLOBAL), "flush"); }
+
+void File::close() {
+  const hid_t id = h_.get();
+  // With objects still open, H5Fclose would leave the file open until they close.
+  const ssize_t open = H5Fget_obj_count(id, H5F_OBJ_ALL | H5F_OBJ_LOCAL);
+  if (open != 1) throw std::logic_error("HDF5: closing a file with " + std::to_string(open - 1) + " objects open");
+  check(H5Fclose(h_.release()), "close");
+}
 
 Handle group(hid_t file, const std::string& path) {
   // H5Lexists needs every parent to exist, so walk down one component at a time, from the
@@ -119,6 +207,50 @@ Handle group(hid_t file, const std::string& path) {
   return current;
 }
 
+Handle open_group(hid_t loc, const std::string& path) {
+  if (path != "/" && path != "." && H5Lexists(loc, path.c_str(), H5P_DEFAULT) <= 0)
+    throw std::runtime_error("group " + path + " is missing");
+  Handle g(check_id(H5Gopen2(loc, path.c_str(), H5P_DEFAULT), "open group " + path));
+  return g;
+}
+
+std::string file_name(hid_t loc) {
+  const ssize_t n = H5Fget_name(loc, nullptr, 0);
+  if (n < 0) return "(unknown file)";
+  std::string name(static_cast<std::size_t>(n) + 1, '\0');
+  H5Fget_name(loc, name.data(), name.size());
+  name.resize(static_cast<std::size_t>(n));
+  if (name.ends_with('/')) name.pop_back();  // a file opened with open_image
+  return name;
+}
+
+std::string object_name(hid_t loc) {
+  const ssize_t n = H5Iget_name(loc, nullptr, 0);
+  if (n <= 0) return "";
+  std::string name(static_cast<std::size_t>(n) + 1, '\0');
+  H5Iget_name(loc, name.data(), name.size());
+  name.resize(static_cast<std::size_t>(n));
+  return name;
+}
+
+std::uint64_t file_size(hid_t loc) { return size_of_file(loc); }
+
+std::vector<std::string> attribute_names(hid_t loc) {
+  const int count = H5Aget_num_attrs(loc);
+  if (count < 0) throw std::runtime_error("HDF5 error: attributes of " + object_name(loc));
+  std::vector<std::string> names;
+  for (int k = 0; k < count; ++k) {
+    const auto at = static_cast<hsize_t>(k);
+    const ssize_t n = H5Aget_name_by_idx(loc, ".", H5_INDEX_NAME, H5_ITER_INC, at, nullptr, 0, H5P_DEFAULT);
+    if (n < 0) throw std::runtime_error("HDF5 error: attribute names of " + object_name(loc));
+    std::string name(static_cast<std::size_t>(n) + 1, '\0');
+    H5Aget_name_by_idx(loc, ".", H5_INDEX_NAME, H5_ITER_INC, at, name.data(), name.size(), H5P_DEFAULT);
+    name.resize(static_cast<std::size_t>(n));
+    names.push_back(std::move(name));
+  }
+  return names;
+}
+
 void set_attribute(hid_t loc, const std::string& name, double value) {
   Handle a = scalar_attribute(loc, name, H5T_IEEE_F64LE);
   check(H5Awrite(a.get(), H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
@@ -136,13 +268,13 @@ void set_attribute(hid_t loc, const std::string& name, const std::string& value)
 }
 
 double read_double_attribute(hid_t loc, const std::string& name) {
-  Handle a(check_id(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "open attribute " + name));
+  const Handle a = scalar_to_read(loc, name, H5T_NO_CLASS);
   double v = 0;
   check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
   return v;
 }
 std::int64_t read_int_attribute(hid_t loc, const std::string& name) {
-  Handle a(check_id(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "open attribute " + name));
+  const Handle a = scalar_to_read(loc, name, H5T_INTEGER);
   std::int64_t v = 0;
   check(H5Aread(a.get(), H5T_NATIVE_INT64, &v), "read attribute " + name);
   return v;
@@ -150,8 +282,15 @@ std::int64_t read_int_attribute(hid_t loc, const std::string& name) {
 
 std::string read_string_attribute(hid_t loc, const std::string& name) {
   Handle a(check_id(H5Aopen(loc, name.c_str(), H5P_DEFAULT), "open attribute " + name));
-  Handle type(H5Aget_type(a.get()));
-  std::string v(H5Tget_size(type.get()), '\0');
+  Handle type(check_id(H5Aget_type(a.get()), "type of attribute " + name));
+  Handle space(check_id(H5Aget_space(a.get()), "dataspace of attribute " + name));
+  // One fixed-length string, no longer than the file: a variable-length one would be read
+  // as a pointer, and a damaged length must not size the allocation.
+  const std::size_t size = H5Tget_size(type.get());
+  if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) != 0 ||
+      H5Sget_simple_extent_npoints(space.get()) != 1 || size == 0 || size > size_of_file(loc))
+    throw std::runtime_error("attribute " + name + " is not a fixed-length string");
+  std::string v(size, '\0');
   check(H5Aread(a.get(), type.get(), v.data()), "read attribute " + name);
   return v.substr(0, v.find('\0'));
 }
@@ -178,6 +317,26 @@ std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name) {
 }
 std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name) {
   return read_1d<std::uint8_t>(loc, name, H5T_NATIVE_UINT8);
+}
+
+std::size_t length(hid_t loc, const std::string& name) {
+  Handle set(check_id(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "open dataset " + name));
+  Handle type(check_id(H5Dget_type(set.get()), "type of " + name));
+  const H5T_class_t c = H5Tget_class(type.get());
+  if (c != H5T_FLOAT && c != H5T_INTEGER) throw std::runtime_error("dataset " + name + " does not hold numbers");
+  return checked_length(set.get(), name, c, true);
+}
+std::vector<double> read_doubles(hid_t loc, const std::string& name, std::size_t count) {
+  return read_1d<double>(loc, name, H5T_NATIVE_DOUBLE, count);
+}
+std::vector<std::uint32_t> read_uint32s(hid_t loc, const std::string& name, std::size_t count) {
+  return read_1d<std::uint32_t>(loc, name, H5T_NATIVE_UINT32, count);
+}
+std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name, std::size_t count) {
+  return read_1d<std::uint8_t>(loc, name, H5T_NATIVE_UINT8, count);
+}
+std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name, std::size_t count) {
+  return read_1d<std::uint64_t>(loc, name, H5T_NATIVE_UINT64, count);
 }
 bool exists(hid_t loc, const std::string& name) { return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0; }
 void remove(hid_t loc, const std::string& name) { check(H5Ldelete(loc, name.c_str(), H5P_DEFAULT), "delete " + name); }

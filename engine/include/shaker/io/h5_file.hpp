@@ -22,6 +22,12 @@ class Handle {
   Handle& operator=(const Handle&) = delete;
   ~Handle();
   hid_t get() const { return id_; }
+  // Gives up ownership: the caller closes the identifier.
+  hid_t release() {
+    const hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
 
  private:
   hid_t id_ = H5I_INVALID_HID;
@@ -29,12 +35,21 @@ class Handle {
 
 class File {
  public:
-  static File create(const std::string& path);  // fails if the file exists
+  // Fails if the file exists. `user_block` bytes (0, or a power of two >= 512) at the
+  // start of the file are left to the caller; HDF5 neither reads nor writes them.
+  static File create(const std::string& path, std::size_t user_block = 0);
   static File open_read(const std::string& path);
   static File open_write(const std::string& path);  // an existing file, to append to
+  // A read-only file held in memory: `image` is its bytes as on disk (copied), `name` what
+  // file_name() reports. HDF5 then reads exactly the bytes the caller has checked.
+  static File open_image(const std::string& name, std::span<const char> image);
   File() = default;
   hid_t id() const { return h_.get(); }
   void flush() const;
+  // Closes now and throws if HDF5 cannot write what it still buffers; the destructor
+  // would drop that error. Throws std::logic_error if objects of the file are still open
+  // (HDF5 would keep the file open, and writing, until they close).
+  void close();
 
  private:
   Handle h_;
@@ -43,6 +58,14 @@ class File {
 // Opens the group at `path` (e.g. "/profiles", or "window" relative to the group `file`),
 // creating it if needed.
 Handle group(hid_t file, const std::string& path);
+// Opens an existing group; throws if it is missing (read-only files cannot create it).
+Handle open_group(hid_t loc, const std::string& path);
+
+// For messages about a file read: its name, the path of the object `loc` in it, its size.
+std::string file_name(hid_t loc);
+std::string object_name(hid_t loc);
+std::uint64_t file_size(hid_t loc);
+std::vector<std::string> attribute_names(hid_t loc);
 
 void set_attribute(hid_t loc, const std::string& name, double value);
 void set_attribute(hid_t loc, const std::string& name, std::int64_t value);
@@ -60,6 +83,18 @@ std::vector<double> read_doubles(hid_t loc, const std::string& name);
 std::vector<std::uint32_t> read_uint32s(hid_t loc, const std::string& name);
 std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name);
 std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name);
+
+// Reads of files that may be damaged or crafted. Every read above checks the dataset's
+// shape (1D or scalar), its type class (a float for doubles, an integer for the rest) and,
+// when it is stored unchunked, that the file is large enough to hold the values it
+// claims, before allocating for them. length() is that check without the read, and holds
+// for chunked datasets too, so a count from it bounds the allocation of any read. The
+// overloads with `count` refuse a dataset of any other length.
+std::size_t length(hid_t loc, const std::string& name);
+std::vector<double> read_doubles(hid_t loc, const std::string& name, std::size_t count);
+std::vector<std::uint32_t> read_uint32s(hid_t loc, const std::string& name, std::size_t count);
+std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name, std::size_t count);
+std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name, std::size_t count);
 bool exists(hid_t loc, const std::string& name);
 void remove(hid_t loc, const std::string& name);
 
