@@ -8,6 +8,8 @@ add_library(shaker_engine
   src/run_output.cpp
   src/digest.cpp
   src/checkpoint.cpp
+  src/checkpoint_integrity.cpp
+  src/checkpoint_validation.cpp
   src/ed/cell_grid.cpp
   src/ed/ed_settings.cpp
   src/ed/ed_engine.cpp

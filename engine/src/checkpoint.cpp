@@ -1,9 +1,60 @@
 #include "shaker/io/checkpoint.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
+#include "shaker/io/checkpoint_integrity.hpp"
+#include "shaker/io/checkpoint_validation.hpp"
+
 namespace shaker {
+
+namespace {
+
+bool read_flag(hid_t loc, const std::string& name) {
+  const std::int64_t v = h5::read_int_attribute(loc, name);
+  if (v != 0 && v != 1)
+    throw std::runtime_error("attribute " + name + " = " + std::to_string(v) + " is neither 0 nor 1");
+  return v != 0;
+}
+
+// HDF5 parses only bytes the integrity header vouched for: the file is checked and read
+// into memory in one go, so it cannot change in between.
+h5::File open_sealed(const std::string& path) {
+  const std::vector<char> bytes = read_sealed_checkpoint(path);
+  try {
+    return h5::File::open_image(path, bytes);
+  } catch (const std::exception& e) {
+    throw CheckpointError(CheckpointError::Kind::damaged, path, e.what());
+  }
+}
+
+// The rename on disk too: after a power cut the directory names the new checkpoint or the
+// old one. Best effort: not every file system syncs directories.
+void sync_directory_of(const std::string& path) {
+  const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+std::uint64_t read_count_attribute(hid_t loc, const std::string& name) {
+  const std::int64_t v = h5::read_int_attribute(loc, name);
+  if (v < 0) throw std::runtime_error("attribute " + name + " = " + std::to_string(v) + " is negative");
+  return static_cast<std::uint64_t>(v);
+}
+
+double read_finite_attribute(hid_t loc, const std::string& name) {
+  const double v = h5::read_double_attribute(loc, name);
+  if (!std::isfinite(v)) throw std::runtime_error("attribute " + name + " = " + std::to_string(v) + " is not finite");
+  return v;
+}
 
 void write_particles(hid_t g, const Particles& p) {
   h5::write_array(g, "x", p.x);
@@ -16,13 +67,14 @@ void write_particles(hid_t g, const Particles& p) {
 }
 Particles read_particles(hid_t g) {
   Particles p;
-  p.x = h5::read_doubles(g, "x");
-  p.y = h5::read_doubles(g, "y");
-  p.vx = h5::read_doubles(g, "vx");
-  p.vy = h5::read_doubles(g, "vy");
-  p.fx = h5::read_doubles(g, "fx");
-  p.fy = h5::read_doubles(g, "fy");
-  p.id = h5::read_uint32s(g, "id");
+  const std::size_t n = h5::length(g, "x");
+  p.x = h5::read_doubles(g, "x", n);
+  p.y = h5::read_doubles(g, "y", n);
+  p.vx = h5::read_doubles(g, "vx", n);
+  p.vy = h5::read_doubles(g, "vy", n);
+  p.fx = h5::read_doubles(g, "fx", n);
+  p.fy = h5::read_doubles(g, "fy", n);
+  p.id = h5::read_uint32s(g, "id", n);
   return p;
 }
 
@@ -42,17 +94,18 @@ void write_ledger(hid_t loc, const Ledger& l) {
 
 Ledger read_ledger(hid_t loc) {
   Ledger l;
-  l.steps = h5::read_int_attribute(loc, "steps");
+  l.steps = read_count_attribute(loc, "steps");
   l.time = h5::read_double_attribute(loc, "time");
-  l.neighbor_builds = h5::read_int_attribute(loc, "neighbor_builds");
-  l.pairs.contacts_begun = h5::read_int_attribute(loc, "contacts_begun");
+  l.neighbor_builds = read_count_attribute(loc, "neighbor_builds");
+  l.pairs.contacts_begun = read_count_attribute(loc, "contacts_begun");
   l.pairs.dissipated_energy = h5::read_double_attribute(loc, "dissipated_energy");
   l.pairs.virial_xx_time_integral = h5::read_double_attribute(loc, "virial_xx_time_integral");
   l.pairs.virial_yy_time_integral = h5::read_double_attribute(loc, "virial_yy_time_integral");
-  l.bottom_wall_hits = h5::read_int_attribute(loc, "bottom_wall_hits");
-  l.top_wall_hits = h5::read_int_attribute(loc, "top_wall_hits");
+  l.bottom_wall_hits = read_count_attribute(loc, "bottom_wall_hits");
+  l.top_wall_hits = read_count_attribute(loc, "top_wall_hits");
   l.bottom_wall_injected = h5::read_double_attribute(loc, "bottom_wall_injected");
   l.top_wall_injected = h5::read_double_attribute(loc, "top_wall_injected");
+  if (const std::string problem = ledger_problem(l); !problem.empty()) throw std::runtime_error(problem);
   return l;
 }
 
@@ -71,18 +124,30 @@ void write_engine_state(hid_t e, const EngineState& s) {
 }
 
 EngineState read_dem_state(hid_t e) {
-  EngineState s;
-  s.particles = read_particles(e);
-  s.x_ref = h5::read_doubles(e, "x_ref");
-  s.y_ref = h5::read_doubles(e, "y_ref");
-  s.list.offsets = h5::read_uint32s(e, "list_offsets");
-  s.list.neighbors = h5::read_uint32s(e, "list_neighbors");
-  s.list.cutoff = h5::read_double_attribute(e, "list_cutoff");
-  s.contact_flags = h5::read_uint8s(e, "contact_flags");
-  s.first_step = h5::read_int_attribute(e, "first_step") != 0;
-  s.displacement_bound = h5::read_double_attribute(e, "displacement_bound");
-  h5::Handle l = h5::group(e, "ledger");
-  s.ledger = read_ledger(l.get());
+  EngineState s = read_checked(e, [&] {
+    EngineState s;
+    s.particles = read_particles(e);
+    const std::size_t n = s.particles.size();
+    s.x_ref = h5::read_doubles(e, "x_ref", n);
+    s.y_ref = h5::read_doubles(e, "y_ref", n);
+    s.list.offsets = h5::read_uint32s(e, "list_offsets", n + 1);
+    s.list.neighbors = h5::read_uint32s(e, "list_neighbors", h5::length(e, "list_neighbors"));
+    s.list.cutoff = h5::read_double_attribute(e, "list_cutoff");
+    s.contact_flags = h5::read_uint8s(e, "contact_flags", h5::length(e, "contact_flags"));
+    s.first_step = read_flag(e, "first_step");
+    s.displacement_bound = h5::read_double_attribute(e, "displacement_bound");
+    h5::Handle l = h5::open_group(e, "ledger");
+    s.ledger = read_checked(l.get(), [&] { return read_ledger(l.get()); });
+    return s;
+  });
+  if (const std::string problem = dem_state_problem(s); !problem.empty()) throw damaged_checkpoint(e, problem);
+  return s;
+}
+
+EngineState read_dem_state(hid_t e, const EngineSettings& settings) {
+  EngineState s = read_dem_state(e);
+  if (const std::string problem = dem_state_problem(s, settings); !problem.empty())
+    throw damaged_checkpoint(e, problem);
   return s;
 }
 
@@ -118,26 +183,41 @@ void write_engine_state(hid_t e, const EdState& s) {
 }
 
 EdState read_ed_state(hid_t e) {
-  EdState s;
-  for (const auto& [name, v] : {std::pair{"x", &s.x}, {"y", &s.y}, {"vx", &s.vx}, {"vy", &s.vy}, {"t", &s.t},
-                                {"exit_time", &s.exit_time}, {"last_collision", &s.last_collision}})
-    *v = h5::read_doubles(e, name);
-  s.id = h5::read_uint32s(e, "id");
-  s.stamp = h5::read_uint32s(e, "stamp");
-  s.cell = h5::read_uint32s(e, "cell");
-  s.bottom_hits = h5::read_uint64s(e, "bottom_hits");
-  const auto time = h5::read_doubles(e, "event_time");
-  const auto i = h5::read_uint32s(e, "event_i"), partner = h5::read_uint32s(e, "event_partner");
-  const auto stamp_i = h5::read_uint32s(e, "event_stamp_i"), stamp_partner = h5::read_uint32s(e, "event_stamp_partner");
-  for (std::size_t k = 0; k < time.size(); ++k) s.queue.push_back({time[k], i[k], partner[k], stamp_i[k], stamp_partner[k]});
-  const auto c = h5::read_uint64s(e, "counts");
-  if (c.size() != 8) throw std::runtime_error("checkpoint: event-driven counters are incomplete");
-  s.counts = {c[0], c[1], c[2], c[3], c[4], c[5]};
-  s.compact_above = c[6];
-  s.events_at_mark = c[7];
-  s.stall_mark = h5::read_double_attribute(e, "stall_mark");
-  h5::Handle l = h5::group(e, "ledger");
-  s.ledger = read_ledger(l.get());
+  EdState s = read_checked(e, [&] {
+    EdState s;
+    const std::size_t n = h5::length(e, "x");
+    for (const auto& [name, v] : {std::pair{"x", &s.x}, {"y", &s.y}, {"vx", &s.vx}, {"vy", &s.vy}, {"t", &s.t},
+                                  {"exit_time", &s.exit_time}, {"last_collision", &s.last_collision}})
+      *v = h5::read_doubles(e, name, n);
+    s.id = h5::read_uint32s(e, "id", n);
+    s.stamp = h5::read_uint32s(e, "stamp", n);
+    s.cell = h5::read_uint32s(e, "cell", n);
+    s.bottom_hits = h5::read_uint64s(e, "bottom_hits", n);
+    const std::size_t events = h5::length(e, "event_time");
+    const auto time = h5::read_doubles(e, "event_time", events);
+    const auto i = h5::read_uint32s(e, "event_i", events), partner = h5::read_uint32s(e, "event_partner", events);
+    const auto stamp_i = h5::read_uint32s(e, "event_stamp_i", events);
+    const auto stamp_partner = h5::read_uint32s(e, "event_stamp_partner", events);
+    s.queue.reserve(events);
+    for (std::size_t k = 0; k < events; ++k)
+      s.queue.push_back({time[k], i[k], partner[k], stamp_i[k], stamp_partner[k]});
+    const auto c = h5::read_uint64s(e, "counts", 8);
+    s.counts = {c[0], c[1], c[2], c[3], c[4], c[5]};
+    s.compact_above = c[6];
+    s.events_at_mark = c[7];
+    s.stall_mark = h5::read_double_attribute(e, "stall_mark");
+    h5::Handle l = h5::open_group(e, "ledger");
+    s.ledger = read_checked(l.get(), [&] { return read_ledger(l.get()); });
+    return s;
+  });
+  if (const std::string problem = ed_state_problem(s); !problem.empty()) throw damaged_checkpoint(e, problem);
+  return s;
+}
+
+EdState read_ed_state(hid_t e, const EdSettings& settings) {
+  EdState s = read_ed_state(e);
+  if (const std::string problem = ed_state_problem(s, settings); !problem.empty())
+    throw damaged_checkpoint(e, problem);
   return s;
 }
 
@@ -146,8 +226,8 @@ void write_checkpoint(const std::string& path, const std::string& config,
                       const std::function<void(hid_t)>& save_state) {
   const std::string tmp = path + ".tmp";
   std::filesystem::remove(tmp);
+  h5::File f = h5::File::create(tmp, checkpoint_header_bytes);
   {
-    const h5::File f = h5::File::create(tmp);
     h5::Handle root = h5::group(f.id(), "/");
     h5::set_attribute(root.get(), "config", config);
     h5::Handle rows = h5::group(f.id(), "/output_rows");
@@ -156,34 +236,39 @@ void write_checkpoint(const std::string& path, const std::string& config,
       std::replace(key.begin(), key.end(), '/', '|');
       h5::set_attribute(rows.get(), key, static_cast<std::int64_t>(n));
     }
-    save_state(f.id());
-    f.flush();
   }
+  save_state(f.id());
+  f.close();
+  seal_checkpoint(tmp);
   std::filesystem::rename(tmp, path);
+  sync_directory_of(path);
 }
 
 std::string read_checkpoint_config(const std::string& path) {
-  const h5::File f = h5::File::open_read(path);
-  h5::Handle root = h5::group(f.id(), "/");
-  return h5::read_string_attribute(root.get(), "config");
+  const h5::File f = open_sealed(path);
+  return read_checked(f.id(), [&] {
+    h5::Handle root = h5::open_group(f.id(), "/");
+    return h5::read_string_attribute(root.get(), "config");
+  });
 }
 
 LoadedCheckpoint read_checkpoint(const std::string& path) {
-  LoadedCheckpoint r{h5::File::open_read(path), {}, {}};
+  LoadedCheckpoint r{open_sealed(path), {}, {}};
   const hid_t f = r.file.id();
-  h5::Handle root = h5::group(f, "/");
-  r.config = h5::read_string_attribute(root.get(), "config");
-  h5::Handle rows = h5::group(f, "/output_rows");
-  const int count = H5Aget_num_attrs(rows.get());
-  for (int k = 0; k < count; ++k) {
-    char name[512];
-    h5::Handle a(H5Aopen_by_idx(rows.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, H5P_DEFAULT, H5P_DEFAULT));
-    H5Aget_name(a.get(), sizeof name, name);
-    std::string key = name;
-    const auto n = h5::read_int_attribute(rows.get(), key);
-    std::replace(key.begin(), key.end(), '|', '/');
-    r.output_rows[key] = static_cast<std::size_t>(n);
-  }
+  h5::Handle rows = read_checked(f, [&] {
+    h5::Handle root = h5::open_group(f, "/");
+    r.config = h5::read_string_attribute(root.get(), "config");
+    // What the scenario opens next: missing, it would be reported as an HDF5 error.
+    for (const char* group : {"/engine", "/observers"}) h5::open_group(f, group);
+    return h5::open_group(f, "/output_rows");
+  });
+  read_checked(rows.get(), [&] {
+    for (std::string key : h5::attribute_names(rows.get())) {
+      const std::uint64_t n = read_count_attribute(rows.get(), key);
+      std::replace(key.begin(), key.end(), '|', '/');
+      r.output_rows[key] = static_cast<std::size_t>(n);
+    }
+  });
   return r;
 }
 

@@ -1,0 +1,394 @@
+#include "shaker/io/checkpoint_validation.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "shaker/ed/cell_grid.hpp"
+#include "shaker/ed/event.hpp"
+#include "shaker/sim/dem_engine.hpp"
+
+namespace shaker {
+
+namespace {
+
+// Round-off a saved position may carry beyond the bound it obeys exactly in arithmetic:
+// far above what a run accumulates (~1e-13 per operation at |x| ~ 1e3), far below
+// anything that changes which disks can meet.
+constexpr double position_tolerance = 1e-6;
+
+// The shortest text that reads back as `v`.
+std::string num(double v) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, v).ptr;
+  return std::string(text, end);
+}
+
+template <class T>
+std::string entry(const char* name, std::size_t i, T value) {
+  if constexpr (std::is_floating_point_v<T>)
+    return std::string(name) + "[" + std::to_string(i) + "] = " + num(value);
+  else
+    return std::string(name) + "[" + std::to_string(i) + "] = " + std::to_string(value);
+}
+
+// Runs the checks in order up to the first that finds a problem, and returns it.
+template <class... Checks>
+std::string first_problem(Checks&&... checks) {
+  std::string problem;
+  (void)((problem = checks(), problem.empty()) && ...);
+  return problem;
+}
+
+std::string length_problem(std::initializer_list<std::pair<const char*, std::size_t>> sizes, std::size_t n,
+                           const char* per = "one per disk") {
+  for (const auto& [name, size] : sizes)
+    if (size != n)
+      return std::string(name) + " has " + std::to_string(size) + " values, expected " + std::to_string(n) + " (" +
+             per + ")";
+  return "";
+}
+
+std::string finite_problem(std::initializer_list<std::pair<const char*, const std::vector<double>*>> arrays) {
+  for (const auto& [name, values] : arrays)
+    for (std::size_t i = 0; i < values->size(); ++i)
+      if (!std::isfinite((*values)[i])) return entry(name, i, (*values)[i]) + " is not finite";
+  return "";
+}
+
+std::string permutation_problem(const std::vector<std::uint32_t>& id) {
+  std::vector<std::size_t> first(id.size(), id.size());
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    if (id[i] >= id.size())
+      return entry("id", i, id[i]) + " is not below the " + std::to_string(id.size()) + " disks";
+    if (first[id[i]] < id.size()) return entry("id", i, id[i]) + " repeats id[" + std::to_string(first[id[i]]) + "]";
+    first[id[i]] = i;
+  }
+  return "";
+}
+
+std::string disk_count_problem(std::size_t n) {
+  if (n == 0) return "it holds no disks";
+  // Disk indices are 32 bits, and the event-driven engine reserves the top few.
+  if (n >= ed::first_special_partner) return std::to_string(n) + " disks are more than 32-bit indices allow";
+  return "";
+}
+
+// The compressed-row structure, what the force loop indexes with.
+std::string list_problem(const NeighborList& list, std::size_t n) {
+  const auto& offsets = list.offsets;
+  const auto& neighbors = list.neighbors;
+  if (offsets[0] != 0) return entry("list_offsets", 0, offsets[0]) + ", expected 0";
+  for (std::size_t i = 0; i < n; ++i)
+    if (offsets[i + 1] < offsets[i])
+      return entry("list_offsets", i + 1, offsets[i + 1]) + " is below list_offsets[" + std::to_string(i) +
+             "] = " + std::to_string(offsets[i]);
+  if (offsets[n] != neighbors.size())
+    return entry("list_offsets", n, offsets[n]) + ", but list_neighbors has " + std::to_string(neighbors.size()) +
+           " entries";
+  if (!(std::isfinite(list.cutoff) && list.cutoff > 1))
+    return "list_cutoff = " + num(list.cutoff) + " is not a finite distance above contact (1)";
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t m = offsets[i]; m < offsets[i + 1]; ++m) {
+      const std::uint32_t j = neighbors[m];
+      if (j >= n)
+        return entry("list_neighbors", m, j) + " (row " + std::to_string(i) + ") is not below the " +
+               std::to_string(n) + " disks";
+      if (j == i) return entry("list_neighbors", m, j) + " makes disk " + std::to_string(i) + " its own neighbor";
+      if (m > offsets[i] && j <= neighbors[m - 1])
+        return entry("list_neighbors", m, j) + " breaks the increasing order of row " + std::to_string(i);
+    }
+  // A full list: each pair in both rows, or the two disks would feel different forces.
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t m = offsets[i]; m < offsets[i + 1]; ++m) {
+      const std::uint32_t j = neighbors[m];
+      const auto row_begin = neighbors.begin() + offsets[j], row_end = neighbors.begin() + offsets[j + 1];
+      if (!std::binary_search(row_begin, row_end, i))
+        return "list_neighbors: row " + std::to_string(i) + " lists disk " + std::to_string(j) + ", but row " +
+               std::to_string(j) + " does not list disk " + std::to_string(i);
+    }
+  return "";
+}
+
+std::string contact_flags_problem(const std::vector<std::uint8_t>& flags, std::size_t entries) {
+  // Empty when the scene counts no collisions.
+  if (!flags.empty() && flags.size() != entries)
+    return "contact_flags has " + std::to_string(flags.size()) + " values, expected 0 or " + std::to_string(entries) +
+           " (one per list entry)";
+  for (std::size_t m = 0; m < flags.size(); ++m)
+    if (flags[m] > 1) return entry("contact_flags", m, flags[m]) + " is neither 0 nor 1";
+  return "";
+}
+
+// The engine keeps displacement_bound >= every disk's distance from where it was at the
+// list build; a disk beyond it may have met a disk the list does not hold.
+std::string displacement_problem(const EngineState& s) {
+  const double bound = s.displacement_bound;
+  if (!(std::isfinite(bound) && bound >= 0)) return "displacement_bound = " + num(bound) + " is not a distance";
+  const Particles& p = s.particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = p.x[i] - s.x_ref[i], dy = p.y[i] - s.y_ref[i];
+    const double d = std::sqrt(dx * dx + dy * dy);
+    if (!(d <= bound + position_tolerance))
+      return "disk " + std::to_string(i) + " is " + num(d) +
+             " from its position at the last list build (x_ref, y_ref), beyond displacement_bound = " + num(bound);
+  }
+  return "";
+}
+
+std::string range_problem(const char* name, const std::vector<double>& v, double lo, double hi) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!(v[i] >= lo && v[i] <= hi)) return entry(name, i, v[i]) + " is outside [" + num(lo) + ", " + num(hi) + "]";
+  return "";
+}
+
+std::string walls_problem(const char* name, const std::vector<double>& y, double ly) {
+  return range_problem(name, y, 0.5 - position_tolerance, ly - 0.5 + position_tolerance);
+}
+
+// The list the settings' builder makes from the reference positions: the saved one, if
+// it was built there (a list missing a pair would miss its contacts).
+std::string rebuilt_list_problem(const EngineState& s, const EngineSettings& settings) {
+  Particles at_build;
+  at_build.resize(s.particles.size());
+  at_build.x = s.x_ref;
+  at_build.y = s.y_ref;
+  NeighborList rebuilt;
+  build_neighbor_list(settings.neighbor_method, at_build, settings.box, 1 + settings.skin, rebuilt);
+  const NeighborList& saved = s.list;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    const auto row = [i](const NeighborList& l) {
+      return std::vector<std::uint32_t>(l.neighbors.begin() + l.offsets[i], l.neighbors.begin() + l.offsets[i + 1]);
+    };
+    const auto entries = [i](const NeighborList& l) { return std::to_string(l.offsets[i + 1] - l.offsets[i]); };
+    if (row(saved) != row(rebuilt))
+      return "row " + std::to_string(i) + " of the neighbor list (" + entries(saved) +
+             " entries) is not the list its reference positions give (" + entries(rebuilt) + " entries)";
+  }
+  return "";
+}
+
+std::string dem_fit_problem(const EngineState& s, const EngineSettings& settings) {
+  const Box& box = settings.box;
+  const Ledger& l = s.ledger;
+  return first_problem(
+      [&]() -> std::string {
+        // The engine sets time = steps * dt after every step.
+        const double expected = static_cast<double>(l.steps) * settings.dt;
+        if (l.time == expected) return "";
+        return "ledger time " + num(l.time) + " is not steps * dt = " + std::to_string(l.steps) + " * " +
+               num(settings.dt) + " = " + num(expected);
+      },
+      [&]() -> std::string {
+        if (s.list.cutoff == 1 + settings.skin) return "";
+        return "list_cutoff = " + num(s.list.cutoff) + ", but the skin " + num(settings.skin) + " gives " +
+               num(1 + settings.skin);
+      },
+      [&]() -> std::string {
+        // After every step the bound is at most skin / 2, or the list was rebuilt.
+        if (s.displacement_bound <= 0.5 * settings.skin) return "";
+        return "displacement_bound = " + num(s.displacement_bound) + " exceeds half the skin, " +
+               num(0.5 * settings.skin) + " (the list would have been rebuilt)";
+      },
+      // Positions are wrapped into the box at list builds only (Box::wrap rounds to within
+      // an ulp of the box, either side); in between they drift within the bound above.
+      [&] { return range_problem("x_ref", s.x_ref, -position_tolerance, box.lx + position_tolerance); },
+      [&] {
+        return box.periodic_y ? range_problem("y_ref", s.y_ref, -position_tolerance, box.ly + position_tolerance)
+                              : walls_problem("y_ref", s.y_ref, box.ly);
+      },
+      [&] { return box.periodic_y ? std::string() : walls_problem("y", s.particles.y, box.ly); },
+      [&] { return rebuilt_list_problem(s, settings); });
+}
+
+// Each disk's pending cell exit, which bounds its other predictions (ed_engine.cpp): a
+// disk without it would never change cells.
+std::string pending_exit_problem(const EdState& s) {
+  const std::size_t n = s.x.size();
+  std::vector<bool> found(n, false);
+  for (const ed::Event& e : s.queue)
+    if ((e.partner == ed::cell_exit_x || e.partner == ed::cell_exit_y) && e.stamp_i == s.stamp[e.i] &&
+        e.time == s.exit_time[e.i])
+      found[e.i] = true;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::isfinite(s.exit_time[i]) && !found[i])
+      return "disk " + std::to_string(i) + " has no pending cell exit at its exit_time " + num(s.exit_time[i]);
+  return "";
+}
+
+std::string queue_problem(const EdState& s) {
+  const std::size_t n = s.x.size();
+  const double now = s.ledger.time;
+  for (std::size_t k = 0; k < s.queue.size(); ++k) {
+    const ed::Event& e = s.queue[k];
+    const std::string which = "queue entry " + std::to_string(k);
+    // Every event due by the engine's time has been processed.
+    if (!(std::isfinite(e.time) && e.time >= now))
+      return which + ": event_time " + num(e.time) + " is not a finite time from the engine's " + num(now) + " on";
+    if (e.i >= n)
+      return which + ": event_i " + std::to_string(e.i) + " is not below the " + std::to_string(n) + " disks";
+    if (e.is_pair() && (e.partner >= n || e.partner == e.i))
+      return which + ": event_partner " + std::to_string(e.partner) + " is neither another of the " +
+             std::to_string(n) + " disks nor a wall or cell exit";
+  }
+  if (s.queue.size() > s.compact_above)
+    return "the queue holds " + std::to_string(s.queue.size()) + " entries, more than the compaction threshold " +
+           std::to_string(s.compact_above);
+  return "";
+}
+
+std::string ed_counts_problem(const EdState& s) {
+  const Ledger& l = s.ledger;
+  const EdEventCounts& c = s.counts;
+  if (l.steps != 0 || l.neighbor_builds != 0)
+    return "the ledger counts " + std::to_string(l.steps) + " steps and " + std::to_string(l.neighbor_builds) +
+           " neighbor builds; the event-driven engine makes none";
+  const std::uint64_t processed =
+      l.pairs.contacts_begun + l.bottom_wall_hits + l.top_wall_hits + c.cell_exits + c.grazes;
+  if (c.events != processed)
+    return "counts: " + std::to_string(c.events) +
+           " events, but collisions, wall hits, cell exits and grazes add up to " + std::to_string(processed);
+  if (c.made_elastic > l.pairs.contacts_begun)
+    return "counts: " + std::to_string(c.made_elastic) + " collisions made elastic, of " +
+           std::to_string(l.pairs.contacts_begun) + " collisions";
+  if (s.events_at_mark > c.events)
+    return "counts: events at the stall mark " + std::to_string(s.events_at_mark) + " exceed the events " +
+           std::to_string(c.events);
+  if (!(s.stall_mark >= 0 && s.stall_mark <= l.time))
+    return "stall_mark = " + num(s.stall_mark) + " is outside [0, " + num(l.time) + "]";
+  std::uint64_t bottom = 0;
+  for (const std::uint64_t h : s.bottom_hits) bottom += h;
+  if (bottom != l.bottom_wall_hits)
+    return "bottom_hits add up to " + std::to_string(bottom) + ", but the ledger counts " +
+           std::to_string(l.bottom_wall_hits) + " bottom wall hits";
+  return "";
+}
+
+std::string ed_times_problem(const EdState& s) {
+  const double now = s.ledger.time;
+  for (std::size_t i = 0; i < s.x.size(); ++i) {
+    if (!(s.t[i] >= 0 && s.t[i] <= now)) return entry("t", i, s.t[i]) + " is outside [0, " + num(now) + "]";
+    // Infinite when the disk is at rest in a box with walls.
+    if (!(s.exit_time[i] >= now))
+      return entry("exit_time", i, s.exit_time[i]) + " is not a time from the engine's " + num(now) + " on";
+    // -infinity until the disk's first collision.
+    if (!(s.last_collision[i] <= now))
+      return entry("last_collision", i, s.last_collision[i]) + " is not a time up to the engine's " + num(now);
+  }
+  return "";
+}
+
+// Disks at the engine's time, on the settings' grid: inside their cells, between the
+// walls, apart.
+std::string ed_fit_problem(const EdState& s, const EdSettings& settings) {
+  const Box& box = settings.box;
+  const ed::CellGrid grid(box, settings.cell_side);
+  const std::size_t n = s.x.size();
+  const auto cells = static_cast<std::uint64_t>(grid.nx()) * static_cast<std::uint64_t>(grid.ny());
+  for (std::size_t i = 0; i < n; ++i)
+    if (s.cell[i] >= cells)
+      return entry("cell", i, s.cell[i]) + " is not one of the " + std::to_string(cells) + " cells";
+  for (std::size_t k = 0; k < s.queue.size(); ++k)
+    if (box.periodic_y && (s.queue[k].partner == ed::bottom_wall || s.queue[k].partner == ed::top_wall))
+      return "queue entry " + std::to_string(k) + " is a wall hit, in a box periodic in y";
+  const double tol = position_tolerance;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = grid.column(s.cell[i]), cy = grid.row(s.cell[i]);
+    if (!(s.x[i] >= grid.x_lo(cx) - tol && s.x[i] <= grid.x_hi(cx) + tol && s.y[i] >= grid.y_lo(cy) - tol &&
+          s.y[i] <= grid.y_hi(cy) + tol))
+      return "disk " + std::to_string(i) + " at (" + num(s.x[i]) + ", " + num(s.y[i]) + ") is outside its cell " +
+             std::to_string(s.cell[i]);
+    if (!box.periodic_y && !(s.y[i] >= 0.5 - tol && s.y[i] <= box.ly - 0.5 + tol))
+      return entry("y", i, s.y[i]) + " puts the disk through a wall";
+  }
+  ed::CellGrid placed = grid;
+  placed.assign(s.x, s.y);
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (placed.cell_of(i) != s.cell[i]) placed.move(i, s.cell[i]);
+  const double now = s.ledger.time;
+  const double closest2 = (1 - tol) * (1 - tol);
+  std::string problem;
+  for (std::uint32_t i = 0; i < n && problem.empty(); ++i)
+    placed.for_each_near(s.cell[i], [&](std::uint32_t j) {
+      if (j <= i || !problem.empty()) return;
+      const auto x_now = [&](std::uint32_t k) { return s.x[k] + s.vx[k] * (now - s.t[k]); };
+      const auto y_now = [&](std::uint32_t k) { return s.y[k] + s.vy[k] * (now - s.t[k]); };
+      const double dx = Box::minimum_image(x_now(i) - x_now(j), box.lx);
+      double dy = y_now(i) - y_now(j);
+      if (box.periodic_y) dy = Box::minimum_image(dy, box.ly);
+      if (dx * dx + dy * dy < closest2)
+        problem = "disks " + std::to_string(i) + " and " + std::to_string(j) + " overlap (distance " +
+                  num(std::sqrt(dx * dx + dy * dy)) + " at t = " + num(now) + ")";
+    });
+  return problem;
+}
+
+}  // namespace
+
+std::string ledger_problem(const Ledger& l) {
+  const std::pair<const char*, double> values[] = {{"time", l.time},
+                                                   {"dissipated_energy", l.pairs.dissipated_energy},
+                                                   {"virial_xx_time_integral", l.pairs.virial_xx_time_integral},
+                                                   {"virial_yy_time_integral", l.pairs.virial_yy_time_integral},
+                                                   {"bottom_wall_injected", l.bottom_wall_injected},
+                                                   {"top_wall_injected", l.top_wall_injected}};
+  for (const auto& [name, v] : values)
+    if (!std::isfinite(v)) return std::string("ledger ") + name + " = " + num(v) + " is not finite";
+  if (l.time < 0) return "ledger time = " + num(l.time) + " is negative";
+  return "";
+}
+
+std::string dem_state_problem(const EngineState& s) {
+  const Particles& p = s.particles;
+  const std::size_t n = p.size();
+  return first_problem(
+      [&] { return disk_count_problem(n); },
+      [&] {
+        return length_problem({{"y", p.y.size()}, {"vx", p.vx.size()}, {"vy", p.vy.size()}, {"fx", p.fx.size()},
+                               {"fy", p.fy.size()}, {"id", p.id.size()}, {"x_ref", s.x_ref.size()},
+                               {"y_ref", s.y_ref.size()}},
+                              n);
+      },
+      [&] { return length_problem({{"list_offsets", s.list.offsets.size()}}, n + 1, "one per disk, and one more"); },
+      [&] {
+        return finite_problem({{"x", &p.x}, {"y", &p.y}, {"vx", &p.vx}, {"vy", &p.vy}, {"fx", &p.fx}, {"fy", &p.fy},
+                               {"x_ref", &s.x_ref}, {"y_ref", &s.y_ref}});
+      },
+      [&] { return permutation_problem(p.id); },
+      [&] { return list_problem(s.list, n); },
+      [&] { return contact_flags_problem(s.contact_flags, s.list.neighbors.size()); },
+      [&] { return displacement_problem(s); },
+      [&] { return ledger_problem(s.ledger); });
+}
+
+std::string dem_state_problem(const EngineState& s, const EngineSettings& settings) {
+  return first_problem([&] { return dem_state_problem(s); }, [&] { return dem_fit_problem(s, settings); });
+}
+
+std::string ed_state_problem(const EdState& s) {
+  const std::size_t n = s.x.size();
+  return first_problem(
+      [&] { return disk_count_problem(n); },
+      [&] {
+        return length_problem({{"y", s.y.size()}, {"vx", s.vx.size()}, {"vy", s.vy.size()}, {"t", s.t.size()},
+                               {"exit_time", s.exit_time.size()}, {"id", s.id.size()}, {"stamp", s.stamp.size()},
+                               {"cell", s.cell.size()}, {"last_collision", s.last_collision.size()},
+                               {"bottom_hits", s.bottom_hits.size()}},
+                              n);
+      },
+      [&] { return finite_problem({{"x", &s.x}, {"y", &s.y}, {"vx", &s.vx}, {"vy", &s.vy}, {"t", &s.t}}); },
+      [&] { return ledger_problem(s.ledger); },
+      [&] { return ed_times_problem(s); },
+      [&] { return permutation_problem(s.id); },
+      [&] { return queue_problem(s); },
+      [&] { return pending_exit_problem(s); },
+      [&] { return ed_counts_problem(s); });
+}
+
+std::string ed_state_problem(const EdState& s, const EdSettings& settings) {
+  return first_problem([&] { return ed_state_problem(s); }, [&] { return ed_fit_problem(s, validated(settings)); });
+}
+
+}  // namespace shaker
