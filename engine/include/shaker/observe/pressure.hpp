@@ -32,8 +32,10 @@ class PressureObserver {
   }
   void load(hid_t g, RunOutput&) {
     window_.load(g);
-    kinetic_sum_ = h5::read_double_attribute(g, "kinetic_sum");
-    samples_ = h5::read_int_attribute(g, "samples");
+    read_checked(g, [&] {
+      kinetic_sum_ = read_finite_attribute(g, "kinetic_sum");
+      samples_ = read_count_attribute(g, "samples");
+    });
   }
 
   void summarize(const SampleView& s, Summary& summary) const {

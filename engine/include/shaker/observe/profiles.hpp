@@ -2,8 +2,12 @@
 // Vertical profiles over the window: number density n(y), and Tx(y), Ty(y) with each
 // bin's own mean velocity subtracted.
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "shaker/io/checkpoint.hpp"
 #include "shaker/io/run_output.hpp"
 #include "shaker/observe/sample_view.hpp"
 #include "shaker/sim/pair_needs.hpp"
@@ -22,6 +26,9 @@ class ProfileObserver {
     const std::size_t bins = std::max<std::size_t>(1, std::size_t(std::ceil(s.box.ly / bin_width_)));
     if (count_.empty()) {
       for (auto* v : {&count_, &vx_, &vy_, &vx2_, &vy2_}) v->assign(bins, 0.0);
+    } else if (count_.size() != bins) {
+      throw std::runtime_error("profiles: the checkpoint holds " + std::to_string(count_.size()) +
+                               " bins, the box and --profile-bin make " + std::to_string(bins));
     }
     // Serial: a sample is rare next to the steps between samples.
     for (std::size_t i = 0; i < s.vx.size(); ++i) {
@@ -46,13 +53,21 @@ class ProfileObserver {
     h5::write_array(g, "vy2", vy2_);
     h5::set_attribute(g, "samples", static_cast<std::int64_t>(samples_));
   }
+  // The bins are checked against the box at the next sample, which knows it.
   void load(hid_t g, RunOutput&) {
-    count_ = h5::read_doubles(g, "count");
-    vx_ = h5::read_doubles(g, "vx");
-    vy_ = h5::read_doubles(g, "vy");
-    vx2_ = h5::read_doubles(g, "vx2");
-    vy2_ = h5::read_doubles(g, "vy2");
-    samples_ = h5::read_int_attribute(g, "samples");
+    read_checked(g, [&] {
+      const std::size_t bins = h5::length(g, "count");
+      for (const auto& [key, v] :
+           {std::pair{"count", &count_}, {"vx", &vx_}, {"vy", &vy_}, {"vx2", &vx2_}, {"vy2", &vy2_}}) {
+        *v = h5::read_doubles(g, key, bins);
+        for (const double x : *v)
+          if (!std::isfinite(x))
+            throw std::runtime_error(std::string(key) + " holds " + std::to_string(x) + ", not a finite sum");
+      }
+      for (const double c : count_)
+        if (!(c >= 0)) throw std::runtime_error("count holds " + std::to_string(c) + ", not a count");
+      samples_ = read_count_attribute(g, "samples");
+    });
   }
 
   void write(const SampleView& s, RunOutput& out) const {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "shaker/io/checkpoint.hpp"
 #include "shaker/io/run_output.hpp"
 #include "shaker/observe/sample_view.hpp"
 #include "shaker/sim/pair_needs.hpp"
@@ -43,8 +44,10 @@ class SnapshotObserver {
   }
   // Drops the snapshots a stopped run wrote after its checkpoint.
   void load(hid_t g, RunOutput& out) {
-    next_ = h5::read_double_attribute(g, "next");
-    count_ = h5::read_int_attribute(g, "count");
+    read_checked(g, [&] {
+      next_ = read_finite_attribute(g, "next");
+      count_ = read_count_attribute(g, "count");
+    });
     for (std::size_t k = count_;; ++k) {
       char name[32];
       std::snprintf(name, sizeof name, "/snapshots/%06zu", k);

@@ -3,6 +3,11 @@
 // components Tx = <vx^2>, Ty = <vy^2> (the box has no mean flow along y and P_x is
 // conserved, so the lab frame is the frame of the system up to the centre-of-mass drift,
 // which is subtracted).
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "shaker/io/checkpoint.hpp"
 #include "shaker/io/run_output.hpp"
 #include "shaker/observe/sample_view.hpp"
 #include "shaker/sim/pair_needs.hpp"
@@ -49,9 +54,13 @@ class TemperatureObserver {
     h5::set_attribute(g, "samples", static_cast<std::int64_t>(samples_));
   }
   void load(hid_t g, RunOutput&) {
-    const auto s = h5::read_doubles(g, "sums");
-    sum_t_ = s.at(0), sum_tx_ = s.at(1), sum_ty_ = s.at(2);
-    samples_ = h5::read_int_attribute(g, "samples");
+    read_checked(g, [&] {
+      const auto s = h5::read_doubles(g, "sums", 3);
+      for (const double v : s)
+        if (!std::isfinite(v)) throw std::runtime_error("sums holds " + std::to_string(v) + ", not a finite sum");
+      sum_t_ = s[0], sum_tx_ = s[1], sum_ty_ = s[2];
+      samples_ = read_count_attribute(g, "samples");
+    });
   }
 
   void summarize(const SampleView&, Summary& summary) const {

@@ -25,8 +25,8 @@ class MeasurementWindow {
   void load(hid_t g) {
     start_.reset();
     if (h5::exists(g, "window")) {
-      h5::Handle w = h5::group(g, "window");
-      start_ = read_ledger(w.get());
+      h5::Handle w = h5::open_group(g, "window");
+      start_ = read_checked(w.get(), [&] { return read_ledger(w.get()); });
     }
   }
 
