@@ -31,6 +31,8 @@ add_test(NAME output_layout_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_layout_test.sh $<TARGET_FILE:shaker-box> ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME resume_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box> dem)
 add_test(NAME resume_ed_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box> ed)
+add_test(NAME checkpoint_damage_cli_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_damage_test.sh $<TARGET_FILE:shaker-box>)
 shaker_test(haff_validation_test)
 set_tests_properties(haff_validation_test PROPERTIES LABELS validation)
 shaker_test(eos_validation_test)
