@@ -43,6 +43,7 @@ Ledger read_ledger(hid_t loc);
 // unless the state is consistent in itself (dem_state_problem, ed_state_problem); with the
 // settings the run continues under, it must fit them too, and only then is it safe to
 // give to the engine (an ED cell index, for one, is checked against the grid only there).
+// Settings that are themselves invalid throw std::invalid_argument, as the engines would.
 void write_engine_state(hid_t loc, const EngineState& s);
 void write_engine_state(hid_t loc, const EdState& s);
 EngineState read_dem_state(hid_t loc);
@@ -51,7 +52,7 @@ EdState read_ed_state(hid_t loc);
 EdState read_ed_state(hid_t loc, const EdSettings& settings);
 
 // `save_state(file)` adds the engine's state under /engine and the observers' under
-// /observers.
+// /observers, and closes every object it opens: the file is then closed and sealed.
 void write_checkpoint(const std::string& path, const std::string& config,
                       const std::map<std::string, std::size_t>& output_rows,
                       const std::function<void(hid_t)>& save_state);
