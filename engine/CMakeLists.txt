@@ -9,6 +9,8 @@ add_library(shaker_engine
   src/run_files.cpp
   src/digest.cpp
   src/checkpoint.cpp
+  src/checkpoint_integrity.cpp
+  src/checkpoint_validation.cpp
   src/ed/cell_grid.cpp
   src/ed/ed_settings.cpp
   src/ed/ed_engine.cpp

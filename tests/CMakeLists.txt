@@ -26,6 +26,7 @@ shaker_test(power_balance_test)
 shaker_test(gravity_test)
 shaker_test(ed_engine_test)
 shaker_test(run_length_test)
+shaker_test(checkpoint_damage_test)
 
 add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME output_layout_test
@@ -36,6 +37,8 @@ add_test(NAME signals_ed_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signals_test.s
 add_test(NAME run_length_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_length_cli_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME resume_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box> dem)
 add_test(NAME resume_ed_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box> ed)
+add_test(NAME checkpoint_damage_cli_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_damage_test.sh $<TARGET_FILE:shaker-box>)
 shaker_test(haff_validation_test)
 set_tests_properties(haff_validation_test PROPERTIES LABELS validation)
 shaker_test(eos_validation_test)

@@ -56,8 +56,9 @@ with h5py.File(path, "r") as f:
     check(printed["state digest"] == summary["state digest"].decode() if isinstance(summary["state digest"], bytes)
           else printed["state digest"] == summary["state digest"], "printed digest equals stored")
     if engine == "dem":
-        check(abs(f["/contact"].attrs["restitution_scheme_mean"] - p["restitution"]) < 1e-4,
-              "scheme restitution equals the requested one")
+        # The calibration matches the energy loss: <e^2> over contact phases is alpha^2.
+        check(abs(f["/contact"].attrs["restitution_scheme_mean_square"] ** 0.5 - p["restitution"]) < 1e-9,
+              "the scheme's root-mean-square restitution equals the requested one")
 
 print(f"{len(failures) == 0 and 1 or 0} passed, {len(failures) and 1 or 0} failed")
 sys.exit(1 if failures else 0)

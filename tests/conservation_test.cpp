@@ -58,7 +58,8 @@ EnergyError energy_error(Engine& box, std::uint64_t steps) {
   return r;
 }
 
-// alpha = 1 gives gamma = 0: velocity Verlet on a conservative force. The kink of the
+// gamma = 0 (the textbook law at alpha = 1, not the calibrated one, which damps the
+// scheme's small average gain): velocity Verlet on a conservative force. The kink of the
 // linear spring at first touch gives each collision an energy error with a random sign,
 // whose size is the restitution spread over contact phases (restitution_test: 5e-4 at
 // t_c / dt = 20), so the energy random-walks. The checks: the walk shrinks with dt, and
@@ -86,7 +87,8 @@ void check_energy_walk(const char* what, MakeBox make_box, std::uint64_t steps_a
 
 TEST_CASE("elastic disks in a periodic box conserve energy over 1e6 steps") {
   check_energy_walk("periodic, area fraction 0.39", [](double steps_per_contact) {
-    return SmallScene{.n = 250, .lx = 20, .ly = 25, .restitution = 1, .steps_per_contact = steps_per_contact}
+    return SmallScene{.n = 250, .lx = 20, .ly = 25, .restitution = 1, .steps_per_contact = steps_per_contact,
+                      .calibrated = false}
         .periodic_box();
   }, 1000000);
 }
@@ -94,7 +96,8 @@ TEST_CASE("elastic disks in a periodic box conserve energy over 1e6 steps") {
 // The elastic walls mirror position and velocity exactly and add nothing to the walk.
 TEST_CASE("elastic disks between elastic walls conserve energy over 1e6 steps") {
   check_energy_walk("elastic walls, area fraction 0.08", [](double steps_per_contact) {
-    return SmallScene{.n = 100, .lx = 20, .ly = 50, .restitution = 1, .steps_per_contact = steps_per_contact}
+    return SmallScene{.n = 100, .lx = 20, .ly = 50, .restitution = 1, .steps_per_contact = steps_per_contact,
+                      .calibrated = false}
         .elastic_box();
   }, 1000000);
 }

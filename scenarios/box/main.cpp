@@ -110,7 +110,9 @@ int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& c
   using Engine = DemEngine<Bottom, Top, BodyForce, needs>;
 
   const ContactSpec contact = o.contact();
-  const EngineSettings settings{o.box(), calibrated_law(contact), contact.time_step(), o.skin, o.neighbor_method(),
+  const Calibration calibration = calibrate(contact);
+  if (calibration.warning) std::fprintf(stderr, "shaker-box: warning: %s\n", calibration.warning->c_str());
+  const EngineSettings settings{o.box(), calibration.law, contact.time_step(), o.skin, o.neighbor_method(),
                                 o.reorder_every};
   Bottom bottom{{0.0, 1.0}, {}};
   if constexpr (std::is_same_v<BottomRule, ThermalRule>) bottom.rule = ThermalRule{o.wall_temperature, {o.seed}};
@@ -125,7 +127,7 @@ int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& c
     const LoadedCheckpoint saved = read_checkpoint(files.checkpoint());
     out = reopen_stopped_run(files, saved, observers);
     h5::Handle state = h5::group(saved.file.id(), "/engine");
-    engine = std::make_unique<Engine>(settings, read_dem_state(state.get()), bottom, top, body_force);
+    engine = std::make_unique<Engine>(settings, read_dem_state(state.get(), settings), bottom, top, body_force);
   } else {
     out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
     engine = std::make_unique<Engine>(
@@ -146,7 +148,7 @@ int run_ed(const SceneOptions& o, const BoxExtras& extras, const std::string& co
     const LoadedCheckpoint saved = read_checkpoint(files.checkpoint());
     out = reopen_stopped_run(files, saved, observers);
     h5::Handle state = h5::group(saved.file.id(), "/engine");
-    engine = std::make_unique<EdEngine>(settings, read_ed_state(state.get()));
+    engine = std::make_unique<EdEngine>(settings, read_ed_state(state.get(), settings));
   } else {
     out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
     engine = std::make_unique<EdEngine>(settings,

@@ -109,7 +109,7 @@ template <class... Obs>
 void load_observers(hid_t checkpoint, std::tuple<Obs...>& observers, RunOutput& out) {
   std::apply([&](auto&... obs) {
     auto one = [&](auto& ob) {
-      h5::Handle g = h5::group(checkpoint, std::string("/observers/") + std::decay_t<decltype(ob)>::name);
+      h5::Handle g = h5::open_group(checkpoint, std::string("/observers/") + std::decay_t<decltype(ob)>::name);
       ob.load(g.get(), out);
     };
     (one(obs), ...);
@@ -299,8 +299,10 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
       };
       (write(obs), ...);
     }, observers);
-    h5::Handle g = out.group("/summary");
-    result.summary.write(g.get());
+    {
+      h5::Handle g = out.group("/summary");
+      result.summary.write(g.get());
+    }
     out.finish();
   } catch (const std::exception& e) {
     result.end = RunEnd::failed;

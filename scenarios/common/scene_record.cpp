@@ -43,12 +43,13 @@ void record_scene(RunOutput& out, const SceneOptions& o, const std::string& conf
 }
 
 void record_contact_law(RunOutput& out, const EngineSettings& settings, const ContactSpec& contact) {
-  const PhaseStatistics e = discrete_restitution_over_phases(settings.law, settings.dt);
+  const PhaseStatistics e = phase_averaged_restitution(settings.law, settings.dt);
   h5::Handle c = out.group("/contact");
   h5::set_attribute(c.get(), "stiffness", settings.law.stiffness);
   h5::set_attribute(c.get(), "damping", settings.law.damping);
   h5::set_attribute(c.get(), "restitution_requested", contact.restitution);
   h5::set_attribute(c.get(), "restitution_scheme_mean", e.mean);
+  h5::set_attribute(c.get(), "restitution_scheme_mean_square", e.mean_square);
   h5::set_attribute(c.get(), "restitution_scheme_min", e.min);
   h5::set_attribute(c.get(), "restitution_scheme_max", e.max);
   out.flush();

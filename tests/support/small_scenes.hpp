@@ -27,10 +27,14 @@ struct SmallScene {
   std::uint64_t seed = 7;
   double wall_temperature = 1;
   double initial_temperature = 1;
+  // false: the textbook coefficients, uncalibrated (at restitution 1 a purely conservative
+  // spring, whose integrator the energy tests examine).
+  bool calibrated = true;
 
   EngineSettings settings(bool periodic_y = false) const {
     const ContactSpec c{restitution, contact_time, steps_per_contact};
-    return {Box{lx, ly, periodic_y}, calibrated_law(c), c.time_step(), skin, neighbor, 10};
+    const LinearSpringDashpot law = calibrated ? calibrated_law(c) : continuous_time_law(restitution, contact_time);
+    return {Box{lx, ly, periodic_y}, law, c.time_step(), skin, neighbor, 10};
   }
   Particles initial(bool periodic_y = false) const {
     return initial_state({n, initial_temperature, seed}, Box{lx, ly, periodic_y});
