@@ -78,6 +78,7 @@ class ProfileObserver {
       const double width = std::min(bin_width_, s.box.ly - b * bin_width_);
       n[b] = samples_ ? count_[b] / (samples_ * s.box.lx * width) : 0.0;
       const double c = count_[b];
+      // A bin no disk visited has no temperature: NaN, as docs/output.md says.
       tx[b] = c > 0 ? vx2_[b] / c - (vx_[b] / c) * (vx_[b] / c) : NAN;
       ty[b] = c > 0 ? vy2_[b] / c - (vy_[b] / c) * (vy_[b] / c) : NAN;
     }
