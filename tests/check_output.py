@@ -48,7 +48,8 @@ with h5py.File(path, "r") as f:
         if ": " in line:
             k, v = line.rstrip("\n").split(": ", 1)
             printed[k] = v
-    own = ["steps", "particle-steps/s"] if engine == "dem" else ["events", "events/s", "collisions made elastic"]
+    own = (["steps", "particle-steps/s"] if engine == "dem"
+           else ["events", "events/s", "collisions made elastic", "share made elastic"])
     for key in ["simulated time", "collisions", "collision rate per particle", "mean temperature", "pxx",
                 "injected power", "dissipated power", "wall seconds", "collisions/s", "state digest"] + own:
         check(key in summary and key in printed, f"summary has '{key}' in file and on stdout")

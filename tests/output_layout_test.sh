@@ -26,3 +26,14 @@ first=$(grep '^state digest' "$dir/stdout")
 again=$(grep '^state digest' "$dir/again.txt")
 if [[ "$first" != "$again" ]]; then echo "FAIL: config replay gave $again, not $first"; exit 1; fi
 echo "ok: the stored config replays the run ($first)"
+
+# A dense, very inelastic event-driven gas leans on the TC model: the summary gives the
+# share of collisions it made elastic, and stderr warns above 1e-3.
+"$box" --engine ed --n0 0.8 --lx 20 --ly 20 --q 0.3 --tc-model-time 1e-3 --t-end 5 --t-equil 0 --quiet \
+  --out "$dir/collapse.h5" >"$dir/collapse.txt" 2>"$dir/collapse.err"
+share=$(sed -n 's/^share made elastic: //p' "$dir/collapse.txt")
+if ! /usr/bin/python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) > 1e-3 else 1)" "${share:-0}" ||
+   ! grep -q "warning: the TC model made" "$dir/collapse.err"; then
+  echo "FAIL: no TC-model warning (share made elastic '$share')"; cat "$dir/collapse.err"; exit 1
+fi
+echo "ok: share made elastic $share -> $(cat "$dir/collapse.err")"
