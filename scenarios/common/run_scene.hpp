@@ -116,6 +116,16 @@ void load_observers(hid_t checkpoint, std::tuple<Obs...>& observers, RunOutput& 
   }, observers);
 }
 
+// How close before t a time-stepped engine must not stop, lest it land on t's own step
+// and skip the sample due there: two steps (none for the event-driven engine).
+template <class Engine>
+double step_margin(const Engine& engine) {
+  if constexpr (is_time_stepped<Engine>)
+    return 2 * engine.settings().dt;
+  else
+    return 0;
+}
+
 // Advances `engine` to time t in slices of about a quarter of a wall second, so that a
 // stop request is honoured promptly however long the sampling interval. Returns false if
 // it stopped before t. Slicing leaves the trajectory as it is: for both engines
@@ -128,10 +138,7 @@ bool advance_in_slices(Engine& engine, double t, double& slice, F&& between_slic
   for (;;) {
     if (stop_requested()) return false;
     double target = engine.time() + slice < t ? engine.time() + slice : t;
-    // A slice ending within two steps of t could land on t's own step, where a stop would
-    // then skip the sample due there.
-    if constexpr (is_time_stepped<Engine>)
-      if (t - target < 2 * engine.settings().dt) target = t;
+    if (t - target < step_margin(engine)) target = t;
     const auto begin = Clock::now();
     engine.advance_to(target);
     if (target == t) return true;
@@ -253,7 +260,9 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
     for (;;) {
       const double t_thermo = next_thermo * o.sample_every, t_field = next_field * o.rho_every;
       const double t_sample = std::min({o.t_end, t_thermo, t_field});
-      if (stop_at < t_sample) {
+      // A stop due within two steps of a sample comes right after that sample.
+      if (engine.time() >= stop_at) break;
+      if (stop_at < t_sample - step_margin(engine)) {
         advance_in_slices(engine, stop_at, slice, between_slices);
         break;
       }
