@@ -49,6 +49,15 @@ if "$box" "${small[@]}" --t-end 1 --out "$dir/link.h5" --overwrite >/dev/null 2>
 else
   fail "symbolic link: $(cat "$dir/stderr")"
 fi
+echo old >"$dir/target2.h5"
+ln -s target2.h5 "$dir/link2.h5"
+"$box" "${small[@]}" --t-end 4 --stop-at 2 --overwrite --out "$dir/link2.h5" >/dev/null 2>&1
+if [[ -e $dir/target2.h5.checkpoint ]] && "$box" --out "$dir/link2.h5" --resume --quiet >/dev/null 2>"$dir/stderr" &&
+   [[ $(head -c 4 "$dir/target2.h5" | od -An -c | tr -d ' ') == '211HDF' && -L $dir/link2.h5 ]]; then
+  ok "a stopped run through a symbolic link keeps its files beside the target and resumes through the link"
+else
+  fail "resume through a symbolic link: $(cat "$dir/stderr")"
+fi
 ln -s nowhere.h5 "$dir/dangling.h5"
 refused "symbolic link to a missing file" --out "$dir/dangling.h5"
 

@@ -52,13 +52,10 @@ RunFiles RunFiles::claim(const std::string& requested, bool resume, bool overwri
   if (requested.empty()) refuse("--out is empty: name the output file");
   if (requested.back() == '/') refuse(flag + " ends in '/': name a file, not a directory");
 
-  fs::path path = requested;
   std::error_code ec;
-  if (fs::is_symlink(fs::symlink_status(path, ec))) {
-    const fs::path target = fs::canonical(path, ec);
-    if (ec) refuse(flag + " is a symbolic link to a missing file");
-    path = target;
-  }
+  if (fs::is_symlink(fs::symlink_status(requested, ec)) && !fs::exists(requested, ec))
+    refuse(flag + " is a symbolic link to a missing file");
+  const fs::path path = resolve(requested);
   const std::string out = path.string();
   exists_as_regular_file(path, flag);
 
@@ -118,6 +115,13 @@ RunFiles RunFiles::claim(const std::string& requested, bool resume, bool overwri
       refuse("output " + out + " exists (use --overwrite to replace it when the resumed run completes)");
   }
   return files;
+}
+
+std::string RunFiles::resolve(const std::string& out) {
+  std::error_code ec;
+  if (!fs::is_symlink(fs::symlink_status(out, ec))) return out;
+  const fs::path target = fs::canonical(out, ec);
+  return ec ? out : target.string();
 }
 
 RunFiles::RunFiles(RunFiles&& other) noexcept : out_(std::move(other.out_)), lock_fd_(other.lock_fd_) {

@@ -18,6 +18,7 @@
 #include "shaker/ed/cell_grid.hpp"
 #include "shaker/init/initial_state.hpp"
 #include "shaker/io/checkpoint.hpp"
+#include "shaker/io/run_files.hpp"
 
 namespace shaker {
 
@@ -331,7 +332,7 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
 
   // Parse again on top of the checkpointed run's flags.
   const std::string name = first.get_name();
-  const std::string checkpoint = checkpoint_path_for(o.out);
+  const std::string checkpoint = checkpoint_path_for(RunFiles::resolve(o.out));
   std::string stored;
   try {
     stored = read_checkpoint_config(checkpoint);

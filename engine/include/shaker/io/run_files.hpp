@@ -36,6 +36,9 @@ class RunFiles {
   std::string checkpoint() const { return out_ + ".checkpoint"; }
   std::string lock() const { return out_ + ".lock"; }
 
+  // Where the run's files are for --out `out`: a symbolic link resolved, else `out`.
+  static std::string resolve(const std::string& out);
+
   // A fresh 64-bit identity for a new run, written into its output and its checkpoints so
   // that --resume never splices files of two different runs.
   static std::string new_run_id();
