@@ -165,18 +165,18 @@ void validate(const SceneOptions& o) {
             "--lx " + str(o.lx) + " is below " + std::to_string(ed::CellGrid::periodic_cells_at_least) +
                 " diameters, the narrowest periodic box the event-driven engine supports");
   if (o.n0) require(*o.n0 > 0, "--n0 " + str(*o.n0) + " must be positive");
-  require(o.particle_count() > 0, "the box holds no disk (--n " + std::to_string(o.particle_count()) + ")");
+  // The flag that sets the number of disks, as the user gave it.
+  const std::string count_flag = o.n ? "--n " + std::to_string(*o.n) : "--n0 " + str(o.n0.value_or(o.default_density));
+  require(o.particle_count() > 0, count_flag + " puts no disk in the box");
   require(o.particle_count() < std::numeric_limits<std::uint32_t>::max(),
-          std::string(o.n ? "--n " : "--n0 ") + "gives " + std::to_string(o.particle_count()) +
-              " disks, more than the 32-bit disk ids hold");
+          count_flag + " gives " + std::to_string(o.particle_count()) + " disks, more than the 32-bit disk ids hold");
   const double phi = M_PI / 4 * o.density();
-  require(phi <= max_area_fraction, "area fraction " + str(phi) + " (n0 = " + str(o.density()) +
-                                        ") is above " + str(max_area_fraction) + " and cannot be packed");
+  require(phi <= max_area_fraction, count_flag + " gives area fraction " + str(phi) + " (n0 = " + str(o.density()) +
+                                        "), above " + str(max_area_fraction) + ": it cannot be packed");
   const double memory = physical_memory_bytes();
   const double disks_bytes = bytes_per_disk * o.particle_count(), box_bytes = bytes_per_unit_area * o.lx * o.ly;
   require(memory == 0 || disks_bytes + box_bytes < 0.8 * memory,
-          std::string(disks_bytes > box_bytes ? (o.n ? "--n " + std::to_string(*o.n) : "--n0 " + str(o.density()))
-                                              : "--lx " + str(o.lx) + " --ly " + str(o.ly)) +
+          (disks_bytes > box_bytes ? count_flag : "--lx " + str(o.lx) + " --ly " + str(o.ly)) +
               " needs about " + str((disks_bytes + box_bytes) / 1e9) + " GB, more than this machine's " +
               str(memory / 1e9) + " GB can hold");
 
