@@ -157,7 +157,8 @@ Binary head_on(const ContactSpec& spec, double w, double phase, bool at_rest = f
   const Box box{40, 40, true};
   const double gap = phase * spec.time_step() * w;
   const double v0 = at_rest ? w : 0.5 * w, v1 = at_rest ? 0 : -0.5 * w;
-  auto e = periodic_engine(box, spec, Scene().disk(20 - 0.5 * (1 + gap), 20, v0, 0).disk(20 + 0.5 * (1 + gap), 20, v1, 0).p);
+  auto e = periodic_engine(box, spec,
+                           Scene().disk(20 - 0.5 * (1 + gap), 20, v0, 0).disk(20 + 0.5 * (1 + gap), 20, v1, 0).p);
   InvariantWatch<PeriodicBox> watch(e);
   Binary b;
   for (int k = 0; k < 100000 && !b.separated; ++k) {
@@ -495,8 +496,7 @@ TEST_CASE("a disk squeezed by a hexagonal ring of six") {
       const Particles& p = e.particles();
       l_change = std::max(l_change, std::abs(angular_momentum(p) - l0));
       centre_speed = std::max(centre_speed, speed_of(p, index_of(p, 0)));
-      dispersed = e.ledger().pairs.contacts_begun > 0 &&
-                  audit_all_pairs(p, box, e.settings().law).contacts == 0;
+      dispersed = e.ledger().pairs.contacts_begun > 0 && audit_all_pairs(p, box, e.settings().law).contacts == 0;
     }
     const Particles& p = e.particles();
     double radial_min = 1e300, radial_max = -1e300, tangential = 0;
@@ -682,4 +682,471 @@ TEST_CASE("grazing contacts") {
       std::abs(std::get<0>(pass({default_restitution, default_tc, 2 * default_steps}, b)).final_ledger_mismatch);
   std::printf("grazing at b = 1 - 1e-2: ledger mismatch %.3e at t_c/dt = 20, %.3e at 40\n", coarse, fine);
   CHECK(coarse > 3 * fine);
+}
+
+// ---------------------------------------------------------------- boundaries
+
+// Disks on the periodic seam: a collision across it must be the collision in the middle
+// of the box, and a disk on it stays within the box's reach.
+TEST_CASE("disks on the periodic seam") {
+  const double lx = 20, w = 2, phase = 0.37;
+  const Box box{lx, 20, true};
+  const double dt = default_spec.time_step(), gap = phase * dt * w;
+  const double model = discrete_restitution(calibrate(default_spec).law, dt, phase, w);
+  // Head-on along x; disk 0 on the right moving left.
+  auto collide = [&](const char* what, double x_right, double x_left) {
+    auto e = periodic_engine(box, default_spec, Scene().disk(x_right, 10, -0.5 * w, 0).disk(x_left, 10, 0.5 * w, 0).p);
+    InvariantWatch<PeriodicBox> watch(e);
+    bool order_kept = true, separated = false;
+    for (int k = 0; k < 1000 && !separated; ++k) {
+      e.step();
+      watch.check(e);
+      const Particles& p = e.particles();
+      const double dx = Box::minimum_image(p.x[index_of(p, 0)] - p.x[index_of(p, 1)], lx);
+      order_kept = order_kept && dx > 0;
+      separated = e.ledger().pairs.contacts_begun > 0 && dx > 1;
+    }
+    const Particles& p = e.particles();
+    const double e_out = (p.vx[index_of(p, 0)] - p.vx[index_of(p, 1)]) / w;
+    const RunFigures& f = watch.figures();
+    double outside = 0;  // of [0, lx], once wrapped by the digest's rule
+    for (double x : p.x) outside = std::max({outside, -Box::wrap(x, lx), Box::wrap(x, lx) - lx});
+    INFO(what);
+    std::printf("%s: e %.12f (model %.12f), %llu contacts, %llu list builds, x stray %.2e\n", what, e_out, model,
+                (unsigned long long)e.ledger().pairs.contacts_begun, (unsigned long long)e.ledger().neighbor_builds,
+                f.x_stray);
+    CHECK(separated);
+    CHECK(order_kept);
+    CHECK(e.ledger().pairs.contacts_begun == 1);
+    CHECK(std::abs(e_out - model) < 1e-9);
+    CHECK(outside == 0);
+    check_invariants(f, binary_overlap_bound(w, default_spec),
+                     2e-2 * f.dissipated + kink_error(default_spec) * 0.25 * w * w);
+  };
+  SUBCASE("one disk starting at x = 0") { collide("across the seam from x = 0", 0.0, lx - 1 - gap); }
+  SUBCASE("one disk starting at x = nextafter(lx, 0)") {
+    const double x = std::nextafter(lx, 0.0);
+    collide("across the seam from x = nextafter(lx, 0)", x + 1 + gap - lx, x);
+  }
+  SUBCASE("both on the seam, one at x = 0 and one at nextafter(lx, 0), colliding along y") {
+    const double x = std::nextafter(lx, 0.0);
+    auto e = periodic_engine(box, default_spec, Scene().disk(0, 10, 0, 0.5 * w).disk(x, 11 + gap, 0, -0.5 * w).p);
+    InvariantWatch<PeriodicBox> watch(e);
+    bool separated = false;
+    for (int k = 0; k < 1000 && !separated; ++k) {
+      e.step();
+      watch.check(e);
+      separated = e.ledger().pairs.contacts_begun > 0 && squared_distance(e.particles(), box, 0, 1) > 1;
+    }
+    const Particles& p = e.particles();
+    const double e_out = (p.vy[index_of(p, 1)] - p.vy[index_of(p, 0)]) / w;
+    std::printf("on the seam, along y: e %.12f (model %.12f), v_x %.1e %.1e\n", e_out, model, p.vx[0], p.vx[1]);
+    CHECK(separated);
+    CHECK(e.ledger().pairs.contacts_begun == 1);
+    // The line of centres is one rounding step off vertical: the collision is the model's.
+    CHECK(std::abs(e_out - model) < 1e-9);
+    CHECK(std::abs(p.vx[0]) < 1e-12);
+    check_invariants(watch.figures(), binary_overlap_bound(w, default_spec),
+                     2e-2 * watch.figures().dissipated + kink_error(default_spec) * 0.25 * w * w);
+  }
+  SUBCASE("both on the seam at rest, touching across it: nothing moves") {
+    const double x = std::nextafter(lx, 0.0);
+    auto e = periodic_engine(box, default_spec, Scene().disk(0, 10, 0, 0).disk(x, 11, 0, 0).p);
+    e.run(1000);
+    const Particles& p = e.particles();
+    CHECK(e.neighbor_list().pairs() == 1);
+    CHECK(e.ledger().pairs.contacts_begun == 0);
+    CHECK(p.x[index_of(p, 0)] == 0);
+    CHECK(p.x[index_of(p, 1)] == x);
+    CHECK(p.vx == std::vector<double>{0, 0});
+    CHECK(p.vy == std::vector<double>{0, 0});
+  }
+}
+
+// Disks exactly on a wall's contact plane (y = 1/2, y = ly - 1/2).
+TEST_CASE("disks exactly at contact with a wall") {
+  const Box box{20, 10};
+  SUBCASE("sliding along the floor and the lid: never a hit") {
+    auto e = thermal_engine(box, default_spec, Scene().disk(5, 0.5, 0.7, 0).disk(12, 9.5, -0.3, 0).p);
+    const RunFigures f = watched_run(e, 5000, 100);
+    const Particles& p = e.particles();
+    CHECK(e.ledger().bottom_wall_hits + e.ledger().top_wall_hits == 0);
+    CHECK(p.y[index_of(p, 0)] == 0.5);
+    CHECK(p.y[index_of(p, 1)] == 9.5);
+    CHECK(p.vx[index_of(p, 0)] == 0.7);
+    CHECK(p.vy[index_of(p, 0)] == 0);
+    check_invariants(f, 1e-300, 0);
+  }
+  SUBCASE("leaving the contact plane: never a hit") {
+    auto e = thermal_engine(box, default_spec, Scene().disk(5, 0.5, 0, 1).disk(12, 9.5, 0, -1).p);
+    e.run(100);
+    CHECK(e.ledger().bottom_wall_hits + e.ledger().top_wall_hits == 0);
+  }
+  SUBCASE("arriving from the contact plane: hit at the first step, booked exactly") {
+    auto e = thermal_engine(box, default_spec, Scene().disk(5, 0.5, 0.2, -1).disk(12, 9.5, 0, 1).p);
+    const double k0 = kinetic_energy(e);
+    e.step();
+    const Particles& p = e.particles();
+    const std::size_t floor = index_of(p, 0), lid = index_of(p, 1);
+    const double dt = default_spec.time_step();
+    std::printf("from the contact plane: floor returns v_y %.6f, lid %.6f; injected %.6f\n", p.vy[floor], p.vy[lid],
+                e.ledger().bottom_wall_injected);
+    CHECK(e.ledger().bottom_wall_hits == 1);
+    CHECK(e.ledger().top_wall_hits == 1);
+    // Left the floor at the start of the step with the drawn speed; the lid mirrors.
+    CHECK(p.y[floor] == doctest::Approx(0.5 + p.vy[floor] * dt).epsilon(1e-14));
+    CHECK(p.vy[lid] == -1);
+    CHECK(p.y[lid] == doctest::Approx(9.5 - dt).epsilon(1e-14));
+    CHECK(p.vx[floor] == 0.2);
+    CHECK(kinetic_energy(e) - k0 == doctest::Approx(e.ledger().bottom_wall_injected).epsilon(1e-12));
+  }
+  SUBCASE("two disks on the floor colliding along it: the floor takes no part") {
+    const double w = 2, gap = 0.37 * default_spec.time_step() * w;
+    auto e = thermal_engine(box, default_spec, Scene().disk(5, 0.5, 0.5 * w, 0).disk(6 + gap, 0.5, -0.5 * w, 0).p);
+    const RunFigures f = watched_run(e, 200);
+    const Particles& p = e.particles();
+    CHECK(e.ledger().pairs.contacts_begun == 1);
+    CHECK(e.ledger().bottom_wall_hits == 0);
+    CHECK(p.y == std::vector<double>{0.5, 0.5});
+    CHECK(p.vy == std::vector<double>{0, 0});
+    check_invariants(f, binary_overlap_bound(w, default_spec),
+                     2e-2 * f.dissipated + kink_error(default_spec) * 0.25 * w * w);
+  }
+}
+
+// ---------------------------------------------------------------- sizes and shapes
+
+TEST_CASE("one disk and two disks") {
+  SUBCASE("one disk between the thermal floor and the lid") {
+    const Box box{20, 10};
+    auto make = [&] { return thermal_engine(box, default_spec, Scene().disk(3, 4, 0.37, -1.3).p); };
+    auto e = make();
+    const RunFigures f = watched_run(e, 100000, 10);
+    const Particles& p = e.particles();
+    f.print("one disk, thermal floor");
+    std::printf("one disk: %llu floor hits, %llu lid hits, injected %.4f\n",
+                (unsigned long long)e.ledger().bottom_wall_hits, (unsigned long long)e.ledger().top_wall_hits,
+                e.ledger().bottom_wall_injected);
+    CHECK(e.ledger().bottom_wall_hits >= 3);
+    CHECK(e.ledger().top_wall_hits >= 3);
+    CHECK(p.vx[0] == 0.37);  // the walls keep v_x, and there is nothing else
+    CHECK(e.neighbor_list().neighbors.empty());
+    // Without contacts the ledger is the walls' and exact.
+    check_invariants(f, 1e-300, 1e-12 * (f.initial_energy + std::abs(f.injected)));
+    check_digests("one disk", make, 20000);
+  }
+  SUBCASE("one disk in a periodic box: free flight, wrapped") {
+    const Box box{20, 20, true};
+    auto e = periodic_engine(box, default_spec, Scene().disk(19.9, 0.05, 0.37, -0.81).p);
+    const RunFigures f = watched_run(e, 100000, 100);
+    const Particles& p = e.particles();
+    const double t = e.time();
+    CHECK(p.vx[0] == 0.37);
+    CHECK(p.vy[0] == -0.81);
+    CHECK(Box::wrap(p.x[0], box.lx) == doctest::Approx(Box::wrap(19.9 + 0.37 * t, box.lx)).epsilon(1e-11));
+    CHECK(Box::wrap(p.y[0], box.ly) == doctest::Approx(Box::wrap(0.05 - 0.81 * t, box.ly)).epsilon(1e-11));
+    check_invariants(f, 1e-300, 0);
+  }
+  SUBCASE("two disks in a small thermal box") {
+    const Box box{4, 4};
+    auto make = [&] { return thermal_engine(box, default_spec, Scene().disk(1, 1, 0.8, 0.3).disk(3, 3, -0.5, 1.1).p); };
+    auto e = make();
+    const RunFigures f = watched_run(e, 50000, 10);
+    f.print("two disks, thermal floor");
+    const std::uint64_t contacts = e.ledger().pairs.contacts_begun;
+    std::printf("two disks: %llu contacts, %llu floor hits\n", (unsigned long long)contacts,
+                (unsigned long long)e.ledger().bottom_wall_hits);
+    CHECK(contacts > 5);
+    check_invariants(f, binary_overlap_bound(8, default_spec), gas_ledger_bound(f, default_spec, contacts, 1.0));
+    check_digests("two disks", make, 20000);
+  }
+}
+
+// Lx / Ly = 1000, two diameters tall: disks barely pass each other, the cell grid is one
+// row of 1538 cells, and every disk is near both walls.
+TEST_CASE("a box 1000 times wider than tall: lx = 2000, ly = 2") {
+  const double lx = 2000, ly = 2;
+  const std::size_t n = 2400;  // area fraction 0.47; more than 2048 disks with neighbors
+  const std::uint64_t seed = 11, steps = 3000;
+  INFO("seed " << seed);
+  auto make = [&] { return thermal_engine({lx, ly}, default_spec, initial_state({n, 1.0, seed}, {lx, ly}), seed); };
+  auto e = make();
+  InvariantWatch<ThermalBox> watch(e, false);
+  for (std::uint64_t k = 1; k <= steps; ++k) {
+    e.step();
+    if (k % 10 == 0) watch.check(e);
+  }
+  const PairAudit all = audit_all_pairs(e.particles(), e.settings().box, e.settings().law);
+  const PairAudit listed =
+      audit_listed_pairs(e.particles(), e.settings().box, e.settings().law, e.neighbor_list());
+  const RunFigures& f = watch.figures();
+  f.print("lx / ly = 1000");
+  const std::uint64_t contacts = e.ledger().pairs.contacts_begun;
+  std::printf("lx / ly = 1000: %llu contacts, %llu floor hits, %llu lid hits\n", (unsigned long long)contacts,
+              (unsigned long long)e.ledger().bottom_wall_hits, (unsigned long long)e.ledger().top_wall_hits);
+  CHECK(all.contacts == listed.contacts);
+  CHECK(contacts > n);
+  CHECK(e.ledger().top_wall_hits > 0);
+  check_invariants(f, binary_overlap_bound(8, default_spec), gas_ledger_bound(f, default_spec, contacts, 1.0));
+  check_digests("lx / ly = 1000", make, 1000);
+}
+
+TEST_CASE("a box two diameters tall") {
+  const Box box{20, 2};
+  SUBCASE("a pair stacked from floor to lid, squeezed at 20x the thermal speed") {
+    // ly - 1 = 1: the two fill the height exactly and can never part. All of the energy
+    // E = v^2 can sit in their one spring: overlap sqrt(2 E / k) = 2 v t_c / pi.
+    const double v = 20;
+    const ContactSpec spec{1, default_tc, default_steps};
+    auto e = elastic_engine(box, spec, Scene().disk(10, 0.5, 0.3, v).disk(10, 1.5, -0.3, -v).p, false);
+    const RunFigures f = watched_run(e, 20000);
+    f.print("stacked pair, elastic");
+    const std::uint64_t contacts = e.ledger().pairs.contacts_begun;
+    std::printf("stacked pair: %llu contacts, %llu + %llu wall hits, max overlap %.4f (bound %.4f)\n",
+                (unsigned long long)contacts, (unsigned long long)e.ledger().bottom_wall_hits,
+                (unsigned long long)e.ledger().top_wall_hits, f.max_overlap,
+                energy_overlap_bound(f.initial_energy, spec, e.settings().law));
+    CHECK(contacts > 10);
+    CHECK(e.ledger().bottom_wall_hits > 10);
+    // The walls' share of the ledger for pressed disks is the first-order case below; the
+    // elastic walls here move no energy, and the energy stays within the contacts' walk.
+    check_invariants(f, energy_overlap_bound(f.initial_energy, spec, e.settings().law),
+                     3 * std::sqrt(double(contacts)) * kink_error(spec) * f.initial_energy);
+  }
+  SUBCASE("a gas at area fraction 0.6 against the thermal floor") {
+    const std::size_t n = 30;
+    const std::uint64_t seed = 13, steps = 20000;
+    INFO("seed " << seed);
+    auto make = [&] { return thermal_engine(box, default_spec, initial_state({n, 1.0, seed}, box), seed); };
+    auto e = make();
+    const RunFigures f = watched_run(e, steps, 10);
+    f.print("two diameters tall, area fraction 0.6");
+    const std::uint64_t contacts = e.ledger().pairs.contacts_begun;
+    std::printf("two diameters tall: %llu contacts, %llu floor hits\n", (unsigned long long)contacts,
+                (unsigned long long)e.ledger().bottom_wall_hits);
+    CHECK(contacts > n);
+    // Every disk here is within reach of a wall, and a disk pressed onto one by its
+    // neighbors carries a first-order ledger error (the case below): measured 0.4% to 0.9%
+    // of the dissipated energy over seeds 13 to 15, and up to 0.8% at t_c/dt = 40. Twice
+    // the gas's 1%.
+    check_invariants(f, binary_overlap_bound(8, default_spec), 2e-2 * f.dissipated);
+    check_digests("two diameters tall", make, 5000);
+  }
+}
+
+// ---------------------------------------------------------------- event-driven
+
+namespace {
+double ed_kinetic_energy(const Particles& p) {
+  double k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) k += 0.5 * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+  return k;
+}
+}  // namespace
+
+// Area fraction 0.7 at restitution 0.5 with nothing heating it: the gas cools, clusters
+// and, without the TC model, would collapse (infinitely many collisions in finite time).
+// It must reach t_end with no overlap, its books closed, and the share of collisions the
+// TC model made elastic counted (the run loop warns above 1e-3 of them).
+TEST_CASE("event-driven: a dense, strongly inelastic gas finishes; the TC model's elastic share is counted") {
+  const double side = 15, t_end = 500;
+  const std::size_t n = 200;
+  const std::uint64_t seed = 3;
+  for (const bool periodic_y : {false, true}) {
+    const Box box{side, side, periodic_y};
+    EdSettings s;
+    s.box = box;
+    s.restitution = 0.5;
+    s.thermal_bottom = false;
+    s.seed = seed;
+    s.check_overlaps = true;
+    const Particles initial = initial_state({n, 1.0, seed}, box);
+    const double phi = M_PI / 4 * n / box.area();
+    EdEngine e(s, initial);
+    const double k0 = ed_kinetic_energy(e.particles());
+    double px0 = 0;
+    for (double v : e.particles().vx) px0 += v;
+    const char* what = periodic_y ? "periodic" : "elastic walls";
+    INFO(what << ", seed " << seed);
+    REQUIRE_NOTHROW(e.advance_to(t_end));
+    const Particles& p = e.particles();
+    const Ledger& l = e.ledger();
+    const double k = ed_kinetic_energy(p);
+    double px = 0;
+    for (double v : p.vx) px += v;
+    const std::uint64_t collisions = l.pairs.contacts_begun;
+    REQUIRE(collisions > 0);
+    const double share = double(e.collisions_made_elastic()) / double(collisions);
+    std::printf("ED %s, area fraction %.3f, alpha 0.5, TC %.0e: %llu collisions, %llu made elastic (share %.3e, %s "
+                "the run loop's 1e-3), T %.3e -> %.3e, energy books off by %.1e, |dP_x| %.1e\n",
+                what, phi, s.tc_time, (unsigned long long)collisions, (unsigned long long)e.collisions_made_elastic(),
+                share, share > 1e-3 ? "above" : "below", k0 / n, k / n,
+                std::abs(k0 - k - l.pairs.dissipated_energy) / k0, std::abs(px - px0));
+    CHECK(phi == doctest::Approx(0.7).epsilon(5e-3));
+    CHECK(e.time() == t_end);
+    CHECK(e.collisions_made_elastic() > 0);
+    CHECK(e.collisions_made_elastic() <= collisions);
+    CHECK(share <= 1);
+    // Cooled by two orders of magnitude: it did collapse towards rest.
+    CHECK(k < 1e-2 * k0);
+    CHECK(l.bottom_wall_injected == 0);
+    CHECK(l.top_wall_injected == 0);
+    CHECK(std::abs(k0 - k - l.pairs.dissipated_energy) < 1e-9 * k0);
+    CHECK(std::abs(px - px0) < 1e-12 * n);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      CHECK(std::isfinite(p.vx[i]));
+      CHECK(p.x[i] >= 0);
+      CHECK(p.x[i] < side);
+      if (!periodic_y) {
+        CHECK(p.y[i] >= 0.5 - 1e-9);
+        CHECK(p.y[i] <= side - 0.5 + 1e-9);
+      }
+    }
+  }
+  SUBCASE("elastic disks: the TC model counts nothing") {
+    EdSettings s;
+    s.box = {side, side, true};
+    s.restitution = 1;
+    EdEngine e(s, initial_state({n, 1.0, seed}, s.box));
+    e.advance_to(20);
+    CHECK(e.ledger().pairs.contacts_begun > 1000);
+    CHECK(e.collisions_made_elastic() == 0);
+  }
+}
+
+// ---------------------------------------------------------------- defects found
+
+// DEFECT (reported, not fixed here). DemEngine::step refuses a step only when a disk has
+// moved farther than the skin since the last list build ("a disk moved farther than the
+// skin"), and the watchdog sees overlaps only at the sampled positions. Two disks closing
+// head-on by more than 2 (1 - overlap_limit) = 1 per step can therefore jump from one
+// side of each other to the other without ever being sampled past the limit: possible
+// whenever skin > 1 - overlap_limit = 0.5, which EngineSettings and --skin accept. With the
+// default skin 0.3, disks moving 0.25 to 0.3 per step (relative step > 1 - limit) can swap
+// order in the very step the watchdog stops, so the run stops with the disks already
+// through each other. Speeds that large are far outside a gas at T_wall = 1 (250 at the
+// default dt), which is why no run has met it.
+TEST_CASE("a step too long for the overlap limit stops the run before disks pass through each other" *
+          doctest::may_fail()) {
+  const ContactSpec spec{default_restitution, 0.2, default_steps};  // dt = 0.01
+  const double dt = spec.time_step();
+  auto approach = [&](double skin_setting, double step_length, double gap) {
+    EngineSettings s = settings_for({40, 40, true}, spec);
+    s.skin = skin_setting;
+    const double u = step_length / dt;
+    PeriodicBox e(s, Scene().disk(20 - 0.5 * (1 + gap) - 3 * step_length, 20, u, 0)
+                         .disk(20 + 0.5 * (1 + gap) + 3 * step_length, 20, -u, 0)
+                         .p);
+    bool stopped = false, order_kept = true;
+    for (int k = 0; k < 12 && !stopped; ++k) {
+      try {
+        e.step();
+      } catch (const std::runtime_error&) {
+        stopped = true;
+      }
+      const Particles& p = e.particles();
+      order_kept = order_kept && p.x[index_of(p, 1)] - p.x[index_of(p, 0)] > 0;
+    }
+    return std::pair{stopped, order_kept};
+  };
+  SUBCASE("skin 1: a pair closing by 1.98 per step") {
+    int passed_unseen = 0;
+    for (int g = 0; g < 20; ++g) {
+      const auto [stopped, order_kept] = approach(1.0, 0.99, g * 0.099);
+      passed_unseen += !stopped && !order_kept;
+    }
+    std::printf("skin 1, relative step 1.98: %d of 20 initial gaps passed through each other with no error\n",
+                passed_unseen);
+    CHECK(passed_unseen == 0);
+  }
+  SUBCASE("default skin 0.3: a pair closing by 0.58 per step") {
+    int swapped = 0, stopped_runs = 0;
+    for (int g = 0; g < 20; ++g) {
+      const auto [stopped, order_kept] = approach(skin, 0.29, g * 0.029);
+      swapped += !order_kept;
+      stopped_runs += stopped;
+    }
+    std::printf("skin 0.3, relative step 0.58: %d of 20 runs stopped, %d with the disks already through each other\n",
+                stopped_runs, swapped);
+    CHECK(stopped_runs == 20);
+    CHECK(swapped == 0);
+  }
+}
+
+// DEFECT (reported, not fixed here). A disk pressed onto a wall by contact forces is put
+// back across the contact plane every step or two (Wall::apply, horizontal_wall.hpp,
+// resolves each crossing as a hard-disk impact), and the energy of those reflections is
+// booked to first order in dt only. At the elastic floor K + U drifts by O(dt) where
+// nothing should change it; at the thermal floor the booking 1/2 (out^2 - in^2) uses the
+// half-step velocity, which for a pressed disk includes the contact force's kick, and it
+// differs from the change of K + U by about -(dt/4) sum F_y (v_in + v_out) over the hits.
+// Dilute runs are not affected (near jamming, 77 of 450 floor hits are pressed, 0.02% of
+// the dissipation); a disk under a fast impact or a dense layer on the floor is.
+TEST_CASE("the ledger of a disk pressed onto a wall closes to second order" * doctest::may_fail()) {
+  const Box box{20, 10};
+  SUBCASE("two disks sent down at v = 2 onto one on the elastic floor among two neighbors") {
+    double share[3];
+    const double steps_per_contact[] = {20, 40, 80};
+    for (int k = 0; k < 3; ++k) {
+      const ContactSpec spec{default_restitution, default_tc, steps_per_contact[k]};
+      const double h = std::sqrt(3.0) / 2;
+      Scene scene;
+      scene.disk(10, 0.5, 0, 0).disk(9, 0.5, 0, 0).disk(11, 0.5, 0, 0);
+      scene.disk(9.5, 0.5 + h, 0, -2).disk(10.5, 0.5 + h, 0, -2);
+      auto e = elastic_engine(box, spec, scene.p);
+      const RunFigures f = watched_run(e, static_cast<std::uint64_t>(3 / spec.time_step()), 10);
+      share[k] = std::abs(f.final_ledger_mismatch) / f.dissipated;
+    }
+    std::printf("pressed onto the elastic floor: ledger mismatch / dissipated %.3e, %.3e, %.3e at t_c/dt = 20, 40, "
+                "80 (ratios %.2f, %.2f)\n",
+                share[0], share[1], share[2], share[0] / share[1], share[1] / share[2]);
+    CHECK(share[0] < 2e-2);
+    CHECK(share[0] / share[1] > 3);
+    CHECK(share[1] / share[2] > 3);
+  }
+  SUBCASE("a disk at rest on the thermal floor struck from above at w = 20") {
+    const double w = 20, dt = default_spec.time_step();
+    auto e = thermal_engine(box, default_spec, Scene().disk(10, 0.5, 0, 0).disk(10, 1.5 + 0.37 * dt * w, 0, -w).p, 3);
+    InvariantWatch<ThermalBox> watch(e);
+    double predicted = 0;  // -(dt/4) sum over floor hits of F_y (v_in + v_out)
+    for (int k = 0; k < 300; ++k) {
+      const Particles before = e.particles();
+      const std::uint64_t hits = e.ledger().bottom_wall_hits;
+      e.step();
+      watch.check(e);
+      if (e.ledger().bottom_wall_hits == hits) continue;
+      const Particles& p = e.particles();
+      for (std::size_t i = 0; i < before.size(); ++i) {
+        const double in = -(before.vy[i] + dt * before.fy[i]);
+        const double out = p.vy[index_of(p, before.id[i])];
+        if (in > 0 && out > 0 && before.y[i] - dt * in < 0.5) predicted -= 0.25 * dt * before.fy[i] * (in + out);
+      }
+    }
+    const RunFigures& f = watch.figures();
+    std::printf("pressed onto the thermal floor: %llu floor hits, injected %.4f, ledger mismatch %.4f (%.1f%% of the "
+                "collision energy), -(dt/4) sum F_y (v_in + v_out) = %.4f\n",
+                (unsigned long long)e.ledger().bottom_wall_hits, f.injected, f.final_ledger_mismatch,
+                100 * f.final_ledger_mismatch / (0.5 * w * w), predicted);
+    CHECK(std::abs(f.final_ledger_mismatch - predicted) < 0.1 * std::abs(predicted));
+    CHECK(std::abs(f.final_ledger_mismatch) < 2e-2 * f.dissipated + kink_error(default_spec) * f.initial_energy);
+  }
+}
+
+// DEFECT (reported, not fixed here). DemEngine::rebuild wraps x with Box::wrap, and
+// x - lx floor(x / lx) rounds up to lx itself for a tiny negative x: the state then holds
+// x == lx, outside the box [0, lx) that box.hpp states and build_neighbor_list requires
+// (the event-driven engine guards the same rounding in wrap_into). The cell list clamps it
+// into the last column and the digest wraps it to 0, so nothing downstream breaks.
+TEST_CASE("after a list build every x lies in [0, lx)" * doctest::may_fail()) {
+  const Box box{20, 20, true};
+  // A disk at x = 0 drifting left by 1e-23 per step, and a fast one forcing list builds.
+  auto e = periodic_engine(box, default_spec, Scene().disk(0, 5, -1e-20, 0).disk(10, 15, 100, 0).p);
+  e.run(10);
+  const Particles& p = e.particles();
+  const double x = p.x[index_of(p, 0)];
+  std::printf("x = 0 drifting left: after %llu list builds x = %.17g (lx = %g)\n",
+              (unsigned long long)e.ledger().neighbor_builds, x, box.lx);
+  CHECK(e.ledger().neighbor_builds > 1);
+  CHECK(x >= 0);
+  CHECK(x < box.lx);
 }
