@@ -44,6 +44,8 @@ shaker_test(haff_validation_test)
 set_tests_properties(haff_validation_test PROPERTIES LABELS validation)
 shaker_test(eos_validation_test)
 set_tests_properties(eos_validation_test PROPERTIES LABELS validation)
+shaker_test(hard_cases_long_test)
+set_tests_properties(hard_cases_long_test PROPERTIES LABELS validation)
 # DEM against the event-driven reference in the paper's tall narrow box: a quick smoke
 # version in the default suite, the full one (several t_c, both q, error bars from seeds)
 # under the validation label.

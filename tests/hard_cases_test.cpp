@@ -16,128 +16,16 @@
 #include "shaker/contact/restitution_calibration.hpp"
 #include "shaker/ed/ed_engine.hpp"
 #include "support/dem_invariants.hpp"
+#include "support/hard_scenes.hpp"
 #include "support/small_scenes.hpp"
 
 using namespace shaker;
 using namespace shaker::testing;
-
-namespace {
-
-// The scenarios' defaults: t_c = 0.02, 20 steps per contact, q = 0.02.
-constexpr double default_tc = 0.02;
-constexpr double default_steps = 20;
-constexpr double default_restitution = 0.96;
-constexpr double skin = 0.3;
-const ContactSpec default_spec{default_restitution, default_tc, default_steps};
-
-// Scenes are built disk by disk from scalars. (Not from brace lists of constants: GCC 12.2
-// at -O2 with AVX-512, as -march=native gives on such machines, stores the initializer
-// list {20, 20, 0, 0} of doubles as {20, 20, 20, 20}.)
-struct Scene {
-  Particles p;
-  Scene& disk(double x, double y, double vx, double vy) {
-    p.x.push_back(x);
-    p.y.push_back(y);
-    p.vx.push_back(vx);
-    p.vy.push_back(vy);
-    p.fx.push_back(0);
-    p.fy.push_back(0);
-    p.id.push_back(static_cast<std::uint32_t>(p.id.size()));
-    return *this;
-  }
-};
-
-// `calibrated` false: the textbook law, at restitution 1 a purely conservative spring.
-EngineSettings settings_for(const Box& box, const ContactSpec& spec, bool calibrated = true) {
-  const LinearSpringDashpot law =
-      calibrated ? calibrated_law(spec) : continuous_time_law(spec.restitution, spec.contact_time);
-  return {box, law, spec.time_step(), skin, NeighborMethod::cell_list, 10};
-}
-
-PeriodicBox periodic_engine(const Box& box, const ContactSpec& spec, Particles p, bool calibrated = true) {
-  return PeriodicBox(settings_for(box, spec, calibrated), std::move(p));
-}
-ThermalBox thermal_engine(const Box& box, const ContactSpec& spec, Particles p, std::uint64_t seed = 7) {
-  return ThermalBox(settings_for(box, spec), std::move(p), {{0.0, 1.0}, {1.0, {seed}}}, {{box.ly, -1.0}, {}});
-}
-ElasticBox elastic_engine(const Box& box, const ContactSpec& spec, Particles p, bool calibrated = true) {
-  return ElasticBox(settings_for(box, spec, calibrated), std::move(p), {{0.0, 1.0}, {}}, {{box.ly, -1.0}, {}});
-}
-
-// Velocity Verlet's oscillation overshoots the continuous amplitude v / omega by
-// (omega dt)^2 / 8 to leading order (its conserved discrete energy carries the factor
-// 1 - (omega dt)^2 / 4), and the kink at first touch moves the energy by up to the phase
-// spread (5e-4 at 20 steps per contact). The bounds allow twice the first.
-double overshoot(const ContactSpec& spec) { return 1 + std::pow(M_PI / spec.steps_per_contact, 2) / 4; }
-
-// Largest overlap of a binary collision at relative normal speed w: the oscillator of
-// reduced mass 1/2 reaches w / omega = w t_c / pi; damping only lowers it.
-double binary_overlap_bound(double w, const ContactSpec& spec) {
-  return w * spec.contact_time / M_PI * overshoot(spec);
-}
-
-// e^2 - 1 of the undamped scheme spans this over the contact phases: the size of the
-// spring's energy error in one collision, as a fraction of its normal relative energy.
-double kink_error(const ContactSpec& spec) {
-  const PhaseStatistics s = phase_averaged_restitution(continuous_time_law(1, spec.contact_time), spec.time_step());
-  return s.max * s.max - s.min * s.min;
-}
-
-// The ledger's bound for a gas at 20 steps per contact: 1% of the dissipated energy
-// (power_balance_test and conservation_test), plus the random walk of the spring's
-// per-collision error, which a weak dissipation does not hide: `contacts` collisions of
-// normal energy ~T (a Maxwellian gas's collision average), each off by a random share with
-// the sd of e^2 (2 sd(e)) and a spread of energies (sd sqrt(2) T); three sigma.
-double gas_ledger_bound(const RunFigures& f, const ContactSpec& spec, std::uint64_t contacts, double temperature) {
-  const double sd_e = std::sqrt(calibrate(spec).restitution.variance());
-  return 1e-2 * f.dissipated + 3 * std::sqrt(double(contacts)) * 2 * sd_e * std::sqrt(2.0) * temperature;
-}
-
-// The invariants every case shares.
-void check_invariants(const RunFigures& f, double overlap_bound, double ledger_bound) {
-  INFO("max overlap " << f.max_overlap << " bound " << overlap_bound << "; final ledger mismatch "
-                      << f.final_ledger_mismatch << " bound " << ledger_bound);
-  CHECK(f.finite);
-  CHECK(f.max_overlap < std::min(overlap_bound, 0.5));
-  // The forces are the clamped law's to round-off: never attractive, nothing else added.
-  CHECK(f.force_mismatch < 1e-12);
-  CHECK(f.px_change <= f.px_bound());
-  // At the end of the run, as in conservation_test. Mid-contact the synchronized kinetic
-  // energy is v(t - dt/2) + dt/2 F, an O(dt) estimate under a strong dashpot, so the
-  // largest mismatch during a run is printed but not bounded.
-  CHECK(std::abs(f.final_ledger_mismatch) <= ledger_bound);
-  // Between list builds a disk moves at most skin / 2 from where the build wrapped it.
-  CHECK(f.x_stray <= 0.5 * skin);
-  // The walls put every disk they reach back on their side of the contact plane.
-  CHECK(f.y_stray <= 1e-12);
-}
-
-template <class Make>
-void check_digests(const char* what, const Make& make, std::uint64_t steps) {
-  const auto [one, two] = digests_at_1_and_2_threads(make, steps);
-  std::printf("%s: digest after %llu steps at 1 thread %s, at 2 threads %s\n", what, (unsigned long long)steps,
-              hex_digest(one).c_str(), hex_digest(two).c_str());
-  CHECK(one == two);
-}
-
-// Angular momentum about the origin, from the half-step velocities. Kicks by central pair
-// forces (the dashpot's too: it acts along the line of centres) exert no torque, and a
-// drift r += dt v keeps r x v, so velocity Verlet conserves it to round-off while no wall
-// acts and no disk is wrapped.
-double angular_momentum(const Particles& p) {
-  double l = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) l += p.x[i] * p.vy[i] - p.y[i] * p.vx[i];
-  return l;
-}
-
-double speed_of(const Particles& p, std::size_t i) { return std::hypot(p.vx[i], p.vy[i]); }
-
-// Index of the disk with identity `id` (reordering moves disks in memory).
-std::size_t index_of(const Particles& p, std::uint32_t id) {
-  return static_cast<std::size_t>(std::find(p.id.begin(), p.id.end(), id) - p.id.begin());
-}
+using namespace shaker::testing::hard;
 
 // ---------------------------------------------------------------- binary collisions
+
+namespace {
 
 // Two disks head-on along x in an empty periodic box: disk 0 on the left at +w/2, disk 1
 // on the right at -w/2 (or disk 0 at w and disk 1 at rest, `at_rest`), the gap at the first
@@ -353,14 +241,6 @@ TEST_CASE("nearly elastic grains, q = 1e-5") {
 
 // ---------------------------------------------------------------- fast impacts
 
-namespace {
-// Largest overlap any pair can reach while the total energy E stays in the springs'
-// reach: all of it in one spring, k d^2 / 2 = E. Holds for any number of disks while no
-// wall injects energy (the scheme's own gain is the kink error, far inside `overshoot`).
-double energy_overlap_bound(double energy, const ContactSpec& spec, const LinearSpringDashpot& law) {
-  return std::sqrt(2 * energy / law.stiffness) * overshoot(spec);
-}
-}  // namespace
 
 // The wall's thermal speed is sqrt(T_wall / m) = 1; impacts at 20 are five times the
 // scenarios' fastest expected impact (4 sqrt(T)), at the default t_c = 0.02.
