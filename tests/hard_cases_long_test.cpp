@@ -104,13 +104,11 @@ TEST_CASE("near jamming for 20 time units: area fraction 0.8 against the thermal
   auto make = [&] { return thermal_engine({lx, ly}, default_spec, initial_state({n, 1.0, seed}, {lx, ly}), seed); };
   auto e = make();
   InvariantWatch<ThermalBox> watch(e, false);
-  double fastest = 0;
   std::uint64_t mismatched_lists = 0;
   for (std::uint64_t k = 1; k <= steps; ++k) {
     e.step();
     if (k % 10 == 0) watch.check(e);
     const Particles& p = e.particles();
-    for (std::size_t i = 0; i < p.size(); ++i) fastest = std::max(fastest, speed_of(p, i));
     if (k % 2000 == 0) {
       const PairAudit all = audit_all_pairs(p, e.settings().box, e.settings().law);
       const PairAudit listed = audit_listed_pairs(p, e.settings().box, e.settings().law, e.neighbor_list());
@@ -120,10 +118,10 @@ TEST_CASE("near jamming for 20 time units: area fraction 0.8 against the thermal
   const RunFigures& f = watch.figures();
   f.print("near jamming, 20 time units");
   const std::uint64_t contacts = e.ledger().pairs.contacts_begun;
-  const double overlap_bound = 2 * binary_overlap_bound(2 * fastest, default_spec);
+  const double overlap_bound = 2 * gas_overlap_bound(f, default_spec);
   std::printf("near jamming, 20 time units: %llu contacts, %llu floor hits, fastest disk %.3f, max overlap %.4f "
               "(bound %.4f), ledger mismatch / dissipated %.3e\n",
-              (unsigned long long)contacts, (unsigned long long)e.ledger().bottom_wall_hits, fastest, f.max_overlap,
+              (unsigned long long)contacts, (unsigned long long)e.ledger().bottom_wall_hits, f.fastest, f.max_overlap,
               overlap_bound, f.final_ledger_mismatch / f.dissipated);
   CHECK(mismatched_lists == 0);
   CHECK(f.clamped > 0);
@@ -155,7 +153,7 @@ TEST_CASE("the most inelastic grains for 100 time units: a cluster fed by the th
   // wall keeps feeding it.
   CHECK(f.energy < 1e-2 * f.initial_energy);
   CHECK(f.injected > 0);
-  check_invariants(f, binary_overlap_bound(8, spec), gas_ledger_bound(f, spec, contacts, 1.0));
+  check_invariants(f, gas_overlap_bound(f, spec), gas_ledger_bound(f, spec, contacts, 1.0));
   check_digests("lowest restitution gas, 100 time units", make, 20000);
 }
 

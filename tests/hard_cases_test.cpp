@@ -74,14 +74,17 @@ constexpr double phases[] = {0.03, 0.19, 0.37, 0.5, 0.61, 0.78, 0.94};
 // At every phase: the engine gives the discrete model's restitution (whose phase average
 // the calibration set), the disks separate in order after one contact with the forces
 // pushing them apart, the overlap stays below the oscillator's, and the ledger closes to
-// second order: within 2% of the dissipated energy plus the spring's kink error, and by a
-// factor of at least 3 closer at twice the steps per contact.
-void check_binary_over_phases(const char* what, const ContactSpec& spec, double w, bool at_rest = false) {
+// second order: within 2% of the dissipated energy plus the spring's kink error (one
+// collision at the lowest restitution reaches 1.1% at phase 0.5; a gas, averaging over
+// phases, stays under the 1% of gas_ledger_bound), and by a factor of at least 3 closer at
+// twice the steps per contact. Returns the fewest contact-steps any of the collisions
+// spent with the clamp holding the force at zero.
+std::uint64_t check_binary_over_phases(const char* what, const ContactSpec& spec, double w, bool at_rest = false) {
   const Calibration c = calibrate(spec);
   const ContactSpec fine{spec.restitution, spec.contact_time, 2 * spec.steps_per_contact};
   const double collision_energy = 0.25 * w * w;  // mu w^2 / 2
   double worst = 0, overlap = 0, mismatch = 0, mismatch_fine = 0, e2 = 0;
-  std::uint64_t clamped = 0;
+  std::uint64_t clamped = 0, fewest_clamped = std::numeric_limits<std::uint64_t>::max();
   for (const double phase : phases) {
     const Binary b = head_on(spec, w, phase, at_rest);
     const double model = discrete_restitution(c.law, spec.time_step(), phase, w);
@@ -101,6 +104,7 @@ void check_binary_over_phases(const char* what, const ContactSpec& spec, double 
     mismatch = std::max(mismatch, std::abs(b.figures.final_ledger_mismatch));
     mismatch_fine = std::max(mismatch_fine, std::abs(head_on(fine, w, phase, at_rest).figures.final_ledger_mismatch));
     clamped += b.figures.clamped;
+    fewest_clamped = std::min(fewest_clamped, b.figures.clamped);
     e2 += b.restitution * b.restitution / std::size(phases);
   }
   std::printf("%s (alpha %.6g, w %g, t_c %g, t_c/dt %g): %zu phases, worst |e - model| %.2e, <e^2> %.6f "
@@ -111,6 +115,7 @@ void check_binary_over_phases(const char* what, const ContactSpec& spec, double 
               mismatch / collision_energy, mismatch_fine / collision_energy, fine.steps_per_contact,
               (unsigned long long)clamped);
   CHECK(mismatch > 3 * mismatch_fine);
+  return fewest_clamped;
 }
 
 }  // namespace
@@ -119,7 +124,7 @@ void check_binary_over_phases(const char* what, const ContactSpec& spec, double 
 
 // initial_state's densest: a triangular lattice opened to 0.8, each disk free to move
 // ~0.03 diameters. At T ~ 1 a disk meets a neighbor every ~0.03 time units, about a
-// contact time: contacts overlap in time and most disks have several at once. Enough
+// contact time: contacts overlap in time and a disk often has several at once. Enough
 // disks that the force pass runs in parallel blocks (from 2048 disks with neighbors).
 TEST_CASE("near jamming: area fraction 0.8 against the thermal wall") {
   const std::size_t n = 2750;
@@ -134,12 +139,10 @@ TEST_CASE("near jamming: area fraction 0.8 against the thermal wall") {
   };
   auto e = make(default_spec);
   InvariantWatch<ThermalBox> watch(e, false);
-  double fastest = 0;
   for (std::uint64_t k = 1; k <= steps; ++k) {
     e.step();
     watch.check(e);
     const Particles& p = e.particles();
-    for (std::size_t i = 0; i < p.size(); ++i) fastest = std::max(fastest, speed_of(p, i));
     // The per-step audit reads the engine's list; every 500 steps one over all pairs
     // checks that the list holds every touching pair.
     if (k % 500 == 0) {
@@ -153,17 +156,17 @@ TEST_CASE("near jamming: area fraction 0.8 against the thermal wall") {
   f.print("near jamming, area fraction 0.8");
   const Ledger& l = e.ledger();
   std::printf("near jamming: %llu contacts begun, %llu bottom hits, fastest disk %.3f\n",
-              (unsigned long long)l.pairs.contacts_begun, (unsigned long long)l.bottom_wall_hits, fastest);
+              (unsigned long long)l.pairs.contacts_begun, (unsigned long long)l.bottom_wall_hits, f.fastest);
   CHECK(l.pairs.contacts_begun > 10 * n);
   CHECK(l.bottom_wall_hits > 0);
   CHECK(f.clamped > 0);
-  // Two of the fastest disks head-on would overlap by binary_overlap_bound(2 v_max); in
+  // Two of the fastest disks head-on would overlap by gas_overlap_bound; in
   // the crowd a disk is pressed by several at once: the stated bound is twice that.
-  const double overlap_bound = 2 * binary_overlap_bound(2 * fastest, default_spec);
+  const double overlap_bound = 2 * gas_overlap_bound(f, default_spec);
   check_invariants(f, overlap_bound, gas_ledger_bound(f, default_spec, l.pairs.contacts_begun, 1.0));
   // The mismatch is the integrator's: at twice the steps per contact it falls by more
-  // than 3 (4 for a second-order error; measured 5 to 8 over seeds, the spring's kink
-  // error falling as (dt / t_c)^3).
+  // than 3 (4 for a second-order error; measured 8.3 here and 4.7 at seed 4, part of it
+  // the spring's kink error, which falls as (dt / t_c)^3 at alpha = 1).
   auto fine = make({default_restitution, default_tc, 2 * default_steps});
   const RunFigures g = watched_run(fine, 2 * steps, 2 * steps, false);
   const double coarse_share = std::abs(f.final_ledger_mismatch) / f.dissipated;
@@ -185,7 +188,9 @@ TEST_CASE("the most inelastic grains the calibration accepts at 20 steps per con
   std::printf("lowest restitution at t_c/dt = 20: %.6f\n", alpha);
   CHECK_NOTHROW(calibrate(spec));
   CHECK_THROWS_AS(calibrate({alpha * (1 - 1e-3), default_tc, default_steps}), std::invalid_argument);
-  SUBCASE("binary collisions") { check_binary_over_phases("lowest restitution, head-on", spec, 2.0); }
+  SUBCASE("binary collisions") {
+    CHECK(check_binary_over_phases("lowest restitution, head-on", spec, 2.0) > 0);
+  }
   SUBCASE("a gas heated from below cools into a cluster") {
     const std::size_t n = 400;
     const double lx = 20, ly = 40;
@@ -202,8 +207,7 @@ TEST_CASE("the most inelastic grains the calibration accepts at 20 steps per con
     CHECK(f.clamped > 0);
     // Each collision keeps ~0.3% of its normal energy: most of the initial energy is gone.
     CHECK(f.energy < 0.5 * f.initial_energy + f.injected);
-    // Speeds stay below 4 sqrt(T) (the scenarios' fastest expected impact), T <= 1.
-    check_invariants(f, binary_overlap_bound(8, spec), gas_ledger_bound(f, spec, contacts, 1.0));
+    check_invariants(f, gas_overlap_bound(f, spec), gas_ledger_bound(f, spec, contacts, 1.0));
     check_digests("lowest restitution gas", make, 2000);
   }
 }
@@ -234,7 +238,7 @@ TEST_CASE("nearly elastic grains, q = 1e-5") {
     std::printf("q = 1e-5 gas: %llu contacts begun, final ledger mismatch %.3e, bound %.3e\n",
                 (unsigned long long)contacts, f.final_ledger_mismatch, bound);
     CHECK(contacts > n);
-    check_invariants(f, binary_overlap_bound(8, spec), bound);
+    check_invariants(f, gas_overlap_bound(f, spec), bound);
     check_digests("q = 1e-5 gas", make, 2000);
   }
 }
@@ -737,7 +741,7 @@ TEST_CASE("one disk and two disks") {
     std::printf("two disks: %llu contacts, %llu floor hits\n", (unsigned long long)contacts,
                 (unsigned long long)e.ledger().bottom_wall_hits);
     CHECK(contacts > 5);
-    check_invariants(f, binary_overlap_bound(8, default_spec), gas_ledger_bound(f, default_spec, contacts, 1.0));
+    check_invariants(f, gas_overlap_bound(f, default_spec), gas_ledger_bound(f, default_spec, contacts, 1.0));
     check_digests("two disks", make, 20000);
   }
 }
@@ -767,7 +771,7 @@ TEST_CASE("a box 1000 times wider than tall: lx = 2000, ly = 2") {
   CHECK(all.contacts == listed.contacts);
   CHECK(contacts > n);
   CHECK(e.ledger().top_wall_hits > 0);
-  check_invariants(f, binary_overlap_bound(8, default_spec), gas_ledger_bound(f, default_spec, contacts, 1.0));
+  check_invariants(f, gas_overlap_bound(f, default_spec), gas_ledger_bound(f, default_spec, contacts, 1.0));
   check_digests("lx / ly = 1000", make, 1000);
 }
 
@@ -809,7 +813,7 @@ TEST_CASE("a box two diameters tall") {
     // neighbors carries a first-order ledger error (the case below): measured 0.4% to 0.9%
     // of the dissipated energy over seeds 13 to 15, and up to 0.8% at t_c/dt = 40. Twice
     // the gas's 1%.
-    check_invariants(f, binary_overlap_bound(8, default_spec), 2e-2 * f.dissipated);
+    check_invariants(f, gas_overlap_bound(f, default_spec), 2e-2 * f.dissipated);
     check_digests("two diameters tall", make, 5000);
   }
 }

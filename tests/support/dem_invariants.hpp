@@ -99,6 +99,7 @@ struct RunFigures {
   double ledger_mismatch = 0;      // largest |E - E(0) - (injected - dissipated)|
   double final_ledger_mismatch = 0;
   double initial_energy = 0, energy = 0, injected = 0, dissipated = 0;
+  double fastest = 0;  // largest speed (half-step velocity) seen
   double x_stray = 0;  // farthest any x has been outside [0, lx]
   double y_stray = 0;  // farthest any centre has been past a wall's contact plane
   std::uint64_t checks = 0;
@@ -113,10 +114,10 @@ struct RunFigures {
     std::printf(
         "%s: %llu checks; finite %d; max overlap %.4e; force mismatch %.1e; clamped contact-steps %llu; "
         "|dP_x| %.1e (bound %.1e); energy %.6g -> %.6g, injected %.6g, dissipated %.6g, ledger mismatch %.3e "
-        "(final %.3e); x stray %.3e, y stray %.3e\n",
+        "(final %.3e); fastest %.3f; x stray %.3e, y stray %.3e\n",
         what, (unsigned long long)checks, int(finite), max_overlap, force_mismatch, (unsigned long long)clamped,
         px_change, px_bound(), initial_energy, energy, injected, dissipated, ledger_mismatch, final_ledger_mismatch,
-        x_stray, y_stray);
+        fastest, x_stray, y_stray);
   }
 };
 
@@ -158,6 +159,7 @@ class InvariantWatch {
     f_.final_ledger_mismatch = f_.energy - f_.initial_energy - (f_.injected - f_.dissipated);
     f_.ledger_mismatch = std::max(f_.ledger_mismatch, std::abs(f_.final_ledger_mismatch));
     for (std::size_t i = 0; i < p.size(); ++i) {
+      f_.fastest = std::max(f_.fastest, std::hypot(p.vx[i], p.vy[i]));
       f_.x_stray = std::max({f_.x_stray, -p.x[i], p.x[i] - box.lx});
       if (!box.periodic_y) f_.y_stray = std::max({f_.y_stray, 0.5 - p.y[i], p.y[i] - (box.ly - 0.5)});
     }

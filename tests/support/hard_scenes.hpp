@@ -71,6 +71,11 @@ inline double binary_overlap_bound(double w, const ContactSpec& spec) {
   return w * spec.contact_time / M_PI * overshoot(spec);
 }
 
+// A gas's bound: two of the fastest disks seen, head-on.
+inline double gas_overlap_bound(const RunFigures& f, const ContactSpec& spec) {
+  return binary_overlap_bound(2 * f.fastest, spec);
+}
+
 // Largest overlap any pair can reach while the total energy E stays in the springs'
 // reach: all of it in one spring, k d^2 / 2 = E. Holds for any number of disks while no
 // wall injects energy (the scheme's own gain is the kink error, far inside `overshoot`).
