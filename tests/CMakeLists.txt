@@ -27,6 +27,7 @@ shaker_test(gravity_test)
 shaker_test(ed_engine_test)
 shaker_test(run_length_test)
 shaker_test(checkpoint_damage_test)
+shaker_test(hard_cases_test)
 
 add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME output_layout_test
@@ -43,6 +44,8 @@ shaker_test(haff_validation_test)
 set_tests_properties(haff_validation_test PROPERTIES LABELS validation)
 shaker_test(eos_validation_test)
 set_tests_properties(eos_validation_test PROPERTIES LABELS validation)
+shaker_test(hard_cases_long_test)
+set_tests_properties(hard_cases_long_test PROPERTIES LABELS validation)
 # DEM against the event-driven reference in the paper's tall narrow box: a quick smoke
 # version in the default suite, the full one (several t_c, both q, error bars from seeds)
 # under the validation label.
