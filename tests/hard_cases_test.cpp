@@ -898,20 +898,15 @@ TEST_CASE("event-driven: a dense, strongly inelastic gas finishes; the TC model'
   }
 }
 
-// ---------------------------------------------------------------- defects found
+// ---------------------------------------------------------------- defects found by these cases
 
-// DEFECT (reported, not fixed here). DemEngine::step refuses a step only when a disk has
-// moved farther than the skin since the last list build ("a disk moved farther than the
-// skin"), and the watchdog sees overlaps only at the sampled positions. Two disks closing
-// head-on by more than 2 (1 - overlap_limit) = 1 per step can therefore jump from one
-// side of each other to the other without ever being sampled past the limit: possible
-// whenever skin > 1 - overlap_limit = 0.5, which EngineSettings and --skin accept. With the
-// default skin 0.3, disks moving 0.25 to 0.3 per step (relative step > 1 - limit) can swap
-// order in the very step the watchdog stops, so the run stops with the disks already
-// through each other. Speeds that large are far outside a gas at T_wall = 1 (250 at the
-// default dt), which is why no run has met it.
-TEST_CASE("a step too long for the overlap limit stops the run before disks pass through each other" *
-          doctest::may_fail()) {
+// Two disks closing head-on by more than 2 (1 - overlap_limit) = 1 per step could jump
+// from one side of each other to the other between two looks of the overlap check, and
+// with the default skin a relative step above 1 - limit could swap them in the very step
+// the check stops. The step refuses any disk moving more than (1 - overlap_limit) / 2 in
+// one step (speeds far outside a gas at T_wall = 1: 250 at the default dt), so neither can
+// happen: every run below stops, with the disks still in order.
+TEST_CASE("a step too long for the overlap limit stops the run before disks pass through each other") {
   const ContactSpec spec{default_restitution, 0.2, default_steps};  // dt = 0.01
   const double dt = spec.time_step();
   auto approach = [&](double skin_setting, double step_length, double gap) {
@@ -1016,12 +1011,10 @@ TEST_CASE("the ledger of a disk pressed onto a wall closes to second order" * do
   }
 }
 
-// DEFECT (reported, not fixed here). DemEngine::rebuild wraps x with Box::wrap, and
-// x - lx floor(x / lx) rounds up to lx itself for a tiny negative x: the state then holds
-// x == lx, outside the box [0, lx) that box.hpp states and build_neighbor_list requires
-// (the event-driven engine guards the same rounding in wrap_into). The cell list clamps it
-// into the last column and the digest wraps it to 0, so nothing downstream breaks.
-TEST_CASE("after a list build every x lies in [0, lx)" * doctest::may_fail()) {
+// x - lx floor(x / lx) rounds up to lx itself for a tiny negative x; Box::wrap returns the
+// seam as 0 then, so the state never holds x == lx, outside the box [0, lx) that box.hpp
+// states and build_neighbor_list requires.
+TEST_CASE("after a list build every x lies in [0, lx)") {
   const Box box{20, 20, true};
   // A disk at x = 0 drifting left by 1e-23 per step, and a fast one forcing list builds.
   auto e = periodic_engine(box, default_spec, Scene().disk(0, 5, -1e-20, 0).disk(10, 15, 100, 0).p);

@@ -121,6 +121,10 @@ class DemEngine {
       ScopedTimer t(times_.integrate);
       const double fastest = std::sqrt(kick_drift(first_step_ ? 0.5 * s_.dt : s_.dt));
       if (!std::isfinite(fastest)) throw_non_finite(p_, p_.vx, p_.vy, watchdog_where(ledger_.steps + 1, time()));
+      // Two disks each moving (1 - overlap_limit) / 2 per step close by 1 - overlap_limit:
+      // beyond that a pair can go from apart to past the limit, or through each other,
+      // between two looks of the overlap check.
+      if (s_.dt * fastest > 0.5 * (1 - s_.overlap_limit)) throw_too_fast(fastest);
       first_step_ = false;
       // Inflated by far more than the round-off of x += dt v, so that it stays a bound.
       displacement_bound_ += s_.dt * fastest * (1 + 1e-9);
@@ -525,6 +529,17 @@ class DemEngine {
     double closest = 1;
     for (const double c : closest_) closest = std::min(closest, c);
     return closest;
+  }
+
+  [[noreturn]] void throw_too_fast(double fastest) const {
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (std::hypot(p_.vx[i], p_.vy[i]) > std::hypot(p_.vx[k], p_.vy[k])) k = i;
+    std::ostringstream m;
+    m << watchdog_where(ledger_.steps + 1, time()) << "disk " << p_.id[k] << " moves " << s_.dt * fastest
+      << " diameters in one step (speed " << fastest << "), more than (1 - overlap limit) / 2 = "
+      << 0.5 * (1 - s_.overlap_limit) << ": disks could pass through each other unseen; the time step is too long";
+    throw WatchdogError(m.str());
   }
 
   // Names the most overlapping pair: reached only when the run stops.

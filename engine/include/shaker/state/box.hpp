@@ -16,7 +16,12 @@ struct Box {
     const double half = 0.5 * l;
     return d > half ? d - l : (d < -half ? d + l : d);
   }
-  static double wrap(double x, double l) { return x - l * std::floor(x / l); }
+  // Into [0, l). For x a hair below 0 (or below a multiple of l) x - l floor(x / l) rounds
+  // to l itself (or below 0): that point is the seam, returned as 0.
+  static double wrap(double x, double l) {
+    const double r = x - l * std::floor(x / l);
+    return r >= 0 && r < l ? r : 0.0;
+  }
 };
 
 }  // namespace shaker
