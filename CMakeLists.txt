@@ -13,6 +13,7 @@ endif()
 # trajectory does not depend on how the particle range is split between threads.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native -DNDEBUG")
+include(cmake/checks.cmake)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
