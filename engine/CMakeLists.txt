@@ -13,8 +13,10 @@ add_library(shaker_engine
   src/ed/ed_engine.cpp
   ${SHAKER_BUILD_INFO})
 add_dependencies(shaker_engine shaker_build_info)
-# Eigen's AVX-512 paths trip a false positive in GCC 12.
-set_source_files_properties(src/restitution_calibration.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# Eigen's AVX-512 paths trip a false positive in GCC 12 (clang has no such warning, and
+# warns about the unknown option).
+set_source_files_properties(src/restitution_calibration.cpp PROPERTIES
+                            COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 target_include_directories(shaker_engine PUBLIC include ${NANOFLANN_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR}
   PRIVATE ${HDF5_INCLUDE_DIRS})
 target_include_directories(shaker_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
