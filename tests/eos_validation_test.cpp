@@ -245,7 +245,10 @@ EngineResult run_engine(const char* name, double contact_time, const std::vector
 
 std::string seed_list(const std::vector<std::uint64_t>& seeds) {
   std::string s;
-  for (auto x : seeds) s += (s.empty() ? "" : ",") + std::to_string(x);
+  for (auto x : seeds) {
+    if (!s.empty()) s += ',';
+    s += std::to_string(x);
+  }
   return s;
 }
 
