@@ -10,11 +10,14 @@
 // Loops shorter than `serial_below` run the same blocks on the calling thread: for small
 // systems waking the workers costs more than the loop (one body, serial or parallel).
 #include <cstddef>
+#include <tuple>
 #include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+
+#include "shaker/util/tsan.hpp"
 
 namespace shaker {
 
@@ -28,12 +31,18 @@ void for_blocks(std::size_t blocks, bool serial, const BlockBody& body) {
     for (std::size_t k = 0; k < blocks; ++k) body(k);
     return;
   }
+  tsan::LoopEdges edges;
+  edges.before_loop();
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, blocks, 1),
       [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t k = r.begin(); k < r.end(); ++k) body(k);
+        const auto task = tsan::read_task_fields([&] { return std::tuple(r.begin(), r.end(), &body, &edges); });
+        std::get<3>(task)->block_begins();
+        for (std::size_t k = std::get<0>(task); k < std::get<1>(task); ++k) (*std::get<2>(task))(k);
+        std::get<3>(task)->block_ends();
       },
       tbb::simple_partitioner());
+  edges.after_loop();
 }
 }  // namespace detail
 
@@ -68,10 +77,27 @@ template <class T, class Body, class Join>
 T reduce_any_split(std::size_t n, T identity, const Body& body, const Join& join,
                    std::size_t serial_limit = serial_below) {
   if (n < serial_limit) return body(0, n, identity);
-  return tbb::parallel_reduce(
+  tsan::LoopEdges edges;
+  edges.before_loop();
+  const T total = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, n, default_grain), identity,
-      [&](const tbb::blocked_range<std::size_t>& r, T acc) { return body(r.begin(), r.end(), acc); }, join,
+      [&](const tbb::blocked_range<std::size_t>& r, T acc) {
+        const auto task = tsan::read_task_fields([&] { return std::tuple(r.begin(), r.end(), &body, &edges); });
+        std::get<3>(task)->block_begins();
+        acc = (*std::get<2>(task))(std::get<0>(task), std::get<1>(task), acc);
+        std::get<3>(task)->block_ends();
+        return acc;
+      },
+      [&](T a, T b) {
+        const auto task = tsan::read_task_fields([&] { return std::tuple(&join, &edges); });
+        std::get<1>(task)->block_begins();
+        const T joined = (*std::get<0>(task))(a, b);
+        std::get<1>(task)->block_ends();
+        return joined;
+      },
       tbb::auto_partitioner());
+  edges.after_loop();
+  return total;
 }
 
 }  // namespace shaker
