@@ -32,3 +32,12 @@ if(SHAKER_SANITIZE)
   add_link_options(-fsanitize=${SHAKER_SANITIZE})
 endif()
 
+# The fuzz build (tools/fuzz): libFuzzer's coverage instrumentation on every target, and
+# the fuzz target linked with libFuzzer's main (tests/fuzz). Clang only.
+option(SHAKER_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(SHAKER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SHAKER_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()

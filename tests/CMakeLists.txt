@@ -47,3 +47,5 @@ set_tests_properties(crosscheck_validation_test PROPERTIES LABELS validation)
 # The benchmark pipeline at toy sizes (the figures come from tools/bench).
 add_test(NAME bench_smoke_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke_test.sh ${CMAKE_BINARY_DIR}/bin
                                        ${CMAKE_SOURCE_DIR})
+
+add_subdirectory(fuzz)
