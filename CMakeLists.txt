@@ -14,6 +14,7 @@ endif()
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native -DNDEBUG")
 include(cmake/checks.cmake)
+include(cmake/compiler_defects.cmake)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
