@@ -93,7 +93,8 @@ static int run(int argc, char** argv) {
         }
     for (const auto& [key, samples] : runs) {
       const auto [method, skin] = key;
-      auto med = [&](double Sample::*field) { return median_of(samples, field); };
+      // An init-capture: clang before 16 cannot capture a structured binding.
+      auto med = [&samples = samples](double Sample::*field) { return median_of(samples, field); };
       const Sample m{med(&Sample::particle_steps_per_s), med(&Sample::steps_per_build),
                      med(&Sample::build_ns_per_disk), med(&Sample::entries_per_disk), med(&Sample::neighbor_share)};
       std::printf("%6.3g %8s %6.2f %12.4g %10.1f %14.1f %13.3f %8.1f\n", n0, method_name(method), skin,
