@@ -1,16 +1,16 @@
 add_library(shaker_engine
-  src/particles.cpp
-  src/restitution_calibration.cpp
-  src/cell_list.cpp
-  src/kd_tree_list.cpp
-  src/initial_state.cpp
-  src/h5_file.cpp
-  src/run_output.cpp
-  src/run_files.cpp
-  src/digest.cpp
-  src/checkpoint.cpp
-  src/checkpoint_integrity.cpp
-  src/checkpoint_validation.cpp
+  src/state/particles.cpp
+  src/contact/restitution_calibration.cpp
+  src/neighbor/cell_list.cpp
+  src/neighbor/kd_tree_list.cpp
+  src/init/initial_state.cpp
+  src/io/h5_file.cpp
+  src/io/run_output.cpp
+  src/io/run_files.cpp
+  src/util/digest.cpp
+  src/io/checkpoint.cpp
+  src/io/checkpoint_integrity.cpp
+  src/io/checkpoint_validation.cpp
   src/ed/cell_grid.cpp
   src/ed/ed_settings.cpp
   src/ed/ed_engine.cpp
@@ -18,7 +18,7 @@ add_library(shaker_engine
 add_dependencies(shaker_engine shaker_build_info)
 # Eigen's AVX-512 paths trip a false positive in GCC 12 (clang has no such warning, and
 # warns about the unknown option).
-set_source_files_properties(src/restitution_calibration.cpp PROPERTIES
+set_source_files_properties(src/contact/restitution_calibration.cpp PROPERTIES
                             COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 target_include_directories(shaker_engine PUBLIC include ${NANOFLANN_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR}
   PRIVATE ${HDF5_INCLUDE_DIRS})

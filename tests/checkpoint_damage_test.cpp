@@ -109,7 +109,7 @@ std::string load_error(const std::string& path, const Settings& settings, State*
     const LoadedCheckpoint c = read_checkpoint(path);
     h5::Handle e = h5::open_group(c.file.id(), "/engine");
     State s;
-    if constexpr (std::is_same_v<State, EngineState>)
+    if constexpr (std::is_same_v<State, DemState>)
       s = read_dem_state(e.get(), settings);
     else
       s = read_ed_state(e.get(), settings);
@@ -140,7 +140,7 @@ void replace_doubles(hid_t loc, const std::string& name, const std::vector<doubl
 // The DEM scene: walls, contacts, list rebuilds before the checkpoint.
 struct Dem {
   SmallScene scene;
-  EngineSettings settings;
+  DemSettings settings;
   ThermalBox engine;
   Observers observers;
 
@@ -157,7 +157,7 @@ struct Dem {
       observers.sample(engine);
     }
   }
-  ThermalBox resumed(EngineState s) const {
+  ThermalBox resumed(DemState s) const {
     return ThermalBox(settings, std::move(s), {{0.0, 1.0}, {scene.wall_temperature, {scene.seed}}},
                       {{scene.ly, -1.0}, {}});
   }
@@ -241,7 +241,7 @@ void check_checksum_catches_damage(const std::string& pristine, const Settings& 
 }
 
 // Removes the entries (i, j) and, if `both`, (j, i) of the first row with a neighbor.
-void remove_pair(EngineState& s, bool both) {
+void remove_pair(DemState& s, bool both) {
   NeighborList& l = s.list;
   std::uint32_t i = 0;
   while (l.offsets[i + 1] == l.offsets[i]) ++i;
@@ -273,8 +273,8 @@ TEST_CASE("checkpoints of both engines load and continue bit for bit") {
       straight.run(37);
       const std::string path = temp().file("dem-ok.checkpoint");
       write(path, straight.state(), d.observers);
-      EngineState s;
-      REQUIRE(load_error<EngineState>(path, d.settings, &s) == "");
+      DemState s;
+      REQUIRE(load_error<DemState>(path, d.settings, &s) == "");
       ThermalBox resumed = d.resumed(std::move(s));
       ThermalBox reference = d.resumed(straight.state());
       resumed.run(50);
@@ -291,7 +291,7 @@ TEST_CASE("checkpoints of both engines load and continue bit for bit") {
       e.run(97);
       const std::string path = temp().file("dem-periodic.checkpoint");
       write(path, e.state(), Observers{});
-      CHECK(load_error<EngineState>(path, scene.settings(true)) == "");
+      CHECK(load_error<DemState>(path, scene.settings(true)) == "");
     }
   }
   SUBCASE("event-driven, with walls and periodic") {
@@ -343,7 +343,7 @@ TEST_CASE("a missing checkpoint is told apart from a damaged or outdated one") {
 
   const std::string dir = temp().file("a-directory.checkpoint");
   fs::create_directories(dir);
-  CHECK(load_error<EngineState>(dir, dem().settings).starts_with("damaged checkpoint " + dir + ": "));
+  CHECK(load_error<DemState>(dir, dem().settings).starts_with("damaged checkpoint " + dir + ": "));
 }
 
 TEST_CASE("a failed write keeps the previous checkpoint") {
@@ -353,8 +353,8 @@ TEST_CASE("a failed write keeps the previous checkpoint") {
   CHECK_THROWS_AS(write_checkpoint(path, "engine = test\n", {},
                                    [&](hid_t) { throw std::runtime_error("disk full"); }),
                   std::runtime_error);
-  EngineState s;
-  REQUIRE(load_error<EngineState>(path, d.settings, &s) == "");
+  DemState s;
+  REQUIRE(load_error<DemState>(path, d.settings, &s) == "");
   CHECK(s.ledger.steps == d.engine.steps());
 }
 
@@ -362,7 +362,7 @@ TEST_CASE("every truncation and flipped byte is caught by the checksum") {
   SUBCASE("DEM") {
     const std::string path = temp().file("dem-pristine.checkpoint");
     write(path, dem().engine.state(), dem().observers);
-    check_checksum_catches_damage<EngineState>(path, dem().settings);
+    check_checksum_catches_damage<DemState>(path, dem().settings);
   }
   SUBCASE("event-driven") {
     const std::string path = temp().file("ed-pristine.checkpoint");
@@ -375,63 +375,63 @@ TEST_CASE("an intact DEM checkpoint holding a bad state is refused, naming the f
   const Dem& d = dem();
   const std::string path = temp().file("dem-crafted.checkpoint");
   const std::size_t n = d.engine.particles().size();
-  auto state_case = [&](const std::string& field, const std::function<void(EngineState&)>& change) {
+  auto state_case = [&](const std::string& field, const std::function<void(DemState&)>& change) {
     INFO("field " << field);
-    EngineState s = d.engine.state();
+    DemState s = d.engine.state();
     change(s);
     write(path, s, d.observers);
-    check_refused<EngineState>(path, d.settings, field);
+    check_refused<DemState>(path, d.settings, field);
   };
   auto file_case = [&](const std::string& field, const Tamper& tamper) {
     INFO("field " << field);
     write(path, d.engine.state(), d.observers, tamper);
-    check_refused<EngineState>(path, d.settings, field);
+    check_refused<DemState>(path, d.settings, field);
   };
   auto engine_group = [](hid_t file) { return h5::open_group(file, "/engine"); };
 
   REQUIRE(d.engine.neighbor_list().neighbors.size() > 4);
   REQUIRE(d.engine.ledger().neighbor_builds > 1);
 
-  state_case("dataset vx has 199 values, expected 200", [](EngineState& s) { s.particles.vx.pop_back(); });
-  state_case("dataset x_ref has", [](EngineState& s) { s.x_ref.push_back(1); });
-  state_case("dataset list_offsets has", [](EngineState& s) { s.list.offsets.pop_back(); });
-  state_case("vx[3] = nan is not finite", [](EngineState& s) { s.particles.vx[3] = not_a_number; });
-  state_case("fy[0] = inf", [](EngineState& s) { s.particles.fy[0] = INFINITY; });
-  state_case("id[1]", [](EngineState& s) { s.particles.id[1] = s.particles.id[0]; });
-  state_case("id[0] = 200 is not below", [n](EngineState& s) { s.particles.id[0] = static_cast<std::uint32_t>(n); });
-  state_case("list_neighbors[", [n](EngineState& s) { s.list.neighbors[2] = static_cast<std::uint32_t>(n + 5); });
-  state_case("its own neighbor", [](EngineState& s) {
+  state_case("dataset vx has 199 values, expected 200", [](DemState& s) { s.particles.vx.pop_back(); });
+  state_case("dataset x_ref has", [](DemState& s) { s.x_ref.push_back(1); });
+  state_case("dataset list_offsets has", [](DemState& s) { s.list.offsets.pop_back(); });
+  state_case("vx[3] = nan is not finite", [](DemState& s) { s.particles.vx[3] = not_a_number; });
+  state_case("fy[0] = inf", [](DemState& s) { s.particles.fy[0] = INFINITY; });
+  state_case("id[1]", [](DemState& s) { s.particles.id[1] = s.particles.id[0]; });
+  state_case("id[0] = 200 is not below", [n](DemState& s) { s.particles.id[0] = static_cast<std::uint32_t>(n); });
+  state_case("list_neighbors[", [n](DemState& s) { s.list.neighbors[2] = static_cast<std::uint32_t>(n + 5); });
+  state_case("its own neighbor", [](DemState& s) {
     std::uint32_t i = 0;
     while (s.list.offsets[i + 1] == s.list.offsets[i]) ++i;
     s.list.neighbors[s.list.offsets[i]] = i;
   });
-  state_case("list_offsets[", [](EngineState& s) {
+  state_case("list_offsets[", [](DemState& s) {
     std::size_t i = 1;
     while (s.list.offsets[i] == s.list.offsets[i + 1]) ++i;
     std::swap(s.list.offsets[i], s.list.offsets[i + 1]);
   });
-  state_case("list_offsets[0]", [](EngineState& s) { s.list.offsets[0] = 1; });
-  state_case("but list_neighbors has", [](EngineState& s) { s.list.neighbors.push_back(0); });
-  state_case("does not list disk", [](EngineState& s) { remove_pair(s, false); });
-  state_case("of the neighbor list", [](EngineState& s) { remove_pair(s, true); });
-  state_case("contact_flags has", [](EngineState& s) { s.contact_flags.pop_back(); });
-  state_case("contact_flags[", [](EngineState& s) { s.contact_flags[1] = 2; });
-  state_case("list_cutoff", [](EngineState& s) { s.list.cutoff = not_a_number; });
-  state_case("list_cutoff = 1.25", [](EngineState& s) { s.list.cutoff = 1.25; });
-  state_case("displacement_bound = -1", [](EngineState& s) { s.displacement_bound = -1; });
-  state_case("exceeds half the skin", [](EngineState& s) { s.displacement_bound = 0.2; });
-  state_case("beyond displacement_bound", [](EngineState& s) { s.particles.x[4] += 0.5; });
-  state_case("x_ref[0]", [&](EngineState& s) {
+  state_case("list_offsets[0]", [](DemState& s) { s.list.offsets[0] = 1; });
+  state_case("but list_neighbors has", [](DemState& s) { s.list.neighbors.push_back(0); });
+  state_case("does not list disk", [](DemState& s) { remove_pair(s, false); });
+  state_case("of the neighbor list", [](DemState& s) { remove_pair(s, true); });
+  state_case("contact_flags has", [](DemState& s) { s.contact_flags.pop_back(); });
+  state_case("contact_flags[", [](DemState& s) { s.contact_flags[1] = 2; });
+  state_case("list_cutoff", [](DemState& s) { s.list.cutoff = not_a_number; });
+  state_case("list_cutoff = 1.25", [](DemState& s) { s.list.cutoff = 1.25; });
+  state_case("displacement_bound = -1", [](DemState& s) { s.displacement_bound = -1; });
+  state_case("exceeds half the skin", [](DemState& s) { s.displacement_bound = 0.2; });
+  state_case("beyond displacement_bound", [](DemState& s) { s.particles.x[4] += 0.5; });
+  state_case("x_ref[0]", [&](DemState& s) {
     s.x_ref[0] += d.scene.lx;
     s.particles.x[0] += d.scene.lx;
   });
-  state_case("y_ref[0]", [](EngineState& s) {
+  state_case("y_ref[0]", [](DemState& s) {
     s.particles.y[0] += -0.6 - s.y_ref[0];
     s.y_ref[0] = -0.6;
   });
-  state_case("is not steps * dt", [&](EngineState& s) { s.ledger.time += 0.5 * d.settings.dt; });
-  state_case("ledger time", [](EngineState& s) { s.ledger.time = -1; });
-  state_case("ledger dissipated_energy = nan", [](EngineState& s) { s.ledger.pairs.dissipated_energy = not_a_number; });
+  state_case("is not steps * dt", [&](DemState& s) { s.ledger.time += 0.5 * d.settings.dt; });
+  state_case("ledger time", [](DemState& s) { s.ledger.time = -1; });
+  state_case("ledger dissipated_energy = nan", [](DemState& s) { s.ledger.pairs.dissipated_energy = not_a_number; });
 
   file_case("/engine/ledger: attribute steps = -1 is negative", [&](hid_t f) {
     h5::Handle l = h5::open_group(f, "/engine/ledger");
@@ -512,7 +512,7 @@ TEST_CASE("an intact DEM checkpoint holding a bad state is refused, naming the f
 
   SUBCASE("no engine state") {
     write_checkpoint(path, "engine = test\n", {}, [](hid_t) {});
-    check_refused<EngineState>(path, d.settings, "group /engine is missing");
+    check_refused<DemState>(path, d.settings, "group /engine is missing");
   }
 }
 

@@ -344,7 +344,7 @@ TEST_CASE("a contact too soft for a 20x impact stops the run before the disks pa
   }
   SUBCASE("a tighter limit is honoured as set") {
     // At the default stiffness the w = 20 impact overlaps by 0.127: a limit of 0.1 stops it.
-    EngineSettings s = settings_for({40, 40, true}, default_spec);
+    DemSettings s = settings_for({40, 40, true}, default_spec);
     s.overlap_limit = 0.1;
     PeriodicBox e(s, Scene().disk(19.5, 20, 0.5 * w, 0).disk(20.5 + 1e-3, 20, -0.5 * w, 0).p);
     CHECK_THROWS_AS(e.run(200), WatchdogError);
@@ -910,7 +910,7 @@ TEST_CASE("a step too long for the overlap limit stops the run before disks pass
   const ContactSpec spec{default_restitution, 0.2, default_steps};  // dt = 0.01
   const double dt = spec.time_step();
   auto approach = [&](double skin_setting, double step_length, double gap) {
-    EngineSettings s = settings_for({40, 40, true}, spec);
+    DemSettings s = settings_for({40, 40, true}, spec);
     s.skin = skin_setting;
     const double u = step_length / dt;
     PeriodicBox e(s, Scene().disk(20 - 0.5 * (1 + gap) - 3 * step_length, 20, u, 0)

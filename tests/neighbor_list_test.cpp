@@ -303,7 +303,7 @@ TEST_CASE("reordering at every rebuild keeps particle identities") {
   SmallScene scene = dense_scene(NeighborMethod::cell_list);
   INFO("seed " << scene.seed);
   auto run_with = [&](int reorder_every, std::uint64_t steps) {
-    EngineSettings s = scene.settings();
+    DemSettings s = scene.settings();
     s.reorder_every = reorder_every;
     ThermalBox e(s, scene.initial(), {{0.0, 1.0}, {scene.wall_temperature, {scene.seed}}}, {{scene.ly, -1.0}, {}});
     e.run(steps);

@@ -12,7 +12,7 @@
 
 #include "common/scene_options.hpp"
 #include "shaker/contact/restitution_calibration.hpp"
-#include "shaker/sim/dem_engine.hpp"
+#include "shaker/dem/dem_engine.hpp"
 #include "shaker/state/box.hpp"
 #include "shaker/state/particles.hpp"
 #include "shaker/walls/wall_rules.hpp"
@@ -36,7 +36,7 @@ struct PaperScene {
   Box box(std::size_t n) const { return {lx(n), ly, false}; }
   ContactSpec contact() const { return {1 - 2 * q, tc, steps_per_contact}; }
   double dt() const { return contact().time_step(); }
-  EngineSettings settings(std::size_t n) const {
+  DemSettings settings(std::size_t n) const {
     return {box(n), calibrated_law(contact()), dt(), skin, neighbor_method, 10};
   }
   Wall<ThermalRule> thermal_bottom() const { return {{0.0, 1.0}, {1.0, {seed}}}; }

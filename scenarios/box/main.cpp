@@ -28,7 +28,7 @@
 #include "shaker/observe/profiles.hpp"
 #include "shaker/observe/snapshots.hpp"
 #include "shaker/observe/temperature.hpp"
-#include "shaker/sim/dem_engine.hpp"
+#include "shaker/dem/dem_engine.hpp"
 #include "shaker/walls/wall_rules.hpp"
 
 using namespace shaker;
@@ -112,7 +112,7 @@ int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& c
   const ContactSpec contact = o.contact();
   const Calibration calibration = calibrate(contact);
   if (calibration.warning) std::fprintf(stderr, "shaker-box: warning: %s\n", calibration.warning->c_str());
-  const EngineSettings settings{o.box(), calibration.law, contact.time_step(), o.skin, o.neighbor_method(),
+  const DemSettings settings{o.box(), calibration.law, contact.time_step(), o.skin, o.neighbor_method(),
                                 o.reorder_every};
   Bottom bottom{{0.0, 1.0}, {}};
   if constexpr (std::is_same_v<BottomRule, ThermalRule>) bottom.rule = ThermalRule{o.wall_temperature, {o.seed}};

@@ -42,7 +42,7 @@ void record_scene(RunOutput& out, const SceneOptions& o, const std::string& conf
   out.flush();
 }
 
-void record_contact_law(RunOutput& out, const EngineSettings& settings, const ContactSpec& contact) {
+void record_contact_law(RunOutput& out, const DemSettings& settings, const ContactSpec& contact) {
   const PhaseStatistics e = phase_averaged_restitution(settings.law, settings.dt);
   h5::Handle c = out.group("/contact");
   h5::set_attribute(c.get(), "stiffness", settings.law.stiffness);

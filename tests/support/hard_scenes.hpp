@@ -40,7 +40,7 @@ struct Scene {
 };
 
 // `calibrated` false: the textbook law, at restitution 1 a purely conservative spring.
-inline EngineSettings settings_for(const Box& box, const ContactSpec& spec, bool calibrated = true) {
+inline DemSettings settings_for(const Box& box, const ContactSpec& spec, bool calibrated = true) {
   const LinearSpringDashpot law =
       calibrated ? calibrated_law(spec) : continuous_time_law(spec.restitution, spec.contact_time);
   return {box, law, spec.time_step(), skin, NeighborMethod::cell_list, 10};

@@ -5,7 +5,7 @@
 
 #include "shaker/contact/restitution_calibration.hpp"
 #include "shaker/init/initial_state.hpp"
-#include "shaker/sim/dem_engine.hpp"
+#include "shaker/dem/dem_engine.hpp"
 #include "shaker/walls/wall_rules.hpp"
 
 namespace shaker::testing {
@@ -31,7 +31,7 @@ struct SmallScene {
   // spring, whose integrator the energy tests examine).
   bool calibrated = true;
 
-  EngineSettings settings(bool periodic_y = false) const {
+  DemSettings settings(bool periodic_y = false) const {
     const ContactSpec c{restitution, contact_time, steps_per_contact};
     const LinearSpringDashpot law = calibrated ? calibrated_law(c) : continuous_time_law(restitution, contact_time);
     return {Box{lx, ly, periodic_y}, law, c.time_step(), skin, neighbor, 10};

@@ -15,11 +15,11 @@
 #include "shaker/ed/ed_engine.hpp"
 #include "shaker/io/checkpoint_error.hpp"
 #include "shaker/io/h5_file.hpp"
-#include "shaker/sim/engine_state.hpp"
+#include "shaker/dem/dem_state.hpp"
 
 namespace shaker {
 
-struct EngineSettings;
+struct DemSettings;
 
 // Where the checkpoint of the run writing `out` lives.
 inline std::string checkpoint_path_for(const std::string& out) { return out + ".checkpoint"; }
@@ -44,10 +44,10 @@ Ledger read_ledger(hid_t loc);
 // settings the run continues under, it must fit them too, and only then is it safe to
 // give to the engine (an ED cell index, for one, is checked against the grid only there).
 // Settings that are themselves invalid throw std::invalid_argument, as the engines would.
-void write_engine_state(hid_t loc, const EngineState& s);
+void write_engine_state(hid_t loc, const DemState& s);
 void write_engine_state(hid_t loc, const EdState& s);
-EngineState read_dem_state(hid_t loc);
-EngineState read_dem_state(hid_t loc, const EngineSettings& settings);
+DemState read_dem_state(hid_t loc);
+DemState read_dem_state(hid_t loc, const DemSettings& settings);
 EdState read_ed_state(hid_t loc);
 EdState read_ed_state(hid_t loc, const EdSettings& settings);
 

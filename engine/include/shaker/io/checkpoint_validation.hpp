@@ -11,11 +11,11 @@
 #include <string>
 
 #include "shaker/ed/ed_engine.hpp"
-#include "shaker/sim/engine_state.hpp"
+#include "shaker/dem/dem_state.hpp"
 
 namespace shaker {
 
-struct EngineSettings;
+struct DemSettings;
 
 // Non-finite values and a negative time (the counters are unsigned here: a checkpoint's
 // negative count is refused when read).
@@ -25,12 +25,12 @@ std::string ledger_problem(const Ledger& l);
 // form (offsets from 0 to the number of entries, nondecreasing; each row sorted, below N,
 // without i itself), contact flags 0 or 1 and one per entry, every disk within the
 // displacement bound of its position at the list build.
-std::string dem_state_problem(const EngineState& s);
+std::string dem_state_problem(const DemState& s);
 // Also: time = steps * dt exactly; list cutoff 1 + skin; displacement bound <= skin / 2;
 // reference positions in the box; centres between the walls at y = 0 and y = ly; the list
 // equal to the one the settings' method builds from the reference positions; the contact
 // flags equal to which entries touch now.
-std::string dem_state_problem(const EngineState& s, const EngineSettings& settings);
+std::string dem_state_problem(const DemState& s, const DemSettings& settings);
 
 // Lengths, finite values, ids a permutation, each disk's time between 0 and the engine's
 // and its cell exit not before it; queue entries due not before the engine's time, for a

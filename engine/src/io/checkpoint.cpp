@@ -109,7 +109,7 @@ Ledger read_ledger(hid_t loc) {
   return l;
 }
 
-void write_engine_state(hid_t e, const EngineState& s) {
+void write_engine_state(hid_t e, const DemState& s) {
   write_particles(e, s.particles);
   h5::write_array(e, "x_ref", s.x_ref);
   h5::write_array(e, "y_ref", s.y_ref);
@@ -123,9 +123,9 @@ void write_engine_state(hid_t e, const EngineState& s) {
   write_ledger(l.get(), s.ledger);
 }
 
-EngineState read_dem_state(hid_t e) {
-  EngineState s = read_checked(e, [&] {
-    EngineState s;
+DemState read_dem_state(hid_t e) {
+  DemState s = read_checked(e, [&] {
+    DemState s;
     s.particles = read_particles(e);
     const std::size_t n = s.particles.size();
     s.x_ref = h5::read_doubles(e, "x_ref", n);
@@ -144,8 +144,8 @@ EngineState read_dem_state(hid_t e) {
   return s;
 }
 
-EngineState read_dem_state(hid_t e, const EngineSettings& settings) {
-  EngineState s = read_dem_state(e);
+DemState read_dem_state(hid_t e, const DemSettings& settings) {
+  DemState s = read_dem_state(e);
   if (const std::string problem = dem_state_problem(s, settings); !problem.empty())
     throw damaged_checkpoint(e, problem);
   return s;

@@ -12,7 +12,7 @@
 
 namespace shaker {
 
-struct EngineState {
+struct DemState {
   Particles particles;
   std::vector<double> x_ref, y_ref;
   NeighborList list;

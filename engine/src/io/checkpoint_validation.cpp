@@ -8,7 +8,7 @@
 
 #include "shaker/ed/cell_grid.hpp"
 #include "shaker/ed/event.hpp"
-#include "shaker/sim/dem_engine.hpp"
+#include "shaker/dem/dem_engine.hpp"
 
 namespace shaker {
 
@@ -124,7 +124,7 @@ std::string contact_flags_problem(const std::vector<std::uint8_t>& flags, std::s
 
 // The engine keeps displacement_bound >= every disk's distance from where it was at the
 // list build; a disk beyond it may have met a disk the list does not hold.
-std::string displacement_problem(const EngineState& s) {
+std::string displacement_problem(const DemState& s) {
   const double bound = s.displacement_bound;
   if (!(std::isfinite(bound) && bound >= 0)) return "displacement_bound = " + num(bound) + " is not a distance";
   const Particles& p = s.particles;
@@ -150,7 +150,7 @@ std::string walls_problem(const char* name, const std::vector<double>& y, double
 
 // The list the settings' builder makes from the reference positions: the saved one, if
 // it was built there (a list missing a pair would miss its contacts).
-std::string rebuilt_list_problem(const EngineState& s, const EngineSettings& settings) {
+std::string rebuilt_list_problem(const DemState& s, const DemSettings& settings) {
   Particles at_build;
   at_build.resize(s.particles.size());
   at_build.x = s.x_ref;
@@ -170,7 +170,7 @@ std::string rebuilt_list_problem(const EngineState& s, const EngineSettings& set
   return "";
 }
 
-std::string dem_fit_problem(const EngineState& s, const EngineSettings& settings) {
+std::string dem_fit_problem(const DemState& s, const DemSettings& settings) {
   const Box& box = settings.box;
   const Ledger& l = s.ledger;
   return first_problem(
@@ -340,7 +340,7 @@ std::string ledger_problem(const Ledger& l) {
   return "";
 }
 
-std::string dem_state_problem(const EngineState& s) {
+std::string dem_state_problem(const DemState& s) {
   const Particles& p = s.particles;
   const std::size_t n = p.size();
   return first_problem(
@@ -363,7 +363,7 @@ std::string dem_state_problem(const EngineState& s) {
       [&] { return ledger_problem(s.ledger); });
 }
 
-std::string dem_state_problem(const EngineState& s, const EngineSettings& settings) {
+std::string dem_state_problem(const DemState& s, const DemSettings& settings) {
   return first_problem([&] { return dem_state_problem(s); }, [&] { return dem_fit_problem(s, settings); });
 }
 

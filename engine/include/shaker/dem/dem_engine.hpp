@@ -26,10 +26,10 @@
 #include <type_traits>
 #include <vector>
 
-#include "shaker/contact/linear_spring_dashpot.hpp"
+#include "shaker/dem/dem_settings.hpp"
+#include "shaker/dem/dem_state.hpp"
 #include "shaker/effects/body_force.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
-#include "shaker/sim/engine_state.hpp"
 #include "shaker/sim/ledger.hpp"
 #include "shaker/sim/pair_needs.hpp"
 #include "shaker/sim/phase_timer.hpp"
@@ -41,18 +41,6 @@
 
 namespace shaker {
 
-struct EngineSettings {
-  Box box;
-  LinearSpringDashpot law;
-  double dt = 0;
-  double skin = 0.3;
-  NeighborMethod neighbor_method = NeighborMethod::cell_list;
-  int reorder_every = 10;  // neighbor builds between reorderings by cell; 0 = never
-  // The watchdog stops the run when two disks overlap by more than this (diameters): past
-  // it a third disk can be pushed into the pair, and disks can pass through each other.
-  double overlap_limit = 0.5;
-};
-
 struct Empty {};
 
 // A disk with neighbors costs more than a kick-drift (its list entries): smaller blocks,
@@ -63,7 +51,7 @@ inline constexpr std::size_t force_serial_below = 2048;
 template <class BottomWall, class TopWall, class BodyForce, PairNeeds needs>
 class DemEngine {
  public:
-  DemEngine(const EngineSettings& settings, Particles initial, BottomWall bottom = {}, TopWall top = {},
+  DemEngine(const DemSettings& settings, Particles initial, BottomWall bottom = {}, TopWall top = {},
             BodyForce body_force = {})
       : s_(settings), p_(std::move(initial)), bottom_(bottom), top_(top), body_force_(body_force) {
     check_settings();
@@ -72,7 +60,7 @@ class DemEngine {
   }
 
   // Continues from a saved state (same settings and walls as the run that saved it).
-  DemEngine(const EngineSettings& settings, EngineState saved, BottomWall bottom = {}, TopWall top = {},
+  DemEngine(const DemSettings& settings, DemState saved, BottomWall bottom = {}, TopWall top = {},
             BodyForce body_force = {})
       : s_(settings), p_(std::move(saved.particles)), bottom_(bottom), top_(top), body_force_(body_force),
         ledger_(saved.ledger), first_step_(saved.first_step), displacement_bound_(saved.displacement_bound),
@@ -92,8 +80,8 @@ class DemEngine {
       if (p_.fx[active_[k]] != 0 || p_.fy[active_[k]] != 0) forced_[k / force_grain].push_back(active_[k]);
   }
 
-  EngineState state() const {
-    EngineState s{p_, x_ref_, y_ref_, list_, {}, ledger_, first_step_, displacement_bound_};
+  DemState state() const {
+    DemState s{p_, x_ref_, y_ref_, list_, {}, ledger_, first_step_, displacement_bound_};
     if constexpr (needs.contacts) s.contact_flags = contact_flags_;
     return s;
   }
@@ -204,7 +192,7 @@ class DemEngine {
   const Ledger& ledger() const { return ledger_; }
   const PhaseTimes& phase_times() const { return times_; }
   const NeighborList& neighbor_list() const { return list_; }
-  const EngineSettings& settings() const { return s_; }
+  const DemSettings& settings() const { return s_; }
   double time() const { return ledger_.time; }
   std::uint64_t steps() const { return ledger_.steps; }
 
@@ -562,7 +550,7 @@ class DemEngine {
     throw WatchdogError(m.str());
   }
 
-  EngineSettings s_;
+  DemSettings s_;
   Particles p_;
   BottomWall bottom_;
   TopWall top_;

@@ -1,0 +1,22 @@
+#pragma once
+// Settings of the soft-disk engine (dem_engine.hpp): box, contact law, time step,
+// neighbor list, and the watchdog's overlap limit.
+#include "shaker/contact/linear_spring_dashpot.hpp"
+#include "shaker/neighbor/neighbor_list.hpp"
+#include "shaker/state/box.hpp"
+
+namespace shaker {
+
+struct DemSettings {
+  Box box;
+  LinearSpringDashpot law;
+  double dt = 0;
+  double skin = 0.3;
+  NeighborMethod neighbor_method = NeighborMethod::cell_list;
+  int reorder_every = 10;  // neighbor builds between reorderings by cell; 0 = never
+  // The watchdog stops the run when two disks overlap by more than this (diameters): past
+  // it a third disk can be pushed into the pair, and disks can pass through each other.
+  double overlap_limit = 0.5;
+};
+
+}  // namespace shaker
