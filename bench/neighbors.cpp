@@ -29,7 +29,7 @@ struct Sample {
 
 Sample measure(const PaperScene& s, const Particles& start, std::uint64_t steps) {
   const std::size_t n = start.size();
-  Engine e(s.settings(n), start, s.thermal_bottom(), s.elastic_top());
+  Engine e(s.settings(n), s.law(), start, s.thermal_bottom(), s.elastic_top());
   const PhaseTimes before = e.phase_times();
   const auto builds_before = e.ledger().neighbor_builds;
   const auto t0 = std::chrono::steady_clock::now();

@@ -26,11 +26,11 @@ using namespace shaker::bench;
 namespace {
 
 // The dynamics only, as LAMMPS computes it: no collision count, dissipation or virial.
-using Engine = DemEngine<Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, PairNeeds{}>;
+using Engine = DemEngine<LinearSpringDashpot, Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, PairNeeds{}>;
 
 double shaker_rate(const PaperScene& s, const Particles& start, int threads, std::uint64_t steps) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  Engine e(s.settings(start.size()), start, s.thermal_bottom(), s.elastic_top());
+  Engine e(s.settings(start.size()), s.law(), start, s.thermal_bottom(), s.elastic_top());
   const auto t0 = std::chrono::steady_clock::now();
   e.run(steps);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

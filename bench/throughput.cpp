@@ -32,7 +32,7 @@ struct Sample {
 Sample measure(const PaperScene& s, const Particles& start, int threads, std::uint64_t steps) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   const std::size_t n = start.size();
-  Engine e(s.settings(n), start, s.thermal_bottom(), s.elastic_top());
+  Engine e(s.settings(n), s.law(), start, s.thermal_bottom(), s.elastic_top());
   const auto t0 = std::chrono::steady_clock::now();
   e.run(steps);
   Sample r;

@@ -133,9 +133,8 @@ TEST_CASE("an elastic gas in the engine at 4 steps per contact keeps its energy;
   auto energy_change = [](const LinearSpringDashpot& law, std::uint64_t seed) {
     const SmallScene scene{.n = 400, .lx = 32, .ly = 32, .restitution = 1, .contact_time = 0.02,
                            .steps_per_contact = 4, .seed = seed};
-    DemSettings settings = scene.settings(true);
-    settings.law = law;
-    PeriodicBox box(settings, scene.initial(true));
+    const DemSettings settings = scene.settings(true);
+    PeriodicBox box(settings, law, scene.initial(true));
     auto energy = [&] { return kinetic_energy(box) + box.potential_energy(); };
     const double e0 = energy();
     box.run(static_cast<std::uint64_t>(100 / settings.dt));

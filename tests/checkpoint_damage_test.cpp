@@ -158,8 +158,8 @@ struct Dem {
     }
   }
   ThermalBox resumed(DemState s) const {
-    return ThermalBox(settings, std::move(s), {{0.0, 1.0}, {scene.wall_temperature, {scene.seed}}},
-                      {{scene.ly, -1.0}, {}});
+    return ThermalBox(settings, scene.law(), std::move(s), thermal_bottom(scene.wall_temperature, scene.seed),
+                      elastic_top(scene.ly));
   }
 };
 

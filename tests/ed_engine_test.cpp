@@ -53,8 +53,10 @@ struct EdScene {
     EdSettings s;
     s.box = box();
     s.restitution = restitution;
-    s.thermal_bottom = thermal_bottom;
-    s.seed = wall_seed;
+    if (thermal_bottom)
+      s.bottom_rule = ThermalRule{.temperature = 1, .rng = {.seed = wall_seed}};
+    else
+      s.bottom_rule = SpecularRule{};
     s.check_overlaps = check_overlaps;
     return s;
   }
@@ -500,8 +502,7 @@ TEST_CASE("thermal wall through the engine: one hit per disk, outgoing v_y Rayle
     }
     EdSettings s;
     s.box = {1.5 * m, 4, false};
-    s.wall_temperature = temperature;
-    s.seed = wall_seed;
+    s.bottom_rule = ThermalRule{.temperature = temperature, .rng = {.seed = wall_seed}};
     EdEngine e(s, p);
     e.advance_to(0.03);
     const Particles& out = e.particles();
@@ -513,7 +514,7 @@ TEST_CASE("thermal wall through the engine: one hit per disk, outgoing v_y Rayle
     double injected = 0;
     for (std::size_t i = 0; i < m; ++i) {
       // The first hit of disk i draws with counter 0: (seed, id, hit number).
-      if (out.vy[i] != rule.outgoing_speed(-p.vy[i], out.id[i], 0)) ++not_the_draw;
+      if (out.vy[i] != rule.outgoing_speed({.incoming = -p.vy[i], .id = out.id[i], .counter = 0})) ++not_the_draw;
       injected += 0.5 * (out.vy[i] * out.vy[i] - p.vy[i] * p.vy[i]);
     }
     CHECK(not_the_draw == 0);
@@ -544,7 +545,7 @@ TEST_CASE("bad settings and states are rejected with std::invalid_argument") {
   s.tc_time = -1;
   rejects(s, scene.initial());
   s = scene.settings();
-  s.wall_temperature = 0;
+  s.bottom_rule = ThermalRule{.temperature = 0, .rng = {}};
   rejects(s, scene.initial());
   s = scene.settings();
   s.box.lx = 2.9;  // fewer than 3 cells across a periodic side

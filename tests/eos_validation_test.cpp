@@ -40,7 +40,7 @@
 //    spread). Both engines, every area fraction.
 //
 // 3. Elastic walls (DEM: Wall<SpecularRule> at bottom and top, SmallScene::elastic_box();
-//    ED: thermal_bottom = false) in a box 40 high, phi = 0.25: the temperature of the
+//    ED: an elastic bottom_rule) in a box 40 high, phi = 0.25: the temperature of the
 //    lower and upper halves agree within 3 sigma (no gradient), the density of each half
 //    is N / (Lx Ly) within 3 sigma, every disk stays between the walls (so the mean density
 //    is N / (Lx Ly) exactly), and the temperature over the last 10 snapshots equals the
@@ -477,9 +477,8 @@ TEST_CASE("elastic walls neither heat nor cool: uniform temperature and density 
       SmallScene s = scene;
       s.seed = seed;
       EdSettings settings{Box{lx, ly, false}, 1.0};
-      settings.thermal_bottom = heated;
-      settings.wall_temperature = 1.5;
-      settings.seed = seed;
+      settings.bottom_rule = heated ? AnyWallRule{ThermalRule{.temperature = 1.5, .rng = {.seed = seed}}}
+                                    : AnyWallRule{SpecularRule{}};
       return EdEngine(settings, s.initial());
     };
   };

@@ -11,10 +11,10 @@ using namespace shaker;
 using namespace shaker::testing;
 
 namespace {
-using TiltedBox = DemEngine<Wall<SpecularRule>, Wall<SpecularRule>, UniformGravity, all_tallies>;
+using TiltedBox = DemEngine<LinearSpringDashpot, Wall<SpecularRule>, Wall<SpecularRule>, UniformGravity, all_tallies>;
 
 TiltedBox tilted_box(const SmallScene& s, UniformGravity g) {
-  return TiltedBox(s.settings(), s.initial(), {{0.0, 1.0}, {}}, {{s.ly, -1.0}, {}}, g);
+  return TiltedBox(s.settings(), s.law(), s.initial(), elastic_bottom(), elastic_top(s.ly), g);
 }
 }  // namespace
 
@@ -27,7 +27,7 @@ TEST_CASE("a lone disk falls on the exact parabola") {
   p.vx[0] = 0.3;
   p.vy[0] = 0.7;
   const UniformGravity g{0.1, -0.5};
-  TiltedBox box(scene.settings(), p, {{0.0, 1.0}, {}}, {{scene.ly, -1.0}, {}}, g);
+  TiltedBox box(scene.settings(), scene.law(), p, elastic_bottom(), elastic_top(scene.ly), g);
   box.run(20000);  // t = 10, before it reaches either wall
   const double t = box.time();
   std::vector<double> vx, vy;

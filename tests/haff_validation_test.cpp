@@ -68,7 +68,7 @@ TEST_CASE("homogeneous cooling: both engines follow Haff's law with the Enskog f
     INFO("seed " << seed);
     const Particles start = equilibrated(scene, 20);
     EdEngine ed(EdSettings{Box{scene.lx, scene.ly, true}, alpha}, start);
-    PeriodicBox dem(scene.settings(true), start);
+    PeriodicBox dem(scene.settings(true), scene.law(), start);
     const double t0 = temperature(ed);
     const double inv_tau = (1 - alpha * alpha) * n * g2 * std::sqrt(M_PI * t0) / 2;
     for (std::size_t k = 0; k < times.size(); ++k) {

@@ -110,8 +110,8 @@ TEST_CASE("near jamming for 20 time units: area fraction 0.8 against the thermal
     if (k % 10 == 0) watch.check(e);
     const Particles& p = e.particles();
     if (k % 2000 == 0) {
-      const PairAudit all = audit_all_pairs(p, e.settings().box, e.settings().law);
-      const PairAudit listed = audit_listed_pairs(p, e.settings().box, e.settings().law, e.neighbor_list());
+      const PairAudit all = audit_all_pairs(p, e.settings().box, e.law());
+      const PairAudit listed = audit_listed_pairs(p, e.settings().box, e.law(), e.neighbor_list());
       mismatched_lists += all.contacts != listed.contacts || all.max_overlap != listed.max_overlap;
     }
   }
@@ -166,8 +166,7 @@ TEST_CASE("event-driven: a dense, strongly inelastic gas between elastic walls t
   EdSettings s;
   s.box = box;
   s.restitution = 0.5;
-  s.thermal_bottom = false;
-  s.seed = seed;
+  s.bottom_rule = SpecularRule{};
   s.check_overlaps = true;
   EdEngine e(s, initial_state({n, 1.0, seed}, box));
   auto energy = [&] {

@@ -146,8 +146,8 @@ TEST_CASE("near jamming: area fraction 0.8 against the thermal wall") {
     // The per-step audit reads the engine's list; every 500 steps one over all pairs
     // checks that the list holds every touching pair.
     if (k % 500 == 0) {
-      const PairAudit all = audit_all_pairs(p, e.settings().box, e.settings().law);
-      const PairAudit listed = audit_listed_pairs(p, e.settings().box, e.settings().law, e.neighbor_list());
+      const PairAudit all = audit_all_pairs(p, e.settings().box, e.law());
+      const PairAudit listed = audit_listed_pairs(p, e.settings().box, e.law(), e.neighbor_list());
       CHECK(all.contacts == listed.contacts);
       CHECK(all.max_overlap == listed.max_overlap);
     }
@@ -346,7 +346,7 @@ TEST_CASE("a contact too soft for a 20x impact stops the run before the disks pa
     // At the default stiffness the w = 20 impact overlaps by 0.127: a limit of 0.1 stops it.
     DemSettings s = settings_for({40, 40, true}, default_spec);
     s.overlap_limit = 0.1;
-    PeriodicBox e(s, Scene().disk(19.5, 20, 0.5 * w, 0).disk(20.5 + 1e-3, 20, -0.5 * w, 0).p);
+    PeriodicBox e(s, law_for(default_spec), Scene().disk(19.5, 20, 0.5 * w, 0).disk(20.5 + 1e-3, 20, -0.5 * w, 0).p);
     CHECK_THROWS_AS(e.run(200), WatchdogError);
     CHECK(1 - std::sqrt(squared_distance(e.particles(), s.box, 0, 1)) > 0.1);
   }
@@ -380,7 +380,7 @@ TEST_CASE("a disk squeezed by a hexagonal ring of six") {
       const Particles& p = e.particles();
       l_change = std::max(l_change, std::abs(angular_momentum(p) - l0));
       centre_speed = std::max(centre_speed, speed_of(p, index_of(p, 0)));
-      dispersed = e.ledger().pairs.contacts_begun > 0 && audit_all_pairs(p, box, e.settings().law).contacts == 0;
+      dispersed = e.ledger().pairs.contacts_begun > 0 && audit_all_pairs(p, box, e.law()).contacts == 0;
     }
     const Particles& p = e.particles();
     double radial_min = 1e300, radial_max = -1e300, tangential = 0;
@@ -435,7 +435,7 @@ TEST_CASE("Newton's cradle: a touching row hit at one end") {
       const Particles& p = e.particles();
       for (std::uint32_t id = 0; id + 1 < 6; ++id) ordered = ordered && p.x[index_of(p, id)] < p.x[index_of(p, id + 1)];
       for (std::uint32_t id = 0; id < 6; ++id) v_row[id] = p.vx[index_of(p, id)];
-      done = e.ledger().pairs.contacts_begun > 0 && audit_all_pairs(p, box, e.settings().law).contacts == 0 &&
+      done = e.ledger().pairs.contacts_begun > 0 && audit_all_pairs(p, box, e.law()).contacts == 0 &&
              std::is_sorted(v_row.begin(), v_row.end());
     }
     const RunFigures& f = watch.figures();
@@ -451,7 +451,7 @@ TEST_CASE("Newton's cradle: a touching row hit at one end") {
     CHECK(std::max_element(v_row.begin(), v_row.end()) == v_row.end() - 1);
     CHECK(v_row[5] > 0.75 * v);
     // Five contacts pass the energy on, each with its own kink error.
-    check_invariants(f, energy_overlap_bound(f.initial_energy, spec, e.settings().law),
+    check_invariants(f, energy_overlap_bound(f.initial_energy, spec, e.law()),
                      2e-2 * f.dissipated + 5 * kink_error(spec) * f.initial_energy);
   }
 }
@@ -508,7 +508,7 @@ TEST_CASE("a disk touching the wall and neighbors at once") {
     CHECK(p.vx[at(2)] > 0);  // the side disks are pushed out along the floor
     CHECK(p.vy[at(3)] > 0);  // and the upper ones thrown back
     // The ledger of a disk pressed onto a wall is first order in dt: its own case below.
-    check_invariants(f, energy_overlap_bound(f.initial_energy, default_spec, e.settings().law),
+    check_invariants(f, energy_overlap_bound(f.initial_energy, default_spec, e.law()),
                      std::numeric_limits<double>::infinity());
   }
 }
@@ -760,9 +760,9 @@ TEST_CASE("a box 1000 times wider than tall: lx = 2000, ly = 2") {
     e.step();
     if (k % 10 == 0) watch.check(e);
   }
-  const PairAudit all = audit_all_pairs(e.particles(), e.settings().box, e.settings().law);
+  const PairAudit all = audit_all_pairs(e.particles(), e.settings().box, e.law());
   const PairAudit listed =
-      audit_listed_pairs(e.particles(), e.settings().box, e.settings().law, e.neighbor_list());
+      audit_listed_pairs(e.particles(), e.settings().box, e.law(), e.neighbor_list());
   const RunFigures& f = watch.figures();
   f.print("lx / ly = 1000");
   const std::uint64_t contacts = e.ledger().pairs.contacts_begun;
@@ -789,12 +789,12 @@ TEST_CASE("a box two diameters tall") {
     std::printf("stacked pair: %llu contacts, %llu + %llu wall hits, max overlap %.4f (bound %.4f)\n",
                 (unsigned long long)contacts, (unsigned long long)e.ledger().bottom_wall_hits,
                 (unsigned long long)e.ledger().top_wall_hits, f.max_overlap,
-                energy_overlap_bound(f.initial_energy, spec, e.settings().law));
+                energy_overlap_bound(f.initial_energy, spec, e.law()));
     CHECK(contacts > 10);
     CHECK(e.ledger().bottom_wall_hits > 10);
     // The walls' share of the ledger for pressed disks is the first-order case below; the
     // elastic walls here move no energy, and the energy stays within the contacts' walk.
-    check_invariants(f, energy_overlap_bound(f.initial_energy, spec, e.settings().law),
+    check_invariants(f, energy_overlap_bound(f.initial_energy, spec, e.law()),
                      3 * std::sqrt(double(contacts)) * kink_error(spec) * f.initial_energy);
   }
   SUBCASE("a gas at area fraction 0.6 against the thermal floor") {
@@ -841,8 +841,7 @@ TEST_CASE("event-driven: a dense, strongly inelastic gas finishes; the TC model'
     EdSettings s;
     s.box = box;
     s.restitution = 0.5;
-    s.thermal_bottom = false;
-    s.seed = seed;
+    s.bottom_rule = SpecularRule{};
     s.check_overlaps = true;
     const Particles initial = initial_state({n, 1.0, seed}, box);
     const double phi = M_PI / 4 * n / box.area();
@@ -913,7 +912,7 @@ TEST_CASE("a step too long for the overlap limit stops the run before disks pass
     DemSettings s = settings_for({40, 40, true}, spec);
     s.skin = skin_setting;
     const double u = step_length / dt;
-    PeriodicBox e(s, Scene().disk(20 - 0.5 * (1 + gap) - 3 * step_length, 20, u, 0)
+    PeriodicBox e(s, law_for(spec), Scene().disk(20 - 0.5 * (1 + gap) - 3 * step_length, 20, u, 0)
                          .disk(20 + 0.5 * (1 + gap) + 3 * step_length, 20, -u, 0)
                          .p);
     bool stopped = false, order_kept = true;

@@ -305,7 +305,8 @@ TEST_CASE("reordering at every rebuild keeps particle identities") {
   auto run_with = [&](int reorder_every, std::uint64_t steps) {
     DemSettings s = scene.settings();
     s.reorder_every = reorder_every;
-    ThermalBox e(s, scene.initial(), {{0.0, 1.0}, {scene.wall_temperature, {scene.seed}}}, {{scene.ly, -1.0}, {}});
+    ThermalBox e(s, scene.law(), scene.initial(), thermal_bottom(scene.wall_temperature, scene.seed),
+                 elastic_top(scene.ly));
     e.run(steps);
     return e;
   };

@@ -130,7 +130,7 @@ EngineCollision collide_in_engine(const LinearSpringDashpot& law, double dt, dou
   p.y = {20, 20};
   p.vx = {0.5, -0.5};
   p.vy = {0, 0};
-  PeriodicBox engine(DemSettings{box, law, dt, 0.3, NeighborMethod::cell_list, 10}, p);
+  PeriodicBox engine(DemSettings{.box = box, .dt = dt, .skin = 0.3}, law, p);
 
   auto distance2 = [&] {
     const Particles& q = engine.particles();

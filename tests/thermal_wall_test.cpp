@@ -57,9 +57,9 @@ TEST_CASE("thermal wall: one impact per disk, outgoing speeds Rayleigh at the wa
     INFO("T " << temperature << " input seed " << input_seed << " wall seed " << wall_seed << " step " << step);
     Impacts s = impacts(m, input_seed);
     const Particles before = s.p;
-    const Wall<ThermalRule> wall{{0.0, 1.0}, {temperature, {wall_seed}}};
+    const Wall<ThermalRule> wall{.plane = {0.0, 1.0}, .rule = {temperature, {wall_seed}}};
     WallTally tally;
-    wall.apply(s.p, s.all, step, tally);
+    wall.apply(s.p, s.all, step, 0.0, tally);
 
     CHECK(tally.hits == m);
     std::vector<double> out(m);
@@ -97,9 +97,9 @@ TEST_CASE("thermal wall: the KS check rejects a wrong temperature") {
   const std::uint64_t input_seed = 4242, wall_seed = 5;
   INFO("input seed " << input_seed << " wall seed " << wall_seed);
   Impacts s = impacts(m, input_seed);
-  const Wall<ThermalRule> wall{{0.0, 1.0}, {1.0, {wall_seed}}};
+  const Wall<ThermalRule> wall{.plane = {0.0, 1.0}, .rule = {1.0, {wall_seed}}};
   WallTally tally;
-  wall.apply(s.p, s.all, 3, tally);
+  wall.apply(s.p, s.all, 3, 0.0, tally);
   const double crit = ks_critical_1pct(m);
   CHECK(ks_distance_rayleigh(s.p.vy, 1.0) < crit);
   for (const double wrong : {1.1, 1.3, 0.8}) {
@@ -116,15 +116,15 @@ TEST_CASE("thermal wall: a draw is a pure function of (seed, id, step)") {
   for (std::uint32_t id : {0u, 1u, 777u, 4000000000u})
     for (std::uint64_t step : {0ull, 1ull, 123456789ull}) {
       INFO("id " << id << " step " << step);
-      const double v = a.outgoing_speed(1.0, id, step);
+      const double v = a.outgoing_speed({.incoming = 1.0, .id = id, .counter = step});
       CHECK(v > 0);
-      CHECK(v == a.outgoing_speed(1.0, id, step));
-      CHECK(v == b.outgoing_speed(1.0, id, step));
+      CHECK(v == a.outgoing_speed({.incoming = 1.0, .id = id, .counter = step}));
+      CHECK(v == b.outgoing_speed({.incoming = 1.0, .id = id, .counter = step}));
       // The incoming speed does not enter the thermal law.
-      CHECK(v == a.outgoing_speed(3.7, id, step));
-      CHECK(v != a.outgoing_speed(1.0, id, step + 1));
-      CHECK(v != a.outgoing_speed(1.0, id + 1, step));
-      CHECK(v != other_seed.outgoing_speed(1.0, id, step));
+      CHECK(v == a.outgoing_speed({.incoming = 3.7, .id = id, .counter = step}));
+      CHECK(v != a.outgoing_speed({.incoming = 1.0, .id = id, .counter = step + 1}));
+      CHECK(v != a.outgoing_speed({.incoming = 1.0, .id = id + 1, .counter = step}));
+      CHECK(v != other_seed.outgoing_speed({.incoming = 1.0, .id = id, .counter = step}));
     }
 }
 
@@ -134,10 +134,10 @@ TEST_CASE("thermal wall: applying to the same disks twice gives bitwise the same
   Impacts s1 = impacts(1000, input_seed), s2 = impacts(1000, input_seed);
   // Candidates in another order: the result must not depend on the visiting order.
   std::reverse(s2.all.begin(), s2.all.end());
-  const Wall<ThermalRule> wall{{0.0, 1.0}, {1.5, {8}}};
+  const Wall<ThermalRule> wall{.plane = {0.0, 1.0}, .rule = {1.5, {8}}};
   WallTally t1, t2;
-  wall.apply(s1.p, s1.all, 10, t1);
-  wall.apply(s2.p, s2.all, 10, t2);
+  wall.apply(s1.p, s1.all, 10, 0.0, t1);
+  wall.apply(s2.p, s2.all, 10, 0.0, t2);
   CHECK(t1.hits == t2.hits);
   CHECK(s1.p.y == s2.p.y);
   CHECK(s1.p.vy == s2.p.vy);
@@ -149,9 +149,9 @@ TEST_CASE("thermal wall: disks short of the plane and disks not in the candidate
   p.y = {0.5 + 1e-9, 0.4, 0.4};
   p.vy = {-1, -1, -1};
   const Particles before = p;
-  const Wall<ThermalRule> wall{{0.0, 1.0}, {1.0, {1}}};
+  const Wall<ThermalRule> wall{.plane = {0.0, 1.0}, .rule = {1.0, {1}}};
   WallTally tally;
-  wall.apply(p, std::vector<std::uint32_t>{0, 1}, 0, tally);  // disk 2 is past the plane but not a candidate
+  wall.apply(p, std::vector<std::uint32_t>{0, 1}, 0, 0.0, tally);  // disk 2 is past the plane but not a candidate
   CHECK(tally.hits == 1);
   CHECK(p.y[0] == before.y[0]);
   CHECK(p.vy[0] == before.vy[0]);
@@ -161,13 +161,13 @@ TEST_CASE("thermal wall: disks short of the plane and disks not in the candidate
 }
 
 TEST_CASE("specular wall mirrors position and normal velocity and injects no energy") {
-  const Wall<SpecularRule> bottom{{0.0, 1.0}, {}};
+  const Wall<SpecularRule> bottom{.plane = {0.0, 1.0}, .rule = {}};
   const std::uint64_t input_seed = 77;
   INFO("input seed " << input_seed);
   Impacts s = impacts(5000, input_seed);
   const Particles before = s.p;
   WallTally tally;
-  bottom.apply(s.p, s.all, 0, tally);
+  bottom.apply(s.p, s.all, 0, 0.0, tally);
   CHECK(tally.hits == 5000);
   CHECK(tally.injected_energy == 0);
   double worst = 0;
@@ -185,7 +185,7 @@ TEST_CASE("specular wall mirrors position and normal velocity and injects no ene
 
 TEST_CASE("specular top wall mirrors about ly - 0.5") {
   const double ly = 37.5;
-  const Wall<SpecularRule> top{{ly, -1.0}, {}};
+  const Wall<SpecularRule> top{.plane = {ly, -1.0}, .rule = {}};
   Particles p;
   p.resize(4);
   p.y = {ly - 0.5 + 1e-3, ly - 0.5 + 0.02, ly - 0.5 - 0.1, ly - 0.5 + 0.01};
@@ -193,7 +193,7 @@ TEST_CASE("specular top wall mirrors about ly - 0.5") {
   p.vx = {0.1, -0.2, 0.3, 0.4};
   const Particles before = p;
   WallTally tally;
-  top.apply(p, std::vector<std::uint32_t>{0, 1, 2, 3}, 5, tally);
+  top.apply(p, std::vector<std::uint32_t>{0, 1, 2, 3}, 5, 0.0, tally);
   CHECK(tally.hits == 2);
   CHECK(tally.injected_energy == 0);
   for (int i : {0, 1, 3}) {

@@ -32,8 +32,9 @@ static int run(int argc, char** argv) {
   const PaperScene scene;
   const Particles p = load_state(start);
   using Elastic = Wall<SpecularRule>;
-  DemEngine<Elastic, Elastic, NoBodyForce, PairNeeds{}> e(scene.settings(p.size()), p, Elastic{{0.0, 1.0}, {}},
-                                                          scene.elastic_top());
+  DemEngine<LinearSpringDashpot, Elastic, Elastic, NoBodyForce, PairNeeds{}> e(
+      scene.settings(p.size()), scene.law(), p, Elastic{.plane = WallPlane::bottom_of(scene.box(0)), .rule = {}},
+      scene.elastic_top());
   std::printf("%.6g\n", timed_run(e, std::tuple<>{}, steps, {}));
   return 0;
 }

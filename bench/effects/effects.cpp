@@ -46,9 +46,9 @@ struct Setup {
 
 template <class Bottom, class Force, class... Obs>
 double run_variant(const Setup& s, Bottom bottom, Force force, std::tuple<Obs...> observers) {
-  constexpr PairNeeds needs = (PairNeeds{} | ... | Obs::pair_needs);
-  DemEngine<Bottom, Elastic, Force, needs> e(s.scene.settings(s.start.size()), s.start, bottom,
-                                             s.scene.elastic_top(), force);
+  constexpr PairNeeds needs = pair_needs_of<std::tuple<Obs...>>;
+  DemEngine<LinearSpringDashpot, Bottom, Elastic, Force, needs> e(s.scene.settings(s.start.size()), s.scene.law(),
+                                                                  s.start, bottom, s.scene.elastic_top(), force);
   return timed_run(e, observers, s.steps, s.scratch);
 }
 
@@ -59,7 +59,7 @@ struct Variant {
 
 // The rows, each adding one effect to the one before it.
 std::vector<Variant> variants(const Setup& s) {
-  const Elastic elastic{{0.0, 1.0}, {}};
+  const Elastic elastic{.plane = WallPlane::bottom_of(s.scene.box(0)), .rule = {}};
   const Thermal thermal = s.scene.thermal_bottom();
   const TemperatureObserver t;
   const PressureObserver p;

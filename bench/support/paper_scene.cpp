@@ -11,12 +11,12 @@ namespace shaker::bench {
 
 namespace {
 
-using RelaxEngine = DemEngine<Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, PairNeeds{}>;
+using RelaxEngine = DemEngine<LinearSpringDashpot, Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, PairNeeds{}>;
 
 Particles relax(PaperScene scene, std::size_t n, double t_relax) {
   scene.skin = PaperScene{}.skin;
   scene.neighbor_method = NeighborMethod::cell_list;
-  RelaxEngine e(scene.settings(n), initial_state({n, 1.0, scene.seed}, scene.box(n)), scene.thermal_bottom(),
+  RelaxEngine e(scene.settings(n), scene.law(), initial_state({n, 1.0, scene.seed}, scene.box(n)), scene.thermal_bottom(),
                 scene.elastic_top());
   e.run(static_cast<std::uint64_t>(t_relax / scene.dt()));
   return e.particles();

@@ -37,16 +37,19 @@ struct PaperScene {
   ContactSpec contact() const { return {1 - 2 * q, tc, steps_per_contact}; }
   double dt() const { return contact().time_step(); }
   DemSettings settings(std::size_t n) const {
-    return {box(n), calibrated_law(contact()), dt(), skin, neighbor_method, 10};
+    return {.box = box(n), .dt = dt(), .skin = skin, .neighbor_method = neighbor_method, .reorder_every = 10};
   }
-  Wall<ThermalRule> thermal_bottom() const { return {{0.0, 1.0}, {1.0, {seed}}}; }
-  Wall<SpecularRule> elastic_top() const { return {{ly, -1.0}, {}}; }
+  LinearSpringDashpot law() const { return calibrated_law(contact()); }
+  Wall<ThermalRule> thermal_bottom() const {
+    return {.plane = WallPlane::bottom_of(box(0)), .rule = {.temperature = 1, .rng = {.seed = seed}}};
+  }
+  Wall<SpecularRule> elastic_top() const { return {.plane = {.position = ly, .normal = -1}, .rule = {}}; }
 };
 
 // The engine shaker-box runs for this scene: thermal bottom wall, elastic top wall, no
 // body force, every pair tally its observers need (collisions, dissipation, virial).
 inline constexpr PairNeeds box_tallies{true, true, true};
-using BoxEngine = DemEngine<Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, box_tallies>;
+using BoxEngine = DemEngine<LinearSpringDashpot, Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, box_tallies>;
 
 // The steady state of `scene` with n disks: the relaxed tile repeated along x when n is a
 // multiple of tile_n, otherwise n disks relaxed on their own. The relaxation always uses

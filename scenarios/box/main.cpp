@@ -1,5 +1,5 @@
-// shaker-box: the paper's vibrated box. Thermal bottom wall, elastic top wall, periodic
-// in x; optional gravity (the tilted-table generalisation). --engine dem (soft disks,
+// shaker-box: the paper's vibrated box. Thermal bottom wall (or any registered rule:
+// --bottom-wall), elastic top wall, periodic in x; optional gravity (the tilted-table generalisation). --engine dem (soft disks,
 // default) or ed (the event-driven hard-disk reference), with the same observers and
 // output. A tall narrow box measures
 // the equation of state p_xx(n0); a wide one shows the phase separation in rho(x, t).
@@ -29,7 +29,7 @@
 #include "shaker/observe/snapshots.hpp"
 #include "shaker/observe/temperature.hpp"
 #include "shaker/dem/dem_engine.hpp"
-#include "shaker/walls/wall_rules.hpp"
+#include "shaker/walls/wall_rule_registry.hpp"
 
 using namespace shaker;
 
@@ -102,21 +102,23 @@ int run_to_end(const SceneOptions& o, const std::string& config, Engine& engine,
   return 1;
 }
 
-template <class BottomRule, class BodyForce>
+template <WallRule BottomRule, BodyForceField BodyForce>
 int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& config, const RunFiles& files) {
-  static constexpr PairNeeds needs = PairNeedsOf<Observers>::value;
+  static constexpr PairNeeds needs = pair_needs_of<Observers>;
   using Bottom = Wall<BottomRule>;
   using Top = Wall<SpecularRule>;
-  using Engine = DemEngine<Bottom, Top, BodyForce, needs>;
+  using Engine = DemEngine<LinearSpringDashpot, Bottom, Top, BodyForce, needs>;
 
   const ContactSpec contact = o.contact();
   const Calibration calibration = calibrate(contact);
   if (calibration.warning) std::fprintf(stderr, "shaker-box: warning: %s\n", calibration.warning->c_str());
-  const DemSettings settings{o.box(), calibration.law, contact.time_step(), o.skin, o.neighbor_method(),
-                                o.reorder_every};
-  Bottom bottom{{0.0, 1.0}, {}};
-  if constexpr (std::is_same_v<BottomRule, ThermalRule>) bottom.rule = ThermalRule{o.wall_temperature, {o.seed}};
-  const Top top{{o.ly, -1.0}, {}};
+  const DemSettings settings{.box = o.box(),
+                             .dt = contact.time_step(),
+                             .skin = o.skin,
+                             .neighbor_method = o.neighbor_method(),
+                             .reorder_every = o.reorder_every};
+  const Bottom bottom{.plane = WallPlane::bottom_of(settings.box), .rule = BottomRule::from(o.bottom_wall_parameters())};
+  const Top top{.plane = WallPlane::top_of(settings.box), .rule = {}};
   BodyForce body_force{};
   if constexpr (has_body_force<BodyForce>) body_force = {extras.gravity[0], extras.gravity[1]};
   Observers observers = make_observers(o, extras);
@@ -127,20 +129,24 @@ int run_dem(const SceneOptions& o, const BoxExtras& extras, const std::string& c
     const LoadedCheckpoint saved = read_checkpoint(files.checkpoint());
     out = reopen_stopped_run(files, saved, observers);
     h5::Handle state = h5::group(saved.file.id(), "/engine");
-    engine = std::make_unique<Engine>(settings, read_dem_state(state.get(), settings), bottom, top, body_force);
+    engine = std::make_unique<Engine>(settings, calibration.law, read_dem_state(state.get(), settings), bottom, top,
+                                      body_force);
   } else {
     out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
-    engine = std::make_unique<Engine>(
-        settings, initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()), bottom, top, body_force);
+    engine = std::make_unique<Engine>(settings, calibration.law,
+                                      initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()),
+                                      bottom, top, body_force);
   }
   record_scene(*out, o, config);
-  record_contact_law(*out, settings, contact);
+  record_contact_law(*out, engine->law(), settings.dt, contact);
   return run_to_end(o, config, *engine, observers, *out, files);
 }
 
 int run_ed(const SceneOptions& o, const BoxExtras& extras, const std::string& config, const RunFiles& files) {
-  const EdSettings settings{o.box(), o.contact().restitution, o.tc_model_time, o.wall_temperature,
-                            o.bottom_wall == "thermal", o.seed};
+  const EdSettings settings{.box = o.box(),
+                            .restitution = o.contact().restitution,
+                            .tc_time = o.tc_model_time,
+                            .bottom_rule = make_wall_rule(o.bottom_wall, o.bottom_wall_parameters())};
   Observers observers = make_observers(o, extras);
   std::unique_ptr<RunOutput> out;
   std::unique_ptr<EdEngine> engine;
@@ -185,12 +191,11 @@ int main(int argc, char** argv) {
     const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     if (o.engine == "ed") return run_ed(o, extras, config, files);
-    const bool thermal = o.bottom_wall == "thermal";
-    if (extras.gravity.empty())
-      return thermal ? run_dem<ThermalRule, NoBodyForce>(o, extras, config, files)
-                     : run_dem<SpecularRule, NoBodyForce>(o, extras, config, files);
-    return thermal ? run_dem<ThermalRule, UniformGravity>(o, extras, config, files)
-                   : run_dem<SpecularRule, UniformGravity>(o, extras, config, files);
+    return with_wall_rule(o.bottom_wall, [&](auto bottom_rule) {
+      using Rule = typename decltype(bottom_rule)::type;
+      return extras.gravity.empty() ? run_dem<Rule, NoBodyForce>(o, extras, config, files)
+                                    : run_dem<Rule, UniformGravity>(o, extras, config, files);
+    });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "shaker-box: error: %s\n", e.what());
     return 1;

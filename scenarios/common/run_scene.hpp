@@ -18,21 +18,15 @@
 #include "scene_options.hpp"
 #include "shaker/io/checkpoint.hpp"
 #include "shaker/io/run_output.hpp"
+#include "shaker/observe/observer.hpp"
 #include "shaker/observe/sample_view.hpp"
+#include "shaker/sim/engine_interface.hpp"
 #include "shaker/sim/pair_needs.hpp"
 #include "shaker/sim/phase_timer.hpp"
 #include "shaker/sim/watchdog.hpp"
 #include "shaker/util/digest.hpp"
 
 namespace shaker {
-
-// The pair tallies a tuple of observers needs, for the engine's template argument.
-template <class Tuple>
-struct PairNeedsOf;
-template <class... Obs>
-struct PairNeedsOf<std::tuple<Obs...>> {
-  static constexpr PairNeeds value = (PairNeeds{} | ... | Obs::pair_needs);
-};
 
 template <class Obs>
 constexpr bool samples_field() {
@@ -73,7 +67,7 @@ struct RunResult {
 // The time-stepped engine counts steps and keeps phase timers; the event-driven one
 // counts events.
 template <class Engine>
-constexpr bool is_time_stepped = requires(const Engine& e) { e.phase_times(); };
+constexpr bool is_time_stepped = TimeSteppedEngine<Engine>;
 
 // Work done so far: particle-steps (time-stepped) or events (event-driven).
 template <class Engine>
@@ -190,7 +184,8 @@ inline constexpr double max_share_made_elastic = 1e-3;
 // (renamed into place); a stopped one keeps its .partial and checkpoint; a failed one
 // (an engine error, a failed write) keeps the newest checkpoint written before the
 // failure. The summary is computed however the run ended.
-template <class Engine, class... Obs>
+template <RunnableEngine Engine, Observer... Obs>
+  requires(TimeSteppedEngine<Engine> || EventDrivenEngine<Engine>)
 RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& engine, std::tuple<Obs...>& observers,
                     RunOutput& out, bool resumed) {
   // Samples fall on the grids k * sample_every and k * rho_every, at the first step at or
@@ -211,7 +206,7 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
     engine.synchronized_velocities(vx, vy);
     return SampleView{engine.particles(), vx, vy, engine.settings().box, engine.ledger(), in_window()};
   };
-  Watchdog watchdog(std::max(o.wall_temperature, o.initial_temperature));
+  Watchdog watchdog(std::max(o.driving_temperature(), o.initial_temperature));
   const auto watch = [&](const SampleView& v) {
     const std::uint64_t count = is_time_stepped<Engine> ? engine.ledger().steps : work_done(engine);
     watchdog.check_state(v.particles, v.vx, v.vy,

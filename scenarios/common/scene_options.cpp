@@ -55,11 +55,33 @@ std::size_t SceneOptions::particle_count() const {
   return count < 1e18 ? static_cast<std::size_t>(count) : std::size_t(1e18);
 }
 
+WallParameters SceneOptions::bottom_wall_parameters() const {
+  return {.side = WallSide::bottom,
+          .temperature = wall_temperature,
+          .vibration_speed = vibration_speed,
+          .vibration_frequency = vibration_frequency,
+          .seed = seed};
+}
+
+// Thermal: its temperature. Vibrating: a disk leaves with up to its speed plus 2 A w, and
+// a gas driven so has a temperature of order (A w)^2. Elastic: the wall adds nothing.
+double SceneOptions::driving_temperature() const {
+  if (bottom_wall == ThermalRule::name) return wall_temperature;
+  if (bottom_wall == VibratingRule::name) return vibration_speed * vibration_speed;
+  return 0;
+}
+
 NeighborMethod SceneOptions::neighbor_method() const {
   return neighbor == "kdtree" ? NeighborMethod::kd_tree : NeighborMethod::cell_list;
 }
 
 namespace {
+
+std::vector<std::string> wall_rule_list() {
+  std::vector<std::string> names;
+  std::apply([&](auto... rule) { (names.emplace_back(rule.name), ...); }, RegisteredWallRules{});
+  return names;
+}
 
 // A config file must be text: a binary file would otherwise parse into whatever keys its
 // bytes happen to spell.
@@ -108,10 +130,15 @@ void add_scene_options(CLI::App& app, SceneOptions& o) {
   app.add_option("--tc", o.tc, "contact time t_c [sigma sqrt(m / T_wall)]")->capture_default_str();
   app.add_option("--steps-per-contact", o.steps_per_contact, "time steps per contact time: dt = t_c / this")
       ->capture_default_str();
-  app.add_option("--wall-temperature", o.wall_temperature, "temperature of the thermal bottom wall [T_wall]")
+  app.add_option("--bottom-wall", o.bottom_wall, "bottom wall rule: " + wall_rule_names())
+      ->check(CLI::IsMember(wall_rule_list()))
       ->capture_default_str();
-  app.add_option("--bottom-wall", o.bottom_wall, "bottom wall rule")
-      ->check(CLI::IsMember({"thermal", "elastic"}))
+  app.add_option("--wall-temperature", o.wall_temperature, "thermal bottom wall: its temperature [T_wall]")
+      ->capture_default_str();
+  app.add_option("--vibration-speed", o.vibration_speed,
+                 "vibrating bottom wall: amplitude A w of its velocity A w cos(w t) (small-amplitude limit)")
+      ->capture_default_str();
+  app.add_option("--vibration-frequency", o.vibration_frequency, "vibrating bottom wall: angular frequency w")
       ->capture_default_str();
   app.add_option("--initial-temperature", o.initial_temperature, "temperature of the initial Maxwellian")
       ->capture_default_str();
@@ -146,6 +173,7 @@ void add_scene_options(CLI::App& app, SceneOptions& o) {
 void validate(const SceneOptions& o) {
   for (const auto& [v, flag] : {std::pair{o.lx, "--lx"}, {o.ly, "--ly"}, {o.q, "--q"}, {o.tc, "--tc"},
                                 {o.steps_per_contact, "--steps-per-contact"}, {o.wall_temperature, "--wall-temperature"},
+                                {o.vibration_speed, "--vibration-speed"}, {o.vibration_frequency, "--vibration-frequency"},
                                 {o.initial_temperature, "--initial-temperature"}, {o.t_end, "--t-end"},
                                 {o.t_equil, "--t-equil"}, {o.sample_every, "--sample-every"},
                                 {o.rho_every, "--rho-every"}, {o.rho_bin, "--rho-bin"}, {o.profile_bin, "--profile-bin"},
@@ -184,6 +212,9 @@ void validate(const SceneOptions& o) {
   require(o.tc > 0, "--tc " + str(o.tc) + " must be positive");
   require(o.steps_per_contact > 0, "--steps-per-contact " + str(o.steps_per_contact) + " must be positive");
   require(o.wall_temperature > 0, "--wall-temperature " + str(o.wall_temperature) + " must be positive");
+  require(o.vibration_speed >= 0, "--vibration-speed " + str(o.vibration_speed) + " must not be negative");
+  require(o.vibration_frequency >= 0,
+          "--vibration-frequency " + str(o.vibration_frequency) + " must not be negative");
   require(o.initial_temperature >= 0, "--initial-temperature " + str(o.initial_temperature) + " is negative");
   require(o.t_end > 0, "--t-end " + str(o.t_end) + " must be positive");
   require(o.t_equil >= 0 && o.t_equil < o.t_end,
@@ -214,7 +245,7 @@ void validate(const SceneOptions& o) {
   require(o.t_end / dt < 9e15, "--t-end " + str(o.t_end) + " needs more than 9e15 steps of " + str(dt));
   require(o.sample_every >= dt, "--sample-every " + str(o.sample_every) + " is shorter than the time step " + str(dt));
   require(o.rho_every >= dt, "--rho-every " + str(o.rho_every) + " is shorter than the time step " + str(dt));
-  const double fastest = fastest_impact_speed * std::sqrt(std::max(o.wall_temperature, o.initial_temperature));
+  const double fastest = fastest_impact_speed * std::sqrt(std::max(o.driving_temperature(), o.initial_temperature));
   // A wall reflects a disk where a hard disk would be; if the gap between a disk and the
   // two walls is shorter than a step of a fast disk, the reflection lands past the other
   // wall.

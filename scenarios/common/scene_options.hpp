@@ -11,6 +11,7 @@
 #include "shaker/contact/restitution_calibration.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/state/box.hpp"
+#include "shaker/walls/wall_rule_registry.hpp"
 
 namespace shaker {
 
@@ -31,8 +32,10 @@ struct SceneOptions {
   double tc = 0.02;
   double steps_per_contact = 20;
   // Walls.
-  double wall_temperature = 1;
-  std::string bottom_wall = "thermal";
+  std::string bottom_wall = "thermal";  // a rule of walls/wall_rule_registry.hpp
+  double wall_temperature = 1;          // thermal
+  double vibration_speed = 1;           // vibrating: A w
+  double vibration_frequency = 10;      // vibrating: w
   double initial_temperature = 1;
   // Times.
   double t_end = 2000;
@@ -57,6 +60,11 @@ struct SceneOptions {
 
   static constexpr double default_density = 0.15;
   std::size_t particle_count() const;
+  // The bottom wall's parameters, for its rule (walls/wall_rule_registry.hpp).
+  WallParameters bottom_wall_parameters() const;
+  // The temperature scale the bottom wall drives the gas to (0 for an elastic wall): the
+  // watchdog's and the contact checks' measure of the speeds to expect.
+  double driving_temperature() const;
   double density() const { return particle_count() / (lx * ly); }
   Box box() const { return {lx, ly, false}; }
   ContactSpec contact() const { return {1 - 2 * q, tc, steps_per_contact}; }

@@ -28,6 +28,8 @@ void record_scene(RunOutput& out, const SceneOptions& o, const std::string& conf
   h5::set_attribute(p.get(), "dt", o.contact().time_step());
   h5::set_attribute(p.get(), "tc_model_time", o.tc_model_time);
   h5::set_attribute(p.get(), "wall_temperature", o.wall_temperature);
+  h5::set_attribute(p.get(), "vibration_speed", o.vibration_speed);
+  h5::set_attribute(p.get(), "vibration_frequency", o.vibration_frequency);
   h5::set_attribute(p.get(), "bottom_wall", o.bottom_wall);
   h5::set_attribute(p.get(), "t_end", o.t_end);
   h5::set_attribute(p.get(), "t_equil", o.t_equil);
@@ -42,11 +44,11 @@ void record_scene(RunOutput& out, const SceneOptions& o, const std::string& conf
   out.flush();
 }
 
-void record_contact_law(RunOutput& out, const DemSettings& settings, const ContactSpec& contact) {
-  const PhaseStatistics e = phase_averaged_restitution(settings.law, settings.dt);
+void record_contact_law(RunOutput& out, const LinearSpringDashpot& law, double dt, const ContactSpec& contact) {
+  const PhaseStatistics e = phase_averaged_restitution(law, dt);
   h5::Handle c = out.group("/contact");
-  h5::set_attribute(c.get(), "stiffness", settings.law.stiffness);
-  h5::set_attribute(c.get(), "damping", settings.law.damping);
+  h5::set_attribute(c.get(), "stiffness", law.stiffness);
+  h5::set_attribute(c.get(), "damping", law.damping);
   h5::set_attribute(c.get(), "restitution_requested", contact.restitution);
   h5::set_attribute(c.get(), "restitution_scheme_mean", e.mean);
   h5::set_attribute(c.get(), "restitution_scheme_mean_square", e.mean_square);

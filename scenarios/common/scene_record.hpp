@@ -5,13 +5,13 @@
 
 #include "scene_options.hpp"
 #include "shaker/io/run_output.hpp"
-#include "shaker/dem/dem_engine.hpp"
+#include "shaker/contact/restitution_calibration.hpp"
 
 namespace shaker {
 
 // What every engine's run records.
 void record_scene(RunOutput& out, const SceneOptions& o, const std::string& config_text);
 // The soft-disk contact law: coefficients and the restitution of the scheme as integrated.
-void record_contact_law(RunOutput& out, const DemSettings& settings, const ContactSpec& contact);
+void record_contact_law(RunOutput& out, const LinearSpringDashpot& law, double dt, const ContactSpec& contact);
 
 }  // namespace shaker

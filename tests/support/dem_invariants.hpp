@@ -45,9 +45,7 @@ PairAudit audit(const Particles& p, const Box& box, const LinearSpringDashpot& l
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     double fx = 0, fy = 0, magnitude = 0;
     partners(i, [&](std::uint32_t j) {
-      const double dx = Box::minimum_image(p.x[i] - p.x[j], box.lx);
-      double dy = p.y[i] - p.y[j];
-      if (box.periodic_y) dy = Box::minimum_image(dy, box.ly);
+      const auto [dx, dy] = box.separation(p.x[i] - p.x[j], p.y[i] - p.y[j]);
       const double r2 = dx * dx + dy * dy;
       if (!(r2 < 1)) return;
       const double r = std::sqrt(r2);
@@ -145,8 +143,8 @@ class InvariantWatch {
       for (double v : {p.x[i], p.y[i], p.vx[i], p.vy[i], p.fx[i], p.fy[i]})
         if (!std::isfinite(v)) f_.finite = false;
     if (!f_.finite) return;
-    const PairAudit a = all_pairs_ ? audit_all_pairs(p, box, e.settings().law)
-                                   : audit_listed_pairs(p, box, e.settings().law, e.neighbor_list());
+    const PairAudit a = all_pairs_ ? audit_all_pairs(p, box, e.law())
+                                   : audit_listed_pairs(p, box, e.law(), e.neighbor_list());
     f_.max_overlap = std::max(f_.max_overlap, a.max_overlap);
     f_.force_mismatch = std::max(f_.force_mismatch, a.force_mismatch);
     f_.clamped += a.clamped;

@@ -39,24 +39,28 @@ struct Scene {
   }
 };
 
+inline DemSettings settings_for(const Box& box, const ContactSpec& spec) {
+  return {.box = box, .dt = spec.time_step(), .skin = skin, .neighbor_method = NeighborMethod::cell_list,
+          .reorder_every = 10};
+}
 // `calibrated` false: the textbook law, at restitution 1 a purely conservative spring.
-inline DemSettings settings_for(const Box& box, const ContactSpec& spec, bool calibrated = true) {
-  const LinearSpringDashpot law =
-      calibrated ? calibrated_law(spec) : continuous_time_law(spec.restitution, spec.contact_time);
-  return {box, law, spec.time_step(), skin, NeighborMethod::cell_list, 10};
+inline LinearSpringDashpot law_for(const ContactSpec& spec, bool calibrated = true) {
+  return calibrated ? calibrated_law(spec) : continuous_time_law(spec.restitution, spec.contact_time);
 }
 
 inline PeriodicBox periodic_engine(const Box& box, const ContactSpec& spec, Particles p,
                                    bool calibrated = true) {
-  return PeriodicBox(settings_for(box, spec, calibrated), std::move(p));
+  return PeriodicBox(settings_for(box, spec), law_for(spec, calibrated), std::move(p));
 }
 inline ThermalBox thermal_engine(const Box& box, const ContactSpec& spec, Particles p,
                                  std::uint64_t seed = 7) {
-  return ThermalBox(settings_for(box, spec), std::move(p), {{0.0, 1.0}, {1.0, {seed}}}, {{box.ly, -1.0}, {}});
+  return ThermalBox(settings_for(box, spec), law_for(spec), std::move(p), thermal_bottom(1.0, seed),
+                    elastic_top(box.ly));
 }
 inline ElasticBox elastic_engine(const Box& box, const ContactSpec& spec, Particles p,
                                  bool calibrated = true) {
-  return ElasticBox(settings_for(box, spec, calibrated), std::move(p), {{0.0, 1.0}, {}}, {{box.ly, -1.0}, {}});
+  return ElasticBox(settings_for(box, spec), law_for(spec, calibrated), std::move(p), elastic_bottom(),
+                    elastic_top(box.ly));
 }
 
 // Velocity Verlet's oscillation overshoots the continuous amplitude v / omega by

@@ -12,9 +12,16 @@ namespace shaker::testing {
 
 inline constexpr PairNeeds all_tallies{true, true, true};
 
-using ThermalBox = DemEngine<Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, all_tallies>;
-using ElasticBox = DemEngine<Wall<SpecularRule>, Wall<SpecularRule>, NoBodyForce, all_tallies>;
-using PeriodicBox = DemEngine<NoWall, NoWall, NoBodyForce, all_tallies>;
+using ThermalBox = DemEngine<LinearSpringDashpot, Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, all_tallies>;
+using ElasticBox = DemEngine<LinearSpringDashpot, Wall<SpecularRule>, Wall<SpecularRule>, NoBodyForce, all_tallies>;
+using PeriodicBox = DemEngine<LinearSpringDashpot, NoWall, NoWall, NoBodyForce, all_tallies>;
+
+// The walls of a box of height ly.
+inline Wall<SpecularRule> elastic_bottom() { return {.plane = {.position = 0, .normal = 1}, .rule = {}}; }
+inline Wall<SpecularRule> elastic_top(double ly) { return {.plane = {.position = ly, .normal = -1}, .rule = {}}; }
+inline Wall<ThermalRule> thermal_bottom(double temperature, std::uint64_t seed) {
+  return {.plane = {.position = 0, .normal = 1}, .rule = {.temperature = temperature, .rng = {.seed = seed}}};
+}
 
 struct SmallScene {
   std::size_t n = 300;
@@ -31,19 +38,25 @@ struct SmallScene {
   // spring, whose integrator the energy tests examine).
   bool calibrated = true;
 
+  ContactSpec contact() const { return {restitution, contact_time, steps_per_contact}; }
   DemSettings settings(bool periodic_y = false) const {
-    const ContactSpec c{restitution, contact_time, steps_per_contact};
-    const LinearSpringDashpot law = calibrated ? calibrated_law(c) : continuous_time_law(restitution, contact_time);
-    return {Box{lx, ly, periodic_y}, law, c.time_step(), skin, neighbor, 10};
+    return {.box = {lx, ly, periodic_y},
+            .dt = contact().time_step(),
+            .skin = skin,
+            .neighbor_method = neighbor,
+            .reorder_every = 10};
+  }
+  LinearSpringDashpot law() const {
+    return calibrated ? calibrated_law(contact()) : continuous_time_law(restitution, contact_time);
   }
   Particles initial(bool periodic_y = false) const {
     return initial_state({n, initial_temperature, seed}, Box{lx, ly, periodic_y});
   }
   ThermalBox thermal_box() const {
-    return ThermalBox(settings(), initial(), {{0.0, 1.0}, {wall_temperature, {seed}}}, {{ly, -1.0}, {}});
+    return ThermalBox(settings(), law(), initial(), thermal_bottom(wall_temperature, seed), elastic_top(ly));
   }
-  ElasticBox elastic_box() const { return ElasticBox(settings(), initial(), {{0.0, 1.0}, {}}, {{ly, -1.0}, {}}); }
-  PeriodicBox periodic_box() const { return PeriodicBox(settings(true), initial(true)); }
+  ElasticBox elastic_box() const { return ElasticBox(settings(), law(), initial(), elastic_bottom(), elastic_top(ly)); }
+  PeriodicBox periodic_box() const { return PeriodicBox(settings(true), law(), initial(true)); }
 };
 
 // Total kinetic energy at the current time (synchronized velocities).

@@ -32,10 +32,14 @@ constexpr double overlap_tolerance = 1e-9;
 // The clock counts as stalled while it advances by no more than this, relative.
 constexpr double stall_resolution = 1e-12;
 
-// Into [0, l): Box::wrap can round a tiny negative x up to l itself.
-double wrap_into(double x, double l) {
-  const double w = Box::wrap(x, l);
-  return w < l ? w : 0.0;
+constexpr std::size_t bottom = static_cast<std::size_t>(WallSide::bottom);
+constexpr std::size_t top = static_cast<std::size_t>(WallSide::top);
+
+std::array<Wall<AnyWallRule>, 2> walls_of(const EdSettings& s) {
+  std::array<Wall<AnyWallRule>, 2> walls;
+  walls[bottom] = {WallPlane::bottom_of(s.box), s.bottom_rule};
+  walls[top] = {WallPlane::top_of(s.box), s.top_rule};
+  return walls;
 }
 
 }  // namespace
@@ -43,7 +47,7 @@ double wrap_into(double x, double l) {
 template <ed::EventQueue Queue>
 BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, Particles initial)
     : s_(validated(settings)),
-      thermal_{settings.wall_temperature, CounterRng{settings.seed}},
+      walls_(walls_of(s_)),
       grid_(settings.box, settings.cell_side),
       view_(std::move(initial)) {
   const std::size_t n = view_.x.size();
@@ -58,10 +62,9 @@ BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, Particles initia
     const double vx = view_.vx[i], vy = view_.vy[i];
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(vx) || !std::isfinite(vy))
       throw std::invalid_argument("initial disk " + std::to_string(i) + " has a non-finite position or velocity");
-    x = wrap_into(x, box.lx);
-    if (box.periodic_y) {
-      y = wrap_into(y, box.ly);
-    } else if (!(y >= 0.5 - overlap_tolerance && y <= box.ly - 0.5 + overlap_tolerance)) {
+    x = box.wrap_x(x);
+    y = box.wrap_y(y);
+    if (!box.periodic_y && !(y >= 0.5 - overlap_tolerance && y <= box.ly - 0.5 + overlap_tolerance)) {
       std::ostringstream m;
       m << "initial disk " << i << " at y = " << y << " crosses a wall (centres must lie in [0.5, " << box.ly - 0.5
         << "])";
@@ -75,7 +78,7 @@ BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, Particles initia
   view_.fy.assign(n, 0.0);
   stamp_.assign(n, 0);
   last_collision_.assign(n, -never);
-  bottom_hits_.assign(n, 0);
+  for (auto& hits : wall_hits_) hits.assign(n, 0);
   grid_.assign(view_.x, view_.y);
   check_initial_state();
   schedule_all();
@@ -84,7 +87,7 @@ BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, Particles initia
 template <ed::EventQueue Queue>
 BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, EdState saved)
     : s_(validated(settings)),
-      thermal_{settings.wall_temperature, CounterRng{settings.seed}},
+      walls_(walls_of(s_)),
       grid_(settings.box, settings.cell_side),
       ledger_(saved.ledger),
       counts_(saved.counts),
@@ -94,14 +97,15 @@ BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, EdState saved)
   const std::size_t n = saved.x.size();
   for (const std::size_t size : {saved.y.size(), saved.vx.size(), saved.vy.size(), saved.t.size(),
                                  saved.exit_time.size(), saved.id.size(), saved.stamp.size(), saved.cell.size(),
-                                 saved.last_collision.size(), saved.bottom_hits.size()})
+                                 saved.last_collision.size(), saved.bottom_hits.size(), saved.top_hits.size()})
     if (size != n) throw std::invalid_argument("saved event-driven state is inconsistent");
   flight_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     flight_[i] = {saved.x[i], saved.y[i], saved.vx[i], saved.vy[i], saved.t[i], saved.exit_time[i]};
   stamp_ = std::move(saved.stamp);
   last_collision_ = std::move(saved.last_collision);
-  bottom_hits_ = std::move(saved.bottom_hits);
+  wall_hits_[bottom] = std::move(saved.bottom_hits);
+  wall_hits_[top] = std::move(saved.top_hits);
   view_.resize(n);
   view_.id = std::move(saved.id);
   // Membership is what matters, not the order within a cell: pair predictions do not
@@ -127,7 +131,8 @@ EdState BasicEdEngine<Queue>::state() const {
   s.id = view_.id;
   s.stamp = stamp_;
   s.last_collision = last_collision_;
-  s.bottom_hits = bottom_hits_;
+  s.bottom_hits = wall_hits_[bottom];
+  s.top_hits = wall_hits_[top];
   s.queue = queue_.entries();
   s.ledger = ledger_;
   s.counts = counts_;
@@ -143,8 +148,7 @@ void BasicEdEngine<Queue>::check_initial_state() const {
   for (std::uint32_t i = 0; i < flight_.size(); ++i)
     grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
       if (j <= i) return;
-      double dx, dy;
-      separation(i, j, 0.0, dx, dy);
+      const auto [dx, dy] = separation(i, j, 0.0);
       if (dx * dx + dy * dy < closest2) {
         std::ostringstream m;
         m << "initial disks " << i << " and " << j << " overlap (distance " << std::sqrt(dx * dx + dy * dy)
@@ -203,7 +207,8 @@ void BasicEdEngine<Queue>::synchronized_velocities(std::vector<double>& vx, std:
 template <ed::EventQueue Queue>
 std::size_t BasicEdEngine<Queue>::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(flight_) + bytes(stamp_) + bytes(last_collision_) + bytes(bottom_hits_) + grid_.memory_bytes() +
+  return bytes(flight_) + bytes(stamp_) + bytes(last_collision_) + bytes(wall_hits_[bottom]) +
+         bytes(wall_hits_[top]) + grid_.memory_bytes() +
          queue_.memory_bytes() + bytes(view_.x) + bytes(view_.y) + bytes(view_.vx) + bytes(view_.vy) +
          bytes(view_.fx) + bytes(view_.fy) + bytes(view_.id);
 }
@@ -235,8 +240,8 @@ template <ed::EventQueue Queue>
 void BasicEdEngine<Queue>::process(const Event& e) {
   ++counts_.events;
   switch (e.partner) {
-    case ed::bottom_wall: hit_wall(e.i, true, e.time); break;
-    case ed::top_wall: hit_wall(e.i, false, e.time); break;
+    case ed::bottom_wall: hit_wall(e.i, WallSide::bottom, e.time); break;
+    case ed::top_wall: hit_wall(e.i, WallSide::top, e.time); break;
     case ed::cell_exit_x: exit_cell(e.i, 0, e.time); break;
     case ed::cell_exit_y: exit_cell(e.i, 1, e.time); break;
     default: collide(e.i, e.partner, e.time);
@@ -249,8 +254,7 @@ void BasicEdEngine<Queue>::collide(std::uint32_t i, std::uint32_t j, double now)
   stream(j, now);
   Flight& a = flight_[i];
   Flight& b = flight_[j];
-  double dx, dy;
-  separation(i, j, now, dx, dy);
+  const auto [dx, dy] = separation(i, j, now);
   const double r = std::sqrt(dx * dx + dy * dy);
   const double nx = dx / r, ny = dy / r;
   const double normal_velocity = (a.vx - b.vx) * nx + (a.vy - b.vy) * ny;
@@ -292,22 +296,20 @@ void BasicEdEngine<Queue>::collide(std::uint32_t i, std::uint32_t j, double now)
 }
 
 template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::hit_wall(std::uint32_t i, bool bottom, double now) {
+void BasicEdEngine<Queue>::hit_wall(std::uint32_t i, WallSide side, double now) {
   stream(i, now);
   Flight& f = flight_[i];
-  const double incoming = bottom ? -f.vy : f.vy;
-  double outgoing = incoming;
-  if (bottom) {
-    // The draw's counter is the disk's own count of bottom hits: a pure function of
-    // (seed, id, hit number), whatever else happens in the run.
-    if (s_.thermal_bottom) outgoing = thermal_.outgoing_speed(incoming, view_.id[i], bottom_hits_[i]);
-    ++bottom_hits_[i];
-  }
-  f.vy = bottom ? outgoing : -outgoing;
+  const std::size_t k = static_cast<std::size_t>(side);
+  const Wall<AnyWallRule>& wall = walls_[k];
+  const double incoming = -wall.plane.normal * f.vy;
+  const double outgoing =
+      wall.outgoing_speed({.incoming = incoming, .id = view_.id[i], .counter = wall_hits_[k][i], .time = now});
+  ++wall_hits_[k][i];
+  f.vy = wall.plane.normal * outgoing;
   // On the contact plane exactly: round-off of the flight never accumulates into the wall.
-  f.y = bottom ? 0.5 : s_.box.ly - 0.5;
+  f.y = wall.plane.contact();
   const double injected = 0.5 * (outgoing * outgoing - incoming * incoming);
-  if (bottom) {
+  if (side == WallSide::bottom) {
     ++ledger_.bottom_wall_hits;
     ledger_.bottom_wall_injected += injected;
   } else {
@@ -355,16 +357,14 @@ void BasicEdEngine<Queue>::schedule_exit_and_walls(std::uint32_t i) {
   f.exit_time = f.t + exit.time;
   if (exit.time < never)
     queue_.push({f.exit_time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, stamp_[i], 0});
-  if (periodic_y) return;
-  double arrival = never;
-  std::uint32_t wall = ed::bottom_wall;
-  if (f.vy < 0) {
-    arrival = ed::wall_arrival_time(f.y - 0.5, -f.vy);
-  } else if (f.vy > 0) {
-    arrival = ed::wall_arrival_time(s_.box.ly - 0.5 - f.y, f.vy);
-    wall = ed::top_wall;
-  }
-  if (arrival < never && f.t + arrival <= f.exit_time) queue_.push({f.t + arrival, i, wall, stamp_[i], 0});
+  if (periodic_y || f.vy == 0) return;
+  // The wall the disk flies towards; the distance to its contact plane as normal (y - c),
+  // which is exact in the sign flip for either normal.
+  const std::size_t k = f.vy < 0 ? bottom : top;
+  const WallPlane& plane = walls_[k].plane;
+  const double arrival = ed::wall_arrival_time(plane.normal * (f.y - plane.contact()), -plane.normal * f.vy);
+  if (arrival < never && f.t + arrival <= f.exit_time)
+    queue_.push({f.t + arrival, i, k == bottom ? ed::bottom_wall : ed::top_wall, stamp_[i], 0});
 }
 
 // Contacts of disk i (at its own time) with the disks of its 3 x 3 block, each bounded by
@@ -376,8 +376,7 @@ void BasicEdEngine<Queue>::schedule_pairs(std::uint32_t i, std::uint32_t skip_pa
   grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
     if (j == i || j == skip_partner || (only_higher && j < i)) return;
     const Flight& b = flight_[j];
-    double dx, dy;
-    separation(i, j, now, dx, dy);
+    const auto [dx, dy] = separation(i, j, now);
     const double dt = ed::contact_time(dx, dy, a.vx - b.vx, a.vy - b.vy);
     if (dt == never) return;
     const double t = now + dt;
@@ -395,12 +394,11 @@ void BasicEdEngine<Queue>::stream(std::uint32_t i, double now) {
 }
 
 template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::separation(std::uint32_t i, std::uint32_t j, double now, double& dx, double& dy) const {
+Separation BasicEdEngine<Queue>::separation(std::uint32_t i, std::uint32_t j, double now) const {
   const Flight& a = flight_[i];
   const Flight& b = flight_[j];
-  dx = Box::minimum_image((a.x + a.vx * (now - a.t)) - (b.x + b.vx * (now - b.t)), s_.box.lx);
-  dy = (a.y + a.vy * (now - a.t)) - (b.y + b.vy * (now - b.t));
-  if (s_.box.periodic_y) dy = Box::minimum_image(dy, s_.box.ly);
+  return s_.box.separation((a.x + a.vx * (now - a.t)) - (b.x + b.vx * (now - b.t)),
+                           (a.y + a.vy * (now - a.t)) - (b.y + b.vy * (now - b.t)));
 }
 
 // The checking build's invariant after an event of disk i: no overlap with a neighbor or
@@ -415,8 +413,7 @@ void BasicEdEngine<Queue>::check_overlaps_of(std::uint32_t i, double now) const 
   };
   grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
     if (j == i) return;
-    double dx, dy;
-    separation(i, j, now, dx, dy);
+    const auto [dx, dy] = separation(i, j, now);
     if (dx * dx + dy * dy < closest2)
       fail("disks " + std::to_string(i) + " and " + std::to_string(j) + " at distance " +
            std::to_string(std::sqrt(dx * dx + dy * dy)));
@@ -438,9 +435,8 @@ void BasicEdEngine<Queue>::refresh_view() {
   const Box& box = s_.box;
   for (std::size_t i = 0; i < flight_.size(); ++i) {
     const Flight& f = flight_[i];
-    view_.x[i] = wrap_into(f.x + f.vx * (t - f.t), box.lx);
-    const double y = f.y + f.vy * (t - f.t);
-    view_.y[i] = box.periodic_y ? wrap_into(y, box.ly) : y;
+    view_.x[i] = box.wrap_x(f.x + f.vx * (t - f.t));
+    view_.y[i] = box.wrap_y(f.y + f.vy * (t - f.t));
     view_.vx[i] = f.vx;
     view_.vy[i] = f.vy;
   }

@@ -22,10 +22,8 @@ const EdSettings& validated(const EdSettings& s) {
     m << "TC time " << s.tc_time << " must be finite and >= 0";
     reject(m.str());
   }
-  if (s.thermal_bottom && !s.box.periodic_y && !(s.wall_temperature > 0 && std::isfinite(s.wall_temperature))) {
-    m << "wall temperature " << s.wall_temperature << " must be positive";
-    reject(m.str());
-  }
+  if (!s.box.periodic_y)
+    for (const AnyWallRule* rule : {&s.bottom_rule, &s.top_rule}) std::visit([](const auto& r) { r.check(); }, *rule);
   if (!(s.box.lx > 0 && std::isfinite(s.box.lx)) || !(s.box.ly > 0 && std::isfinite(s.box.ly))) {
     m << "box " << s.box.lx << " x " << s.box.ly << " must have finite positive sides";
     reject(m.str());

@@ -83,8 +83,8 @@ Particles initial_state(const InitialStateSpec& spec, const Box& box) {
     double x = (col + 0.5 * (row % 2)) * lat.dx + r * std::cos(theta);
     double y = lat.y0 + row * lat.dy + r * std::sin(theta);
     if (!box.periodic_y) y = std::clamp(y, 0.5, box.ly - 0.5);
-    p.x[i] = Box::wrap(x, box.lx);
-    p.y[i] = box.periodic_y ? Box::wrap(y, box.ly) : y;
+    p.x[i] = box.wrap_x(x);
+    p.y[i] = box.wrap_y(y);
     // Box-Muller.
     const auto [w1, w2] = rng.uniform_pair(RandomStream::initial_velocities, i, 0);
     const double rho = sd * std::sqrt(-2 * std::log(w1));

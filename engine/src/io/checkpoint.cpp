@@ -159,6 +159,7 @@ void write_engine_state(hid_t e, const EdState& s) {
   h5::write_array(e, "stamp", s.stamp);
   h5::write_array(e, "cell", s.cell);
   h5::write_array(e, "bottom_hits", s.bottom_hits);
+  h5::write_array(e, "top_hits", s.top_hits);
   std::vector<double> time;
   std::vector<std::uint32_t> i, partner, stamp_i, stamp_partner;
   for (const ed::Event& ev : s.queue) {
@@ -193,6 +194,7 @@ EdState read_ed_state(hid_t e) {
     s.stamp = h5::read_uint32s(e, "stamp", n);
     s.cell = h5::read_uint32s(e, "cell", n);
     s.bottom_hits = h5::read_uint64s(e, "bottom_hits", n);
+    s.top_hits = h5::read_uint64s(e, "top_hits", n);
     const std::size_t events = h5::length(e, "event_time");
     const auto time = h5::read_doubles(e, "event_time", events);
     const auto i = h5::read_uint32s(e, "event_i", events), partner = h5::read_uint32s(e, "event_partner", events);

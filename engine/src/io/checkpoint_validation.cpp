@@ -258,11 +258,14 @@ std::string ed_counts_problem(const EdState& s) {
            std::to_string(c.events);
   if (!(s.stall_mark >= 0 && s.stall_mark <= l.time))
     return "stall_mark = " + num(s.stall_mark) + " is outside [0, " + num(l.time) + "]";
-  std::uint64_t bottom = 0;
-  for (const std::uint64_t h : s.bottom_hits) bottom += h;
-  if (bottom != l.bottom_wall_hits)
-    return "bottom_hits add up to " + std::to_string(bottom) + ", but the ledger counts " +
-           std::to_string(l.bottom_wall_hits) + " bottom wall hits";
+  for (const auto& [name, hits, counted] : {std::tuple{"bottom", &s.bottom_hits, l.bottom_wall_hits},
+                                            std::tuple{"top", &s.top_hits, l.top_wall_hits}}) {
+    std::uint64_t sum = 0;
+    for (const std::uint64_t h : *hits) sum += h;
+    if (sum != counted)
+      return std::string(name) + "_hits add up to " + std::to_string(sum) + ", but the ledger counts " +
+             std::to_string(counted) + " " + name + " wall hits";
+  }
   return "";
 }
 
@@ -315,12 +318,10 @@ std::string ed_fit_problem(const EdState& s, const EdSettings& settings) {
       if (j <= i || !problem.empty()) return;
       const auto x_now = [&](std::uint32_t k) { return s.x[k] + s.vx[k] * (now - s.t[k]); };
       const auto y_now = [&](std::uint32_t k) { return s.y[k] + s.vy[k] * (now - s.t[k]); };
-      const double dx = Box::minimum_image(x_now(i) - x_now(j), box.lx);
-      double dy = y_now(i) - y_now(j);
-      if (box.periodic_y) dy = Box::minimum_image(dy, box.ly);
-      if (dx * dx + dy * dy < closest2)
+      const double r2 = box.separation(x_now(i) - x_now(j), y_now(i) - y_now(j)).squared();
+      if (r2 < closest2)
         problem = "disks " + std::to_string(i) + " and " + std::to_string(j) + " overlap (distance " +
-                  num(std::sqrt(dx * dx + dy * dy)) + " at t = " + num(now) + ")";
+                  num(std::sqrt(r2)) + " at t = " + num(now) + ")";
     });
   return problem;
 }
@@ -375,7 +376,7 @@ std::string ed_state_problem(const EdState& s) {
         return length_problem({{"y", s.y.size()}, {"vx", s.vx.size()}, {"vy", s.vy.size()}, {"t", s.t.size()},
                                {"exit_time", s.exit_time.size()}, {"id", s.id.size()}, {"stamp", s.stamp.size()},
                                {"cell", s.cell.size()}, {"last_collision", s.last_collision.size()},
-                               {"bottom_hits", s.bottom_hits.size()}},
+                               {"bottom_hits", s.bottom_hits.size()}, {"top_hits", s.top_hits.size()}},
                               n);
       },
       [&] { return finite_problem({{"x", &s.x}, {"y", &s.y}, {"vx", &s.vx}, {"vy", &s.vy}, {"t", &s.t}}); },

@@ -11,8 +11,8 @@ std::uint64_t state_digest(const Particles& p, const Box& box, std::uint64_t ste
   std::vector<double> by_id(4 * p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     double* row = &by_id[4 * p.id[i]];
-    row[0] = Box::wrap(p.x[i], box.lx);
-    row[1] = box.periodic_y ? Box::wrap(p.y[i], box.ly) : p.y[i];
+    row[0] = box.wrap_x(p.x[i]);
+    row[1] = box.wrap_y(p.y[i]);
     row[2] = p.vx[i];
     row[3] = p.vy[i];
   }

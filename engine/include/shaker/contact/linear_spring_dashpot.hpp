@@ -8,17 +8,13 @@
 // damping is calibrated against the integrator (restitution_calibration.hpp).
 #include <algorithm>
 
+#include "shaker/contact/contact_law.hpp"
+
 namespace shaker {
 
-// Force of one contact, and its non-conservative part: the force beyond the spring's,
-// f - k overlap. That is gamma v while the dashpot acts, and -k overlap while the clamp
-// holds f at zero (the spring energy the clamp never gives back). Its work is the energy
-// the contact dissipates.
-struct ContactForce {
-  double normal_force;       // >= 0, along the line of centres, pushing the disks apart
-  double dissipative_force;  // f - k overlap
-};
-
+// The non-conservative part of its force (ContactForce::dissipative_force) is f - k overlap:
+// gamma v while the dashpot acts, and -k overlap while the clamp holds f at zero (the spring
+// energy the clamp never gives back).
 struct LinearSpringDashpot {
   double stiffness = 0;  // k
   double damping = 0;    // gamma, force per unit approach speed
@@ -32,5 +28,7 @@ struct LinearSpringDashpot {
 
   double potential_energy(double overlap) const { return 0.5 * stiffness * overlap * overlap; }
 };
+
+static_assert(ContactLaw<LinearSpringDashpot>);
 
 }  // namespace shaker

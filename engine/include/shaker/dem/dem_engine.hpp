@@ -12,11 +12,13 @@
 // Velocities are stored at half steps (velocity Verlet in its kick-drift-kick form with the
 // two half kicks merged); synchronized_velocities() gives v(t).
 //
-// The walls, the body force and the pair tallies are template parameters: what a scene
-// leaves out is not compiled in and holds no state.
+// The contact law, the walls and the body force are the engine's physics, given as values
+// whose types are template parameters, as are the pair tallies: what a scene leaves out is
+// not compiled in and holds no state. DemSettings holds the numerics.
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <concepts>
 #include <cstring>
 #include <numeric>
 #include <sstream>
@@ -26,6 +28,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "shaker/contact/contact_law.hpp"
 #include "shaker/dem/dem_settings.hpp"
 #include "shaker/dem/dem_state.hpp"
 #include "shaker/effects/body_force.hpp"
@@ -48,21 +51,22 @@ struct Empty {};
 inline constexpr std::size_t force_grain = 256;
 inline constexpr std::size_t force_serial_below = 2048;
 
-template <class BottomWall, class TopWall, class BodyForce, PairNeeds needs>
+template <ContactLaw Law, DemWall BottomWall, DemWall TopWall, BodyForceField BodyForce, PairNeeds needs>
 class DemEngine {
  public:
-  DemEngine(const DemSettings& settings, Particles initial, BottomWall bottom = {}, TopWall top = {},
+  DemEngine(const DemSettings& settings, Law law, Particles initial, BottomWall bottom = {}, TopWall top = {},
             BodyForce body_force = {})
-      : s_(settings), p_(std::move(initial)), bottom_(bottom), top_(top), body_force_(body_force) {
+      : s_(settings), law_(law), p_(std::move(initial)), bottom_(bottom), top_(top), body_force_(body_force) {
     check_settings();
     rebuild();
     ledger_.pairs += compute_forces();
   }
 
   // Continues from a saved state (same settings and walls as the run that saved it).
-  DemEngine(const DemSettings& settings, DemState saved, BottomWall bottom = {}, TopWall top = {},
+  DemEngine(const DemSettings& settings, Law law, DemState saved, BottomWall bottom = {}, TopWall top = {},
             BodyForce body_force = {})
-      : s_(settings), p_(std::move(saved.particles)), bottom_(bottom), top_(top), body_force_(body_force),
+      : s_(settings), law_(law), p_(std::move(saved.particles)), bottom_(bottom), top_(top),
+        body_force_(body_force),
         ledger_(saved.ledger), first_step_(saved.first_step), displacement_bound_(saved.displacement_bound),
         list_(std::move(saved.list)),
         x_ref_(std::move(saved.x_ref)), y_ref_(std::move(saved.y_ref)) {
@@ -81,7 +85,14 @@ class DemEngine {
   }
 
   DemState state() const {
-    DemState s{p_, x_ref_, y_ref_, list_, {}, ledger_, first_step_, displacement_bound_};
+    DemState s{.particles = p_,
+               .x_ref = x_ref_,
+               .y_ref = y_ref_,
+               .list = list_,
+               .contact_flags = {},
+               .ledger = ledger_,
+               .first_step = first_step_,
+               .displacement_bound = displacement_bound_};
     if constexpr (needs.contacts) s.contact_flags = contact_flags_;
     return s;
   }
@@ -166,7 +177,7 @@ class DemEngine {
             for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
               const std::uint32_t j = list_.neighbors[m];
               const double r2 = squared_distance(p_, s_.box, i, j);
-              if (i < j && r2 < 1) acc += s_.law.potential_energy(1 - std::sqrt(r2));
+              if (i < j && r2 < 1) acc += law_.potential_energy(1 - std::sqrt(r2));
             }
           return acc;
         },
@@ -193,6 +204,7 @@ class DemEngine {
   const PhaseTimes& phase_times() const { return times_; }
   const NeighborList& neighbor_list() const { return list_; }
   const DemSettings& settings() const { return s_; }
+  const Law& law() const { return law_; }
   double time() const { return ledger_.time; }
   std::uint64_t steps() const { return ledger_.steps; }
 
@@ -296,7 +308,7 @@ class DemEngine {
       const Block r = reduce_blocks(
           candidates.size(), Block{},
           [&](std::size_t b, std::size_t e, Block acc) {
-            wall.apply(p_, std::span(candidates).subspan(b, e - b), ledger_.steps, acc.tally);
+            wall.apply(p_, std::span(candidates).subspan(b, e - b), ledger_.steps, ledger_.time, acc.tally);
             for (std::size_t k = b; k < e; ++k) {
               const std::uint32_t i = candidates[k];
               const double dx = p_.x[i] - x_ref_[i], dy = p_.y[i] - y_ref_[i];
@@ -326,8 +338,8 @@ class DemEngine {
     const std::size_t n = p_.size();
     for_each_block(n, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
-        p_.x[i] = Box::wrap(p_.x[i], s_.box.lx);
-        if (s_.box.periodic_y) p_.y[i] = Box::wrap(p_.y[i], s_.box.ly);
+        p_.x[i] = s_.box.wrap_x(p_.x[i]);
+        p_.y[i] = s_.box.wrap_y(p_.y[i]);
       }
     });
     const double cutoff = 1 + s_.skin;
@@ -442,15 +454,11 @@ class DemEngine {
     const double* __restrict y = p_.y.data();
     const std::uint32_t* __restrict row = row_of_.data();
     const std::uint32_t* __restrict col = list_.neighbors.data();
-    const double lx = s_.box.lx, ly = s_.box.ly;
-    const bool periodic_y = s_.box.periodic_y;
+    const Box box = s_.box;
     std::uint64_t begun = 0;
     for (std::uint32_t m = m0; m < m1; ++m) {
       const std::uint32_t i = row[m], j = col[m];
-      const double dx = Box::minimum_image(x[i] - x[j], lx);
-      double dy = y[i] - y[j];
-      if (periodic_y) dy = Box::minimum_image(dy, ly);
-      const std::uint8_t now = dx * dx + dy * dy < 1;
+      const std::uint8_t now = box.separation(x[i] - x[j], y[i] - y[j]).squared() < 1;
       if constexpr (needs.contacts) begun += now & (touching[m] ^ 1) & (i < j);
       touching[m] = now;
     }
@@ -464,9 +472,8 @@ class DemEngine {
     double closest = 1;
     const double dt = s_.dt;
     const double h = first_step_ ? 0.0 : 0.5 * dt;
-    const LinearSpringDashpot law = s_.law;
-    const double lx = s_.box.lx, ly = s_.box.ly;
-    const bool periodic_y = s_.box.periodic_y;
+    const Law law = law_;
+    const Box box = s_.box;
     std::uint32_t m = m0;
     while (true) {
       const void* next = m < m1 ? std::memchr(touching + m, 1, m1 - m) : nullptr;
@@ -479,9 +486,7 @@ class DemEngine {
       for (; m < row_end; ++m) {
         if (!touching[m]) continue;
         const std::uint32_t j = list_.neighbors[m];
-        const double dx = Box::minimum_image(p_.x[i] - p_.x[j], lx);
-        double dy = p_.y[i] - p_.y[j];
-        if (periodic_y) dy = Box::minimum_image(dy, ly);
+        const auto [dx, dy] = box.separation(p_.x[i] - p_.x[j], p_.y[i] - p_.y[j]);
         const double r = std::sqrt(dx * dx + dy * dy);
         closest = std::min(closest, r);
         const double nx = dx / r, ny = dy / r;
@@ -537,10 +542,7 @@ class DemEngine {
     for (std::uint32_t i = 0; i < p_.size(); ++i)
       for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
         const std::uint32_t j = list_.neighbors[m];
-        const double dx = Box::minimum_image(p_.x[i] - p_.x[j], s_.box.lx);
-        double dy = p_.y[i] - p_.y[j];
-        if (s_.box.periodic_y) dy = Box::minimum_image(dy, s_.box.ly);
-        const double r = std::sqrt(dx * dx + dy * dy);
+        const double r = std::sqrt(squared_distance(p_, s_.box, i, j));
         if (r < worst) worst = r, wi = i, wj = j;
       }
     std::ostringstream m;
@@ -551,6 +553,7 @@ class DemEngine {
   }
 
   DemSettings s_;
+  Law law_;
   Particles p_;
   BottomWall bottom_;
   TopWall top_;

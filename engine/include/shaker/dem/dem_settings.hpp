@@ -1,7 +1,6 @@
 #pragma once
-// Settings of the soft-disk engine (dem_engine.hpp): box, contact law, time step,
-// neighbor list, and the watchdog's overlap limit.
-#include "shaker/contact/linear_spring_dashpot.hpp"
+// The numerics of the soft-disk engine (dem_engine.hpp): box, time step, neighbor list,
+// and the watchdog's overlap limit. The contact law is the engine's (a template argument).
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/state/box.hpp"
 
@@ -9,7 +8,6 @@ namespace shaker {
 
 struct DemSettings {
   Box box;
-  LinearSpringDashpot law;
   double dt = 0;
   double skin = 0.3;
   NeighborMethod neighbor_method = NeighborMethod::cell_list;

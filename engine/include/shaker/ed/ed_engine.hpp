@@ -19,6 +19,7 @@
 // either disk collided (with a disk or a wall) less than tc_time before.
 //
 // Observables go to the same Ledger as the DEM's, with the same meaning (see ledger()).
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -28,7 +29,8 @@
 #include "shaker/ed/event_queue.hpp"
 #include "shaker/sim/ledger.hpp"
 #include "shaker/state/particles.hpp"
-#include "shaker/walls/wall_rules.hpp"
+#include "shaker/walls/horizontal_wall.hpp"
+#include "shaker/walls/wall_rule_registry.hpp"
 
 namespace shaker {
 
@@ -49,7 +51,7 @@ struct EdState {
   std::vector<double> x, y, vx, vy, t, exit_time;
   std::vector<std::uint32_t> id, stamp, cell;
   std::vector<double> last_collision;
-  std::vector<std::uint64_t> bottom_hits;
+  std::vector<std::uint64_t> bottom_hits, top_hits;  // per disk: the walls' draw counters
   std::vector<ed::Event> queue;
   Ledger ledger;
   EdEventCounts counts;
@@ -103,14 +105,14 @@ class BasicEdEngine {
   void schedule_all();
   void process(const ed::Event& e);
   void collide(std::uint32_t i, std::uint32_t j, double now);
-  void hit_wall(std::uint32_t i, bool bottom, double now);
+  void hit_wall(std::uint32_t i, WallSide side, double now);
   void exit_cell(std::uint32_t i, int axis, double now);
   void reschedule(std::uint32_t i, std::uint32_t skip_partner);
   void schedule_exit_and_walls(std::uint32_t i);
   void schedule_pairs(std::uint32_t i, std::uint32_t skip_partner, bool only_higher);
   void stream(std::uint32_t i, double now);
   // Relative position r_i - r_j at time `now`, minimum image.
-  void separation(std::uint32_t i, std::uint32_t j, double now, double& dx, double& dy) const;
+  Separation separation(std::uint32_t i, std::uint32_t j, double now) const;
   bool is_valid(const ed::Event& e) const;
   void compact_queue();
   void guard_progress(double now);
@@ -118,11 +120,13 @@ class BasicEdEngine {
   void refresh_view();
 
   EdSettings s_;
-  ThermalRule thermal_;
+  std::array<Wall<AnyWallRule>, 2> walls_;  // indexed by WallSide
   std::vector<Flight> flight_;
   std::vector<std::uint32_t> stamp_;        // events each disk has taken part in
   std::vector<double> last_collision_;      // for the TC model
-  std::vector<std::uint64_t> bottom_hits_;  // per disk: the thermal wall's draw counter
+  // Per wall and disk: hits so far, the counter of the rule's draws (a pure function of
+  // (seed, id, hit number), whatever else happens in the run).
+  std::array<std::vector<std::uint64_t>, 2> wall_hits_;
   ed::CellGrid grid_;
   Queue queue_;
   Particles view_;

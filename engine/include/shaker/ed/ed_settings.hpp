@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "shaker/state/box.hpp"
+#include "shaker/walls/wall_rule_registry.hpp"
 
 namespace shaker {
 
@@ -21,9 +22,10 @@ struct EdSettings {
   // (alpha = 0.8 under the lid) costs more: there many collisions come in TC bursts, up
   // to ~1 / tc_time per disk and time unit. 0 switches the model off.
   double tc_time = 1e-5;
-  double wall_temperature = 1;  // of the thermal bottom wall
-  bool thermal_bottom = true;   // false: the bottom wall is elastic (ignored if periodic_y)
-  std::uint64_t seed = 1;       // of the thermal wall's counter-based draws
+  // The rules of the walls at y = 0 and y = ly (unused when the box is periodic in y):
+  // the paper's box by default.
+  AnyWallRule bottom_rule = ThermalRule{.temperature = 1, .rng = {.seed = 1}};
+  AnyWallRule top_rule = SpecularRule{};
   // Smallest cell side (>= 1 diameter). Wider cells mean fewer cell exits and more
   // disks to pair with at each event. At the paper's geometry sides 1, 1.5, 2, 3 gave
   // 5.5, 5.4, 5.1, 4.3e5 collisions/s: 1 (the narrowest) is the default.
@@ -39,8 +41,8 @@ struct EdSettings {
 };
 
 // Throws std::invalid_argument, in one line naming the value, if a setting is out of range
-// (restitution outside (0, 1], negative tc_time, non-positive wall temperature, a box the
-// cells do not fit, ...); returns the settings otherwise.
+// (restitution outside (0, 1], negative tc_time, a wall rule's parameter, a box the cells
+// do not fit, ...); returns the settings otherwise.
 const EdSettings& validated(const EdSettings& s);
 
 }  // namespace shaker

@@ -7,7 +7,7 @@
 // may misread it, print pages of errors or crash.
 //
 //   shaker checkpoint
-//   format 2
+//   format 3
 //   bytes 1234567
 //   xxh64 0123456789abcdef
 //   (NUL bytes up to 512)
@@ -18,8 +18,11 @@
 namespace shaker {
 
 inline constexpr std::size_t checkpoint_header_bytes = 512;
-// 1 was the format before the header; it is refused as outdated.
-inline constexpr int checkpoint_format = 2;
+// 1 was the format before the header (refused as outdated); 2 the one before the
+// event-driven engine kept each disk's hits on the top wall (refused as damaged, naming
+// both formats: the header is outside the checksum, so an intact format-2 file and a
+// damaged format digit cannot be told apart).
+inline constexpr int checkpoint_format = 3;
 
 // Writes the header into the user block of the HDF5 file `path` (created with a user block
 // of checkpoint_header_bytes and closed) and syncs the file to disk.

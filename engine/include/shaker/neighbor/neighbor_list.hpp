@@ -41,10 +41,7 @@ std::vector<std::uint32_t> cell_order(const Particles& p, const Box& box, double
 
 // Squared distance with the box's periodicity.
 inline double squared_distance(const Particles& p, const Box& box, std::size_t i, std::size_t j) {
-  const double dx = Box::minimum_image(p.x[i] - p.x[j], box.lx);
-  double dy = p.y[i] - p.y[j];
-  if (box.periodic_y) dy = Box::minimum_image(dy, box.ly);
-  return dx * dx + dy * dy;
+  return box.separation(p.x[i] - p.x[j], p.y[i] - p.y[j]).squared();
 }
 
 }  // namespace shaker

@@ -23,7 +23,7 @@ class DensityFieldObserver {
     const double width = s.box.lx / bins;
     std::vector<double> rho(bins, 0.0);
     for (std::size_t i = 0; i < s.vx.size(); ++i) {
-      const double x = Box::wrap(s.particles.x[i], s.box.lx);
+      const double x = s.box.wrap_x(s.particles.x[i]);
       rho[std::min(bins - 1, std::size_t(x / width))] += 1;
     }
     for (auto& r : rho) r /= width * s.box.ly;

@@ -28,7 +28,7 @@ class SnapshotObserver {
     h5::Handle g = out.group(name);
     h5::set_attribute(g.get(), "time", s.ledger.time);
     std::vector<double> x(s.particles.size());
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] = Box::wrap(s.particles.x[i], s.box.lx);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = s.box.wrap_x(s.particles.x[i]);
     h5::write_array(g.get(), "x", x);
     h5::write_array(g.get(), "y", s.particles.y);
     h5::write_array(g.get(), "vx", s.vx);

@@ -2,6 +2,8 @@
 // Which per-contact quantities the force loop accumulates. Chosen at compile time from the
 // observers of a scene: a scene that does not count collisions keeps no contact flags and
 // does no counting work.
+#include <tuple>
+
 namespace shaker {
 
 struct PairNeeds {
@@ -13,5 +15,15 @@ struct PairNeeds {
     return {contacts || o.contacts, dissipation || o.dissipation, virial || o.virial};
   }
 };
+
+// The union of the pair tallies of a tuple of observers: the engine's template argument.
+template <class Tuple>
+struct PairNeedsOf;
+template <class... Observers>
+struct PairNeedsOf<std::tuple<Observers...>> {
+  static constexpr PairNeeds value = (PairNeeds{} | ... | Observers::pair_needs);
+};
+template <class Tuple>
+inline constexpr PairNeeds pair_needs_of = PairNeedsOf<Tuple>::value;
 
 }  // namespace shaker

@@ -1,8 +1,17 @@
 #pragma once
 // The simulation box: [0, lx) periodic in x; [0, ly] bounded by walls or periodic in y.
+// Every separation between two disks and every wrap into the box goes through here, so
+// the engines, the neighbor lists, the checkpoint checks and the tests agree on the
+// periodic images to the last bit.
 #include <cmath>
 
 namespace shaker {
+
+// r_i - r_j, the nearest periodic image.
+struct Separation {
+  double dx = 0, dy = 0;
+  double squared() const { return dx * dx + dy * dy; }
+};
 
 struct Box {
   double lx = 0;
@@ -10,6 +19,16 @@ struct Box {
   bool periodic_y = false;
 
   double area() const { return lx * ly; }
+
+  // The minimum image of the raw difference (dx, dy) = r_i - r_j. Inline and branch-free
+  // in the hot loops (the compiler turns both selects into blends).
+  Separation separation(double dx, double dy) const {
+    return {minimum_image(dx, lx), periodic_y ? minimum_image(dy, ly) : dy};
+  }
+  // Into the box along the periodic axes; y is kept as it is between walls.
+  double wrap_x(double x) const { return wrap(x, lx); }
+  double wrap_y(double y) const { return periodic_y ? wrap(y, ly) : y; }
+
   // Minimum-image separation along a periodic axis of length l, for |d| < 3 l / 2: between
   // list builds positions stray at most skin / 2 outside the box, and l >= 3 (1 + skin).
   static double minimum_image(double d, double l) {

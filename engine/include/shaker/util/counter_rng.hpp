@@ -11,7 +11,12 @@
 namespace shaker {
 
 // Separate streams so that different uses of randomness never share numbers.
-enum class RandomStream : std::uint32_t { initial_positions = 1, initial_velocities = 2, thermal_wall = 3 };
+enum class RandomStream : std::uint32_t {
+  initial_positions = 1,
+  initial_velocities = 2,
+  thermal_wall = 3,  // the bottom wall
+  thermal_top_wall = 4,
+};
 
 struct CounterRng {
   std::uint64_t seed = 0;
