@@ -1,4 +1,4 @@
-// Conservation laws of the soft-disk engine (physics.md: "total P_x is conserved
+// Conservation laws of the soft-disk engine (docs/physics.md: "total P_x is conserved
 // exactly"; an elastic system with elastic walls conserves energy).
 #include <doctest/doctest.h>
 

@@ -1,7 +1,7 @@
 // The event-driven hard-disk engine (engine/include/shaker/ed): free-flight algebra, the
 // binary collision, conservation laws, no overlaps, determinism, the energy ledger, the TC
 // model against inelastic collapse, the thermal wall, bad input; and, as information, its
-// speed at the paper's geometry (physics.md; Argentina, Clerc & Soto, PRL 89, 044301).
+// speed at the paper's geometry (docs/physics.md; Argentina, Clerc & Soto, PRL 89, 044301).
 #include <doctest/doctest.h>
 
 #include <algorithm>

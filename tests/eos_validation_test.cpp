@@ -5,8 +5,8 @@
 //    Mol. Phys. 30, 971 (1975)),
 //      Z = 1 + 2 phi g2(phi),   g2 = (1 - 7 phi / 16) / (1 - phi)^2,   phi = pi n / 4,
 //    with T = <|v - u|^2> / 2 per disk (u the mean velocity: the frame of the system, as
-//    physics.md asks; initial_state zeroes P_x but not P_y, so the periodic gas drifts
-//    along y by ~1 / sqrt(N)) and p_xx as physics.md defines it: [sum_i vx_i^2 (sampled)
+//    docs/physics.md uses; initial_state zeroes P_x but not P_y, so the periodic gas drifts
+//    along y by ~1 / sqrt(N)) and p_xx as docs/physics.md defines it: [sum_i vx_i^2 (sampled)
 //    + collisional virial] / (Lx Ly), the virial from the Ledger (virial_xx_time_integral
 //    over the window / elapsed time). Henderson's formula is good to ~0.1-0.5% up to
 //    phi = 0.4; Luding's corrected contact value (S. Luding, Phys. Rev. E 63, 042201

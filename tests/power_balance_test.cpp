@@ -20,7 +20,7 @@ TEST_CASE("injected power balances dissipated power in the steady state") {
   const double dt = box.settings().dt;
   box.run(static_cast<std::uint64_t>(std::llround(500 / dt)));  // relax from T = 1
 
-  // Blocks of 400 time units, longer than the temperature's slow wander (physics.md).
+  // Blocks of 400 time units, longer than the temperature's slow wander (docs/physics.md).
   const int blocks = 6;
   const double block_time = 400;
   std::vector<double> in(blocks), out(blocks);

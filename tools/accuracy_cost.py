@@ -4,7 +4,7 @@
 Tall narrow box of the cross-validation (Lx 20, Ly 100, n0 0.15, q 0.02, N = 300): a
 sweep of the contact time t_c at 20 steps per contact and a sweep of the steps per contact
 at t_c = 0.01. For each setting, over independent seeds (each seed's window is thousands
-of time units, longer than the slow temperature wander of physics.md), the relative
+of time units, longer than the slow temperature wander of docs/physics.md), the relative
 difference DEM - ED of p_xx, the mean temperature and the collision rate per particle,
 with the error combined from both engines' standard errors; the profiles n(y), Tx(y),
 Ty(y) as mean z^2 over bins. Cost: CPU seconds of each child (os.wait4) per particle per

@@ -2,7 +2,7 @@
 """Cross-validation of the soft-disk DEM against the event-driven hard-disk reference.
 
 Runs shaker-box with --engine ed and --engine dem at several contact times t_c, with
-independent seeds, in the paper's tall narrow box (physics.md: Lx << Ly, too narrow for the
+independent seeds, in the paper's tall narrow box (docs/physics.md: Lx << Ly, too narrow for the
 instability), and compares p_xx, the mean temperature, the collision rate per particle and
 the profiles n(y), Tx(y), Ty(y). Error bars are standard errors over seeds (each seed's
 window is several thousand time units, longer than the temperature's slow wander). Prints

@@ -1,5 +1,5 @@
 #pragma once
-// The benchmarks' scene: the paper's vibrated box (physics.md) at a chosen density, and
+// The benchmarks' scene: the paper's vibrated box (docs/physics.md) at a chosen density, and
 // its steady state as the starting point of every measurement.
 //
 // The steady state takes ~500 time units to form (the profiles relax across Ly, whatever

@@ -2,7 +2,7 @@
 // The binary collision of two smooth inelastic hard disks of equal mass (m = 1): the
 // normal relative velocity is reversed and scaled by the restitution alpha, the tangential
 // one is untouched (Poschel & Schwager, Computational Granular Dynamics, eq. 3.9 with
-// equal masses; physics.md). A pure function: geometry and velocities in, the change of
+// equal masses; docs/physics.md). A pure function: geometry and velocities in, the change of
 // velocity and the energy lost out.
 
 namespace shaker::ed {

@@ -1,6 +1,6 @@
 #pragma once
 // The exact event-driven (EDMD) engine for smooth inelastic hard disks: the reference the
-// soft-disk DEM is checked against (style guide item 11). Serial.
+// soft-disk DEM is checked against (it simulates the paper's hard disks exactly). Serial.
 //
 // Disks fly straight between events; an event is a disk-disk collision, a wall hit or a
 // disk leaving its cell. The standard efficient scheme (Rapaport, The Art of Molecular

@@ -2,7 +2,7 @@
 // Free-flight algebra of the event-driven engine: when does a disk in straight-line motion
 // next touch another disk, a wall, or the edge of its cell. Pure functions of positions and
 // velocities (no engine state), so that they can be tested alone and the bookkeeping in
-// ed_engine.cpp never mixes with the geometry (style guide item 6; the same split as
+// ed_engine.cpp never mixes with the geometry (the same split as
 // DynamO's dynamics/ and schedulers/, and Rapaport, The Art of Molecular Dynamics
 // Simulation, 2nd ed., ch. 14). Lengths in disk diameters: two disks touch at distance 1.
 #include <cmath>
