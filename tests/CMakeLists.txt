@@ -1,4 +1,4 @@
-# One executable per file; each is one ctest entry. Labels: `slow` for long validations
+# One executable per file; each is one ctest entry. Labels: `validation` for long validations
 # (not in the default suite, see README).
 add_library(shaker_test_main OBJECT test_main.cpp)
 target_link_libraries(shaker_test_main PUBLIC doctest::doctest)
