@@ -21,7 +21,7 @@ std::uint64_t digest_after(const SmallScene& scene, int threads, std::uint64_t s
 
 TEST_CASE("same seed, same trajectory for 1, 2, 3 and 8 threads") {
   SmallScene scene;
-  // Enough disks for many parallel blocks (grain 4096 particles, 1024 active disks).
+  // Enough disks for many parallel blocks (grain 1024 particles, 256 disks with neighbors).
   scene.n = 30000;
   scene.lx = 1000;
   scene.ly = 100;
