@@ -88,7 +88,7 @@ std::string format_number(double v);
 // Parses argv into the options registered on `app`. Returns an exit code if the program
 // should stop (help, or a bad flag, reported on one line), or nullopt to go on. With
 // --resume, the flags of the checkpointed run are the defaults, and only the flags that
-// do not change the trajectory (--t-end, --threads, --quiet, --checkpoint-every) may
+// do not change the trajectory (--t-end, --threads, --quiet, --checkpoint-every, --stop-at, --overwrite) may
 // differ from them; `config_text` receives the flags in effect.
 std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
                                        const SceneOptions& o, std::string& config_text);
