@@ -38,6 +38,10 @@ expect_refusal "ly 1.001 leaves a gap of 0.001" --n 5 --lx 20 --ly 1.001 --t-end
 expect_refusal "tc -1"          "${base[@]}" --n0 0.1 --tc -1
 expect_refusal "t-end 0"        --n0 0.1 --lx 20 --ly 20 --t-end 0
 expect_refusal "n0 -0.2"        "${base[@]}" --n0 -0.2
+expect_refusal "bottom-wall: wobbly not in {elastic,thermal,vibrating}" "${base[@]}" --n0 0.1 --bottom-wall wobbly
+expect_refusal "vibration-speed -1 must not be negative" "${base[@]}" --n0 0.1 --bottom-wall vibrating --vibration-speed -1
+expect_refusal "vibration-frequency -2 must not be negative" "${base[@]}" --n0 0.1 --vibration-frequency -2
+expect_refusal "vibration-speed nan" "${base[@]}" --n0 0.1 --vibration-speed nan
 expect_refusal "steps per contact 2" "${base[@]}" --n0 0.1 --steps-per-contact 2
 expect_refusal "sample-every -1" "${base[@]}" --n0 0.1 --sample-every -1
 expect_refusal "threads -2"     "${base[@]}" --n0 0.1 --threads -2
