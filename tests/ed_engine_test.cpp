@@ -17,11 +17,12 @@
 #include "shaker/ed/ed_engine.hpp"
 #include "shaker/ed/free_flight.hpp"
 #include "shaker/init/initial_state.hpp"
-#include "support/ks_test.hpp"
+#include "support/statistics.hpp"
 
 using namespace shaker;
 using shaker::testing::ks_critical_1pct;
-using shaker::testing::ks_distance_rayleigh;
+using shaker::testing::ks_distance;
+using shaker::testing::RayleighCdf;
 
 namespace {
 
@@ -519,8 +520,8 @@ TEST_CASE("thermal wall through the engine: one hit per disk, outgoing v_y Rayle
     CHECK(not_the_draw == 0);
     CHECK(out.vx == p.vx);
     CHECK(std::abs(e.ledger().bottom_wall_injected - injected) < 1e-9 * std::abs(injected));
-    const double d = ks_distance_rayleigh(out.vy, temperature), crit = ks_critical_1pct(m);
-    const double d_wrong = ks_distance_rayleigh(out.vy, 1.1 * temperature);
+    const double d = ks_distance(out.vy, RayleighCdf{temperature}), crit = ks_critical_1pct(m);
+    const double d_wrong = ks_distance(out.vy, RayleighCdf{1.1 * temperature});
     std::printf("ED thermal wall T = %.1f, M = %zu: KS D = %.5f (1%% critical %.5f); against 1.1 T: %.5f\n",
                 temperature, m, d, crit, d_wrong);
     CHECK(d < crit);

@@ -66,6 +66,7 @@
 
 #include "shaker/ed/ed_engine.hpp"
 #include "support/small_scenes.hpp"
+#include "support/statistics.hpp"
 #include "support/validation_table.hpp"
 
 using namespace shaker;
@@ -73,7 +74,6 @@ using namespace shaker::testing;
 
 namespace {
 
-double henderson_g2(double phi) { return (1 - 7 * phi / 16) / ((1 - phi) * (1 - phi)); }
 double henderson_z(double phi) { return 1 + 2 * phi * henderson_g2(phi); }
 double luding_z(double phi) {
   return 1 + 2 * phi * (henderson_g2(phi) - std::pow(phi, 3) / (128 * std::pow(1 - phi, 4)));
@@ -82,18 +82,6 @@ double luding_z(double phi) {
 double mean_free_time(double phi) { return 1 / (2 * (4 * phi / M_PI) * henderson_g2(phi) * std::sqrt(M_PI)); }
 // Barker-Henderson diameter of the linear spring with contact time t_c at temperature T.
 double bh_diameter(double contact_time, double temperature) { return 1 - contact_time * std::sqrt(temperature / M_PI); }
-
-struct MeanErr {
-  double mean = 0, err = 0;
-};
-MeanErr mean_err(const std::vector<double>& v) {
-  MeanErr r;
-  for (double x : v) r.mean += x / v.size();
-  double s2 = 0;
-  for (double x : v) s2 += (x - r.mean) * (x - r.mean);
-  r.err = v.size() > 1 ? std::sqrt(s2 / (v.size() - 1) / v.size()) : 0;
-  return r;
-}
 
 // Per-block values of several runs: mean, and the larger of the block and seed errors.
 struct Blocked {
@@ -108,31 +96,6 @@ struct Blocked {
     return {b.mean, std::max(b.err, s.err)};
   }
 };
-
-// Kolmogorov distribution: P(sqrt(n) D > lambda) for large n (Numerical Recipes'
-// small-n correction of lambda).
-double ks_p_value(double d, std::size_t n) {
-  const double sn = std::sqrt(static_cast<double>(n));
-  const double lambda = (sn + 0.12 + 0.11 / sn) * d;
-  if (lambda < 0.2) return 1;
-  double sum = 0, sign = 1;
-  for (int j = 1; j <= 200; ++j, sign = -sign) {
-    const double term = sign * 2 * std::exp(-2.0 * j * j * lambda * lambda);
-    sum += term;
-    if (std::abs(term) < 1e-300 || std::abs(term) < 1e-16 * std::abs(sum)) break;
-  }
-  return std::clamp(sum, 0.0, 1.0);
-}
-// Largest distance between the empirical distribution of `sorted` and N(0, variance).
-double ks_distance(const std::vector<double>& sorted, double variance) {
-  const double n = sorted.size(), s = std::sqrt(2 * variance);
-  double d = 0;
-  for (std::size_t i = 0; i < sorted.size(); ++i) {
-    const double f = 0.5 * std::erfc(-sorted[i] / s);
-    d = std::max({d, f - i / n, (i + 1) / n - f});
-  }
-  return d;
-}
 
 // Velocity components of a set of snapshots, in units of sqrt(T) of their run.
 struct VelocityPool {
@@ -236,9 +199,10 @@ EngineResult run_engine(const char* name, double contact_time, const std::vector
   r.anisotropy = aniso.stats();
   std::sort(pool.u.begin(), pool.u.end());
   r.samples = pool.u.size();
-  r.ks_d = ks_distance(pool.u, 1.0);
-  r.ks_p = ks_p_value(r.ks_d, r.samples);
-  r.ks_p_wide = ks_p_value(ks_distance(pool.u, 1.1), r.samples);
+  const KsResult ks = ks_test_sorted(pool.u, GaussianCdf(1.0));
+  r.ks_d = ks.d;
+  r.ks_p = ks.p;
+  r.ks_p_wide = ks_test_sorted(pool.u, GaussianCdf(1.1)).p;
   r.kurtosis = {excess_kurtosis(pool.u.data(), pool.u.size()), mean_err(pool.snapshot_kurtosis).err};
   return r;
 }

@@ -20,6 +20,7 @@
 
 #include "shaker/ed/ed_engine.hpp"
 #include "support/small_scenes.hpp"
+#include "support/statistics.hpp"
 #include "support/validation_table.hpp"
 
 using namespace shaker;
@@ -28,8 +29,6 @@ using namespace shaker::testing;
 namespace {
 
 constexpr double alpha = 0.9;
-
-double henderson_g2(double phi) { return (1 - 7 * phi / 16) / ((1 - phi) * (1 - phi)); }
 
 template <class Engine>
 double temperature(const Engine& e) {
@@ -62,7 +61,8 @@ TEST_CASE("homogeneous cooling: both engines follow Haff's law with the Enskog f
   const double n = scene.n / (scene.lx * scene.ly), phi = M_PI / 4 * n;
   const double g2 = henderson_g2(phi);
 
-  std::vector<double> ed_mean(times.size()), dem_mean(times.size()), ed_var(times.size()), dem_var(times.size());
+  // T / T_Haff at each time, one value per seed.
+  std::vector<std::vector<double>> ed_ratio(times.size()), dem_ratio(times.size());
   for (int seed = 1; seed <= seeds; ++seed) {
     scene.seed = seed;
     INFO("seed " << seed);
@@ -75,26 +75,24 @@ TEST_CASE("homogeneous cooling: both engines follow Haff's law with the Enskog f
       ed.advance_to(times[k]);
       dem.advance_to(times[k]);
       const double haff = t0 / std::pow(1 + times[k] * inv_tau, 2);
-      const double re = temperature(ed) / haff, rd = temperature(dem) / haff;
-      ed_mean[k] += re / seeds, dem_mean[k] += rd / seeds;
-      ed_var[k] += re * re / seeds, dem_var[k] += rd * rd / seeds;
+      ed_ratio[k].push_back(temperature(ed) / haff);
+      dem_ratio[k].push_back(temperature(dem) / haff);
     }
     if (seed == 1) std::printf("phi = %.3f, g2 = %.4f, T0 = %.4f, tau = %.2f\n", phi, g2, t0, 1 / inv_tau);
   }
   std::vector<ValidationRow> rows;
   for (std::size_t k = 0; k < times.size(); ++k) {
-    // Standard errors of the means over seeds: sqrt(population variance / (seeds - 1)).
-    const double ed_err = std::sqrt(std::max(0.0, ed_var[k] - ed_mean[k] * ed_mean[k]) / (seeds - 1));
-    const double dem_err = std::sqrt(std::max(0.0, dem_var[k] - dem_mean[k] * dem_mean[k]) / (seeds - 1));
-    rows.push_back({"T / T_Haff at t = " + std::to_string(int(times[k])), ed_mean[k], ed_err, dem_mean[k], dem_err, 1});
+    // Means over seeds and their standard errors.
+    const MeanErr e = mean_err(ed_ratio[k]), d = mean_err(dem_ratio[k]);
+    rows.push_back({"T / T_Haff at t = " + std::to_string(int(times[k])), e.mean, e.err, d.mean, d.err, 1});
     // Haff's law holds early on; by t = tau velocity correlations slow the cooling by a few
     // percent (printed, not judged).
     if (times[k] <= 20) {
-      CHECK(std::abs(ed_mean[k] - 1) < 0.03);
-      CHECK(std::abs(dem_mean[k] - 1) < 0.03);
+      CHECK(std::abs(e.mean - 1) < 0.03);
+      CHECK(std::abs(d.mean - 1) < 0.03);
     }
     // Soft disks (t_c = 0.01) collide as slightly smaller hard disks: 1% allowance.
-    CHECK(std::abs(ed_mean[k] - dem_mean[k]) < 3 * std::hypot(ed_err, dem_err) + 0.01);
+    CHECK(std::abs(e.mean - d.mean) < 3 * std::hypot(e.err, d.err) + 0.01);
   }
   report_validation("haff_cooling", rows);
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "support/small_scenes.hpp"
+#include "support/statistics.hpp"
 
 using namespace shaker;
 using namespace shaker::testing;
@@ -23,23 +24,17 @@ TEST_CASE("injected power balances dissipated power in the steady state") {
   // Blocks of 400 time units, longer than the temperature's slow wander (physics.md).
   const int blocks = 6;
   const double block_time = 400;
-  std::vector<double> in(blocks), out(blocks);
+  std::vector<double> in(blocks), out(blocks), diff(blocks);
   for (int b = 0; b < blocks; ++b) {
     const Ledger start = box.ledger();
     box.run(static_cast<std::uint64_t>(std::llround(block_time / dt)));
     const Ledger& end = box.ledger();
     in[b] = (end.bottom_wall_injected - start.bottom_wall_injected) / block_time;
     out[b] = (end.pairs.dissipated_energy - start.pairs.dissipated_energy) / block_time;
+    diff[b] = in[b] - out[b];
   }
-  double mean_in = 0, mean_out = 0, mean_diff = 0;
-  for (int b = 0; b < blocks; ++b) {
-    mean_in += in[b] / blocks;
-    mean_out += out[b] / blocks;
-    mean_diff += (in[b] - out[b]) / blocks;
-  }
-  double var = 0;
-  for (int b = 0; b < blocks; ++b) var += std::pow(in[b] - out[b] - mean_diff, 2) / (blocks - 1);
-  const double error = std::sqrt(var / blocks);
+  const double mean_in = mean_err(in).mean, mean_out = mean_err(out).mean;
+  const auto [mean_diff, error] = mean_err(diff);  // over the blocks
   std::printf("injected %.5f, dissipated %.5f, difference %.2e +- %.2e (%d blocks of %g)\n", mean_in, mean_out,
               mean_diff, error, blocks, block_time);
   CHECK(mean_in > 0.01);

@@ -11,8 +11,8 @@
 #include <random>
 #include <vector>
 
-#include "support/ks_test.hpp"
 #include "support/small_scenes.hpp"
+#include "support/statistics.hpp"
 
 using namespace shaker;
 using namespace shaker::testing;
@@ -83,7 +83,7 @@ TEST_CASE("thermal wall: one impact per disk, outgoing speeds Rayleigh at the wa
     INFO("tally " << tally.injected_energy << " recomputed " << injected);
     CHECK(std::abs(tally.injected_energy - injected) <= 1e-9 * std::abs(injected));
 
-    const double d = ks_distance_rayleigh(out, temperature), crit = ks_critical_1pct(m);
+    const double d = ks_distance(out, RayleighCdf{temperature}), crit = ks_critical_1pct(m);
     std::printf("thermal wall T = %.2f, M = %zu: KS D = %.5f (1%% critical %.5f)\n", temperature, m, d, crit);
     INFO("KS D " << d << " critical " << crit);
     CHECK(d < crit);
@@ -101,9 +101,9 @@ TEST_CASE("thermal wall: the KS check rejects a wrong temperature") {
   WallTally tally;
   wall.apply(s.p, s.all, 3, tally);
   const double crit = ks_critical_1pct(m);
-  CHECK(ks_distance_rayleigh(s.p.vy, 1.0) < crit);
+  CHECK(ks_distance(s.p.vy, RayleighCdf{1.0}) < crit);
   for (const double wrong : {1.1, 1.3, 0.8}) {
-    const double d = ks_distance_rayleigh(s.p.vy, wrong);
+    const double d = ks_distance(s.p.vy, RayleighCdf{wrong});
     std::printf("drawn at T = 1, tested against T = %.2f: KS D = %.5f (1%% critical %.5f)\n", wrong, d, crit);
     INFO("against T " << wrong << " D " << d);
     CHECK(d > crit);
