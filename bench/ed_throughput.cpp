@@ -10,6 +10,7 @@
 
 #include "shaker/ed/ed_engine.hpp"
 #include "shaker/init/initial_state.hpp"
+#include "support/bench_flags.hpp"
 #include "support/paper_scene.hpp"
 #include "support/report.hpp"
 
@@ -18,31 +19,22 @@ using namespace shaker::bench;
 
 static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-ed: event-driven reference throughput in the paper's geometry", "shaker-bench-ed"};
-  std::vector<std::size_t> ns{15360, 153600};
-  std::vector<double> densities{0.15};
+  BenchFlags flags;
+  flags.takes = {.threads = BenchFlags::absent, .particle_steps = false, .cache = false};
+  flags.n_multiple_of = tile_n;
   double collisions_target = 5e6;
-  int repeat = 3;
-  double t_relax = 600;
-  std::string json;
   PaperScene base;
-  app.add_option("--n", ns, "particle counts, multiples of 1536 (Lx = N / (n0 Ly))")->capture_default_str();
-  app.add_option("--n0", densities, "global densities N / (Lx Ly)")->capture_default_str();
+  flags.add_to(app);
   app.add_option("--collisions", collisions_target, "collisions per measurement")->capture_default_str();
-  app.add_option("--repeat", repeat, "repeats; medians are reported")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--t-relax", t_relax, "relaxation of the 1536-disk tile")->capture_default_str();
-  app.add_option("--json", json, "write the results as a JSON report to this file");
-  CLI11_PARSE(app, argc, argv);
-  for (const std::size_t n : ns)
-    if (n % tile_n) {
-      std::fprintf(stderr, "shaker-bench-ed: --n %zu is not a multiple of %zu\n", n, tile_n);
-      return 2;
-    }
+  if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
+  const int repeat = flags.repeat;
+  const double t_relax = flags.t_relax;
 
   print_build_line("shaker-bench-ed (serial)");
   std::printf("%8s %6s %12s %12s %9s %8s %11s %11s\n", "N", "n0", "coll/s", "events/s", "s/t-unit", "ev/coll",
               "bytes/disk", "queue/disk");
   nlohmann::json results = nlohmann::json::array();
-  for (const double n0 : densities) {
+  for (const double n0 : flags.n0) {
     PaperScene scene = base;
     scene.n0 = n0;
     auto settings_for = [&](std::size_t n) { return EdSettings{scene.box(n), 1 - 2 * scene.q}; };
@@ -51,7 +43,7 @@ static int run(int argc, char** argv) {
     relax.advance_to(t_relax);
     // Collision rate per disk of the relaxed tile, to size each measurement.
     const double rate = 2.0 * relax.ledger().pairs.contacts_begun / (tile_n * t_relax);
-    for (const std::size_t n : ns) {
+    for (const std::size_t n : flags.n) {
       std::vector<double> cps, eps, tus, bytes, queue;
       for (int r = 0; r < repeat; ++r) {
         EdEngine e(settings_for(n), tiled(relax.particles(), scene.lx(tile_n), n / tile_n));
@@ -76,8 +68,8 @@ static int run(int argc, char** argv) {
                          {"queue_entries_per_disk", median(queue)}, {"repeats", repeat}});
     }
   }
-  write_report(json, "ed", {{"q", base.q}, {"ly", base.ly}, {"t_relax", t_relax}, {"collisions", collisions_target}},
-               results);
+  write_report(flags.json, "ed",
+               {{"q", base.q}, {"ly", base.ly}, {"t_relax", t_relax}, {"collisions", collisions_target}}, results);
   return 0;
 }
 

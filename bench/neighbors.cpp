@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "support/bench_flags.hpp"
 #include "support/paper_scene.hpp"
 #include "support/report.hpp"
 
@@ -48,39 +49,33 @@ const char* method_name(NeighborMethod m) { return m == NeighborMethod::cell_lis
 
 static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-neighbors: neighbor-list builders and the Verlet skin", "shaker-bench-neighbors"};
-  std::size_t n = 15360;
-  std::vector<double> densities{0.05, 0.15, 0.3};
+  BenchFlags flags;
+  flags.takes = {.n = BenchFlags::one, .threads = BenchFlags::one};
+  flags.n = {15360};
+  flags.n0 = {0.05, 0.15, 0.3};
   std::vector<double> skins{0.1, 0.15, 0.2, 0.3, 0.5, 0.8};
-  int threads = 1, repeat = 3;
-  double particle_steps = 1e8, t_relax = 600;
-  std::string json, cache;
-  app.add_option("--n", n, "particle count (Lx = N / (n0 Ly))")->capture_default_str();
-  app.add_option("--n0", densities, "global densities")->capture_default_str();
+  flags.add_to(app);
   app.add_option("--skin", skins, "Verlet skins")->capture_default_str();
-  app.add_option("--threads", threads, "threads")->capture_default_str();
-  app.add_option("--particle-steps", particle_steps, "work per measurement (steps = this / N)")->capture_default_str();
-  app.add_option("--repeat", repeat, "repeats; medians are reported")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--t-relax", t_relax, "relaxation of the starting states")->capture_default_str();
-  app.add_option("--cache", cache, "directory keeping relaxed starting states between runs");
-  app.add_option("--json", json, "write the results as a JSON report to this file");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
   for (const double skin : skins)
     if (!(skin > 0)) {
       std::fprintf(stderr, "shaker-bench-neighbors: --skin %g must be positive\n", skin);
       return 2;
     }
+  const std::size_t n = flags.n.front();
+  const int threads = flags.threads.front(), repeat = flags.repeat;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
 
   print_build_line("shaker-bench-neighbors");
   std::printf("# N = %zu, %d thread(s), %d repeats\n", n, threads, repeat);
   std::printf("%6s %8s %6s %12s %10s %14s %13s %8s\n", "n0", "builder", "skin", "p-steps/s", "steps/bld",
               "ns/disk/build", "entries/disk", "neigh%");
-  const auto steps = std::max<std::uint64_t>(100, std::uint64_t(particle_steps / n));
+  const auto steps = std::max<std::uint64_t>(100, std::uint64_t(flags.particle_steps / n));
   nlohmann::json results = nlohmann::json::array();
-  for (const double n0 : densities) {
+  for (const double n0 : flags.n0) {
     PaperScene scene;
     scene.n0 = n0;
-    const Particles start = steady_state(scene, n, t_relax, cache);
+    const Particles start = steady_state(scene, n, flags.t_relax, flags.cache);
     using Key = std::tuple<NeighborMethod, double>;
     std::map<Key, std::vector<Sample>> runs;
     for (int r = 0; r < repeat; ++r)
@@ -106,7 +101,8 @@ static int run(int argc, char** argv) {
                          {"neighbors_share", m.neighbor_share}});
     }
   }
-  write_report(json, "neighbors", {{"n", n}, {"threads", threads}, {"steps", steps}, {"repeats", repeat}}, results);
+  write_report(flags.json, "neighbors", {{"n", n}, {"threads", threads}, {"steps", steps}, {"repeats", repeat}},
+               results);
   return 0;
 }
 

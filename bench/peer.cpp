@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "lammps_scene.hpp"
+#include "support/bench_flags.hpp"
 #include "support/paper_scene.hpp"
 #include "support/report.hpp"
 
@@ -62,25 +63,22 @@ std::string make_temp_dir() {
 
 static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-peer: shaker against LAMMPS on the paper's scene", "shaker-bench-peer"};
-  std::vector<std::size_t> ns{15360, 153600};
-  std::vector<int> threads{1, 2};
-  double particle_steps = 1e8;
-  int repeat = 3;
-  double t_relax = 600;
+  BenchFlags flags;
+  flags.takes = {.n0 = BenchFlags::absent};
+  flags.threads = {1, 2};
+  flags.threads_help = "shaker threads, and LAMMPS MPI ranks";
   int wall_every = 10;
-  std::string json, cache, work_dir;
-  app.add_option("--n", ns, "particle counts (Lx = N / (n0 Ly))")->capture_default_str();
-  app.add_option("--threads", threads, "shaker threads, and LAMMPS MPI ranks")->capture_default_str();
-  app.add_option("--particle-steps", particle_steps, "work per measurement (steps = this / N)")->capture_default_str();
-  app.add_option("--repeat", repeat, "repeats; medians are reported")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--t-relax", t_relax, "relaxation of the starting state, from the lattice start")->capture_default_str();
+  std::string work_dir;
+  flags.add_to(app);
   app.add_option("--wall-every", wall_every, "steps between LAMMPS's thermal-wall callbacks")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--cache", cache, "directory keeping relaxed starting states between runs");
   app.add_option("--workdir", work_dir, "directory for the LAMMPS data files and logs (default: a temporary one)");
-  app.add_option("--json", json, "write the results as a JSON report to this file");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
+  const std::vector<int>& threads = flags.threads;
+  const int repeat = flags.repeat;
+  const double particle_steps = flags.particle_steps, t_relax = flags.t_relax;
+  const std::string& json = flags.json;
 
   if (!lammps_available()) {
     const char* why = "lmp or mpirun not on PATH, peer comparison skipped";
@@ -103,8 +101,8 @@ static int run(int argc, char** argv) {
 
   nlohmann::json results = nlohmann::json::array();
   std::string lammps_version;
-  for (const std::size_t n : ns) {
-    const Particles start = steady_state(scene, n, t_relax, cache);
+  for (const std::size_t n : flags.n) {
+    const Particles start = steady_state(scene, n, t_relax, flags.cache);
     const std::string data = (std::filesystem::path(work_dir) / ("peer-n" + std::to_string(n) + ".data")).string();
     write_lammps_data(data, start, scene.box(n));
     const auto steps = std::max<std::uint64_t>(100, static_cast<std::uint64_t>(particle_steps / n));

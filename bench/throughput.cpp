@@ -13,6 +13,7 @@
 #include <numeric>
 #include <vector>
 
+#include "support/bench_flags.hpp"
 #include "support/paper_scene.hpp"
 #include "support/report.hpp"
 
@@ -49,35 +50,28 @@ Sample measure(const PaperScene& s, const Particles& start, int threads, std::ui
 
 static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-throughput: DEM throughput in the paper's geometry", "shaker-bench-throughput"};
-  std::vector<std::size_t> ns{15360, 153600};
-  std::vector<double> densities{0.15};
-  std::vector<int> threads(tbb::info::default_concurrency());
-  std::iota(threads.begin(), threads.end(), 1);
-  double particle_steps = 2e8;
-  int repeat = 3;
-  double t_relax = 600;
-  std::string json, cache;
+  BenchFlags flags;
+  flags.threads.resize(tbb::info::default_concurrency());
+  std::iota(flags.threads.begin(), flags.threads.end(), 1);
+  flags.threads_help = "thread counts (default 1 .. all cores)";
+  flags.particle_steps = 2e8;
   PaperScene base;
-  app.add_option("--n", ns, "particle counts (Lx = N / (n0 Ly))")->capture_default_str();
-  app.add_option("--n0", densities, "global densities N / (Lx Ly)")->capture_default_str();
-  app.add_option("--threads", threads, "thread counts (default 1 .. all cores)")->capture_default_str();
+  flags.add_to(app);
   app.add_option("--skin", base.skin, "Verlet skin")->capture_default_str();
-  app.add_option("--particle-steps", particle_steps, "work per measurement (steps = this / N)")->capture_default_str();
-  app.add_option("--repeat", repeat, "repeats; medians are reported")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--t-relax", t_relax, "relaxation of the starting state, from the lattice start")->capture_default_str();
-  app.add_option("--cache", cache, "directory keeping relaxed starting states between runs");
-  app.add_option("--json", json, "write the results as a JSON report to this file");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
+  const std::vector<int>& threads = flags.threads;
+  const int repeat = flags.repeat;
+  const double particle_steps = flags.particle_steps, t_relax = flags.t_relax;
 
   print_build_line("shaker-bench-throughput");
   std::printf("%8s %6s %7s %12s %11s %9s %6s %7s %7s %7s %7s %10s %10s\n", "N", "n0", "threads", "p-steps/s",
               "coll/s", "s/t-unit", "eff", "integ%", "walls%", "neigh%", "force%", "steps/bld", "bytes/disk");
   nlohmann::json results = nlohmann::json::array();
-  for (const double n0 : densities)
-    for (const std::size_t n : ns) {
+  for (const double n0 : flags.n0)
+    for (const std::size_t n : flags.n) {
       PaperScene scene = base;
       scene.n0 = n0;
-      const Particles start = steady_state(scene, n, t_relax, cache);
+      const Particles start = steady_state(scene, n, t_relax, flags.cache);
       // At least 1000 steps, so that every run includes several list builds.
       const auto steps = std::max<std::uint64_t>(1000, static_cast<std::uint64_t>(particle_steps / n));
       std::map<int, std::vector<Sample>> runs;
@@ -109,7 +103,7 @@ static int run(int argc, char** argv) {
                            {"repeats", repeat}});
       }
     }
-  write_report(json, "throughput",
+  write_report(flags.json, "throughput",
                {{"q", base.q}, {"ly", base.ly}, {"tc", base.tc}, {"steps_per_contact", base.steps_per_contact},
                 {"skin", base.skin}, {"t_relax", t_relax}, {"particle_steps", particle_steps}},
                results);

@@ -24,6 +24,7 @@
 #include "shaker/observe/pressure.hpp"
 #include "shaker/observe/profiles.hpp"
 #include "shaker/observe/temperature.hpp"
+#include "support/bench_flags.hpp"
 #include "support/paper_scene.hpp"
 #include "support/report.hpp"
 #include "support/state_file.hpp"
@@ -99,22 +100,19 @@ double run_without_effect_code(const Setup& s, const std::filesystem::path& stat
 
 static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-effects: the cost of each optional effect", "shaker-bench-effects"};
-  std::size_t n = 15360;
-  int threads = 1, repeat = 5;
-  double particle_steps = 2e8, t_relax = 600;
-  std::string json, cache;
-  app.add_option("--n", n, "particle count (Lx = N / (n0 Ly), n0 = 0.15)")->capture_default_str();
-  app.add_option("--threads", threads, "threads")->capture_default_str();
-  app.add_option("--particle-steps", particle_steps, "work per measurement (steps = this / N)")->capture_default_str();
-  app.add_option("--repeat", repeat, "repeats; medians are reported")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--t-relax", t_relax, "relaxation of the starting state")->capture_default_str();
-  app.add_option("--cache", cache, "directory keeping relaxed starting states between runs");
-  app.add_option("--json", json, "write the results as a JSON report to this file");
-  CLI11_PARSE(app, argc, argv);
+  BenchFlags flags;
+  flags.takes = {.n = BenchFlags::one, .n0 = BenchFlags::absent, .threads = BenchFlags::one};
+  flags.n = {15360};
+  flags.particle_steps = 2e8;
+  flags.repeat = 5;
+  flags.add_to(app);
+  if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
+  const std::size_t n = flags.n.front();
+  const int threads = flags.threads.front(), repeat = flags.repeat;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
 
-  Setup s{PaperScene{}, {}, std::max<std::uint64_t>(100, std::uint64_t(particle_steps / n)), {}};
-  s.start = steady_state(s.scene, n, t_relax, cache);
+  Setup s{PaperScene{}, {}, std::max<std::uint64_t>(100, std::uint64_t(flags.particle_steps / n)), {}};
+  s.start = steady_state(s.scene, n, flags.t_relax, flags.cache);
   const auto dir = std::filesystem::temp_directory_path() / ("shaker-bench-effects-" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   s.scratch = dir / "observers.h5";
@@ -155,7 +153,7 @@ static int run(int argc, char** argv) {
   }
   std::printf("# vs bare: median over repeats of the throughput ratio to the bare row of the same repeat, and its range;\n"
               "# step cost added: time per step against the row above (the last row: against the bare row)\n");
-  write_report(json, "effects",
+  write_report(flags.json, "effects",
                {{"n", n}, {"threads", threads}, {"steps", s.steps}, {"repeats", repeat},
                 {"gravity", weak_gravity.gy}},
                results);
