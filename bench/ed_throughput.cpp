@@ -1,7 +1,9 @@
 // shaker-bench-ed: collisions/s, events/s and memory per disk of the event-driven
 // reference in the paper's geometry (Ly = 100, q = 0.02) at densities n0, from a state it
 // relaxed itself for --t-relax (a 1536-disk tile laid along x as in the DEM benchmarks:
-// the DEM's soft overlaps are not a hard-disk state). Serial; medians over --repeat.
+// the DEM's soft overlaps are not a hard-disk state), and where the events go: the share
+// of cell exits, the stale queue entries popped per event, the share of collisions the TC
+// model made elastic. Serial; medians over --repeat.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -31,8 +33,8 @@ static int run(int argc, char** argv) {
   const double t_relax = flags.t_relax;
 
   print_build_line("shaker-bench-ed (serial)");
-  std::printf("%8s %6s %12s %12s %9s %8s %11s %11s\n", "N", "n0", "coll/s", "events/s", "s/t-unit", "ev/coll",
-              "bytes/disk", "queue/disk");
+  std::printf("%8s %6s %12s %12s %9s %8s %11s %11s %7s %8s %10s\n", "N", "n0", "coll/s", "events/s", "s/t-unit",
+              "ev/coll", "bytes/disk", "queue/disk", "exits%", "stale/ev", "TC-elastic");
   nlohmann::json results = nlohmann::json::array();
   for (const double n0 : flags.n0) {
     PaperScene scene = base;
@@ -44,28 +46,36 @@ static int run(int argc, char** argv) {
     // Collision rate per disk of the relaxed tile, to size each measurement.
     const double rate = 2.0 * relax.ledger().pairs.contacts_begun / (tile_n * t_relax);
     for (const std::size_t n : flags.n) {
-      std::vector<double> cps, eps, tus, bytes, queue;
+      std::vector<double> cps, eps, tus, bytes, queue, exits, stale, elastic;
       for (int r = 0; r < repeat; ++r) {
         EdEngine e(settings_for(n), tiled(relax.particles(), scene.lx(tile_n), n / tile_n));
         const double t_run = 2 * collisions_target / (rate * n);
         e.advance_to(1);  // queue warm
         const auto c0 = e.ledger().pairs.contacts_begun;
         const auto e0 = e.events();
+        const EdEventCounts k0 = e.event_counts();
         const auto start = std::chrono::steady_clock::now();
         e.advance_to(1 + t_run);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        cps.push_back((e.ledger().pairs.contacts_begun - c0) / wall);
-        eps.push_back((e.events() - e0) / wall);
+        const EdEventCounts& k = e.event_counts();
+        const double collisions = double(e.ledger().pairs.contacts_begun - c0), events = double(e.events() - e0);
+        cps.push_back(collisions / wall);
+        eps.push_back(events / wall);
+        exits.push_back(double(k.cell_exits - k0.cell_exits) / events);
+        stale.push_back(double(k.stale_events - k0.stale_events) / events);
+        elastic.push_back(double(k.made_elastic - k0.made_elastic) / collisions);
         tus.push_back(wall / t_run);
         bytes.push_back(double(e.memory_bytes()) / n);
         queue.push_back(double(e.queue_size()) / n);
       }
       const double c = median(cps), ev = median(eps);
-      std::printf("%8zu %6.3g %12.4g %12.4g %9.3g %8.2f %11.1f %11.2f\n", n, n0, c, ev, median(tus), ev / c,
-                  median(bytes), median(queue));
+      std::printf("%8zu %6.3g %12.4g %12.4g %9.3g %8.2f %11.1f %11.2f %7.1f %8.2f %10.2g\n", n, n0, c, ev, median(tus),
+                  ev / c, median(bytes), median(queue), 100 * median(exits), median(stale), median(elastic));
       results.push_back({{"n", n}, {"n0", n0}, {"collisions_per_s", c}, {"events_per_s", ev},
                          {"wall_seconds_per_time_unit", median(tus)}, {"bytes_per_disk", median(bytes)},
-                         {"queue_entries_per_disk", median(queue)}, {"repeats", repeat}});
+                         {"queue_entries_per_disk", median(queue)}, {"cell_exit_share", median(exits)},
+                         {"stale_pops_per_event", median(stale)}, {"made_elastic_share", median(elastic)},
+                         {"repeats", repeat}});
     }
   }
   write_report(flags.json, "ed",

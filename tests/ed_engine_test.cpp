@@ -1,11 +1,10 @@
 // The event-driven hard-disk engine (engine/include/shaker/ed): free-flight algebra, the
 // binary collision, conservation laws, no overlaps, determinism, the energy ledger, the TC
-// model against inelastic collapse, the thermal wall, bad input; and, as information, its
+// model against inelastic collapse, the thermal wall, bad input. shaker-bench-ed measures its
 // speed at the paper's geometry (physics.md; Argentina, Clerc & Soto, PRL 89, 044301).
 #include <doctest/doctest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -102,10 +101,6 @@ bool same_ledger(const Ledger& a, const Ledger& b) {
          a.pairs.virial_yy_time_integral == b.pairs.virial_yy_time_integral &&
          a.bottom_wall_hits == b.bottom_wall_hits && a.top_wall_hits == b.top_wall_hits &&
          a.bottom_wall_injected == b.bottom_wall_injected && a.top_wall_injected == b.top_wall_injected;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace
@@ -568,32 +563,4 @@ TEST_CASE("bad settings and states are rejected with std::invalid_argument") {
   EdEngine e(s, scene.initial());
   e.advance_to(1);
   CHECK_THROWS_AS(e.advance_to(0.5), std::invalid_argument);
-}
-
-// ---------------------------------------------------------------- speed (information)
-
-TEST_CASE("speed at the paper's geometry (information, not a check)") {
-  // Fig. 2-3 geometry scaled to N = 15360: lx = 1024, ly = 100, n0 = 0.15, alpha = 0.96.
-  EdScene scene;
-  scene.n = 15360;
-  scene.lx = 1024;
-  scene.ly = 100;
-  scene.restitution = 0.96;
-  INFO("seed " << scene.seed);
-  EdEngine e = scene.engine();
-  e.advance_to(5);  // leave the lattice start
-  const std::uint64_t c0 = e.ledger().pairs.contacts_begun, n0 = e.events();
-  const auto start = std::chrono::steady_clock::now();
-  e.advance_to(45);
-  const double wall = seconds_since(start);
-  const double collisions = double(e.ledger().pairs.contacts_begun - c0), events = double(e.events() - n0);
-  const EdEventCounts& k = e.event_counts();
-  std::printf("ED speed, N = 15360 (1024 x 100, n0 = 0.15, alpha = 0.96), t = 5..45, one core: "
-              "%.3g collisions/s, %.3g events/s (%.2f events per collision; %.0f%% cell exits, "
-              "%.2f stale pops per event), %.0f bytes per disk, queue %.1f entries per disk, "
-              "TC made %.1e of collisions elastic\n",
-              collisions / wall, events / wall, events / collisions, 100.0 * k.cell_exits / k.events,
-              double(k.stale_events) / k.events, double(e.memory_bytes()) / scene.n,
-              double(e.queue_size()) / scene.n, double(k.made_elastic) / e.ledger().pairs.contacts_begun);
-  CHECK(collisions > 0);
 }
