@@ -1,7 +1,9 @@
 // shaker-bench-ed: collisions/s, events/s and memory per disk of the event-driven
 // reference in the paper's geometry (Ly = 100, q = 0.02) at densities n0, from a state it
 // relaxed itself for --t-relax (a 1536-disk tile laid along x as in the DEM benchmarks:
-// the DEM's soft overlaps are not a hard-disk state). Serial; medians over --repeat.
+// the DEM's soft overlaps are not a hard-disk state), and where the events go: the share
+// of cell exits, the stale queue entries popped per event, the share of collisions the TC
+// model made elastic. Serial; medians over --repeat.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -10,6 +12,7 @@
 
 #include "shaker/ed/ed_engine.hpp"
 #include "shaker/init/initial_state.hpp"
+#include "support/bench_flags.hpp"
 #include "support/paper_scene.hpp"
 #include "support/report.hpp"
 
@@ -18,31 +21,22 @@ using namespace shaker::bench;
 
 static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-ed: event-driven reference throughput in the paper's geometry", "shaker-bench-ed"};
-  std::vector<std::size_t> ns{15360, 153600};
-  std::vector<double> densities{0.15};
+  BenchFlags flags;
+  flags.takes = {.threads = BenchFlags::absent, .particle_steps = false, .cache = false};
+  flags.n_multiple_of = tile_n;
   double collisions_target = 5e6;
-  int repeat = 3;
-  double t_relax = 600;
-  std::string json;
   PaperScene base;
-  app.add_option("--n", ns, "particle counts, multiples of 1536 (Lx = N / (n0 Ly))")->capture_default_str();
-  app.add_option("--n0", densities, "global densities N / (Lx Ly)")->capture_default_str();
+  flags.add_to(app);
   app.add_option("--collisions", collisions_target, "collisions per measurement")->capture_default_str();
-  app.add_option("--repeat", repeat, "repeats; medians are reported")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--t-relax", t_relax, "relaxation of the 1536-disk tile")->capture_default_str();
-  app.add_option("--json", json, "write the results as a JSON report to this file");
-  CLI11_PARSE(app, argc, argv);
-  for (const std::size_t n : ns)
-    if (n % tile_n) {
-      std::fprintf(stderr, "shaker-bench-ed: --n %zu is not a multiple of %zu\n", n, tile_n);
-      return 2;
-    }
+  if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
+  const int repeat = flags.repeat;
+  const double t_relax = flags.t_relax;
 
   print_build_line("shaker-bench-ed (serial)");
-  std::printf("%8s %6s %12s %12s %9s %8s %11s %11s\n", "N", "n0", "coll/s", "events/s", "s/t-unit", "ev/coll",
-              "bytes/disk", "queue/disk");
+  std::printf("%8s %6s %12s %12s %9s %8s %11s %11s %7s %8s %10s\n", "N", "n0", "coll/s", "events/s", "s/t-unit",
+              "ev/coll", "bytes/disk", "queue/disk", "exits%", "stale/ev", "TC-elastic");
   nlohmann::json results = nlohmann::json::array();
-  for (const double n0 : densities) {
+  for (const double n0 : flags.n0) {
     PaperScene scene = base;
     scene.n0 = n0;
     auto settings_for = [&](std::size_t n) { return EdSettings{scene.box(n), 1 - 2 * scene.q}; };
@@ -51,33 +45,41 @@ static int run(int argc, char** argv) {
     relax.advance_to(t_relax);
     // Collision rate per disk of the relaxed tile, to size each measurement.
     const double rate = 2.0 * relax.ledger().pairs.contacts_begun / (tile_n * t_relax);
-    for (const std::size_t n : ns) {
-      std::vector<double> cps, eps, tus, bytes, queue;
+    for (const std::size_t n : flags.n) {
+      std::vector<double> cps, eps, tus, bytes, queue, exits, stale, elastic;
       for (int r = 0; r < repeat; ++r) {
         EdEngine e(settings_for(n), tiled(relax.particles(), scene.lx(tile_n), n / tile_n));
         const double t_run = 2 * collisions_target / (rate * n);
         e.advance_to(1);  // queue warm
         const auto c0 = e.ledger().pairs.contacts_begun;
         const auto e0 = e.events();
+        const EdEventCounts k0 = e.event_counts();
         const auto start = std::chrono::steady_clock::now();
         e.advance_to(1 + t_run);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        cps.push_back((e.ledger().pairs.contacts_begun - c0) / wall);
-        eps.push_back((e.events() - e0) / wall);
+        const EdEventCounts& k = e.event_counts();
+        const double collisions = double(e.ledger().pairs.contacts_begun - c0), events = double(e.events() - e0);
+        cps.push_back(collisions / wall);
+        eps.push_back(events / wall);
+        exits.push_back(double(k.cell_exits - k0.cell_exits) / events);
+        stale.push_back(double(k.stale_events - k0.stale_events) / events);
+        elastic.push_back(double(k.made_elastic - k0.made_elastic) / collisions);
         tus.push_back(wall / t_run);
         bytes.push_back(double(e.memory_bytes()) / n);
         queue.push_back(double(e.queue_size()) / n);
       }
       const double c = median(cps), ev = median(eps);
-      std::printf("%8zu %6.3g %12.4g %12.4g %9.3g %8.2f %11.1f %11.2f\n", n, n0, c, ev, median(tus), ev / c,
-                  median(bytes), median(queue));
+      std::printf("%8zu %6.3g %12.4g %12.4g %9.3g %8.2f %11.1f %11.2f %7.1f %8.2f %10.2g\n", n, n0, c, ev, median(tus),
+                  ev / c, median(bytes), median(queue), 100 * median(exits), median(stale), median(elastic));
       results.push_back({{"n", n}, {"n0", n0}, {"collisions_per_s", c}, {"events_per_s", ev},
                          {"wall_seconds_per_time_unit", median(tus)}, {"bytes_per_disk", median(bytes)},
-                         {"queue_entries_per_disk", median(queue)}, {"repeats", repeat}});
+                         {"queue_entries_per_disk", median(queue)}, {"cell_exit_share", median(exits)},
+                         {"stale_pops_per_event", median(stale)}, {"made_elastic_share", median(elastic)},
+                         {"repeats", repeat}});
     }
   }
-  write_report(json, "ed", {{"q", base.q}, {"ly", base.ly}, {"t_relax", t_relax}, {"collisions", collisions_target}},
-               results);
+  write_report(flags.json, "ed",
+               {{"q", base.q}, {"ly", base.ly}, {"t_relax", t_relax}, {"collisions", collisions_target}}, results);
   return 0;
 }
 
