@@ -11,6 +11,7 @@
 #include "shaker/walls/horizontal_wall.hpp"
 #include "shaker/walls/wall_rule_registry.hpp"
 #include "support/small_scenes.hpp"
+#include "support/statistics.hpp"
 
 using namespace shaker;
 using namespace shaker::testing;
@@ -194,14 +195,6 @@ TEST_CASE("a vibrated dissipative gas: the energy ledger closes and both engines
     r.dissipated = end.pairs.dissipated_energy - start.pairs.dissipated_energy;
     return r;
   };
-  auto mean_and_error = [](const std::vector<double>& v) {
-    double m = 0, s2 = 0;
-    for (double x : v) m += x;
-    m /= v.size();
-    for (double x : v) s2 += (x - m) * (x - m);
-    return std::pair{m, std::sqrt(s2 / (v.size() - 1) / v.size())};
-  };
-
   std::vector<double> hard_t, soft_t;
   for (int seed = 1; seed <= seeds; ++seed) {
     const SmallScene scene{.n = 100, .lx = 20, .ly = 40, .restitution = 0.96, .contact_time = 0.01,
@@ -225,8 +218,8 @@ TEST_CASE("a vibrated dissipative gas: the energy ledger closes and both engines
     hard_t.push_back(hard.temperature);
     soft_t.push_back(soft.temperature);
   }
-  const auto [t_hard, err_hard] = mean_and_error(hard_t);
-  const auto [t_soft, err_soft] = mean_and_error(soft_t);
+  const auto [t_hard, err_hard] = mean_err(hard_t);
+  const auto [t_soft, err_soft] = mean_err(soft_t);
   MESSAGE("T = " << t_hard << " +- " << err_hard << " (ED), " << t_soft << " +- " << err_soft << " (DEM)");
   // Within 3 combined standard errors (t_c = 0.01 biases the DEM's temperature by about
   // 0.2%, far below them).
