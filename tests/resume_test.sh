@@ -1,22 +1,24 @@
 #!/usr/bin/env bash
 # A run stopped mid-way (by --stop-at, which takes the path of a signal) and continued with --resume ends bitwise where the same run
-# uninterrupted ends: same state digest, same time series, same window averages.
+# uninterrupted ends: same state digest, same time series, same window averages. The stopped
+# run takes its seed from a config file, which a resume may name again or leave out.
 set -euo pipefail
 box=$1
 engine=${2:-dem}
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 if [[ $engine == dem ]]; then
-  args=(--engine dem --lx 40 --t-end 600 --t-equil 50 --snapshot-every 100 --seed 5 --quiet)
+  args=(--engine dem --lx 40 --t-end 600 --t-equil 50 --snapshot-every 100 --quiet)
 else
-  args=(--engine ed --lx 3000 --t-end 300 --t-equil 50 --snapshot-every 100 --rho-every 20 --seed 5 --quiet)
+  args=(--engine ed --lx 3000 --t-end 300 --t-equil 50 --snapshot-every 100 --rho-every 20 --quiet)
 fi
+printf 'seed = 5\n' >"$dir/run.toml"
 
-"$box" "${args[@]}" --out "$dir/straight.h5" >"$dir/straight.txt"
+"$box" "${args[@]}" --seed 5 --out "$dir/straight.h5" >"$dir/straight.txt"
 
 # --stop-at takes the path a signal takes, at a simulated time between samples.
 rc=0
-"$box" "${args[@]}" --out "$dir/stopped.h5" --stop-at 123.4567 >/dev/null 2>"$dir/stop.err" || rc=$?
+"$box" "${args[@]}" --config "$dir/run.toml" --out "$dir/stopped.h5" --stop-at 123.4567 >/dev/null 2>"$dir/stop.err" || rc=$?
 if [[ $rc -ne 130 || ! -e $dir/stopped.h5.checkpoint || -e $dir/stopped.h5 ]]; then
   echo "FAIL: the run was not stopped mid-way (rc $rc)"; cat "$dir/stop.err"; exit 1
 fi
@@ -27,11 +29,16 @@ if "$box" --out "$dir/stopped.h5" --resume --q 0.03 2>"$dir/refused.err"; then
   echo "FAIL: --resume accepted a different --q"; exit 1
 fi
 echo "ok: $(cat "$dir/refused.err")"
+printf 'q = 0.03\n' >"$dir/other.toml"
+if "$box" --out "$dir/stopped.h5" --resume --config "$dir/other.toml" 2>"$dir/refused.err"; then
+  echo "FAIL: --resume accepted a config file with a different q"; exit 1
+fi
+echo "ok: $(cat "$dir/refused.err")"
 
 # A second stop due a hair before a sample (within a step of it) comes right after that
 # sample, so the resumed run neither repeats nor skips it.
 rc=0
-"$box" --out "$dir/stopped.h5" --resume --quiet --stop-at 199.9999 >/dev/null 2>"$dir/stop2.err" || rc=$?
+"$box" --out "$dir/stopped.h5" --resume --config "$dir/run.toml" --quiet --stop-at 199.9999 >/dev/null 2>"$dir/stop2.err" || rc=$?
 [[ $rc -eq 130 ]] || { echo "FAIL: the second stop did not happen (rc $rc)"; cat "$dir/stop2.err"; exit 1; }
 echo "ok: stopped again -> $(cat "$dir/stop2.err")"
 "$box" --out "$dir/stopped.h5" --resume --quiet --threads 1 >"$dir/resumed.txt"
@@ -60,4 +67,4 @@ if bad:
     sys.exit(1)
 print("ok: resumed run equals the uninterrupted one in every dataset and summary value")
 PY
-echo "3 passed, 0 failed"
+echo "4 passed, 0 failed"

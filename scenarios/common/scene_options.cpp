@@ -374,16 +374,45 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
       std::fprintf(stderr, "%s: error: --resume: %s\n", name.c_str(), e.what());
     return 2;
   }
-  // The stopped run's own --stop-at is spent; a new one may be given.
-  std::string defaults;
+  // The stopped run's flags become the defaults, less its own --stop-at, which is spent
+  // (a new one may be given). CLI11 reads one config file: a --config of the user's is
+  // folded in, its keys over the stored ones (and the command line over both).
+  std::vector<std::pair<std::string, std::string>> defaults;  // key, line
+  auto set_default = [&](const std::string& key, const std::string& line) {
+    for (auto& d : defaults)
+      if (d.first == key) return void(d.second = line);
+    defaults.emplace_back(key, line);
+  };
   {
     std::istringstream in(stored);
     for (std::string line; std::getline(in, line);)
-      if (!line.starts_with("stop-at=")) defaults += line + "\n";
+      if (const auto eq = line.find('='); eq != std::string::npos && !line.starts_with("stop-at="))
+        set_default(line.substr(0, eq), line);
+  }
+  std::vector<std::string> args;
+  std::string user_config;
+  for (int k = 0; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "--config" && k + 1 < argc) {
+      user_config = argv[++k];
+    } else if (a.starts_with("--config=")) {
+      user_config = a.substr(std::string("--config=").size());
+    } else {
+      args.push_back(a);
+    }
+  }
+  if (!user_config.empty()) {
+    for (const CLI::ConfigItem& item : first.get_config_formatter_base()->from_file(user_config)) {
+      std::string value;
+      for (const std::string& v : item.inputs) value += (value.empty() ? "" : ",") + ("\"" + v + "\"");
+      set_default(item.name, item.name + "=" + (item.inputs.size() == 1 ? value : "[" + value + "]"));
+    }
   }
   const auto file = std::filesystem::temp_directory_path() / ("shaker-resume-" + std::to_string(::getpid()) + ".ini");
-  { std::ofstream(file) << defaults; }
-  std::vector<std::string> args(argv, argv + argc);
+  {
+    std::ofstream f(file);
+    for (const auto& d : defaults) f << d.second << "\n";
+  }
   args.insert(args.end(), {"--config", file.string()});
   std::vector<const char*> cargs;
   for (const auto& a : args) cargs.push_back(a.c_str());
