@@ -27,8 +27,9 @@
 //    residuals stay within 1.5 error bars, an earlier N = 2000 run at phi = 0.4,
 //    t_c = 0.01 gave ~10% of the shift); its deviation from ED against the first-order
 //    shift within 3 sigma plus the same allowance; and at phi = 0.4, where the shift is
-//    many error bars, |DEM / ED - 1| must shrink when t_c is halved (at phi = 0.25 and
-//    0.1 the ratio is printed only: the shrink is 2.5 and 0.2 error bars there).
+//    many error bars, DEM / ED - 1 must halve within 3 sigma when t_c is halved (at
+//    phi = 0.25 and 0.1 the ratio is printed only: the shrink is 2.5 and 0.2 error bars
+//    there).
 //    Equipartition: Tx = Ty within 3 sigma, every run.
 //
 // 2. Maxwell distribution: the velocity components of snapshots 5 mean free times apart
@@ -312,8 +313,15 @@ TEST_CASE("elastic disks: hard-disk equation of state, equipartition and Maxwell
         phi, dem_dev[0], dem_dev[1], dem_dev[0] / dem_dev[1], std::abs(dem_dev[0]) - std::abs(dem_dev[1]),
         std::hypot(dem_dev_err[0], dem_dev_err[1]));
     if (f == 2) {  // phi = 0.4
-      INFO("the DEM's deviation from ED must shrink with t_c at phi = 0.4");
-      CHECK(std::abs(dem_dev[1]) + 3 * std::hypot(dem_dev_err[0], dem_dev_err[1]) < std::abs(dem_dev[0]));
+      // First order in t_c: halving t_c halves the deviation. The deviation at t_c = 0.01 is
+      // many error bars, so a deviation that did not shrink would miss half of it by ~4
+      // error bars (a one-sided "shrinks by 3 sigma" test, with an expected shrink of ~3.5
+      // sigma, would fail one run in three).
+      INFO("the DEM's deviation from ED must halve with t_c at phi = 0.4: " << dem_dev[0] << " +- " << dem_dev_err[0]
+                                                                          << " at 0.01, " << dem_dev[1] << " +- "
+                                                                          << dem_dev_err[1] << " at 0.005");
+      CHECK(std::abs(dem_dev[0]) > 3 * dem_dev_err[0]);
+      CHECK(std::abs(dem_dev[1] - 0.5 * dem_dev[0]) <= 3 * std::hypot(dem_dev_err[1], 0.5 * dem_dev_err[0]));
     }
   }
 
