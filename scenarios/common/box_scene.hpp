@@ -1,0 +1,159 @@
+#pragma once
+// Everything a scene of the vibrated box does besides declaring its flags and observers:
+// claim the output, limit the threads, pick the engine and its compiled wall rule and
+// body force from the flags, start fresh or continue a stopped run, record the scene, run
+// to t_end and report. A scene's main.cpp is then its flags, its observers and one call:
+//
+//   return scene_main("shaker-x", "what it shows", argc, argv, declare_flags,
+//                     [&](const SceneOptions& o, const std::string& config) {
+//                       return run_box_scene("shaker-x", o, config, observers, gravity);
+//                     });
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "run_to_end.hpp"
+#include "scene_options.hpp"
+#include "scene_record.hpp"
+#include "shaker/dem/dem_engine.hpp"
+#include "shaker/ed/ed_engine.hpp"
+#include "shaker/init/initial_state.hpp"
+#include "shaker/io/checkpoint.hpp"
+#include "shaker/io/run_files.hpp"
+#include "shaker/walls/wall_rule_registry.hpp"
+
+namespace shaker {
+
+// A stopped run's output, cut back to its checkpoint, with the observers' state loaded.
+// Refuses a checkpoint and an output of two different runs.
+template <class Observers>
+std::unique_ptr<RunOutput> reopen_stopped_run(const RunFiles& files, const LoadedCheckpoint& saved,
+                                              Observers& observers) {
+  auto out = RunOutput::resume(files.out());
+  h5::Handle root = h5::group(saved.file.id(), "/");
+  const std::string saved_id =
+      h5::has_attribute(root.get(), "run_id") ? h5::read_string_attribute(root.get(), "run_id") : std::string();
+  if (saved_id != out->run_id())
+    throw std::invalid_argument("--resume: " + files.checkpoint() + " (run " + saved_id + ") and " + files.partial() +
+                                " (run " + out->run_id() + ") belong to different runs");
+  out->truncate(saved.output_rows);
+  load_observers(saved.file.id(), observers, *out);
+  return out;
+}
+
+// The engine of a fresh run (from `fresh()`) or of a stopped one (from `saved(state)`), and
+// the run's output.
+template <class Engine, class Observers, class Fresh, class Saved>
+int start_and_run(const std::string& program, const SceneOptions& o, const std::string& config,
+                  Observers& observers, const RunFiles& files, Fresh&& fresh, Saved&& saved,
+                  const std::function<void(RunOutput&, const Engine&)>& record) {
+  std::unique_ptr<RunOutput> out;
+  std::unique_ptr<Engine> engine;
+  if (o.resume) {
+    const LoadedCheckpoint checkpoint = read_checkpoint(files.checkpoint());
+    out = reopen_stopped_run(files, checkpoint, observers);
+    h5::Handle state = h5::group(checkpoint.file.id(), "/engine");
+    engine = saved(state.get());
+  } else {
+    out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
+    engine = fresh();
+  }
+  record_scene(*out, o, config);
+  if (record) record(*out, *engine);
+  return run_to_end(program, o, config, *engine, observers, *out, files);
+}
+
+template <WallRule BottomRule, BodyForceField BodyForce, class Observers>
+int run_dem_box(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
+                const RunFiles& files, BodyForce body_force) {
+  using Engine = DemEngine<LinearSpringDashpot, Wall<BottomRule>, Wall<SpecularRule>, BodyForce,
+                           pair_needs_of<Observers>>;
+  const ContactSpec contact = o.contact();
+  const Calibration calibration = calibrate(contact);
+  if (calibration.warning) std::fprintf(stderr, "%s: warning: %s\n", program.c_str(), calibration.warning->c_str());
+  const DemSettings settings{.box = o.box(),
+                             .dt = contact.time_step(),
+                             .skin = o.skin,
+                             .neighbor_method = o.neighbor_method(),
+                             .reorder_every = o.reorder_every};
+  const Wall<BottomRule> bottom{.plane = WallPlane::bottom_of(settings.box),
+                                .rule = BottomRule::from(o.bottom_wall_parameters())};
+  const Wall<SpecularRule> top{.plane = WallPlane::top_of(settings.box), .rule = {}};
+  const LinearSpringDashpot law = calibration.law;
+  return start_and_run<Engine>(
+      program, o, config, observers, files,
+      [&] {
+        return std::make_unique<Engine>(settings, law,
+                                        initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()),
+                                        bottom, top, body_force);
+      },
+      [&](hid_t state) {
+        return std::make_unique<Engine>(settings, law, read_dem_state(state, settings), bottom, top, body_force);
+      },
+      [&](RunOutput& out, const Engine& e) { record_contact_law(out, e.law(), settings.dt, contact); });
+}
+
+template <class Observers>
+int run_ed_box(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
+               const RunFiles& files) {
+  const EdSettings settings{.box = o.box(),
+                            .restitution = o.contact().restitution,
+                            .tc_time = o.tc_model_time,
+                            .bottom_rule = make_wall_rule(o.bottom_wall, o.bottom_wall_parameters())};
+  return start_and_run<EdEngine>(
+      program, o, config, observers, files,
+      [&] {
+        return std::make_unique<EdEngine>(settings,
+                                          initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()));
+      },
+      [&](hid_t state) { return std::make_unique<EdEngine>(settings, read_ed_state(state, settings)); }, {});
+}
+
+// The box of `o` with `observers`: either engine, the bottom wall `o.bottom_wall`, and, for
+// the DEM, gravity when given. Claims the output and limits the threads first.
+template <class Observers>
+int run_box_scene(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
+                  const std::optional<UniformGravity>& gravity = std::nullopt) {
+  if (gravity && o.engine == "ed") throw std::invalid_argument("--gravity needs --engine dem");
+  const RunFiles files = RunFiles::claim(o.out, o.resume, o.overwrite);
+  const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  if (o.engine == "ed") return run_ed_box(program, o, config, std::move(observers), files);
+  return with_wall_rule(o.bottom_wall, [&](auto bottom_rule) {
+    using Rule = typename decltype(bottom_rule)::type;
+    return gravity ? run_dem_box<Rule>(program, o, config, std::move(observers), files, *gravity)
+                   : run_dem_box<Rule>(program, o, config, std::move(observers), files, NoBodyForce{});
+  });
+}
+
+// Parses the shared flags and the scene's own (`declare`), validates the shared ones and
+// runs `body`; any error is one `program: error: ...` line and exit status 1.
+inline int scene_main(const std::string& program, const std::string& description, int argc, char** argv,
+                      const std::function<void(CLI::App&)>& declare_own,
+                      const std::function<int(const SceneOptions&, const std::string&)>& body) {
+  SceneOptions o;
+  auto declare = [&](CLI::App& app) {
+    app.description(description);
+    app.name(program);
+    add_scene_options(app, o);
+    declare_own(app);
+  };
+  std::string config;
+  if (auto code = parse_scene_options(declare, argc, argv, o, config)) return *code;
+  try {
+    validate(o);
+    return body(o, config);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program.c_str(), e.what());
+    return 1;
+  }
+}
+
+}  // namespace shaker
