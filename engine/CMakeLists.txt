@@ -14,11 +14,13 @@ add_library(shaker_engine
   src/ed/cell_grid.cpp
   src/ed/ed_settings.cpp
   src/ed/ed_engine.cpp
+  src/analysis/curve_fit.cpp
+  src/analysis/equation_of_state.cpp
   ${SHAKER_BUILD_INFO})
 add_dependencies(shaker_engine shaker_build_info)
 # Eigen's AVX-512 paths trip a false positive in GCC 12 (clang has no such warning, and
 # warns about the unknown option).
-set_source_files_properties(src/contact/restitution_calibration.cpp PROPERTIES
+set_source_files_properties(src/contact/restitution_calibration.cpp src/analysis/curve_fit.cpp PROPERTIES
                             COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 target_include_directories(shaker_engine PUBLIC include ${NANOFLANN_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR}
   PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -1,0 +1,81 @@
+#pragma once
+// The van der Waals analysis of a measured equation of state p_xx(n0) at one dissipation:
+// is there a loop, where are its spinodals (d p / d n0 = 0), its Maxwell point (the
+// inflection between them) and the coexisting densities (equal areas), each with a
+// bootstrap error over the independent seeds; and, over several dissipations, the
+// critical point where the loop is born.
+//
+// Why equal areas in the (n0, p_xx) plane: in the normal form (docs/physics.md, Eq. 4) a
+// stationary front has j = 0 and d_x (eps u + u^3 - d_xx u) = 0, so f(u) - d_xx u = P, a
+// constant, with f(u) = eps u + u^3 the local part of the momentum flux, which plays the
+// part of p_xx. Multiplying by d_x u and integrating across the front from one phase to
+// the other, where d_x u vanishes, leaves integral (f(u) - P) du = 0: the coexistence
+// pressure P cuts equal areas from the loop of f against u, that is of p_xx against n0.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shaker/analysis/curve_fit.hpp"
+
+namespace shaker::analysis {
+
+// One density of a sweep: p_xx of each independent run (seed) there.
+struct StatePoint {
+  double n0 = 0;
+  std::vector<double> per_seed;
+};
+
+struct Estimate {
+  double value = 0, error = 0;  // error: standard deviation over the bootstrap resamples
+};
+
+struct LoopSettings {
+  int degree = 5;  // of the polynomial fitted to p_xx(n0)
+  // A loop is declared when the fitted slope at its steepest descent is negative by more
+  // than this many standard errors (one-sided; 3 is p < 0.0014 at the one density the
+  // fit picks, looser as that density is chosen from the data, hence the bootstrap's
+  // loop_share below as a second opinion).
+  double significance = 3;
+  int resamples = 400;     // bootstrap resamples over the seeds of each point
+  std::uint64_t seed = 1;  // of the resampling
+};
+
+// What one fit says.
+struct LoopShape {
+  bool loop = false;
+  double steepest_n0 = 0, steepest_slope = 0, steepest_slope_error = 0;
+  // With a loop: the spinodals bracket the falling branch, the Maxwell point lies between
+  // them, and the coexisting densities are found when both lie inside the sweep's range
+  // (otherwise coexistence_found is false).
+  double spinodal_low = 0, spinodal_high = 0, maxwell = 0;
+  bool coexistence_found = false;
+  double coexistence_low = 0, coexistence_high = 0, coexistence_pressure = 0;
+};
+
+struct LoopAnalysis {
+  PolynomialFit fit;   // of the seed means, weighted by their standard errors
+  LoopShape shape;     // of that fit
+  double loop_share = 0;  // of the bootstrap resamples whose fit has a loop too
+  // With a loop, over the resamples that have one (and coexistence where found):
+  Estimate spinodal_low, spinodal_high, maxwell, coexistence_low, coexistence_high, coexistence_pressure;
+};
+
+// The shape of a fitted curve over [n_min, n_max].
+LoopShape loop_shape(const PolynomialFit& fit, double n_min, double n_max, double significance);
+
+// Throws std::invalid_argument (naming the problem) for fewer than degree + 2 points or a
+// point with fewer than two seeds (no error without them).
+LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSettings& settings = {});
+
+// The critical point from the loops at several dissipations q: near it the spinodals close
+// as sqrt(q - q_c) (mean field), so their squared half-width is linear in q and vanishes at
+// q_c; the Maxwell density, linear in q near q_c, gives n_c there. `bracketed`: the sweep
+// has at least two dissipations with a loop and one below q_c without.
+struct CriticalPoint {
+  bool bracketed = false;
+  Estimate q, n0;
+};
+CriticalPoint critical_point(const std::vector<double>& q, const std::vector<LoopAnalysis>& loops);
+
+}  // namespace shaker::analysis

@@ -1,0 +1,198 @@
+#include "shaker/analysis/equation_of_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+namespace shaker::analysis {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr int grid_cells = 2000;
+
+// The largest root of f in [a, b], or NaN.
+template <class F>
+double last_root(F&& f, double a, double b) {
+  const auto r = roots_in(f, a, b, grid_cells);
+  return r.empty() ? nan : r.back();
+}
+template <class F>
+double first_root(F&& f, double a, double b) {
+  const auto r = roots_in(f, a, b, grid_cells);
+  return r.empty() ? nan : r.front();
+}
+
+// Equal areas: P with integral_{n_l}^{n_h} (p - P) = 0, n_l <= s_low and n_h >= s_high
+// the outer roots of p = P. The area falls as P rises, from positive near p(s_high) to
+// negative near p(s_low).
+void find_coexistence(const PolynomialFit& fit, double n_min, double n_max, LoopShape& s) {
+  auto outer_roots = [&](double pressure, double& low, double& high) {
+    low = last_root([&](double n) { return fit.value(n) - pressure; }, n_min, s.spinodal_low);
+    high = first_root([&](double n) { return fit.value(n) - pressure; }, s.spinodal_high, n_max);
+    return std::isfinite(low) && std::isfinite(high);
+  };
+  auto area = [&](double pressure, double low, double high) {
+    return fit.integral(low, high) - pressure * (high - low);
+  };
+  double p_lo = fit.value(s.spinodal_high), p_hi = fit.value(s.spinodal_low);
+  double low = 0, high = 0;
+  for (int it = 0; it < 200 && p_hi - p_lo > 1e-14 * std::abs(p_hi); ++it) {
+    const double p = 0.5 * (p_lo + p_hi);
+    // Past the sweep's range on either side: the coexistence is not inside it.
+    if (!outer_roots(p, low, high)) return;
+    (area(p, low, high) > 0 ? p_lo : p_hi) = p;
+  }
+  const double p = 0.5 * (p_lo + p_hi);
+  if (!outer_roots(p, low, high)) return;
+  s.coexistence_found = true;
+  s.coexistence_pressure = p;
+  s.coexistence_low = low;
+  s.coexistence_high = high;
+}
+
+struct Stats {
+  std::vector<double> values;
+  void add(double v) {
+    if (std::isfinite(v)) values.push_back(v);
+  }
+  Estimate estimate(double central) const {
+    if (values.size() < 2) return {central, nan};
+    double mean = 0, s2 = 0;
+    for (const double v : values) mean += v / values.size();
+    for (const double v : values) s2 += (v - mean) * (v - mean);
+    return {central, std::sqrt(s2 / (values.size() - 1))};
+  }
+};
+
+// y = a + b x through points with errors, and the covariance of (a, b).
+struct Line {
+  double a = 0, b = 0, var_a = 0, var_b = 0, cov = 0;
+};
+Line fit_line(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& err) {
+  double s = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double w = 1 / (err[i] * err[i]);
+    s += w, sx += w * x[i], sy += w * y[i], sxx += w * x[i] * x[i], sxy += w * x[i] * y[i];
+  }
+  const double d = s * sxx - sx * sx;
+  return {(sxx * sy - sx * sxy) / d, (s * sxy - sx * sy) / d, sxx / d, s / d, -sx / d};
+}
+
+}  // namespace
+
+LoopShape loop_shape(const PolynomialFit& fit, double n_min, double n_max, double significance) {
+  LoopShape s;
+  s.steepest_slope = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= grid_cells; ++k) {
+    const double n = n_min + (n_max - n_min) * k / grid_cells;
+    const double slope = fit.slope(n);
+    if (slope < s.steepest_slope) s.steepest_slope = slope, s.steepest_n0 = n;
+  }
+  s.steepest_slope_error = fit.slope_error(s.steepest_n0);
+  s.loop = s.steepest_slope < -significance * s.steepest_slope_error;
+  if (!s.loop) return s;
+  auto slope = [&](double n) { return fit.slope(n); };
+  s.spinodal_low = last_root(slope, n_min, s.steepest_n0);
+  s.spinodal_high = first_root(slope, s.steepest_n0, n_max);
+  s.maxwell = nan;
+  if (!std::isfinite(s.spinodal_low) || !std::isfinite(s.spinodal_high)) return s;
+  // The inflection between the spinodals nearest the steepest descent (where it is, up to
+  // the grid).
+  const auto inflections = roots_in([&](double n) { return fit.curvature(n); }, s.spinodal_low, s.spinodal_high);
+  s.maxwell = s.steepest_n0;
+  for (const double n : inflections)
+    if (std::abs(n - s.steepest_n0) < std::abs(s.maxwell - s.steepest_n0) || s.maxwell == s.steepest_n0) s.maxwell = n;
+  find_coexistence(fit, n_min, n_max, s);
+  return s;
+}
+
+LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSettings& settings) {
+  std::vector<double> n0, mean, error;
+  for (const StatePoint& p : points) {
+    if (p.per_seed.size() < 2)
+      throw std::invalid_argument("n0 = " + std::to_string(p.n0) + " has " + std::to_string(p.per_seed.size()) +
+                                  " seed(s): a standard error needs at least two");
+    double m = 0, s2 = 0;
+    for (const double v : p.per_seed) m += v / p.per_seed.size();
+    for (const double v : p.per_seed) s2 += (v - m) * (v - m);
+    n0.push_back(p.n0);
+    mean.push_back(m);
+    error.push_back(std::sqrt(s2 / (p.per_seed.size() - 1) / p.per_seed.size()));
+  }
+  const double n_min = *std::min_element(n0.begin(), n0.end()), n_max = *std::max_element(n0.begin(), n0.end());
+  LoopAnalysis a;
+  a.fit = fit_polynomial(n0, mean, error, settings.degree);
+  a.shape = loop_shape(a.fit, n_min, n_max, settings.significance);
+
+  // Bootstrap over the seeds of each point; the weights stay the measured errors (a
+  // resample's own spread can come out zero).
+  std::mt19937_64 gen(settings.seed);
+  Stats low, high, maxwell, c_low, c_high, c_pressure;
+  int loops = 0;
+  std::vector<double> resampled(points.size());
+  for (int r = 0; r < settings.resamples; ++r) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const auto& seeds = points[i].per_seed;
+      double m = 0;
+      for (std::size_t k = 0; k < seeds.size(); ++k) m += seeds[gen() % seeds.size()] / seeds.size();
+      resampled[i] = m;
+    }
+    const LoopShape s = loop_shape(fit_polynomial(n0, resampled, error, settings.degree), n_min, n_max,
+                                   settings.significance);
+    if (!s.loop) continue;
+    ++loops;
+    low.add(s.spinodal_low), high.add(s.spinodal_high), maxwell.add(s.maxwell);
+    if (s.coexistence_found) c_low.add(s.coexistence_low), c_high.add(s.coexistence_high), c_pressure.add(s.coexistence_pressure);
+  }
+  a.loop_share = settings.resamples > 0 ? double(loops) / settings.resamples : 0;
+  if (a.shape.loop) {
+    a.spinodal_low = low.estimate(a.shape.spinodal_low);
+    a.spinodal_high = high.estimate(a.shape.spinodal_high);
+    a.maxwell = maxwell.estimate(a.shape.maxwell);
+    if (a.shape.coexistence_found) {
+      a.coexistence_low = c_low.estimate(a.shape.coexistence_low);
+      a.coexistence_high = c_high.estimate(a.shape.coexistence_high);
+      a.coexistence_pressure = c_pressure.estimate(a.shape.coexistence_pressure);
+    }
+  }
+  return a;
+}
+
+CriticalPoint critical_point(const std::vector<double>& q, const std::vector<LoopAnalysis>& loops) {
+  if (q.size() != loops.size()) throw std::invalid_argument("critical_point: q and loops differ in length");
+  std::vector<double> qs, w2, w2_err, nm, nm_err;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const LoopAnalysis& l = loops[i];
+    if (!l.shape.loop || !std::isfinite(l.shape.maxwell) || !std::isfinite(l.spinodal_low.error) ||
+        !std::isfinite(l.spinodal_high.error) || !std::isfinite(l.maxwell.error))
+      continue;
+    const double w = 0.5 * (l.shape.spinodal_high - l.shape.spinodal_low);
+    const double w_err = 0.5 * std::hypot(l.spinodal_low.error, l.spinodal_high.error);
+    qs.push_back(q[i]);
+    w2.push_back(w * w);
+    w2_err.push_back(std::max(2 * w * w_err, 1e-300));
+    nm.push_back(l.shape.maxwell);
+    nm_err.push_back(std::max(l.maxwell.error, 1e-300));
+  }
+  CriticalPoint c;
+  if (qs.size() < 2) return c;
+  const Line width = fit_line(qs, w2, w2_err);
+  if (!(width.b > 0)) return c;  // the loop must widen with q
+  const double qc = -width.a / width.b;
+  const double var_qc = (width.var_a + qc * qc * width.var_b + 2 * qc * width.cov) / (width.b * width.b);
+  const Line maxwell = fit_line(qs, nm, nm_err);
+  const double nc = maxwell.a + maxwell.b * qc;
+  const double var_nc = maxwell.var_a + qc * qc * maxwell.var_b + 2 * qc * maxwell.cov + maxwell.b * maxwell.b * var_qc;
+  c.q = {qc, std::sqrt(std::max(0.0, var_qc))};
+  c.n0 = {nc, std::sqrt(std::max(0.0, var_nc))};
+  const double lowest_loop = *std::min_element(qs.begin(), qs.end());
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (!loops[i].shape.loop && q[i] < qc && qc < lowest_loop) c.bracketed = true;
+  return c;
+}
+
+}  // namespace shaker::analysis
