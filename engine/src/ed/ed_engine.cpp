@@ -312,9 +312,11 @@ void BasicEdEngine<Queue>::hit_wall(std::uint32_t i, WallSide side, double now) 
   if (side == WallSide::bottom) {
     ++ledger_.bottom_wall_hits;
     ledger_.bottom_wall_injected += injected;
+    ledger_.bottom_wall_impulse += outgoing + incoming;
   } else {
     ++ledger_.top_wall_hits;
     ledger_.top_wall_injected += injected;
+    ledger_.top_wall_impulse += outgoing + incoming;
   }
   // A wall hit counts as a collision for the TC model: a disk squeezed between a wall and
   // a neighbor must not collapse either.

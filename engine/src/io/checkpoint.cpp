@@ -90,6 +90,8 @@ void write_ledger(hid_t loc, const Ledger& l) {
   h5::set_attribute(loc, "top_wall_hits", static_cast<std::int64_t>(l.top_wall_hits));
   h5::set_attribute(loc, "bottom_wall_injected", l.bottom_wall_injected);
   h5::set_attribute(loc, "top_wall_injected", l.top_wall_injected);
+  h5::set_attribute(loc, "bottom_wall_impulse", l.bottom_wall_impulse);
+  h5::set_attribute(loc, "top_wall_impulse", l.top_wall_impulse);
 }
 
 Ledger read_ledger(hid_t loc) {
@@ -105,6 +107,8 @@ Ledger read_ledger(hid_t loc) {
   l.top_wall_hits = read_count_attribute(loc, "top_wall_hits");
   l.bottom_wall_injected = h5::read_double_attribute(loc, "bottom_wall_injected");
   l.top_wall_injected = h5::read_double_attribute(loc, "top_wall_injected");
+  l.bottom_wall_impulse = h5::read_double_attribute(loc, "bottom_wall_impulse");
+  l.top_wall_impulse = h5::read_double_attribute(loc, "top_wall_impulse");
   if (const std::string problem = ledger_problem(l); !problem.empty()) throw std::runtime_error(problem);
   return l;
 }

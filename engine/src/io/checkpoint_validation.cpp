@@ -334,10 +334,15 @@ std::string ledger_problem(const Ledger& l) {
                                                    {"virial_xx_time_integral", l.pairs.virial_xx_time_integral},
                                                    {"virial_yy_time_integral", l.pairs.virial_yy_time_integral},
                                                    {"bottom_wall_injected", l.bottom_wall_injected},
-                                                   {"top_wall_injected", l.top_wall_injected}};
+                                                   {"top_wall_injected", l.top_wall_injected},
+                                                   {"bottom_wall_impulse", l.bottom_wall_impulse},
+                                                   {"top_wall_impulse", l.top_wall_impulse}};
   for (const auto& [name, v] : values)
     if (!std::isfinite(v)) return std::string("ledger ") + name + " = " + num(v) + " is not finite";
   if (l.time < 0) return "ledger time = " + num(l.time) + " is negative";
+  if (l.bottom_wall_impulse < 0 || l.top_wall_impulse < 0)
+    return "ledger wall impulses " + num(l.bottom_wall_impulse) + ", " + num(l.top_wall_impulse) +
+           " are not both non-negative";
   return "";
 }
 

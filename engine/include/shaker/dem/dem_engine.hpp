@@ -304,7 +304,7 @@ class DemEngine {
       double largest2 = 0;
     };
     auto resolve = [&](const auto& wall, const std::vector<std::uint32_t>& candidates, std::uint64_t& hits,
-                       double& injected) {
+                       double& injected, double& impulse) {
       const Block r = reduce_blocks(
           candidates.size(), Block{},
           [&](std::size_t b, std::size_t e, Block acc) {
@@ -317,18 +317,21 @@ class DemEngine {
             return acc;
           },
           [](Block a, const Block& b) {
-            return Block{{a.tally.hits + b.tally.hits, a.tally.injected_energy + b.tally.injected_energy},
+            return Block{{a.tally.hits + b.tally.hits, a.tally.injected_energy + b.tally.injected_energy,
+                          a.tally.impulse + b.tally.impulse},
                          std::max(a.largest2, b.largest2)};
           },
           default_grain, 2 * default_grain);
       hits += r.tally.hits;
       injected += r.tally.injected_energy;
+      impulse += r.tally.impulse;
       largest2 = std::max(largest2, r.largest2);
     };
     if constexpr (is_wall<BottomWall>)
-      resolve(bottom_, bottom_candidates_, ledger_.bottom_wall_hits, ledger_.bottom_wall_injected);
+      resolve(bottom_, bottom_candidates_, ledger_.bottom_wall_hits, ledger_.bottom_wall_injected,
+              ledger_.bottom_wall_impulse);
     if constexpr (is_wall<TopWall>)
-      resolve(top_, top_candidates_, ledger_.top_wall_hits, ledger_.top_wall_injected);
+      resolve(top_, top_candidates_, ledger_.top_wall_hits, ledger_.top_wall_injected, ledger_.top_wall_impulse);
     return std::sqrt(largest2);
   }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Horizontal pressure p_xx = [ sum_i m vx_i^2 + sum_pairs x_ij F_ij,x ] / (Lx Ly): the
 // kinetic part sampled, the collisional virial integrated over every step of the window.
+// And, as an independent check, the pressure on the top wall: the normal momentum it gave
+// the disks over the window, per time and length (p_yy at y = Ly).
 #include "shaker/io/run_output.hpp"
 #include "shaker/observe/sample_view.hpp"
 #include "shaker/observe/window.hpp"
@@ -47,6 +49,9 @@ class PressureObserver {
     summary.add("pxx", kinetic + virial);
     summary.add("pxx kinetic", kinetic);
     summary.add("pxx collisional", virial);
+    summary.add("pyy top wall", elapsed > 0 ? (s.ledger.top_wall_impulse - window_.start().top_wall_impulse) /
+                                                   (elapsed * s.box.lx)
+                                             : 0.0);
   }
 
  private:

@@ -26,6 +26,9 @@ struct Ledger {
   PairTally pairs;
   std::uint64_t bottom_wall_hits = 0, top_wall_hits = 0;
   double bottom_wall_injected = 0, top_wall_injected = 0;
+  // Normal momentum the walls gave the disks (incoming plus outgoing normal speed per hit):
+  // over a time and the wall's length, the pressure p_yy on the wall.
+  double bottom_wall_impulse = 0, top_wall_impulse = 0;
 };
 
 }  // namespace shaker

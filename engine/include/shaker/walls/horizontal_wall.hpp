@@ -23,6 +23,7 @@ namespace shaker {
 struct WallTally {
   std::uint64_t hits = 0;
   double injected_energy = 0;  // kinetic energy given to the disks (negative if taken)
+  double impulse = 0;          // normal momentum given to the disks, into the box
 };
 
 struct WallPlane {
@@ -70,6 +71,7 @@ struct Wall {
       p.vy[i] = plane.normal * out;
       ++tally.hits;
       tally.injected_energy += 0.5 * (out * out - in * in);
+      tally.impulse += out + in;
     }
   }
 };
