@@ -1,0 +1,182 @@
+#include "state_point.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "shaker/dem/dem_engine.hpp"
+#include "shaker/ed/ed_engine.hpp"
+#include "shaker/init/initial_state.hpp"
+#include "shaker/walls/wall_rule_registry.hpp"
+
+namespace shaker::eos {
+
+namespace {
+
+// What one block of the measurement gathered.
+struct Block {
+  double temperature = 0, pxx = 0;
+  std::vector<double> rho_x;
+};
+
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const double ma = std::accumulate(a.begin(), a.end(), 0.0) / a.size();
+  const double mb = std::accumulate(b.begin(), b.end(), 0.0) / b.size();
+  double ab = 0, aa = 0, bb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ab += (a[i] - ma) * (b[i] - mb);
+    aa += (a[i] - ma) * (a[i] - ma);
+    bb += (b[i] - mb) * (b[i] - mb);
+  }
+  return aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : 0.0;
+}
+
+struct MeanError {
+  double mean = 0, error = 0;
+};
+MeanError mean_error(const std::vector<double>& v) {
+  MeanError r;
+  if (v.empty()) return r;
+  r.mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  double s2 = 0;
+  for (const double x : v) s2 += (x - r.mean) * (x - r.mean);
+  r.error = v.size() > 1 ? std::sqrt(s2 / (v.size() - 1) / v.size()) : 0.0;
+  return r;
+}
+
+template <class Engine>
+PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan) {
+  const auto begin = std::chrono::steady_clock::now();
+  const Box box = o.box();
+  const std::size_t n = e.particles().size();
+  PointResult r;
+  r.n0 = o.density(), r.q = o.q, r.seed = o.seed, r.disks = n;
+  const auto collisions_since = [&](const Ledger& start) {
+    return 2.0 * double(e.ledger().pairs.contacts_begun - start.pairs.contacts_begun) / n;
+  };
+  // A gas that does not collide at all (a handful of disks) would never reach its count:
+  // the time is capped at this many time units per collision asked for.
+  const double time_cap = 1e3;
+
+  const Ledger origin = e.ledger();
+  double t = e.time();
+  while (collisions_since(origin) < plan.transient_collisions &&
+         t < time_cap * std::max(1.0, plan.transient_collisions)) {
+    t += 10 * plan.sample_every;
+    e.advance_to(t);
+  }
+
+  const std::size_t x_bins = std::max<std::size_t>(2, std::size_t(std::llround(box.lx / plan.x_bin)));
+  const std::size_t y_bins = std::max<std::size_t>(1, std::size_t(std::ceil(box.ly)));
+  std::vector<double> y_count(y_bins, 0.0), y_energy(y_bins, 0.0);
+  std::vector<Block> blocks;
+  std::vector<double> vx, vy;
+  double samples = 0, sum_tx = 0, sum_ty = 0;
+  const Ledger start = e.ledger();
+  while ((collisions_since(start) < plan.measured_collisions || blocks.size() < 2) &&
+         e.time() - start.time < time_cap * std::max(1.0, plan.measured_collisions) && blocks.size() < 100000) {
+    const Ledger block_start = e.ledger();
+    Block b;
+    b.rho_x.assign(x_bins, 0.0);
+    double kinetic = 0, block_samples = 0;
+    for (double s = plan.sample_every; s <= plan.block * (1 + 1e-12); s += plan.sample_every) {
+      e.advance_to(block_start.time + s);
+      e.synchronized_velocities(vx, vy);
+      const Particles& p = e.particles();
+      double mx = 0, my = 0;
+      for (std::size_t i = 0; i < n; ++i) mx += vx[i] / n, my += vy[i] / n;
+      double sx = 0, sy = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ux = vx[i] - mx, uy = vy[i] - my;
+        sx += ux * ux, sy += uy * uy;
+        const double x = box.wrap_x(p.x[i]);
+        b.rho_x[std::min(x_bins - 1, std::size_t(x / box.lx * x_bins))] += 1;
+        const std::size_t k = std::min(y_bins - 1, std::size_t(std::max(0.0, p.y[i])));
+        y_count[k] += 1;
+        y_energy[k] += 0.5 * (ux * ux + uy * uy);
+      }
+      sum_tx += sx / n, sum_ty += sy / n, samples += 1;
+      b.temperature += 0.5 * (sx + sy) / n;
+      kinetic += sx / box.area();
+      block_samples += 1;
+    }
+    const double elapsed = e.time() - block_start.time;
+    b.temperature /= block_samples;
+    b.pxx = kinetic / block_samples +
+            (e.ledger().pairs.virial_xx_time_integral - block_start.pairs.virial_xx_time_integral) /
+                (elapsed * box.area());
+    blocks.push_back(std::move(b));
+  }
+  const Ledger& end = e.ledger();
+  r.measured_time = end.time - start.time;
+  r.collisions_per_disk = collisions_since(start);
+  r.collision_rate = r.collisions_per_disk / r.measured_time;
+  r.blocks = static_cast<int>(blocks.size());
+
+  std::vector<double> temperatures, pressures;
+  for (const Block& b : blocks) temperatures.push_back(b.temperature), pressures.push_back(b.pxx);
+  const MeanError t_all = mean_error(temperatures), p_all = mean_error(pressures);
+  r.temperature = t_all.mean, r.temperature_block_error = t_all.error;
+  r.pxx = p_all.mean, r.pxx_block_error = p_all.error;
+  r.temperature_x = sum_tx / samples, r.temperature_y = sum_ty / samples;
+  r.pxx_collisional = (end.pairs.virial_xx_time_integral - start.pairs.virial_xx_time_integral) /
+                      (r.measured_time * box.area());
+  r.pxx_kinetic = r.pxx - r.pxx_collisional;
+  r.pyy_top = (end.top_wall_impulse - start.top_wall_impulse) / (r.measured_time * box.lx);
+
+  const std::size_t half = blocks.size() / 2;
+  const MeanError first = mean_error({temperatures.begin(), temperatures.begin() + half});
+  const MeanError second = mean_error({temperatures.begin() + half, temperatures.end()});
+  r.drift = (second.mean - first.mean) / r.temperature;
+  r.drift_error = std::hypot(first.error, second.error) / r.temperature;
+  // Stationary: the halves agree within 3 of their errors (or within 1%, when the errors
+  // are too small to tell).
+  r.stationary = std::abs(r.drift) <= std::max(3 * r.drift_error, 0.01);
+
+  double correlations = 0;
+  for (std::size_t k = 1; k < blocks.size(); ++k) correlations += correlation(blocks[k - 1].rho_x, blocks[k].rho_x);
+  r.profile_correlation = blocks.size() > 1 ? correlations / (blocks.size() - 1) : 0.0;
+  r.homogeneous = r.profile_correlation < inhomogeneity_threshold;
+
+  r.density_profile.resize(y_bins);
+  r.temperature_profile.resize(y_bins);
+  for (std::size_t k = 0; k < y_bins; ++k) {
+    r.density_profile[k] = y_count[k] / (samples * box.lx * box.ly / y_bins);
+    r.temperature_profile[k] = y_count[k] > 0 ? y_energy[k] / y_count[k] : 0.0;
+  }
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  return r;
+}
+
+}  // namespace
+
+PointResult run_state_point(const SceneOptions& o, const PointPlan& plan) {
+  const Particles initial = initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box());
+  if (o.engine == "ed") {
+    EdEngine e(EdSettings{.box = o.box(),
+                          .restitution = o.contact().restitution,
+                          .tc_time = o.tc_model_time,
+                          .bottom_rule = make_wall_rule(o.bottom_wall, o.bottom_wall_parameters())},
+               initial);
+    return measure(e, o, plan);
+  }
+  const ContactSpec contact = o.contact();
+  const DemSettings settings{.box = o.box(),
+                             .dt = contact.time_step(),
+                             .skin = o.skin,
+                             .neighbor_method = o.neighbor_method(),
+                             .reorder_every = o.reorder_every};
+  return with_wall_rule(o.bottom_wall, [&](auto type) {
+    using Rule = typename decltype(type)::type;
+    constexpr PairNeeds needs{.contacts = true, .virial = true};
+    DemEngine<LinearSpringDashpot, Wall<Rule>, Wall<SpecularRule>, NoBodyForce, needs> e(
+        settings, calibrated_law(contact), initial,
+        {.plane = WallPlane::bottom_of(settings.box), .rule = Rule::from(o.bottom_wall_parameters())},
+        {.plane = WallPlane::top_of(settings.box), .rule = {}});
+    return measure(e, o, plan);
+  });
+}
+
+}  // namespace shaker::eos

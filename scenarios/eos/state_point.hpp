@@ -1,0 +1,55 @@
+#pragma once
+// One state point of an equation-of-state sweep: the paper's tall narrow box (periodic x,
+// thermal bottom, elastic top) at one density, dissipation and seed, run serially for a
+// transient and a measurement, both counted in collisions per disk, and measured in
+// memory: p_xx (kinetic and collisional), the top wall's pressure p_yy, T, Tx, Ty, the
+// collision rate, the height profiles, the spread over blocks, whether it was stationary
+// and whether it stayed homogeneous along x.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/scene_options.hpp"
+
+namespace shaker::eos {
+
+struct PointPlan {
+  double transient_collisions = 200;     // per disk, before measuring
+  double measured_collisions = 2000;     // per disk, measured
+  double block = 1000;                   // time units per block (the error within one run)
+  double sample_every = 1;               // of the kinetic parts and rho(x)
+  double x_bin = 2;                      // of rho(x), for the homogeneity check
+};
+
+struct PointResult {
+  double n0 = 0, q = 0;
+  std::uint64_t seed = 0;
+  std::size_t disks = 0;
+  double measured_time = 0, collisions_per_disk = 0;
+  double temperature = 0, temperature_x = 0, temperature_y = 0;
+  double pxx = 0, pxx_kinetic = 0, pxx_collisional = 0, pyy_top = 0;
+  double collision_rate = 0;  // 2 N_coll / (N t)
+  // Standard errors of T and p_xx from the blocks of this run (an underestimate when the
+  // blocks are shorter than the temperature's slow wander; the sweep's errors come from
+  // the seeds).
+  double temperature_block_error = 0, pxx_block_error = 0;
+  int blocks = 0;
+  // The second half of the blocks against the first: relative change of T and its error.
+  double drift = 0, drift_error = 0;
+  bool stationary = true;
+  // Mean correlation of the x profiles of rho of consecutive blocks: ~0 for a homogeneous
+  // gas (blocks far longer than its fluctuations), near 1 for a persistent inhomogeneity.
+  double profile_correlation = 0;
+  bool homogeneous = true;
+  std::vector<double> density_profile, temperature_profile;  // along y, bins of one diameter
+  double wall_seconds = 0;
+};
+
+// Above this correlation a point is flagged as phase-separated along x.
+inline constexpr double inhomogeneity_threshold = 0.5;
+
+// Runs the point `o` describes (o.n0, o.q, o.seed, o.engine, the box and contact flags) on
+// the calling thread. Throws on a bad setting or a failed run.
+PointResult run_state_point(const SceneOptions& o, const PointPlan& plan);
+
+}  // namespace shaker::eos

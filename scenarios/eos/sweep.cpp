@@ -1,0 +1,137 @@
+#include "sweep.hpp"
+
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+namespace shaker::eos {
+
+namespace {
+
+// The scalar columns of /points, each a field of PointResult.
+struct Column {
+  const char* name;
+  double (*get)(const PointResult&);
+  void (*set)(PointResult&, double);
+};
+#define SHAKER_COLUMN(field) \
+  Column { #field, [](const PointResult& r) { return double(r.field); }, [](PointResult& r, double v) { r.field = decltype(r.field)(v); } }
+const Column columns[] = {
+    SHAKER_COLUMN(n0),          SHAKER_COLUMN(q),
+    SHAKER_COLUMN(seed),        SHAKER_COLUMN(disks),
+    SHAKER_COLUMN(measured_time), SHAKER_COLUMN(collisions_per_disk),
+    SHAKER_COLUMN(temperature), SHAKER_COLUMN(temperature_x),
+    SHAKER_COLUMN(temperature_y), SHAKER_COLUMN(pxx),
+    SHAKER_COLUMN(pxx_kinetic), SHAKER_COLUMN(pxx_collisional),
+    SHAKER_COLUMN(pyy_top),     SHAKER_COLUMN(collision_rate),
+    SHAKER_COLUMN(temperature_block_error), SHAKER_COLUMN(pxx_block_error),
+    SHAKER_COLUMN(blocks),      SHAKER_COLUMN(drift),
+    SHAKER_COLUMN(drift_error), SHAKER_COLUMN(stationary),
+    SHAKER_COLUMN(profile_correlation), SHAKER_COLUMN(homogeneous),
+    SHAKER_COLUMN(wall_seconds),
+};
+#undef SHAKER_COLUMN
+
+}  // namespace
+
+std::vector<SweepPoint> sweep_points(const std::vector<double>& q, const std::vector<double>& n0,
+                                     std::uint64_t first_seed, int seeds) {
+  std::vector<SweepPoint> points;
+  for (const double qq : q)
+    for (const double n : n0)
+      for (int s = 0; s < seeds; ++s) points.push_back({n, qq, first_seed + std::uint64_t(s)});
+  return points;
+}
+
+SceneOptions point_options(const SceneOptions& base, const SweepPoint& p) {
+  SceneOptions o = base;
+  o.n.reset();
+  o.n0 = p.n0;
+  o.q = p.q;
+  o.seed = p.seed;
+  return o;
+}
+
+void append_result(RunOutput& out, const PointResult& r) {
+  for (const Column& c : columns) out.append(std::string("/points/") + c.name, c.get(r));
+  out.append_row("/points/density_profile", r.density_profile);
+  out.append_row("/points/temperature_profile", r.temperature_profile);
+}
+
+std::vector<PointResult> read_results(const RunOutput& out) {
+  const auto rows = out.row_counts();
+  const auto it = rows.find("/points/n0");
+  const std::size_t n = it == rows.end() ? 0 : it->second;
+  std::vector<PointResult> results(n);
+  if (n == 0) return results;
+  for (const Column& c : columns) {
+    const std::vector<double> v = h5::read_doubles(out.file(), std::string("/points/") + c.name, n);
+    for (std::size_t i = 0; i < n; ++i) c.set(results[i], v[i]);
+  }
+  return results;
+}
+
+bool run_points(const SceneOptions& base, const PointPlan& plan, const std::vector<SweepPoint>& todo, int jobs,
+                const std::function<void(const PointResult&)>& done, const std::function<bool()>& stop) {
+  std::mutex m;
+  std::condition_variable ready;
+  std::deque<PointResult> finished;
+  std::exception_ptr failure;
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> halt{false};
+  int running = jobs;
+  auto worker = [&] {
+    // Each point serial: the engines' parallel loops run on this thread alone.
+    tbb::task_arena serial(1);
+    for (;;) {
+      if (halt.load()) break;
+      const std::size_t k = next.fetch_add(1);
+      if (k >= todo.size()) break;
+      try {
+        PointResult r;
+        serial.execute([&] { r = run_state_point(point_options(base, todo[k]), plan); });
+        std::lock_guard lock(m);
+        finished.push_back(std::move(r));
+      } catch (...) {
+        std::lock_guard lock(m);
+        if (!failure) failure = std::current_exception();
+        halt = true;
+      }
+      ready.notify_one();
+    }
+    std::lock_guard lock(m);
+    --running;
+    ready.notify_one();
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  std::size_t handed = 0;
+  {
+    std::unique_lock lock(m);
+    for (;;) {
+      ready.wait_for(lock, std::chrono::milliseconds(200), [&] { return !finished.empty() || running == 0; });
+      while (!finished.empty()) {
+        PointResult r = std::move(finished.front());
+        finished.pop_front();
+        lock.unlock();
+        done(r);
+        ++handed;
+        lock.lock();
+      }
+      if (stop()) halt = true;
+      if (running == 0) break;
+    }
+  }
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return handed == todo.size();
+}
+
+}  // namespace shaker::eos

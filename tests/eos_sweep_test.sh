@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# shaker-eos end to end at toy sizes: an elastic gas (q = 0) has a monotonic p_xx(n0), the
+# sweep file holds every point and the analysis, --jobs does not change the results, and
+# bad sweeps are refused in one line.
+set -euo pipefail
+eos=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+sweep=(--engine ed --lx 20 --ly 30 --q 0 --n0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4 --seeds 2 --transient 50
+       --collisions 300 --block 100 --quiet)
+"$eos" "${sweep[@]}" --jobs 2 --out "$dir/two.h5" >"$dir/two.txt"
+"$eos" "${sweep[@]}" --jobs 1 --out "$dir/one.h5" >"$dir/one.txt"
+grep -q "^q 0: loop no" "$dir/two.txt" || { echo "FAIL: q = 0 should have no loop"; cat "$dir/two.txt"; exit 1; }
+grep -q "^points: 16$" "$dir/two.txt" || { echo "FAIL: 16 points expected"; cat "$dir/two.txt"; exit 1; }
+echo "ok: $(grep '^q 0:' "$dir/two.txt")"
+/usr/bin/python3 - "$dir/two.h5" "$dir/one.h5" <<'PY'
+import sys
+import h5py
+import numpy as np
+a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
+rows = len(a["points/pxx"])
+assert rows == 16, rows
+assert a["points/density_profile"].shape == (16, 30), a["points/density_profile"].shape
+assert a["analysis/q0"].attrs["loop"] == 0
+# Rows arrive in completion order: compare point by point.
+def table(f):
+    keys = list(zip(f["points/q"][:], f["points/n0"][:], f["points/seed"][:]))
+    return {k: (f["points/pxx"][i], f["points/temperature"][i]) for i, k in enumerate(keys)}
+ta, tb = table(a), table(b)
+assert ta.keys() == tb.keys()
+bad = [k for k in ta if ta[k] != tb[k]]
+assert not bad, bad
+pxx = np.array([np.mean([ta[k][0] for k in ta if k[1] == n]) for n in sorted({k[1] for k in ta})])
+assert np.all(np.diff(pxx) > 0), pxx
+print("ok: 16 points, the same bits with 1 and 2 jobs, p_xx rising:", np.round(pxx, 4))
+PY
+refuse() {
+  local pattern=$1; shift
+  if "$eos" "$@" --out "$dir/refused.h5" 2>"$dir/err"; then echo "FAIL: accepted $*"; exit 1; fi
+  [[ $(wc -l <"$dir/err") -eq 1 ]] && grep -q -- "$pattern" "$dir/err" && [[ ! -e $dir/refused.h5 ]] ||
+    { echo "FAIL: $* ->"; cat "$dir/err"; exit 1; }
+  echo "ok: $(cat "$dir/err")"
+}
+refuse "--seeds 1" --q 0 --n0 0.1 0.2 --seeds 1
+refuse "give --n0 and --q" --q 0.01
+refuse "n0 -0.1" --q 0.01 --n0 -0.1 0.2
+refuse "--collisions nan" --q 0.01 --n0 0.1 --collisions nan
+refuse "not a preset" --preset huge
+echo "3 passed, 0 failed"
