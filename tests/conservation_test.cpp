@@ -1,5 +1,6 @@
-// Conservation laws of the soft-disk engine (docs/physics.md: "total P_x is conserved
-// exactly"; an elastic system with elastic walls conserves energy).
+// Energy conservation of the soft-disk engine: an elastic system, periodic or with elastic
+// walls, conserves energy. P_x conservation and the energy ledger, which both engines
+// promise, are in engine_properties_test.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -9,28 +10,6 @@
 
 using namespace shaker;
 using namespace shaker::testing;
-
-TEST_CASE("horizontal momentum is conserved to round-off with the thermal wall on") {
-  SmallScene scene;
-  scene.n = 600;
-  scene.lx = 30;
-  scene.ly = 60;
-  auto box = scene.thermal_box();
-  const double p0 = momentum_x(box);
-  INFO("seed " << scene.seed);
-  double worst = 0;
-  for (int block = 0; block < 50; ++block) {
-    box.run(2000);
-    worst = std::max(worst, std::abs(momentum_x(box) - p0));
-  }
-  std::printf("P_x drift over %llu steps with %llu wall hits and %llu collisions: %.3e\n",
-              (unsigned long long)box.steps(), (unsigned long long)box.ledger().bottom_wall_hits,
-              (unsigned long long)box.ledger().pairs.contacts_begun, worst);
-  CHECK(box.ledger().bottom_wall_hits > 100);
-  CHECK(box.ledger().pairs.contacts_begun > 100);
-  // Round-off of N additions of O(1) velocities.
-  CHECK(worst < 1e-11);
-}
 
 namespace {
 // Energy error of an elastic run of `steps` steps in 100 blocks: the final relative
@@ -100,29 +79,4 @@ TEST_CASE("elastic disks between elastic walls conserve energy over 1e6 steps") 
                       .calibrated = false}
         .elastic_box();
   }, 1000000);
-}
-
-// Velocity Verlet's kinetic energy change is the trapezoidal work of the forces; the
-// engine books the dashpot's share exactly (dem_engine.hpp), so what is left is the
-// spring's trapezoidal error, second order in dt / t_c.
-TEST_CASE("the energy ledger closes to second order: injected - dissipated = change of energy") {
-  auto mismatch = [](double steps_per_contact) {
-    auto box = SmallScene{.n = 400, .lx = 20, .ly = 50, .restitution = 0.9, .steps_per_contact = steps_per_contact}
-                   .thermal_box();
-    auto energy = [&] { return kinetic_energy(box) + box.potential_energy(); };
-    const double e0 = energy();
-    box.run(static_cast<std::uint64_t>(5000 * steps_per_contact));  // t = 5
-    const auto& l = box.ledger();
-    const double change = energy() - e0;
-    const double booked = l.bottom_wall_injected + l.top_wall_injected - l.pairs.dissipated_energy;
-    std::printf("t_c/dt = %g: energy change %.4f, injected %.4f, dissipated %.4f, mismatch %.3e\n", steps_per_contact,
-                change, l.bottom_wall_injected, l.pairs.dissipated_energy, change - booked);
-    CHECK(l.pairs.dissipated_energy > 100);
-    return std::abs(change - booked) / l.pairs.dissipated_energy;
-  };
-  const double coarse = mismatch(20), fine = mismatch(40);
-  CHECK(coarse < 1e-2);
-  // Halving dt divides the mismatch by ~4.
-  CHECK(coarse / fine > 3);
-  CHECK(coarse / fine < 5.5);
 }

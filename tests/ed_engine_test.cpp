@@ -1,7 +1,9 @@
 // The event-driven hard-disk engine (engine/include/shaker/ed): free-flight algebra, the
-// binary collision, conservation laws, no overlaps, determinism, the energy ledger, the TC
-// model against inelastic collapse, the thermal wall, bad input. shaker-bench-ed measures its
-// speed at the paper's geometry (docs/physics.md; Argentina, Clerc & Soto, PRL 89, 044301).
+// binary collision, energy conservation of elastic systems, no overlaps, the heap against the
+// reference queue, the TC model against inelastic collapse, the thermal wall, bad input. P_x
+// conservation, the energy ledger and determinism, which the DEM promises too, are in
+// engine_properties_test. shaker-bench-ed measures its speed at the paper's geometry
+// (docs/physics.md; Argentina, Clerc & Soto, PRL 89, 044301).
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -239,29 +241,6 @@ TEST_CASE("elastic disks conserve energy to round-off: periodic box and elastic 
   }
 }
 
-// ---------------------------------------------------------------- (2) P_x, thermal wall
-
-TEST_CASE("horizontal momentum is conserved to round-off with the thermal wall on") {
-  EdScene scene;
-  scene.n = 600;
-  scene.lx = 30;
-  scene.ly = 30;
-  scene.restitution = 0.95;
-  INFO("seed " << scene.seed << " wall seed " << scene.wall_seed);
-  EdEngine e = scene.engine();
-  const double p0 = momentum_x(e.particles());
-  double worst = 0;
-  for (int b = 1; b <= 50; ++b) {
-    e.advance_to(10.0 * b);
-    worst = std::max(worst, std::abs(momentum_x(e.particles()) - p0));
-  }
-  std::printf("ED thermal wall: P_x drift %.2e over %llu collisions and %llu wall hits\n", worst,
-              (unsigned long long)e.ledger().pairs.contacts_begun, (unsigned long long)e.ledger().bottom_wall_hits);
-  CHECK(e.ledger().bottom_wall_hits > 1000);
-  CHECK(e.ledger().pairs.contacts_begun > 10000);
-  CHECK(worst < 1e-11);
-}
-
 // ---------------------------------------------------------------- (3) no overlaps
 
 TEST_CASE("no overlap ever: the checking build, dense, dilute and a cluster under the lid") {
@@ -316,33 +295,7 @@ TEST_CASE("no overlap ever: the checking build, dense, dilute and a cluster unde
   }
 }
 
-// ---------------------------------------------------------------- (5) determinism
-
-TEST_CASE("same seed, same trajectory; another seed, another one") {
-  EdScene scene;
-  scene.n = 400;
-  scene.restitution = 0.9;
-  INFO("seed " << scene.seed << " wall seed " << scene.wall_seed);
-  auto run = [](const EdScene& s, int calls) {
-    EdEngine e = s.engine();
-    for (int k = 1; k <= calls; ++k) e.advance_to(200.0 * k / calls);
-    return e;
-  };
-  const EdEngine a = run(scene, 1), b = run(scene, 1);
-  CHECK(a.ledger().pairs.contacts_begun > 10000);
-  CHECK(same_state(a.particles(), b.particles()));
-  CHECK(same_ledger(a.ledger(), b.ledger()));
-  CHECK(a.events() == b.events());
-  // Splitting the run into many advance_to calls changes nothing.
-  const EdEngine chunked = run(scene, 37);
-  CHECK(same_state(a.particles(), chunked.particles()));
-  CHECK(same_ledger(a.ledger(), chunked.ledger()));
-  EdScene other_wall = scene, other_start = scene;
-  other_wall.wall_seed += 1;
-  other_start.seed += 1;
-  CHECK(!same_state(a.particles(), run(other_wall, 1).particles()));
-  CHECK(!same_state(a.particles(), run(other_start, 1).particles()));
-}
+// ---------------------------------------------------------------- (5) determinism: the event queue
 
 TEST_CASE("the heap gives bitwise the trajectory of the linear-scan reference queue") {
   for (const bool periodic : {false, true}) {
@@ -364,35 +317,6 @@ TEST_CASE("the heap gives bitwise the trajectory of the linear-scan reference qu
     CHECK(same_state(fast.particles(), oracle.particles()));
     CHECK(same_ledger(fast.ledger(), oracle.ledger()));
   }
-}
-
-// ---------------------------------------------------------------- (6) energy ledger
-
-TEST_CASE("energy ledger closes to round-off: injected - dissipated = change of kinetic energy") {
-  EdScene scene;  // dense and cold under the lid: the TC model acts too
-  scene.n = 200;
-  scene.lx = 20;
-  scene.ly = 30;
-  scene.restitution = 0.8;
-  INFO("seed " << scene.seed << " wall seed " << scene.wall_seed);
-  EdEngine e = scene.engine();
-  const double k0 = kinetic_energy(e.particles());
-  double worst = 0;
-  for (int b = 1; b <= 20; ++b) {
-    e.advance_to(25.0 * b);
-    const Ledger& l = e.ledger();
-    const double booked = l.bottom_wall_injected + l.top_wall_injected - l.pairs.dissipated_energy;
-    worst = std::max(worst, std::abs(kinetic_energy(e.particles()) - k0 - booked) / l.pairs.dissipated_energy);
-  }
-  const Ledger& l = e.ledger();
-  std::printf("ED energy ledger: %llu collisions (%llu made elastic), injected %.4f, dissipated %.4f, "
-              "worst mismatch / dissipated %.2e\n",
-              (unsigned long long)l.pairs.contacts_begun, (unsigned long long)e.collisions_made_elastic(),
-              l.bottom_wall_injected, l.pairs.dissipated_energy, worst);
-  CHECK(l.pairs.dissipated_energy > 10);
-  CHECK(l.bottom_wall_injected > 10);
-  CHECK(l.top_wall_injected == 0);
-  CHECK(worst < 1e-11);
 }
 
 // ---------------------------------------------------------------- (7) TC model
