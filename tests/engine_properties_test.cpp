@@ -199,13 +199,14 @@ struct Outcome {
   std::uint64_t work;
 };
 
-// The state after running a determinism trial to its end in `calls` advance_to calls.
+// The state after running a determinism trial to `fraction` of its end in `calls`
+// advance_to calls.
 template <class Factory>
-Outcome run_to_end(std::uint64_t initial_seed, std::uint64_t wall_seed, int calls) {
+Outcome run_to(std::uint64_t initial_seed, std::uint64_t wall_seed, int calls, double fraction = 1) {
   auto trial = Factory::determinism(initial_seed, wall_seed);
   auto& e = trial.engine;
-  for (int k = 1; k <= calls; ++k) e.advance_to(trial.t_end * k / calls);
-  check_activity(trial);
+  for (int k = 1; k <= calls; ++k) e.advance_to(fraction * trial.t_end * k / calls);
+  if (fraction == 1) check_activity(trial);
   return {state_digest(e.particles(), e.settings().box, e.ledger().steps), e.ledger(), work(e)};
 }
 
@@ -260,7 +261,7 @@ TEST_CASE_TEMPLATE("determinism: same seed, same trajectory for 1, 2, 3 and 8 th
   INFO("initial seed " << seed << " wall seed " << seed);
   const Outcome reference = [&] {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    return run_to_end<Factory>(seed, seed, 1);
+    return run_to<Factory>(seed, seed, 1);
   }();
   auto same = [&](const Outcome& o) {
     return o.digest == reference.digest && same_ledger(o.ledger, reference.ledger) && o.work == reference.work;
@@ -268,15 +269,17 @@ TEST_CASE_TEMPLATE("determinism: same seed, same trajectory for 1, 2, 3 and 8 th
   // 1 again: the same on every run.
   for (const int threads : thread_limits) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    const Outcome o = run_to_end<Factory>(seed, seed, 1);
+    const Outcome o = run_to<Factory>(seed, seed, 1);
     std::printf("%s, %d threads: digest %s after %llu collisions, %llu neighbor builds\n",
                 engine_name<typename Factory::Engine>(), threads, hex_digest(o.digest).c_str(),
                 (unsigned long long)o.ledger.pairs.contacts_begun, (unsigned long long)o.ledger.neighbor_builds);
     CHECK_MESSAGE(same(o), "threads " << threads);
   }
   // Under the default limit (all cores): splitting the run into many advance_to calls
-  // changes nothing; another initial state or other wall draws give another trajectory.
-  CHECK(same(run_to_end<Factory>(seed, seed, 37)));
-  CHECK(run_to_end<Factory>(seed + 1, seed, 1).digest != reference.digest);
-  CHECK(run_to_end<Factory>(seed, seed + 1, 1).digest != reference.digest);
+  // changes nothing; another initial state or other wall draws give another trajectory
+  // (a quarter of the run is enough to tell, the floor being hit many times in it).
+  CHECK(same(run_to<Factory>(seed, seed, 37)));
+  const std::uint64_t quarter = run_to<Factory>(seed, seed, 1, 0.25).digest;
+  CHECK(run_to<Factory>(seed + 1, seed, 1, 0.25).digest != quarter);
+  CHECK(run_to<Factory>(seed, seed + 1, 1, 0.25).digest != quarter);
 }
