@@ -14,14 +14,20 @@ add_library(shaker_engine
   src/ed/cell_grid.cpp
   src/ed/ed_settings.cpp
   src/ed/ed_engine.cpp
+  src/continuum/spectral_fft.cpp
+  src/continuum/etd_propagator.cpp
+  src/continuum/normal_form.cpp
+  src/continuum/normal_form_diagnostics.cpp
+  src/continuum/normal_form_initial.cpp
   ${SHAKER_BUILD_INFO})
 add_dependencies(shaker_engine shaker_build_info)
 # Eigen's AVX-512 paths trip a false positive in GCC 12 (clang has no such warning, and
 # warns about the unknown option).
-set_source_files_properties(src/contact/restitution_calibration.cpp PROPERTIES
+set_source_files_properties(src/contact/restitution_calibration.cpp src/continuum/etd_propagator.cpp PROPERTIES
                             COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 target_include_directories(shaker_engine PUBLIC include ${NANOFLANN_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR}
   PRIVATE ${HDF5_INCLUDE_DIRS})
 target_include_directories(shaker_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(shaker_engine PUBLIC TBB::tbb Eigen3::Eigen ${HDF5_C_LIBRARIES} ${XXHASH_LIBRARY})
+target_link_libraries(shaker_engine PUBLIC TBB::tbb Eigen3::Eigen ${HDF5_C_LIBRARIES} ${XXHASH_LIBRARY}
+  PRIVATE PkgConfig::FFTW3)
 target_compile_definitions(shaker_engine PUBLIC ${HDF5_DEFINITIONS})

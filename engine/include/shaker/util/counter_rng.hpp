@@ -16,6 +16,7 @@ enum class RandomStream : std::uint32_t {
   initial_velocities = 2,
   thermal_wall = 3,  // the bottom wall
   thermal_top_wall = 4,
+  normal_form_noise = 5,  // initial noise of the normal form (continuum/normal_form_initial.hpp)
 };
 
 struct CounterRng {
