@@ -3,3 +3,4 @@ target_include_directories(shaker_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shaker_scene PUBLIC shaker_engine CLI11::CLI11)
 
 add_subdirectory(box)
+add_subdirectory(normal_form)

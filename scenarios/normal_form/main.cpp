@@ -1,0 +1,353 @@
+// shaker-normal-form: the van der Waals normal form of the paper (Argentina, Clerc & Soto,
+// PRL 89, 044301, Eq. 4), d_tt u = d_xx (eps u + u^3 - d_xx u + nu d_t u), on a periodic
+// domain: the macroscopic model of the vibrated gas (docs/physics.md). Writes u(x, t),
+// j(x, t), the Lyapunov functional H(t) and the bubble count (docs/output.md).
+#include <CLI/CLI.hpp>
+#include <xxhash.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common/scene_options.hpp"
+#include "shaker/continuum/normal_form.hpp"
+#include "shaker/continuum/normal_form_diagnostics.hpp"
+#include "shaker/continuum/normal_form_initial.hpp"
+#include "shaker/io/run_files.hpp"
+#include "shaker/io/run_output.hpp"
+#include "shaker/util/build_info.hpp"
+
+using namespace shaker;
+using namespace shaker::continuum;
+
+namespace {
+
+constexpr const char* program = "shaker-normal-form";
+
+struct Options {
+  std::string preset;
+  double eps = -6.6e-4, nu = 2, length = 5400;
+  std::size_t points = 1024;
+  double dt = 1, t_end = 3.5e5;
+  double mean = 0, noise = 1e-3;
+  std::uint64_t seed = 1;
+  std::vector<double> perturbation;  // depth, width; empty: none
+  double sample_every = 500;
+  std::string out;
+  bool overwrite = false, quiet = false;
+
+  NormalFormParameters parameters() const {
+    return {.eps = eps, .nu = nu, .length = length, .points = points, .dt = dt};
+  }
+  InitialProfile profile() const {
+    return {.mean = mean,
+            .noise = noise,
+            .seed = seed,
+            .depth = perturbation.empty() ? 0 : perturbation[0],
+            .width = perturbation.empty() ? 0 : perturbation[1]};
+  }
+};
+
+// The paper's runs (PRL 89, 044301, Figs. 3 and 4, bottom): eps = -6.6e-4, nu = 2,
+// L = 5400, t = 3.5e5.
+void apply_preset(Options& o, const std::string& name) {
+  o.preset = name;
+  o.eps = -6.6e-4;
+  o.nu = 2;
+  o.length = 5400;
+  o.points = 1024;
+  o.dt = 1;
+  o.t_end = 3.5e5;
+  o.sample_every = 500;
+  if (name == "paper-bubble") {
+    // Fig. 3: u = 1.4e-2, just inside the spinodal 1.48e-2, where noise grows at most at
+    // 1.7e-5 (six e-foldings in the whole run); a finite dip nucleates one bubble.
+    o.mean = 1.4e-2;
+    o.noise = 0;
+    o.perturbation = {0.04, 100};
+  } else if (name == "paper-coarsening") {
+    // Fig. 4: u = 7.4e-3, deep in the spinodal: small noise separates into many bubbles.
+    o.mean = 7.4e-3;
+    o.noise = 1e-3;
+    o.perturbation.clear();
+  }
+}
+
+void declare(CLI::App& app, Options& o) {
+  app.description(std::string(program) +
+                  ": the van der Waals normal form d_tt u = d_xx (eps u + u^3 - d_xx u + nu d_t u), periodic "
+                  "(Argentina, Clerc & Soto, PRL 89, 044301, Eq. 4)");
+  app.name(program);
+  app.set_config("--config", "", "read flags from a TOML/INI file (key = value, keys as the long flags)");
+  app.allow_config_extras(CLI::config_extras_mode::error);
+  app.add_option("--preset", o.preset,
+                 "paper-bubble (Fig. 3: mean 1.4e-2 and a dip: one bubble) or paper-coarsening (Fig. 4: mean 7.4e-3 "
+                 "and noise: coarsening bubbles); flags given as well override it")
+      ->check(CLI::IsMember({"paper-bubble", "paper-coarsening"}));
+  app.add_option("--eps", o.eps, "control parameter eps (< 0: two phases, u = +- sqrt(-eps))")->capture_default_str();
+  app.add_option("--nu", o.nu, "viscosity nu (>= 0)")->capture_default_str();
+  app.add_option("--length", o.length, "length L of the periodic domain")->capture_default_str();
+  app.add_option("--points", o.points, "grid points (even); modes |n| < points / 2 are kept")->capture_default_str();
+  app.add_option("--dt", o.dt, "time step (refused beyond the scheme's stability limit)")->capture_default_str();
+  app.add_option("--t-end", o.t_end, "time to reach (the first step at or after it)")->capture_default_str();
+  app.add_option("--mean", o.mean, "mean of u (conserved)")->capture_default_str();
+  app.add_option("--noise", o.noise, "initial noise: each grid value + uniform in [-noise, noise]")
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "random seed of the noise, 0 to 2^64 - 1")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
+              return text + " is not a non-negative integer";
+            errno = 0;
+            std::strtoull(text.c_str(), nullptr, 10);
+            return errno == ERANGE ? text + " is beyond 2^64 - 1" : std::string();
+          },
+          "UINT64"))
+      ->capture_default_str();
+  app.add_option("--perturbation", o.perturbation,
+                 "DEPTH WIDTH: a Gaussian dip of u, depth DEPTH at x = L / 2, standard deviation WIDTH, its mean "
+                 "removed (default: none)")
+      ->expected(2);
+  app.add_option("--sample-every", o.sample_every, "interval of the samples (u, j rows, H, bubbles)")
+      ->capture_default_str();
+  app.add_option("--out", o.out, "output HDF5 file")->required();
+  app.add_flag("--overwrite", o.overwrite, "replace an existing output file once the run completes");
+  app.add_flag("--quiet", o.quiet, "no progress on stderr");
+}
+
+std::string str(double v) { return format_number(v); }
+void require(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+
+void validate(const Options& o) {
+  for (const auto& [v, flag] : {std::pair{o.eps, "--eps"}, {o.nu, "--nu"}, {o.length, "--length"}, {o.dt, "--dt"},
+                                {o.t_end, "--t-end"}, {o.mean, "--mean"}, {o.noise, "--noise"},
+                                {o.sample_every, "--sample-every"}})
+    require(std::isfinite(v), std::string(flag) + " " + str(v) + " is not a finite number");
+  for (const double v : o.perturbation)
+    require(std::isfinite(v), "--perturbation " + str(v) + " is not a finite number");
+  require(o.nu >= 0, "--nu " + str(o.nu) + " must not be negative");
+  require(o.length > 0, "--length " + str(o.length) + " must be positive");
+  require(o.points >= 8 && o.points % 2 == 0 && o.points <= (std::size_t(1) << 24),
+          "--points " + std::to_string(o.points) + " must be even, from 8 to 2^24");
+  require(o.dt > 0, "--dt " + str(o.dt) + " must be positive");
+  require(o.t_end > 0, "--t-end " + str(o.t_end) + " must be positive");
+  require(o.t_end / o.dt < 1e13, "--t-end " + str(o.t_end) + " needs more than 1e13 steps of --dt " + str(o.dt));
+  require(o.noise >= 0, "--noise " + str(o.noise) + " must not be negative");
+  if (!o.perturbation.empty())
+    require(o.perturbation[1] > 0, "--perturbation width " + str(o.perturbation[1]) + " must be positive");
+  require(o.sample_every >= o.dt,
+          "--sample-every " + str(o.sample_every) + " is shorter than the time step --dt " + str(o.dt));
+  const double rows = std::floor(o.t_end / o.sample_every) + 2;
+  require(rows * double(o.points) * 16 < 1e11, "--sample-every " + str(o.sample_every) + " writes " + str(rows) +
+                                                   " rows of " + std::to_string(o.points) +
+                                                   " points of u and j, over 100 GB: raise it");
+}
+
+// The step's stability at the amplitude the run starts at, or separates to (normal_form.hpp),
+// as a refusal that names the flags.
+void check_time_step(const Options& o, const std::vector<double>& u0) {
+  const NormalFormParameters p = o.parameters();
+  const double amplitude = checked_amplitude(p, u0);
+  const StabilityCheck s = check_stability(p, etd2_propagators(p), amplitude);
+  if (s.stable) return;
+  const double limit = stable_time_step_limit(p, amplitude);
+  throw std::invalid_argument("--dt " + str(o.dt) + " is beyond the stability limit " + str(limit) +
+                              " of the scheme at --eps " + str(o.eps) + " --nu " + str(o.nu) + " --points " +
+                              std::to_string(o.points) + " --length " + str(o.length) + " for |u| up to " +
+                              str(amplitude) + " (mode k = " + str(s.worst_wavenumber) + " would grow by " +
+                              str(s.worst_amplification) + " per step): lower --dt");
+}
+
+std::string hex(std::uint64_t v) {
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(v));
+  return buffer;
+}
+
+void record(RunOutput& out, const Options& o, const std::string& config, double dt_limit, double amplitude) {
+  h5::Handle root = out.group("/");
+  h5::set_attribute(root.get(), "program", std::string("shaker"));
+  h5::set_attribute(root.get(), "version", std::string(build_version()));
+  h5::set_attribute(root.get(), "git_commit", std::string(build_commit()));
+  h5::set_attribute(root.get(), "compiler", std::string(build_compiler()));
+  h5::set_attribute(root.get(), "engine", std::string("normal-form"));
+  h5::set_attribute(root.get(), "config", config);
+  h5::Handle p = out.group("/parameters");
+  h5::set_attribute(p.get(), "preset", o.preset);
+  h5::set_attribute(p.get(), "eps", o.eps);
+  h5::set_attribute(p.get(), "nu", o.nu);
+  h5::set_attribute(p.get(), "length", o.length);
+  h5::set_attribute(p.get(), "points", static_cast<std::int64_t>(o.points));
+  h5::set_attribute(p.get(), "dx", o.parameters().dx());
+  h5::set_attribute(p.get(), "dt", o.dt);
+  h5::set_attribute(p.get(), "dt_stability_limit", dt_limit);
+  h5::set_attribute(p.get(), "checked_amplitude", amplitude);
+  h5::set_attribute(p.get(), "t_end", o.t_end);
+  h5::set_attribute(p.get(), "mean", o.mean);
+  h5::set_attribute(p.get(), "noise", o.noise);
+  h5::set_attribute(p.get(), "seed", static_cast<std::int64_t>(o.seed));
+  h5::set_attribute(p.get(), "perturbation_depth", o.profile().depth);
+  h5::set_attribute(p.get(), "perturbation_width", o.profile().width);
+  h5::set_attribute(p.get(), "sample_every", o.sample_every);
+  h5::set_attribute(p.get(), "bubble_threshold", std::sqrt(std::abs(o.eps)) / 2);
+  std::vector<double> x(o.points);
+  for (std::size_t m = 0; m < o.points; ++m) x[m] = double(m) * o.parameters().dx();
+  h5::Handle g = out.group("/u_xt");
+  h5::write_array(g.get(), "x", x);
+  out.flush();
+}
+
+struct Tally {
+  double h_start = 0, h_end = 0, largest_rise = 0;  // rise: of H between samples
+  double u_min = 0, u_max = 0;
+  std::size_t bubbles = 0, samples = 0;
+};
+
+int run(const Options& o, const std::string& config) {
+  const RunFiles files = RunFiles::claim(o.out, false, o.overwrite);
+  const NormalFormParameters p = o.parameters();
+  const std::vector<double> u0 = initial_u(p, o.profile()), j0(p.points, 0.0);
+  check_time_step(o, u0);
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };
+  NormalFormSolver solver(p, u0, j0);
+  const double dt_limit = stable_time_step_limit(p, solver.checked_amplitude());
+  auto out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
+  record(*out, o, config, dt_limit, solver.checked_amplitude());
+
+  const std::uint64_t total_steps = static_cast<std::uint64_t>(std::ceil(o.t_end / o.dt - 1e-9));
+  Tally tally;
+  double amplitude_ok = solver.checked_amplitude() / 1.25;  // |u| up to this is known stable
+  auto sample = [&] {
+    const std::vector<double> u = solver.u(), j = solver.j();
+    const FieldRange r = field_range(u);
+    const double h = solver.lyapunov();
+    if (!std::isfinite(r.min) || !std::isfinite(r.max) || !std::isfinite(h))
+      throw std::runtime_error("the state is not finite at t = " + str(solver.time()));
+    const double reach = std::max(std::abs(r.min), std::abs(r.max));
+    if (reach > amplitude_ok) {
+      // Past the amplitude the step was checked at: check it again there.
+      const StabilityCheck s = solver.stability_at(1.25 * reach);
+      if (!s.stable)
+        throw std::runtime_error("|u| reached " + str(reach) + " at t = " + str(solver.time()) + ", where --dt " +
+                                 str(o.dt) + " is beyond the stability limit " +
+                                 str(stable_time_step_limit(p, 1.25 * reach)) + ": lower --dt");
+      amplitude_ok = reach;
+    }
+    tally.bubbles = count_bubbles(u, o.mean, o.eps);
+    tally.u_min = r.min;
+    tally.u_max = r.max;
+    if (tally.samples == 0) tally.h_start = h;
+    else tally.largest_rise = std::max(tally.largest_rise, h - tally.h_end);
+    tally.h_end = h;
+    ++tally.samples;
+    out->append_row("/u_xt/u", u);
+    out->append_row("/u_xt/j", j);
+    out->append("/u_xt/time", solver.time());
+    out->append("time", solver.time());
+    out->append("h", h);
+    out->append("dissipation", solver.dissipation());
+    out->append("bubbles", double(tally.bubbles));
+    out->append("u_min", r.min);
+    out->append("u_max", r.max);
+    out->flush_if_due();
+  };
+
+  Summary summary;
+  auto summarize = [&] {
+    summary = {};
+    const std::vector<double> u = solver.u(), j = solver.j();
+    std::uint64_t digest = XXH64(u.data(), u.size() * sizeof(double), 0);
+    digest = XXH64(j.data(), j.size() * sizeof(double), digest);
+    const double seconds = wall();
+    summary.add("simulated time", solver.time());
+    summary.add("steps", double(solver.steps()));
+    summary.add("bubbles", double(tally.bubbles));
+    summary.add("u min", tally.u_min);
+    summary.add("u max", tally.u_max);
+    summary.add("mean u", solver.mean_u());
+    summary.add("H start", tally.h_start);
+    summary.add("H end", tally.h_end);
+    summary.add("H largest rise", tally.largest_rise);
+    summary.add("dt stability limit", dt_limit);
+    summary.add("wall seconds", seconds);
+    summary.add("steps/s", seconds > 0 ? double(solver.steps()) / seconds : 0);
+    summary.add("state digest", hex(digest));
+  };
+
+  std::string error;
+  try {
+    sample();
+    std::uint64_t next = 1;  // the next sample is due at next * sample_every
+    double last_progress = 0;
+    while (solver.steps() < total_steps) {
+      solver.step();
+      const bool last = solver.steps() == total_steps;
+      if (solver.time() >= double(next) * o.sample_every * (1 - 1e-12) || last) {
+        sample();
+        while (double(next) * o.sample_every <= solver.time() * (1 + 1e-12)) ++next;
+        if (!o.quiet && wall() - last_progress >= 10) {
+          last_progress = wall();
+          std::fprintf(stderr, "t = %.6g / %.6g (%.1f%%)  bubbles %zu  H %.6g\n", solver.time(), o.t_end,
+                       100 * solver.time() / o.t_end, tally.bubbles, tally.h_end);
+        }
+      }
+    }
+    summarize();
+    {
+      h5::Handle s = out->group("/summary");
+      summary.write(s.get());
+    }
+    out->finish();
+  } catch (const std::exception& e) {
+    error = e.what();
+    summarize();
+  }
+  summary.print(stdout);
+  std::fflush(stdout);
+  if (error.empty()) {
+    std::printf("output: %s\n", files.out().c_str());
+    return 0;
+  }
+  out.reset();
+  std::error_code ec;
+  std::filesystem::rename(files.partial(), files.out() + ".failed", ec);
+  std::fprintf(stderr, "%s: error: %s (what was written is in %s.failed)\n", program, error.c_str(),
+               files.out().c_str());
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  std::string config;
+  const SceneOptions no_resume;  // this program has no --resume
+  auto declare_o = [&](CLI::App& app) { declare(app, o); };
+  if (auto code = parse_scene_options(declare_o, argc, argv, no_resume, config)) return *code;
+  if (!o.preset.empty()) {
+    // Parse again on top of the preset, so that flags given with it override it.
+    const std::string preset = o.preset;
+    o = Options{};
+    apply_preset(o, preset);
+    if (auto code = parse_scene_options(declare_o, argc, argv, no_resume, config)) return *code;
+  }
+  try {
+    validate(o);
+    return run(o, config);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+    return 1;
+  }
+}
