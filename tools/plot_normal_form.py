@@ -1,0 +1,55 @@
+#!/usr/bin/python3
+"""Plots one shaker-normal-form run: the space-time diagram of u(x, t) in gray levels,
+darker = denser (larger u), time upward, as the paper's Figs. 3 and 4 (bottom); H(t);
+and the number of bubbles against t.
+
+Usage: /usr/bin/python3 tools/plot_normal_form.py RUN.h5 [OUT.png]   (default: RUN.png)
+"""
+import sys
+
+import h5py
+import matplotlib
+import numpy as np
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def main():
+    if len(sys.argv) < 2:
+        sys.exit(__doc__)
+    path = sys.argv[1]
+    out = sys.argv[2] if len(sys.argv) > 2 else path.rsplit(".", 1)[0] + ".png"
+    with h5py.File(path, "r") as f:
+        p = dict(f["/parameters"].attrs)
+        u, t, x = f["/u_xt/u"][:], f["/u_xt/time"][:], f["/u_xt/x"][:]
+        ts = f["/timeseries"]
+        th, h, bubbles = ts["time"][:], ts["h"][:], ts["bubbles"][:]
+    preset = p["preset"].decode() if isinstance(p["preset"], bytes) else str(p["preset"])
+    title = (f"eps = {p['eps']:g}, nu = {p['nu']:g}, L = {p['length']:g}, mean u = {p['mean']:g}"
+             + (f" ({preset})" if preset else ""))
+    # Gray levels symmetric about the Maxwell point u = 0, saturating at the coexisting
+    # phases +- sqrt(-eps): "gray_r" puts the dense phase (u > 0) dark.
+    scale = np.sqrt(abs(p["eps"])) if p["eps"] != 0 else max(np.abs(u).max(), 1e-300)
+    fig = plt.figure(figsize=(11, 8))
+    grid = fig.add_gridspec(2, 2, height_ratios=[3, 1])
+    ax = fig.add_subplot(grid[0, :])
+    dx = x[1] - x[0] if len(x) > 1 else p["length"]
+    im = ax.imshow(u, aspect="auto", origin="lower", cmap="gray_r", vmin=-scale, vmax=scale,
+                   extent=[x[0] - dx / 2, x[-1] + dx / 2, t[0], t[-1]], interpolation="nearest")
+    fig.colorbar(im, ax=ax, label="u(x, t)  (dark: dense)")
+    ax.set(xlabel="x", ylabel="t", title="u(x, t)")
+    ax_h = fig.add_subplot(grid[1, 0])
+    ax_h.plot(th, h, lw=0.9)
+    ax_h.set(xlabel="t", ylabel="H", title="Lyapunov functional H(t)")
+    ax_b = fig.add_subplot(grid[1, 1])
+    ax_b.step(th, bubbles, where="post", lw=0.9)
+    ax_b.set(xlabel="t", ylabel="bubbles", title="number of bubbles")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    print(f"plot_normal_form: wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
