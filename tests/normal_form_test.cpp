@@ -163,7 +163,7 @@ TEST_CASE("a time step beyond the stability limit is refused, naming the step an
   MESSAGE(message);
   REQUIRE(message.find("time step 10000 is beyond the stability limit") != std::string::npos);
   const double amplitude = checked_amplitude(p, u);
-  const double limit = stable_time_step_limit(p, amplitude, p.dt);
+  const double limit = stable_time_step_limit(p, amplitude);
   p.dt = limit;
   CHECK_NOTHROW(NormalFormSolver(p, u, j));
   p.dt = 1.1 * limit;
