@@ -37,7 +37,7 @@ struct Options {
   std::string preset;
   double eps = -6.6e-4, nu = 2, length = 5400;
   std::size_t points = 1024;
-  double dt = 1, t_end = 3.5e5;
+  double dt = 2, t_end = 3.5e5;
   double mean = 0, noise = 1e-3;
   std::uint64_t seed = 1;
   std::vector<double> perturbation;  // depth, width; empty: none
@@ -65,7 +65,7 @@ void apply_preset(Options& o, const std::string& name) {
   o.nu = 2;
   o.length = 5400;
   o.points = 1024;
-  o.dt = 1;
+  o.dt = 2;
   o.t_end = 3.5e5;
   o.sample_every = 500;
   if (name == "paper-bubble") {

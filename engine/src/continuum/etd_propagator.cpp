@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 
 namespace shaker::continuum {
 
@@ -76,19 +77,29 @@ StabilityCheck check_stability(const NormalFormParameters& p, const std::vector<
   return worst;
 }
 
-double stable_time_step_limit(NormalFormParameters p, double amplitude, double above) {
-  double lo = above, hi = above;
-  // Find a stable step by decades, then bisect in log(dt).
-  for (int i = 0; i < 30; ++i) {
-    lo /= 10;
-    p.dt = lo;
-    if (check_stability(p, etd2_propagators(p), amplitude).stable) break;
-    hi = lo;
+double stable_time_step_limit(NormalFormParameters p, double amplitude) {
+  auto stable = [&](double dt) {
+    p.dt = dt;
+    return check_stability(p, etd2_propagators(p), amplitude).stable;
+  };
+  const double start = p.dt;
+  double lo = start, hi = start;
+  if (stable(start)) {
+    for (int i = 0; stable(hi); ++i) {
+      if (i == 10) return std::numeric_limits<double>::infinity();
+      lo = hi;
+      hi *= 10;
+    }
+  } else {
+    for (int i = 0; !stable(lo); ++i) {
+      if (i == 30) return 0;
+      hi = lo;
+      lo /= 10;
+    }
   }
   while (hi / lo > 1.001) {
     const double mid = std::sqrt(lo * hi);
-    p.dt = mid;
-    (check_stability(p, etd2_propagators(p), amplitude).stable ? lo : hi) = mid;
+    (stable(mid) ? lo : hi) = mid;
   }
   return lo;
 }

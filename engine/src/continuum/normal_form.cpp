@@ -44,7 +44,7 @@ NormalFormSolver::NormalFormSolver(const NormalFormParameters& p, std::span<cons
   modes_ = etd2_propagators(p_);
   checked_amplitude_ = continuum::checked_amplitude(p_, u);
   if (const StabilityCheck s = check_stability(p_, modes_, checked_amplitude_); !s.stable) {
-    const double limit = stable_time_step_limit(p_, checked_amplitude_, p_.dt);
+    const double limit = stable_time_step_limit(p_, checked_amplitude_);
     throw std::invalid_argument("time step " + str(p_.dt) + " is beyond the stability limit " + str(limit) +
                                 " of the scheme for |u| up to " + str(checked_amplitude_) + " (mode k = " +
                                 str(s.worst_wavenumber) + " would grow by " + str(s.worst_amplification) +

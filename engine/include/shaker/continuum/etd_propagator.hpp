@@ -47,8 +47,9 @@ struct StabilityCheck {
 };
 StabilityCheck check_stability(const NormalFormParameters& p, const std::vector<ModePropagator>& modes,
                                double amplitude);
-// The largest time step that passes check_stability at `amplitude` (bisection on a
-// logarithmic scale, to 0.1%), searched below `above`, a step that fails.
-double stable_time_step_limit(NormalFormParameters p, double amplitude, double above);
+// The largest time step that passes check_stability at `amplitude`: from p.dt by decades
+// up (or down) to a failing (passing) step, then bisection on a logarithmic scale, to
+// 0.1%. Returns infinity if steps up to 1e10 p.dt all pass.
+double stable_time_step_limit(NormalFormParameters p, double amplitude);
 
 }  // namespace shaker::continuum
