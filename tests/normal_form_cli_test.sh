@@ -96,5 +96,34 @@ assert p['t_end'] == 1000 and p['mean'] == 0.014 and p['perturbation_depth'] == 
 " "$dir/preset.h5" || fail "preset parameters"
 fi
 
+# Stop and resume: --stop-at, then --resume, is bit for bit the uninterrupted run (state
+# digest and every dataset); a changed trajectory flag is refused; SIGINT stops with a
+# checkpoint that resumes the same way.
+run=(--length 1200 --points 256 --t-end 4e4 --sample-every 1000 --mean 0.003 --perturbation 0.03 60 --quiet)
+"$nf" --out "$dir/full.h5" "${run[@]}" >"$dir/full" 2>&1 || fail "uninterrupted run"
+"$nf" --out "$dir/part.h5" "${run[@]}" --stop-at 15001 >/dev/null 2>"$dir/stderr"
+[[ $? -eq 130 && -e $dir/part.h5.checkpoint && -e $dir/part.h5.partial ]] || fail "--stop-at: $(cat "$dir/stderr")"
+"$nf" --out "$dir/part.h5" --resume --mean 0.004 >/dev/null 2>"$dir/stderr"
+[[ $? -ne 0 ]] && grep -q -- "--mean 0.004 differs" "$dir/stderr" || fail "changed flag on --resume: $(cat "$dir/stderr")"
+"$nf" --out "$dir/part.h5" --resume >"$dir/resumed" 2>&1 || fail "--resume: $(cat "$dir/resumed")"
+[[ $(grep '^state digest' "$dir/full") == $(grep '^state digest' "$dir/resumed") ]] || fail "resumed run, another digest"
+/usr/bin/python3 - "$dir/full.h5" "$dir/part.h5" <<'PY' || fail "resumed datasets differ"
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
+for k in ["/u_xt/u", "/u_xt/j", "/u_xt/time", "/timeseries/h", "/timeseries/bubbles", "/timeseries/u_min"]:
+    assert np.array_equal(a[k][:], b[k][:]), k
+print("ok: resumed run equals the uninterrupted one")
+PY
+"$nf" --out "$dir/sig.h5" --length 1200 --points 256 --t-end 4e8 --sample-every 1000 --quiet >/dev/null 2>"$dir/stderr" &
+pid=$!
+sleep 1
+kill -INT $pid
+wait $pid
+rc=$?
+[[ $rc -eq 130 && -e $dir/sig.h5.checkpoint ]] || fail "SIGINT: rc $rc, $(cat "$dir/stderr")"
+stopped_at=$(sed -n 's/.*stopped at t = \([0-9.e+]*\);.*/\1/p' "$dir/stderr")
+"$nf" --out "$dir/sig.h5" --resume --t-end "$(/usr/bin/python3 -c "print(float('${stopped_at:-0}') + 2000)")" >"$dir/sig" 2>&1 || fail "--resume after SIGINT: $(cat "$dir/sig")"
+[[ -e $dir/sig.h5 && ! -e $dir/sig.h5.checkpoint ]] || fail "after SIGINT and --resume: no result"
+
 echo "failures: $failures"
 exit $((failures > 0))

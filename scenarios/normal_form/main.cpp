@@ -14,14 +14,17 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "common/run_scene.hpp"
 #include "common/scene_options.hpp"
 #include "shaker/continuum/normal_form.hpp"
 #include "shaker/continuum/normal_form_diagnostics.hpp"
 #include "shaker/continuum/normal_form_initial.hpp"
+#include "shaker/io/checkpoint.hpp"
 #include "shaker/io/run_files.hpp"
 #include "shaker/io/run_output.hpp"
 #include "shaker/util/build_info.hpp"
@@ -42,8 +45,9 @@ struct Options {
   std::uint64_t seed = 1;
   std::vector<double> perturbation;  // depth, width; empty: none
   double sample_every = 500;
-  std::string out;
   bool overwrite = false, quiet = false;
+  double checkpoint_every = 600;  // wall seconds
+  std::optional<double> stop_at;
 
   NormalFormParameters parameters() const {
     return {.eps = eps, .nu = nu, .length = length, .points = points, .dt = dt};
@@ -82,7 +86,9 @@ void apply_preset(Options& o, const std::string& name) {
   }
 }
 
-void declare(CLI::App& app, Options& o) {
+// --out and --resume are held where parse_scene_options looks for them (it continues a
+// stopped run's flags from its checkpoint).
+void declare(CLI::App& app, Options& o, SceneOptions& files) {
   app.description(std::string(program) +
                   ": the van der Waals normal form d_tt u = d_xx (eps u + u^3 - d_xx u + nu d_t u), periodic "
                   "(Argentina, Clerc & Soto, PRL 89, 044301, Eq. 4)");
@@ -119,9 +125,14 @@ void declare(CLI::App& app, Options& o) {
       ->expected(2);
   app.add_option("--sample-every", o.sample_every, "interval of the samples (u, j rows, H, bubbles)")
       ->capture_default_str();
-  app.add_option("--out", o.out, "output HDF5 file")->required();
+  app.add_option("--out", files.out, "output HDF5 file")->required();
   app.add_flag("--overwrite", o.overwrite, "replace an existing output file once the run completes");
   app.add_flag("--quiet", o.quiet, "no progress on stderr");
+  app.add_flag("--resume", files.resume, "continue the stopped run whose output is --out, from its checkpoint");
+  app.add_option("--checkpoint-every", o.checkpoint_every, "wall seconds between checkpoints (0: only when stopped)")
+      ->capture_default_str();
+  app.add_option("--stop-at", o.stop_at,
+                 "stop at this simulated time as SIGINT would (checkpoint, exit status 130), to continue with --resume");
 }
 
 std::string str(double v) { return format_number(v); }
@@ -132,10 +143,12 @@ void require(bool ok, const std::string& message) {
 void validate(const Options& o) {
   for (const auto& [v, flag] : {std::pair{o.eps, "--eps"}, {o.nu, "--nu"}, {o.length, "--length"}, {o.dt, "--dt"},
                                 {o.t_end, "--t-end"}, {o.mean, "--mean"}, {o.noise, "--noise"},
-                                {o.sample_every, "--sample-every"}})
+                                {o.sample_every, "--sample-every"}, {o.checkpoint_every, "--checkpoint-every"}})
     require(std::isfinite(v), std::string(flag) + " " + str(v) + " is not a finite number");
   for (const double v : o.perturbation)
     require(std::isfinite(v), "--perturbation " + str(v) + " is not a finite number");
+  if (o.stop_at) require(std::isfinite(*o.stop_at) && *o.stop_at > 0, "--stop-at " + str(*o.stop_at) + " must be positive");
+  require(o.checkpoint_every >= 0, "--checkpoint-every " + str(o.checkpoint_every) + " is negative");
   require(o.nu >= 0, "--nu " + str(o.nu) + " must not be negative");
   require(o.length > 0, "--length " + str(o.length) + " must be positive");
   require(o.points >= 8 && o.points % 2 == 0 && o.points <= (std::size_t(1) << 24),
@@ -204,7 +217,7 @@ void record(RunOutput& out, const Options& o, const std::string& config, double 
   std::vector<double> x(o.points);
   for (std::size_t m = 0; m < o.points; ++m) x[m] = double(m) * o.parameters().dx();
   h5::Handle g = out.group("/u_xt");
-  h5::write_array(g.get(), "x", x);
+  if (!h5::exists(g.get(), "x")) h5::write_array(g.get(), "x", x);
   out.flush();
 }
 
@@ -212,10 +225,80 @@ struct Tally {
   double h_start = 0, h_end = 0, largest_rise = 0;  // rise: of H between samples
   double u_min = 0, u_max = 0;
   std::size_t bubbles = 0, samples = 0;
+  double amplitude_ok = 0;  // |u| up to this is known stable at this step
+  std::uint64_t next = 1;   // the next sample is due at next * sample_every
 };
 
-int run(const Options& o, const std::string& config) {
-  const RunFiles files = RunFiles::claim(o.out, false, o.overwrite);
+// The checkpoint: the spectra and step count under /engine, the tallies under /observers.
+void save_checkpoint(const std::string& config, const NormalFormSolver& solver, const Tally& tally, RunOutput& out) {
+  out.flush();
+  const std::string run_id = out.run_id();
+  write_checkpoint(checkpoint_path_for(out.path()), config, out.row_counts(), [&](hid_t file) {
+    h5::Handle root = h5::group(file, "/");
+    h5::set_attribute(root.get(), "run_id", run_id);
+    h5::Handle e = h5::group(file, "/engine");
+    h5::set_attribute(e.get(), "steps", static_cast<std::int64_t>(solver.steps()));
+    auto write = [&](const char* name, const NormalFormSolver::Spectrum& hat) {
+      std::vector<double> re(hat.size()), im(hat.size());
+      for (std::size_t n = 0; n < hat.size(); ++n) {
+        re[n] = hat[n].real();
+        im[n] = hat[n].imag();
+      }
+      h5::write_array(e.get(), std::string(name) + "_re", re);
+      h5::write_array(e.get(), std::string(name) + "_im", im);
+    };
+    write("u_hat", solver.u_hat());
+    write("w_hat", solver.w_hat());
+    h5::Handle t = h5::group(file, "/observers/normal_form");
+    for (const auto& [name, v] : {std::pair{"h_start", tally.h_start}, {"h_end", tally.h_end},
+                                  {"largest_rise", tally.largest_rise}, {"u_min", tally.u_min}, {"u_max", tally.u_max},
+                                  {"amplitude_ok", tally.amplitude_ok}})
+      h5::set_attribute(t.get(), name, v);
+    h5::set_attribute(t.get(), "bubbles", static_cast<std::int64_t>(tally.bubbles));
+    h5::set_attribute(t.get(), "samples", static_cast<std::int64_t>(tally.samples));
+    h5::set_attribute(t.get(), "next", static_cast<std::int64_t>(tally.next));
+  });
+}
+
+// Loads a checkpoint into `solver` and `tally`; the output is cut back to its rows.
+void load_checkpoint(const RunFiles& files, RunOutput& out, NormalFormSolver& solver, Tally& tally) {
+  const LoadedCheckpoint saved = read_checkpoint(files.checkpoint());
+  const std::string where = "damaged checkpoint " + files.checkpoint() + ": ";
+  h5::Handle root = h5::group(saved.file.id(), "/");
+  const std::string saved_id =
+      h5::has_attribute(root.get(), "run_id") ? h5::read_string_attribute(root.get(), "run_id") : std::string();
+  if (saved_id != out.run_id())
+    throw std::invalid_argument("--resume: " + files.checkpoint() + " (run " + saved_id + ") and " + files.partial() +
+                                " (run " + out.run_id() + ") belong to different runs");
+  try {
+    h5::Handle e = h5::open_group(saved.file.id(), "/engine");
+    const std::size_t kept = solver.parameters().points / 2;
+    auto read = [&](const char* name) {
+      const std::vector<double> re = h5::read_doubles(e.get(), std::string(name) + "_re", kept);
+      const std::vector<double> im = h5::read_doubles(e.get(), std::string(name) + "_im", kept);
+      NormalFormSolver::Spectrum hat(kept);
+      for (std::size_t n = 0; n < kept; ++n) hat[n] = {re[n], im[n]};
+      return hat;
+    };
+    solver.restore(read("u_hat"), read("w_hat"), read_count_attribute(e.get(), "steps"));
+    h5::Handle t = h5::open_group(saved.file.id(), "/observers/normal_form");
+    tally.h_start = read_finite_attribute(t.get(), "h_start");
+    tally.h_end = read_finite_attribute(t.get(), "h_end");
+    tally.largest_rise = read_finite_attribute(t.get(), "largest_rise");
+    tally.u_min = read_finite_attribute(t.get(), "u_min");
+    tally.u_max = read_finite_attribute(t.get(), "u_max");
+    tally.amplitude_ok = read_finite_attribute(t.get(), "amplitude_ok");
+    tally.bubbles = read_count_attribute(t.get(), "bubbles");
+    tally.samples = read_count_attribute(t.get(), "samples");
+    tally.next = read_count_attribute(t.get(), "next");
+  } catch (const std::exception& e) {
+    throw std::runtime_error(where + e.what());
+  }
+  out.truncate(saved.output_rows);
+}
+
+int run(const Options& o, const SceneOptions& where, const std::string& config) {
+  const RunFiles files = RunFiles::claim(where.out, where.resume, o.overwrite);
   const NormalFormParameters p = o.parameters();
   const std::vector<double> u0 = initial_u(p, o.profile()), j0(p.points, 0.0);
   check_time_step(o, u0);
@@ -223,12 +306,21 @@ int run(const Options& o, const std::string& config) {
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count(); };
   NormalFormSolver solver(p, u0, j0);
   const double dt_limit = stable_time_step_limit(p, solver.checked_amplitude());
-  auto out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
+  Tally tally;
+  tally.amplitude_ok = solver.checked_amplitude() / 1.25;
+  std::unique_ptr<RunOutput> out;
+  if (where.resume) {
+    out = RunOutput::resume(files.out());
+    load_checkpoint(files, *out, solver, tally);
+    if (solver.time() >= o.t_end * (1 - 1e-12))
+      throw std::invalid_argument("--t-end " + str(o.t_end) + " is not after the stopped run's time " +
+                                  str(solver.time()));
+  } else {
+    out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
+  }
   record(*out, o, config, dt_limit, solver.checked_amplitude());
 
   const std::uint64_t total_steps = static_cast<std::uint64_t>(std::ceil(o.t_end / o.dt - 1e-9));
-  Tally tally;
-  double amplitude_ok = solver.checked_amplitude() / 1.25;  // |u| up to this is known stable
   auto sample = [&] {
     const std::vector<double> u = solver.u(), j = solver.j();
     const FieldRange r = field_range(u);
@@ -236,14 +328,14 @@ int run(const Options& o, const std::string& config) {
     if (!std::isfinite(r.min) || !std::isfinite(r.max) || !std::isfinite(h))
       throw std::runtime_error("the state is not finite at t = " + str(solver.time()));
     const double reach = std::max(std::abs(r.min), std::abs(r.max));
-    if (reach > amplitude_ok) {
+    if (reach > tally.amplitude_ok) {
       // Past the amplitude the step was checked at: check it again there.
       const StabilityCheck s = solver.stability_at(1.25 * reach);
       if (!s.stable)
         throw std::runtime_error("|u| reached " + str(reach) + " at t = " + str(solver.time()) + ", where --dt " +
                                  str(o.dt) + " is beyond the stability limit " +
                                  str(stable_time_step_limit(p, 1.25 * reach)) + ": lower --dt");
-      amplitude_ok = reach;
+      tally.amplitude_ok = reach;
     }
     tally.bubbles = count_bubbles(u, o.mean, o.eps);
     tally.u_min = r.min;
@@ -286,45 +378,76 @@ int run(const Options& o, const std::string& config) {
     summary.add("state digest", hex(digest));
   };
 
+  install_stop_handlers();
+  const double stop_at =
+      o.stop_at && *o.stop_at > solver.time() ? *o.stop_at : std::numeric_limits<double>::infinity();
+  double checkpoint_time = where.resume ? solver.time() : -1;
+  auto checkpoint = [&] {
+    save_checkpoint(config, solver, tally, *out);
+    checkpoint_time = solver.time();
+  };
   std::string error;
+  bool stopped = false;
   try {
-    sample();
-    std::uint64_t next = 1;  // the next sample is due at next * sample_every
-    double last_progress = 0;
+    if (!where.resume) sample();
+    double last_progress = 0, last_checkpoint = 0;
     while (solver.steps() < total_steps) {
+      if (solver.time() >= stop_at * (1 - 1e-12) || stop_requested()) {
+        stopped = true;
+        break;
+      }
       solver.step();
       const bool last = solver.steps() == total_steps;
-      if (solver.time() >= double(next) * o.sample_every * (1 - 1e-12) || last) {
+      if (solver.time() >= double(tally.next) * o.sample_every * (1 - 1e-12) || last) {
         sample();
-        while (double(next) * o.sample_every <= solver.time() * (1 + 1e-12)) ++next;
+        while (double(tally.next) * o.sample_every <= solver.time() * (1 + 1e-12)) ++tally.next;
         if (!o.quiet && wall() - last_progress >= 10) {
           last_progress = wall();
           std::fprintf(stderr, "t = %.6g / %.6g (%.1f%%)  bubbles %zu  H %.6g\n", solver.time(), o.t_end,
                        100 * solver.time() / o.t_end, tally.bubbles, tally.h_end);
         }
       }
+      if (o.checkpoint_every > 0 && solver.steps() % 256 == 0 && wall() - last_checkpoint >= o.checkpoint_every) {
+        checkpoint();
+        last_checkpoint = wall();
+      }
     }
     summarize();
-    {
-      h5::Handle s = out->group("/summary");
-      summary.write(s.get());
+    if (stopped) {
+      checkpoint();
+    } else {
+      {
+        h5::Handle s = out->group("/summary");
+        summary.write(s.get());
+      }
+      out->finish();
     }
-    out->finish();
   } catch (const std::exception& e) {
     error = e.what();
     summarize();
   }
   summary.print(stdout);
   std::fflush(stdout);
+  if (error.empty() && stopped) {
+    std::fprintf(stderr, "%s: stopped at t = %g; continue with: %s --out %s --resume\n", program, solver.time(),
+                 program, where.out.c_str());
+    return 130;
+  }
   if (error.empty()) {
+    std::filesystem::remove(files.checkpoint());
     std::printf("output: %s\n", files.out().c_str());
     return 0;
+  }
+  if (checkpoint_time >= 0) {
+    std::fprintf(stderr, "%s: error: %s (the checkpoint at t = %g is kept: %s --out %s --resume)\n", program,
+                 error.c_str(), checkpoint_time, program, where.out.c_str());
+    return 1;
   }
   out.reset();
   std::error_code ec;
   std::filesystem::rename(files.partial(), files.out() + ".failed", ec);
-  std::fprintf(stderr, "%s: error: %s (what was written is in %s.failed)\n", program, error.c_str(),
-               files.out().c_str());
+  std::fprintf(stderr, "%s: error: %s (no checkpoint yet; what was written is in %s.failed)\n", program,
+               error.c_str(), files.out().c_str());
   return 1;
 }
 
@@ -332,20 +455,21 @@ int run(const Options& o, const std::string& config) {
 
 int main(int argc, char** argv) {
   Options o;
+  SceneOptions where;  // --out and --resume
   std::string config;
-  const SceneOptions no_resume;  // this program has no --resume
-  auto declare_o = [&](CLI::App& app) { declare(app, o); };
-  if (auto code = parse_scene_options(declare_o, argc, argv, no_resume, config)) return *code;
+  auto declare_o = [&](CLI::App& app) { declare(app, o, where); };
+  if (auto code = parse_scene_options(declare_o, argc, argv, where, config)) return *code;
   if (!o.preset.empty()) {
     // Parse again on top of the preset, so that flags given with it override it.
     const std::string preset = o.preset;
     o = Options{};
     apply_preset(o, preset);
-    if (auto code = parse_scene_options(declare_o, argc, argv, no_resume, config)) return *code;
+    where = SceneOptions{};
+    if (auto code = parse_scene_options(declare_o, argc, argv, where, config)) return *code;
   }
   try {
     validate(o);
-    return run(o, config);
+    return run(o, where, config);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: error: %s\n", program, e.what());
     return 1;

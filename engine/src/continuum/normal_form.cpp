@@ -67,6 +67,20 @@ NormalFormSolver::NormalFormSolver(const NormalFormParameters& p, std::span<cons
   n1_.resize(kept);
 }
 
+void NormalFormSolver::restore(Spectrum u_hat, Spectrum w_hat, std::uint64_t steps) {
+  const std::size_t kept = p_.points / 2;
+  if (u_hat.size() != kept || w_hat.size() != kept)
+    throw std::invalid_argument("saved spectra of " + std::to_string(u_hat.size()) + " and " +
+                                std::to_string(w_hat.size()) + " modes, not " + std::to_string(kept));
+  for (const Spectrum* hat : {&u_hat, &w_hat})
+    for (const std::complex<double>& c : *hat)
+      if (!std::isfinite(c.real()) || !std::isfinite(c.imag())) throw std::invalid_argument("saved spectrum is not finite");
+  if (u_hat[0].imag() != 0) throw std::invalid_argument("saved mean of u is not real");
+  u_hat_ = std::move(u_hat);
+  w_hat_ = std::move(w_hat);
+  steps_ = steps;
+}
+
 void NormalFormSolver::cubic_flux(const Spectrum& u_hat, Spectrum& out) {
   auto spectrum = padded_.spectrum();
   std::fill(spectrum.begin(), spectrum.end(), 0.0);

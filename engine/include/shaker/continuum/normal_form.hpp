@@ -33,8 +33,6 @@ class NormalFormSolver {
   void advance(std::uint64_t steps);
   double time() const { return double(steps_) * p_.dt; }
   std::uint64_t steps() const { return steps_; }
-  // Continues a saved state (its grid values and step count).
-  void set_steps(std::uint64_t steps) { steps_ = steps; }
   const NormalFormParameters& parameters() const { return p_; }
 
   std::vector<double> u();  // grid values
@@ -53,6 +51,10 @@ class NormalFormSolver {
   using Spectrum = std::vector<std::complex<double>>;
   const Spectrum& u_hat() const { return u_hat_; }
   const Spectrum& w_hat() const { return w_hat_; }
+  // Continues a saved state (u_hat(), w_hat() and steps() of a solver with the same
+  // parameters): the run goes on bit for bit. Throws std::invalid_argument for spectra of
+  // another length, non-finite values, or a mean of u that is not real.
+  void restore(Spectrum u_hat, Spectrum w_hat, std::uint64_t steps);
 
  private:
   // out[n] = (u^3)_n for the kept modes of `u_hat` (out[0] = 0: the flux of mode 0 is
