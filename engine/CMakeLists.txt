@@ -8,22 +8,25 @@ add_library(shaker_engine
   src/io/run_output.cpp
   src/io/run_files.cpp
   src/util/digest.cpp
+  src/continuum/spectral_fft.cpp
+  src/continuum/etd_propagator.cpp
+  src/continuum/normal_form.cpp
+  src/continuum/normal_form_diagnostics.cpp
+  src/continuum/normal_form_initial.cpp
   src/io/checkpoint.cpp
   src/io/checkpoint_integrity.cpp
   src/io/checkpoint_validation.cpp
   src/ed/cell_grid.cpp
   src/ed/ed_settings.cpp
   src/ed/ed_engine.cpp
-  src/continuum/spectral_fft.cpp
-  src/continuum/etd_propagator.cpp
-  src/continuum/normal_form.cpp
-  src/continuum/normal_form_diagnostics.cpp
-  src/continuum/normal_form_initial.cpp
   ${SHAKER_BUILD_INFO})
 add_dependencies(shaker_engine shaker_build_info)
 # Eigen's AVX-512 paths trip a false positive in GCC 12 (clang has no such warning, and
 # warns about the unknown option).
-set_source_files_properties(src/contact/restitution_calibration.cpp src/continuum/etd_propagator.cpp PROPERTIES
+set_source_files_properties(src/contact/restitution_calibration.cpp PROPERTIES
+                            COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+# The same for Eigen's matrix exponential in the normal form's propagator.
+set_source_files_properties(src/continuum/etd_propagator.cpp PROPERTIES
                             COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 target_include_directories(shaker_engine PUBLIC include ${NANOFLANN_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR}
   PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -25,11 +25,11 @@ shaker_test(determinism_test)
 shaker_test(power_balance_test)
 shaker_test(gravity_test)
 shaker_test(ed_engine_test)
+shaker_test(normal_form_test)
 shaker_test(run_length_test)
 shaker_test(checkpoint_damage_test)
 shaker_test(hard_cases_test)
 shaker_test(vibrating_wall_test)
-shaker_test(normal_form_test)
 
 add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME output_layout_test
