@@ -8,6 +8,11 @@ add_library(shaker_engine
   src/io/run_output.cpp
   src/io/run_files.cpp
   src/util/digest.cpp
+  src/continuum/spectral_fft.cpp
+  src/continuum/etd_propagator.cpp
+  src/continuum/normal_form.cpp
+  src/continuum/normal_form_diagnostics.cpp
+  src/continuum/normal_form_initial.cpp
   src/io/checkpoint.cpp
   src/io/checkpoint_integrity.cpp
   src/io/checkpoint_validation.cpp
@@ -22,8 +27,12 @@ add_dependencies(shaker_engine shaker_build_info)
 # warns about the unknown option).
 set_source_files_properties(src/contact/restitution_calibration.cpp src/analysis/curve_fit.cpp PROPERTIES
                             COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+# The same for Eigen's matrix exponential in the normal form's propagator.
+set_source_files_properties(src/continuum/etd_propagator.cpp PROPERTIES
+                            COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 target_include_directories(shaker_engine PUBLIC include ${NANOFLANN_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR}
   PRIVATE ${HDF5_INCLUDE_DIRS})
 target_include_directories(shaker_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(shaker_engine PUBLIC TBB::tbb Eigen3::Eigen ${HDF5_C_LIBRARIES} ${XXHASH_LIBRARY})
+target_link_libraries(shaker_engine PUBLIC TBB::tbb Eigen3::Eigen ${HDF5_C_LIBRARIES} ${XXHASH_LIBRARY}
+  PRIVATE PkgConfig::FFTW3)
 target_compile_definitions(shaker_engine PUBLIC ${HDF5_DEFINITIONS})

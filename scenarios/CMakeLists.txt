@@ -4,3 +4,4 @@ target_link_libraries(shaker_scene PUBLIC shaker_engine CLI11::CLI11)
 
 add_subdirectory(box)
 add_subdirectory(eos)
+add_subdirectory(normal_form)

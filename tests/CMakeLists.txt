@@ -25,6 +25,7 @@ shaker_test(engine_properties_test)
 shaker_test(power_balance_test)
 shaker_test(gravity_test)
 shaker_test(ed_engine_test)
+shaker_test(normal_form_test)
 shaker_test(run_length_test)
 shaker_test(checkpoint_damage_test)
 shaker_test(hard_cases_test)
@@ -64,3 +65,5 @@ add_test(NAME bench_smoke_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke_t
                                        ${CMAKE_SOURCE_DIR})
 
 add_subdirectory(fuzz)
+add_test(NAME normal_form_cli_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/normal_form_cli_test.sh $<TARGET_FILE:shaker-normal-form>)
