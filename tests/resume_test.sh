@@ -10,7 +10,7 @@ trap 'rm -rf "$dir"' EXIT
 if [[ $engine == dem ]]; then
   args=(--engine dem --lx 40 --t-end 600 --t-equil 50 --snapshot-every 100 --quiet)
 else
-  args=(--engine ed --lx 3000 --t-end 300 --t-equil 50 --snapshot-every 100 --rho-every 20 --quiet)
+  args=(--engine ed --lx 600 --t-end 300 --t-equil 50 --snapshot-every 100 --rho-every 20 --quiet)
 fi
 printf 'seed = 5\n' >"$dir/run.toml"
 
