@@ -45,9 +45,9 @@ void apply_preset(const std::string& name, SweepOptions& s, SceneOptions& o, Poi
     plan.transient_collisions = 500, plan.measured_collisions = 20000, plan.block = 2000;
   } else if (name == "fast") {
     o.ly = 50, o.lx = 20, o.engine = "ed";
-    s.q = {0.0128, 0.028};
+    s.q = {0.0128, 0.018, 0.023, 0.028, 0.035};
     s.n0.clear();
-    for (double n = 0.05; n <= 0.4001; n += 0.05) s.n0.push_back(n);
+    for (int k = 1; k <= 16; ++k) s.n0.push_back(0.025 * k);
     s.seeds = 3;
     plan.transient_collisions = 200, plan.measured_collisions = 4000, plan.block = 500;
   } else {

@@ -164,34 +164,42 @@ LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSetti
 
 CriticalPoint critical_point(const std::vector<double>& q, const std::vector<LoopAnalysis>& loops) {
   if (q.size() != loops.size()) throw std::invalid_argument("critical_point: q and loops differ in length");
-  std::vector<double> qs, w2, w2_err, nm, nm_err;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    const LoopAnalysis& l = loops[i];
-    if (!l.shape.loop || !std::isfinite(l.shape.maxwell) || !std::isfinite(l.spinodal_low.error) ||
-        !std::isfinite(l.spinodal_high.error) || !std::isfinite(l.maxwell.error))
-      continue;
-    const double w = 0.5 * (l.shape.spinodal_high - l.shape.spinodal_low);
-    const double w_err = 0.5 * std::hypot(l.spinodal_low.error, l.spinodal_high.error);
-    qs.push_back(q[i]);
-    w2.push_back(w * w);
-    w2_err.push_back(std::max(2 * w * w_err, 1e-300));
-    nm.push_back(l.shape.maxwell);
-    nm_err.push_back(std::max(l.maxwell.error, 1e-300));
-  }
+  std::vector<std::size_t> order(q.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return q[a] < q[b]; });
+  // The first q with a loop, above one without.
+  std::size_t first = order.size();
+  for (std::size_t k = 1; k < order.size(); ++k)
+    if (loops[order[k]].shape.loop && !loops[order[k - 1]].shape.loop) {
+      first = k;
+      break;
+    }
   CriticalPoint c;
-  if (qs.size() < 2) return c;
-  const Line width = fit_line(qs, w2, w2_err);
-  if (!(width.b > 0)) return c;  // the loop must widen with q
-  const double qc = -width.a / width.b;
-  const double var_qc = (width.var_a + qc * qc * width.var_b + 2 * qc * width.cov) / (width.b * width.b);
-  const Line maxwell = fit_line(qs, nm, nm_err);
-  const double nc = maxwell.a + maxwell.b * qc;
-  const double var_nc = maxwell.var_a + qc * qc * maxwell.var_b + 2 * qc * maxwell.cov + maxwell.b * maxwell.b * var_qc;
+  if (first == order.size()) return c;
+  std::vector<double> qs, slope, slope_err, n0, n0_err;
+  for (std::size_t k = first >= 2 ? first - 2 : 0; k < std::min(order.size(), first + 2); ++k) {
+    const LoopShape& s = loops[order[k]].shape;
+    qs.push_back(q[order[k]]);
+    slope.push_back(s.steepest_slope);
+    slope_err.push_back(std::max(s.steepest_slope_error, 1e-300));
+    n0.push_back(s.steepest_n0);
+    n0_err.push_back(1);  // unweighted: the inflection's own error is not known without a loop
+  }
+  const Line line = fit_line(qs, slope, slope_err);
+  if (!(line.b < 0)) return c;  // the descent must steepen with q
+  const double qc = -line.a / line.b;
+  const double var_qc = (line.var_a + qc * qc * line.var_b + 2 * qc * line.cov) / (line.b * line.b);
+  const Line where = fit_line(qs, n0, n0_err);
+  // The density's own scatter about its line sets its error (its weights are arbitrary).
+  double scatter = 0;
+  for (std::size_t i = 0; i < qs.size(); ++i) scatter += std::pow(n0[i] - where.a - where.b * qs[i], 2);
+  const double s2 = qs.size() > 2 ? scatter / (qs.size() - 2) : 0.0;
+  const double nc = where.a + where.b * qc;
+  const double var_nc =
+      s2 * (where.var_a + qc * qc * where.var_b + 2 * qc * where.cov) + where.b * where.b * var_qc;
+  c.bracketed = true;
   c.q = {qc, std::sqrt(std::max(0.0, var_qc))};
   c.n0 = {nc, std::sqrt(std::max(0.0, var_nc))};
-  const double lowest_loop = *std::min_element(qs.begin(), qs.end());
-  for (std::size_t i = 0; i < q.size(); ++i)
-    if (!loops[i].shape.loop && q[i] < qc && qc < lowest_loop) c.bracketed = true;
   return c;
 }
 

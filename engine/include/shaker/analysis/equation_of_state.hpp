@@ -68,10 +68,13 @@ LoopShape loop_shape(const PolynomialFit& fit, double n_min, double n_max, doubl
 // point with fewer than two seeds (no error without them).
 LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSettings& settings = {});
 
-// The critical point from the loops at several dissipations q: near it the spinodals close
-// as sqrt(q - q_c) (mean field), so their squared half-width is linear in q and vanishes at
-// q_c; the Maxwell density, linear in q near q_c, gives n_c there. `bracketed`: the sweep
-// has at least two dissipations with a loop and one below q_c without.
+// The critical point from the curves at several dissipations q: the slope of p_xx(n0) at
+// its steepest descent (the inflection) is, in mean field, linear in q - q_c and changes
+// sign at q_c. A weighted line through it at the q on either side of the first loop (up to
+// two on each side) gives q_c; the density of the steepest descent, interpolated there,
+// n_c. `bracketed`: the sweep has a q without a loop below one with a loop. The spinodals
+// are no measure here: they close as sqrt(q - q_c) only very near q_c, and a sweep
+// samples q farther out, where the loop's width barely changes.
 struct CriticalPoint {
   bool bracketed = false;
   Estimate q, n0;
