@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # shaker-eos end to end at toy sizes: an elastic gas (q = 0) has a monotonic p_xx(n0), the
 # sweep file holds every point and the analysis, --jobs does not change the results, and
-# bad sweeps are refused in one line.
+# a stopped sweep continues with --resume, and bad sweeps are refused in one line.
 set -euo pipefail
 eos=$1
 dir=$(mktemp -d)
@@ -34,6 +34,27 @@ pxx = np.array([np.mean([ta[k][0] for k in ta if k[1] == n]) for n in sorted({k[
 assert np.all(np.diff(pxx) > 0), pxx
 print("ok: 16 points, the same bits with 1 and 2 jobs, p_xx rising:", np.round(pxx, 4))
 PY
+# A sweep stopped after 5 points and resumed is the uninterrupted sweep, point for point.
+rc=0
+"$eos" "${sweep[@]}" --jobs 2 --max-points 5 --out "$dir/resumed.h5" 2>"$dir/stop.err" || rc=$?
+[[ $rc -eq 130 && -e $dir/resumed.h5.checkpoint ]] || { echo "FAIL: not stopped (rc $rc)"; cat "$dir/stop.err"; exit 1; }
+"$eos" "${sweep[@]}" --out "$dir/resumed.h5" --max-points 3 --resume 2>/dev/null || rc=$?
+"$eos" "${sweep[@]}" --out "$dir/resumed.h5" --resume >"$dir/resumed.txt"
+[[ ! -e $dir/resumed.h5.checkpoint ]] || { echo "FAIL: checkpoint left after the sweep completed"; exit 1; }
+if "$eos" "${sweep[@]}" --out "$dir/two.h5" --resume 2>/dev/null; then
+  echo "FAIL: resumed a completed sweep"; exit 1
+fi
+/usr/bin/python3 - "$dir/two.h5" "$dir/resumed.h5" <<'PY'
+import sys
+import h5py
+a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
+def table(f):
+    return {k: v for k, v in zip(zip(f["points/q"][:], f["points/n0"][:], f["points/seed"][:]), f["points/pxx"][:])}
+assert table(a) == table(b), "resumed sweep differs"
+assert len(b["points/pxx"]) == 16
+print("ok: stopped twice and resumed, the same 16 points as the uninterrupted sweep")
+PY
+
 refuse() {
   local pattern=$1; shift
   if "$eos" "$@" --out "$dir/refused.h5" 2>"$dir/err"; then echo "FAIL: accepted $*"; exit 1; fi
@@ -46,4 +67,4 @@ refuse "give --n0 and --q" --q 0.01
 refuse "n0 -0.1" --q 0.01 --n0 -0.1 0.2
 refuse "--collisions nan" --q 0.01 --n0 0.1 --collisions nan
 refuse "not a preset" --preset huge
-echo "3 passed, 0 failed"
+echo "4 passed, 0 failed"

@@ -8,12 +8,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
 #include "common/run_scene.hpp"
 #include "common/scene_options.hpp"
 #include "shaker/analysis/equation_of_state.hpp"
+#include "shaker/io/checkpoint.hpp"
 #include "shaker/io/run_files.hpp"
 #include "sweep.hpp"
 
@@ -68,6 +70,14 @@ std::string describe(const SweepOptions& s, const SceneOptions& o, const PointPl
   d << " n0=";
   for (double v : s.n0) d << v << ",";
   return d.str();
+}
+
+// A sweep's checkpoint: its state is the rows of the finished points (output_rows), so
+// the groups a checkpoint holds only say so.
+void save_sweep_state(hid_t file) {
+  h5::Handle engine = h5::group(file, "/engine");
+  h5::set_attribute(engine.get(), "holds", std::string("nothing: the finished points are the output's rows"));
+  h5::Handle observers = h5::group(file, "/observers");
 }
 
 std::string with_error(const analysis::Estimate& e) {
@@ -157,6 +167,7 @@ int main(int argc, char** argv) {
   SweepOptions s;
   PointPlan plan;
   bool overwrite = false, resume = false, quiet = false;
+  std::size_t max_points = 0;
   CLI::App app("shaker-eos: equation of state p_xx(n0) of the vibrated box and its van der Waals loop", "shaker-eos");
   app.add_option("--n0", s.n0, "densities N / (Lx Ly)");
   app.add_option("--q", s.q, "dissipations (restitution 1 - 2 q)");
@@ -182,6 +193,8 @@ int main(int argc, char** argv) {
   app.add_flag("--overwrite", overwrite, "replace an existing result once the sweep completes");
   app.add_flag("--resume", resume, "continue an interrupted sweep, skipping the points it has");
   app.add_flag("--quiet", quiet, "no progress on stderr");
+  app.add_option("--max-points", max_points,
+                 "stop, as SIGINT would, once this many points have run (0: no limit); continue with --resume");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -212,11 +225,13 @@ int main(int argc, char** argv) {
     std::unique_ptr<RunOutput> out;
     std::vector<PointResult> results;
     if (resume) {
+      // The checkpoint holds the rows of every point finished before it: a point whose row
+      // was flushed after it (killed in between) is run again.
+      const LoadedCheckpoint saved = read_checkpoint(files.checkpoint());
+      if (saved.config != identity)
+        throw std::invalid_argument("--resume: the stopped sweep was " + saved.config + "; this one is " + identity);
       out = RunOutput::resume(files.out());
-      h5::Handle root = out->group("/");
-      const std::string stored = h5::read_string_attribute(root.get(), "sweep");
-      if (stored != identity)
-        throw std::invalid_argument("--resume: the stopped sweep was " + stored + "; this one is " + identity);
+      out->truncate(saved.output_rows);
       results = read_results(*out);
     } else {
       out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
@@ -240,6 +255,8 @@ int main(int argc, char** argv) {
                                      [&](const PointResult& r) {
                                        append_result(*out, r);
                                        out->flush();
+                                       write_checkpoint(files.checkpoint(), identity, out->row_counts(),
+                                                        save_sweep_state);
                                        results.push_back(r);
                                        ++finished;
                                        if (!quiet)
@@ -249,7 +266,7 @@ int main(int argc, char** argv) {
                                                       r.pxx, r.temperature, r.stationary ? "" : ", not stationary",
                                                       r.homogeneous ? "" : ", inhomogeneous along x", r.wall_seconds);
                                      },
-                                     stop_requested);
+                                     [&] { return stop_requested() || (max_points > 0 && finished >= max_points); });
     if (!complete) {
       std::fprintf(stderr, "shaker-eos: stopped with %zu of %zu points; continue with: shaker-eos --out %s --resume "
                    "(and the same lists)\n", results.size(), all.size(), o.out.c_str());
@@ -263,6 +280,7 @@ int main(int argc, char** argv) {
     }
     summary.print(stdout);
     out->finish();
+    std::filesystem::remove(files.checkpoint());
     std::printf("output: %s\n", files.out().c_str());
     return 0;
   } catch (const std::exception& e) {
