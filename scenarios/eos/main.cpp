@@ -34,8 +34,8 @@ struct SweepOptions {
 };
 
 // The presets. "fast": Ly = 50 (the control parameter goes as q (n0 Ly)^2, so q four times
-// the paper's sits as far from the critical point), a monotonic and a looping q, the
-// event-driven engine. "paper": the paper's Ly = 100 and q = 0.0032 (monotonic), 0.0070
+// the paper's sits about as far from the critical point), monotonic and looping q on
+// either side of it, the event-driven engine. "paper": the paper's Ly = 100 and q = 0.0032 (monotonic), 0.0070
 // (loop) and values between and around them to place the critical point.
 void apply_preset(const std::string& name, SweepOptions& s, SceneOptions& o, PointPlan& plan) {
   if (name == "paper") {
@@ -47,7 +47,7 @@ void apply_preset(const std::string& name, SweepOptions& s, SceneOptions& o, Poi
     plan.transient_collisions = 500, plan.measured_collisions = 20000, plan.block = 2000;
   } else if (name == "fast") {
     o.ly = 50, o.lx = 20, o.engine = "ed";
-    s.q = {0.0128, 0.018, 0.023, 0.028, 0.035};
+    s.q = {0.006, 0.009, 0.0128, 0.018, 0.023, 0.028};
     s.n0.clear();
     for (int k = 1; k <= 16; ++k) s.n0.push_back(0.025 * k);
     s.seeds = 3;
