@@ -197,18 +197,22 @@ int main(int argc, char** argv) {
                  "stop, as SIGINT would, once this many points have run (0: no limit); continue with --resume");
   try {
     app.parse(argc, argv);
+    if (!s.preset.empty()) {
+      // The preset's values, then the command line again over them: every flag given
+      // overrides the preset.
+      apply_preset(s.preset, s, o, plan);
+      app.clear();
+      app.parse(argc, argv);
+    }
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
     std::fprintf(stderr, "shaker-eos: error: %s\n", e.what());
     return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "shaker-eos: error: %s\n", e.what());
+    return 1;
   }
   try {
-    if (!s.preset.empty()) {
-      const SweepOptions given = s;
-      apply_preset(s.preset, s, o, plan);
-      if (!given.n0.empty()) s.n0 = given.n0;
-      if (!given.q.empty()) s.q = given.q;
-    }
     if (s.n0.empty() || s.q.empty()) throw std::invalid_argument("give --n0 and --q lists, or a --preset");
     if (s.seeds < 2) throw std::invalid_argument("--seeds " + std::to_string(s.seeds) + ": errors need at least 2");
     if (s.jobs < 0) throw std::invalid_argument("--jobs " + std::to_string(s.jobs) + " must not be negative");

@@ -75,7 +75,8 @@ PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan) {
   std::vector<double> vx, vy;
   double samples = 0, sum_tx = 0, sum_ty = 0;
   const Ledger start = e.ledger();
-  while ((collisions_since(start) < plan.measured_collisions || blocks.size() < 2) &&
+  // At least four blocks: each half of the stationarity check then has an error.
+  while ((collisions_since(start) < plan.measured_collisions || blocks.size() < 4) &&
          e.time() - start.time < time_cap * std::max(1.0, plan.measured_collisions) && blocks.size() < 100000) {
     const Ledger block_start = e.ledger();
     Block b;

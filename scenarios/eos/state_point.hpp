@@ -16,7 +16,7 @@ namespace shaker::eos {
 struct PointPlan {
   double transient_collisions = 200;     // per disk, before measuring
   double measured_collisions = 2000;     // per disk, measured
-  double block = 1000;                   // time units per block (the error within one run)
+  double block = 1000;                   // time units per block (the error within one run; at least 4)
   double sample_every = 1;               // of the kinetic parts and rho(x)
   double x_bin = 2;                      // of rho(x), for the homogeneity check
 };
