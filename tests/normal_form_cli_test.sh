@@ -116,7 +116,8 @@ print("ok: resumed run equals the uninterrupted one")
 PY
 "$nf" --out "$dir/sig.h5" --length 1200 --points 256 --t-end 4e8 --sample-every 1000 --quiet >/dev/null 2>"$dir/stderr" &
 pid=$!
-sleep 1
+# The stop handlers are in place before the .partial file exists.
+for _ in $(seq 600); do [[ -e $dir/sig.h5.partial ]] && break; sleep 0.05; done
 kill -INT $pid
 wait $pid
 rc=$?

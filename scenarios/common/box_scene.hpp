@@ -122,6 +122,9 @@ template <class Observers>
 int run_box_scene(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
                   const std::optional<UniformGravity>& gravity = std::nullopt) {
   if (gravity && o.engine == "ed") throw std::invalid_argument("--gravity needs --engine dem");
+  // Before any file exists: a signal that comes once the .partial is there is a stop (with
+  // a checkpoint), never the default action.
+  install_stop_handlers();
   const RunFiles files = RunFiles::claim(o.out, o.resume, o.overwrite);
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);

@@ -1,7 +1,8 @@
 #pragma once
 // Runs a scene's engine to t_end and reports how it ended: the summary (however the run
 // ended) on stdout, warnings and what happened to the files on stderr, and the exit code
-// (0 completed, 130 stopped, 1 failed).
+// (0 completed, 130 stopped, 1 failed). The caller has installed the stop handlers before
+// claiming the run's files (box_scene.hpp), so a signal is a stop from the first file on.
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -18,7 +19,6 @@ template <class Engine, class Observers>
 int run_to_end(const std::string& program, const SceneOptions& o, const std::string& config, Engine& engine,
                Observers& observers, RunOutput& out, const RunFiles& files) {
   const char* name = program.c_str();
-  install_stop_handlers();
   const RunResult r = run_scene(o, config, engine, observers, out, o.resume);
   r.summary.print(stdout);
   std::fflush(stdout);

@@ -224,6 +224,7 @@ int main(int argc, char** argv) {
     const std::vector<SweepPoint> all = sweep_points(s.q, s.n0, s.first_seed, s.seeds);
     for (const SweepPoint& p : all) validate(point_options(o, p));  // every point's box, before any work
 
+    install_stop_handlers();  // before any file exists, as in every scene
     const RunFiles files = RunFiles::claim(o.out, resume, overwrite);
     const std::string identity = describe(s, o, plan);
     std::unique_ptr<RunOutput> out;
@@ -253,7 +254,6 @@ int main(int argc, char** argv) {
     const int jobs = s.jobs > 0 ? s.jobs : tbb::info::default_concurrency();
     if (!quiet)
       std::fprintf(stderr, "shaker-eos: %zu points (%zu to run) on %d jobs\n", all.size(), todo.size(), jobs);
-    install_stop_handlers();
     std::size_t finished = 0;
     const bool complete = run_points(o, plan, todo, std::min<int>(jobs, std::max<std::size_t>(1, todo.size())),
                                      [&](const PointResult& r) {

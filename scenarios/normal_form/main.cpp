@@ -298,6 +298,8 @@ void load_checkpoint(const RunFiles& files, RunOutput& out, NormalFormSolver& so
 }
 
 int run(const Options& o, const SceneOptions& where, const std::string& config) {
+  // Before any file exists: a signal that comes once the .partial is there is a stop.
+  install_stop_handlers();
   const RunFiles files = RunFiles::claim(where.out, where.resume, o.overwrite);
   const NormalFormParameters p = o.parameters();
   const std::vector<double> u0 = initial_u(p, o.profile()), j0(p.points, 0.0);
@@ -378,7 +380,6 @@ int run(const Options& o, const SceneOptions& where, const std::string& config) 
     summary.add("state digest", hex(digest));
   };
 
-  install_stop_handlers();
   const double stop_at =
       o.stop_at && *o.stop_at > solver.time() ? *o.stop_at : std::numeric_limits<double>::infinity();
   double checkpoint_time = where.resume ? solver.time() : -1;
