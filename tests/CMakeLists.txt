@@ -42,6 +42,10 @@ add_test(NAME run_length_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_length
 add_test(NAME resume_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box> dem)
 add_test(NAME resume_ed_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box> ed)
 add_test(NAME eos_sweep_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eos_sweep_test.sh $<TARGET_FILE:shaker-eos>)
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME eos_mpi_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eos_mpi_test.sh $<TARGET_FILE:shaker-eos> ${MPIEXEC_EXECUTABLE})
+endif()
 add_test(NAME checkpoint_damage_cli_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_damage_test.sh $<TARGET_FILE:shaker-box>)
 shaker_test(haff_validation_test)

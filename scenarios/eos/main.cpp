@@ -8,16 +8,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <map>
 #include <sstream>
 
 #include "common/run_scene.hpp"
 #include "common/scene_options.hpp"
-#include "shaker/analysis/equation_of_state.hpp"
-#include "shaker/io/checkpoint.hpp"
-#include "shaker/io/run_files.hpp"
+#include "ranks.hpp"
+#include "report.hpp"
 #include "sweep.hpp"
+#include "sweep_file.hpp"
 
 using namespace shaker;
 using namespace shaker::eos;
@@ -72,97 +70,78 @@ std::string describe(const SweepOptions& s, const SceneOptions& o, const PointPl
   return d.str();
 }
 
-// A sweep's checkpoint: its state is the rows of the finished points (output_rows), so
-// the groups a checkpoint holds only say so.
-void save_sweep_state(hid_t file) {
-  h5::Handle engine = h5::group(file, "/engine");
-  h5::set_attribute(engine.get(), "holds", std::string("nothing: the finished points are the output's rows"));
-  h5::Handle observers = h5::group(file, "/observers");
-}
-
-std::string with_error(const analysis::Estimate& e) {
-  char text[96];
-  std::snprintf(text, sizeof text, "%.5g +- %.2g", e.value, e.error);
-  return text;
-}
-
-// Per q: the loop analysis, printed and stored under /analysis.
-void analyse(const std::vector<PointResult>& results, const SweepOptions& s, RunOutput& out, Summary& summary) {
-  std::map<double, std::map<double, std::vector<double>>> by_q;  // q -> n0 -> p_xx per seed
-  std::size_t flagged = 0;
-  for (const PointResult& r : results) {
-    by_q[r.q][r.n0].push_back(r.pxx);
-    if (!r.stationary || !r.homogeneous) ++flagged;
-  }
-  summary.add("points", static_cast<double>(results.size()));
-  summary.add("points flagged", static_cast<double>(flagged));
-  std::vector<double> qs;
-  std::vector<analysis::LoopAnalysis> loops;
-  int index = 0;
-  for (const auto& [q, curve] : by_q) {
-    std::vector<analysis::StatePoint> points;
-    for (const auto& [n0, values] : curve) points.push_back({n0, values});
-    h5::Handle g = out.group("/analysis/q" + std::to_string(index++));
-    h5::set_attribute(g.get(), "q", q);
-    analysis::LoopAnalysis a;
+// Runs this rank's share of `todo` (every size-th point from its rank), handing each result
+// to the lead. Returns whether every point of the sweep now has a result (on the lead) or
+// every point of this share ran (on a follower).
+bool run_share(Ranks& ranks, SweepFile* file, const SceneOptions& o, const PointPlan& plan,
+               const std::vector<SweepPoint>& todo, int jobs, std::size_t max_points, bool quiet) {
+  std::vector<SweepPoint> share;
+  for (std::size_t k = static_cast<std::size_t>(ranks.rank()); k < todo.size(); k += std::size_t(ranks.size()))
+    share.push_back(todo[k]);
+  std::size_t finished = 0;
+  auto record = [&](const PointResult& r) {
+    file->add(r);
+    ++finished;
+    if (!quiet)
+      std::fprintf(stderr, "  [%zu/%zu] q %g n0 %.4g seed %llu: pxx %.5g, T %.4g%s%s (%.1f s)\n", finished,
+                   todo.size(), r.q, r.n0, (unsigned long long)r.seed, r.pxx, r.temperature,
+                   r.stationary ? "" : ", not stationary", r.homogeneous ? "" : ", inhomogeneous along x",
+                   r.wall_seconds);
+  };
+  auto record_packed = [&](const std::vector<double>& packed) { record(unpack_result(packed)); };
+  auto done = [&](const PointResult& r) {
+    if (ranks.lead()) record(r);
+    else ranks.send_result(pack_result(r));
+  };
+  auto halt = [&] {
+    return stop_requested() || (max_points > 0 && finished >= max_points) || !ranks.follower_failure().empty();
+  };
+  auto stop = [&] {
+    if (!ranks.lead()) return stop_requested() || ranks.stop_received();
+    ranks.collect(record_packed);
+    if (halt()) ranks.stop_followers();
+    return halt();
+  };
+  const int workers = std::min<int>(jobs, std::max<std::size_t>(1, share.size()));
+  if (!ranks.lead()) {
     try {
-      a = analysis::analyse_loop(points, s.loop);
-    } catch (const std::invalid_argument& e) {
-      std::printf("q %g: not analysed: %s\n", q, e.what());
-      h5::set_attribute(g.get(), "not_analysed", std::string(e.what()));
-      continue;
+      const bool ran_all = run_points(o, plan, share, workers, done, stop);
+      ranks.send_ending(ran_all ? Ranks::Ending::complete : Ranks::Ending::stopped);
+      return ran_all;
+    } catch (const std::exception& e) {
+      ranks.send_ending(Ranks::Ending::failed, e.what());
+      throw;
     }
-    const analysis::LoopShape& shape = a.shape;
-    std::printf("q %g: loop %s (steepest slope %.4g +- %.2g at n0 = %.4g; bootstrap share with a loop %.2f)\n", q,
-                shape.loop ? "yes" : "no", shape.steepest_slope, shape.steepest_slope_error, shape.steepest_n0,
-                a.loop_share);
-    h5::set_attribute(g.get(), "loop", std::int64_t(shape.loop));
-    h5::set_attribute(g.get(), "steepest_slope", shape.steepest_slope);
-    h5::set_attribute(g.get(), "steepest_slope_error", shape.steepest_slope_error);
-    h5::set_attribute(g.get(), "steepest_n0", shape.steepest_n0);
-    h5::set_attribute(g.get(), "loop_share", a.loop_share);
-    h5::write_array(g.get(), "fit_coefficients",
-                    std::vector<double>(a.fit.coefficients.data(), a.fit.coefficients.data() + a.fit.coefficients.size()));
-    h5::set_attribute(g.get(), "fit_centre", a.fit.centre);
-    h5::set_attribute(g.get(), "fit_scale", a.fit.scale);
-    h5::set_attribute(g.get(), "fit_chi2", a.fit.chi2);
-    h5::set_attribute(g.get(), "fit_dof", std::int64_t(a.fit.dof));
-    if (shape.loop) {
-      std::printf("  spinodals %s, %s; Maxwell n0 %s\n", with_error(a.spinodal_low).c_str(),
-                  with_error(a.spinodal_high).c_str(), with_error(a.maxwell).c_str());
-      for (const auto& [name, e] : {std::pair{"spinodal_low", a.spinodal_low}, {"spinodal_high", a.spinodal_high},
-                                    {"maxwell", a.maxwell}}) {
-        h5::set_attribute(g.get(), name, e.value);
-        h5::set_attribute(g.get(), std::string(name) + "_error", e.error);
-      }
-      if (shape.coexistence_found) {
-        std::printf("  coexistence %s, %s at p_xx %s\n", with_error(a.coexistence_low).c_str(),
-                    with_error(a.coexistence_high).c_str(), with_error(a.coexistence_pressure).c_str());
-        for (const auto& [name, e] : {std::pair{"coexistence_low", a.coexistence_low},
-                                      {"coexistence_high", a.coexistence_high},
-                                      {"coexistence_pressure", a.coexistence_pressure}}) {
-          h5::set_attribute(g.get(), name, e.value);
-          h5::set_attribute(g.get(), std::string(name) + "_error", e.error);
-        }
-      } else {
-        std::printf("  coexistence: outside the sweep's densities\n");
-      }
-    }
-    qs.push_back(q);
-    loops.push_back(a);
   }
-  const analysis::CriticalPoint c = analysis::critical_point(qs, loops);
-  if (c.bracketed) {
-    summary.add("critical q", with_error(c.q));
-    summary.add("critical n0", with_error(c.n0));
-  } else {
-    summary.add("critical point", std::string("not bracketed by the sweep's q"));
+  bool ran_all = false;
+  try {
+    ran_all = run_points(o, plan, share, workers, done, stop);
+  } catch (...) {
+    ranks.stop_followers();
+    ranks.wait_for_followers([](const std::vector<double>&) {});
+    throw;
   }
+  if (!ran_all) ranks.stop_followers();
+  ranks.wait_for_followers(record_packed, halt);
+  if (!ranks.follower_failure().empty()) throw std::runtime_error(ranks.follower_failure());
+  return ran_all && ranks.followers_complete() && finished == todo.size();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::optional<Ranks> ranks;
+  try {
+    ranks.emplace(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "shaker-eos: error: %s\n", e.what());
+    return 1;
+  }
+  // Every rank parses and checks the same command line; the lead alone says what is wrong.
+  auto error = [&](const std::string& what, int code) {
+    if (ranks->lead()) std::fprintf(stderr, "shaker-eos: error: %s\n", what.c_str());
+    return code;
+  };
   SceneOptions o;
   SweepOptions s;
   PointPlan plan;
@@ -173,7 +152,7 @@ int main(int argc, char** argv) {
   app.add_option("--q", s.q, "dissipations (restitution 1 - 2 q)");
   app.add_option("--seeds", s.seeds, "independent runs per point")->capture_default_str();
   app.add_option("--first-seed", s.first_seed, "seed of the first run of each point")->capture_default_str();
-  app.add_option("--jobs", s.jobs, "points run at once on this machine, each serial (0: all cores)")
+  app.add_option("--jobs", s.jobs, "points run at once by each process, each serial (0: all its cores)")
       ->capture_default_str();
   app.add_option("--preset", s.preset, "fast (Ly = 50, event-driven, minutes) or paper (Ly = 100, the paper's q)");
   app.add_option("--engine", o.engine, "dem or ed")->check(CLI::IsMember({"dem", "ed"}))->capture_default_str();
@@ -205,13 +184,12 @@ int main(int argc, char** argv) {
       app.parse(argc, argv);
     }
   } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "shaker-eos: error: %s\n", e.what());
-    return 2;
+    if (e.get_exit_code() == 0) return ranks->lead() ? app.exit(e) : 0;
+    return error(e.what(), 2);
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "shaker-eos: error: %s\n", e.what());
-    return 1;
+    return error(e.what(), 1);
   }
+  std::vector<SweepPoint> all;
   try {
     if (s.n0.empty() || s.q.empty()) throw std::invalid_argument("give --n0 and --q lists, or a --preset");
     if (s.seeds < 2) throw std::invalid_argument("--seeds " + std::to_string(s.seeds) + ": errors need at least 2");
@@ -221,74 +199,57 @@ int main(int argc, char** argv) {
       if (!std::isfinite(v) || v < 0 || (v == 0 && std::string(name) == "--block"))
         throw std::invalid_argument(std::string(name) + " " + format_number(v) + " must be finite and positive");
     o.t_end = 10, o.t_equil = 0, o.sample_every = plan.sample_every, o.rho_every = 10;
-    const std::vector<SweepPoint> all = sweep_points(s.q, s.n0, s.first_seed, s.seeds);
+    all = sweep_points(s.q, s.n0, s.first_seed, s.seeds);
     for (const SweepPoint& p : all) validate(point_options(o, p));  // every point's box, before any work
+  } catch (const std::exception& e) {
+    return error(e.what(), 1);
+  }
 
-    install_stop_handlers();  // before any file exists, as in every scene
-    const RunFiles files = RunFiles::claim(o.out, resume, overwrite);
-    const std::string identity = describe(s, o, plan);
-    std::unique_ptr<RunOutput> out;
-    std::vector<PointResult> results;
-    if (resume) {
-      // The checkpoint holds the rows of every point finished before it: a point whose row
-      // was flushed after it (killed in between) is run again.
-      const LoadedCheckpoint saved = read_checkpoint(files.checkpoint());
-      if (saved.config != identity)
-        throw std::invalid_argument("--resume: the stopped sweep was " + saved.config + "; this one is " + identity);
-      out = RunOutput::resume(files.out());
-      out->truncate(saved.output_rows);
-      results = read_results(*out);
-    } else {
-      out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
-      h5::Handle root = out->group("/");
-      h5::set_attribute(root.get(), "sweep", identity);
+  install_stop_handlers();  // before any file exists, as in every scene
+  // The lead claims the files and finds the points left to do; every rank hears the
+  // outcome, then runs its share.
+  std::optional<SweepFile> file;
+  std::vector<std::int64_t> todo_index;
+  const std::string identity = describe(s, o, plan);
+  std::string setup_error;
+  if (ranks->lead()) {
+    try {
+      file.emplace(o.out, resume, overwrite, identity);
+      for (std::size_t k = 0; k < all.size(); ++k)
+        if (!file->has(all[k], point_options(o, all[k]).density())) todo_index.push_back(std::int64_t(k));
+    } catch (const std::exception& e) {
+      setup_error = e.what();
+      file.reset();
     }
+  }
+  try {
+    setup_error = ranks->share_error(setup_error);
+    if (!setup_error.empty()) return error(setup_error, 1);
+    todo_index = ranks->share_list(todo_index);
     std::vector<SweepPoint> todo;
-    for (const SweepPoint& p : all) {
-      const bool have = std::any_of(results.begin(), results.end(), [&](const PointResult& r) {
-        return r.seed == p.seed && std::abs(r.q - p.q) <= 1e-12 * p.q + 1e-15 &&
-               std::abs(r.n0 - point_options(o, p).density()) <= 1e-12;
-      });
-      if (!have) todo.push_back(p);
-    }
+    for (const std::int64_t k : todo_index) todo.push_back(all[std::size_t(k)]);
     const int jobs = s.jobs > 0 ? s.jobs : tbb::info::default_concurrency();
-    if (!quiet)
-      std::fprintf(stderr, "shaker-eos: %zu points (%zu to run) on %d jobs\n", all.size(), todo.size(), jobs);
-    std::size_t finished = 0;
-    const bool complete = run_points(o, plan, todo, std::min<int>(jobs, std::max<std::size_t>(1, todo.size())),
-                                     [&](const PointResult& r) {
-                                       append_result(*out, r);
-                                       out->flush();
-                                       write_checkpoint(files.checkpoint(), identity, out->row_counts(),
-                                                        save_sweep_state);
-                                       results.push_back(r);
-                                       ++finished;
-                                       if (!quiet)
-                                         std::fprintf(stderr,
-                                                      "  [%zu/%zu] q %g n0 %.4g seed %llu: pxx %.5g, T %.4g%s%s (%.1f s)\n",
-                                                      finished, todo.size(), r.q, r.n0, (unsigned long long)r.seed,
-                                                      r.pxx, r.temperature, r.stationary ? "" : ", not stationary",
-                                                      r.homogeneous ? "" : ", inhomogeneous along x", r.wall_seconds);
-                                     },
-                                     [&] { return stop_requested() || (max_points > 0 && finished >= max_points); });
+    if (!quiet && ranks->lead())
+      std::fprintf(stderr, "shaker-eos: %zu points (%zu to run) on %d rank%s of %d jobs\n", all.size(), todo.size(),
+                   ranks->size(), ranks->size() == 1 ? "" : "s", jobs);
+    const bool complete = run_share(*ranks, file ? &*file : nullptr, o, plan, todo, jobs, max_points, quiet);
+    if (!ranks->lead()) return complete ? 0 : 130;
     if (!complete) {
       std::fprintf(stderr, "shaker-eos: stopped with %zu of %zu points; continue with: shaker-eos --out %s --resume "
-                   "(and the same lists)\n", results.size(), all.size(), o.out.c_str());
+                   "(and the same lists)\n", file->results().size(), all.size(), o.out.c_str());
       return 130;
     }
     Summary summary;
-    analyse(results, s, *out, summary);
+    report_analysis(file->results(), s.loop, file->output(), summary);
     {
-      h5::Handle g = out->group("/summary");
+      h5::Handle g = file->output().group("/summary");
       summary.write(g.get());
     }
     summary.print(stdout);
-    out->finish();
-    std::filesystem::remove(files.checkpoint());
-    std::printf("output: %s\n", files.out().c_str());
+    file->finish();
+    std::printf("output: %s\n", file->path().c_str());
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "shaker-eos: error: %s\n", e.what());
-    return 1;
+    return error(e.what(), 1);
   }
 }

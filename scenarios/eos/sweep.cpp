@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 namespace shaker::eos {
@@ -76,6 +77,35 @@ std::vector<PointResult> read_results(const RunOutput& out) {
     for (std::size_t i = 0; i < n; ++i) c.set(results[i], v[i]);
   }
   return results;
+}
+
+std::vector<double> pack_result(const PointResult& r) {
+  std::vector<double> packed;
+  for (const Column& c : columns) packed.push_back(c.get(r));
+  for (const std::vector<double>* profile : {&r.density_profile, &r.temperature_profile}) {
+    packed.push_back(static_cast<double>(profile->size()));
+    packed.insert(packed.end(), profile->begin(), profile->end());
+  }
+  return packed;
+}
+
+PointResult unpack_result(const std::vector<double>& packed) {
+  PointResult r;
+  std::size_t at = 0;
+  auto take = [&] {
+    if (at >= packed.size()) throw std::runtime_error("a point's result arrived cut short");
+    return packed[at++];
+  };
+  for (const Column& c : columns) c.set(r, take());
+  for (std::vector<double>* profile : {&r.density_profile, &r.temperature_profile}) {
+    const double length = take();
+    if (!(length >= 0 && length <= double(packed.size() - at)))
+      throw std::runtime_error("a point's result arrived with a bad profile length");
+    profile->resize(static_cast<std::size_t>(length));
+    for (double& v : *profile) v = take();
+  }
+  if (at != packed.size()) throw std::runtime_error("a point's result arrived with extra values");
+  return r;
 }
 
 bool run_points(const SceneOptions& base, const PointPlan& plan, const std::vector<SweepPoint>& todo, int jobs,

@@ -31,9 +31,14 @@ void append_result(RunOutput& out, const PointResult& r);
 // The results already in `out` (a resumed sweep's).
 std::vector<PointResult> read_results(const RunOutput& out);
 
+// A result as one message of doubles between ranks, and back: the bits are kept.
+std::vector<double> pack_result(const PointResult& r);
+PointResult unpack_result(const std::vector<double>& packed);
+
 // Runs `todo` with `jobs` workers, handing each result to `done` on the calling thread as
-// it arrives. Stops starting points once `stop()` is true; returns whether every point
-// ran. The first point that throws stops the sweep and is rethrown.
+// it arrives. `stop()` is asked on the calling thread at least every 200 ms; once it is
+// true no point starts. Returns whether every point ran. The first point that throws
+// stops the sweep and is rethrown.
 bool run_points(const SceneOptions& base, const PointPlan& plan, const std::vector<SweepPoint>& todo, int jobs,
                 const std::function<void(const PointResult&)>& done, const std::function<bool()>& stop);
 

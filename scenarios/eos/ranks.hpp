@@ -1,0 +1,62 @@
+#pragma once
+// The processes of one sweep. Started by an MPI launcher (mpirun -np K, srun), every rank
+// runs its share of the points and rank 0, the lead, alone owns the sweep's files: the
+// others, the followers, send it each result as it finishes, and stop when it says so.
+// Started any other way, or built without MPI, there is one rank and nothing is sent.
+//
+// Only the thread that constructed Ranks may call it (MPI_THREAD_FUNNELED): run_points
+// hands results and asks whether to stop on that thread.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace shaker::eos {
+
+class Ranks {
+ public:
+  Ranks(int& argc, char**& argv);
+  ~Ranks();
+  Ranks(const Ranks&) = delete;
+  Ranks& operator=(const Ranks&) = delete;
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool lead() const { return rank_ == 0; }
+
+  // The lead's word to every rank, returned on every rank: its error ("" to go on).
+  std::string share_error(const std::string& error);
+  // The lead's list to every rank, returned on every rank.
+  std::vector<std::int64_t> share_list(std::vector<std::int64_t> list);
+
+  // A follower's messages to the lead. The ending is its last: it returns once the lead
+  // has every follower's ending (or has said stop).
+  void send_result(const std::vector<double>& packed);
+  enum class Ending : int { complete = 0, stopped = 1, failed = 2 };
+  void send_ending(Ending how, const std::string& message = "");
+  // A follower: whether the lead has said stop.
+  bool stop_received();
+
+  // The lead: hands every result that has arrived to `result` and records the followers'
+  // endings. Returns at once.
+  void collect(const std::function<void(const std::vector<double>&)>& result);
+  // The lead: tells every follower still running to stop starting points.
+  void stop_followers();
+  // The lead: collects until every follower has ended, telling them to stop once `halt`
+  // is true, then releases them.
+  void wait_for_followers(const std::function<void(const std::vector<double>&)>& result,
+                          const std::function<bool()>& halt = [] { return false; });
+  int followers_running() const { return followers_running_; }
+  bool followers_complete() const { return followers_complete_; }
+  // The first follower failure, as "rank K: message" ("" if none).
+  const std::string& follower_failure() const { return follower_failure_; }
+
+ private:
+  int rank_ = 0, size_ = 1;
+  bool initialised_ = false, stop_sent_ = false, stop_seen_ = false;
+  int followers_running_ = 0;
+  bool followers_complete_ = true;
+  std::string follower_failure_;
+};
+
+}  // namespace shaker::eos

@@ -1,0 +1,138 @@
+// Ranks over MPI. MPI is started only under a launcher, so that a plain `shaker-eos` (and
+// the sanitizer builds' runs of it) never touches the MPI runtime.
+#include <mpi.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <stdexcept>
+#include <thread>
+
+#include "ranks.hpp"
+
+namespace shaker::eos {
+
+namespace {
+
+enum Tag : int { result_tag = 1, ending_tag = 2, stop_tag = 3 };
+
+// The variables Open MPI, MPICH's Hydra, PMIx and Slurm set in the processes they start.
+bool started_by_launcher() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "SLURM_PROCID"})
+    if (std::getenv(name)) return true;
+  return false;
+}
+
+void check(int code, const char* what) {
+  if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
+}
+
+}  // namespace
+
+Ranks::Ranks(int& argc, char**& argv) {
+  if (!started_by_launcher()) return;
+  int provided = 0;
+  check(MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
+  initialised_ = true;
+  if (provided < MPI_THREAD_FUNNELED) throw std::runtime_error("MPI: this MPI cannot run alongside threads");
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  followers_running_ = lead() ? size_ - 1 : 0;
+}
+
+Ranks::~Ranks() {
+  if (initialised_) MPI_Finalize();
+}
+
+std::string Ranks::share_error(const std::string& error) {
+  if (size_ == 1) return error;
+  std::int64_t length = static_cast<std::int64_t>(error.size());
+  MPI_Bcast(&length, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
+  std::string shared = lead() ? error : std::string(static_cast<std::size_t>(length), ' ');
+  if (length > 0) MPI_Bcast(shared.data(), static_cast<int>(length), MPI_CHAR, 0, MPI_COMM_WORLD);
+  return shared;
+}
+
+std::vector<std::int64_t> Ranks::share_list(std::vector<std::int64_t> list) {
+  if (size_ == 1) return list;
+  std::int64_t length = static_cast<std::int64_t>(list.size());
+  MPI_Bcast(&length, 1, MPI_INT64_T, 0, MPI_COMM_WORLD);
+  list.resize(static_cast<std::size_t>(length));
+  if (length > 0) MPI_Bcast(list.data(), static_cast<int>(length), MPI_INT64_T, 0, MPI_COMM_WORLD);
+  return list;
+}
+
+void Ranks::send_result(const std::vector<double>& packed) {
+  check(MPI_Send(packed.data(), static_cast<int>(packed.size()), MPI_DOUBLE, 0, result_tag, MPI_COMM_WORLD),
+        "sending a result");
+}
+
+void Ranks::send_ending(Ending how, const std::string& message) {
+  std::string text = std::to_string(static_cast<int>(how)) + " " + message;
+  check(MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, ending_tag, MPI_COMM_WORLD),
+        "sending an ending");
+  // The lead releases every follower with one stop message, sent once it has every
+  // ending if not before: take it, so that no message is left unreceived at MPI_Finalize.
+  if (!stop_seen_) {
+    MPI_Recv(nullptr, 0, MPI_CHAR, 0, stop_tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    stop_seen_ = true;
+  }
+}
+
+bool Ranks::stop_received() {
+  if (stop_seen_ || size_ == 1) return stop_seen_;
+  int flag = 0;
+  MPI_Status status;
+  MPI_Iprobe(0, stop_tag, MPI_COMM_WORLD, &flag, &status);
+  if (flag) {
+    MPI_Recv(nullptr, 0, MPI_CHAR, 0, stop_tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    stop_seen_ = true;
+  }
+  return stop_seen_;
+}
+
+void Ranks::collect(const std::function<void(const std::vector<double>&)>& result) {
+  if (size_ == 1) return;
+  for (;;) {
+    int flag = 0;
+    MPI_Status status;
+    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+    if (!flag) return;
+    if (status.MPI_TAG == result_tag) {
+      int count = 0;
+      MPI_Get_count(&status, MPI_DOUBLE, &count);
+      std::vector<double> packed(static_cast<std::size_t>(count));
+      MPI_Recv(packed.data(), count, MPI_DOUBLE, status.MPI_SOURCE, result_tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      result(packed);
+    } else if (status.MPI_TAG == ending_tag) {
+      int count = 0;
+      MPI_Get_count(&status, MPI_CHAR, &count);
+      std::string text(static_cast<std::size_t>(count), ' ');
+      MPI_Recv(text.data(), count, MPI_CHAR, status.MPI_SOURCE, ending_tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      --followers_running_;
+      const auto how = static_cast<Ending>(std::atoi(text.c_str()));
+      if (how != Ending::complete) followers_complete_ = false;
+      if (how == Ending::failed && follower_failure_.empty())
+        follower_failure_ = "rank " + std::to_string(status.MPI_SOURCE) + ": " + text.substr(text.find(' ') + 1);
+    } else {
+      throw std::runtime_error("MPI: unexpected message tag " + std::to_string(status.MPI_TAG));
+    }
+  }
+}
+
+void Ranks::stop_followers() {
+  if (stop_sent_ || !lead() || size_ == 1) return;
+  stop_sent_ = true;
+  for (int r = 1; r < size_; ++r) MPI_Send(nullptr, 0, MPI_CHAR, r, stop_tag, MPI_COMM_WORLD);
+}
+
+void Ranks::wait_for_followers(const std::function<void(const std::vector<double>&)>& result,
+                               const std::function<bool()>& halt) {
+  while (followers_running_ > 0) {
+    collect(result);
+    if (halt()) stop_followers();
+    if (followers_running_ > 0) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  stop_followers();  // the release each follower waits for after its ending
+}
+
+}  // namespace shaker::eos

@@ -1,0 +1,101 @@
+#include "report.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <tuple>
+
+#include "shaker/io/h5_file.hpp"
+
+namespace shaker::eos {
+
+namespace {
+
+std::string with_error(const analysis::Estimate& e) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.5g +- %.2g", e.value, e.error);
+  return text;
+}
+
+}  // namespace
+
+void report_analysis(std::vector<PointResult> results, const analysis::LoopSettings& loop, RunOutput& out,
+                     Summary& summary) {
+  std::sort(results.begin(), results.end(), [](const PointResult& a, const PointResult& b) {
+    return std::tie(a.q, a.n0, a.seed) < std::tie(b.q, b.n0, b.seed);
+  });
+  std::map<double, std::map<double, std::vector<double>>> by_q;  // q -> n0 -> p_xx per seed
+  std::size_t flagged = 0;
+  for (const PointResult& r : results) {
+    by_q[r.q][r.n0].push_back(r.pxx);
+    if (!r.stationary || !r.homogeneous) ++flagged;
+  }
+  summary.add("points", static_cast<double>(results.size()));
+  summary.add("points flagged", static_cast<double>(flagged));
+  std::vector<double> qs;
+  std::vector<analysis::LoopAnalysis> loops;
+  int index = 0;
+  for (const auto& [q, curve] : by_q) {
+    std::vector<analysis::StatePoint> points;
+    for (const auto& [n0, values] : curve) points.push_back({n0, values});
+    h5::Handle g = out.group("/analysis/q" + std::to_string(index++));
+    h5::set_attribute(g.get(), "q", q);
+    analysis::LoopAnalysis a;
+    try {
+      a = analysis::analyse_loop(points, loop);
+    } catch (const std::invalid_argument& e) {
+      std::printf("q %g: not analysed: %s\n", q, e.what());
+      h5::set_attribute(g.get(), "not_analysed", std::string(e.what()));
+      continue;
+    }
+    const analysis::LoopShape& shape = a.shape;
+    std::printf("q %g: loop %s (steepest slope %.4g +- %.2g at n0 = %.4g; bootstrap share with a loop %.2f)\n", q,
+                shape.loop ? "yes" : "no", shape.steepest_slope, shape.steepest_slope_error, shape.steepest_n0,
+                a.loop_share);
+    h5::set_attribute(g.get(), "loop", std::int64_t(shape.loop));
+    h5::set_attribute(g.get(), "steepest_slope", shape.steepest_slope);
+    h5::set_attribute(g.get(), "steepest_slope_error", shape.steepest_slope_error);
+    h5::set_attribute(g.get(), "steepest_n0", shape.steepest_n0);
+    h5::set_attribute(g.get(), "loop_share", a.loop_share);
+    h5::write_array(g.get(), "fit_coefficients",
+                    std::vector<double>(a.fit.coefficients.data(), a.fit.coefficients.data() + a.fit.coefficients.size()));
+    h5::set_attribute(g.get(), "fit_centre", a.fit.centre);
+    h5::set_attribute(g.get(), "fit_scale", a.fit.scale);
+    h5::set_attribute(g.get(), "fit_chi2", a.fit.chi2);
+    h5::set_attribute(g.get(), "fit_dof", std::int64_t(a.fit.dof));
+    if (shape.loop) {
+      std::printf("  spinodals %s, %s; Maxwell n0 %s\n", with_error(a.spinodal_low).c_str(),
+                  with_error(a.spinodal_high).c_str(), with_error(a.maxwell).c_str());
+      for (const auto& [name, e] : {std::pair{"spinodal_low", a.spinodal_low}, {"spinodal_high", a.spinodal_high},
+                                    {"maxwell", a.maxwell}}) {
+        h5::set_attribute(g.get(), name, e.value);
+        h5::set_attribute(g.get(), std::string(name) + "_error", e.error);
+      }
+      if (shape.coexistence_found) {
+        std::printf("  coexistence %s, %s at p_xx %s\n", with_error(a.coexistence_low).c_str(),
+                    with_error(a.coexistence_high).c_str(), with_error(a.coexistence_pressure).c_str());
+        for (const auto& [name, e] : {std::pair{"coexistence_low", a.coexistence_low},
+                                      {"coexistence_high", a.coexistence_high},
+                                      {"coexistence_pressure", a.coexistence_pressure}}) {
+          h5::set_attribute(g.get(), name, e.value);
+          h5::set_attribute(g.get(), std::string(name) + "_error", e.error);
+        }
+      } else {
+        std::printf("  coexistence: outside the sweep's densities\n");
+      }
+    }
+    qs.push_back(q);
+    loops.push_back(a);
+  }
+  const analysis::CriticalPoint c = analysis::critical_point(qs, loops);
+  if (c.bracketed) {
+    summary.add("critical q", with_error(c.q));
+    summary.add("critical n0", with_error(c.n0));
+  } else {
+    summary.add("critical point", std::string("not bracketed by the sweep's q"));
+  }
+}
+
+
+}  // namespace shaker::eos
