@@ -13,6 +13,7 @@ add_library(shaker_engine
   src/continuum/normal_form.cpp
   src/continuum/normal_form_diagnostics.cpp
   src/continuum/normal_form_initial.cpp
+  src/continuum/normal_form_stability.cpp
   src/io/checkpoint.cpp
   src/io/checkpoint_integrity.cpp
   src/io/checkpoint_validation.cpp

@@ -8,11 +8,13 @@
 #include <complex>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "shaker/continuum/normal_form.hpp"
 #include "shaker/continuum/normal_form_diagnostics.hpp"
 #include "shaker/continuum/normal_form_initial.hpp"
+#include "shaker/continuum/normal_form_stability.hpp"
 
 using namespace shaker::continuum;
 
@@ -149,6 +151,33 @@ TEST_CASE("inside the spinodal small noise separates the phases; in the metastab
       CHECK(count_bubbles(u, c.mean, p.eps) == 0);
     }
   }
+}
+
+TEST_CASE("a probe finds the three regions of the phase diagram where the mean-field lines put them") {
+  // Away from the lines, where a finite run must agree with them: half-way into the
+  // spinodal, the middle of the metastable band, beyond coexistence, and eps > 0.
+  const double spinodal = std::sqrt(-paper_eps / 3), coexistence = std::sqrt(-paper_eps);
+  const StabilityProbe probe{.t_end = 1e5, .noise = 1e-3, .seed = 3};
+  struct Case {
+    double eps, mean;
+    Stability expected;
+  };
+  for (const Case c : {Case{paper_eps, 0.5 * spinodal, Stability::unstable},
+                       Case{paper_eps, 0.5 * (spinodal + coexistence), Stability::metastable},
+                       Case{paper_eps, 1.3 * coexistence, Stability::stable},
+                       Case{-paper_eps, 0.5 * spinodal, Stability::stable}}) {
+    REQUIRE(predicted_stability(c.eps, c.mean) == c.expected);
+    // The paper's domain: a bubble at the band's middle fills a tenth of it, a few
+    // interface widths.
+    const NormalFormParameters p{.eps = c.eps, .nu = paper_nu, .length = 5400, .points = 1024, .dt = 2};
+    const ProbeResult r = probe_stability(p, c.mean, probe);
+    MESSAGE("eps " << c.eps << " mean " << c.mean << ": " << std::string(name(r.stability)) << " (bubbles from noise "
+                   << r.bubbles_from_noise << ", from the nucleus " << r.bubbles_from_nucleus << ")");
+    CHECK(r.stability == c.expected);
+  }
+  NormalFormParameters critical = small_domain();
+  critical.eps = 0;
+  CHECK_THROWS_AS(probe_stability(critical, 0.01, probe), std::invalid_argument);
 }
 
 TEST_CASE("a time step beyond the stability limit is refused, naming the step and the limit") {

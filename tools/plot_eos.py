@@ -85,7 +85,7 @@ def main():
         right.set_ylabel("q")
         right.set_title("phase diagram (gray lines: q without a loop)")
         right.legend(fontsize=8)
-        sweep = f["/"].attrs["sweep"]
+        sweep = f["/"].attrs["config"]
         fig.suptitle((sweep.decode() if isinstance(sweep, bytes) else sweep)[:110], fontsize=7)
         fig.tight_layout()
         fig.savefig(out, dpi=110)

@@ -1,16 +1,9 @@
 #include "sweep.hpp"
 
-#include <tbb/task_arena.h>
-
-#include <atomic>
-#include <condition_variable>
-#include <deque>
-#include <exception>
 #include <map>
-#include <mutex>
-#include <optional>
 #include <stdexcept>
-#include <thread>
+
+#include "common/job_pool.hpp"
 
 namespace shaker::eos {
 
@@ -110,58 +103,9 @@ PointResult unpack_result(const std::vector<double>& packed) {
 
 bool run_points(const SceneOptions& base, const PointPlan& plan, const std::vector<SweepPoint>& todo, int jobs,
                 const std::function<void(const PointResult&)>& done, const std::function<bool()>& stop) {
-  std::mutex m;
-  std::condition_variable ready;
-  std::deque<PointResult> finished;
-  std::exception_ptr failure;
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> halt{false};
-  int running = jobs;
-  auto worker = [&] {
-    // Each point serial: the engines' parallel loops run on this thread alone.
-    tbb::task_arena serial(1);
-    for (;;) {
-      if (halt.load()) break;
-      const std::size_t k = next.fetch_add(1);
-      if (k >= todo.size()) break;
-      try {
-        PointResult r;
-        serial.execute([&] { r = run_state_point(point_options(base, todo[k]), plan); });
-        std::lock_guard lock(m);
-        finished.push_back(std::move(r));
-      } catch (...) {
-        std::lock_guard lock(m);
-        if (!failure) failure = std::current_exception();
-        halt = true;
-      }
-      ready.notify_one();
-    }
-    std::lock_guard lock(m);
-    --running;
-    ready.notify_one();
-  };
-  std::vector<std::thread> threads;
-  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
-  std::size_t handed = 0;
-  {
-    std::unique_lock lock(m);
-    for (;;) {
-      ready.wait_for(lock, std::chrono::milliseconds(200), [&] { return !finished.empty() || running == 0; });
-      while (!finished.empty()) {
-        PointResult r = std::move(finished.front());
-        finished.pop_front();
-        lock.unlock();
-        done(r);
-        ++handed;
-        lock.lock();
-      }
-      if (stop()) halt = true;
-      if (running == 0) break;
-    }
-  }
-  for (auto& t : threads) t.join();
-  if (failure) std::rethrow_exception(failure);
-  return handed == todo.size();
+  return run_jobs<PointResult>(
+      todo.size(), jobs, [&](std::size_t k) { return run_state_point(point_options(base, todo[k]), plan); },
+      [&](PointResult& r) { done(r); }, stop);
 }
 
 }  // namespace shaker::eos

@@ -1,14 +1,12 @@
 #pragma once
-// A sweep's files on --out, owned by the lead rank: claimed as every run's are (RunFiles),
-// the results so far (a resumed sweep's first), and one row of /points plus a checkpoint
-// per point as it arrives, so a sweep stopped at any moment continues with --resume from
-// every point it had.
-#include <memory>
+// A sweep's files on --out, owned by the lead rank (a RowRun): the results so far (a
+// resumed sweep's first), and one row of /points plus a checkpoint per point as it
+// arrives, so a sweep stopped at any moment continues with --resume from every point it
+// had.
 #include <string>
 #include <vector>
 
-#include "shaker/io/run_files.hpp"
-#include "shaker/io/run_output.hpp"
+#include "common/row_run.hpp"
 #include "state_point.hpp"
 #include "sweep.hpp"
 
@@ -24,15 +22,12 @@ class SweepFile {
   bool has(const SweepPoint& p, double n0) const;
   void add(const PointResult& r);
 
-  RunOutput& output() { return *out_; }
-  // Moves the output onto --out and drops the checkpoint.
-  void finish();
-  const std::string& path() const { return files_.out(); }
+  RunOutput& output() { return run_.output(); }
+  void finish() { run_.finish(); }
+  const std::string& path() const { return run_.path(); }
 
  private:
-  RunFiles files_;
-  std::string identity_;
-  std::unique_ptr<RunOutput> out_;
+  RowRun run_;
   std::vector<PointResult> results_;
 };
 
