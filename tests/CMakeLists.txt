@@ -71,3 +71,5 @@ add_test(NAME bench_smoke_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke_t
 add_subdirectory(fuzz)
 add_test(NAME normal_form_cli_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/normal_form_cli_test.sh $<TARGET_FILE:shaker-normal-form>)
+add_test(NAME normal_form_diagram_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/normal_form_diagram_test.sh $<TARGET_FILE:shaker-normal-form-diagram>)
