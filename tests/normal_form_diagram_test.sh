@@ -7,7 +7,7 @@ set -euo pipefail
 diagram=$1
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
-grid=(--eps -6.6e-4 --mean 0.006 0.0185 0.031 --points 512 --quiet)
+grid=(--eps -6.6e-4 --mean 0.006 0.0185 0.031 --quiet)
 "$diagram" "${grid[@]}" --out "$dir/full.h5" >"$dir/full.txt"
 grep -q "^as the lines predict: 3$" "$dir/full.txt" || { echo "FAIL: three cells as the lines predict"; cat "$dir/full.txt"; exit 1; }
 echo "ok: $(tr '\n' ' ' <"$dir/full.txt")"

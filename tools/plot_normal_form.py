@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """Plots one shaker-normal-form run: the space-time diagram of u(x, t) in gray levels,
 darker = denser (larger u), time upward, as the paper's Figs. 3 and 4 (bottom); H(t);
-and the number of bubbles against t.
+and the number of bubbles against t. Given a shaker-normal-form-diagram file, draws the
+phase diagram (the paper's Fig. 5b): each cell's class in the (mean u, eps) plane with
+the spinodal eps = -3 u^2 and the coexistence eps = -u^2, the cells that differ from the
+lines ringed.
 
 Usage: /usr/bin/python3 tools/plot_normal_form.py RUN.h5 [OUT.png]   (default: RUN.png)
 """
@@ -15,12 +18,43 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+STYLE = {0: dict(marker="o", mfc="white", mec="k", label="stable (noise and nucleus decay)"),
+         1: dict(marker="s", mfc="0.6", mec="k", label="metastable (only the nucleus separates)"),
+         2: dict(marker="s", mfc="k", mec="k", label="unstable (noise separates)")}
+
+
+def plot_diagram(f, out):
+    c = f["/cells"]
+    eps, mean, cls, predicted = c["eps"][:], c["mean"][:], c["stability"][:], c["predicted"][:]
+    fig, ax = plt.subplots(figsize=(8, 6))
+    for k, style in STYLE.items():
+        sel = cls == k
+        ax.plot(mean[sel], eps[sel], ls="none", ms=7, **style)
+    off = cls != predicted
+    ax.plot(mean[off], eps[off], ls="none", marker="o", ms=13, mfc="none", mec="r",
+            label=f"differs from the lines ({off.sum()} of {len(cls)})")
+    u = np.linspace(0, max(mean.max(), 1e-300) * 1.05, 300)
+    ax.plot(u, -3 * u**2, "k--", lw=1, label="spinodal eps = -3 u^2")
+    ax.plot(u, -u**2, "k-", lw=1, label="coexistence eps = -u^2")
+    ax.axhline(0, color="0.7", lw=0.6)
+    ax.set(xlabel="mean u", ylabel="eps", ylim=(eps.min() * 1.1, max(eps.max(), 0) * 1.1 + 1e-5),
+           title="normal form: phase diagram (like Fig. 5b)")
+    ax.legend(fontsize=8, loc="lower right")
+    config = f["/"].attrs["config"]
+    fig.suptitle((config.decode() if isinstance(config, bytes) else str(config))[:120], fontsize=6)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+    print(f"plot_normal_form: wrote {out}")
+
+
 def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
     path = sys.argv[1]
     out = sys.argv[2] if len(sys.argv) > 2 else path.rsplit(".", 1)[0] + ".png"
     with h5py.File(path, "r") as f:
+        if "cells" in f:
+            return plot_diagram(f, out)
         p = dict(f["/parameters"].attrs)
         u, t, x = f["/u_xt/u"][:], f["/u_xt/time"][:], f["/u_xt/x"][:]
         ts = f["/timeseries"]

@@ -30,7 +30,10 @@ constexpr const char* program = "shaker-normal-form-diagram";
 struct Options {
   std::vector<double> eps, mean;
   double nu = 2, length = 5400, dt = 2;
-  std::size_t points = 1024;
+  // Half shaker-normal-form's grid: dx = 10.5 resolves the interfaces (width ~ 1.4 /
+  // sqrt|eps| >= 44 on the default rows) well enough to tell the classes apart, at half
+  // the cost of each of the diagram's 256 runs.
+  std::size_t points = 512;
   StabilityProbe probe;
   int jobs = 0;
   std::string out;
@@ -39,7 +42,7 @@ struct Options {
 };
 
 // The paper's eps = -6.6e-4 among rows from -1e-3 to +1e-4, and means across both lines
-// at every row: 8 x 16 cells, the paper's domain and run length.
+// at every row: 8 x 16 cells, the paper's domain, viscosity and run length.
 void default_grid(Options& o) {
   if (o.eps.empty()) o.eps = {-1e-3, -8e-4, -6.6e-4, -5e-4, -3.5e-4, -2e-4, -1e-4, 1e-4};
   if (o.mean.empty())
