@@ -73,3 +73,10 @@ add_test(NAME normal_form_cli_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/normal_form_cli_test.sh $<TARGET_FILE:shaker-normal-form>)
 add_test(NAME normal_form_diagram_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/normal_form_diagram_test.sh $<TARGET_FILE:shaker-normal-form-diagram>)
+# The paper's Ly = 100 box: monotonic p_xx(n0) at q = 0.0032, a loop at q = 0.007.
+foreach(engine ed dem)
+  add_test(NAME eos_loop_${engine}_validation_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eos_loop_validation_test.sh $<TARGET_FILE:shaker-eos> ${engine}
+                   ${CMAKE_BINARY_DIR}/validation)
+  set_tests_properties(eos_loop_${engine}_validation_test PROPERTIES LABELS validation)
+endforeach()

@@ -62,6 +62,14 @@ TEST_CASE("a cubic loop: spinodals, Maxwell point and equal-area coexistence are
     CHECK(estimate.error < 0.01);
   }
   CHECK(std::abs(a.coexistence_pressure.value - cubic.p_m) < 4 * a.coexistence_pressure.error);
+  // The loop's extremes are the curve at the spinodals.
+  const double top = cubic(cubic.n_m - ws), bottom = cubic(cubic.n_m + ws);
+  std::printf("loop from %.6f +- %.6f to %.6f +- %.6f, depth %.5f +- %.5f (exact %.6f, %.6f, %.5f)\n",
+              a.loop_top.value, a.loop_top.error, a.loop_bottom.value, a.loop_bottom.error, a.loop_depth.value,
+              a.loop_depth.error, top, bottom, (top - bottom) / top);
+  for (const auto& [estimate, exact] : {std::pair{a.loop_top, top}, std::pair{a.loop_bottom, bottom},
+                                        std::pair{a.loop_depth, (top - bottom) / top}})
+    CHECK(std::abs(estimate.value - exact) < 4 * estimate.error);
   // The fit is good: chi^2 near its degrees of freedom.
   CHECK(a.fit.chi2 < a.fit.dof + 4 * std::sqrt(2.0 * a.fit.dof));
 
@@ -74,6 +82,7 @@ TEST_CASE("a cubic loop: spinodals, Maxwell point and equal-area coexistence are
     CHECK(exact.shape.coexistence_low == doctest::Approx(cubic.n_m - wc).epsilon(1e-6));
     CHECK(exact.shape.coexistence_high == doctest::Approx(cubic.n_m + wc).epsilon(1e-6));
     CHECK(exact.shape.coexistence_pressure == doctest::Approx(cubic.p_m).epsilon(1e-8));
+    CHECK(exact.shape.loop_depth == doctest::Approx((top - bottom) / top).epsilon(1e-6));
   }
   SUBCASE("a sweep that stops inside the loop finds the spinodals but no coexistence") {
     const LoopAnalysis cut = analyse_loop(sweep(cubic, 0.24, 0.45, 14, 4, noise, 5));  // coexistence at 0.229

@@ -67,8 +67,11 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
     if (shape.loop) {
       std::printf("  spinodals %s, %s; Maxwell n0 %s\n", with_error(a.spinodal_low).c_str(),
                   with_error(a.spinodal_high).c_str(), with_error(a.maxwell).c_str());
+      std::printf("  loop p_xx from %s down to %s: depth %s\n", with_error(a.loop_top).c_str(),
+                  with_error(a.loop_bottom).c_str(), with_error(a.loop_depth).c_str());
       for (const auto& [name, e] : {std::pair{"spinodal_low", a.spinodal_low}, {"spinodal_high", a.spinodal_high},
-                                    {"maxwell", a.maxwell}}) {
+                                    {"maxwell", a.maxwell}, {"loop_top", a.loop_top}, {"loop_bottom", a.loop_bottom},
+                                    {"loop_depth", a.loop_depth}}) {
         h5::set_attribute(g.get(), name, e.value);
         h5::set_attribute(g.get(), std::string(name) + "_error", e.error);
       }

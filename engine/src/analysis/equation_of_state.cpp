@@ -98,8 +98,11 @@ LoopShape loop_shape(const PolynomialFit& fit, double n_min, double n_max, doubl
   auto slope = [&](double n) { return fit.slope(n); };
   s.spinodal_low = last_root(slope, n_min, s.steepest_n0);
   s.spinodal_high = first_root(slope, s.steepest_n0, n_max);
-  s.maxwell = nan;
+  s.maxwell = s.loop_top = s.loop_bottom = s.loop_depth = nan;
   if (!std::isfinite(s.spinodal_low) || !std::isfinite(s.spinodal_high)) return s;
+  s.loop_top = fit.value(s.spinodal_low);
+  s.loop_bottom = fit.value(s.spinodal_high);
+  s.loop_depth = (s.loop_top - s.loop_bottom) / s.loop_top;
   // The inflection between the spinodals nearest the steepest descent (where it is, up to
   // the grid).
   const auto inflections = roots_in([&](double n) { return fit.curvature(n); }, s.spinodal_low, s.spinodal_high);
@@ -131,7 +134,7 @@ LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSetti
   // Bootstrap over the seeds of each point; the weights stay the measured errors (a
   // resample's own spread can come out zero).
   std::mt19937_64 gen(settings.seed);
-  Stats low, high, maxwell, c_low, c_high, c_pressure;
+  Stats low, high, maxwell, top, bottom, depth, c_low, c_high, c_pressure;
   int loops = 0;
   std::vector<double> resampled(points.size());
   for (int r = 0; r < settings.resamples; ++r) {
@@ -146,6 +149,7 @@ LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSetti
     if (!s.loop) continue;
     ++loops;
     low.add(s.spinodal_low), high.add(s.spinodal_high), maxwell.add(s.maxwell);
+    top.add(s.loop_top), bottom.add(s.loop_bottom), depth.add(s.loop_depth);
     if (s.coexistence_found) c_low.add(s.coexistence_low), c_high.add(s.coexistence_high), c_pressure.add(s.coexistence_pressure);
   }
   a.loop_share = settings.resamples > 0 ? double(loops) / settings.resamples : 0;
@@ -153,6 +157,9 @@ LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSetti
     a.spinodal_low = low.estimate(a.shape.spinodal_low);
     a.spinodal_high = high.estimate(a.shape.spinodal_high);
     a.maxwell = maxwell.estimate(a.shape.maxwell);
+    a.loop_top = top.estimate(a.shape.loop_top);
+    a.loop_bottom = bottom.estimate(a.shape.loop_bottom);
+    a.loop_depth = depth.estimate(a.shape.loop_depth);
     if (a.shape.coexistence_found) {
       a.coexistence_low = c_low.estimate(a.shape.coexistence_low);
       a.coexistence_high = c_high.estimate(a.shape.coexistence_high);

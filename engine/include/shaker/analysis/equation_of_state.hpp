@@ -49,6 +49,10 @@ struct LoopShape {
   // them, and the coexisting densities are found when both lie inside the sweep's range
   // (otherwise coexistence_found is false).
   double spinodal_low = 0, spinodal_high = 0, maxwell = 0;
+  // The loop's extremes, the fit at the spinodals: its local maximum (at spinodal_low)
+  // and minimum (at spinodal_high), and its relative depth (top - bottom) / top, the
+  // few per cent on which the physics is decided.
+  double loop_top = 0, loop_bottom = 0, loop_depth = 0;
   bool coexistence_found = false;
   double coexistence_low = 0, coexistence_high = 0, coexistence_pressure = 0;
 };
@@ -58,7 +62,8 @@ struct LoopAnalysis {
   LoopShape shape;     // of that fit
   double loop_share = 0;  // of the bootstrap resamples whose fit has a loop too
   // With a loop, over the resamples that have one (and coexistence where found):
-  Estimate spinodal_low, spinodal_high, maxwell, coexistence_low, coexistence_high, coexistence_pressure;
+  Estimate spinodal_low, spinodal_high, maxwell, loop_top, loop_bottom, loop_depth;
+  Estimate coexistence_low, coexistence_high, coexistence_pressure;
 };
 
 // The shape of a fitted curve over [n_min, n_max].
