@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # shaker-eos end to end at toy sizes: an elastic gas (q = 0) has a monotonic p_xx(n0), the
-# sweep file holds every point and the analysis, --jobs does not change the results, and
-# a stopped sweep continues with --resume, and bad sweeps are refused in one line.
+# sweep file holds every point and the analysis, --jobs does not change the results,
+# --report analyses a file again without changing it, a stopped sweep continues with
+# --resume, and bad sweeps are refused in one line.
 set -euo pipefail
 eos=$1
 dir=$(mktemp -d)
@@ -34,6 +35,12 @@ pxx = np.array([np.mean([ta[k][0] for k in ta if k[1] == n]) for n in sorted({k[
 assert np.all(np.diff(pxx) > 0), pxx
 print("ok: 16 points, the same bits with 1 and 2 jobs, p_xx rising:", np.round(pxx, 4))
 PY
+# --report analyses a finished file again, to the same report, and leaves it as it was.
+sum_before=$(md5sum <"$dir/two.h5")
+"$eos" --report "$dir/two.h5" >"$dir/report.txt"
+diff <(grep -v '^output:' "$dir/two.txt") "$dir/report.txt" || { echo "FAIL: --report differs from the sweep's report"; exit 1; }
+[[ $(md5sum <"$dir/two.h5") == "$sum_before" ]] || { echo "FAIL: --report changed the file"; exit 1; }
+echo "ok: --report gives the sweep's own report and leaves the file as it was"
 # A sweep stopped after 5 points and resumed is the uninterrupted sweep, point for point.
 rc=0
 "$eos" "${sweep[@]}" --jobs 2 --max-points 5 --out "$dir/resumed.h5" 2>"$dir/stop.err" || rc=$?
@@ -67,4 +74,7 @@ refuse "give --n0 and --q" --q 0.01
 refuse "n0 -0.1" --q 0.01 --n0 -0.1 0.2
 refuse "--collisions nan" --q 0.01 --n0 0.1 --collisions nan
 refuse "not a preset" --preset huge
-echo "4 passed, 0 failed"
+if "$eos" --report "$dir/missing.h5" 2>"$dir/err"; then echo "FAIL: reported a missing file"; exit 1; fi
+[[ $(wc -l <"$dir/err") -eq 1 ]] || { echo "FAIL: --report of a missing file:"; cat "$dir/err"; exit 1; }
+echo "ok: $(cat "$dir/err")"
+echo "5 passed, 0 failed"

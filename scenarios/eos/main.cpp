@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "common/run_scene.hpp"
@@ -147,6 +148,7 @@ int main(int argc, char** argv) {
   PointPlan plan;
   bool overwrite = false, resume = false, quiet = false;
   std::size_t max_points = 0;
+  std::string report;
   CLI::App app("shaker-eos: equation of state p_xx(n0) of the vibrated box and its van der Waals loop", "shaker-eos");
   app.add_option("--n0", s.n0, "densities N / (Lx Ly)");
   app.add_option("--q", s.q, "dissipations (restitution 1 - 2 q)");
@@ -168,7 +170,11 @@ int main(int argc, char** argv) {
   app.add_option("--degree", s.loop.degree, "degree of the polynomial fitted to p_xx(n0)")->capture_default_str();
   app.add_option("--significance", s.loop.significance, "standard errors of negative slope that make a loop")
       ->capture_default_str();
-  app.add_option("--out", o.out, "output HDF5 file")->required();
+  app.add_option("--out", o.out, "output HDF5 file");
+  app.add_option("--report", report,
+                 "analyse the points of a sweep's file (finished, or the .partial of a stopped one) again and print the report, with "
+                 "this command's --degree and --significance; the file is not changed")
+      ->excludes("--out");
   app.add_flag("--overwrite", overwrite, "replace an existing result once the sweep completes");
   app.add_flag("--resume", resume, "continue an interrupted sweep, skipping the points it has");
   app.add_flag("--quiet", quiet, "no progress on stderr");
@@ -189,8 +195,24 @@ int main(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     return error(e.what(), 1);
   }
+  if (!report.empty()) {
+    if (!ranks->lead()) return 0;
+    try {
+      if (!std::filesystem::is_regular_file(report))
+        throw std::invalid_argument("--report " + report + " is not a file");
+      const h5::File f = h5::File::open_read(report);
+      if (!h5::exists(f.id(), "/points/n0")) throw std::invalid_argument("--report " + report + " holds no sweep's points");
+      Summary summary;
+      report_analysis(read_results(f.id(), complete_rows(f.id())), s.loop, nullptr, summary);
+      summary.print(stdout);
+      return 0;
+    } catch (const std::exception& e) {
+      return error(e.what(), 1);
+    }
+  }
   std::vector<SweepPoint> all;
   try {
+    if (o.out.empty()) throw std::invalid_argument("give --out (or --report FILE)");
     if (s.n0.empty() || s.q.empty()) throw std::invalid_argument("give --n0 and --q lists, or a --preset");
     if (s.seeds < 2) throw std::invalid_argument("--seeds " + std::to_string(s.seeds) + ": errors need at least 2");
     if (s.jobs < 0) throw std::invalid_argument("--jobs " + std::to_string(s.jobs) + " must not be negative");
@@ -240,7 +262,7 @@ int main(int argc, char** argv) {
       return 130;
     }
     Summary summary;
-    report_analysis(file->results(), s.loop, file->output(), summary);
+    report_analysis(file->results(), s.loop, &file->output(), summary);
     {
       h5::Handle g = file->output().group("/summary");
       summary.write(g.get());

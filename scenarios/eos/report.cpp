@@ -20,7 +20,7 @@ std::string with_error(const analysis::Estimate& e) {
 
 }  // namespace
 
-void report_analysis(std::vector<PointResult> results, const analysis::LoopSettings& loop, RunOutput& out,
+void report_analysis(std::vector<PointResult> results, const analysis::LoopSettings& loop, RunOutput* out,
                      Summary& summary) {
   std::sort(results.begin(), results.end(), [](const PointResult& a, const PointResult& b) {
     return std::tie(a.q, a.n0, a.seed) < std::tie(b.q, b.n0, b.seed);
@@ -39,31 +39,36 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
   for (const auto& [q, curve] : by_q) {
     std::vector<analysis::StatePoint> points;
     for (const auto& [n0, values] : curve) points.push_back({n0, values});
-    h5::Handle g = out.group("/analysis/q" + std::to_string(index++));
-    h5::set_attribute(g.get(), "q", q);
+    // Where the analysis of this q is stored (nowhere for a report of a finished file).
+    h5::Handle g = out ? out->group("/analysis/q" + std::to_string(index++)) : h5::Handle{};
+    auto store = [&](const std::string& name, auto value) {
+      if (out) h5::set_attribute(g.get(), name, value);
+    };
+    store("q", q);
     analysis::LoopAnalysis a;
     try {
       a = analysis::analyse_loop(points, loop);
     } catch (const std::invalid_argument& e) {
       std::printf("q %g: not analysed: %s\n", q, e.what());
-      h5::set_attribute(g.get(), "not_analysed", std::string(e.what()));
+      store("not_analysed", std::string(e.what()));
       continue;
     }
     const analysis::LoopShape& shape = a.shape;
     std::printf("q %g: loop %s (steepest slope %.4g +- %.2g at n0 = %.4g; bootstrap share with a loop %.2f)\n", q,
                 shape.loop ? "yes" : "no", shape.steepest_slope, shape.steepest_slope_error, shape.steepest_n0,
                 a.loop_share);
-    h5::set_attribute(g.get(), "loop", std::int64_t(shape.loop));
-    h5::set_attribute(g.get(), "steepest_slope", shape.steepest_slope);
-    h5::set_attribute(g.get(), "steepest_slope_error", shape.steepest_slope_error);
-    h5::set_attribute(g.get(), "steepest_n0", shape.steepest_n0);
-    h5::set_attribute(g.get(), "loop_share", a.loop_share);
-    h5::write_array(g.get(), "fit_coefficients",
-                    std::vector<double>(a.fit.coefficients.data(), a.fit.coefficients.data() + a.fit.coefficients.size()));
-    h5::set_attribute(g.get(), "fit_centre", a.fit.centre);
-    h5::set_attribute(g.get(), "fit_scale", a.fit.scale);
-    h5::set_attribute(g.get(), "fit_chi2", a.fit.chi2);
-    h5::set_attribute(g.get(), "fit_dof", std::int64_t(a.fit.dof));
+    store("loop", std::int64_t(shape.loop));
+    store("steepest_slope", shape.steepest_slope);
+    store("steepest_slope_error", shape.steepest_slope_error);
+    store("steepest_n0", shape.steepest_n0);
+    store("loop_share", a.loop_share);
+    if (out)
+      h5::write_array(g.get(), "fit_coefficients",
+                      std::vector<double>(a.fit.coefficients.data(), a.fit.coefficients.data() + a.fit.coefficients.size()));
+    store("fit_centre", a.fit.centre);
+    store("fit_scale", a.fit.scale);
+    store("fit_chi2", a.fit.chi2);
+    store("fit_dof", std::int64_t(a.fit.dof));
     if (shape.loop) {
       std::printf("  spinodals %s, %s; Maxwell n0 %s\n", with_error(a.spinodal_low).c_str(),
                   with_error(a.spinodal_high).c_str(), with_error(a.maxwell).c_str());
@@ -72,8 +77,8 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
       for (const auto& [name, e] : {std::pair{"spinodal_low", a.spinodal_low}, {"spinodal_high", a.spinodal_high},
                                     {"maxwell", a.maxwell}, {"loop_top", a.loop_top}, {"loop_bottom", a.loop_bottom},
                                     {"loop_depth", a.loop_depth}}) {
-        h5::set_attribute(g.get(), name, e.value);
-        h5::set_attribute(g.get(), std::string(name) + "_error", e.error);
+        store(name, e.value);
+        store(std::string(name) + "_error", e.error);
       }
       if (shape.coexistence_found) {
         std::printf("  coexistence %s, %s at p_xx %s\n", with_error(a.coexistence_low).c_str(),
@@ -81,8 +86,8 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
         for (const auto& [name, e] : {std::pair{"coexistence_low", a.coexistence_low},
                                       {"coexistence_high", a.coexistence_high},
                                       {"coexistence_pressure", a.coexistence_pressure}}) {
-          h5::set_attribute(g.get(), name, e.value);
-          h5::set_attribute(g.get(), std::string(name) + "_error", e.error);
+          store(name, e.value);
+          store(std::string(name) + "_error", e.error);
         }
       } else {
         std::printf("  coexistence: outside the sweep's densities\n");

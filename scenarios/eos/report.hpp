@@ -12,7 +12,8 @@ namespace shaker::eos {
 
 // The results may come in any order (as the points finished): the analysis sorts them by
 // (q, n0, seed) first, so the same points give the same bootstrap and the same report.
-void report_analysis(std::vector<PointResult> results, const analysis::LoopSettings& loop, RunOutput& out,
+// `out` null: printed and summarised only.
+void report_analysis(std::vector<PointResult> results, const analysis::LoopSettings& loop, RunOutput* out,
                      Summary& summary);
 
 }  // namespace shaker::eos

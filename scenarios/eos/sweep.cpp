@@ -1,5 +1,6 @@
 #include "sweep.hpp"
 
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
@@ -62,14 +63,26 @@ void append_result(RunOutput& out, const PointResult& r) {
 std::vector<PointResult> read_results(const RunOutput& out) {
   const auto rows = out.row_counts();
   const auto it = rows.find("/points/n0");
-  const std::size_t n = it == rows.end() ? 0 : it->second;
+  return read_results(out.file(), it == rows.end() ? 0 : it->second);
+}
+
+std::vector<PointResult> read_results(hid_t file, std::size_t n) {
   std::vector<PointResult> results(n);
   if (n == 0) return results;
   for (const Column& c : columns) {
-    const std::vector<double> v = h5::read_doubles(out.file(), std::string("/points/") + c.name, n);
+    const std::vector<double> v = h5::read_doubles(file, std::string("/points/") + c.name, n);
     for (std::size_t i = 0; i < n; ++i) c.set(results[i], v[i]);
   }
   return results;
+}
+
+std::size_t complete_rows(hid_t file) {
+  const std::size_t n = h5::length(file, "/points/n0");
+  for (const Column& c : columns)
+    if (h5::length(file, std::string("/points/") + c.name) != n)
+      throw std::invalid_argument(h5::file_name(file) + ": its columns of /points differ in length (a sweep killed "
+                                  "while writing a row); continue it with --resume first");
+  return n;
 }
 
 std::vector<double> pack_result(const PointResult& r) {

@@ -28,8 +28,12 @@ SceneOptions point_options(const SceneOptions& base, const SweepPoint& p);
 
 // Appends a point's result as one row of /points/*.
 void append_result(RunOutput& out, const PointResult& r);
-// The results already in `out` (a resumed sweep's).
+// The results already in `out` (a resumed sweep's), or the first `rows` of a sweep's file.
 std::vector<PointResult> read_results(const RunOutput& out);
+std::vector<PointResult> read_results(hid_t file, std::size_t rows);
+// The rows of a sweep's file. Throws std::invalid_argument where its columns differ in
+// length (a sweep killed while writing a row: its checkpoint knows which rows count).
+std::size_t complete_rows(hid_t file);
 
 // A result as one message of doubles between ranks, and back: the bits are kept.
 std::vector<double> pack_result(const PointResult& r);
