@@ -83,6 +83,11 @@ TEST_CASE("a cubic loop: spinodals, Maxwell point and equal-area coexistence are
     CHECK(exact.shape.coexistence_high == doctest::Approx(cubic.n_m + wc).epsilon(1e-6));
     CHECK(exact.shape.coexistence_pressure == doctest::Approx(cubic.p_m).epsilon(1e-8));
     CHECK(exact.shape.loop_depth == doctest::Approx((top - bottom) / top).epsilon(1e-6));
+    // The curve is the normal form's cubic: its coefficients, and phases at equal areas.
+    CHECK(exact.shape.normal_form_b == doctest::Approx(cubic.b).epsilon(1e-6));
+    CHECK(exact.shape.normal_form_c == doctest::Approx(cubic.c).epsilon(1e-5));
+    CHECK(exact.shape.normal_form_low == doctest::Approx(exact.shape.coexistence_low).epsilon(1e-6));
+    CHECK(exact.shape.normal_form_high == doctest::Approx(exact.shape.coexistence_high).epsilon(1e-6));
   }
   SUBCASE("a sweep that stops inside the loop finds the spinodals but no coexistence") {
     const LoopAnalysis cut = analyse_loop(sweep(cubic, 0.24, 0.45, 14, 4, noise, 5));  // coexistence at 0.229

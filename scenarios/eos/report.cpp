@@ -80,6 +80,16 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
         store(name, e.value);
         store(std::string(name) + "_error", e.error);
       }
+      std::printf("  normal form at the Maxwell point: p_xx - p_M = %.4g d + %.4g d^3, its phases at %s, %s\n",
+                  shape.normal_form_b, shape.normal_form_c, with_error(a.normal_form_low).c_str(),
+                  with_error(a.normal_form_high).c_str());
+      store("normal_form_b", shape.normal_form_b);
+      store("normal_form_c", shape.normal_form_c);
+      for (const auto& [name, e] : {std::pair{"normal_form_low", a.normal_form_low},
+                                    {"normal_form_high", a.normal_form_high}}) {
+        store(name, e.value);
+        store(std::string(name) + "_error", e.error);
+      }
       if (shape.coexistence_found) {
         std::printf("  coexistence %s, %s at p_xx %s\n", with_error(a.coexistence_low).c_str(),
                     with_error(a.coexistence_high).c_str(), with_error(a.coexistence_pressure).c_str());

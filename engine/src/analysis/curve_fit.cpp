@@ -34,6 +34,13 @@ double PolynomialFit::curvature(double x) const {
   return v / (scale * scale);
 }
 
+double PolynomialFit::third_derivative(double x) const {
+  const double s = scaled(*this, x);
+  double v = 0;
+  for (int k = degree(); k >= 3; --k) v = v * s + k * (k - 1) * (k - 2) * coefficients[k];
+  return v / (scale * scale * scale);
+}
+
 double PolynomialFit::slope_error(double x) const {
   const double s = scaled(*this, x);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(coefficients.size());

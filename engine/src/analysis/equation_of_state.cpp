@@ -98,7 +98,7 @@ LoopShape loop_shape(const PolynomialFit& fit, double n_min, double n_max, doubl
   auto slope = [&](double n) { return fit.slope(n); };
   s.spinodal_low = last_root(slope, n_min, s.steepest_n0);
   s.spinodal_high = first_root(slope, s.steepest_n0, n_max);
-  s.maxwell = s.loop_top = s.loop_bottom = s.loop_depth = nan;
+  s.maxwell = s.loop_top = s.loop_bottom = s.loop_depth = s.normal_form_low = s.normal_form_high = nan;
   if (!std::isfinite(s.spinodal_low) || !std::isfinite(s.spinodal_high)) return s;
   s.loop_top = fit.value(s.spinodal_low);
   s.loop_bottom = fit.value(s.spinodal_high);
@@ -109,6 +109,13 @@ LoopShape loop_shape(const PolynomialFit& fit, double n_min, double n_max, doubl
   s.maxwell = s.steepest_n0;
   for (const double n : inflections)
     if (std::abs(n - s.steepest_n0) < std::abs(s.maxwell - s.steepest_n0) || s.maxwell == s.steepest_n0) s.maxwell = n;
+  s.normal_form_b = fit.slope(s.maxwell);
+  s.normal_form_c = fit.third_derivative(s.maxwell) / 6;
+  if (s.normal_form_b < 0 && s.normal_form_c > 0) {
+    const double half_width = std::sqrt(-s.normal_form_b / s.normal_form_c);
+    s.normal_form_low = s.maxwell - half_width;
+    s.normal_form_high = s.maxwell + half_width;
+  }
   find_coexistence(fit, n_min, n_max, s);
   return s;
 }
@@ -134,7 +141,7 @@ LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSetti
   // Bootstrap over the seeds of each point; the weights stay the measured errors (a
   // resample's own spread can come out zero).
   std::mt19937_64 gen(settings.seed);
-  Stats low, high, maxwell, top, bottom, depth, c_low, c_high, c_pressure;
+  Stats low, high, maxwell, top, bottom, depth, nf_low, nf_high, c_low, c_high, c_pressure;
   int loops = 0;
   std::vector<double> resampled(points.size());
   for (int r = 0; r < settings.resamples; ++r) {
@@ -150,6 +157,7 @@ LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSetti
     ++loops;
     low.add(s.spinodal_low), high.add(s.spinodal_high), maxwell.add(s.maxwell);
     top.add(s.loop_top), bottom.add(s.loop_bottom), depth.add(s.loop_depth);
+    nf_low.add(s.normal_form_low), nf_high.add(s.normal_form_high);
     if (s.coexistence_found) c_low.add(s.coexistence_low), c_high.add(s.coexistence_high), c_pressure.add(s.coexistence_pressure);
   }
   a.loop_share = settings.resamples > 0 ? double(loops) / settings.resamples : 0;
@@ -160,6 +168,8 @@ LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSetti
     a.loop_top = top.estimate(a.shape.loop_top);
     a.loop_bottom = bottom.estimate(a.shape.loop_bottom);
     a.loop_depth = depth.estimate(a.shape.loop_depth);
+    a.normal_form_low = nf_low.estimate(a.shape.normal_form_low);
+    a.normal_form_high = nf_high.estimate(a.shape.normal_form_high);
     if (a.shape.coexistence_found) {
       a.coexistence_low = c_low.estimate(a.shape.coexistence_low);
       a.coexistence_high = c_high.estimate(a.shape.coexistence_high);

@@ -21,6 +21,7 @@ struct PolynomialFit {
   double value(double x) const;
   double slope(double x) const;      // dy/dx
   double curvature(double x) const;  // d2y/dx2
+  double third_derivative(double x) const;
   // Standard error of the fitted slope at x, from the coefficients' covariance.
   double slope_error(double x) const;
   // Integral of y over [a, b], exact.

@@ -53,6 +53,14 @@ struct LoopShape {
   // and minimum (at spinodal_high), and its relative depth (top - bottom) / top, the
   // few per cent on which the physics is decided.
   double loop_top = 0, loop_bottom = 0, loop_depth = 0;
+  // The normal form's reading of the loop: near the Maxwell point the curve is the cubic
+  // p_xx - p_M = b d + c d^3 (d = n0 - n_M; b the fit's slope there, c its third
+  // derivative / 6), which is the normal form's eps u + u^3 with u ~ d and eps ~ b / c,
+  // whose phases u = +- sqrt(-eps) sit at n_M +- sqrt(-b / c). Where these differ from the
+  // equal-area densities, the loop is not the symmetric cubic of the normal form: higher
+  // orders in d matter at this distance from the critical point.
+  double normal_form_b = 0, normal_form_c = 0;
+  double normal_form_low = 0, normal_form_high = 0;  // nan unless b < 0 < c
   bool coexistence_found = false;
   double coexistence_low = 0, coexistence_high = 0, coexistence_pressure = 0;
 };
@@ -63,6 +71,7 @@ struct LoopAnalysis {
   double loop_share = 0;  // of the bootstrap resamples whose fit has a loop too
   // With a loop, over the resamples that have one (and coexistence where found):
   Estimate spinodal_low, spinodal_high, maxwell, loop_top, loop_bottom, loop_depth;
+  Estimate normal_form_low, normal_form_high;
   Estimate coexistence_low, coexistence_high, coexistence_pressure;
 };
 
