@@ -26,7 +26,7 @@ STYLE = {0: dict(marker="o", mfc="white", mec="k", label="stable (noise and nucl
 def plot_diagram(f, out):
     c = f["/cells"]
     eps, mean, cls, predicted = c["eps"][:], c["mean"][:], c["stability"][:], c["predicted"][:]
-    fig, ax = plt.subplots(figsize=(8, 6))
+    fig, ax = plt.subplots(figsize=(11, 6))
     for k, style in STYLE.items():
         sel = cls == k
         ax.plot(mean[sel], eps[sel], ls="none", ms=7, **style)
@@ -39,7 +39,7 @@ def plot_diagram(f, out):
     ax.axhline(0, color="0.7", lw=0.6)
     ax.set(xlabel="mean u", ylabel="eps", ylim=(eps.min() * 1.1, max(eps.max(), 0) * 1.1 + 1e-5),
            title="normal form: phase diagram (like Fig. 5b)")
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
     config = f["/"].attrs["config"]
     fig.suptitle((config.decode() if isinstance(config, bytes) else str(config))[:120], fontsize=6)
     fig.tight_layout()
