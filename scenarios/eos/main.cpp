@@ -71,6 +71,16 @@ std::string describe(const SweepOptions& s, const SceneOptions& o, const PointPl
   return d.str();
 }
 
+// --report: the analysis of a sweep's file, printed; the file is opened read-only.
+void print_report(const std::string& path, const analysis::LoopSettings& loop) {
+  if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument("--report " + path + " is not a file");
+  const h5::File f = h5::File::open_read(path);
+  if (!h5::exists(f.id(), "/points/n0")) throw std::invalid_argument("--report " + path + " holds no sweep's points");
+  Summary summary;
+  report_analysis(read_results(f.id(), complete_rows(f.id())), loop, nullptr, summary);
+  summary.print(stdout);
+}
+
 // Runs this rank's share of `todo` (every size-th point from its rank), handing each result
 // to the lead. Returns whether every point of the sweep now has a result (on the lead) or
 // every point of this share ran (on a follower).
@@ -198,13 +208,7 @@ int main(int argc, char** argv) {
   if (!report.empty()) {
     if (!ranks->lead()) return 0;
     try {
-      if (!std::filesystem::is_regular_file(report))
-        throw std::invalid_argument("--report " + report + " is not a file");
-      const h5::File f = h5::File::open_read(report);
-      if (!h5::exists(f.id(), "/points/n0")) throw std::invalid_argument("--report " + report + " holds no sweep's points");
-      Summary summary;
-      report_analysis(read_results(f.id(), complete_rows(f.id())), s.loop, nullptr, summary);
-      summary.print(stdout);
+      print_report(report, s.loop);
       return 0;
     } catch (const std::exception& e) {
       return error(e.what(), 1);
