@@ -1,13 +1,18 @@
 #!/usr/bin/python3
-"""The critical point of the narrow box against its height Ly: runs shaker-eos's fast
-preset (event-driven) at each Ly with the preset's q scaled by (Ly_fast / Ly)^2, the
-dilute-limit scaling of the control parameter q (n0 Ly)^2, then prints per Ly the
-critical q and n0 and the scaling variable q_c (n0_c Ly)^2 with their errors, and draws
-them. If the scaling held exactly, q_c (n0_c Ly)^2 would be the same at every Ly.
+"""The critical point of the narrow box against its height Ly. At each Ly: shaker-eos's
+fast preset (event-driven) with the preset's q scaled by (Ly_fast / Ly)^2, the
+dilute-limit scaling of the control parameter q (n0 Ly)^2, to bracket the critical q
+(the last q without a loop below the first with one); then a second sweep with five q
+across that bracket, whose critical point is the one reported. Prints per Ly the
+critical q and n0 and the scaling variable q_c (n0_c Ly)^2 with their errors, and the
+exponent of q_c ~ Ly^-a, and draws them. If the dilute scaling held, q_c (n0_c Ly)^2
+would be the same at every Ly and a = 2.
 
 Usage: /usr/bin/python3 tools/eos_scaling.py BIN_DIR OUT_DIR [--ly 20 30 50] [--jobs J]
-       (each sweep OUT_DIR/eos-ly<Ly>.h5 is kept, and reused when it is already there;
-        the table goes to stdout and OUT_DIR/eos-scaling.txt, the figure to
+         [--with LY=SWEEP.h5 ...]
+       (each sweep OUT_DIR/eos-ly<Ly>[-refined].h5 is kept, and reused when it is
+        already there; --with adds a finished sweep, e.g. the paper preset's at Ly = 100,
+        as it is; the table goes to stdout and OUT_DIR/eos-scaling.txt, the figure to
         OUT_DIR/eos-scaling.png)
 """
 import argparse
@@ -33,34 +38,67 @@ def estimate(summary, name):
     return value, error
 
 
+def run(args, ly, q, out):
+    if os.path.exists(out):
+        return
+    cmd = [os.path.join(args.bin_dir, "shaker-eos"), "--preset", "fast", "--ly", f"{ly:g}", "--quiet",
+           "--jobs", str(args.jobs), "--out", out, "--q"] + [f"{v:.6g}" for v in q]
+    print("eos_scaling:", " ".join(cmd), file=sys.stderr)
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+
+
+def loop_bracket(path):
+    """(last q without a loop, first q with one) of a sweep, or None."""
+    with h5py.File(path) as f:
+        a = sorted((float(g.attrs["q"]), bool(g.attrs["loop"])) for g in f["analysis"].values() if "loop" in g.attrs)
+    for (q0, l0), (q1, l1) in zip(a, a[1:]):
+        if l1 and not l0:
+            return q0, q1
+    return None
+
+
+def critical_row(path, ly):
+    with h5py.File(path) as f:
+        s = f["summary"].attrs
+        if "critical q" not in s:
+            print(f"Ly {ly:g}: {path} does not bracket the critical point", file=sys.stderr)
+            return None
+        (qc, qe), (nc, ne) = estimate(s, "critical q"), estimate(s, "critical n0")
+        wall = float(np.sum(f["points/wall_seconds"][:]))
+    x = qc * (nc * ly) ** 2
+    xe = x * np.hypot(qe / qc, 2 * ne / nc)
+    return (ly, qc, qe, nc, ne, x, xe, wall)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("bin_dir")
     parser.add_argument("out_dir")
     parser.add_argument("--ly", type=float, nargs="+", default=[20, 30, 50])
     parser.add_argument("--jobs", type=int, default=0)
+    parser.add_argument("--with", dest="extra", nargs="+", default=[], metavar="LY=SWEEP.h5")
     args = parser.parse_args()
     os.makedirs(args.out_dir, exist_ok=True)
     rows = []
     for ly in args.ly:
-        out = os.path.join(args.out_dir, f"eos-ly{ly:g}.h5")
-        q = [v * (FAST_LY / ly) ** 2 for v in FAST_Q]
-        if not os.path.exists(out):
-            cmd = [os.path.join(args.bin_dir, "shaker-eos"), "--preset", "fast", "--ly", f"{ly:g}", "--quiet",
-                   "--jobs", str(args.jobs), "--out", out, "--q"] + [f"{v:.6g}" for v in q]
-            print("eos_scaling:", " ".join(cmd), file=sys.stderr)
-            subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-        with h5py.File(out) as f:
-            s = f["summary"].attrs
-            if "critical q" not in s:
-                print(f"Ly {ly:g}: the critical point is not bracketed by q = {q}", file=sys.stderr)
-                continue
-            (qc, qe), (nc, ne) = estimate(s, "critical q"), estimate(s, "critical n0")
-            wall = float(np.sum(f["points/wall_seconds"][:]))
-        x = qc * (nc * ly) ** 2
-        xe = x * np.hypot(qe / qc, 2 * ne / nc)
-        rows.append((ly, qc, qe, nc, ne, x, xe, wall))
-    lines = ["Ly  critical q  critical n0  q_c (n0_c Ly)^2  CPU seconds"]
+        coarse = os.path.join(args.out_dir, f"eos-ly{ly:g}.h5")
+        run(args, ly, [v * (FAST_LY / ly) ** 2 for v in FAST_Q], coarse)
+        bracket = loop_bracket(coarse)
+        if bracket is None:
+            print(f"Ly {ly:g}: the scaled q do not bracket the critical point", file=sys.stderr)
+            continue
+        refined = os.path.join(args.out_dir, f"eos-ly{ly:g}-refined.h5")
+        run(args, ly, list(np.linspace(bracket[0], bracket[1], 5)), refined)
+        row = critical_row(refined, ly)
+        if row:
+            rows.append(row)
+    for given in args.extra:
+        ly, path = given.split("=", 1)
+        row = critical_row(path, float(ly))
+        if row:
+            rows.append(row)
+    rows.sort()
+    lines = ["Ly  critical q  critical n0  q_c (n0_c Ly)^2  CPU seconds (of the sweep it comes from)"]
     for ly, qc, qe, nc, ne, x, xe, wall in rows:
         lines.append(f"{ly:g}  {qc:.4g} +- {qe:.2g}  {nc:.4g} +- {ne:.2g}  {x:.4g} +- {xe:.2g}  {wall:.0f}")
     if len(rows) >= 2:

@@ -205,7 +205,13 @@ CriticalPoint critical_point(const std::vector<double>& q, const std::vector<Loo
   const Line line = fit_line(qs, slope, slope_err);
   if (!(line.b < 0)) return c;  // the descent must steepen with q
   const double qc = -line.a / line.b;
-  const double var_qc = (line.var_a + qc * qc * line.var_b + 2 * qc * line.cov) / (line.b * line.b);
+  // The slope is linear in q only near q_c; where the sweep's q are farther out the line
+  // misses them by more than their errors, and its own errors are scaled up by the
+  // misfit (the Birge ratio sqrt(chi^2 / dof), when above 1).
+  double chi2 = 0;
+  for (std::size_t i = 0; i < qs.size(); ++i) chi2 += std::pow((slope[i] - line.a - line.b * qs[i]) / slope_err[i], 2);
+  const double misfit = qs.size() > 2 ? std::max(1.0, chi2 / double(qs.size() - 2)) : 1.0;
+  const double var_qc = misfit * (line.var_a + qc * qc * line.var_b + 2 * qc * line.cov) / (line.b * line.b);
   const Line where = fit_line(qs, n0, n0_err);
   // The density's own scatter about its line sets its error (its weights are arbitrary).
   double scatter = 0;
