@@ -7,8 +7,8 @@ over the seeds, and the CPU seconds the sweep took; the DEM's deviation from the
 event-driven values in standard errors. Draws the depth and the extremes against t_c
 with the hard-disk values at t_c = 0.
 
-Usage: /usr/bin/python3 tools/eos_accuracy.py BIN_DIR OUT_DIR [--tc 0.02 0.01] [--q 0.007]
-         [--ly 100] [--lx 20] [--n0 ...] [--seeds 4] [--collisions 10000] [--jobs J]
+Usage: /usr/bin/python3 tools/eos_accuracy.py BIN_DIR OUT_DIR [--tc 0.04 0.02] [--q 0.007]
+         [--ly 100] [--lx 20] [--n0 0.075 ... 0.225] [--seeds 4] [--collisions 10000] [--jobs J]
        (each sweep OUT_DIR/accuracy-<engine>[-tc<t_c>].h5 is kept, and reused when it is
         already there; the table goes to stdout and OUT_DIR/accuracy.txt, the figure to
         OUT_DIR/accuracy.png)
@@ -55,11 +55,11 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("bin_dir")
     parser.add_argument("out_dir")
-    parser.add_argument("--tc", type=float, nargs="+", default=[0.02, 0.01])
+    parser.add_argument("--tc", type=float, nargs="+", default=[0.04, 0.02])
     parser.add_argument("--q", type=float, default=0.007)
     parser.add_argument("--ly", type=float, default=100)
     parser.add_argument("--lx", type=float, default=20)
-    parser.add_argument("--n0", type=float, nargs="+", default=[0.05 + 0.025 * k for k in range(9)])
+    parser.add_argument("--n0", type=float, nargs="+", default=[0.075 + 0.025 * k for k in range(7)])
     parser.add_argument("--seeds", type=int, default=4)
     parser.add_argument("--collisions", type=float, default=10000)
     parser.add_argument("--transient", type=float, default=500)
