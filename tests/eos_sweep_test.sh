@@ -62,13 +62,8 @@ assert len(b["points/pxx"]) == 16
 print("ok: stopped twice and resumed, the same 16 points as the uninterrupted sweep")
 PY
 
-refuse() {
-  local pattern=$1; shift
-  if "$eos" "$@" --out "$dir/refused.h5" 2>"$dir/err"; then echo "FAIL: accepted $*"; exit 1; fi
-  [[ $(wc -l <"$dir/err") -eq 1 ]] && grep -q -- "$pattern" "$dir/err" && [[ ! -e $dir/refused.h5 ]] ||
-    { echo "FAIL: $* ->"; cat "$dir/err"; exit 1; }
-  echo "ok: $(cat "$dir/err")"
-}
+program=$eos
+source "$(dirname "$0")/support/refuse.sh"
 refuse "--seeds 1" --q 0 --n0 0.1 0.2 --seeds 1
 refuse "give --n0 and --q" --q 0.01
 refuse "n0 -0.1" --q 0.01 --n0 -0.1 0.2

@@ -30,15 +30,11 @@ assert sorted(v[0] for v in a.values()) == [0, 1, 2], a
 print("ok: stopped after one cell and resumed: the same 3 cells, bit for bit")
 PY
 
-refuse() {
-  local pattern=$1; shift
-  if "$diagram" "$@" --out "$dir/refused.h5" 2>"$dir/err"; then echo "FAIL: accepted $*"; exit 1; fi
-  [[ $(wc -l <"$dir/err") -eq 1 ]] && grep -q -- "$pattern" "$dir/err" && [[ ! -e $dir/refused.h5 ]] ||
-    { echo "FAIL: $* ->"; cat "$dir/err"; exit 1; }
-  echo "ok: $(cat "$dir/err")"
-}
+program=$diagram
+source "$(dirname "$0")/support/refuse.sh"
 refuse "--eps 0 must be finite and not 0" --eps 0 --mean 0.01
 refuse "--noise 0 must be positive" --eps -1e-3 --mean 0.01 --noise 0
 refuse "--points 511 must be even" --eps -1e-3 --mean 0.01 --points 511
 refuse "--mean nan must be finite" --eps -1e-3 --mean nan
+refuse "is not a non-negative integer" --eps -1e-3 --mean 0.01 --seed -1
 echo "3 passed, 0 failed"

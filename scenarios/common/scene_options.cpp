@@ -1,6 +1,5 @@
 #include "scene_options.hpp"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstdint>
@@ -15,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/output_flags.hpp"
 #include "shaker/ed/cell_grid.hpp"
 #include "shaker/init/initial_state.hpp"
 #include "shaker/io/checkpoint.hpp"
@@ -99,16 +99,6 @@ std::string check_text_file(const std::string& path) {
   return {};
 }
 
-// Seeds are 64-bit: a longer number must not saturate to 2^64 - 1 unnoticed.
-std::string check_seed(const std::string& text) {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
-    return text + " is not a non-negative integer";
-  errno = 0;
-  std::strtoull(text.c_str(), nullptr, 10);
-  if (errno == ERANGE) return text + " is beyond 2^64 - 1 = 18446744073709551615";
-  return {};
-}
-
 }  // namespace
 
 void add_scene_options(CLI::App& app, SceneOptions& o) {
@@ -157,13 +147,10 @@ void add_scene_options(CLI::App& app, SceneOptions& o) {
   app.add_option("--reorder-every", o.reorder_every, "neighbor builds between reorderings by cell (0: never)")
       ->capture_default_str();
   app.add_option("--seed", o.seed, "random seed (initial state and thermal wall), 0 to 2^64 - 1")
-      ->check(CLI::Validator(check_seed, "UINT64"))
+      ->check(seed_validator())
       ->capture_default_str();
   app.add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str();
-  app.add_option("--out", o.out, "output HDF5 file")->required();
-  app.add_flag("--overwrite", o.overwrite, "replace an existing output file once the run completes");
-  app.add_flag("--quiet", o.quiet, "no progress on stderr");
-  app.add_flag("--resume", o.resume, "continue the stopped run whose output is --out, from its checkpoint");
+  add_output_flags(app, o.out, o.overwrite, o.resume, o.quiet, "run");
   app.add_option("--checkpoint-every", o.checkpoint_every, "wall seconds between checkpoints (0: only when stopped)")
       ->capture_default_str();
   app.add_option("--stop-at", o.stop_at,

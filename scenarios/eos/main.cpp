@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "common/output_flags.hpp"
 #include "common/run_scene.hpp"
 #include "common/scene_options.hpp"
 #include "ranks.hpp"
@@ -180,14 +181,11 @@ int main(int argc, char** argv) {
   app.add_option("--degree", s.loop.degree, "degree of the polynomial fitted to p_xx(n0)")->capture_default_str();
   app.add_option("--significance", s.loop.significance, "standard errors of negative slope that make a loop")
       ->capture_default_str();
-  app.add_option("--out", o.out, "output HDF5 file");
+  add_output_flags(app, o.out, overwrite, resume, quiet, "sweep")->required(false);
   app.add_option("--report", report,
                  "analyse the points of a sweep's file (finished, or the .partial of a stopped one) again and print the report, with "
                  "this command's --degree and --significance; the file is not changed")
       ->excludes("--out");
-  app.add_flag("--overwrite", overwrite, "replace an existing result once the sweep completes");
-  app.add_flag("--resume", resume, "continue an interrupted sweep, skipping the points it has");
-  app.add_flag("--quiet", quiet, "no progress on stderr");
   app.add_option("--max-points", max_points,
                  "stop, as SIGINT would, once this many points have run (0: no limit); continue with --resume");
   try {

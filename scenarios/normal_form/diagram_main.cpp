@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "common/job_pool.hpp"
+#include "common/output_flags.hpp"
 #include "common/row_run.hpp"
 #include "common/run_scene.hpp"
 #include "shaker/continuum/normal_form_stability.hpp"
@@ -138,15 +139,12 @@ int main(int argc, char** argv) {
   app.add_option("--t-end", o.probe.t_end, "length of each probe run")->capture_default_str();
   app.add_option("--noise", o.probe.noise, "small noise: uniform in [-noise, noise] per grid value")
       ->capture_default_str();
-  app.add_option("--seed", o.probe.seed, "seed of the noise")->capture_default_str();
+  app.add_option("--seed", o.probe.seed, "seed of the noise")->check(seed_validator())->capture_default_str();
   app.add_option("--nucleus-lengths", o.probe.nucleus_lengths,
                  "width of the nucleus (a dip to the other phase) in gradient lengths 1 / sqrt|eps|")
       ->capture_default_str();
   app.add_option("--jobs", o.jobs, "cells probed at once (0: all cores)")->capture_default_str();
-  app.add_option("--out", o.out, "output HDF5 file")->required();
-  app.add_flag("--overwrite", o.overwrite, "replace an existing result once the diagram completes");
-  app.add_flag("--resume", o.resume, "continue a stopped diagram, skipping the cells it has");
-  app.add_flag("--quiet", o.quiet, "no progress on stderr");
+  add_output_flags(app, o.out, o.overwrite, o.resume, o.quiet, "diagram");
   app.add_option("--max-cells", o.max_cells, "stop, as SIGINT would, after this many cells (0: no limit)");
   try {
     app.parse(argc, argv);

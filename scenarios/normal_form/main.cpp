@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 #include <xxhash.h>
 
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "common/output_flags.hpp"
 #include "common/run_scene.hpp"
 #include "common/scene_options.hpp"
 #include "shaker/continuum/normal_form.hpp"
@@ -109,15 +109,7 @@ void declare(CLI::App& app, Options& o, SceneOptions& files) {
   app.add_option("--noise", o.noise, "initial noise: each grid value + uniform in [-noise, noise]")
       ->capture_default_str();
   app.add_option("--seed", o.seed, "random seed of the noise, 0 to 2^64 - 1")
-      ->check(CLI::Validator(
-          [](std::string& text) -> std::string {
-            if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)
-              return text + " is not a non-negative integer";
-            errno = 0;
-            std::strtoull(text.c_str(), nullptr, 10);
-            return errno == ERANGE ? text + " is beyond 2^64 - 1" : std::string();
-          },
-          "UINT64"))
+      ->check(seed_validator())
       ->capture_default_str();
   app.add_option("--perturbation", o.perturbation,
                  "DEPTH WIDTH: a Gaussian dip of u, depth DEPTH at x = L / 2, standard deviation WIDTH, its mean "
@@ -125,10 +117,7 @@ void declare(CLI::App& app, Options& o, SceneOptions& files) {
       ->expected(2);
   app.add_option("--sample-every", o.sample_every, "interval of the samples (u, j rows, H, bubbles)")
       ->capture_default_str();
-  app.add_option("--out", files.out, "output HDF5 file")->required();
-  app.add_flag("--overwrite", o.overwrite, "replace an existing output file once the run completes");
-  app.add_flag("--quiet", o.quiet, "no progress on stderr");
-  app.add_flag("--resume", files.resume, "continue the stopped run whose output is --out, from its checkpoint");
+  add_output_flags(app, files.out, o.overwrite, files.resume, o.quiet, "run");
   app.add_option("--checkpoint-every", o.checkpoint_every, "wall seconds between checkpoints (0: only when stopped)")
       ->capture_default_str();
   app.add_option("--stop-at", o.stop_at,

@@ -1,0 +1,19 @@
+#pragma once
+// The flags every program that writes a result shares (--out, --overwrite, --resume,
+// --quiet), worded for what it writes, and the check of a 64-bit seed.
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace shaker {
+
+// `what`: "run", "sweep", "diagram", as the help text names the result.
+// Returns --out's option (required unless the caller says otherwise).
+CLI::Option* add_output_flags(CLI::App& app, std::string& out, bool& overwrite, bool& resume, bool& quiet,
+                              const std::string& what);
+
+// Seeds are 64-bit: a longer number must not saturate to 2^64 - 1 unnoticed, nor a sign
+// wrap round.
+CLI::Validator seed_validator();
+
+}  // namespace shaker
