@@ -32,12 +32,6 @@ FAST_LY = 50
 FAST_Q = [0.006, 0.009, 0.0128, 0.018, 0.023, 0.028]
 
 
-def estimate(summary, name):
-    value, error = (float(v) for v in str(summary[name].decode() if isinstance(summary[name], bytes)
-                                          else summary[name]).split("+-"))
-    return value, error
-
-
 def run(args, ly, q, out):
     if os.path.exists(out):
         return
@@ -57,13 +51,17 @@ def loop_bracket(path):
     return None
 
 
-def critical_row(path, ly):
+def critical_row(args, path, ly):
+    """The critical point of a sweep, from `shaker-eos --report` (the current analysis,
+    whatever version wrote the file)."""
+    report = subprocess.run([os.path.join(args.bin_dir, "shaker-eos"), "--report", path], check=True,
+                            capture_output=True, text=True).stdout
+    found = dict(line.split(": ", 1) for line in report.splitlines() if line.startswith("critical "))
+    if "critical q" not in found:
+        print(f"Ly {ly:g}: {path} does not bracket the critical point", file=sys.stderr)
+        return None
+    (qc, qe), (nc, ne) = (tuple(float(v) for v in found[k].split("+-")) for k in ("critical q", "critical n0"))
     with h5py.File(path) as f:
-        s = f["summary"].attrs
-        if "critical q" not in s:
-            print(f"Ly {ly:g}: {path} does not bracket the critical point", file=sys.stderr)
-            return None
-        (qc, qe), (nc, ne) = estimate(s, "critical q"), estimate(s, "critical n0")
         wall = float(np.sum(f["points/wall_seconds"][:]))
     x = qc * (nc * ly) ** 2
     xe = x * np.hypot(qe / qc, 2 * ne / nc)
@@ -89,12 +87,12 @@ def main():
             continue
         refined = os.path.join(args.out_dir, f"eos-ly{ly:g}-refined.h5")
         run(args, ly, list(np.linspace(bracket[0], bracket[1], 5)), refined)
-        row = critical_row(refined, ly)
+        row = critical_row(args, refined, ly)
         if row:
             rows.append(row)
     for given in args.extra:
         ly, path = given.split("=", 1)
-        row = critical_row(path, float(ly))
+        row = critical_row(args, path, float(ly))
         if row:
             rows.append(row)
     rows.sort()

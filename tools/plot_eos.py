@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Plots one shaker-eos sweep: p_xx(n0) with error bars and the fitted curve for each q
 (like the paper's Fig. 5a), and the (n0, q) phase diagram with the spinodal and
-coexistence densities and the critical point (like Fig. 5b).
+coexistence densities and the critical point (both halves of the paper's Fig. 5a).
 
 Usage: /usr/bin/python3 tools/plot_eos.py SWEEP.h5 [OUT.png]   (default: SWEEP.png)
 """
@@ -85,7 +85,7 @@ def main():
         right.set_ylabel("q")
         right.set_title("phase diagram (gray lines: q without a loop)")
         right.legend(fontsize=8)
-        sweep = f["/"].attrs["config"]
+        sweep = f["/"].attrs.get("config", f["/"].attrs.get("sweep", ""))  # "sweep": older files
         fig.suptitle((sweep.decode() if isinstance(sweep, bytes) else sweep)[:110], fontsize=7)
         fig.tight_layout()
         fig.savefig(out, dpi=110)
