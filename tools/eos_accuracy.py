@@ -8,7 +8,8 @@ event-driven values in standard errors. Draws the depth and the extremes against
 with the hard-disk values at t_c = 0.
 
 Usage: /usr/bin/python3 tools/eos_accuracy.py BIN_DIR OUT_DIR [--tc 0.04 0.02] [--q 0.007]
-         [--ly 100] [--lx 20] [--n0 0.075 ... 0.225] [--seeds 4] [--collisions 10000] [--jobs J]
+         [--ly 100] [--lx 20] [--n0 0.05 ... 0.25] [--degree 4] [--seeds 4] [--collisions 10000]
+         [--jobs J]
        (each sweep OUT_DIR/accuracy-<engine>[-tc<t_c>].h5 is kept, and reused when it is
         already there; the table goes to stdout and OUT_DIR/accuracy.txt, the figure to
         OUT_DIR/accuracy.png)
@@ -34,7 +35,8 @@ def sweep(args, engine, tc, out):
     cmd = [os.path.join(args.bin_dir, "shaker-eos"), "--engine", engine, "--lx", f"{args.lx:g}",
            "--ly", f"{args.ly:g}", "--q", f"{args.q:g}", "--seeds", str(args.seeds),
            "--collisions", f"{args.collisions:g}", "--transient", f"{args.transient:g}",
-           "--block", f"{args.block:g}", "--jobs", str(args.jobs), "--quiet", "--out", out,
+           "--block", f"{args.block:g}", "--degree", str(args.degree), "--jobs", str(args.jobs), "--quiet",
+           "--out", out,
            "--n0"] + [f"{n:g}" for n in args.n0]
     if tc is not None:
         cmd += ["--tc", f"{tc:g}"]
@@ -59,7 +61,10 @@ def main():
     parser.add_argument("--q", type=float, default=0.007)
     parser.add_argument("--ly", type=float, default=100)
     parser.add_argument("--lx", type=float, default=20)
-    parser.add_argument("--n0", type=float, nargs="+", default=[0.075 + 0.025 * k for k in range(7)])
+    # The loop at q = 0.007, Ly = 100 runs from its top near n0 = 0.09 to its bottom near
+    # 0.17: the window must reach past both on either side for the fit to place them.
+    parser.add_argument("--n0", type=float, nargs="+", default=[0.05 + 0.025 * k for k in range(9)])
+    parser.add_argument("--degree", type=int, default=4, help="of the fit (shaker-eos --degree)")
     parser.add_argument("--seeds", type=int, default=4)
     parser.add_argument("--collisions", type=float, default=10000)
     parser.add_argument("--transient", type=float, default=500)

@@ -1,6 +1,7 @@
 #include "report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -69,7 +70,12 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
     store("fit_scale", a.fit.scale);
     store("fit_chi2", a.fit.chi2);
     store("fit_dof", std::int64_t(a.fit.dof));
-    if (shape.loop) {
+    if (shape.loop && !(std::isfinite(shape.spinodal_low) && std::isfinite(shape.spinodal_high))) {
+      // The falling branch runs into an edge of the sweep: its extremes are not measured.
+      std::printf("  spinodals: %s, %s (the loop runs past the sweep's densities)\n",
+                  std::isfinite(shape.spinodal_low) ? with_error(a.spinodal_low).c_str() : "below them",
+                  std::isfinite(shape.spinodal_high) ? with_error(a.spinodal_high).c_str() : "above them");
+    } else if (shape.loop) {
       std::printf("  spinodals %s, %s; Maxwell n0 %s\n", with_error(a.spinodal_low).c_str(),
                   with_error(a.spinodal_high).c_str(), with_error(a.maxwell).c_str());
       std::printf("  loop p_xx from %s down to %s: depth %s\n", with_error(a.loop_top).c_str(),
