@@ -116,6 +116,7 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
   if (c.bracketed) {
     summary.add("critical q", with_error(c.q));
     summary.add("critical n0", with_error(c.n0));
+    summary.add("critical point from q", double(c.q_used));
   } else {
     summary.add("critical point", std::string("not bracketed by the sweep's q"));
   }

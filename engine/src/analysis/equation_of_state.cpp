@@ -221,6 +221,7 @@ CriticalPoint critical_point(const std::vector<double>& q, const std::vector<Loo
   const double var_nc =
       s2 * (where.var_a + qc * qc * where.var_b + 2 * qc * where.cov) + where.b * where.b * var_qc;
   c.bracketed = true;
+  c.q_used = static_cast<int>(qs.size());
   c.q = {qc, std::sqrt(std::max(0.0, var_qc))};
   c.n0 = {nc, std::sqrt(std::max(0.0, var_nc))};
   return c;

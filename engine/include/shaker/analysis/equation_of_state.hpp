@@ -92,6 +92,9 @@ LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSetti
 struct CriticalPoint {
   bool bracketed = false;
   Estimate q, n0;
+  // How many q the line went through: with 2 it is an interpolation, and its error knows
+  // nothing of how far the slope is from linear between them.
+  int q_used = 0;
 };
 CriticalPoint critical_point(const std::vector<double>& q, const std::vector<LoopAnalysis>& loops);
 
