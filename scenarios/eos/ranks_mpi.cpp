@@ -1,5 +1,5 @@
-// Ranks over MPI. MPI is started only under a launcher, so that a plain `shaker-eos` (and
-// the sanitizer builds' runs of it) never touches the MPI runtime.
+// Ranks over MPI. MPI is started only under a launcher: a plain `shaker-eos` never touches
+// the MPI runtime, nor pays its start-up.
 #include <mpi.h>
 
 #include <chrono>
