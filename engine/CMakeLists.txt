@@ -22,6 +22,7 @@ add_library(shaker_engine
   src/ed/ed_engine.cpp
   src/analysis/curve_fit.cpp
   src/analysis/equation_of_state.cpp
+  src/analysis/phase_regions.cpp
   ${SHAKER_BUILD_INFO})
 add_dependencies(shaker_engine shaker_build_info)
 # Eigen's AVX-512 paths trip a false positive in GCC 12 (clang has no such warning, and

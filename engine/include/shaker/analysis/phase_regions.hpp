@@ -1,0 +1,48 @@
+#pragma once
+// The phases of a row of rho(x) (periodic in x): where the gas is dilute (a bubble) and
+// where it is dense. The pieces the phase-detection observer composes:
+//   - smoothing along x (a periodic running mean over a stated length);
+//   - a threshold between the phases, either given (e.g. between the coexisting densities
+//     of the equation of state) or derived from the values' own distribution by Otsu's
+//     split, accepted only when the distribution has two phases: a mixture of two
+//     Gaussians fitted to it (maximum likelihood, started from Otsu's classes) has them
+//     apart by Ashman's D > 2, where a mixture has two clear modes, and neither holds
+//     less than 5% of the values. (D of Otsu's classes themselves is no test: the two
+//     halves of one Gaussian have D = 2.65.) The fluctuating homogeneous gas has one
+//     phase;
+//   - the regions: maximal periodic runs on either side of the threshold at least
+//     `min_width` long, narrower excursions being absorbed into their surroundings.
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <vector>
+
+namespace shaker::analysis {
+
+// Periodic running mean over `window` bins (odd; 1 leaves the row as it is).
+std::vector<double> smooth_periodic(std::span<const double> row, std::size_t window);
+
+struct PhaseSplit {
+  double threshold = 0;                // Otsu's
+  double low_mean = 0, high_mean = 0;  // of the fitted mixture's components
+  double low_weight = 0;               // of the lower component
+  double separation = 0;               // Ashman's D = sqrt(2) |m1 - m2| / sqrt(s1^2 + s2^2)
+  bool bimodal = false;                // D > 2, both components at least 5% of the values
+};
+// Otsu's threshold (the split of the values into two classes that maximizes the variance
+// between them, over `candidates` cut points between the smallest and largest value),
+// then the two-Gaussian mixture.
+PhaseSplit split_phases(std::span<const double> values, std::size_t candidates = 256);
+
+struct Region {
+  std::size_t first = 0, bins = 0;  // bins [first, first + bins) modulo the row's length
+  bool dilute = false;              // below the threshold
+  double mean = 0;                  // of the row over the region
+};
+// The regions of `row` about `threshold`, in order from the one that starts at or after
+// bin 0 (a region across the seam is one region and is listed first if it covers bin 0).
+// Runs shorter than `min_bins` take the side of their neighbours, then neighbouring runs
+// on the same side merge. A row entirely on one side is one region.
+std::vector<Region> find_regions(std::span<const double> row, double threshold, std::size_t min_bins);
+
+}  // namespace shaker::analysis
