@@ -1,0 +1,60 @@
+#pragma once
+// The phase regions of rho(x, t) followed in time: each row's regions
+// (phase_regions.hpp) are matched to the regions of the row before by overlap, so that a
+// bubble keeps its identity while it grows, moves across the seam, merges or splits, and
+// counts only once it has lived `persistence` time units: a light patch of the
+// fluctuating gas that crosses the threshold for a moment is no bubble.
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "shaker/analysis/phase_regions.hpp"
+
+namespace shaker::analysis {
+
+struct TrackerSettings {
+  double dx = 1;             // bin width
+  double persistence = 500;  // time a region must live to count
+  std::size_t min_bins = 1;  // narrowest region (find_regions)
+};
+
+struct TrackedRegion {
+  int id = 0;
+  bool dilute = false;
+  double born = 0, last_seen = 0;
+  bool alive = true;
+  bool confirmed = false;  // has lived `persistence`
+  // Its edges over time, unwrapped (continuous across the seam: left may run below 0 or
+  // past the box), and its mean density, one entry per row it was seen in.
+  std::vector<double> times, left, right, mean;
+  double width() const { return right.back() - left.back(); }
+};
+
+class PhaseTracker {
+ public:
+  explicit PhaseTracker(const TrackerSettings& s) : s_(s) {}
+
+  // A row of rho(x) (smoothed as the caller chose) at time t, split at `threshold`. A row
+  // on one side of it everywhere is a uniform background: no region.
+  void add(double t, std::span<const double> row, double threshold);
+  // A row in which no two phases were found: every region ends.
+  void add_uniform(double t);
+
+  const std::vector<TrackedRegion>& tracks() const { return tracks_; }
+  // The living confirmed regions of one kind.
+  std::size_t confirmed(bool dilute) const;
+  // When the first region of that kind that was ever confirmed was born (the nucleation
+  // time of the first bubble, for dilute regions).
+  std::optional<double> first_confirmed_birth(bool dilute) const;
+
+ private:
+  TrackerSettings s_;
+  std::vector<TrackedRegion> tracks_;
+  std::vector<std::size_t> alive_;  // indices into tracks_
+  std::vector<Region> last_regions_;  // of the previous row, aligned with alive_
+  std::size_t bins_ = 0;
+  int next_id_ = 1;
+};
+
+}  // namespace shaker::analysis

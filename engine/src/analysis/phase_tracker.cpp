@@ -1,0 +1,117 @@
+#include "shaker/analysis/phase_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace shaker::analysis {
+
+namespace {
+
+// Bins two periodic intervals share.
+std::size_t overlap(const Region& a, const Region& b, std::size_t n) {
+  std::size_t shared = 0;
+  for (std::size_t k = 0; k < a.bins; ++k) {
+    const std::size_t i = (a.first + k) % n;
+    const std::size_t offset = (i + n - b.first) % n;
+    if (offset < b.bins) ++shared;
+  }
+  return shared;
+}
+
+// The displacement from x_old to x_new (both in [0, L)) the shorter way round.
+double periodic_step(double x_old, double x_new, double length) {
+  double d = x_new - x_old;
+  d -= length * std::round(d / length);
+  return d;
+}
+
+}  // namespace
+
+void PhaseTracker::add(double t, std::span<const double> row, double threshold) {
+  const std::size_t n = row.size();
+  if (n == 0) return;
+  if (bins_ != 0 && bins_ != n) add_uniform(t);  // another binning: start afresh
+  bins_ = n;
+  const double length = double(n) * s_.dx;
+  const std::vector<Region> regions = find_regions(row, threshold, s_.min_bins);
+  if (regions.size() == 1) {  // one phase everywhere: the background, not a region
+    add_uniform(t);
+    bins_ = n;
+    return;
+  }
+  // Each new region continues the living track of its kind it overlaps most; a track that
+  // two regions overlap continues in the larger overlap (the other region is new: a split);
+  // a track no region continues ends (it vanished, or merged into its neighbour's).
+  std::vector<int> owner(regions.size(), -1);
+  std::vector<std::size_t> best(regions.size(), 0);
+  for (std::size_t r = 0; r < regions.size(); ++r)
+    for (std::size_t k = 0; k < alive_.size(); ++k) {
+      if (tracks_[alive_[k]].dilute != regions[r].dilute) continue;
+      const std::size_t o = overlap(regions[r], last_regions_[k], n);
+      if (o > best[r]) best[r] = o, owner[r] = int(k);
+    }
+  // One region per track: the largest overlap keeps it.
+  for (std::size_t r = 0; r < regions.size(); ++r)
+    for (std::size_t other = 0; other < regions.size(); ++other)
+      if (other != r && owner[other] == owner[r] && owner[r] >= 0 &&
+          (best[other] > best[r] || (best[other] == best[r] && other < r)))
+        owner[r] = -1;
+  std::vector<std::size_t> alive;
+  std::vector<Region> last;
+  std::vector<bool> continued(alive_.size(), false);
+  for (std::size_t r = 0; r < regions.size(); ++r) {
+    const Region& g = regions[r];
+    const double left = double(g.first) * s_.dx, width = double(g.bins) * s_.dx;
+    std::size_t index;
+    if (owner[r] >= 0) {
+      index = alive_[std::size_t(owner[r])];
+      continued[std::size_t(owner[r])] = true;
+      TrackedRegion& tr = tracks_[index];
+      const double previous = std::fmod(tr.left.back(), length) + (tr.left.back() < 0 ? length : 0);
+      const double new_left = tr.left.back() + periodic_step(previous, left, length);
+      tr.left.push_back(new_left);
+      tr.right.push_back(new_left + width);
+    } else {
+      index = tracks_.size();
+      TrackedRegion tr;
+      tr.id = next_id_++;
+      tr.dilute = g.dilute;
+      tr.born = t;
+      tr.left.push_back(left);
+      tr.right.push_back(left + width);
+      tracks_.push_back(std::move(tr));
+    }
+    TrackedRegion& tr = tracks_[index];
+    tr.times.push_back(t);
+    tr.mean.push_back(g.mean);
+    tr.last_seen = t;
+    tr.confirmed = tr.confirmed || t - tr.born >= s_.persistence;
+    alive.push_back(index);
+    last.push_back(g);
+  }
+  for (std::size_t k = 0; k < alive_.size(); ++k)
+    if (!continued[k]) tracks_[alive_[k]].alive = false;
+  alive_ = std::move(alive);
+  last_regions_ = std::move(last);
+}
+
+void PhaseTracker::add_uniform(double) {
+  for (const std::size_t k : alive_) tracks_[k].alive = false;
+  alive_.clear();
+  last_regions_.clear();
+}
+
+std::size_t PhaseTracker::confirmed(bool dilute) const {
+  std::size_t count = 0;
+  for (const std::size_t k : alive_) count += tracks_[k].dilute == dilute && tracks_[k].confirmed;
+  return count;
+}
+
+std::optional<double> PhaseTracker::first_confirmed_birth(bool dilute) const {
+  std::optional<double> first;
+  for (const TrackedRegion& tr : tracks_)
+    if (tr.dilute == dilute && tr.confirmed && (!first || tr.born < *first)) first = tr.born;
+  return first;
+}
+
+}  // namespace shaker::analysis
