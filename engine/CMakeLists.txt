@@ -24,6 +24,7 @@ add_library(shaker_engine
   src/analysis/equation_of_state.cpp
   src/analysis/phase_regions.cpp
   src/analysis/phase_tracker.cpp
+  src/observe/phase_observer.cpp
   ${SHAKER_BUILD_INFO})
 add_dependencies(shaker_engine shaker_build_info)
 # Eigen's AVX-512 paths trip a false positive in GCC 12 (clang has no such warning, and

@@ -33,6 +33,7 @@ shaker_test(vibrating_wall_test)
 shaker_test(eos_analysis_test)
 shaker_test(phase_regions_test)
 shaker_test(phase_tracker_test)
+shaker_test(phase_observer_test)
 
 add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME output_layout_test

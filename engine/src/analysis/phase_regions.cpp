@@ -31,63 +31,72 @@ PhaseSplit split_phases(std::span<const double> values, std::size_t candidates) 
     best.threshold = best.low_mean = best.high_mean = lo;
     return best;
   }
-  std::vector<double> sorted(values.begin(), values.end());
-  std::sort(sorted.begin(), sorted.end());
-  const std::size_t n = sorted.size();
-  std::vector<double> prefix(n + 1, 0.0);
-  for (std::size_t i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + sorted[i];
+  // Both steps work on a histogram of `candidates + 1` classes between the extremes: the
+  // cost is the values' once, then the classes' per step, however many values a window
+  // of rows holds.
+  const std::size_t classes = candidates + 1;
+  const double step = (hi - lo) / double(classes);
+  std::vector<double> count(classes, 0.0), centre(classes);
+  for (std::size_t c = 0; c < classes; ++c) centre[c] = lo + (double(c) + 0.5) * step;
+  for (const double v : values) count[std::min(classes - 1, std::size_t((v - lo) / step))] += 1;
+  const double n = double(values.size());
+  // Otsu: the cut between classes that maximizes the variance between the two sides.
+  double below = 0, below_sum = 0, total_sum = 0;
+  for (std::size_t c = 0; c < classes; ++c) total_sum += count[c] * centre[c];
   double best_between = -1;
-  std::size_t split = 0;
-  for (std::size_t c = 1; c <= candidates; ++c) {
-    const double cut = lo + (hi - lo) * double(c) / double(candidates + 1);
-    const std::size_t k = std::size_t(std::lower_bound(sorted.begin(), sorted.end(), cut) - sorted.begin());
-    if (k == 0 || k == n) continue;
-    const double w0 = double(k) / double(n);
-    const double m0 = prefix[k] / double(k), m1 = (prefix[n] - prefix[k]) / double(n - k);
-    const double between = w0 * (1 - w0) * (m0 - m1) * (m0 - m1);
-    if (between > best_between) best_between = between, best.threshold = cut, split = k;
+  std::size_t split = 1;
+  for (std::size_t c = 1; c < classes; ++c) {
+    below += count[c - 1], below_sum += count[c - 1] * centre[c - 1];
+    if (below == 0 || below == n) continue;
+    const double m0 = below_sum / below, m1 = (total_sum - below_sum) / (n - below);
+    const double between = below * (n - below) * (m0 - m1) * (m0 - m1);
+    if (between > best_between) best_between = between, split = c;
   }
-  // The mixture, by expectation-maximization from Otsu's classes.
+  best.threshold = lo + double(split) * step;
+  // The mixture, by expectation-maximization from Otsu's two sides.
   struct Component {
     double weight, mean, variance;
   };
   auto moments = [&](std::size_t a, std::size_t b) {
-    double m = 0, v = 0;
-    for (std::size_t i = a; i < b; ++i) m += sorted[i] / double(b - a);
-    for (std::size_t i = a; i < b; ++i) v += (sorted[i] - m) * (sorted[i] - m) / double(b - a);
-    return Component{double(b - a) / double(n), m, v};
+    double w = 0, m = 0, v = 0;
+    for (std::size_t c = a; c < b; ++c) w += count[c], m += count[c] * centre[c];
+    m /= std::max(w, 1.0);
+    for (std::size_t c = a; c < b; ++c) v += count[c] * (centre[c] - m) * (centre[c] - m);
+    return Component{w / n, m, v / std::max(w, 1.0)};
   };
-  Component c[2] = {moments(0, split), moments(split, n)};
-  const double floor = 1e-6 * (hi - lo) * (hi - lo);  // no component collapses onto one value
-  for (Component& k : c) k.variance = std::max(k.variance, floor);
-  std::vector<double> r(n);
+  Component comp[2] = {moments(0, split), moments(split, classes)};
+  const double floor = step * step;  // no component narrower than a class
+  for (Component& k : comp) k.variance = std::max(k.variance, floor);
+  std::vector<double> r(classes);
   for (int iteration = 0; iteration < 500; ++iteration) {
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t c = 0; c < classes; ++c) {
       double p[2];
       for (int k = 0; k < 2; ++k)
-        p[k] = c[k].weight / std::sqrt(c[k].variance) *
-               std::exp(-0.5 * (sorted[i] - c[k].mean) * (sorted[i] - c[k].mean) / c[k].variance);
-      r[i] = p[0] + p[1] > 0 ? p[0] / (p[0] + p[1]) : (sorted[i] < best.threshold ? 1.0 : 0.0);
+        p[k] = comp[k].weight / std::sqrt(comp[k].variance) *
+               std::exp(-0.5 * (centre[c] - comp[k].mean) * (centre[c] - comp[k].mean) / comp[k].variance);
+      r[c] = p[0] + p[1] > 0 ? p[0] / (p[0] + p[1]) : (c < split ? 1.0 : 0.0);
     }
     Component next[2];
     double change = 0;
     for (int k = 0; k < 2; ++k) {
       double w = 0, m = 0, v = 0;
-      for (std::size_t i = 0; i < n; ++i) w += k == 0 ? r[i] : 1 - r[i];
+      for (std::size_t c = 0; c < classes; ++c) w += count[c] * (k == 0 ? r[c] : 1 - r[c]);
       if (w <= 0) break;
-      for (std::size_t i = 0; i < n; ++i) m += (k == 0 ? r[i] : 1 - r[i]) * sorted[i] / w;
-      for (std::size_t i = 0; i < n; ++i) v += (k == 0 ? r[i] : 1 - r[i]) * (sorted[i] - m) * (sorted[i] - m) / w;
-      next[k] = {w / double(n), m, std::max(v, floor)};
-      change = std::max(change, std::abs(next[k].mean - c[k].mean) / (hi - lo));
+      for (std::size_t c = 0; c < classes; ++c) m += count[c] * (k == 0 ? r[c] : 1 - r[c]) * centre[c] / w;
+      for (std::size_t c = 0; c < classes; ++c)
+        v += count[c] * (k == 0 ? r[c] : 1 - r[c]) * (centre[c] - m) * (centre[c] - m) / w;
+      next[k] = {w / n, m, std::max(v, floor)};
+      change = std::max(change, std::abs(next[k].mean - comp[k].mean) / (hi - lo));
     }
     if (!(next[0].weight > 0 && next[1].weight > 0)) break;
-    c[0] = next[0], c[1] = next[1];
+    comp[0] = next[0], comp[1] = next[1];
     if (change < 1e-10) break;
   }
-  if (c[0].mean > c[1].mean) std::swap(c[0], c[1]);
-  best.low_mean = c[0].mean, best.high_mean = c[1].mean, best.low_weight = c[0].weight;
-  best.separation = std::sqrt(2.0) * (c[1].mean - c[0].mean) / std::sqrt(c[0].variance + c[1].variance);
-  best.bimodal = best.separation > 2 && std::min(c[0].weight, c[1].weight) >= 0.05;
+  if (comp[0].mean > comp[1].mean) std::swap(comp[0], comp[1]);
+  best.low_mean = comp[0].mean, best.high_mean = comp[1].mean, best.low_weight = comp[0].weight;
+  best.separation =
+      std::sqrt(2.0) * (comp[1].mean - comp[0].mean) / std::sqrt(comp[0].variance + comp[1].variance);
+  best.bimodal = best.separation > 2 && std::min(comp[0].weight, comp[1].weight) >= 0.05;
   return best;
 }
 

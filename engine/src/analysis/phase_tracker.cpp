@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace shaker::analysis {
 
@@ -99,6 +101,34 @@ void PhaseTracker::add_uniform(double) {
   for (const std::size_t k : alive_) tracks_[k].alive = false;
   alive_.clear();
   last_regions_.clear();
+}
+
+void PhaseTracker::restore(State s) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("phase tracker: " + what);
+  };
+  require(s.alive.size() == s.last_regions.size(), "alive and last_regions differ in length");
+  for (std::size_t k = 0; k < s.alive.size(); ++k) {
+    require(s.alive[k] < s.tracks.size(), "alive[" + std::to_string(k) + "] is not a track");
+    require(s.last_regions[k].bins >= 1 && s.last_regions[k].bins <= s.bins && s.last_regions[k].first < s.bins,
+            "last_regions[" + std::to_string(k) + "] does not fit the " + std::to_string(s.bins) + " bins");
+  }
+  for (std::size_t k = 0; k < s.tracks.size(); ++k) {
+    const TrackedRegion& t = s.tracks[k];
+    const std::size_t n = t.times.size();
+    require(n >= 1 && t.left.size() == n && t.right.size() == n && t.mean.size() == n,
+            "track " + std::to_string(k) + " has histories of different lengths");
+    require(t.id >= 1 && t.id < s.next_id, "track " + std::to_string(k) + " has id " + std::to_string(t.id));
+    for (std::size_t i = 0; i < n; ++i)
+      require(std::isfinite(t.times[i]) && std::isfinite(t.left[i]) && std::isfinite(t.right[i]) &&
+                  std::isfinite(t.mean[i]) && t.right[i] >= t.left[i],
+              "track " + std::to_string(k) + " holds a non-finite or inverted entry");
+  }
+  tracks_ = std::move(s.tracks);
+  alive_ = std::move(s.alive);
+  last_regions_ = std::move(s.last_regions);
+  bins_ = s.bins;
+  next_id_ = s.next_id;
 }
 
 std::size_t PhaseTracker::confirmed(bool dilute) const {

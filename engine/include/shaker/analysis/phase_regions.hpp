@@ -30,8 +30,9 @@ struct PhaseSplit {
   bool bimodal = false;                // D > 2, both components at least 5% of the values
 };
 // Otsu's threshold (the split of the values into two classes that maximizes the variance
-// between them, over `candidates` cut points between the smallest and largest value),
-// then the two-Gaussian mixture.
+// between them, over `candidates` cut points between the smallest and largest value: a
+// histogram of candidates + 1 classes), then the two-Gaussian mixture fitted to that
+// histogram.
 PhaseSplit split_phases(std::span<const double> values, std::size_t candidates = 256);
 
 struct Region {

@@ -34,6 +34,7 @@ struct TrackedRegion {
 class PhaseTracker {
  public:
   explicit PhaseTracker(const TrackerSettings& s) : s_(s) {}
+  const TrackerSettings& settings() const { return s_; }
 
   // A row of rho(x) (smoothed as the caller chose) at time t, split at `threshold`. A row
   // on one side of it everywhere is a uniform background: no region.
@@ -42,6 +43,21 @@ class PhaseTracker {
   void add_uniform(double t);
 
   const std::vector<TrackedRegion>& tracks() const { return tracks_; }
+  // The regions of the last row, and the track each continues (indices into tracks()).
+  const std::vector<Region>& current_regions() const { return last_regions_; }
+  const std::vector<std::size_t>& current_tracks() const { return alive_; }
+
+  // All the tracker holds, for a checkpoint; restore() throws std::invalid_argument
+  // (naming the field) for a state that breaks its invariants.
+  struct State {
+    std::vector<TrackedRegion> tracks;
+    std::vector<std::size_t> alive;      // indices into tracks
+    std::vector<Region> last_regions;    // one per alive track
+    std::size_t bins = 0;
+    int next_id = 1;
+  };
+  State state() const { return {tracks_, alive_, last_regions_, bins_, next_id_}; }
+  void restore(State s);
   // The living confirmed regions of one kind.
   std::size_t confirmed(bool dilute) const;
   // When the first region of that kind that was ever confirmed was born (the nucleation

@@ -1,0 +1,69 @@
+#pragma once
+// The phases of the gas along x, found online from rho(x, t) (analysis/phase_regions.hpp,
+// phase_tracker.hpp): each sample's rho(x) in bins of `bin_width`, smoothed along x over
+// `smooth_x` and in time over `smooth_t` (an exponential mean), is split at a threshold,
+// either given (between the coexisting densities of the equation of state) or Otsu's
+// split of the smoothed rows of the last `split_window` time units, taken only where
+// those rows hold two phases (a two-Gaussian mixture with Ashman's D > 2); the regions,
+// at least `min_width` wide, are followed in time and count once they have lived
+// `persistence`. The phases' densities are the means of the smoothed row over the
+// interiors of the confirmed regions of each kind (a smoothing length in from each
+// edge, where the row is the phase's own and not a blend across the interface). Written
+// per sample under /phases (docs/output.md); summary lines `nucleation time`, `bubbles`,
+// `dense regions`, `bubble density`, `dense density`.
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shaker/analysis/phase_tracker.hpp"
+#include "shaker/io/run_output.hpp"
+#include "shaker/observe/sample_view.hpp"
+#include "shaker/sim/pair_needs.hpp"
+
+namespace shaker {
+
+struct PhaseSettings {
+  double bin_width = 10;
+  double smooth_x = 30;
+  double smooth_t = 100;
+  double split_window = 2000;
+  double persistence = 500;
+  double min_width = 40;
+  std::optional<double> threshold;  // none: from the run's own rows
+};
+
+class PhaseObserver {
+ public:
+  static constexpr PairNeeds pair_needs{};
+  static constexpr bool field_cadence = true;
+  static constexpr const char* name = "phases";
+
+  explicit PhaseObserver(const PhaseSettings& s = {});
+
+  void sample(const SampleView& s, RunOutput& out);
+  void summarize(const SampleView&, Summary& summary) const;
+  void save(hid_t g) const;
+  void load(hid_t g, RunOutput& out);
+
+  const analysis::PhaseTracker& tracker() const { return tracker_; }
+
+ private:
+  std::string format_persistence() const;
+
+  PhaseSettings s_;
+  analysis::PhaseTracker tracker_;
+  std::vector<double> smoothed_;  // the time-smoothed row
+  double last_time_ = 0;
+  bool started_ = false;
+  std::deque<double> window_times_;
+  std::deque<std::vector<double>> window_rows_;  // smoothed rows of the split window
+  analysis::PhaseSplit last_split_;
+  bool two_phases_ = false;
+  double bubble_density_ = 0, dense_density_ = 0;  // nan while no region of the kind is confirmed
+
+  // Mean of the smoothed row over the interiors of the current confirmed regions of a kind.
+  double interior_density(bool dilute) const;
+};
+
+}  // namespace shaker
