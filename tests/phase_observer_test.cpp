@@ -14,10 +14,13 @@
 
 #include "shaker/io/h5_file.hpp"
 #include "shaker/io/run_output.hpp"
+#include "shaker/observe/observer.hpp"
 #include "shaker/observe/phase_observer.hpp"
 
 using namespace shaker;
 namespace fs = std::filesystem;
+
+static_assert(Observer<PhaseObserver>);
 
 namespace {
 
