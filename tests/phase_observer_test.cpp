@@ -58,6 +58,16 @@ PhaseSettings settings() {
           .min_width = 40, .threshold = std::nullopt};
 }
 
+// Samples `observer` every 10 time units over [from, to] of a gas whose gap opens at
+// `gap_from`.
+void watch(PhaseObserver& observer, Gas& gas, double from, double to, double gap_from, std::uint64_t seed,
+           RunOutput& out) {
+  for (double t = from; t <= to; t += 10) {
+    gas.place(t, gap_from, seed);
+    observer.sample(gas.view(), out);
+  }
+}
+
 double summary_number(const Summary& s, const std::string& name) {
   for (const auto& e : s.entries)
     if (e.name == name) return e.is_text ? std::nan("") : e.number;
@@ -78,10 +88,7 @@ TEST_CASE("a homogeneous gas has one phase and no bubble; a lasting gap is one b
   RunOutput out((dir.path / "run.h5").string(), "test");
   Gas gas;
   PhaseObserver homogeneous(settings());
-  for (double t = 0; t <= 3000; t += 10) {
-    gas.place(t, 1e300, 1);
-    homogeneous.sample(gas.view(), out);
-  }
+  watch(homogeneous, gas, 0, 3000, 1e300, 1, out);
   Summary none;
   homogeneous.summarize(gas.view(), none);
   CHECK(summary_number(none, "bubbles") == 0);
@@ -97,10 +104,7 @@ TEST_CASE("a homogeneous gas has one phase and no bubble; a lasting gap is one b
 
   RunOutput out2((dir.path / "run2.h5").string(), "test");
   PhaseObserver opening(settings());
-  for (double t = 0; t <= 3000; t += 10) {
-    gas.place(t, 1000, 2);
-    opening.sample(gas.view(), out2);
-  }
+  watch(opening, gas, 0, 3000, 1000, 2, out2);
   Summary found;
   opening.summarize(gas.view(), found);
   MESSAGE("nucleation time " << summary_number(found, "nucleation time") << ", bubble density "
