@@ -118,6 +118,8 @@ TEST_CASE("a homogeneous gas has one phase and no bubble; a lasting gap is one b
   // Within 5% (relative) of the gap's and the rest's densities.
   CHECK(std::abs(summary_number(found, "bubble density") / d - 1) < 0.05);
   CHECK(std::abs(summary_number(found, "dense density") / (4 * d) - 1) < 0.05);
+  // The gap stays as it is: its edges stand still, to within a bin over the window.
+  CHECK(std::abs(summary_number(found, "bubble edge speed")) < 10.0 / 500);
 }
 
 TEST_CASE("a checkpoint half way continues to the same results") {

@@ -44,6 +44,19 @@ TEST_CASE("a bubble moving across the seam is one region, and its edges give its
   CHECK(tracker.first_confirmed_birth(true) == doctest::Approx(0));
 }
 
+TEST_CASE("a growing bubble's edges move apart at the speed they were given") {
+  PhaseTracker tracker({.dx = 1, .persistence = 0, .min_bins = 3});
+  // Edges moving out one bin per 2 time units each: 0.5 per time unit.
+  for (int step = 0; step <= 40; ++step) tracker.add(2.0 * step, row_with(400, {{200 - step, 20 + 2 * step}}), 0.12);
+  const TrackedRegion* bubble = nullptr;
+  for (const TrackedRegion& t : tracker.tracks())
+    if (t.dilute) bubble = &t;
+  REQUIRE(bubble != nullptr);
+  CHECK(edge_speed(*bubble, 0) == doctest::Approx(0.5));
+  CHECK(edge_speed(*bubble, 60) == doctest::Approx(0.5));
+  CHECK(std::isnan(edge_speed(*bubble, 80)));  // one entry left
+}
+
 TEST_CASE("a light patch shorter than the persistence time is no bubble; a lasting one is, from its birth") {
   PhaseTracker tracker({.dx = 1, .persistence = 100, .min_bins = 3});
   double t = 0;

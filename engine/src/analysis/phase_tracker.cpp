@@ -29,6 +29,21 @@ double periodic_step(double x_old, double x_new, double length) {
 
 }  // namespace
 
+double edge_speed(const TrackedRegion& region, double since) {
+  double n = 0, st = 0, sw = 0;
+  for (std::size_t i = 0; i < region.times.size(); ++i)
+    if (region.times[i] >= since) n += 1, st += region.times[i], sw += region.right[i] - region.left[i];
+  if (n < 2) return std::nan("");
+  const double mt = st / n, mw = sw / n;
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < region.times.size(); ++i)
+    if (region.times[i] >= since) {
+      const double dt = region.times[i] - mt;
+      num += dt * (region.right[i] - region.left[i] - mw), den += dt * dt;
+    }
+  return den > 0 ? 0.5 * num / den : std::nan("");
+}
+
 void PhaseTracker::add(double t, std::span<const double> row, double threshold) {
   const std::size_t n = row.size();
   if (n == 0) return;

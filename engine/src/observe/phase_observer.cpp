@@ -89,6 +89,15 @@ void PhaseObserver::summarize(const SampleView&, Summary& summary) const {
   summary.add("dense regions", double(tracker_.confirmed(false)));
   summary.add("bubble density", bubble_density_);
   summary.add("dense density", dense_density_);
+  // The edges of the living confirmed bubbles over the last split window, width-weighted.
+  double speed = 0, weight = 0;
+  for (const std::size_t k : tracker_.current_tracks()) {
+    const analysis::TrackedRegion& t = tracker_.tracks()[k];
+    if (!t.dilute || !t.confirmed) continue;
+    const double v = analysis::edge_speed(t, last_time_ - s_.split_window);
+    if (std::isfinite(v)) speed += v * t.width(), weight += t.width();
+  }
+  summary.add("bubble edge speed", weight > 0 ? speed / weight : std::nan(""));
 }
 
 double PhaseObserver::interior_density(bool dilute) const {

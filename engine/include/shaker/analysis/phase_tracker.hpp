@@ -31,6 +31,11 @@ struct TrackedRegion {
   double width() const { return right.back() - left.back(); }
 };
 
+// The speed at which a region's edges move apart, each (half its fitted rate of growth),
+// by least squares over the entries of its history at times >= since; nan with fewer
+// than two entries there. Positive for a growing region.
+double edge_speed(const TrackedRegion& region, double since);
+
 class PhaseTracker {
  public:
   explicit PhaseTracker(const TrackerSettings& s) : s_(s) {}

@@ -10,7 +10,9 @@
 // interiors of the confirmed regions of each kind (a smoothing length in from each
 // edge, where the row is the phase's own and not a blend across the interface). Written
 // per sample under /phases (docs/output.md); summary lines `nucleation time`, `bubbles`,
-// `dense regions`, `bubble density`, `dense density`.
+// `dense regions`, `bubble density`, `dense density`, `bubble edge speed` (how fast the
+// edges of the living bubbles move apart over the last split window: positive while
+// they grow).
 #include <deque>
 #include <optional>
 #include <string>
