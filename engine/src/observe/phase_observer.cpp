@@ -203,7 +203,11 @@ void PhaseObserver::load(hid_t g, RunOutput&) {
       if (offsets[k + 1] < offsets[k]) throw std::runtime_error("track_offsets is not nondecreasing");
       const double* h = &head[head_width * k];
       analysis::TrackedRegion t;
-      t.id = int(h[0]), t.dilute = h[1] != 0, t.born = h[2], t.last_seen = h[3], t.alive = h[4] != 0,
+      t.id = int(h[0]);
+      t.dilute = h[1] != 0;
+      t.born = h[2];
+      t.last_seen = h[3];
+      t.alive = h[4] != 0;
       t.confirmed = h[5] != 0;
       const auto from = std::ptrdiff_t(offsets[k]), to = std::ptrdiff_t(offsets[k + 1]);
       t.times.assign(times.begin() + from, times.begin() + to);
