@@ -28,11 +28,12 @@ std::string format_number(double v) {
   return s.str();
 }
 
-namespace {
-std::string str(double v) { return format_number(v); }
 void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
+
+namespace {
+std::string str(double v) { return format_number(v); }
 void require_finite(double v, const char* flag) {
   require(std::isfinite(v), std::string(flag) + " " + str(v) + " is not a finite number");
 }

@@ -93,6 +93,9 @@ inline constexpr double max_expected_overlap = 0.5;
 // Shortest decimal text of v, as the messages print numbers.
 std::string format_number(double v);
 
+// Throws std::invalid_argument(message) unless ok: the programs' one-line refusals.
+void require(bool ok, const std::string& message);
+
 // Parses argv into the options registered on `app`. Returns an exit code if the program
 // should stop (help, or a bad flag, reported on one line), or nullopt to go on. With
 // --resume, the flags of the checkpointed run are the defaults, and only the flags that

@@ -101,9 +101,6 @@ std::vector<Cell> read_cells(const RunOutput& out) {
 }
 
 void validate(const Options& o) {
-  auto require = [](bool ok, const std::string& message) {
-    if (!ok) throw std::invalid_argument(message);
-  };
   for (double e : o.eps)
     require(std::isfinite(e) && e != 0, "--eps " + format_number(e) + " must be finite and not 0");
   for (double m : o.mean) require(std::isfinite(m), "--mean " + format_number(m) + " must be finite");

@@ -125,9 +125,6 @@ void declare(CLI::App& app, Options& o, SceneOptions& files) {
 }
 
 std::string str(double v) { return format_number(v); }
-void require(bool ok, const std::string& message) {
-  if (!ok) throw std::invalid_argument(message);
-}
 
 void validate(const Options& o) {
   for (const auto& [v, flag] : {std::pair{o.eps, "--eps"}, {o.nu, "--nu"}, {o.length, "--length"}, {o.dt, "--dt"},
