@@ -5,7 +5,6 @@ coexistence densities and the critical point (both halves of the paper's Fig. 5a
 
 Usage: /usr/bin/python3 tools/plot_eos.py SWEEP.h5 [OUT.png]   (default: SWEEP.png)
 """
-import sys
 
 import h5py
 import matplotlib
@@ -13,6 +12,7 @@ import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_common import input_and_output, text  # noqa: E402
 
 
 def seed_means(f):
@@ -35,14 +35,11 @@ def fitted(group, n):
 
 
 def main():
-    if len(sys.argv) < 2:
-        sys.exit(__doc__)
-    path = sys.argv[1]
-    out = sys.argv[2] if len(sys.argv) > 2 else path.rsplit(".", 1)[0] + ".png"
+    path, out = input_and_output(__doc__)
     with h5py.File(path, "r") as f:
         curves = seed_means(f)
         groups = [f["analysis"][k] for k in sorted(f["analysis"], key=lambda k: f["analysis"][k].attrs["q"])]
-        summary = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f["summary"].attrs.items()}
+        summary = {k: text(v) if isinstance(v, (bytes, str)) else v for k, v in f["summary"].attrs.items()}
         fig, (left, right) = plt.subplots(1, 2, figsize=(12, 5))
         colours = plt.cm.viridis(np.linspace(0, 0.9, len(groups)))
         diagram = []
@@ -86,7 +83,7 @@ def main():
         right.set_title("phase diagram (gray lines: q without a loop)")
         right.legend(fontsize=8)
         sweep = f["/"].attrs.get("config", f["/"].attrs.get("sweep", ""))  # "sweep": older files
-        fig.suptitle((sweep.decode() if isinstance(sweep, bytes) else sweep)[:110], fontsize=7)
+        fig.suptitle(text(sweep)[:110], fontsize=7)
         fig.tight_layout()
         fig.savefig(out, dpi=110)
     print(f"plot_eos: wrote {out}")

@@ -8,7 +8,6 @@ lines ringed.
 
 Usage: /usr/bin/python3 tools/plot_normal_form.py RUN.h5 [OUT.png]   (default: RUN.png)
 """
-import sys
 
 import h5py
 import matplotlib
@@ -16,6 +15,7 @@ import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_common import input_and_output, text  # noqa: E402
 
 
 STYLE = {0: dict(marker="o", mfc="white", mec="k", label="stable (noise and nucleus decay)"),
@@ -41,17 +41,14 @@ def plot_diagram(f, out):
            title="normal form: phase diagram (like Fig. 5b)")
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1))
     config = f["/"].attrs["config"]
-    fig.suptitle((config.decode() if isinstance(config, bytes) else str(config))[:120], fontsize=6)
+    fig.suptitle(text(config)[:120], fontsize=6)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     print(f"plot_normal_form: wrote {out}")
 
 
 def main():
-    if len(sys.argv) < 2:
-        sys.exit(__doc__)
-    path = sys.argv[1]
-    out = sys.argv[2] if len(sys.argv) > 2 else path.rsplit(".", 1)[0] + ".png"
+    path, out = input_and_output(__doc__)
     with h5py.File(path, "r") as f:
         if "cells" in f:
             return plot_diagram(f, out)
@@ -59,7 +56,7 @@ def main():
         u, t, x = f["/u_xt/u"][:], f["/u_xt/time"][:], f["/u_xt/x"][:]
         ts = f["/timeseries"]
         th, h, bubbles = ts["time"][:], ts["h"][:], ts["bubbles"][:]
-    preset = p["preset"].decode() if isinstance(p["preset"], bytes) else str(p["preset"])
+    preset = text(p["preset"])
     title = (f"eps = {p['eps']:g}, nu = {p['nu']:g}, L = {p['length']:g}, mean u = {p['mean']:g}"
              + (f" ({preset})" if preset else ""))
     # Gray levels symmetric about the Maxwell point u = 0, saturating at the coexisting

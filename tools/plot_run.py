@@ -3,20 +3,17 @@
 
 Usage: /usr/bin/python3 tools/plot_run.py RUN.h5 [OUT.png]   (default: RUN.png)
 """
-import sys
 
 import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plot_common import input_and_output  # noqa: E402
 
 
 def main():
-    if len(sys.argv) < 2:
-        sys.exit(__doc__)
-    path = sys.argv[1]
-    out = sys.argv[2] if len(sys.argv) > 2 else path.rsplit(".", 1)[0] + ".png"
+    path, out = input_and_output(__doc__)
     with h5py.File(path, "r") as f:
         p = f["/parameters"].attrs
         title = f"N = {p['n']}, {p['lx']:g} x {p['ly']:g}, n0 = {p['n0']:.3g}, q = {p['q']:g}, t_c = {p['tc']:g}"
