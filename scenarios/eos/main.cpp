@@ -111,8 +111,9 @@ bool run_share(Ranks& ranks, SweepFile* file, const SceneOptions& o, const Point
   auto stop = [&] {
     if (!ranks.lead()) return stop_requested() || ranks.stop_received();
     ranks.collect(record_packed);
-    if (halt()) ranks.stop_followers();
-    return halt();
+    const bool halting = halt();
+    if (halting) ranks.stop_followers();
+    return halting;
   };
   const int workers = std::min<int>(jobs, std::max<std::size_t>(1, share.size()));
   if (!ranks.lead()) {
