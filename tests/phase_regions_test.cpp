@@ -90,6 +90,32 @@ TEST_CASE("regions: one across the seam, narrow excursions absorbed, a uniform r
   CHECK(uniform[0].bins == 40);
 }
 
+TEST_CASE("regions with hysteresis: a streak that only dips below the threshold is not a bubble") {
+  // Dense gas at 0.3 with a shallow light streak (0.24, just under the threshold 0.25) and
+  // a true bubble (0.1) of the same width; both wider than min_bins.
+  std::vector<double> row(200, 0.3);
+  for (std::size_t i = 40; i < 70; ++i) row[i] = 0.24;
+  for (std::size_t i = 120; i < 150; ++i) row[i] = 0.1;
+  const PhaseSplit split{.threshold = 0.25, .low_mean = 0.1, .high_mean = 0.3, .low_weight = 0.15, .separation = 5,
+                         .bimodal = true};
+  const PhaseCores cores = cores_of(split, split.threshold);
+  CHECK(cores.dilute_below == doctest::Approx(0.175));
+  CHECK(cores.dense_above == doctest::Approx(0.275));
+
+  CHECK(find_regions(row, split.threshold, 5).size() == 4);  // without hysteresis: both dips
+  const std::vector<Region> r = find_regions(row, split.threshold, 5, cores);
+  REQUIRE(r.size() == 2);
+  CHECK(!r[0].dilute);
+  CHECK(r[1].dilute);
+  CHECK(r[1].first == 120);
+  CHECK(r[1].bins == 30);
+  // A dense bump that does not reach its core inside the bubble is absorbed the same way.
+  for (std::size_t i = 130; i < 137; ++i) row[i] = 0.26;
+  const std::vector<Region> bumped = find_regions(row, split.threshold, 5, cores);
+  REQUIRE(bumped.size() == 2);
+  CHECK(bumped[1].bins == 30);
+}
+
 TEST_CASE("a planted bubble in a streaky gas is found, once, where it is") {
   const std::size_t bins = 1024;
   std::vector<double> row = streaky_gas(bins, 0.04, 11);

@@ -18,6 +18,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "run_to_end.hpp"
 #include "scene_options.hpp"
@@ -136,20 +137,29 @@ int run_box_scene(const std::string& program, const SceneOptions& o, const std::
   });
 }
 
-// Parses the shared flags and the scene's own (`declare`), validates the shared ones and
-// runs `body`; any error is one `program: error: ...` line and exit status 1.
+// Parses the shared flags and the scene's own (`declare`), and --preset where the scene
+// has presets (the first is the default), validates the shared ones and runs `body`; any
+// error is one `program: error: ...` line and exit status 1.
 inline int scene_main(const std::string& program, const std::string& description, int argc, char** argv,
                       const std::function<void(CLI::App&)>& declare_own,
-                      const std::function<int(const SceneOptions&, const std::string&)>& body) {
+                      const std::function<int(const SceneOptions&, const std::string&)>& body,
+                      const std::vector<ScenePreset>& presets = {}) {
   SceneOptions o;
+  if (!presets.empty()) o.preset = presets.front().name;
+  std::vector<std::string> preset_names;
+  for (const ScenePreset& p : presets) preset_names.push_back(p.name);
   auto declare = [&](CLI::App& app) {
     app.description(description);
     app.name(program);
     add_scene_options(app, o);
+    if (!presets.empty())
+      app.add_option("--preset", o.preset, describe_presets(presets))
+          ->check(CLI::IsMember(preset_names))
+          ->capture_default_str();
     declare_own(app);
   };
   std::string config;
-  if (auto code = parse_scene_options(declare, argc, argv, o, config)) return *code;
+  if (auto code = parse_scene_options(declare, argc, argv, o, config, presets)) return *code;
   try {
     validate(o);
     return body(o, config);

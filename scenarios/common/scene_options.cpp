@@ -339,44 +339,17 @@ std::string config_text_of(const CLI::App& app) {
   return text;
 }
 
-}  // namespace
-
-std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
-                                       const SceneOptions& o, std::string& config_text) {
-  CLI::App first;
-  declare(first);
-  if (auto code = parse_into(first, argc, argv)) return code;
-  config_text = config_text_of(first);
-  if (!o.resume) return std::nullopt;
-
-  // Parse again on top of the checkpointed run's flags.
-  const std::string name = first.get_name();
-  const std::string checkpoint = checkpoint_path_for(RunFiles::resolve(o.out));
-  std::string stored;
-  try {
-    stored = read_checkpoint_config(checkpoint);
-  } catch (const std::exception& e) {
-    if (!std::filesystem::exists(checkpoint))
-      std::fprintf(stderr, "%s: error: --resume: no checkpoint %s\n", name.c_str(), checkpoint.c_str());
-    else
-      std::fprintf(stderr, "%s: error: --resume: %s\n", name.c_str(), e.what());
-    return 2;
-  }
-  // The stopped run's flags become the defaults, less its own --stop-at, which is spent
-  // (a new one may be given). CLI11 reads one config file: a --config of the user's is
-  // folded in, its keys over the stored ones (and the command line over both).
-  std::vector<std::pair<std::string, std::string>> defaults;  // key, line
+// Parses argv again over `defaults` (key, config line; in order): a --config of the
+// user's is folded in over them (CLI11 reads one config file) and the command line goes
+// over both. `config_text` receives the flags in effect.
+std::optional<int> parse_over(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
+                              const CLI::App& first, std::vector<std::pair<std::string, std::string>> defaults,
+                              std::string& config_text) {
   auto set_default = [&](const std::string& key, const std::string& line) {
     for (auto& d : defaults)
       if (d.first == key) return void(d.second = line);
     defaults.emplace_back(key, line);
   };
-  {
-    std::istringstream in(stored);
-    for (std::string line; std::getline(in, line);)
-      if (const auto eq = line.find('='); eq != std::string::npos && !line.starts_with("stop-at="))
-        set_default(line.substr(0, eq), line);
-  }
   std::vector<std::string> args;
   std::string user_config;
   for (int k = 0; k < argc; ++k) {
@@ -396,7 +369,7 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
       set_default(item.name, item.name + "=" + (item.inputs.size() == 1 ? value : "[" + value + "]"));
     }
   }
-  const auto file = std::filesystem::temp_directory_path() / ("shaker-resume-" + std::to_string(::getpid()) + ".ini");
+  const auto file = std::filesystem::temp_directory_path() / ("shaker-defaults-" + std::to_string(::getpid()) + ".ini");
   {
     std::ofstream f(file);
     for (const auto& d : defaults) f << d.second << "\n";
@@ -410,6 +383,61 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
   std::filesystem::remove(file);
   if (code) return code;
   config_text = config_text_of(second);
+  return std::nullopt;
+}
+
+// The preset's flags as defaults, less those that a flag the user gave excludes (a
+// preset's --n0 under the user's --n).
+std::vector<std::pair<std::string, std::string>> preset_defaults(const CLI::App& first, const ScenePreset& preset) {
+  std::set<std::string> excluded;
+  for (const CLI::Option* option : first.get_options())
+    if (option->count() > 0)
+      for (const CLI::Option* other : option->get_excludes()) excluded.insert(other->get_single_name());
+  std::vector<std::pair<std::string, std::string>> defaults;
+  for (const std::string& line : preset.flags) {
+    const std::string key = line.substr(0, line.find('='));
+    if (!excluded.count(key)) defaults.emplace_back(key, line);
+  }
+  return defaults;
+}
+
+}  // namespace
+
+std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
+                                       const SceneOptions& o, std::string& config_text,
+                                       const std::vector<ScenePreset>& presets) {
+  CLI::App first;
+  declare(first);
+  if (auto code = parse_into(first, argc, argv)) return code;
+  config_text = config_text_of(first);
+  if (!o.resume) {
+    if (presets.empty()) return std::nullopt;
+    return parse_over(declare, argc, argv, first, preset_defaults(first, find_preset(presets, o.preset)), config_text);
+  }
+
+  // Parse again on top of the checkpointed run's flags (its preset's among them).
+  const std::string name = first.get_name();
+  const std::string checkpoint = checkpoint_path_for(RunFiles::resolve(o.out));
+  std::string stored;
+  try {
+    stored = read_checkpoint_config(checkpoint);
+  } catch (const std::exception& e) {
+    if (!std::filesystem::exists(checkpoint))
+      std::fprintf(stderr, "%s: error: --resume: no checkpoint %s\n", name.c_str(), checkpoint.c_str());
+    else
+      std::fprintf(stderr, "%s: error: --resume: %s\n", name.c_str(), e.what());
+    return 2;
+  }
+  // The stopped run's flags become the defaults, less its own --stop-at, which is spent
+  // (a new one may be given).
+  std::vector<std::pair<std::string, std::string>> defaults;
+  {
+    std::istringstream in(stored);
+    for (std::string line; std::getline(in, line);)
+      if (const auto eq = line.find('='); eq != std::string::npos && !line.starts_with("stop-at="))
+        defaults.emplace_back(line.substr(0, eq), line);
+  }
+  if (auto code = parse_over(declare, argc, argv, first, defaults, config_text)) return code;
   const auto was = trajectory_keys(stored), now = trajectory_keys(config_text);
   for (const auto& [key, value] : now) {
     const auto it = was.find(key);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "scene_preset.hpp"
 #include "shaker/contact/restitution_calibration.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/state/box.hpp"
@@ -57,6 +58,7 @@ struct SceneOptions {
   bool resume = false;
   double checkpoint_every = 600;  // wall seconds
   std::optional<double> stop_at;  // stop as a signal would once the simulated time reaches it
+  std::string preset;             // a scene's named run (scene_preset.hpp); empty where a scene has none
 
   static constexpr double default_density = 0.15;
   std::size_t particle_count() const;
@@ -100,8 +102,10 @@ void require(bool ok, const std::string& message);
 // should stop (help, or a bad flag, reported on one line), or nullopt to go on. With
 // --resume, the flags of the checkpointed run are the defaults, and only the flags that
 // do not change the trajectory (--t-end, --threads, --quiet, --checkpoint-every, --stop-at, --overwrite) may
-// differ from them; `config_text` receives the flags in effect.
+// differ from them. Otherwise, where the scene has `presets`, the flags of the preset
+// o.preset names are the defaults. `config_text` receives the flags in effect.
 std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
-                                       const SceneOptions& o, std::string& config_text);
+                                       const SceneOptions& o, std::string& config_text,
+                                       const std::vector<ScenePreset>& presets = {});
 
 }  // namespace shaker

@@ -13,6 +13,7 @@ void record_scene(RunOutput& out, const SceneOptions& o, const std::string& conf
   h5::set_attribute(root.get(), "git_commit", std::string(build_commit()));
   h5::set_attribute(root.get(), "compiler", std::string(build_compiler()));
   h5::set_attribute(root.get(), "engine", o.engine);
+  if (!o.preset.empty()) h5::set_attribute(root.get(), "preset", o.preset);
   // The exact flags as a config file: `--config` with this text reproduces the run.
   h5::set_attribute(root.get(), "config", config_text);
 

@@ -122,22 +122,36 @@ std::vector<Region> periodic_runs(const std::vector<bool>& dilute) {
 
 }  // namespace
 
-std::vector<Region> find_regions(std::span<const double> row, double threshold, std::size_t min_bins) {
+PhaseCores cores_of(const PhaseSplit& split, double threshold) {
+  return {.dilute_below = 0.5 * (threshold + split.low_mean), .dense_above = 0.5 * (threshold + split.high_mean)};
+}
+
+std::vector<Region> find_regions(std::span<const double> row, double threshold, std::size_t min_bins,
+                                 const PhaseCores& cores) {
   const std::size_t n = row.size();
   if (n == 0) return {};
   std::vector<bool> dilute(n);
   for (std::size_t i = 0; i < n; ++i) dilute[i] = row[i] < threshold;
-  // The shortest run under min_bins is an excursion inside its neighbours (which are on
-  // the other side): give it to them, and again, until every run is long enough. The
-  // shortest first, so that a narrow gap inside a wide region closes before the region
-  // itself could be judged narrow.
+  // The shortest run under min_bins, or without a core, is an excursion inside its
+  // neighbours (which are on the other side): give it to them, and again, until every run
+  // is long and deep enough. The shortest first, so that a narrow gap inside a wide
+  // region closes before the region itself could be judged narrow.
+  const auto reaches_core = [&](const Region& r) {
+    for (std::size_t k = 0; k < r.bins; ++k) {
+      const double v = row[(r.first + k) % n];
+      if (r.dilute ? v < cores.dilute_below : v > cores.dense_above) return true;
+    }
+    return false;
+  };
   std::vector<Region> runs = periodic_runs(dilute);
   while (runs.size() > 1) {
-    const auto shortest = std::min_element(runs.begin(), runs.end(), [](const Region& a, const Region& b) {
-      return a.bins < b.bins || (a.bins == b.bins && a.first < b.first);
-    });
-    if (shortest->bins >= min_bins) break;
-    for (std::size_t k = 0; k < shortest->bins; ++k) dilute[(shortest->first + k) % n] = !shortest->dilute;
+    const Region* weakest = nullptr;
+    for (const Region& r : runs)
+      if ((r.bins < min_bins || !reaches_core(r)) &&
+          (!weakest || r.bins < weakest->bins || (r.bins == weakest->bins && r.first < weakest->first)))
+        weakest = &r;
+    if (!weakest) break;
+    for (std::size_t k = 0; k < weakest->bins; ++k) dilute[(weakest->first + k) % n] = !weakest->dilute;
     runs = periodic_runs(dilute);
   }
   for (Region& r : runs) {

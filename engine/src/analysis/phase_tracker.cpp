@@ -44,13 +44,13 @@ double edge_speed(const TrackedRegion& region, double since) {
   return den > 0 ? 0.5 * num / den : std::nan("");
 }
 
-void PhaseTracker::add(double t, std::span<const double> row, double threshold) {
+void PhaseTracker::add(double t, std::span<const double> row, double threshold, const PhaseCores& cores) {
   const std::size_t n = row.size();
   if (n == 0) return;
   if (bins_ != 0 && bins_ != n) add_uniform(t);  // another binning: start afresh
   bins_ = n;
   const double length = double(n) * s_.dx;
-  const std::vector<Region> regions = find_regions(row, threshold, s_.min_bins);
+  const std::vector<Region> regions = find_regions(row, threshold, s_.min_bins, cores);
   if (regions.size() == 1) {  // one phase everywhere: the background, not a region
     add_uniform(t);
     bins_ = n;

@@ -64,8 +64,11 @@ void PhaseObserver::sample(const SampleView& v, RunOutput& out) {
   last_split_ = analysis::split_phases(values);
   two_phases_ = s_.threshold.has_value() || last_split_.bimodal;
   const double threshold = s_.threshold.value_or(last_split_.threshold);
+  // Hysteresis from the split's two phases, wherever it found them (also under a given
+  // threshold); without them every run about the threshold counts.
   if (two_phases_)
-    tracker_.add(t, smoothed_, threshold);
+    tracker_.add(t, smoothed_, threshold, last_split_.bimodal ? analysis::cores_of(last_split_, threshold)
+                                                              : analysis::PhaseCores{});
   else
     tracker_.add_uniform(t);
   bubble_density_ = interior_density(true);
@@ -98,6 +101,24 @@ void PhaseObserver::summarize(const SampleView&, Summary& summary) const {
     if (std::isfinite(v)) speed += v * t.width(), weight += t.width();
   }
   summary.add("bubble edge speed", weight > 0 ? speed / weight : std::nan(""));
+}
+
+void PhaseObserver::write(const SampleView&, RunOutput& out) const {
+  std::vector<double> id, dilute, born, last_seen, region, time, left, right, mean;
+  for (const analysis::TrackedRegion& t : tracker_.tracks()) {
+    if (!t.confirmed) continue;
+    id.push_back(t.id), dilute.push_back(t.dilute), born.push_back(t.born), last_seen.push_back(t.last_seen);
+    region.insert(region.end(), t.times.size(), double(t.id));
+    time.insert(time.end(), t.times.begin(), t.times.end());
+    left.insert(left.end(), t.left.begin(), t.left.end());
+    right.insert(right.end(), t.right.begin(), t.right.end());
+    mean.insert(mean.end(), t.mean.begin(), t.mean.end());
+  }
+  h5::Handle g = out.group("/phases/regions");
+  for (const auto& [name, values] : {std::pair{"id", &id}, {"dilute", &dilute}, {"born", &born},
+                                     {"last_seen", &last_seen}, {"history_region", &region}, {"history_time", &time},
+                                     {"history_left", &left}, {"history_right", &right}, {"history_mean", &mean}})
+    h5::write_array(g.get(), name, *values);
 }
 
 double PhaseObserver::interior_density(bool dilute) const {

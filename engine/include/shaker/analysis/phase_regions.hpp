@@ -11,8 +11,12 @@
 //     halves of one Gaussian have D = 2.65.) The fluctuating homogeneous gas has one
 //     phase;
 //   - the regions: maximal periodic runs on either side of the threshold at least
-//     `min_width` long, narrower excursions being absorbed into their surroundings.
+//     `min_width` long, narrower excursions being absorbed into their surroundings; with
+//     hysteresis (`PhaseCores`), a run counts only if it reaches into its phase's core,
+//     so that a streak of the dense gas that dips just below the threshold is not a
+//     bubble (Canny's two-threshold rule, along x).
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -40,10 +44,21 @@ struct Region {
   bool dilute = false;              // below the threshold
   double mean = 0;                  // of the row over the region
 };
+// How deep a run must reach to be a region: a dilute run must hold a value below
+// `dilute_below`, a dense one a value above `dense_above`. The defaults accept every run.
+struct PhaseCores {
+  double dilute_below = std::numeric_limits<double>::infinity();
+  double dense_above = -std::numeric_limits<double>::infinity();
+};
+// The cores of a split into two phases: halfway from the threshold to each phase's mean.
+PhaseCores cores_of(const PhaseSplit& split, double threshold);
+
 // The regions of `row` about `threshold`, in order from the one that starts at or after
 // bin 0 (a region across the seam is one region and is listed first if it covers bin 0).
-// Runs shorter than `min_bins` take the side of their neighbours, then neighbouring runs
-// on the same side merge. A row entirely on one side is one region.
-std::vector<Region> find_regions(std::span<const double> row, double threshold, std::size_t min_bins);
+// Runs shorter than `min_bins`, or that do not reach into their phase's core, take the
+// side of their neighbours (the shortest first), then neighbouring runs on the same side
+// merge. A row entirely on one side is one region.
+std::vector<Region> find_regions(std::span<const double> row, double threshold, std::size_t min_bins,
+                                 const PhaseCores& cores = {});
 
 }  // namespace shaker::analysis

@@ -41,9 +41,10 @@ class PhaseTracker {
   explicit PhaseTracker(const TrackerSettings& s) : s_(s) {}
   const TrackerSettings& settings() const { return s_; }
 
-  // A row of rho(x) (smoothed as the caller chose) at time t, split at `threshold`. A row
-  // on one side of it everywhere is a uniform background: no region.
-  void add(double t, std::span<const double> row, double threshold);
+  // A row of rho(x) (smoothed as the caller chose) at time t, split at `threshold` with
+  // the hysteresis of `cores` (find_regions). A row on one side of it everywhere is a
+  // uniform background: no region.
+  void add(double t, std::span<const double> row, double threshold, const PhaseCores& cores = {});
   // A row in which no two phases were found: every region ends.
   void add_uniform(double t);
 

@@ -5,7 +5,8 @@
 // either given (between the coexisting densities of the equation of state) or Otsu's
 // split of the smoothed rows of the last `split_window` time units, taken only where
 // those rows hold two phases (a two-Gaussian mixture with Ashman's D > 2); the regions,
-// at least `min_width` wide, are followed in time and count once they have lived
+// at least `min_width` wide and reaching halfway from the threshold to their phase's mean
+// (hysteresis: a streak that just crosses the threshold is none), are followed in time and count once they have lived
 // `persistence`. The phases' densities are the means of the smoothed row over the
 // interiors of the confirmed regions of each kind (a smoothing length in from each
 // edge, where the row is the phase's own and not a blend across the interface). Written
@@ -45,6 +46,8 @@ class PhaseObserver {
 
   void sample(const SampleView& s, RunOutput& out);
   void summarize(const SampleView&, Summary& summary) const;
+  // At the end of a completed run: every confirmed region's history under /phases/regions.
+  void write(const SampleView&, RunOutput& out) const;
   void save(hid_t g) const;
   void load(hid_t g, RunOutput& out);
 

@@ -1,0 +1,8 @@
+add_library(shaker_phase_scene STATIC phase_scene.cpp)
+target_link_libraries(shaker_phase_scene PUBLIC shaker_scene)
+
+foreach(scene bubble coarsening dense_nucleation tilted)
+  string(REPLACE "_" "-" program "shaker-${scene}")
+  add_executable(${program} ${scene}_main.cpp)
+  target_link_libraries(${program} PRIVATE shaker_phase_scene)
+endforeach()
