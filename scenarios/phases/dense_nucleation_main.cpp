@@ -1,24 +1,24 @@
-// shaker-dense-nucleation: the paper's Figs. 2-3. A dense homogeneous gas in the metastable band
-// above the upper spinodal: after a waiting time a bubble nucleates from the gas's own
-// noise, grows at nearly constant speed while two densification fronts run away from it,
-// and its size oscillates, damped, when they come back through the periodic boundary.
+// shaker-dense-nucleation: the mirror image of the bubble. A dilute homogeneous gas in the
+// metastable band below the lower spinodal (between the lower coexisting density and the
+// lower spinodal of the equation of state): dense regions nucleate in the dilute
+// background, interact, merge and disappear.
 #include "phase_scene.hpp"
 
 using namespace shaker;
 
 int main(int argc, char** argv) {
   const std::vector<ScenePreset> presets = {
-      {"fast", "Ly = 30 box placed like the paper's by the critical point's scaling (docs/scenes.md)",
-       {"n0=0.26", "lx=2000", "ly=30", "q=0.05", "t-end=6000", "t-equil=100", "rho-every=20", "rho-bin=4",
-        "phase-bin=8", "phase-smooth-x=24", "phase-smooth-t=100", "phase-window=1000", "phase-persistence=300",
+      {"fast", "Ly = 30, q = 0.05: n0 in the dilute metastable band of its equation of state (docs/scenes.md)",
+       {"n0=0.075", "lx=2000", "ly=30", "q=0.05", "t-end=6000", "t-equil=100", "rho-every=20", "rho-bin=4",
+        "phase-bin=8", "phase-smooth-x=24", "phase-smooth-t=100", "phase-window=1000", "phase-persistence=500",
         "phase-min-width=40"}},
-      {"paper", "the paper's run: N = 153600, Lx = 10240, Ly = 100, n0 = 0.15, q = 0.02, to t = 1e5",
-       {"n0=0.15", "lx=10240", "ly=100", "q=0.02", "t-end=100000", "t-equil=1000", "rho-every=100", "rho-bin=10",
+      {"paper", "the paper's box (Lx = 10240, Ly = 100, q = 0.02) at n0 in its dilute metastable band",
+       {"n0=0.06", "lx=10240", "ly=100", "q=0.02", "t-end=100000", "t-equil=1000", "rho-every=100", "rho-bin=10",
         "phase-bin=10", "phase-smooth-x=50", "phase-smooth-t=500", "phase-window=10000", "phase-persistence=2000",
         "phase-min-width=100"}},
   };
   return phase_scene_main("shaker-dense-nucleation",
-                          "shaker-dense-nucleation: a bubble nucleates in a metastable vibrated granular gas and oscillates "
-                          "(Argentina, Clerc & Soto, PRL 89, 044301, Figs. 2-3)",
+                          "shaker-dense-nucleation: dense regions nucleate in a dilute metastable vibrated granular "
+                          "gas (the low-density side of Argentina, Clerc & Soto, PRL 89, 044301)",
                           presets, argc, argv);
 }

@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# The phase scenes' presets: the default preset's flags are in effect, any flag the user
+# gives (on the command line or in a --config file) overrides them, --n overrides a
+# preset's --n0, the preset is recorded and a resumed run must keep it, and an unknown
+# preset is refused in one line. A short run carries the phase observer's output.
+set -u
+bin=$1
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# config_value FILE KEY: the value the run recorded for KEY.
+config_value() {
+  /usr/bin/python3 - "$1" "$2" <<'PY'
+import sys, h5py
+with h5py.File(sys.argv[1]) as f:
+    c = f.attrs["config"]
+    c = c.decode() if isinstance(c, bytes) else c
+    print(next((l.split("=", 1)[1] for l in c.splitlines() if l.split("=", 1)[0] == sys.argv[2]), "(unset)"))
+PY
+}
+expect() {  # expect FILE KEY VALUE
+  local got; got=$(config_value "$1" "$2")
+  [[ $got == "$3" ]] && echo "ok: $2 = $got" || fail "$(basename "$1"): $2 is $got, expected $3"
+}
+tiny=(--engine ed --t-end 20 --t-equil 0 --rho-every 5 --quiet)
+
+# The default preset of shaker-coarsening, one flag overridden.
+"$bin/shaker-coarsening" "${tiny[@]}" --q 0.04 --out "$dir/a.h5" >/dev/null || fail "coarsening run"
+expect "$dir/a.h5" preset '"fast"'
+expect "$dir/a.h5" n0 0.2
+expect "$dir/a.h5" ly 30
+expect "$dir/a.h5" q 0.04
+# The paper preset, with --n in place of its --n0 and a --config file under the command line.
+printf 'lx = 300\nly = 40\nseed = 7\n' >"$dir/user.ini"
+"$bin/shaker-bubble" "${tiny[@]}" --preset paper --n 1000 --config "$dir/user.ini" --seed 9 --out "$dir/b.h5" \
+  >/dev/null || fail "bubble run with --n over the preset's --n0"
+expect "$dir/b.h5" preset '"paper"'
+expect "$dir/b.h5" n 1000
+expect "$dir/b.h5" n0 '(unset)'
+expect "$dir/b.h5" lx 300
+expect "$dir/b.h5" q 0.02
+expect "$dir/b.h5" seed 9
+expect "$dir/b.h5" phase-persistence 2000
+# The phase observer's time series and summary lines.
+/usr/bin/python3 - "$dir/a.h5" <<'PY' || fail "phase output"
+import sys, h5py
+with h5py.File(sys.argv[1]) as f:
+    assert len(f["/phases/time"]) == len(f["/rho_xt/time"]) == 5, "a phase row per rho(x, t) row"
+    s = f["/summary"].attrs
+    for key in ["nucleation time", "bubbles", "dense regions", "bubble density", "dense density"]:
+        assert key in s, key
+print("ok: /phases and its summary lines")
+PY
+
+# A resumed run keeps its preset; a stopped one continues to the same state.
+"$bin/shaker-dense-nucleation" "${tiny[@]}" --out "$dir/c.h5" >"$dir/full.txt" || fail "dense-nucleation run"
+"$bin/shaker-dense-nucleation" "${tiny[@]}" --stop-at 8 --out "$dir/d.h5" >/dev/null 2>&1
+[[ -e $dir/d.h5.partial ]] || fail "no .partial after --stop-at"
+program="$bin/shaker-dense-nucleation"
+if "$program" --out "$dir/d.h5" --resume --preset paper 2>"$dir/err"; then fail "resumed under another preset"; fi
+grep -q -- '--preset "paper" differs' "$dir/err" && echo "ok: $(cat "$dir/err")" || fail "$(cat "$dir/err")"
+"$program" --out "$dir/d.h5" --resume >"$dir/resumed.txt" || fail "resume"
+[[ $(grep "state digest" "$dir/full.txt") == $(grep "state digest" "$dir/resumed.txt") ]] &&
+  echo "ok: stopped and resumed, same state digest" || fail "resumed run differs from the straight one"
+
+source "$(dirname "$0")/support/refuse.sh"
+program="$bin/shaker-bubble"
+refuse "--preset: nope not in {fast,paper}" --preset nope
+refuse "--phase-bin 0 must be positive" "${tiny[@]}" --phase-bin 0
+refuse "--phase-threshold -1 must be a positive density" "${tiny[@]}" --phase-threshold -1
+refuse "--gravity needs --engine dem" "${tiny[@]}" --gravity 0.001 0
+program="$bin/shaker-tilted"
+refuse "--gravity needs --engine dem" "${tiny[@]}"
+
+[[ $failures -eq 0 ]] || { echo "$failures failures"; exit 1; }
+echo "scene presets: all checks passed"
