@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "common/box_scene.hpp"
+#include "common/ensemble.hpp"
 #include "shaker/observe/collisions.hpp"
 #include "shaker/observe/density_field.hpp"
 #include "shaker/observe/energy_balance.hpp"
@@ -24,6 +25,8 @@ struct PhaseFlags {
   std::optional<double> threshold;
   std::vector<double> gravity;  // empty: none
   double snapshot_every = 0;
+  EnsembleSettings ensemble{.figures = {"nucleation time", "bubbles", "dense regions", "bubble density",
+                                        "dense density", "bubble edge speed"}};
 };
 
 void declare(CLI::App& app, PhaseFlags& f) {
@@ -44,6 +47,16 @@ void declare(CLI::App& app, PhaseFlags& f) {
   app.add_option("--gravity", f.gravity, "uniform gravity gx gy, dem only (default: none)")->expected(2);
   app.add_option("--snapshot-every", f.snapshot_every, "interval of particle snapshots (0: none)")
       ->capture_default_str();
+  app.add_option("--ensemble", f.ensemble.members,
+                 "run this many seeds (--seed, --seed + 1, ...), each to <out stem>-seed<S>.h5, and write the "
+                 "distribution of their figures to --out; the same command again continues a stopped ensemble")
+      ->capture_default_str();
+  app.add_option("--jobs", f.ensemble.jobs, "ensemble members at a time (0: the cores)")->capture_default_str();
+  app.parse_complete_callback([&app, &f] {
+    if (f.ensemble.members != 0 && app.get_option("--resume")->count() > 0)
+      throw CLI::ValidationError("--resume: an ensemble continues its stopped members when the same command runs "
+                                 "again, without --resume");
+  });
 }
 
 void check(const PhaseFlags& f, const SceneOptions& o) {
@@ -62,6 +75,8 @@ void check(const PhaseFlags& f, const SceneOptions& o) {
             "--phase-threshold " + format_number(*f.threshold) + " must be a positive density");
   for (const double g : f.gravity)
     require(std::isfinite(g), "--gravity " + format_number(g) + " is not a finite number");
+  require(f.ensemble.members >= 0, "--ensemble " + std::to_string(f.ensemble.members) + " is negative");
+  require(f.ensemble.jobs >= 0, "--jobs " + std::to_string(f.ensemble.jobs) + " is negative");
 }
 
 }  // namespace
@@ -73,6 +88,7 @@ int phase_scene_main(const std::string& program, const std::string& description,
       program, description, argc, argv, [&](CLI::App& app) { declare(app, f); },
       [&](const SceneOptions& o, const std::string& config) {
         check(f, o);
+        if (f.ensemble.members != 0) return run_ensemble(program, o, config, argc, argv, f.ensemble);
         PhaseSettings phases = f.phases;
         phases.threshold = f.threshold;
         const std::tuple observers{TemperatureObserver{},          PressureObserver{},

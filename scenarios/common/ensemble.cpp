@@ -1,0 +1,237 @@
+#include "ensemble.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <tbb/info.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "run_scene.hpp"
+#include "shaker/io/run_files.hpp"
+#include "shaker/io/run_output.hpp"
+
+extern char** environ;
+
+namespace shaker {
+
+std::string member_path(const std::string& out, std::uint64_t seed) {
+  const std::string tag = "-seed" + std::to_string(seed);
+  return out.ends_with(".h5") ? out.substr(0, out.size() - 3) + tag + ".h5" : out + tag;
+}
+
+namespace {
+
+// The flags the ensemble sets for each member, taken off this process's command line.
+const std::set<std::string> member_valued = {"--out", "--seed", "--ensemble", "--jobs"};
+const std::set<std::string> member_bare = {"--overwrite", "--quiet"};
+
+std::vector<std::string> shared_args(int argc, char** argv, bool& threads_given) {
+  std::vector<std::string> args;
+  threads_given = false;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    const std::string name = a.substr(0, a.find('='));
+    if (name == "--threads") threads_given = true;
+    if (member_valued.count(name)) {
+      if (a == name) ++k;  // its value is the next argument
+      continue;
+    }
+    if (member_bare.count(name)) continue;
+    args.push_back(a);
+  }
+  return args;
+}
+
+struct Member {
+  std::uint64_t seed = 0;
+  std::string out;
+  pid_t pid = -1;
+  int status = -1;  // exit status once finished
+};
+
+pid_t spawn(const std::string& program, const std::vector<std::string>& args) {
+  std::vector<char*> cargs;
+  std::string name = program;
+  cargs.push_back(name.data());
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) cargs.push_back(a.data());
+  cargs.push_back(nullptr);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  // A process group of its own: a terminal's ^C reaches this process only, which passes
+  // one stop on (two would end a member without its last checkpoint).
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  // The members' summaries would interleave: the ensemble reads them from their files.
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, &attr, cargs.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) throw std::runtime_error("cannot start a member run: " + std::string(std::strerror(rc)));
+  return pid;
+}
+
+// A member's summary figure: its number, or nan where the member has none (text such as
+// "none (...)", or no such line).
+double figure_of(const h5::File& f, const std::string& name) {
+  if (!h5::exists(f.id(), "/summary")) return std::nan("");
+  h5::Handle s = h5::open_group(f.id(), "/summary");
+  if (!h5::has_attribute(s.get(), name)) return std::nan("");
+  try {
+    return h5::read_double_attribute(s.get(), name);
+  } catch (const std::exception&) {
+    return std::nan("");
+  }
+}
+
+std::string dataset_name(std::string figure) {
+  std::replace(figure.begin(), figure.end(), ' ', '_');
+  return figure;
+}
+
+// The distribution of one figure over the members that have it.
+void summarize_figure(const std::string& name, const std::vector<double>& values, Summary& s) {
+  std::vector<double> v;
+  for (const double x : values)
+    if (std::isfinite(x)) v.push_back(x);
+  s.add(name + " members", double(v.size()));
+  if (v.empty()) return;
+  std::sort(v.begin(), v.end());
+  double mean = 0;
+  for (const double x : v) mean += x / double(v.size());
+  double var = 0;
+  for (const double x : v) var += (x - mean) * (x - mean);
+  const double n = double(v.size());
+  s.add(name + " mean", mean);
+  if (v.size() > 1) s.add(name + " mean error", std::sqrt(var / (n - 1) / n));
+  s.add(name + " median", v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+  s.add(name + " min", v.front());
+  s.add(name + " max", v.back());
+}
+
+}  // namespace
+
+int run_ensemble(const std::string& program, const SceneOptions& o, const std::string& config, int argc,
+                 char** argv, const EnsembleSettings& e) {
+  require(e.members > 0, "--ensemble " + std::to_string(e.members) + " must be positive");
+  require(e.jobs >= 0, "--jobs " + std::to_string(e.jobs) + " is negative");
+  install_stop_handlers();
+  const RunFiles files = RunFiles::claim(o.out, false, o.overwrite);
+  const int cores = tbb::info::default_concurrency();
+  const int jobs = std::min(e.members, e.jobs > 0 ? e.jobs : cores);
+  bool threads_given = false;
+  const std::vector<std::string> shared = shared_args(argc, argv, threads_given);
+
+  std::vector<Member> members(std::size_t(e.members));
+  std::vector<std::size_t> todo;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    Member& m = members[k];
+    m.seed = o.seed + k;
+    m.out = member_path(files.out(), m.seed);
+    if (std::filesystem::exists(m.out) && !o.overwrite)
+      m.status = 0;  // completed by an earlier invocation
+    else
+      todo.push_back(k);
+  }
+  if (!o.quiet)
+    std::fprintf(stderr, "%s: ensemble of %d seeds from %llu, %zu to run, %d at a time\n", program.c_str(),
+                 e.members, static_cast<unsigned long long>(o.seed), todo.size(), jobs);
+
+  std::size_t next = 0, running = 0, finished = 0;
+  bool passed_stop = false;
+  std::map<pid_t, std::size_t> by_pid;
+  while ((next < todo.size() && !passed_stop) || running > 0) {
+    if (stop_requested() && !passed_stop) {
+      for (const auto& [pid, k] : by_pid) ::kill(pid, SIGINT);
+      passed_stop = true;
+    }
+    while (!passed_stop && running < std::size_t(jobs) && next < todo.size()) {
+      Member& m = members[todo[next++]];
+      std::vector<std::string> args = shared;
+      args.insert(args.end(), {"--ensemble", "0", "--seed", std::to_string(m.seed), "--out", m.out, "--quiet"});
+      const bool stopped = std::filesystem::exists(m.out + ".checkpoint") && std::filesystem::exists(m.out + ".partial");
+      if (o.overwrite) args.push_back("--overwrite");
+      else if (stopped) args.push_back("--resume");
+      if (!threads_given) args.insert(args.end(), {"--threads", std::to_string(std::max(1, cores / jobs))});
+      m.pid = spawn(program, args);
+      by_pid[m.pid] = std::size_t(&m - members.data());
+      ++running;
+    }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid <= 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      continue;
+    }
+    const auto it = by_pid.find(pid);
+    if (it == by_pid.end()) continue;
+    Member& m = members[it->second];
+    by_pid.erase(it);
+    --running, ++finished;
+    m.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (!o.quiet)
+      std::fprintf(stderr, "%s: seed %llu %s (%zu of %zu)\n", program.c_str(), static_cast<unsigned long long>(m.seed),
+                   m.status == 0 ? "completed" : m.status == 130 ? "stopped" : "failed", finished, todo.size());
+  }
+
+  int completed = 0, failed = 0, stopped = 0, waiting = 0;
+  for (const Member& m : members) {
+    if (m.status == 0) ++completed;
+    else if (m.status == 130) ++stopped;
+    else if (m.status < 0) ++waiting;
+    else ++failed;
+  }
+  if (completed < e.members) {
+    std::fprintf(stderr, "%s: %d of %d members completed, %d stopped, %d not started, %d failed; %s\n",
+                 program.c_str(), completed, e.members, stopped, waiting, failed,
+                 failed > 0 ? "see each member's error above" : "run the same command again to continue");
+    return failed > 0 ? 1 : 130;
+  }
+
+  Summary s;
+  s.add("members", double(e.members));
+  std::vector<double> seeds;
+  for (const Member& m : members) seeds.push_back(double(m.seed));
+  std::map<std::string, std::vector<double>> values;
+  for (const Member& m : members) {
+    const h5::File f = h5::File::open_read(m.out);
+    for (const std::string& name : e.figures) values[name].push_back(figure_of(f, name));
+  }
+  for (const std::string& name : e.figures) summarize_figure(name, values[name], s);
+  s.print(stdout);
+  RunOutput out(files.out(), RunFiles::new_run_id());
+  {
+    h5::Handle root = out.group("/");
+    h5::set_attribute(root.get(), "program", std::string("shaker"));
+    h5::set_attribute(root.get(), "engine", o.engine);
+    h5::set_attribute(root.get(), "config", config);
+    h5::Handle g = out.group("/members");
+    h5::write_array(g.get(), "seed", seeds);
+    for (const std::string& name : e.figures) h5::write_array(g.get(), dataset_name(name), values[name]);
+    std::string list;
+    for (const Member& m : members) list += (list.empty() ? "" : "\n") + m.out;
+    h5::set_attribute(g.get(), "files", list);
+    h5::Handle summary = out.group("/summary");
+    s.write(summary.get());
+  }
+  out.finish();
+  std::printf("output: %s\n", files.out().c_str());
+  return 0;
+}
+
+}  // namespace shaker

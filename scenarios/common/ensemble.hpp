@@ -1,0 +1,35 @@
+#pragma once
+// An ensemble of seeds of one scene, for what is stochastic (a nucleation time varies by
+// an order of magnitude between seeds): the scene's own command run with seeds s, s + 1,
+// ..., s + K - 1, each member a run of its own (its own files, checkpoints and summary,
+// `<out stem>-seed<S>.h5`), `jobs` members at a time as child processes, then the
+// distribution of the members' summary figures, printed and written to --out.
+//
+// Running the same command again continues a stopped ensemble: members that completed are
+// read, stopped ones resumed, missing ones started. A stop (SIGINT, SIGTERM) is passed on
+// to the running members once, so each leaves a checkpoint.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "scene_options.hpp"
+
+namespace shaker {
+
+struct EnsembleSettings {
+  int members = 0;  // 0: no ensemble, one run
+  int jobs = 0;     // members at a time (0: the cores)
+  // The summary figures whose distribution over the members is reported.
+  std::vector<std::string> figures;
+};
+
+// The output of the member with `seed`: "runs/b.h5" -> "runs/b-seed7.h5".
+std::string member_path(const std::string& out, std::uint64_t seed);
+
+// Runs the ensemble of `o` (o.seed is the first member's seed, o.out the ensemble's file)
+// with the command line `argv` of this process, and returns the exit status: 0 when every
+// member completed, 130 when stopped, 1 when a member failed.
+int run_ensemble(const std::string& program, const SceneOptions& o, const std::string& config, int argc,
+                 char** argv, const EnsembleSettings& e);
+
+}  // namespace shaker
