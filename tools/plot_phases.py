@@ -3,7 +3,10 @@
 gray levels as the paper draws it (darker = denser, time upward) with the edges of the
 regions the phase observer confirmed (bubbles red, dense regions blue), the number of
 regions of each kind over time, and the phases' densities with the threshold between
-them.
+them; with particle snapshots, the last one as the paper's Fig. 2 draws it (the height
+stretched so that the long box fits). Given an ensemble's file (--ensemble), the members'
+nucleation times (their cumulative distribution: the share of seeds that have nucleated by
+t) and the bubbles each ended with.
 
 Usage: /usr/bin/python3 tools/plot_phases.py RUN.h5 [OUT.png]   (default: RUN.png)
 """
@@ -31,38 +34,69 @@ def region_edges(f, lx):
     return out
 
 
-def draw_edges(ax, times, x, lx, color):
-    """One edge over time, broken where it crosses the periodic seam."""
-    jumps = np.where(np.abs(np.diff(x)) > lx / 2)[0] + 1
-    for tt, xx in zip(np.split(times, jumps), np.split(x, jumps)):
-        ax.plot(xx, tt, color=color, lw=0.7)
+def draw_edges(ax, times, x, color):
+    """One edge over time, as points: a region's edge jumps where it merges or splits."""
+    ax.plot(x, times, ".", color=color, ms=2.5, mew=0)
+
+
+def plot_ensemble(f, out):
+    m = f["/members"]
+    seeds, times, bubbles = m["seed"][:], m["nucleation_time"][:], m["bubbles"][:]
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    done = np.sort(times[np.isfinite(times)])
+    if len(done):
+        share = np.arange(1, len(done) + 1) / len(seeds)
+        ax[0].step(np.concatenate([[0], done]), np.concatenate([[0], share]), where="post")
+    ax[0].set(xlabel="t", ylabel="share of seeds nucleated", ylim=(0, 1.05),
+              title=f"nucleation times, {len(done)} of {len(seeds)} seeds")
+    ax[1].bar([str(int(s)) for s in seeds], bubbles)
+    ax[1].set(xlabel="seed", ylabel="bubbles at the end", title="bubbles per seed")
+    fig.suptitle(f"ensemble of {len(seeds)} seeds ({text(f.attrs['engine'])})")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
+def draw_snapshot(ax, f, lx, ly):
+    names = sorted(f["/snapshots"].keys())
+    s = f["/snapshots"][names[-1]]
+    ax.scatter(s["x"][:] % lx, s["y"][:], s=0.3, c="black", linewidths=0)
+    ax.set(xlim=(0, lx), ylim=(0, ly), xlabel="x", ylabel="y",
+           title=f"disks at t = {float(s.attrs['time']):g} (height stretched)")
 
 
 def main():
     path, out = input_and_output(__doc__)
     with h5py.File(path, "r") as f:
+        if "/members" in f:
+            plot_ensemble(f, out)
+            print(f"plot_phases: wrote {out}")
+            return
         p = f["/parameters"].attrs
         lx = float(p["lx"])
         title = (f"N = {p['n']}, {lx:g} x {p['ly']:g}, n0 = {p['n0']:.3g}, q = {p['q']:g}, "
                  f"engine {text(f.attrs['engine'])}")
         rho, t_rho = f["/rho_xt/rho"][:], f["/rho_xt/time"][:]
-        fig = plt.figure(figsize=(12, 7))
-        grid = fig.add_gridspec(2, 2, width_ratios=[2.2, 1])
-        st = fig.add_subplot(grid[:, 0])
+        snapshots = "/snapshots" in f and len(f["/snapshots"]) > 0
+        fig = plt.figure(figsize=(12, 8.5 if snapshots else 7))
+        grid = fig.add_gridspec(3 if snapshots else 2, 2, width_ratios=[2.2, 1],
+                                height_ratios=[1, 1, 0.35] if snapshots else [1, 1])
+        st = fig.add_subplot(grid[:2, 0])
+        if snapshots:
+            draw_snapshot(fig.add_subplot(grid[2, :]), f, lx, float(p["ly"]))
         st.imshow(rho, aspect="auto", origin="lower", cmap="gray_r", extent=[0, lx, t_rho[0], t_rho[-1]],
                   vmin=0, vmax=np.percentile(rho, 99.5), interpolation="nearest")
         for dilute, t, left, right in region_edges(f, lx):
-            color = "tab:red" if dilute else "tab:blue"
-            draw_edges(st, t, left, lx, color)
-            draw_edges(st, t, right, lx, color)
+            color = "red" if dilute else "deepskyblue"
+            draw_edges(st, t, left, color)
+            draw_edges(st, t, right, color)
         st.set(xlabel="x", ylabel="t", xlim=(0, lx), ylim=(t_rho[0], t_rho[-1]),
                title="rho(x, t) (darker = denser); confirmed bubbles red, dense regions blue")
         if "/phases/time" in f:
             ph = f["/phases"]
             t = ph["time"][:]
             counts = fig.add_subplot(grid[0, 1])
+            counts.step(t, ph["dense_regions"][:], where="post", color="tab:blue", lw=2.5, label="dense regions")
             counts.step(t, ph["bubbles"][:], where="post", color="tab:red", label="bubbles")
-            counts.step(t, ph["dense_regions"][:], where="post", color="tab:blue", label="dense regions")
             counts.set(xlabel="t", ylabel="regions", title="confirmed regions")
             counts.legend()
             dens = fig.add_subplot(grid[1, 1])
