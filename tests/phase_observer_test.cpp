@@ -2,11 +2,15 @@
 // with Poisson noise holds one phase and no bubble however long it is watched; a gas that
 // opens a dilute gap has a bubble once the gap has lasted the persistence time, born when
 // it opened, at the densities of the gap and of the rest; a checkpoint taken half way and
-// loaded into a new observer continues to the same results.
+// loaded into a new observer continues to the same results. Gases drawn from a density
+// profile rho(x, t): light streaks of the fluctuating gas moving through it never count
+// as bubbles; two gaps that grow into each other are two bubbles, then one; a dense
+// region that forms in a dilute gas is one dense region at its density.
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <string>
 #include <unistd.h>
@@ -52,6 +56,48 @@ struct Gas {
   }
   SampleView view() const { return {particles, vx, vy, box, ledger, true}; }
 };
+
+// N disks drawn from the density profile rho(x, t) (any scale; rho <= rho_max) by
+// rejection, fresh at every sample, in a box of 2000 x 20.
+struct ProfileGas {
+  Box box{2000, 20, false};
+  std::function<double(double, double)> rho;
+  double rho_max = 1;
+  std::size_t n = 6000;
+  Particles particles;
+  std::vector<double> vx, vy;
+  Ledger ledger;
+
+  void place(double t, std::uint64_t seed) {
+    particles.resize(n);
+    vx.assign(n, 0.0), vy.assign(n, 0.0);
+    std::mt19937_64 gen(seed * 1000003 + std::uint64_t(t));
+    std::uniform_real_distribution<double> u(0, 1);
+    // The profile at t, tabulated every half diameter (finer than any bin).
+    std::vector<double> table(std::size_t(2 * box.lx));
+    for (std::size_t k = 0; k < table.size(); ++k) table[k] = rho((k + 0.5) / 2, t);
+    for (std::size_t i = 0; i < n; ++i) {
+      double x;
+      do x = box.lx * u(gen);
+      while (u(gen) * rho_max > table[std::min(table.size() - 1, std::size_t(2 * x))]);
+      particles.x[i] = x;
+      particles.y[i] = box.ly * u(gen);
+    }
+    ledger.time = t;
+  }
+  SampleView view() const { return {particles, vx, vy, box, ledger, true}; }
+};
+
+// Samples every 10 time units over [0, t_end] and returns the summary.
+Summary watch_profile(PhaseObserver& observer, ProfileGas& gas, double t_end, std::uint64_t seed, RunOutput& out) {
+  for (double t = 0; t <= t_end; t += 10) {
+    gas.place(t, seed);
+    observer.sample(gas.view(), out);
+  }
+  Summary s;
+  observer.summarize(gas.view(), s);
+  return s;
+}
 
 PhaseSettings settings() {
   return {.bin_width = 10, .smooth_x = 30, .smooth_t = 50, .split_window = 500, .persistence = 300,
@@ -162,4 +208,83 @@ TEST_CASE("a checkpoint half way continues to the same results") {
   REQUIRE(straight.tracker().tracks().size() == resumed.tracker().tracks().size());
   for (std::size_t k = 0; k < straight.tracker().tracks().size(); ++k)
     CHECK(straight.tracker().tracks()[k].left == resumed.tracker().tracks()[k].left);
+}
+
+TEST_CASE("light streaks moving through the gas are not bubbles") {
+  // The fluctuating gas of the paper's box: density streaks a few hundred diameters apart
+  // with a spread of about 0.04 on n0 = 0.15 (27%), drifting. A sum of 24 modes of
+  // wavelengths 150 to 600 with random phases, each drifting at its own speed (0.2 to 0.5
+  // diameters per time unit either way), so that light patches form, deepen and pass.
+  TempFile dir;
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    RunOutput out((dir.path / ("streaks" + std::to_string(seed) + ".h5")).string(), "test");
+    std::mt19937_64 gen(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    struct Mode {
+      double k, phase, speed;
+    };
+    std::vector<Mode> modes;
+    const std::size_t count = 24;
+    for (std::size_t m = 0; m < count; ++m)
+      modes.push_back({2 * M_PI / (150 + 450 * u(gen)), 2 * M_PI * u(gen), (u(gen) < 0.5 ? -1 : 1) * (0.2 + 0.3 * u(gen))});
+    const double amplitude = 0.27 * std::sqrt(2.0 / count);  // the sum's relative spread 0.27
+    ProfileGas gas;
+    gas.rho = [&](double x, double t) {
+      double r = 1;
+      for (const Mode& m : modes) r += amplitude * std::sin(m.k * (x - m.speed * t) + m.phase);
+      return std::max(r, 0.0);
+    };
+    gas.rho_max = 1 + amplitude * count;
+    PhaseSettings streak_settings = settings();
+    streak_settings.persistence = 1000, streak_settings.split_window = 2000;
+    PhaseObserver observer(streak_settings);
+    const Summary s = watch_profile(observer, gas, 4000, seed, out);
+    std::size_t confirmed = 0;
+    for (const auto& t : observer.tracker().tracks()) confirmed += t.confirmed;
+    MESSAGE("seed " << seed << ": " << observer.tracker().tracks().size() << " passing regions, " << confirmed
+                    << " confirmed");
+    CHECK(confirmed == 0);
+    CHECK(std::isnan(summary_number(s, "nucleation time")));
+  }
+}
+
+TEST_CASE("two gaps that grow into each other are two bubbles, then one") {
+  TempFile dir;
+  RunOutput out((dir.path / "merge.h5").string(), "test");
+  ProfileGas gas;
+  // From t = 500 two gaps centred at 800 and 1200 at a quarter of the density, each
+  // widening by 0.1 per time unit on either side: they touch at t = 500 + 200 / 0.1 -
+  // 500 (half widths 100 at the start) = 2000.
+  gas.rho = [](double x, double t) {
+    if (t < 500) return 1.0;
+    const double half = 50 + 0.1 * (t - 500);
+    return std::abs(x - 800) < half || std::abs(x - 1200) < half ? 0.25 : 1.0;
+  };
+  PhaseObserver observer(settings());
+  std::vector<double> bubbles_at;
+  for (double t = 0; t <= 4000; t += 10) {
+    gas.place(t, 5);
+    observer.sample(gas.view(), out);
+    if (t == 1500 || t == 3500) bubbles_at.push_back(observer.tracker().confirmed(true));
+  }
+  REQUIRE(bubbles_at.size() == 2);
+  CHECK(bubbles_at[0] == 2);
+  CHECK(bubbles_at[1] == 1);
+}
+
+TEST_CASE("a dense region forming in a dilute gas is one dense region at its density") {
+  TempFile dir;
+  RunOutput out((dir.path / "dense.h5").string(), "test");
+  ProfileGas gas;
+  gas.n = 3000;
+  // A dilute gas; from t = 1000, [900, 1100) holds disks at five times its density.
+  gas.rho = [](double x, double t) { return t >= 1000 && x >= 900 && x < 1100 ? 5.0 : 1.0; };
+  gas.rho_max = 5;
+  PhaseObserver observer(settings());
+  const Summary s = watch_profile(observer, gas, 3000, 6, out);
+  const double dilute = 3000.0 / 20 / (1800 + 200 * 5.0);  // the background's density
+  MESSAGE("dense density " << summary_number(s, "dense density") << " (planted " << 5 * dilute << ")");
+  CHECK(summary_number(s, "dense regions") == 1);
+  CHECK(std::abs(summary_number(s, "dense density") / (5 * dilute) - 1) < 0.05);
+  CHECK(std::abs(summary_number(s, "bubble density") / dilute - 1) < 0.05);
 }

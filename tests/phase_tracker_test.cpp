@@ -1,7 +1,7 @@
 // Phase regions followed in time (analysis/phase_tracker.hpp): a bubble keeps its
 // identity as it moves across the seam, its unwrapped edges give its speed; a light patch
 // shorter than the persistence time is never a bubble; two bubbles that merge leave one;
-// a uniform row has no region.
+// a uniform row has no region; a patch carried along by the gas is none either.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -91,4 +91,18 @@ TEST_CASE("a uniform row has no region") {
   CHECK(tracker.tracks().empty());
   CHECK(tracker.confirmed(true) == 0);
   CHECK(tracker.confirmed(false) == 0);
+}
+
+TEST_CASE("a patch carried along faster than half its width per persistence time is no bubble; standing, it is") {
+  // 20 bins (40 length units) wide, persistence 500: carried at 0.2 per time unit it moves
+  // 100 in that time, more than its half width 20.
+  PhaseTracker moving({.dx = 2, .persistence = 500, .min_bins = 3}), standing({.dx = 2, .persistence = 500, .min_bins = 3});
+  for (int step = 0; step <= 200; ++step) {
+    moving.add(10.0 * step, row_with(100, {{step, 20}}), 0.12);
+    standing.add(10.0 * step, row_with(100, {{40, 20}}), 0.12);
+  }
+  CHECK(moving.confirmed(true) == 0);
+  CHECK(!moving.first_confirmed_birth(true));
+  CHECK(standing.confirmed(true) == 1);
+  CHECK(standing.first_confirmed_birth(true) == 0);
 }

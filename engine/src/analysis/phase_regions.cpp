@@ -126,6 +126,10 @@ PhaseCores cores_of(const PhaseSplit& split, double threshold) {
   return {.dilute_below = 0.5 * (threshold + split.low_mean), .dense_above = 0.5 * (threshold + split.high_mean)};
 }
 
+bool keeps_two_phases(const PhaseSplit& split) {
+  return split.separation > 1.5 && std::min(split.low_weight, 1 - split.low_weight) >= 0.05;
+}
+
 std::vector<Region> find_regions(std::span<const double> row, double threshold, std::size_t min_bins,
                                  const PhaseCores& cores) {
   const std::size_t n = row.size();

@@ -44,6 +44,15 @@ double edge_speed(const TrackedRegion& region, double since) {
   return den > 0 ? 0.5 * num / den : std::nan("");
 }
 
+// Whether the region's centre has moved less than max_drift of its width since the entry
+// `persistence` ago (centres unwrapped, as the edges are).
+bool PhaseTracker::stands(const TrackedRegion& tr, double t) const {
+  std::size_t k = 0;
+  while (k + 1 < tr.times.size() && tr.times[k] < t - s_.persistence) ++k;
+  const double drift = 0.5 * (tr.left.back() + tr.right.back() - tr.left[k] - tr.right[k]);
+  return std::abs(drift) < s_.max_drift * tr.width();
+}
+
 void PhaseTracker::add(double t, std::span<const double> row, double threshold, const PhaseCores& cores) {
   const std::size_t n = row.size();
   if (n == 0) return;
@@ -102,7 +111,7 @@ void PhaseTracker::add(double t, std::span<const double> row, double threshold, 
     tr.times.push_back(t);
     tr.mean.push_back(g.mean);
     tr.last_seen = t;
-    tr.confirmed = tr.confirmed || t - tr.born >= s_.persistence;
+    tr.confirmed = tr.confirmed || (t - tr.born >= s_.persistence && stands(tr, t));
     alive.push_back(index);
     last.push_back(g);
   }

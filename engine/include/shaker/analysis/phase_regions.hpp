@@ -33,6 +33,12 @@ struct PhaseSplit {
   double separation = 0;               // Ashman's D = sqrt(2) |m1 - m2| / sqrt(s1^2 + s2^2)
   bool bimodal = false;                // D > 2, both components at least 5% of the values
 };
+// Whether a gas already found in two phases still holds them: the split's mixture
+// apart by D > 1.5 with both components at least 5% of the values. Two phases are found
+// at D > 2 and kept down to 1.5 (a Schmitt trigger), so that a separation whose D wanders
+// about 2 (a skewed dense phase) is not lost and found again row after row.
+bool keeps_two_phases(const PhaseSplit& split);
+
 // Otsu's threshold (the split of the values into two classes that maximizes the variance
 // between them, over `candidates` cut points between the smallest and largest value: a
 // histogram of candidates + 1 classes), then the two-Gaussian mixture fitted to that

@@ -2,8 +2,9 @@
 // The phase regions of rho(x, t) followed in time: each row's regions
 // (phase_regions.hpp) are matched to the regions of the row before by overlap, so that a
 // bubble keeps its identity while it grows, moves across the seam, merges or splits, and
-// counts only once it has lived `persistence` time units: a light patch of the
-// fluctuating gas that crosses the threshold for a moment is no bubble.
+// counts only once it has lived `persistence` time units without drifting: a light patch
+// of the fluctuating gas that crosses the threshold for a moment, or that is carried
+// along by the gas's streaks, is no bubble.
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -17,6 +18,10 @@ struct TrackerSettings {
   double dx = 1;             // bin width
   double persistence = 500;  // time a region must live to count
   std::size_t min_bins = 1;  // narrowest region (find_regions)
+  // A region counts only while its centre has moved less than this share of its width
+  // over the last `persistence`: a light patch carried along by the gas's streaks drifts
+  // past, a bubble stands and grows about its centre.
+  double max_drift = 0.5;
 };
 
 struct TrackedRegion {
@@ -24,7 +29,7 @@ struct TrackedRegion {
   bool dilute = false;
   double born = 0, last_seen = 0;
   bool alive = true;
-  bool confirmed = false;  // has lived `persistence`
+  bool confirmed = false;  // has lived `persistence`, standing
   // Its edges over time, unwrapped (continuous across the seam: left may run below 0 or
   // past the box), and its mean density, one entry per row it was seen in.
   std::vector<double> times, left, right, mean;
@@ -71,6 +76,7 @@ class PhaseTracker {
   std::optional<double> first_confirmed_birth(bool dilute) const;
 
  private:
+  bool stands(const TrackedRegion& tr, double t) const;
   TrackerSettings s_;
   std::vector<TrackedRegion> tracks_;
   std::vector<std::size_t> alive_;  // indices into tracks_

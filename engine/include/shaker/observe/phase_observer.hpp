@@ -4,7 +4,8 @@
 // `smooth_x` and in time over `smooth_t` (an exponential mean), is split at a threshold,
 // either given (between the coexisting densities of the equation of state) or Otsu's
 // split of the smoothed rows of the last `split_window` time units, taken only where
-// those rows hold two phases (a two-Gaussian mixture with Ashman's D > 2); the regions,
+// those rows hold two phases (a two-Gaussian mixture with Ashman's D > 2, kept while
+// D > 1.5: analysis::keeps_two_phases); the regions,
 // at least `min_width` wide and reaching halfway from the threshold to their phase's mean
 // (hysteresis: a streak that just crosses the threshold is none), are followed in time and count once they have lived
 // `persistence`. The phases' densities are the means of the smoothed row over the
