@@ -2,7 +2,9 @@
 # shaker-eos end to end at toy sizes: an elastic gas (q = 0) has a monotonic p_xx(n0), the
 # sweep file holds every point and the analysis, --jobs does not change the results,
 # --report analyses a file again without changing it, a stopped sweep continues with
-# --resume, and bad sweeps are refused in one line.
+# --resume, a point of inelastic collapse is flagged and left out instead of running on,
+# a signal stops a sweep within seconds even in the middle of a long point, and bad
+# sweeps are refused in one line.
 set -euo pipefail
 eos=$1
 dir=$(mktemp -d)
@@ -62,6 +64,38 @@ assert len(b["points/pxx"]) == 16
 print("ok: stopped twice and resumed, the same 16 points as the uninterrupted sweep")
 PY
 
+# The hard case: q = 0.02 at n0 = 0.3 in the paper's Ly = 100 box collapses (the TC model
+# makes most collisions elastic, the simulated time crawls). Before the collapse flag, a
+# point of it ran for hours.
+timeout 120 "$eos" --engine ed --lx 20 --ly 100 --q 0.02 --n0 0.275 0.3 --seeds 3 --transient 500 --collisions 10000 \
+  --block 2000 --jobs 2 --quiet --out "$dir/collapse.h5" >"$dir/collapse.txt" ||
+  { echo "FAIL: the collapsing sweep did not finish in 2 minutes"; exit 1; }
+/usr/bin/python3 - "$dir/collapse.h5" <<'PY'
+import sys
+import h5py
+with h5py.File(sys.argv[1]) as f:
+    p = f["points"]
+    collapsed = p["collapsed"][:].astype(bool)
+    share = p["share_made_elastic"][:]
+    assert collapsed.any(), "no point of n0 = 0.3 at q = 0.02 collapsed"
+    assert (share[collapsed] > 0.01).all(), share
+    assert int(f["summary"].attrs["points collapsed"]) == collapsed.sum()
+    print(f"ok: {collapsed.sum()} of {len(collapsed)} points collapsed (share made elastic "
+          f"{share[collapsed].min():.2f} to {share[collapsed].max():.2f}) and left out of the fits")
+PY
+# A long point in flight is given up on SIGINT (a resumed sweep runs it again).
+"$eos" --engine ed --lx 20 --ly 100 --q 0.007 --n0 0.15 0.2 --seeds 2 --collisions 1e6 --jobs 2 --quiet \
+  --out "$dir/long.h5" 2>"$dir/long.err" &
+pid=$!
+sleep 1
+kill -INT $pid
+start=$SECONDS
+rc=0
+wait $pid || rc=$?
+[[ $rc -eq 130 && $((SECONDS - start)) -le 5 ]] ||
+  { echo "FAIL: stop took $((SECONDS - start)) s, rc $rc"; cat "$dir/long.err"; exit 1; }
+echo "ok: a sweep in the middle of long points stopped within $((SECONDS - start)) s"
+
 program=$eos
 source "$(dirname "$0")/support/refuse.sh"
 refuse "--seeds 1" --q 0 --n0 0.1 0.2 --seeds 1
@@ -72,4 +106,4 @@ refuse "not a preset" --preset huge
 if "$eos" --report "$dir/missing.h5" 2>"$dir/err"; then echo "FAIL: reported a missing file"; exit 1; fi
 [[ $(wc -l <"$dir/err") -eq 1 ]] || { echo "FAIL: --report of a missing file:"; cat "$dir/err"; exit 1; }
 echo "ok: $(cat "$dir/err")"
-echo "5 passed, 0 failed"
+echo "7 passed, 0 failed"

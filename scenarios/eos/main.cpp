@@ -95,10 +95,10 @@ bool run_share(Ranks& ranks, SweepFile* file, const SceneOptions& o, const Point
     file->add(r);
     ++finished;
     if (!quiet)
-      std::fprintf(stderr, "  [%zu/%zu] q %g n0 %.4g seed %llu: pxx %.5g, T %.4g%s%s (%.1f s)\n", finished,
+      std::fprintf(stderr, "  [%zu/%zu] q %g n0 %.4g seed %llu: pxx %.5g, T %.4g%s%s%s (%.1f s)\n", finished,
                    todo.size(), r.q, r.n0, (unsigned long long)r.seed, r.pxx, r.temperature,
                    r.stationary ? "" : ", not stationary", r.homogeneous ? "" : ", inhomogeneous along x",
-                   r.wall_seconds);
+                   r.collapsed ? ", collapsed (TC model)" : "", r.wall_seconds);
   };
   auto record_packed = [&](const std::vector<double>& packed) { record(unpack_result(packed)); };
   auto done = [&](const PointResult& r) {

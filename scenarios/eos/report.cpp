@@ -27,19 +27,31 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
     return std::tie(a.q, a.n0, a.seed) < std::tie(b.q, b.n0, b.seed);
   });
   std::map<double, std::map<double, std::vector<double>>> by_q;  // q -> n0 -> p_xx per seed
-  std::size_t flagged = 0;
+  // A collapsed point measured the TC model, not inelastic hard disks: it stays out of the
+  // fits.
+  std::size_t flagged = 0, collapsed = 0;
   for (const PointResult& r : results) {
-    by_q[r.q][r.n0].push_back(r.pxx);
-    if (!r.stationary || !r.homogeneous) ++flagged;
+    if (r.collapsed)
+      ++collapsed;
+    else
+      by_q[r.q][r.n0].push_back(r.pxx);
+    if (!r.stationary || !r.homogeneous || r.collapsed) ++flagged;
   }
   summary.add("points", static_cast<double>(results.size()));
   summary.add("points flagged", static_cast<double>(flagged));
+  summary.add("points collapsed", static_cast<double>(collapsed));
   std::vector<double> qs;
   std::vector<analysis::LoopAnalysis> loops;
   int index = 0;
   for (const auto& [q, curve] : by_q) {
     std::vector<analysis::StatePoint> points;
-    for (const auto& [n0, values] : curve) points.push_back({n0, values});
+    for (const auto& [n0, values] : curve) {
+      if (values.size() < 2 && collapsed > 0) {
+        std::printf("q %g: n0 %g left out (its other seeds collapsed)\n", q, n0);
+        continue;
+      }
+      points.push_back({n0, values});
+    }
     // Where the analysis of this q is stored (nowhere for a report of a finished file).
     h5::Handle g = out ? out->group("/analysis/q" + std::to_string(index++)) : h5::Handle{};
     auto store = [&](const std::string& name, auto value) {

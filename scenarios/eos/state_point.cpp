@@ -46,8 +46,17 @@ MeanError mean_error(const std::vector<double>& v) {
   return r;
 }
 
+// Collisions made elastic by the TC model (event-driven), none for soft disks.
 template <class Engine>
-PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan) {
+std::uint64_t made_elastic(const Engine& e) {
+  if constexpr (requires { e.collisions_made_elastic(); })
+    return e.collisions_made_elastic();
+  else
+    return 0;
+}
+
+template <class Engine>
+PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan, const std::function<bool()>& abandon) {
   const auto begin = std::chrono::steady_clock::now();
   const Box box = o.box();
   const std::size_t n = e.particles().size();
@@ -61,9 +70,21 @@ PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan) {
   const double time_cap = 1e3;
 
   const Ledger origin = e.ledger();
+  const std::uint64_t origin_elastic = made_elastic(e);
+  const auto share_elastic = [&] {
+    const double collisions = double(e.ledger().pairs.contacts_begun - origin.pairs.contacts_begun);
+    return collisions > 0 ? double(made_elastic(e) - origin_elastic) / collisions : 0.0;
+  };
+  // A collapsing gas (ever more collisions per unit time, most of them made elastic) would
+  // take forever to reach its count of blocks.
+  const auto collapsing = [&] {
+    return e.ledger().pairs.contacts_begun - origin.pairs.contacts_begun > 1000 &&
+           share_elastic() > max_share_made_elastic;
+  };
   double t = e.time();
   while (collisions_since(origin) < plan.transient_collisions &&
-         t < time_cap * std::max(1.0, plan.transient_collisions)) {
+         t < time_cap * std::max(1.0, plan.transient_collisions) && !collapsing()) {
+    if (abandon()) throw PointAbandoned();
     t += 10 * plan.sample_every;
     e.advance_to(t);
   }
@@ -76,14 +97,18 @@ PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan) {
   double samples = 0, sum_tx = 0, sum_ty = 0;
   const Ledger start = e.ledger();
   // At least four blocks: each half of the stationarity check then has an error.
+  bool collapsed = false;
   while ((collisions_since(start) < plan.measured_collisions || blocks.size() < 4) &&
-         e.time() - start.time < time_cap * std::max(1.0, plan.measured_collisions) && blocks.size() < 100000) {
+         e.time() - start.time < time_cap * std::max(1.0, plan.measured_collisions) && blocks.size() < 100000 &&
+         !collapsed) {
     const Ledger block_start = e.ledger();
     Block b;
     b.rho_x.assign(x_bins, 0.0);
     double kinetic = 0, block_samples = 0;
-    for (double s = plan.sample_every; s <= plan.block * (1 + 1e-12); s += plan.sample_every) {
+    for (double s = plan.sample_every; s <= plan.block * (1 + 1e-12) && !collapsed; s += plan.sample_every) {
+      if (abandon()) throw PointAbandoned();
       e.advance_to(block_start.time + s);
+      collapsed = collapsing();
       e.synchronized_velocities(vx, vy);
       const Particles& p = e.particles();
       double mx = 0, my = 0;
@@ -115,6 +140,8 @@ PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan) {
   r.collisions_per_disk = collisions_since(start);
   r.collision_rate = r.collisions_per_disk / r.measured_time;
   r.blocks = static_cast<int>(blocks.size());
+  r.share_made_elastic = share_elastic();
+  r.collapsed = collapsed;
 
   std::vector<double> temperatures, pressures;
   for (const Block& b : blocks) temperatures.push_back(b.temperature), pressures.push_back(b.pxx);
@@ -153,7 +180,7 @@ PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan) {
 
 }  // namespace
 
-PointResult run_state_point(const SceneOptions& o, const PointPlan& plan) {
+PointResult run_state_point(const SceneOptions& o, const PointPlan& plan, const std::function<bool()>& abandon) {
   const Particles initial = initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box());
   if (o.engine == "ed") {
     EdEngine e(EdSettings{.box = o.box(),
@@ -161,7 +188,7 @@ PointResult run_state_point(const SceneOptions& o, const PointPlan& plan) {
                           .tc_time = o.tc_model_time,
                           .bottom_rule = make_wall_rule(o.bottom_wall, o.bottom_wall_parameters())},
                initial);
-    return measure(e, o, plan);
+    return measure(e, o, plan, abandon);
   }
   const ContactSpec contact = o.contact();
   const DemSettings settings{.box = o.box(),
@@ -176,7 +203,7 @@ PointResult run_state_point(const SceneOptions& o, const PointPlan& plan) {
         settings, calibrated_law(contact), initial,
         {.plane = WallPlane::bottom_of(settings.box), .rule = Rule::from(o.bottom_wall_parameters())},
         {.plane = WallPlane::top_of(settings.box), .rule = {}});
-    return measure(e, o, plan);
+    return measure(e, o, plan, abandon);
   });
 }
 

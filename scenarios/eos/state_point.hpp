@@ -3,9 +3,11 @@
 // thermal bottom, elastic top) at one density, dissipation and seed, run serially for a
 // transient and a measurement, both counted in collisions per disk, and measured in
 // memory: p_xx (kinetic and collisional), the top wall's pressure p_yy, T, Tx, Ty, the
-// collision rate, the height profiles, the spread over blocks, whether it was stationary
-// and whether it stayed homogeneous along x.
+// collision rate, the height profiles, the spread over blocks, whether it was stationary,
+// whether it stayed homogeneous along x and, for hard disks, whether it collapsed.
 #include <cstdint>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,11 @@ struct PointResult {
   // gas (blocks far longer than its fluctuations), near 1 for a persistent inhomogeneity.
   double profile_correlation = 0;
   bool homogeneous = true;
+  // Event-driven: the share of collisions the TC model made elastic. Above
+  // max_share_made_elastic the gas is in inelastic collapse: the point stops measuring,
+  // and its figures are the TC model's, not those of inelastic hard disks.
+  double share_made_elastic = 0;
+  bool collapsed = false;
   std::vector<double> density_profile, temperature_profile;  // along y, bins of one diameter
   double wall_seconds = 0;
 };
@@ -48,8 +55,20 @@ struct PointResult {
 // Above this correlation a point is flagged as phase-separated along x.
 inline constexpr double inhomogeneity_threshold = 0.5;
 
+// Above this share of collisions made elastic (after 1000 collisions) a point has
+// collapsed (the sweep's hard cases: q = 0.02 at n0 = 0.3 in the Ly = 100 box).
+inline constexpr double max_share_made_elastic = 0.01;
+
+// A point given up because the sweep was asked to stop: it has no result, and a resumed
+// sweep runs it again.
+struct PointAbandoned : std::runtime_error {
+  PointAbandoned() : std::runtime_error("point abandoned") {}
+};
+
 // Runs the point `o` describes (o.n0, o.q, o.seed, o.engine, the box and contact flags) on
-// the calling thread. Throws on a bad setting or a failed run.
-PointResult run_state_point(const SceneOptions& o, const PointPlan& plan);
+// the calling thread. Throws on a bad setting or a failed run, and PointAbandoned once
+// `abandon()` (asked between samples) is true.
+PointResult run_state_point(const SceneOptions& o, const PointPlan& plan,
+                            const std::function<bool()>& abandon = [] { return false; });
 
 }  // namespace shaker::eos

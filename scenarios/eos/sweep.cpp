@@ -5,19 +5,24 @@
 #include <stdexcept>
 
 #include "common/job_pool.hpp"
+#include "common/run_scene.hpp"
 
 namespace shaker::eos {
 
 namespace {
 
-// The scalar columns of /points, each a field of PointResult.
+// The scalar columns of /points, each a field of PointResult. A column added after a
+// sweep file was written (`since_format_2`) reads as the field's default from that file.
 struct Column {
   const char* name;
   double (*get)(const PointResult&);
   void (*set)(PointResult&, double);
+  bool since_format_2 = false;
 };
 #define SHAKER_COLUMN(field) \
   Column { #field, [](const PointResult& r) { return double(r.field); }, [](PointResult& r, double v) { r.field = decltype(r.field)(v); } }
+#define SHAKER_NEW_COLUMN(field) \
+  Column { #field, [](const PointResult& r) { return double(r.field); }, [](PointResult& r, double v) { r.field = decltype(r.field)(v); }, true }
 const Column columns[] = {
     SHAKER_COLUMN(n0),          SHAKER_COLUMN(q),
     SHAKER_COLUMN(seed),        SHAKER_COLUMN(disks),
@@ -31,8 +36,12 @@ const Column columns[] = {
     SHAKER_COLUMN(drift_error), SHAKER_COLUMN(stationary),
     SHAKER_COLUMN(profile_correlation), SHAKER_COLUMN(homogeneous),
     SHAKER_COLUMN(wall_seconds),
+    SHAKER_NEW_COLUMN(share_made_elastic), SHAKER_NEW_COLUMN(collapsed),
 };
 #undef SHAKER_COLUMN
+#undef SHAKER_NEW_COLUMN
+
+bool held(hid_t file, const Column& c) { return !c.since_format_2 || h5::exists(file, std::string("/points/") + c.name); }
 
 }  // namespace
 
@@ -55,7 +64,16 @@ SceneOptions point_options(const SceneOptions& base, const SweepPoint& p) {
 }
 
 void append_result(RunOutput& out, const PointResult& r) {
-  for (const Column& c : columns) out.append(std::string("/points/") + c.name, c.get(r));
+  const auto rows = out.row_counts();
+  const auto it = rows.find("/points/n0");
+  const std::size_t before = it == rows.end() ? 0 : it->second;
+  for (const Column& c : columns) {
+    const std::string path = std::string("/points/") + c.name;
+    // A sweep begun before this column existed: its earlier rows get the field's default.
+    if (c.since_format_2 && before > 0 && !rows.count(path))
+      for (std::size_t k = 0; k < before; ++k) out.append(path, c.get(PointResult{}));
+    out.append(path, c.get(r));
+  }
   out.append_row("/points/density_profile", r.density_profile);
   out.append_row("/points/temperature_profile", r.temperature_profile);
 }
@@ -70,6 +88,7 @@ std::vector<PointResult> read_results(hid_t file, std::size_t n) {
   std::vector<PointResult> results(n);
   if (n == 0) return results;
   for (const Column& c : columns) {
+    if (!held(file, c)) continue;
     const std::vector<double> v = h5::read_doubles(file, std::string("/points/") + c.name, n);
     for (std::size_t i = 0; i < n; ++i) c.set(results[i], v[i]);
   }
@@ -79,7 +98,7 @@ std::vector<PointResult> read_results(hid_t file, std::size_t n) {
 std::size_t complete_rows(hid_t file) {
   const std::size_t n = h5::length(file, "/points/n0");
   for (const Column& c : columns)
-    if (h5::length(file, std::string("/points/") + c.name) != n)
+    if (held(file, c) && h5::length(file, std::string("/points/") + c.name) != n)
       throw std::invalid_argument(h5::file_name(file) + ": its columns of /points differ in length (a sweep killed "
                                   "while writing a row); continue it with --resume first");
   return n;
@@ -116,9 +135,16 @@ PointResult unpack_result(const std::vector<double>& packed) {
 
 bool run_points(const SceneOptions& base, const PointPlan& plan, const std::vector<SweepPoint>& todo, int jobs,
                 const std::function<void(const PointResult&)>& done, const std::function<bool()>& stop) {
-  return run_jobs<PointResult>(
-      todo.size(), jobs, [&](std::size_t k) { return run_state_point(point_options(base, todo[k]), plan); },
-      [&](PointResult& r) { done(r); }, stop);
+  // A signal gives up the points in flight (a resumed sweep runs them again) rather than
+  // waiting for them: a point of a hard case can take far longer than a second.
+  try {
+    return run_jobs<PointResult>(
+        todo.size(), jobs,
+        [&](std::size_t k) { return run_state_point(point_options(base, todo[k]), plan, stop_requested); },
+        [&](PointResult& r) { done(r); }, stop);
+  } catch (const PointAbandoned&) {
+    return false;
+  }
 }
 
 }  // namespace shaker::eos
