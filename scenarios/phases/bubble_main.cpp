@@ -8,8 +8,9 @@ using namespace shaker;
 
 int main(int argc, char** argv) {
   const std::vector<ScenePreset> presets = {
-      {"fast", "Ly = 30 box placed like the paper's by the critical point's scaling (docs/scenes.md)",
-       {"n0=0.26", "lx=2000", "ly=30", "q=0.05", "t-end=6000", "t-equil=100", "rho-every=20", "rho-bin=4",
+      {"fast", "N = 15600, Lx = 2000, Ly = 30, n0 = 0.26, q = 0.05, to t = 5000: as far above its upper spinodal as "
+               "the paper's run (docs/scenes.md)",
+       {"n0=0.26", "lx=2000", "ly=30", "q=0.05", "tc=0.04", "t-end=5000", "t-equil=100", "rho-every=20", "rho-bin=4",
         "phase-bin=8", "phase-smooth-x=24", "phase-smooth-t=100", "phase-window=1000", "phase-persistence=500",
         "phase-min-width=40"}},
       {"paper", "the paper's run: N = 153600, Lx = 10240, Ly = 100, n0 = 0.15, q = 0.02, to t = 1e5",

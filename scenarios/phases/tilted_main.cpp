@@ -10,7 +10,7 @@ using namespace shaker;
 int main(int argc, char** argv) {
   const std::vector<ScenePreset> presets = {
       {"fast", "the fast coarsening box tilted along x: gravity 1e-4, m g Lx = 0.2 T_wall",
-       {"n0=0.2", "lx=2000", "ly=30", "q=0.05", "gravity=[1e-4,0]", "t-end=4000", "t-equil=100", "rho-every=20",
+       {"n0=0.15", "lx=2000", "ly=30", "q=0.05", "tc=0.04", "gravity=[1e-4,0]", "t-end=4000", "t-equil=100", "rho-every=20",
         "rho-bin=4", "phase-bin=8", "phase-smooth-x=24", "phase-smooth-t=100", "phase-window=1000",
         "phase-persistence=500", "phase-min-width=40"}},
       {"paper", "the paper's Fig. 4 box tilted along x: gravity 2e-5, m g Lx = 0.2 T_wall",
