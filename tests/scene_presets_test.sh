@@ -28,7 +28,7 @@ tiny=(--engine ed --t-end 20 --t-equil 0 --rho-every 5 --quiet)
 # The default preset of shaker-coarsening, one flag overridden.
 "$bin/shaker-coarsening" "${tiny[@]}" --q 0.04 --out "$dir/a.h5" >/dev/null || fail "coarsening run"
 expect "$dir/a.h5" preset '"fast"'
-expect "$dir/a.h5" n0 0.2
+expect "$dir/a.h5" n0 0.15
 expect "$dir/a.h5" ly 30
 expect "$dir/a.h5" q 0.04
 # The paper preset, with --n in place of its --n0 and a --config file under the command line.

@@ -8,15 +8,11 @@ using namespace shaker;
 
 int main(int argc, char** argv) {
   const std::vector<ScenePreset> presets = {
-      {"fast", "N = 15600, Lx = 2000, Ly = 30, n0 = 0.26, q = 0.05, to t = 5000: as far above its upper spinodal as "
-               "the paper's run (docs/scenes.md)",
-       {"n0=0.26", "lx=2000", "ly=30", "q=0.05", "tc=0.04", "t-end=5000", "t-equil=100", "rho-every=20", "rho-bin=4",
-        "phase-bin=8", "phase-smooth-x=24", "phase-smooth-t=100", "phase-window=1000", "phase-persistence=500",
-        "phase-min-width=40", "phase-threshold=0.132"}},
-      {"paper", "the paper's run: N = 153600, Lx = 10240, Ly = 100, n0 = 0.15, q = 0.02, to t = 1e5",
-       {"n0=0.15", "lx=10240", "ly=100", "q=0.02", "t-end=100000", "t-equil=1000", "rho-every=100", "rho-bin=10",
-        "phase-bin=10", "phase-smooth-x=50", "phase-smooth-t=500", "phase-window=10000", "phase-persistence=2000",
-        "phase-min-width=100", "phase-threshold=0.0743"}},
+      fast_preset("N = 15600, Lx = 2000, Ly = 30, n0 = 0.26, q = 0.05, to t = 5000: as far above its upper spinodal as the "
+                  "paper's run (docs/scenes.md)",
+                  {"n0=0.26", "lx=2000", "t-end=5000"}),
+      paper_preset("the paper's run: N = 153600, Lx = 10240, Ly = 100, n0 = 0.15, q = 0.02, to t = 1e5",
+                   0.0743, {"n0=0.15", "q=0.02"}),
   };
   return phase_scene_main("shaker-bubble",
                           "shaker-bubble: a bubble nucleates in a metastable vibrated granular gas and oscillates "

@@ -9,14 +9,10 @@ using namespace shaker;
 
 int main(int argc, char** argv) {
   const std::vector<ScenePreset> presets = {
-      {"fast", "the fast coarsening box tilted along x: gravity 1e-4, m g Lx = 0.2 T_wall",
-       {"n0=0.15", "lx=2000", "ly=30", "q=0.05", "tc=0.04", "gravity=[1e-4,0]", "t-end=4000", "t-equil=100", "rho-every=20",
-        "rho-bin=4", "phase-bin=8", "phase-smooth-x=24", "phase-smooth-t=100", "phase-window=1000",
-        "phase-persistence=500", "phase-min-width=40", "phase-threshold=0.132"}},
-      {"paper", "the paper's Fig. 4 box tilted along x: gravity 2e-5, m g Lx = 0.2 T_wall",
-       {"n0=0.15", "lx=10240", "ly=100", "q=0.01", "gravity=[2e-5,0]", "t-end=100000", "t-equil=1000",
-        "rho-every=100", "rho-bin=10", "phase-bin=10", "phase-smooth-x=50", "phase-smooth-t=500",
-        "phase-window=10000", "phase-persistence=2000", "phase-min-width=100", "phase-threshold=0.0963"}},
+      fast_preset("the fast coarsening box tilted along x: gravity 1e-4, m g Lx = 0.2 T_wall",
+                  {"n0=0.15", "lx=2000", "gravity=[1e-4,0]", "t-end=4000"}),
+      paper_preset("the paper's Fig. 4 box tilted along x: gravity 2e-5, m g Lx = 0.2 T_wall",
+                   0.0963, {"n0=0.15", "q=0.01", "gravity=[2e-5,0]"}),
   };
   return phase_scene_main("shaker-tilted",
                           "shaker-tilted: the phase separation of a vibrated granular gas on an inclined table "

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The phase-separation scenes at their fast presets (docs/scenes.md), both engines:
+#  - shaker-bubble separates: every seed ends with a confirmed bubble, and the phases'
+#    densities (ensemble means over 3 seeds) agree between the DEM and the event-driven
+#    engine within 3 combined standard errors;
+#  - shaker-dense-nucleation (event-driven) forms dense regions;
+#  - shaker-tilted with a strong gravity along -y (m g Ly = 30 T_wall: the gas lies on the
+#    bottom) does not separate along x.
+# Usage: scenes_validation_test.sh BIN_DIR OUT_DIR (the runs are kept there).
+set -euo pipefail
+bin=$1
+out=$2/scenes
+mkdir -p "$out"
+rm -f "$out"/*
+"$bin/shaker-bubble" --engine ed --ensemble 3 --quiet --out "$out/bubble-ed.h5" | tee "$out/bubble-ed.txt"
+"$bin/shaker-bubble" --engine dem --ensemble 3 --quiet --out "$out/bubble-dem.h5" | tee "$out/bubble-dem.txt"
+"$bin/shaker-dense-nucleation" --engine ed --quiet --out "$out/dense-ed.h5" | tee "$out/dense-ed.txt"
+"$bin/shaker-tilted" --gravity 0 -1 --t-end 2000 --quiet --out "$out/tilted-strong.h5" | tee "$out/tilted-strong.txt"
+/usr/bin/python3 - "$out" <<'PY'
+import sys
+import h5py
+import numpy as np
+out = sys.argv[1]
+failures = []
+means = {}
+for engine in ("ed", "dem"):
+    with h5py.File(f"{out}/bubble-{engine}.h5") as f:
+        m = f["/members"]
+        bubbles, times = m["bubbles"][:], m["nucleation_time"][:]
+        print(f"bubble ({engine}): bubbles at the end {bubbles}, nucleation times {times}")
+        if not (bubbles >= 1).all():
+            failures.append(f"bubble ({engine}): a seed ended without a bubble: {bubbles}")
+        for phase in ("bubble_density", "dense_density"):
+            v = m[phase][:]
+            v = v[np.isfinite(v)]
+            means[engine, phase] = (v.mean(), v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else np.inf)
+for phase in ("bubble_density", "dense_density"):
+    (a, ea), (b, eb) = means["ed", phase], means["dem", phase]
+    z = abs(a - b) / np.hypot(ea, eb)
+    print(f"{phase}: ed {a:.4f} +- {ea:.4f}, dem {b:.4f} +- {eb:.4f}: {z:.1f} combined errors apart")
+    if not z <= 3:
+        failures.append(f"{phase} differs between the engines by {z:.1f} errors")
+with h5py.File(f"{out}/dense-ed.h5") as f:
+    dense = f["/summary"].attrs["dense regions"]
+    print(f"dense nucleation (ed): {dense:g} dense regions at the end")
+    if not dense >= 1:
+        failures.append("dense nucleation formed no dense region")
+with h5py.File(f"{out}/tilted-strong.h5") as f:
+    s = f["/summary"].attrs
+    print(f"tilted, g = (0, -1): {s['bubbles']:g} bubbles, {s['dense regions']:g} dense regions")
+    if s["bubbles"] != 0 or s["dense regions"] != 0:
+        failures.append("a gas lying on the bottom separated along x")
+if failures:
+    sys.exit("FAIL: " + "; ".join(failures))
+print("ok: the fast scenes show their phenomena")
+PY
