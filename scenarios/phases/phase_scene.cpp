@@ -84,14 +84,14 @@ void check(const PhaseFlags& f, const SceneOptions& o) {
 ScenePreset fast_preset(const std::string& description, std::vector<std::string> flags) {
   flags.insert(flags.end(), {"ly=30", "q=0.05", "tc=0.04", "t-equil=100", "rho-every=20", "rho-bin=4", "phase-bin=8",
                              "phase-smooth-x=24", "phase-smooth-t=100", "phase-window=1000", "phase-persistence=500",
-                             "phase-min-width=40", "phase-threshold=0.132"});
+                             "phase-min-width=40", "phase-threshold=0.132", "snapshot-every=1000"});
   return {"fast", description, std::move(flags)};
 }
 
 ScenePreset paper_preset(const std::string& description, double maxwell_density, std::vector<std::string> flags) {
   flags.insert(flags.end(), {"lx=10240", "ly=100", "t-end=100000", "t-equil=1000", "rho-every=100", "rho-bin=10",
                              "phase-bin=10", "phase-smooth-x=50", "phase-smooth-t=500", "phase-window=10000",
-                             "phase-persistence=2000", "phase-min-width=100",
+                             "phase-persistence=2000", "phase-min-width=100", "snapshot-every=10000",
                              "phase-threshold=" + format_number(maxwell_density)});
   return {"paper", description, std::move(flags)};
 }

@@ -16,9 +16,11 @@ namespace shaker {
 
 // The two boxes the presets run, with their sampling and phase detection; a preset adds
 // its density, width, length of run and what else it changes.
-//   fast: Ly = 30, q = 0.05, t_c = 0.04, rho(x) every 20 in bins of 4, phases split at
-//         0.132, the Maxwell density of this box's equation of state;
-//   paper: Ly = 100, Lx = 10240, rho(x) every 100 in bins of 10, phases split at
+//   fast: Ly = 30, q = 0.05, t_c = 0.04, rho(x) every 20 in bins of 4, particle snapshots
+//         every 1000, phases split at 0.132, the Maxwell density of this box's equation
+//         of state;
+//   paper: Ly = 100, Lx = 10240, rho(x) every 100 in bins of 10, snapshots every 1e4,
+//         phases split at
 //         `maxwell_density` (of the paper's box at the preset's q: 0.0743 at q = 0.02,
 //         0.0963 at q = 0.01).
 ScenePreset fast_preset(const std::string& description, std::vector<std::string> flags);
