@@ -285,6 +285,10 @@ TEST_CASE("a dense region forming in a dilute gas is one dense region at its den
   const double dilute = 3000.0 / 20 / (1800 + 200 * 5.0);  // the background's density
   MESSAGE("dense density " << summary_number(s, "dense density") << " (planted " << 5 * dilute << ")");
   CHECK(summary_number(s, "dense regions") == 1);
+  // Nucleated when the dense region formed, within the split window (500): the window
+  // must hold enough of the new phase's values for the two-Gaussian test.
+  CHECK(summary_number(s, "nucleation time") >= 1000);
+  CHECK(summary_number(s, "nucleation time") <= 1000 + 500);
   CHECK(std::abs(summary_number(s, "dense density") / (5 * dilute) - 1) < 0.05);
   CHECK(std::abs(summary_number(s, "bubble density") / dilute - 1) < 0.05);
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <optional>
 #include <string>
 
 #include "shaker/io/checkpoint.hpp"
@@ -86,10 +87,14 @@ void PhaseObserver::sample(const SampleView& v, RunOutput& out) {
 }
 
 void PhaseObserver::summarize(const SampleView&, Summary& summary) const {
-  if (const auto born = tracker_.first_confirmed_birth(true))
+  // The first confirmed region of either kind: a bubble in a dense gas, a dense region in
+  // a dilute one (with periodic x the other phase's region is born with it).
+  std::optional<double> born = tracker_.first_confirmed_birth(true);
+  if (const auto dense = tracker_.first_confirmed_birth(false); dense && (!born || *dense < *born)) born = dense;
+  if (born)
     summary.add("nucleation time", *born);
   else
-    summary.add("nucleation time", "none (no bubble lasted " + format_persistence() + ")");
+    summary.add("nucleation time", "none (no region lasted " + format_persistence() + " standing)");
   summary.add("bubbles", double(tracker_.confirmed(true)));
   summary.add("dense regions", double(tracker_.confirmed(false)));
   summary.add("bubble density", bubble_density_);

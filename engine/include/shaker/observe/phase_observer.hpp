@@ -11,7 +11,8 @@
 // `persistence`. The phases' densities are the means of the smoothed row over the
 // interiors of the confirmed regions of each kind (a smoothing length in from each
 // edge, where the row is the phase's own and not a blend across the interface). Written
-// per sample under /phases (docs/output.md); summary lines `nucleation time`, `bubbles`,
+// per sample under /phases (docs/output.md); summary lines `nucleation time` (the birth
+// of the first confirmed region of either kind), `bubbles`,
 // `dense regions`, `bubble density`, `dense density`, `bubble edge speed` (how fast the
 // edges of the living bubbles move apart over the last split window: positive while
 // they grow).
