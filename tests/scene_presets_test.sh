@@ -2,7 +2,8 @@
 # The phase scenes' presets: the default preset's flags are in effect, any flag the user
 # gives (on the command line or in a --config file) overrides them, --n overrides a
 # preset's --n0, the preset is recorded and a resumed run must keep it, and an unknown
-# preset is refused in one line. A short run carries the phase observer's output.
+# preset is refused in one line. A short run carries the phase observer's output, and
+# tools/plot.py and tools/export_xyz.py read it.
 set -u
 bin=$1
 dir=$(mktemp -d)
@@ -51,6 +52,24 @@ with h5py.File(sys.argv[1]) as f:
     for key in ["nucleation time", "bubbles", "dense regions", "bubble density", "dense density"]:
         assert key in s, key
 print("ok: /phases and its summary lines")
+PY
+
+# The pictures and the viewer export of a scene's run.
+tools=$(cd "$(dirname "$0")/../tools" && pwd)
+/usr/bin/python3 "$tools/plot.py" "$dir/a.h5" "$dir/a.png" >/dev/null && [[ -s $dir/a.png ]] &&
+  echo "ok: tools/plot.py drew the run" || fail "tools/plot.py"
+/usr/bin/python3 "$tools/export_xyz.py" "$dir/a.h5" "$dir/a.xyz" >/dev/null || fail "tools/export_xyz.py"
+/usr/bin/python3 - "$dir/a.h5" "$dir/a.xyz" <<'PY' || fail "extended XYZ"
+import sys, h5py
+with h5py.File(sys.argv[1]) as f:
+    frames = sorted(f["/snapshots"].keys())
+    n = len(f["/snapshots"][frames[0]]["x"])
+    lx = f["/parameters"].attrs["lx"]
+lines = open(sys.argv[2]).read().splitlines()
+assert len(lines) == len(frames) * (n + 2), (len(lines), len(frames), n)
+assert int(lines[0]) == n and 'Lattice="' in lines[1] and "Time=" in lines[1], lines[:2]
+assert all(0 <= float(l.split()[1]) < lx for l in lines[2:n + 2])
+print(f"ok: extended XYZ with {len(frames)} frames of {n} disks")
 PY
 
 # A resumed run keeps its preset; a stopped one continues to the same state.

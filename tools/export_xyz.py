@@ -2,7 +2,7 @@
 """Writes a shaker run's particle snapshots (/snapshots, --snapshot-every) as one
 extended-XYZ file, a frame per snapshot, for OVITO (or ASE, VMD): the periodic box
 (Lx along x, Ly along y, a unit depth along z), the time of each frame, and per disk
-its id, position, velocity and diameter (radius 0.5 in units of sigma).
+its id, position (x folded into the box), velocity and radius (0.5: sigma = 1).
 
 Usage: /usr/bin/python3 tools/export_xyz.py RUN.h5 [OUT.xyz]   (default: RUN.xyz)
 """
@@ -24,16 +24,16 @@ def main():
         p = f["/parameters"].attrs
         lx, ly = float(p["lx"]), float(p["ly"])
         lattice = f'Lattice="{lx:.17g} 0 0 0 {ly:.17g} 0 0 0 1" pbc="T F F"'
-        props = "Properties=species:S:1:pos:R:3:id:I:1:velo:R:2:radius:R:1"
+        props = "Properties=species:S:1:pos:R:3:id:I:1:velo:R:3:radius:R:1"
         frames = sorted(f["/snapshots"].keys())
         with open(out + ".partial", "w") as xyz:
             for name in frames:
                 s = f["/snapshots"][name]
                 x, y, vx, vy, ids = s["x"][:], s["y"][:], s["vx"][:], s["vy"][:], s["id"][:]
                 xyz.write(f"{len(x)}\n{lattice} {props} Time={float(s.attrs['time']):.17g}\n")
-                rows = np.column_stack([x, y, np.zeros_like(x), ids, vx, vy])
+                rows = np.column_stack([np.mod(x, lx), y, ids, vx, vy])
                 for r in rows:
-                    xyz.write(f"D {r[0]:.9g} {r[1]:.9g} 0 {int(r[3])} {r[4]:.9g} {r[5]:.9g} 0.5\n")
+                    xyz.write(f"D {r[0]:.9g} {r[1]:.9g} 0 {int(r[2])} {r[3]:.9g} {r[4]:.9g} 0 0.5\n")
     os.replace(out + ".partial", out)
     print(f"export_xyz: wrote {len(frames)} frames to {out}")
 
