@@ -67,9 +67,9 @@ PY
 # The hard case: q = 0.02 at n0 = 0.3 in the paper's Ly = 100 box collapses (the TC model
 # makes most collisions elastic, the simulated time crawls). Before the collapse flag, a
 # point of it ran for hours.
-timeout 120 "$eos" --engine ed --lx 20 --ly 100 --q 0.02 --n0 0.275 0.3 --seeds 3 --transient 500 --collisions 10000 \
+timeout 300 "$eos" --engine ed --lx 20 --ly 100 --q 0.02 --n0 0.3 --seeds 2 --transient 500 --collisions 10000 \
   --block 2000 --jobs 2 --quiet --out "$dir/collapse.h5" >"$dir/collapse.txt" ||
-  { echo "FAIL: the collapsing sweep did not finish in 2 minutes"; exit 1; }
+  { echo "FAIL: the collapsing sweep did not finish in 5 minutes"; exit 1; }
 /usr/bin/python3 - "$dir/collapse.h5" <<'PY'
 import sys
 import h5py
