@@ -14,8 +14,12 @@ const ScenePreset& find_preset(const std::vector<ScenePreset>& presets, const st
 }
 
 std::string describe_presets(const std::vector<ScenePreset>& presets) {
-  std::string text = "the run to start from (any flag overrides it):";
-  for (const ScenePreset& p : presets) text += "\n  " + p.name + ": " + p.description;
+  std::string text =
+      "the run to start from: its flags replace the defaults listed here, and any flag given overrides them:";
+  for (const ScenePreset& p : presets) {
+    text += "\n  " + p.name + ": " + p.description + "\n    ";
+    for (const std::string& flag : p.flags) text += " --" + flag;
+  }
   return text;
 }
 
