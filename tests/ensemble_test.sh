@@ -4,7 +4,7 @@
 # command runs again, to the same members; its file holds the members' figures; an
 # existing ensemble result is kept without --overwrite; --resume is refused in one line.
 set -u
-bin=$1
+bin=$(cd "$1" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
@@ -12,7 +12,7 @@ failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 cd "$dir"
 program="$bin/shaker-bubble"
-run=(--engine ed --lx 400 --t-equil 0 --t-end 3000 --quiet)
+run=(--engine ed --lx 400 --t-equil 0 --t-end 5000 --quiet)
 digest() { h5dump -a "/summary/state digest" "$1" | sed -n 's/.*(0): "\(.*\)"/\1/p'; }
 
 for s in 4 5 6; do "$program" "${run[@]}" --seed $s --out single-$s.h5 >/dev/null || fail "single run seed $s"; done
