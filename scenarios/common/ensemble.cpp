@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "run_scene.hpp"
+#include "shaker/analysis/mean_error.hpp"
 #include "shaker/io/run_files.hpp"
 #include "shaker/io/run_output.hpp"
 
@@ -112,13 +113,9 @@ void summarize_figure(const std::string& name, const std::vector<double>& values
   s.add(name + " members", double(v.size()));
   if (v.empty()) return;
   std::sort(v.begin(), v.end());
-  double mean = 0;
-  for (const double x : v) mean += x / double(v.size());
-  double var = 0;
-  for (const double x : v) var += (x - mean) * (x - mean);
-  const double n = double(v.size());
-  s.add(name + " mean", mean);
-  if (v.size() > 1) s.add(name + " mean error", std::sqrt(var / (n - 1) / n));
+  const analysis::MeanError m = analysis::mean_error(v);
+  s.add(name + " mean", m.mean);
+  if (v.size() > 1) s.add(name + " mean error", m.error);
   s.add(name + " median", v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
   s.add(name + " min", v.front());
   s.add(name + " max", v.back());

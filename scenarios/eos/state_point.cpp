@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <span>
 #include <stdexcept>
 
+#include "shaker/analysis/mean_error.hpp"
 #include "shaker/dem/dem_engine.hpp"
 #include "shaker/ed/ed_engine.hpp"
 #include "shaker/init/initial_state.hpp"
@@ -33,20 +35,6 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
   return aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : 0.0;
 }
 
-struct MeanError {
-  double mean = 0, error = 0;
-};
-MeanError mean_error(const std::vector<double>& v) {
-  MeanError r;
-  if (v.empty()) return r;
-  r.mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-  double s2 = 0;
-  for (const double x : v) s2 += (x - r.mean) * (x - r.mean);
-  r.error = v.size() > 1 ? std::sqrt(s2 / (v.size() - 1) / v.size()) : 0.0;
-  return r;
-}
-
-// Collisions made elastic by the TC model (event-driven), none for soft disks.
 template <class Engine>
 std::uint64_t made_elastic(const Engine& e) {
   if constexpr (requires { e.collisions_made_elastic(); })
@@ -145,7 +133,7 @@ PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan, con
 
   std::vector<double> temperatures, pressures;
   for (const Block& b : blocks) temperatures.push_back(b.temperature), pressures.push_back(b.pxx);
-  const MeanError t_all = mean_error(temperatures), p_all = mean_error(pressures);
+  const analysis::MeanError t_all = analysis::mean_error(temperatures), p_all = analysis::mean_error(pressures);
   r.temperature = t_all.mean, r.temperature_block_error = t_all.error;
   r.pxx = p_all.mean, r.pxx_block_error = p_all.error;
   r.temperature_x = sum_tx / samples, r.temperature_y = sum_ty / samples;
@@ -155,8 +143,8 @@ PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan, con
   r.pyy_top = (end.top_wall_impulse - start.top_wall_impulse) / (r.measured_time * box.lx);
 
   const std::size_t half = blocks.size() / 2;
-  const MeanError first = mean_error({temperatures.begin(), temperatures.begin() + half});
-  const MeanError second = mean_error({temperatures.begin() + half, temperatures.end()});
+  const analysis::MeanError first = analysis::mean_error(std::span(temperatures).first(half));
+  const analysis::MeanError second = analysis::mean_error(std::span(temperatures).subspan(half));
   r.drift = (second.mean - first.mean) / r.temperature;
   r.drift_error = std::hypot(first.error, second.error) / r.temperature;
   // Stationary: the halves agree within 3 of their errors (or within 1%, when the errors

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "shaker/analysis/mean_error.hpp"
+
 namespace shaker::analysis {
 
 namespace {
@@ -126,12 +128,10 @@ LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSetti
     if (p.per_seed.size() < 2)
       throw std::invalid_argument("n0 = " + std::to_string(p.n0) + " has " + std::to_string(p.per_seed.size()) +
                                   " seed(s): a standard error needs at least two");
-    double m = 0, s2 = 0;
-    for (const double v : p.per_seed) m += v / p.per_seed.size();
-    for (const double v : p.per_seed) s2 += (v - m) * (v - m);
+    const MeanError m = mean_error(p.per_seed);
     n0.push_back(p.n0);
-    mean.push_back(m);
-    error.push_back(std::sqrt(s2 / (p.per_seed.size() - 1) / p.per_seed.size()));
+    mean.push_back(m.mean);
+    error.push_back(m.error);
   }
   const double n_min = *std::min_element(n0.begin(), n0.end()), n_max = *std::max_element(n0.begin(), n0.end());
   LoopAnalysis a;
