@@ -19,8 +19,9 @@ for s in 4 5 6; do "$program" "${run[@]}" --seed $s --out single-$s.h5 >/dev/nul
 
 "$program" "${run[@]}" --seed 4 --ensemble 3 --jobs 2 --out ens.h5 >first.txt 2>first.err &
 pid=$!
-for _ in $(seq 100); do ls ens-seed*.h5.partial >/dev/null 2>&1 && break; sleep 0.05; done
-sleep 0.5
+# Stop once both running members have their output (their stop handlers come before it),
+# whatever the machine's speed: a member runs for seconds, the wait polls every 0.05 s.
+for _ in $(seq 400); do [[ -e ens-seed4.h5.partial && -e ens-seed5.h5.partial ]] && break; sleep 0.05; done
 kill -INT $pid
 wait $pid
 rc=$?
