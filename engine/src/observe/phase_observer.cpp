@@ -63,15 +63,14 @@ void PhaseObserver::sample(const SampleView& v, RunOutput& out) {
   std::vector<double> values;
   for (const auto& row : window_rows_) values.insert(values.end(), row.begin(), row.end());
   last_split_ = analysis::split_phases(values);
-  const bool kept = two_phases_ && analysis::keeps_two_phases(last_split_);
-  two_phases_ = s_.threshold.has_value() || last_split_.bimodal || kept;
+  const bool split_holds = analysis::keeps_two_phases(last_split_);
+  two_phases_ = s_.threshold.has_value() || last_split_.bimodal || (two_phases_ && split_holds);
   const double threshold = s_.threshold.value_or(last_split_.threshold);
   // Hysteresis from the split's two phases, wherever it found them (also under a given
   // threshold); without them every run about the threshold counts.
   if (two_phases_)
     tracker_.add(t, smoothed_, threshold,
-                 analysis::keeps_two_phases(last_split_) ? analysis::cores_of(last_split_, threshold)
-                                                          : analysis::PhaseCores{});
+                 split_holds ? analysis::cores_of(last_split_, threshold) : analysis::PhaseCores{});
   else
     tracker_.add_uniform(t);
   bubble_density_ = interior_density(true);
