@@ -22,6 +22,7 @@ add_library(shaker_engine
   src/ed/ed_engine.cpp
   src/analysis/curve_fit.cpp
   src/analysis/equation_of_state.cpp
+  src/analysis/bubble_dynamics.cpp
   src/analysis/phase_regions.cpp
   src/analysis/phase_tracker.cpp
   src/observe/phase_observer.cpp

@@ -166,6 +166,11 @@ TEST_CASE("a homogeneous gas has one phase and no bubble; a lasting gap is one b
   CHECK(std::abs(summary_number(found, "dense density") / (4 * d) - 1) < 0.05);
   // The gap stays as it is: its edges stand still, to within a bin over the window.
   CHECK(std::abs(summary_number(found, "bubble edge speed")) < 10.0 / 500);
+  // The rest of the gas is uniform: no layer piles up, no front runs, nothing rings.
+  MESSAGE("front speed " << summary_number(found, "front speed") << ", size oscillation period "
+                         << summary_number(found, "size oscillation period"));
+  CHECK(std::isnan(summary_number(found, "front speed")));
+  CHECK(std::isnan(summary_number(found, "size oscillation period")));
 }
 
 TEST_CASE("a checkpoint half way continues to the same results") {
@@ -291,4 +296,50 @@ TEST_CASE("a dense region forming in a dilute gas is one dense region at its den
   CHECK(summary_number(s, "nucleation time") <= 1000 + 500);
   CHECK(std::abs(summary_number(s, "dense density") / (5 * dilute) - 1) < 0.05);
   CHECK(std::abs(summary_number(s, "bubble density") / dilute - 1) < 0.05);
+}
+
+TEST_CASE("a bubble's densification fronts run away at their speed; once they meet, its size rings down") {
+  // A bubble born at t = 500 at x = 1000 whose half width grows by 0.05 per time unit,
+  // the gas it pushes out piled up in a layer whose outer edge (the front) runs away from
+  // the centre at 0.25; the two fronts meet across the seam at t = 500 + 970 / 0.25.
+  // From then the half width rings about where it was: 40 sin(2 pi s / 600) e^{-s / 1500}.
+  constexpr double born = 500, edge = 0.05, front = 0.25, meet = born + 970 / front;
+  constexpr double period = 600, damping = 1500;
+  const auto half_width = [&](double t) {
+    if (t < meet) return 30 + edge * (t - born);
+    const double s = t - meet;
+    return 30 + edge * (meet - born) + 40 * std::sin(2 * M_PI * s / period) * std::exp(-s / damping);
+  };
+  ProfileGas gas;
+  gas.rho_max = 2;
+  // Relative densities: 0.2 in the bubble, 1 in the untouched gas, and in the layer what
+  // the bubble lacks spread over the layer's width.
+  gas.rho = [&](double x, double t) {
+    if (t < born) return 1.0;
+    const double d = std::abs(x - 1000), h = half_width(t);
+    if (d < h) return 0.2;
+    const double reach = t < meet ? 30 + front * (t - born) : 1000;
+    if (d >= reach) return 1.0;
+    return std::min(2.0, 1 + 0.8 * h / (reach - h));
+  };
+  TempFile dir;
+  for (const std::uint64_t seed : {7u, 8u, 9u}) {
+  RunOutput out((dir.path / ("fronts" + std::to_string(seed) + ".h5")).string(), "test");
+  PhaseObserver observer(settings());
+  const Summary s = watch_profile(observer, gas, meet + 3000, seed, out);
+  std::size_t late_fronts = 0;
+  for (const auto& t : observer.tracker().tracks())
+    if (t.dilute && t.confirmed)
+      for (std::size_t i = 0; i < t.times.size(); ++i)
+        late_fronts += t.times[i] > meet + 200 && (std::isfinite(t.front_left[i]) || std::isfinite(t.front_right[i]));
+  MESSAGE("front speed " << summary_number(s, "front speed") << ", bubble edge speed "
+                         << summary_number(s, "bubble edge speed") << ", size oscillation period "
+                         << summary_number(s, "size oscillation period") << ", damping time "
+                         << summary_number(s, "size oscillation damping time") << "; fronts after they met in "
+                         << late_fronts << " rows");
+  CHECK(summary_number(s, "bubbles") == 1);
+  CHECK(std::abs(summary_number(s, "front speed") / front - 1) < 0.1);
+  CHECK(std::abs(summary_number(s, "size oscillation period") / period - 1) < 0.1);
+  CHECK(std::abs(summary_number(s, "size oscillation damping time") / damping - 1) < 0.3);
+  }
 }

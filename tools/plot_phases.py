@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Plots the phase separation of one shaker run: the space-time diagram of rho(x, t) in
 gray levels as the paper draws it (darker = denser, time upward) with the edges of the
-regions the phase observer confirmed (bubbles red, dense regions blue), the number of
+regions the phase observer confirmed (bubbles red, dense regions blue) and the bubbles'
+densification fronts (orange), the number of
 regions of each kind over time, and the phases' densities with the threshold between
 them; with particle snapshots, the last one as the paper's Fig. 2 draws it (the height
 stretched so that the long box fits). Given an ensemble's file (--ensemble), the members'
@@ -21,16 +22,23 @@ from plot_common import input_and_output, text  # noqa: E402
 
 
 def region_edges(f, lx):
-    """Each confirmed region's (dilute, times, left, right), edges folded into [0, lx)."""
+    """Each confirmed region's (dilute, times, left, right, fronts), edges folded into
+    [0, lx); fronts is a list of (times, x) for the sides where a front was seen (none in
+    files written before fronts were followed)."""
     if "/phases/regions/id" not in f:
         return []
     g = f["/phases/regions"]
     ids, dilute = g["id"][:], g["dilute"][:]
     owner, t, left, right = g["history_region"][:], g["history_time"][:], g["history_left"][:], g["history_right"][:]
+    sides = [g[name][:] for name in ("history_front_left", "history_front_right") if name in g]
     out = []
     for k, i in enumerate(ids):
         sel = owner == i
-        out.append((bool(dilute[k]), t[sel], np.mod(left[sel], lx), np.mod(right[sel], lx)))
+        fronts = []
+        for side in sides:
+            seen = sel & np.isfinite(side)
+            fronts.append((t[seen], np.mod(side[seen], lx)))
+        out.append((bool(dilute[k]), t[sel], np.mod(left[sel], lx), np.mod(right[sel], lx), fronts))
     return out
 
 
@@ -85,12 +93,14 @@ def main():
             draw_snapshot(fig.add_subplot(grid[2, :]), f, lx, float(p["ly"]))
         st.imshow(rho, aspect="auto", origin="lower", cmap="gray_r", extent=[0, lx, t_rho[0], t_rho[-1]],
                   vmin=0, vmax=np.percentile(rho, 99.5), interpolation="nearest")
-        for dilute, t, left, right in region_edges(f, lx):
+        for dilute, t, left, right, fronts in region_edges(f, lx):
             color = "red" if dilute else "deepskyblue"
             draw_edges(st, t, left, color)
             draw_edges(st, t, right, color)
+            for front_t, front_x in fronts:
+                draw_edges(st, front_t, front_x, "orange")
         st.set(xlabel="x", ylabel="t", xlim=(0, lx), ylim=(t_rho[0], t_rho[-1]),
-               title="rho(x, t) (darker = denser); confirmed bubbles red, dense regions blue")
+               title="rho(x, t) (darker = denser); bubbles red, dense regions blue, fronts orange")
         if "/phases/time" in f:
             ph = f["/phases"]
             t = ph["time"][:]

@@ -26,7 +26,8 @@ struct PhaseFlags {
   std::vector<double> gravity;  // empty: none
   double snapshot_every = 0;
   EnsembleSettings ensemble{.figures = {"nucleation time", "bubbles", "dense regions", "bubble density",
-                                        "dense density", "bubble edge speed"}};
+                                        "dense density", "bubble edge speed", "front speed",
+                                        "size oscillation period", "size oscillation damping time"}};
 };
 
 void declare(CLI::App& app, PhaseFlags& f) {

@@ -27,6 +27,27 @@ double periodic_step(double x_old, double x_new, double length) {
   return d;
 }
 
+// How far past its edge, in bins, a bubble's front lies on one side (+1: towards larger
+// x), looked for over the margin-trimmed near half of the dense region beside it (the
+// far half is the next bubble's); none where no significant step down stands there.
+std::optional<double> front_offset(std::span<const double> row, const std::vector<Region>& regions, std::size_t r,
+                                   int side, const TrackerSettings& s) {
+  const std::size_t n = row.size(), m = regions.size();
+  const Region& bubble = regions[r];
+  const Region& dense = regions[side > 0 ? (r + 1) % m : (r + m - 1) % m];
+  const std::size_t half = dense.bins / 2;
+  if (half <= s.front_margin_bins + 2 * s.smoothing_bins) return std::nullopt;
+  std::vector<double> profile(half - s.front_margin_bins);
+  for (std::size_t k = 0; k < profile.size(); ++k) {
+    const std::size_t d = s.front_margin_bins + k;
+    const std::size_t i = side > 0 ? (bubble.first + bubble.bins + d) % n : (bubble.first + n * (d / n + 1) - 1 - d) % n;
+    profile[k] = row[i];
+  }
+  const auto step = fit_step(profile, s.smoothing_bins, double(s.smoothing_bins));
+  if (!step || step->significance < front_significance) return std::nullopt;
+  return double(s.front_margin_bins + step->at);
+}
+
 }  // namespace
 
 double edge_speed(const TrackedRegion& region, double since) {
@@ -42,6 +63,45 @@ double edge_speed(const TrackedRegion& region, double since) {
       num += dt * (region.right[i] - region.left[i] - mw), den += dt * dt;
     }
   return den > 0 ? 0.5 * num / den : std::nan("");
+}
+
+double front_speed(const TrackedRegion& bubble, double min_span) {
+  double sum = 0;
+  int sides = 0;
+  for (const auto* front : {&bubble.front_left, &bubble.front_right}) {
+    std::vector<double> t, distance;
+    std::size_t first = 0, last = 0;
+    for (std::size_t i = 0; i < bubble.times.size(); ++i)
+      if (std::isfinite((*front)[i])) {
+        if (t.empty()) first = i;
+        last = i;
+        t.push_back(bubble.times[i]);
+        distance.push_back(std::abs((*front)[i] - 0.5 * (bubble.left[i] + bubble.right[i])));
+      }
+    // A front runs through most rows of its time; a noisy row's odd step is no front.
+    if (t.size() < 5 || t.back() - t.front() < min_span || 2 * t.size() < last - first + 1) continue;
+    sum += theil_sen_slope(t, distance), ++sides;
+  }
+  return sides > 0 ? sum / sides : std::nan("");
+}
+
+std::optional<DampedOscillation> size_oscillation(const TrackedRegion& bubble, double window) {
+  // The fronts' era ends at the last entry by which most entries of the window before it
+  // had a front: a noisy row's odd front after they met does not prolong it.
+  std::size_t from = 0, begin = 0, with_front = 0;
+  const auto has_front = [&](std::size_t i) {
+    return std::isfinite(bubble.front_left[i]) || std::isfinite(bubble.front_right[i]);
+  };
+  for (std::size_t i = 0; i < bubble.times.size(); ++i) {
+    with_front += has_front(i);
+    while (bubble.times[begin] < bubble.times[i] - window) with_front -= has_front(begin++);
+    if (has_front(i) && 2 * with_front >= i + 1 - begin) from = i + 1;
+  }
+  std::vector<double> t(bubble.times.begin() + std::ptrdiff_t(from), bubble.times.end()), width;
+  for (std::size_t i = from; i < bubble.times.size(); ++i) width.push_back(bubble.right[i] - bubble.left[i]);
+  const auto fit = fit_damped_oscillation(t, width);
+  if (!fit || fit->explained < 0.5) return std::nullopt;
+  return fit;
 }
 
 // Whether the region's centre has moved less than max_drift of its width since the entry
@@ -110,6 +170,11 @@ void PhaseTracker::add(double t, std::span<const double> row, double threshold, 
     TrackedRegion& tr = tracks_[index];
     tr.times.push_back(t);
     tr.mean.push_back(g.mean);
+    const double none = std::nan("");
+    const auto left_front = g.dilute ? front_offset(row, regions, r, -1, s_) : std::nullopt;
+    const auto right_front = g.dilute ? front_offset(row, regions, r, +1, s_) : std::nullopt;
+    tr.front_left.push_back(left_front ? tr.left.back() - *left_front * s_.dx : none);
+    tr.front_right.push_back(right_front ? tr.right.back() + *right_front * s_.dx : none);
     tr.last_seen = t;
     tr.confirmed = tr.confirmed || (t - tr.born >= s_.persistence && stands(tr, t));
     alive.push_back(index);
@@ -140,7 +205,8 @@ void PhaseTracker::restore(State s) {
   for (std::size_t k = 0; k < s.tracks.size(); ++k) {
     const TrackedRegion& t = s.tracks[k];
     const std::size_t n = t.times.size();
-    require(n >= 1 && t.left.size() == n && t.right.size() == n && t.mean.size() == n,
+    require(n >= 1 && t.left.size() == n && t.right.size() == n && t.mean.size() == n &&
+                t.front_left.size() == n && t.front_right.size() == n,
             "track " + std::to_string(k) + " has histories of different lengths");
     require(t.id >= 1 && t.id < s.next_id, "track " + std::to_string(k) + " has id " + std::to_string(t.id));
     for (std::size_t i = 0; i < n; ++i)

@@ -24,6 +24,15 @@ constexpr std::size_t head_width = 6;
 
 }  // namespace
 
+analysis::TrackerSettings PhaseObserver::tracker_settings(double dx, std::size_t min_bins) const {
+  const std::size_t window = odd_window(s_.smooth_x, dx);
+  return {.dx = dx,
+          .persistence = s_.persistence,
+          .min_bins = min_bins,
+          .front_margin_bins = window / 2 + 1,
+          .smoothing_bins = window};
+}
+
 PhaseObserver::PhaseObserver(const PhaseSettings& s) : s_(s), tracker_({}) {
   for (const auto& [v, what] : {std::pair{s.bin_width, "bin width"}, {s.smooth_x, "smoothing length"},
                                 {s.split_window, "split window"}, {s.min_width, "minimum width"}})
@@ -37,9 +46,8 @@ void PhaseObserver::sample(const SampleView& v, RunOutput& out) {
   const std::size_t bins = std::max<std::size_t>(1, std::size_t(std::llround(v.box.lx / s_.bin_width)));
   const double width = v.box.lx / double(bins);
   if (!started_)
-    tracker_ = analysis::PhaseTracker({.dx = width,
-                                       .persistence = s_.persistence,
-                                       .min_bins = std::max<std::size_t>(1, std::size_t(std::ceil(s_.min_width / width)))});
+    tracker_ = analysis::PhaseTracker(
+        tracker_settings(width, std::max<std::size_t>(1, std::size_t(std::ceil(s_.min_width / width)))));
   std::vector<double> rho(bins, 0.0);
   for (std::size_t i = 0; i < v.vx.size(); ++i)
     rho[std::min(bins - 1, std::size_t(v.box.wrap_x(v.particles.x[i]) / width))] += 1;
@@ -107,10 +115,19 @@ void PhaseObserver::summarize(const SampleView&, Summary& summary) const {
     if (std::isfinite(v)) speed += v * t.width(), weight += t.width();
   }
   summary.add("bubble edge speed", weight > 0 ? speed / weight : std::nan(""));
+  // The nucleated bubble's fronts and, once they have met, its size's oscillation.
+  const analysis::TrackedRegion* first = nullptr;
+  for (const analysis::TrackedRegion& t : tracker_.tracks())
+    if (t.dilute && t.confirmed && (!first || t.born < first->born)) first = &t;
+  const double nan = std::nan("");
+  summary.add("front speed", first ? analysis::front_speed(*first, s_.persistence) : nan);
+  const auto oscillation = first ? analysis::size_oscillation(*first, s_.persistence) : std::nullopt;
+  summary.add("size oscillation period", oscillation ? oscillation->period : nan);
+  summary.add("size oscillation damping time", oscillation ? oscillation->damping_time : nan);
 }
 
 void PhaseObserver::write(const SampleView&, RunOutput& out) const {
-  std::vector<double> id, dilute, born, last_seen, region, time, left, right, mean;
+  std::vector<double> id, dilute, born, last_seen, region, time, left, right, mean, front_left, front_right;
   for (const analysis::TrackedRegion& t : tracker_.tracks()) {
     if (!t.confirmed) continue;
     id.push_back(t.id), dilute.push_back(t.dilute), born.push_back(t.born), last_seen.push_back(t.last_seen);
@@ -119,17 +136,20 @@ void PhaseObserver::write(const SampleView&, RunOutput& out) const {
     left.insert(left.end(), t.left.begin(), t.left.end());
     right.insert(right.end(), t.right.begin(), t.right.end());
     mean.insert(mean.end(), t.mean.begin(), t.mean.end());
+    front_left.insert(front_left.end(), t.front_left.begin(), t.front_left.end());
+    front_right.insert(front_right.end(), t.front_right.begin(), t.front_right.end());
   }
   h5::Handle g = out.group("/phases/regions");
   for (const auto& [name, values] : {std::pair{"id", &id}, {"dilute", &dilute}, {"born", &born},
                                      {"last_seen", &last_seen}, {"history_region", &region}, {"history_time", &time},
-                                     {"history_left", &left}, {"history_right", &right}, {"history_mean", &mean}})
+                                     {"history_left", &left}, {"history_right", &right}, {"history_mean", &mean},
+                                     {"history_front_left", &front_left}, {"history_front_right", &front_right}})
     h5::write_array(g.get(), name, *values);
 }
 
 double PhaseObserver::interior_density(bool dilute) const {
   const std::size_t n = smoothed_.size();
-  const std::size_t margin = n == 0 ? 0 : odd_window(s_.smooth_x, tracker_.settings().dx) / 2 + 1;
+  const std::size_t margin = n == 0 ? 0 : tracker_.settings().front_margin_bins;
   double sum = 0, bins = 0;
   const auto& regions = tracker_.current_regions();
   const auto& tracks = tracker_.current_tracks();
@@ -167,7 +187,7 @@ void PhaseObserver::save(hid_t g) const {
   const analysis::PhaseTracker::State st = tracker_.state();
   h5::set_attribute(g, "bins", std::int64_t(st.bins));
   h5::set_attribute(g, "next_id", std::int64_t(st.next_id));
-  std::vector<double> head, times, left, right, mean;
+  std::vector<double> head, times, left, right, mean, front_left, front_right;
   std::vector<std::uint64_t> offsets{0};
   for (const auto& t : st.tracks) {
     head.insert(head.end(),
@@ -176,6 +196,8 @@ void PhaseObserver::save(hid_t g) const {
     left.insert(left.end(), t.left.begin(), t.left.end());
     right.insert(right.end(), t.right.begin(), t.right.end());
     mean.insert(mean.end(), t.mean.begin(), t.mean.end());
+    front_left.insert(front_left.end(), t.front_left.begin(), t.front_left.end());
+    front_right.insert(front_right.end(), t.front_right.begin(), t.front_right.end());
     offsets.push_back(times.size());
   }
   h5::write_array(g, "track_head", head);
@@ -184,6 +206,8 @@ void PhaseObserver::save(hid_t g) const {
   h5::write_array(g, "track_left", left);
   h5::write_array(g, "track_right", right);
   h5::write_array(g, "track_mean", mean);
+  h5::write_array(g, "track_front_left", front_left);
+  h5::write_array(g, "track_front_right", front_right);
   h5::write_array(g, "alive", std::vector<std::uint64_t>(st.alive.begin(), st.alive.end()));
   std::vector<double> last;
   for (const auto& r : st.last_regions)
@@ -212,8 +236,7 @@ void PhaseObserver::load(hid_t g, RunOutput&) {
                                 rows.begin() + std::ptrdiff_t((k + 1) * width));
     const double dx = h5::read_double_attribute(g, "dx");
     if (!(std::isfinite(dx) && dx > 0)) throw std::runtime_error("dx " + std::to_string(dx) + " is not positive");
-    tracker_ = analysis::PhaseTracker(
-        {.dx = dx, .persistence = s_.persistence, .min_bins = std::size_t(read_count_attribute(g, "min_bins"))});
+    tracker_ = analysis::PhaseTracker(tracker_settings(dx, std::size_t(read_count_attribute(g, "min_bins"))));
     analysis::PhaseTracker::State st;
     st.bins = read_count_attribute(g, "bins");
     st.next_id = int(read_count_attribute(g, "next_id"));
@@ -221,10 +244,15 @@ void PhaseObserver::load(hid_t g, RunOutput&) {
     const std::vector<std::uint64_t> offsets = h5::read_uint64s(g, "track_offsets");
     const std::vector<double> times = h5::read_doubles(g, "track_times"), left = h5::read_doubles(g, "track_left"),
                               right = h5::read_doubles(g, "track_right"), mean = h5::read_doubles(g, "track_mean");
+    // A checkpoint from before fronts were followed holds none: no front was seen.
+    const auto fronts = [&](const char* name) {
+      return h5::exists(g, name) ? h5::read_doubles(g, name) : std::vector<double>(times.size(), std::nan(""));
+    };
+    const std::vector<double> front_left = fronts("track_front_left"), front_right = fronts("track_front_right");
     const std::size_t n = head.size() / head_width;
     if (head.size() != head_width * n || offsets.size() != n + 1 || offsets.front() != 0 ||
         offsets.back() != times.size() || left.size() != times.size() || right.size() != times.size() ||
-        mean.size() != times.size())
+        mean.size() != times.size() || front_left.size() != times.size() || front_right.size() != times.size())
       throw std::runtime_error("the tracks' arrays do not fit together");
     for (std::size_t k = 0; k < n; ++k) {
       if (offsets[k + 1] < offsets[k]) throw std::runtime_error("track_offsets is not nondecreasing");
@@ -241,6 +269,8 @@ void PhaseObserver::load(hid_t g, RunOutput&) {
       t.left.assign(left.begin() + from, left.begin() + to);
       t.right.assign(right.begin() + from, right.begin() + to);
       t.mean.assign(mean.begin() + from, mean.begin() + to);
+      t.front_left.assign(front_left.begin() + from, front_left.begin() + to);
+      t.front_right.assign(front_right.begin() + from, front_right.begin() + to);
       st.tracks.push_back(std::move(t));
     }
     for (const std::uint64_t a : h5::read_uint64s(g, "alive")) st.alive.push_back(std::size_t(a));

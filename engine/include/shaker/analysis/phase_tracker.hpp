@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "shaker/analysis/bubble_dynamics.hpp"
 #include "shaker/analysis/phase_regions.hpp"
 
 namespace shaker::analysis {
@@ -22,6 +23,11 @@ struct TrackerSettings {
   // over the last `persistence`: a light patch carried along by the gas's streaks drifts
   // past, a bubble stands and grows about its centre.
   double max_drift = 0.5;
+  // Where a bubble's densification fronts are looked for (bubble_dynamics.hpp): from this
+  // many bins past its edge (where the row is no longer a blend across the interface),
+  // in a row whose noise `smoothing_bins` neighbouring bins share.
+  std::size_t front_margin_bins = 1;
+  std::size_t smoothing_bins = 1;
 };
 
 struct TrackedRegion {
@@ -33,6 +39,9 @@ struct TrackedRegion {
   // Its edges over time, unwrapped (continuous across the seam: left may run below 0 or
   // past the box), and its mean density, one entry per row it was seen in.
   std::vector<double> times, left, right, mean;
+  // A bubble's densification fronts, unwrapped like its edges, nan where there is none
+  // (the dense regions hold none).
+  std::vector<double> front_left, front_right;
   double width() const { return right.back() - left.back(); }
 };
 
@@ -40,6 +49,18 @@ struct TrackedRegion {
 // by least squares over the entries of its history at times >= since; nan with fewer
 // than two entries there. Positive for a growing region.
 double edge_speed(const TrackedRegion& region, double since);
+
+// How fast a bubble's fronts run away from its centre: the Theil-Sen slope of each side's
+// distance from the centre over the entries where that side had a front, averaged over
+// the sides that had one in at least 5 entries spanning `min_span`, and in at least half
+// the entries between its first and last; nan if neither did.
+double front_speed(const TrackedRegion& bubble, double min_span);
+
+// The damped oscillation of a bubble's width after its fronts have met (the last entry
+// by which at least half the entries of the `window` before it had a front), or over its
+// whole history if it never had any; none unless the fit holds at least half the
+// detrended variance (bubble_dynamics.hpp).
+std::optional<DampedOscillation> size_oscillation(const TrackedRegion& bubble, double window);
 
 class PhaseTracker {
  public:

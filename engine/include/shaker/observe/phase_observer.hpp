@@ -15,7 +15,10 @@
 // of the first confirmed region of either kind), `bubbles`,
 // `dense regions`, `bubble density`, `dense density`, `bubble edge speed` (how fast the
 // edges of the living bubbles move apart over the last split window: positive while
-// they grow).
+// they grow), and of the first confirmed bubble: `front speed` (how fast its
+// densification fronts run away from its centre) and, after they have met, `size
+// oscillation period` and `size oscillation damping time` (analysis/bubble_dynamics.hpp;
+// nan where the run shows none).
 #include <deque>
 #include <optional>
 #include <string>
@@ -57,6 +60,7 @@ class PhaseObserver {
 
  private:
   std::string format_persistence() const;
+  analysis::TrackerSettings tracker_settings(double dx, std::size_t min_bins) const;
 
   PhaseSettings s_;
   analysis::PhaseTracker tracker_;
