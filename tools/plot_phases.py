@@ -7,10 +7,13 @@ regions of each kind over time, and the phases' densities with the threshold bet
 them; with particle snapshots, the last one as the paper's Fig. 2 draws it (the height
 stretched so that the long box fits). Given an ensemble's file (--ensemble), the members'
 nucleation times (their cumulative distribution: the share of seeds that have nucleated by
-t) and the bubbles each ended with.
+t) and the bubbles each ended with. Given a file of shaker-phases (the phases found again
+in a finished run), its phases over the analysed run's rho(x, t).
 
 Usage: /usr/bin/python3 tools/plot_phases.py RUN.h5 [OUT.png]   (default: RUN.png)
 """
+
+import os
 
 import h5py
 import matplotlib
@@ -72,6 +75,18 @@ def draw_snapshot(ax, f, lx, ly):
            title=f"disks at t = {float(s.attrs['time']):g} (height stretched)")
 
 
+def source_of(f, path):
+    """The run whose rho(x, t) the phases of f were found in: f itself, or for a file of
+    shaker-phases the run it analysed (its `source`, taken beside f when a relative path
+    no longer leads there)."""
+    if text(f.attrs.get("program", "")) != "shaker-phases":
+        return f
+    source = text(f.attrs["source"])
+    if not os.path.isabs(source) and not os.path.exists(source):
+        source = os.path.join(os.path.dirname(path), source)
+    return h5py.File(source, "r")
+
+
 def main():
     path, out = input_and_output(__doc__)
     with h5py.File(path, "r") as f:
@@ -79,47 +94,54 @@ def main():
             plot_ensemble(f, out)
             print(f"plot_phases: wrote {out}")
             return
-        p = f["/parameters"].attrs
-        lx = float(p["lx"])
-        title = (f"N = {p['n']}, {lx:g} x {p['ly']:g}, n0 = {p['n0']:.3g}, q = {p['q']:g}, "
-                 f"engine {text(f.attrs['engine'])}")
-        rho, t_rho = f["/rho_xt/rho"][:], f["/rho_xt/time"][:]
-        snapshots = "/snapshots" in f and len(f["/snapshots"]) > 0
-        fig = plt.figure(figsize=(12, 8.5 if snapshots else 7))
-        grid = fig.add_gridspec(3 if snapshots else 2, 2, width_ratios=[2.2, 1],
-                                height_ratios=[1, 1, 0.35] if snapshots else [1, 1])
-        st = fig.add_subplot(grid[:2, 0])
-        if snapshots:
-            draw_snapshot(fig.add_subplot(grid[2, :]), f, lx, float(p["ly"]))
-        st.imshow(rho, aspect="auto", origin="lower", cmap="gray_r", extent=[0, lx, t_rho[0], t_rho[-1]],
-                  vmin=0, vmax=np.percentile(rho, 99.5), interpolation="nearest")
-        for dilute, t, left, right, fronts in region_edges(f, lx):
-            color = "red" if dilute else "deepskyblue"
-            draw_edges(st, t, left, color)
-            draw_edges(st, t, right, color)
-            for front_t, front_x in fronts:
-                draw_edges(st, front_t, front_x, "orange")
-        st.set(xlabel="x", ylabel="t", xlim=(0, lx), ylim=(t_rho[0], t_rho[-1]),
-               title="rho(x, t) (darker = denser); bubbles red, dense regions blue, fronts orange")
-        if "/phases/time" in f:
-            ph = f["/phases"]
-            t = ph["time"][:]
-            counts = fig.add_subplot(grid[0, 1])
-            counts.step(t, ph["dense_regions"][:], where="post", color="tab:blue", lw=2.5, label="dense regions")
-            counts.step(t, ph["bubbles"][:], where="post", color="tab:red", label="bubbles")
-            counts.set(xlabel="t", ylabel="regions", title="confirmed regions")
-            counts.legend()
-            dens = fig.add_subplot(grid[1, 1])
-            dens.plot(t, ph["dense_density"][:], color="tab:blue", label="dense phase")
-            dens.plot(t, ph["bubble_density"][:], color="tab:red", label="bubble")
-            dens.plot(t, ph["threshold"][:], color="gray", ls="--", lw=0.8, label="threshold")
-            dens.axhline(float(p["n0"]), color="black", lw=0.6, ls=":", label="n0")
-            dens.set(xlabel="t", ylabel="density", title="phase densities (interiors)")
-            dens.legend(fontsize=8)
-        fig.suptitle(title)
-        fig.tight_layout()
-        fig.savefig(out, dpi=110)
+        run = source_of(f, path)
+        plot_run(f, run, out)
     print(f"plot_phases: wrote {out}")
+
+
+def plot_run(f, run, out):
+    """The phases held by f over the rho(x, t) and snapshots of run (the same file but for
+    shaker-phases' files)."""
+    p = run["/parameters"].attrs
+    lx = float(p["lx"])
+    title = (f"N = {p['n']}, {lx:g} x {p['ly']:g}, n0 = {p['n0']:.3g}, q = {p['q']:g}, "
+             f"engine {text(run.attrs['engine'])}")
+    rho, t_rho = run["/rho_xt/rho"][:], run["/rho_xt/time"][:]
+    snapshots = "/snapshots" in run and len(run["/snapshots"]) > 0
+    fig = plt.figure(figsize=(12, 8.5 if snapshots else 7))
+    grid = fig.add_gridspec(3 if snapshots else 2, 2, width_ratios=[2.2, 1],
+                            height_ratios=[1, 1, 0.35] if snapshots else [1, 1])
+    st = fig.add_subplot(grid[:2, 0])
+    if snapshots:
+        draw_snapshot(fig.add_subplot(grid[2, :]), run, lx, float(p["ly"]))
+    st.imshow(rho, aspect="auto", origin="lower", cmap="gray_r", extent=[0, lx, t_rho[0], t_rho[-1]],
+              vmin=0, vmax=np.percentile(rho, 99.5), interpolation="nearest")
+    for dilute, t, left, right, fronts in region_edges(f, lx):
+        color = "red" if dilute else "deepskyblue"
+        draw_edges(st, t, left, color)
+        draw_edges(st, t, right, color)
+        for front_t, front_x in fronts:
+            draw_edges(st, front_t, front_x, "orange")
+    st.set(xlabel="x", ylabel="t", xlim=(0, lx), ylim=(t_rho[0], t_rho[-1]),
+           title="rho(x, t) (darker = denser); bubbles red, dense regions blue, fronts orange")
+    if "/phases/time" in f:
+        ph = f["/phases"]
+        t = ph["time"][:]
+        counts = fig.add_subplot(grid[0, 1])
+        counts.step(t, ph["dense_regions"][:], where="post", color="tab:blue", lw=2.5, label="dense regions")
+        counts.step(t, ph["bubbles"][:], where="post", color="tab:red", label="bubbles")
+        counts.set(xlabel="t", ylabel="regions", title="confirmed regions")
+        counts.legend()
+        dens = fig.add_subplot(grid[1, 1])
+        dens.plot(t, ph["dense_density"][:], color="tab:blue", label="dense phase")
+        dens.plot(t, ph["bubble_density"][:], color="tab:red", label="bubble")
+        dens.plot(t, ph["threshold"][:], color="gray", ls="--", lw=0.8, label="threshold")
+        dens.axhline(float(p["n0"]), color="black", lw=0.6, ls=":", label="n0")
+        dens.set(xlabel="t", ylabel="density", title="phase densities (interiors)")
+        dens.legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
 
 
 if __name__ == "__main__":

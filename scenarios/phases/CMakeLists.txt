@@ -1,4 +1,4 @@
-add_library(shaker_phase_scene STATIC phase_scene.cpp)
+add_library(shaker_phase_scene STATIC phase_scene.cpp phase_flags.cpp)
 target_link_libraries(shaker_phase_scene PUBLIC shaker_scene)
 
 foreach(scene bubble coarsening dense_nucleation tilted)
@@ -6,3 +6,6 @@ foreach(scene bubble coarsening dense_nucleation tilted)
   add_executable(${program} ${scene}_main.cpp)
   target_link_libraries(${program} PRIVATE shaker_phase_scene)
 endforeach()
+
+add_executable(shaker-phases reanalysis_main.cpp)
+target_link_libraries(shaker-phases PRIVATE shaker_phase_scene)

@@ -7,6 +7,7 @@
 
 #include "common/box_scene.hpp"
 #include "common/ensemble.hpp"
+#include "phase_flags.hpp"
 #include "shaker/observe/collisions.hpp"
 #include "shaker/observe/density_field.hpp"
 #include "shaker/observe/energy_balance.hpp"
@@ -22,7 +23,6 @@ namespace {
 
 struct PhaseFlags {
   PhaseSettings phases;
-  std::optional<double> threshold;
   std::vector<double> gravity;  // empty: none
   double snapshot_every = 0;
   EnsembleSettings ensemble{.figures = {"nucleation time", "bubbles", "dense regions", "bubble density",
@@ -31,20 +31,7 @@ struct PhaseFlags {
 };
 
 void declare(CLI::App& app, PhaseFlags& f) {
-  PhaseSettings& p = f.phases;
-  app.add_option("--phase-bin", p.bin_width, "phases: bin width of rho(x) [sigma]")->capture_default_str();
-  app.add_option("--phase-smooth-x", p.smooth_x, "phases: smoothing length along x [sigma]")->capture_default_str();
-  app.add_option("--phase-smooth-t", p.smooth_t, "phases: smoothing time (exponential mean; 0: none)")
-      ->capture_default_str();
-  app.add_option("--phase-window", p.split_window,
-                 "phases: the rows of this last stretch of time set the threshold between the phases")
-      ->capture_default_str();
-  app.add_option("--phase-persistence", p.persistence, "phases: a region counts once it has lived this long")
-      ->capture_default_str();
-  app.add_option("--phase-min-width", p.min_width, "phases: narrowest region that counts [sigma]")
-      ->capture_default_str();
-  app.add_option("--phase-threshold", f.threshold,
-                 "phases: density between the phases (default: from the run's own density distribution)");
+  declare_phase_flags(app, f.phases);
   app.add_option("--gravity", f.gravity, "uniform gravity gx gy, dem only (default: none)")->expected(2);
   app.add_option("--snapshot-every", f.snapshot_every, "interval of particle snapshots (0: none)")
       ->capture_default_str();
@@ -61,19 +48,9 @@ void declare(CLI::App& app, PhaseFlags& f) {
 }
 
 void check(const PhaseFlags& f, const SceneOptions& o) {
-  const PhaseSettings& p = f.phases;
-  for (const auto& [v, flag] : {std::pair{p.bin_width, "--phase-bin"}, {p.smooth_x, "--phase-smooth-x"},
-                                {p.split_window, "--phase-window"}, {p.min_width, "--phase-min-width"}})
-    require(std::isfinite(v) && v > 0, std::string(flag) + " " + format_number(v) + " must be positive");
-  for (const auto& [v, flag] : {std::pair{p.smooth_t, "--phase-smooth-t"}, {p.persistence, "--phase-persistence"},
-                                {f.snapshot_every, "--snapshot-every"}})
-    require(std::isfinite(v) && v >= 0, std::string(flag) + " " + format_number(v) + " must be finite and not negative");
-  require(p.bin_width <= o.lx, "--phase-bin " + format_number(p.bin_width) + " is wider than --lx " + format_number(o.lx));
-  require(p.min_width <= o.lx,
-          "--phase-min-width " + format_number(p.min_width) + " is wider than --lx " + format_number(o.lx));
-  if (f.threshold)
-    require(std::isfinite(*f.threshold) && *f.threshold > 0,
-            "--phase-threshold " + format_number(*f.threshold) + " must be a positive density");
+  check_phase_flags(f.phases, o.lx);
+  require(std::isfinite(f.snapshot_every) && f.snapshot_every >= 0,
+          "--snapshot-every " + format_number(f.snapshot_every) + " must be finite and not negative");
   for (const double g : f.gravity)
     require(std::isfinite(g), "--gravity " + format_number(g) + " is not a finite number");
   require(f.ensemble.members >= 0, "--ensemble " + std::to_string(f.ensemble.members) + " is negative");
@@ -105,8 +82,7 @@ int phase_scene_main(const std::string& program, const std::string& description,
       [&](const SceneOptions& o, const std::string& config) {
         check(f, o);
         if (f.ensemble.members != 0) return run_ensemble(program, o, config, argc, argv, f.ensemble);
-        PhaseSettings phases = f.phases;
-        phases.threshold = f.threshold;
+        const PhaseSettings& phases = f.phases;
         const std::tuple observers{TemperatureObserver{},          PressureObserver{},
                                    CollisionObserver{},            EnergyBalanceObserver{},
                                    ProfileObserver{o.profile_bin}, DensityFieldObserver{o.rho_bin},

@@ -64,7 +64,7 @@ std::optional<DampedOscillation> fit_damped_oscillation(std::span<const double> 
   for (std::size_t i = 0; i < n; ++i) r[i] = y[i] - my - slope * (t[i] - mt), total += r[i] * r[i];
   if (!(total > 0)) return std::nullopt;
 
-  const double shortest = 4 * span / double(n - 1), longest = span / 2;
+  const double shortest = 4 * span / double(n - 1), longest = span / 3;
   if (!(longest > shortest)) return std::nullopt;
   constexpr int periods = 400, rates = 41;
   std::optional<DampedOscillation> best;

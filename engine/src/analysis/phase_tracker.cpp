@@ -69,7 +69,7 @@ double front_speed(const TrackedRegion& bubble, double min_span) {
   double sum = 0;
   int sides = 0;
   for (const auto* front : {&bubble.front_left, &bubble.front_right}) {
-    std::vector<double> t, distance;
+    std::vector<double> t, distance, half_width;
     std::size_t first = 0, last = 0;
     for (std::size_t i = 0; i < bubble.times.size(); ++i)
       if (std::isfinite((*front)[i])) {
@@ -77,10 +77,19 @@ double front_speed(const TrackedRegion& bubble, double min_span) {
         last = i;
         t.push_back(bubble.times[i]);
         distance.push_back(std::abs((*front)[i] - 0.5 * (bubble.left[i] + bubble.right[i])));
+        half_width.push_back(0.5 * (bubble.right[i] - bubble.left[i]));
       }
     // A front runs through most rows of its time; a noisy row's odd step is no front.
-    if (t.size() < 5 || t.back() - t.front() < min_span || 2 * t.size() < last - first + 1) continue;
-    sum += theil_sen_slope(t, distance), ++sides;
+    // It is sent out when the bubble nucleates, so it is seen from then on (within
+    // `min_span`, while the layer widens past the smoothing).
+    if (t.size() < 5 || t.back() - t.front() < min_span || 2 * t.size() < last - first + 1 ||
+        t.front() > bubble.born + min_span)
+      continue;
+    // And it outruns the bubble's edge, the layer between them widening: a step that
+    // stands or closes in is the edge of some other structure of the dense gas.
+    const double speed = theil_sen_slope(t, distance);
+    if (!(speed > theil_sen_slope(t, half_width))) continue;
+    sum += speed, ++sides;
   }
   return sides > 0 ? sum / sides : std::nan("");
 }

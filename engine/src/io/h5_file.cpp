@@ -1,6 +1,7 @@
 #include "shaker/io/h5_file.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
@@ -319,6 +320,25 @@ std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name) {
 }
 std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name) {
   return read_1d<std::uint8_t>(loc, name, H5T_NATIVE_UINT8);
+}
+
+Rows read_double_rows(hid_t loc, const std::string& name) {
+  Handle set(check_id(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "open dataset " + name));
+  Handle space(check_id(H5Dget_space(set.get()), "dataspace of " + name));
+  if (H5Sget_simple_extent_type(space.get()) != H5S_SIMPLE || H5Sget_simple_extent_ndims(space.get()) != 2)
+    throw std::runtime_error("dataset " + name + " is not 2D");
+  hsize_t dims[2] = {0, 0};
+  check(H5Sget_simple_extent_dims(space.get(), dims, nullptr), "extent of " + name);
+  Handle type(check_id(H5Dget_type(set.get()), "type of " + name));
+  if (H5Tget_class(type.get()) != H5T_FLOAT)
+    throw std::runtime_error("dataset " + name + " does not hold floating-point numbers");
+  if (dims[1] != 0 && dims[0] > std::numeric_limits<std::size_t>::max() / 8 / dims[1])
+    throw std::runtime_error("dataset " + name + " claims more values than memory holds");
+  Rows out{std::size_t(dims[0]), std::size_t(dims[1]), {}};
+  out.values.resize(out.rows * out.width);
+  if (!out.values.empty())
+    check(H5Dread(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.values.data()), "read " + name);
+  return out;
 }
 
 std::size_t length(hid_t loc, const std::string& name) {

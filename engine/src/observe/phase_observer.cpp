@@ -42,18 +42,28 @@ PhaseObserver::PhaseObserver(const PhaseSettings& s) : s_(s), tracker_({}) {
     throw std::invalid_argument("phases: the smoothing time and the persistence must not be negative");
 }
 
+std::size_t PhaseObserver::bins_for(double lx) const {
+  return std::max<std::size_t>(1, std::size_t(std::llround(lx / s_.bin_width)));
+}
+
 void PhaseObserver::sample(const SampleView& v, RunOutput& out) {
-  const std::size_t bins = std::max<std::size_t>(1, std::size_t(std::llround(v.box.lx / s_.bin_width)));
+  const std::size_t bins = bins_for(v.box.lx);
   const double width = v.box.lx / double(bins);
-  if (!started_)
-    tracker_ = analysis::PhaseTracker(
-        tracker_settings(width, std::max<std::size_t>(1, std::size_t(std::ceil(s_.min_width / width)))));
   std::vector<double> rho(bins, 0.0);
   for (std::size_t i = 0; i < v.vx.size(); ++i)
     rho[std::min(bins - 1, std::size_t(v.box.wrap_x(v.particles.x[i]) / width))] += 1;
   for (double& r : rho) r /= width * v.box.ly;
-  rho = analysis::smooth_periodic(rho, odd_window(s_.smooth_x, width));
-  const double t = v.ledger.time;
+  sample_row(v.ledger.time, v.box.lx, rho, out);
+}
+
+void PhaseObserver::sample_row(double t, double lx, std::span<const double> density, RunOutput& out) {
+  const std::size_t bins = density.size();
+  if (bins == 0) throw std::invalid_argument("phases: a row of rho(x) holds no bin");
+  const double width = lx / double(bins);
+  if (!started_)
+    tracker_ = analysis::PhaseTracker(
+        tracker_settings(width, std::max<std::size_t>(1, std::size_t(std::ceil(s_.min_width / width)))));
+  const std::vector<double> rho = analysis::smooth_periodic(density, odd_window(s_.smooth_x, width));
   if (!started_ || smoothed_.size() != bins) {
     smoothed_ = rho;
   } else {
@@ -93,7 +103,7 @@ void PhaseObserver::sample(const SampleView& v, RunOutput& out) {
   out.append("/phases/dense_regions", double(tracker_.confirmed(false)));
 }
 
-void PhaseObserver::summarize(const SampleView&, Summary& summary) const {
+void PhaseObserver::summarize(Summary& summary) const {
   // The first confirmed region of either kind: a bubble in a dense gas, a dense region in
   // a dilute one (with periodic x the other phase's region is born with it).
   std::optional<double> born = tracker_.first_confirmed_birth(true);
@@ -126,7 +136,7 @@ void PhaseObserver::summarize(const SampleView&, Summary& summary) const {
   summary.add("size oscillation damping time", oscillation ? oscillation->damping_time : nan);
 }
 
-void PhaseObserver::write(const SampleView&, RunOutput& out) const {
+void PhaseObserver::write(RunOutput& out) const {
   std::vector<double> id, dilute, born, last_seen, region, time, left, right, mean, front_left, front_right;
   for (const analysis::TrackedRegion& t : tracker_.tracks()) {
     if (!t.confirmed) continue;

@@ -47,7 +47,7 @@ struct DampedOscillation {
 };
 
 // The damped oscillation of y(t) about its linear trend, for periods from four sample
-// intervals to half the span (two periods at least). None with fewer than 12 points or a flat y.
+// intervals to a third of the span (three periods seen at least). None with fewer than 12 points or a flat y.
 std::optional<DampedOscillation> fit_damped_oscillation(std::span<const double> t, std::span<const double> y);
 
 }  // namespace shaker::analysis

@@ -52,8 +52,9 @@ double edge_speed(const TrackedRegion& region, double since);
 
 // How fast a bubble's fronts run away from its centre: the Theil-Sen slope of each side's
 // distance from the centre over the entries where that side had a front, averaged over
-// the sides that had one in at least 5 entries spanning `min_span`, and in at least half
-// the entries between its first and last; nan if neither did.
+// the sides that had one from within `min_span` of the bubble's birth, in at least 5
+// entries spanning `min_span` and in at least half the entries between its first and
+// last, running away faster than the bubble's edge over them; nan if neither did.
 double front_speed(const TrackedRegion& bubble, double min_span);
 
 // The damped oscillation of a bubble's width after its fronts have met (the last entry

@@ -95,6 +95,12 @@ std::vector<double> read_doubles(hid_t loc, const std::string& name, std::size_t
 std::vector<std::uint32_t> read_uint32s(hid_t loc, const std::string& name, std::size_t count);
 std::vector<std::uint8_t> read_uint8s(hid_t loc, const std::string& name, std::size_t count);
 std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name, std::size_t count);
+// A 2D double dataset (an appended one: rho(x, t)), row after row.
+struct Rows {
+  std::size_t rows = 0, width = 0;
+  std::vector<double> values;  // rows x width
+};
+Rows read_double_rows(hid_t loc, const std::string& name);
 bool exists(hid_t loc, const std::string& name);  // a link (group or dataset)
 bool has_attribute(hid_t loc, const std::string& name);
 void remove(hid_t loc, const std::string& name);

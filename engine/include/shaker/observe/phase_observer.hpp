@@ -21,6 +21,7 @@
 // nan where the run shows none).
 #include <deque>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -50,9 +51,15 @@ class PhaseObserver {
   explicit PhaseObserver(const PhaseSettings& s = {});
 
   void sample(const SampleView& s, RunOutput& out);
-  void summarize(const SampleView&, Summary& summary) const;
+  // The same from a row of rho(x) at time t, `bins_for(lx)` bins over the box's length
+  // (a run's stored rho(x, t), summed into the observer's bins, analysed again).
+  void sample_row(double t, double lx, std::span<const double> density, RunOutput& out);
+  std::size_t bins_for(double lx) const;
+  void summarize(const SampleView&, Summary& summary) const { summarize(summary); }
+  void summarize(Summary& summary) const;
   // At the end of a completed run: every confirmed region's history under /phases/regions.
-  void write(const SampleView&, RunOutput& out) const;
+  void write(const SampleView&, RunOutput& out) const { write(out); }
+  void write(RunOutput& out) const;
   void save(hid_t g) const;
   void load(hid_t g, RunOutput& out);
 

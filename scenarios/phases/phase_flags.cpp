@@ -1,0 +1,31 @@
+#include "phase_flags.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "common/scene_options.hpp"
+
+namespace shaker {
+
+void declare_phase_flags(CLI::App& app, PhaseSettings& settings) {
+  for (const PhaseFlag& f : phase_flags)
+    app.add_option(std::string("--") + f.key, settings.*f.setting, f.help)->capture_default_str();
+  app.add_option(std::string("--") + phase_threshold_key, settings.threshold,
+                 "phases: density between the phases (default: from the run's own density distribution)");
+}
+
+void check_phase_flags(const PhaseSettings& p, double lx) {
+  for (const auto& [v, flag] : {std::pair{p.bin_width, "--phase-bin"}, {p.smooth_x, "--phase-smooth-x"},
+                                {p.split_window, "--phase-window"}, {p.min_width, "--phase-min-width"}})
+    require(std::isfinite(v) && v > 0, std::string(flag) + " " + format_number(v) + " must be positive");
+  for (const auto& [v, flag] : {std::pair{p.smooth_t, "--phase-smooth-t"}, {p.persistence, "--phase-persistence"}})
+    require(std::isfinite(v) && v >= 0, std::string(flag) + " " + format_number(v) + " must be finite and not negative");
+  require(p.bin_width <= lx, "--phase-bin " + format_number(p.bin_width) + " is wider than --lx " + format_number(lx));
+  require(p.min_width <= lx,
+          "--phase-min-width " + format_number(p.min_width) + " is wider than --lx " + format_number(lx));
+  if (p.threshold)
+    require(std::isfinite(*p.threshold) && *p.threshold > 0,
+            "--phase-threshold " + format_number(*p.threshold) + " must be a positive density");
+}
+
+}  // namespace shaker
