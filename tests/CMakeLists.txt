@@ -86,6 +86,7 @@ foreach(engine ed dem)
 endforeach()
 add_test(NAME scene_presets_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scene_presets_test.sh ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME ensemble_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_test.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME phases_reanalysis_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/phases_reanalysis_test.sh ${CMAKE_BINARY_DIR}/bin)
 # The fast presets of the phase-separation scenes show their phenomena, with both engines.
 add_test(NAME scenes_validation_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenes_validation_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/validation)

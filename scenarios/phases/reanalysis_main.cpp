@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <string>
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
   }
   try {
     require(!resume, "--resume: an analysis is not stopped part way; run it again");
+    require(std::filesystem::is_regular_file(run), "the run " + run + " is not a file");
     const h5::File f = h5::File::open_read(run);
     require(h5::exists(f.id(), "/rho_xt/rho"), run + " holds no rho(x, t) (/rho_xt): the run sampled none");
     require(h5::exists(f.id(), "/parameters"), run + " holds no /parameters: it is not a run's file");
@@ -98,12 +100,12 @@ int main(int argc, char** argv) {
                 ", which do not sum into " + std::to_string(bins) + " bins of " +
                 format_number(lx / double(bins)));
     const std::size_t group = rho.width / bins;
+    RunFiles files = RunFiles::claim(out, false, overwrite);
     if (!quiet)
       std::fprintf(stderr, "%s: %s: %zu rows of %zu bins, t = %g to %g, phases in %zu bins of %g\n", program,
                    run.c_str(), rho.rows, rho.width, times.empty() ? 0.0 : times.front(),
                    times.empty() ? 0.0 : times.back(), bins, lx / double(bins));
 
-    RunFiles files = RunFiles::claim(out, false, overwrite);
     RunOutput output(files.out(), RunFiles::new_run_id());
     std::vector<double> row(bins);
     for (std::size_t r = 0; r < rho.rows; ++r) {
