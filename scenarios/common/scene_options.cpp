@@ -49,7 +49,7 @@ double physical_memory_bytes() {
 }
 }  // namespace
 
-std::size_t SceneOptions::particle_count() const {
+std::size_t BoxOptions::particle_count() const {
   if (n) return *n;
   const double count = std::round(n0.value_or(default_density) * lx * ly);
   // Saturates rather than overflows; validate() refuses counts past the 32-bit ids.
@@ -66,13 +66,13 @@ WallParameters SceneOptions::bottom_wall_parameters() const {
 
 // Thermal: its temperature. Vibrating: a disk leaves with up to its speed plus 2 A w, and
 // a gas driven so has a temperature of order (A w)^2. Elastic: the wall adds nothing.
-double SceneOptions::driving_temperature() const {
+double BoxOptions::driving_temperature() const {
   if (bottom_wall == ThermalRule::name) return wall_temperature;
   if (bottom_wall == VibratingRule::name) return vibration_speed * vibration_speed;
   return 0;
 }
 
-NeighborMethod SceneOptions::neighbor_method() const {
+NeighborMethod RunOptions::neighbor_method() const {
   return neighbor == "kdtree" ? NeighborMethod::kd_tree : NeighborMethod::cell_list;
 }
 
@@ -102,15 +102,7 @@ std::string check_text_file(const std::string& path) {
 
 }  // namespace
 
-void add_scene_options(CLI::App& app, SceneOptions& o) {
-  app.set_config("--config", "", "read flags from a TOML/INI file (key = value, keys as the long flags)")
-      ->check(CLI::Validator(check_text_file, "TEXT FILE"));
-  app.allow_config_extras(CLI::config_extras_mode::error);
-  auto* n = app.add_option("--n", o.n, "number of disks");
-  auto* n0 = app.add_option("--n0", o.n0, "global number density N / (Lx Ly) [1/sigma^2] (default 0.15)");
-  n->excludes(n0);
-  app.add_option("--lx", o.lx, "box width, periodic [sigma]")->capture_default_str();
-  app.add_option("--ly", o.ly, "box height, between the walls [sigma]")->capture_default_str();
+void add_run_options(CLI::App& app, RunOptions& o) {
   app.add_option("--engine", o.engine, "dem: soft disks (time-stepped, parallel); ed: hard disks (event-driven, serial)")
       ->check(CLI::IsMember({"dem", "ed"}))
       ->capture_default_str();
@@ -121,25 +113,10 @@ void add_scene_options(CLI::App& app, SceneOptions& o) {
   app.add_option("--tc", o.tc, "contact time t_c [sigma sqrt(m / T_wall)]")->capture_default_str();
   app.add_option("--steps-per-contact", o.steps_per_contact, "time steps per contact time: dt = t_c / this")
       ->capture_default_str();
-  app.add_option("--bottom-wall", o.bottom_wall, "bottom wall rule: " + wall_rule_names())
-      ->check(CLI::IsMember(wall_rule_list()))
-      ->capture_default_str();
-  app.add_option("--wall-temperature", o.wall_temperature, "thermal bottom wall: its temperature [T_wall]")
-      ->capture_default_str();
-  app.add_option("--vibration-speed", o.vibration_speed,
-                 "vibrating bottom wall: amplitude A w of its velocity A w cos(w t) (small-amplitude limit)")
-      ->capture_default_str();
-  app.add_option("--vibration-frequency", o.vibration_frequency, "vibrating bottom wall: angular frequency w")
-      ->capture_default_str();
-  app.add_option("--initial-temperature", o.initial_temperature, "temperature of the initial Maxwellian")
-      ->capture_default_str();
   app.add_option("--t-end", o.t_end, "simulated time to reach")->capture_default_str();
   app.add_option("--t-equil", o.t_equil, "time averages start after this time")->capture_default_str();
   app.add_option("--sample-every", o.sample_every, "interval of time series and profile samples")
       ->capture_default_str();
-  app.add_option("--rho-every", o.rho_every, "interval of rho(x, t) rows")->capture_default_str();
-  app.add_option("--rho-bin", o.rho_bin, "bin width of rho(x, t) [sigma]")->capture_default_str();
-  app.add_option("--profile-bin", o.profile_bin, "bin height of the y profiles [sigma]")->capture_default_str();
   app.add_option("--skin", o.skin, "Verlet skin; the list is rebuilt when a disk has moved skin / 2 [sigma]")
       ->capture_default_str();
   app.add_option("--neighbor", o.neighbor, "neighbor list builder")
@@ -156,6 +133,37 @@ void add_scene_options(CLI::App& app, SceneOptions& o) {
       ->capture_default_str();
   app.add_option("--stop-at", o.stop_at,
                  "stop at this simulated time as SIGINT would (checkpoint, exit status 130), to continue with --resume");
+}
+
+void add_box_options(CLI::App& app, BoxOptions& o) {
+  auto* n = app.add_option("--n", o.n, "number of disks");
+  auto* n0 = app.add_option("--n0", o.n0, "global number density N / (Lx Ly) [1/sigma^2] (default 0.15)");
+  n->excludes(n0);
+  app.add_option("--lx", o.lx, "box width, periodic [sigma]")->capture_default_str();
+  app.add_option("--ly", o.ly, "box height, between the walls [sigma]")->capture_default_str();
+  app.add_option("--bottom-wall", o.bottom_wall, "bottom wall rule: " + wall_rule_names())
+      ->check(CLI::IsMember(wall_rule_list()))
+      ->capture_default_str();
+  app.add_option("--wall-temperature", o.wall_temperature, "thermal bottom wall: its temperature [T_wall]")
+      ->capture_default_str();
+  app.add_option("--vibration-speed", o.vibration_speed,
+                 "vibrating bottom wall: amplitude A w of its velocity A w cos(w t) (small-amplitude limit)")
+      ->capture_default_str();
+  app.add_option("--vibration-frequency", o.vibration_frequency, "vibrating bottom wall: angular frequency w")
+      ->capture_default_str();
+  app.add_option("--initial-temperature", o.initial_temperature, "temperature of the initial Maxwellian")
+      ->capture_default_str();
+  app.add_option("--rho-every", o.rho_every, "interval of rho(x, t) rows")->capture_default_str();
+  app.add_option("--rho-bin", o.rho_bin, "bin width of rho(x, t) [sigma]")->capture_default_str();
+  app.add_option("--profile-bin", o.profile_bin, "bin height of the y profiles [sigma]")->capture_default_str();
+}
+
+void add_scene_options(CLI::App& app, SceneOptions& o) {
+  app.set_config("--config", "", "read flags from a TOML/INI file (key = value, keys as the long flags)")
+      ->check(CLI::Validator(check_text_file, "TEXT FILE"));
+  app.allow_config_extras(CLI::config_extras_mode::error);
+  add_box_options(app, o);
+  add_run_options(app, o);
 }
 
 void validate(const SceneOptions& o) {

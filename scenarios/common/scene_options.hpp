@@ -16,12 +16,9 @@
 
 namespace shaker {
 
-struct SceneOptions {
-  // Box and population: --n or --n0 (default n0 = 0.15, the paper's density). The default
-  // box (A = 2) is the smallest that shows the paper's profiles with many threads' worth of disks.
-  std::optional<std::size_t> n;
-  std::optional<double> n0;
-  double lx = 200, ly = 100;
+// What every scene shares: the engine and its contact law, the run's times, numerics and
+// output. A scene of another geometry would reuse these and declare its own box.
+struct RunOptions {
   // Engine: the soft-disk DEM or the event-driven hard-disk reference.
   std::string engine = "dem";
   double tc_model_time = 1e-5;  // event-driven: TC model time
@@ -32,19 +29,10 @@ struct SceneOptions {
   double q = 0.02;
   double tc = 0.02;
   double steps_per_contact = 20;
-  // Walls.
-  std::string bottom_wall = "thermal";  // a rule of walls/wall_rule_registry.hpp
-  double wall_temperature = 1;          // thermal
-  double vibration_speed = 1;           // vibrating: A w
-  double vibration_frequency = 10;      // vibrating: w
-  double initial_temperature = 1;
   // Times.
   double t_end = 2000;
   double t_equil = 500;
   double sample_every = 1;
-  double rho_every = 10;
-  double rho_bin = 4;
-  double profile_bin = 1;
   // Numerics.
   double skin = 0.3;
   std::string neighbor = "cells";
@@ -60,24 +48,53 @@ struct SceneOptions {
   std::optional<double> stop_at;  // stop as a signal would once the simulated time reaches it
   std::string preset;             // a scene's named run (scene_preset.hpp); empty where a scene has none
 
-  static constexpr double default_density = 0.15;
-  std::size_t particle_count() const;
-  // The bottom wall's parameters, for its rule (walls/wall_rule_registry.hpp).
-  WallParameters bottom_wall_parameters() const;
-  // The temperature scale the bottom wall drives the gas to (0 for an elastic wall): the
-  // watchdog's and the contact checks' measure of the speeds to expect.
-  double driving_temperature() const;
-  double density() const { return particle_count() / (lx * ly); }
-  Box box() const { return {lx, ly, false}; }
   ContactSpec contact() const { return {1 - 2 * q, tc, steps_per_contact}; }
   NeighborMethod neighbor_method() const;
 };
 
-// Registers the shared flags on `app`, with defaults, units and a --config file option.
+// What the paper's box adds: a periodic channel of Lx x Ly between a bottom wall that
+// drives the gas and an elastic top, its population, and the fields sampled across it.
+struct BoxOptions {
+  // Population: --n or --n0 (default n0 = 0.15, the paper's density). The default box
+  // (A = 2) is the smallest that shows the paper's profiles with many threads' worth of disks.
+  std::optional<std::size_t> n;
+  std::optional<double> n0;
+  double lx = 200, ly = 100;
+  // Walls.
+  std::string bottom_wall = "thermal";  // a rule of walls/wall_rule_registry.hpp
+  double wall_temperature = 1;          // thermal
+  double vibration_speed = 1;           // vibrating: A w
+  double vibration_frequency = 10;      // vibrating: w
+  double initial_temperature = 1;
+  // Fields across the box.
+  double rho_every = 10;
+  double rho_bin = 4;
+  double profile_bin = 1;
+
+  static constexpr double default_density = 0.15;
+  std::size_t particle_count() const;
+  double density() const { return particle_count() / (lx * ly); }
+  Box box() const { return {lx, ly, false}; }
+  // The temperature scale the bottom wall drives the gas to (0 for an elastic wall): the
+  // watchdog's and the contact checks' measure of the speeds to expect.
+  double driving_temperature() const;
+};
+
+// A box scene's options: the run's and the box's.
+struct SceneOptions : RunOptions, BoxOptions {
+  // The bottom wall's parameters, for its rule (walls/wall_rule_registry.hpp).
+  WallParameters bottom_wall_parameters() const;
+};
+
+// Registers the shared flags (the run's, then the box's) on `app`, with defaults, units
+// and a --config file option.
+void add_run_options(CLI::App& app, RunOptions& o);
+void add_box_options(CLI::App& app, BoxOptions& o);
 void add_scene_options(CLI::App& app, SceneOptions& o);
 
 // Throws std::invalid_argument with a one-line message naming the offending value and the
-// flag to change. Every numeric value must be finite; the box must fit in this machine's
+// flag to change. One check of both parts: the engine's limits depend on the box (the
+// narrowest box a neighbor list supports, a step shorter than the gap to the walls). Every numeric value must be finite; the box must fit in this machine's
 // memory, its disks in the 32-bit ids; the window after t_equil must hold a sample before
 // t_end; the contact time must keep the largest expected overlap below
 // max_expected_overlap; the chosen engine must be able to run the box.
