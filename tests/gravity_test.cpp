@@ -72,3 +72,42 @@ TEST_CASE("tilted gravity: P_x grows as N g_x t, and energy with the gravitation
   CHECK(box.ledger().bottom_wall_hits > 100);
   CHECK(drift < 2e-3);
 }
+
+// With x periodic, frictionless disks and walls that keep the tangential velocity (the
+// thermal wall draws only the normal speed), a gravity along x is a Galilean boost: in the
+// frame falling with it, x' = x - g_x t^2 / 2, the run is the flat table's, disk for disk.
+// The tilted table along x then separates exactly as the flat one does (docs/scenes.md).
+TEST_CASE("along the periodic x, gravity is a boost: in the falling frame the thermal box is the flat one") {
+  using TiltedThermalBox =
+      DemEngine<LinearSpringDashpot, Wall<ThermalRule>, Wall<SpecularRule>, UniformGravity, all_tallies>;
+  SmallScene scene;
+  scene.n = 1000, scene.lx = 100, scene.ly = 20;
+  const UniformGravity g{0.05, 0};
+  ThermalBox flat = scene.thermal_box();
+  TiltedThermalBox tilted(scene.settings(), scene.law(), scene.initial(),
+                          thermal_bottom(scene.wall_temperature, scene.seed), elastic_top(scene.ly), g);
+  // Short enough that the gas's chaos has not grown the round-off of x - g t^2 / 2 far:
+  // the difference starts at 1e-12 and grows tenfold every 0.3 time units (1e-2 by t = 3).
+  flat.run(2000);
+  tilted.run(2000);  // t = 1
+  const double t = tilted.time();
+  REQUIRE(t == flat.time());
+  REQUIRE(tilted.ledger().bottom_wall_hits > 30);
+  CHECK(tilted.ledger().bottom_wall_hits == flat.ledger().bottom_wall_hits);
+  std::vector<double> fvx, fvy, tvx, tvy;
+  flat.synchronized_velocities(fvx, fvy);
+  tilted.synchronized_velocities(tvx, tvy);
+  const Particles &a = flat.particles(), &b = tilted.particles();
+  std::vector<std::size_t> index_of(a.size());
+  for (std::size_t i = 0; i < b.size(); ++i) index_of[b.id[i]] = i;
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::size_t k = index_of[a.id[i]];
+    double dx = b.x[k] - 0.5 * g.gx * t * t - a.x[i];
+    dx -= scene.lx * std::round(dx / scene.lx);
+    worst = std::max({worst, std::abs(dx), std::abs(b.y[k] - a.y[i]), std::abs(tvx[k] - g.gx * t - fvx[i]),
+                      std::abs(tvy[k] - fvy[i])});
+  }
+  std::printf("falling frame against the flat box at t = %g: largest difference %.2e\n", t, worst);
+  CHECK(worst < 1e-6);
+}

@@ -40,8 +40,11 @@ template <class Velocities>
 }
 
 // Checks at each sample of a run: every disk's state finite; the mean kinetic energy per
-// disk below `energy_factor` times the largest temperature the run was given (the gas is
-// heated only by a wall at T_wall, so a mean far above it is a numerical runaway); for the
+// disk about the gas's mean flow below `energy_factor` times the largest temperature the
+// run was given (the gas is heated only by a wall at T_wall, so a mean far above it is a
+// numerical runaway; a flow along the periodic x that a body force drives is no heat,
+// and no error of a momentum-conserving scheme makes one: the step's own check bounds how
+// far a disk may move); for the
 // event-driven engine, events per disk per time unit below `events_per_disk_limit` (an
 // inelastic collapse the TC model did not cut).
 class Watchdog {
@@ -53,18 +56,20 @@ class Watchdog {
 
   template <class Velocities>
   void check_state(const Particles& p, const Velocities& vx, const Velocities& vy, const std::string& where) const {
-    double energy = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) energy += 0.5 * (vx[i] * vx[i] + vy[i] * vy[i]);
+    double energy = 0, flow_x = 0, flow_y = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      energy += 0.5 * (vx[i] * vx[i] + vy[i] * vy[i]), flow_x += vx[i], flow_y += vy[i];
     bool finite = std::isfinite(energy);
     for (std::size_t i = 0; finite && i < p.size(); ++i) finite = std::isfinite(p.x[i]) && std::isfinite(p.y[i]);
     if (!finite) throw_non_finite(p, vx, vy, where);
-    const double per_disk = p.size() ? energy / p.size() : 0;
+    const double n = double(p.size());
+    const double per_disk = p.size() ? std::max(0.0, energy / n - 0.5 * (flow_x * flow_x + flow_y * flow_y) / (n * n)) : 0;
     if (per_disk > energy_factor * temperature_scale_) {
       std::size_t fastest = 0;
       for (std::size_t i = 0; i < p.size(); ++i)
         if (vx[i] * vx[i] + vy[i] * vy[i] > vx[fastest] * vx[fastest] + vy[fastest] * vy[fastest]) fastest = i;
       std::ostringstream m;
-      m << where << "runaway energy: " << per_disk << " per disk, above " << energy_factor
+      m << where << "runaway energy: " << per_disk << " per disk about the mean flow, above " << energy_factor
         << " x the temperature " << temperature_scale_ << "; fastest disk " << p.id[fastest] << " at speed "
         << std::hypot(vx[fastest], vy[fastest]);
       throw WatchdogError(m.str());
