@@ -5,7 +5,9 @@
 // loaded into a new observer continues to the same results. Gases drawn from a density
 // profile rho(x, t): light streaks of the fluctuating gas moving through it never count
 // as bubbles; two gaps that grow into each other are two bubbles, then one; a dense
-// region that forms in a dilute gas is one dense region at its density.
+// region that forms in a dilute gas is one dense region at its density; a growing bubble's
+// densification fronts are read at their speed and its ringing size at its period and
+// damping; a bubble falling with the gas of a tilted table is found in the gas's frame.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -341,5 +343,40 @@ TEST_CASE("a bubble's densification fronts run away at their speed; once they me
   CHECK(std::abs(summary_number(s, "front speed") / front - 1) < 0.1);
   CHECK(std::abs(summary_number(s, "size oscillation period") / period - 1) < 0.1);
   CHECK(std::abs(summary_number(s, "size oscillation damping time") / damping - 1) < 0.3);
+  }
+}
+
+TEST_CASE("on a table tilted along x the gas falls, and its bubble is found in the gas's frame") {
+  // A gap at a quarter of the density, opening at t = 500 and falling with the whole gas
+  // as x = g t^2 / 2 (g = 1e-3: 3 diameters per time unit by t = 3000, past a region's
+  // width between samples). The disks carry the gas's velocity g t.
+  constexpr double g = 1e-3;
+  TempFile dir;
+  for (const bool velocities : {true, false}) {
+    RunOutput out((dir.path / (velocities ? "falling.h5" : "blind.h5")).string(), "test");
+    ProfileGas gas;
+    gas.rho = [&](double x, double t) {
+      const double in_gas = std::fmod(std::fmod(x - 0.5 * g * t * t, 2000) + 2000, 2000);
+      return t >= 500 && in_gas >= 900 && in_gas < 1100 ? 0.25 : 1.0;
+    };
+    PhaseObserver observer(settings());
+    for (double t = 0; t <= 3000; t += 10) {
+      gas.place(t, 11);
+      if (velocities) gas.vx.assign(gas.n, g * t);
+      observer.sample(gas.view(), out);
+    }
+    Summary s;
+    observer.summarize(s);
+    MESSAGE(std::string(velocities ? "following the flow: " : "in the table's frame: ")
+            << summary_number(s, "bubbles") << " bubbles, born at " << summary_number(s, "nucleation time"));
+    if (velocities) {
+      CHECK(summary_number(s, "bubbles") == 1);
+      CHECK(summary_number(s, "nucleation time") >= 500);
+      CHECK(summary_number(s, "nucleation time") <= 500 + 500);  // within the split window
+      const double d = 6000.0 / 20 / (200 * 0.25 + 1800);  // the gap's density
+      CHECK(std::abs(summary_number(s, "bubble density") / (0.25 * d) - 1) < 0.05);
+    } else {
+      CHECK(summary_number(s, "bubbles") == 0);  // it drifts past: no bubble stands
+    }
   }
 }

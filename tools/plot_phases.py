@@ -24,7 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from plot_common import input_and_output, text  # noqa: E402
 
 
-def region_edges(f, lx):
+def region_edges(f, lx, gas_frame=False):
     """Each confirmed region's (dilute, times, left, right, fronts), edges folded into
     [0, lx); fronts is a list of (times, x) for the sides where a front was seen (none in
     files written before fronts were followed)."""
@@ -33,6 +33,9 @@ def region_edges(f, lx):
     g = f["/phases/regions"]
     ids, dilute = g["id"][:], g["dilute"][:]
     owner, t, left, right = g["history_region"][:], g["history_time"][:], g["history_left"][:], g["history_right"][:]
+    # Positions in the gas's frame (which a table tilted along x carries along), moved
+    # back into the table's unless the picture is drawn in the gas's frame too.
+    carried = g["history_carried"][:] if "history_carried" in g and not gas_frame else np.zeros_like(t)
     sides = [g[name][:] for name in ("history_front_left", "history_front_right") if name in g]
     out = []
     for k, i in enumerate(ids):
@@ -40,8 +43,9 @@ def region_edges(f, lx):
         fronts = []
         for side in sides:
             seen = sel & np.isfinite(side)
-            fronts.append((t[seen], np.mod(side[seen], lx)))
-        out.append((bool(dilute[k]), t[sel], np.mod(left[sel], lx), np.mod(right[sel], lx), fronts))
+            fronts.append((t[seen], np.mod(side[seen] + carried[seen], lx)))
+        out.append((bool(dilute[k]), t[sel], np.mod(left[sel] + carried[sel], lx),
+                    np.mod(right[sel] + carried[sel], lx), fronts))
     return out
 
 
@@ -107,6 +111,16 @@ def plot_run(f, run, out):
     title = (f"N = {p['n']}, {lx:g} x {p['ly']:g}, n0 = {p['n0']:.3g}, q = {p['q']:g}, "
              f"engine {text(run.attrs['engine'])}")
     rho, t_rho = run["/rho_xt/rho"][:], run["/rho_xt/time"][:]
+    # Where the gas's mean flow carried it (a table tilted along x: the whole gas falls).
+    # Past a bin, the rows are drawn in the gas's frame, where its phases stand.
+    gas_frame = False
+    if "/phases/carried" in f and len(f["/phases/carried"]) == len(t_rho):
+        carried = f["/phases/carried"][:]
+        bin_width = lx / rho.shape[1]
+        if np.max(np.abs(carried)) > bin_width:
+            gas_frame = True
+            shifts = np.rint(carried / bin_width).astype(int)
+            rho = np.array([np.roll(row, -s) for row, s in zip(rho, shifts)])
     snapshots = "/snapshots" in run and len(run["/snapshots"]) > 0
     fig = plt.figure(figsize=(12, 8.5 if snapshots else 7))
     grid = fig.add_gridspec(3 if snapshots else 2, 2, width_ratios=[2.2, 1],
@@ -116,13 +130,14 @@ def plot_run(f, run, out):
         draw_snapshot(fig.add_subplot(grid[2, :]), run, lx, float(p["ly"]))
     st.imshow(rho, aspect="auto", origin="lower", cmap="gray_r", extent=[0, lx, t_rho[0], t_rho[-1]],
               vmin=0, vmax=np.percentile(rho, 99.5), interpolation="nearest")
-    for dilute, t, left, right, fronts in region_edges(f, lx):
+    for dilute, t, left, right, fronts in region_edges(f, lx, gas_frame):
         color = "red" if dilute else "deepskyblue"
         draw_edges(st, t, left, color)
         draw_edges(st, t, right, color)
         for front_t, front_x in fronts:
             draw_edges(st, front_t, front_x, "orange")
-    st.set(xlabel="x", ylabel="t", xlim=(0, lx), ylim=(t_rho[0], t_rho[-1]),
+    st.set(xlabel="x in the gas's frame (falling with its mean flow)" if gas_frame else "x", ylabel="t",
+           xlim=(0, lx), ylim=(t_rho[0], t_rho[-1]),
            title="rho(x, t) (darker = denser); bubbles red, dense regions blue, fronts orange")
     if "/phases/time" in f:
         ph = f["/phases"]

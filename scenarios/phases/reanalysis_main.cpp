@@ -3,12 +3,18 @@
 // persistence without running the gas again. Its defaults are the --phase-* settings the
 // run recorded, so that with no flag it gives the run's own phases back (to round-off:
 // the stored rows are summed into the observer's bins); a flag changes one setting. The
-// run's file is only read; the result goes to --out.
+// run's file is only read; the result goes to --out. The rows are taken in the gas's
+// frame, as online, from the run's momentum series; on a table tilted along x, where that
+// frame moves, the stored rows are shifted into it by interpolation, so the figures agree
+// with the run's to the binning rather than to round-off.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -49,6 +55,45 @@ double recorded_number(const std::string& run, const std::string& key, const std
   }
   require(used == value.size(), run + ": the recorded " + key + " '" + value + "' is not a number");
   return v;
+}
+
+// The gas's mean x velocity at time t from the run's momentum series (per disk, linear
+// between samples; the run samples it at every field time); 0 for a run without one.
+class MeanFlow {
+ public:
+  MeanFlow(hid_t file, double disks) {
+    if (!h5::exists(file, "/timeseries/momentum_x") || !h5::exists(file, "/timeseries/time") || !(disks > 0)) return;
+    times_ = h5::read_doubles(file, "/timeseries/time");
+    momentum_ = h5::read_doubles(file, "/timeseries/momentum_x", times_.size());
+    for (double& p : momentum_) p /= disks;
+  }
+  double at(double t) const {
+    if (times_.empty()) return 0;
+    const auto above = std::lower_bound(times_.begin(), times_.end(), t);
+    if (above == times_.end()) return momentum_.back();
+    const std::size_t k = std::size_t(above - times_.begin());
+    if (*above == t || k == 0) return momentum_[k];
+    const double w = (t - times_[k - 1]) / (times_[k] - times_[k - 1]);
+    return momentum_[k - 1] + w * (momentum_[k] - momentum_[k - 1]);
+  }
+
+ private:
+  std::vector<double> times_, momentum_;
+};
+
+// The row as a frame moved by `shift` bins along x sees it: bin j of the result covers
+// [j + shift, j + shift + 1) of the row (periodic), the density taken as uniform in each
+// of the row's bins. Unchanged for a shift of 0 (the flat table).
+std::vector<double> in_frame(std::span<const double> row, double shift) {
+  const std::size_t n = row.size();
+  const double whole = std::floor(shift), part = shift - whole;
+  const auto first = std::size_t(std::fmod(std::fmod(whole, double(n)) + double(n), double(n)));
+  std::vector<double> out(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t k = (j + first) % n;
+    out[j] = part == 0 ? row[k] : (1 - part) * row[k] + part * row[(k + 1) % n];
+  }
+  return out;
 }
 
 }  // namespace
@@ -92,6 +137,9 @@ int main(int argc, char** argv) {
 
     const h5::Rows rho = h5::read_double_rows(f.id(), "/rho_xt/rho");
     const std::vector<double> times = h5::read_doubles(f.id(), "/rho_xt/time", rho.rows);
+    const MeanFlow flow(f.id(), h5::has_attribute(parameters.get(), "n")
+                                    ? double(h5::read_int_attribute(parameters.get(), "n"))
+                                    : 0.0);
     PhaseObserver observer(phases);
     const std::size_t bins = observer.bins_for(lx);
     require(rho.width > 0 && rho.width % bins == 0,
@@ -109,9 +157,12 @@ int main(int argc, char** argv) {
     RunOutput output(files.out(), RunFiles::new_run_id());
     std::vector<double> row(bins);
     for (std::size_t r = 0; r < rho.rows; ++r) {
+      const double carried = observer.follow_flow(times[r], flow.at(times[r]));
+      const std::vector<double> moved =
+          in_frame(std::span(rho.values).subspan(r * rho.width, rho.width), carried / (lx / double(rho.width)));
       for (std::size_t b = 0; b < bins; ++b) {
         double sum = 0;
-        for (std::size_t k = 0; k < group; ++k) sum += rho.values[r * rho.width + b * group + k];
+        for (std::size_t k = 0; k < group; ++k) sum += moved[b * group + k];
         row[b] = sum / double(group);
       }
       observer.sample_row(times[r], lx, row, output);

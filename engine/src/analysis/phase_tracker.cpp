@@ -122,7 +122,8 @@ bool PhaseTracker::stands(const TrackedRegion& tr, double t) const {
   return std::abs(drift) < s_.max_drift * tr.width();
 }
 
-void PhaseTracker::add(double t, std::span<const double> row, double threshold, const PhaseCores& cores) {
+void PhaseTracker::add(double t, std::span<const double> row, double threshold, const PhaseCores& cores,
+                       double carried) {
   const std::size_t n = row.size();
   if (n == 0) return;
   if (bins_ != 0 && bins_ != n) add_uniform(t);  // another binning: start afresh
@@ -184,6 +185,7 @@ void PhaseTracker::add(double t, std::span<const double> row, double threshold, 
     const auto right_front = g.dilute ? front_offset(row, regions, r, +1, s_) : std::nullopt;
     tr.front_left.push_back(left_front ? tr.left.back() - *left_front * s_.dx : none);
     tr.front_right.push_back(right_front ? tr.right.back() + *right_front * s_.dx : none);
+    tr.carried.push_back(carried);
     tr.last_seen = t;
     tr.confirmed = tr.confirmed || (t - tr.born >= s_.persistence && stands(tr, t));
     alive.push_back(index);
@@ -215,7 +217,7 @@ void PhaseTracker::restore(State s) {
     const TrackedRegion& t = s.tracks[k];
     const std::size_t n = t.times.size();
     require(n >= 1 && t.left.size() == n && t.right.size() == n && t.mean.size() == n &&
-                t.front_left.size() == n && t.front_right.size() == n,
+                t.front_left.size() == n && t.front_right.size() == n && t.carried.size() == n,
             "track " + std::to_string(k) + " has histories of different lengths");
     require(t.id >= 1 && t.id < s.next_id, "track " + std::to_string(k) + " has id " + std::to_string(t.id));
     for (std::size_t i = 0; i < n; ++i)

@@ -9,6 +9,7 @@
 
 #include "shaker/io/checkpoint.hpp"
 #include "shaker/io/checkpoint_error.hpp"
+#include "shaker/util/parallel.hpp"
 
 namespace shaker {
 
@@ -46,12 +47,29 @@ std::size_t PhaseObserver::bins_for(double lx) const {
   return std::max<std::size_t>(1, std::size_t(std::llround(lx / s_.bin_width)));
 }
 
+double PhaseObserver::follow_flow(double t, double mean_flow) {
+  // Trapezoids: exact for the uniform acceleration of a table tilted along x.
+  if (started_) carried_ += 0.5 * (last_flow_ + mean_flow) * (t - last_time_);
+  last_flow_ = mean_flow;
+  return carried_;
+}
+
 void PhaseObserver::sample(const SampleView& v, RunOutput& out) {
+  // Summed as the temperature observer sums its momentum_x (the same blocks), so that
+  // shaker-phases, reading that series, follows the same flow.
+  const double flow = reduce_blocks(
+      v.vx.size(), 0.0,
+      [&](std::size_t b, std::size_t e, double a) {
+        for (std::size_t i = b; i < e; ++i) a += v.vx[i];
+        return a;
+      },
+      [](double a, double b) { return a + b; });
+  const double carried = follow_flow(v.ledger.time, v.vx.empty() ? 0.0 : flow / double(v.vx.size()));
   const std::size_t bins = bins_for(v.box.lx);
   const double width = v.box.lx / double(bins);
   std::vector<double> rho(bins, 0.0);
   for (std::size_t i = 0; i < v.vx.size(); ++i)
-    rho[std::min(bins - 1, std::size_t(v.box.wrap_x(v.particles.x[i]) / width))] += 1;
+    rho[std::min(bins - 1, std::size_t(v.box.wrap_x(v.particles.x[i] - carried) / width))] += 1;
   for (double& r : rho) r /= width * v.box.ly;
   sample_row(v.ledger.time, v.box.lx, rho, out);
 }
@@ -88,7 +106,7 @@ void PhaseObserver::sample_row(double t, double lx, std::span<const double> dens
   // threshold); without them every run about the threshold counts.
   if (two_phases_)
     tracker_.add(t, smoothed_, threshold,
-                 split_holds ? analysis::cores_of(last_split_, threshold) : analysis::PhaseCores{});
+                 split_holds ? analysis::cores_of(last_split_, threshold) : analysis::PhaseCores{}, carried_);
   else
     tracker_.add_uniform(t);
   bubble_density_ = interior_density(true);
@@ -101,6 +119,7 @@ void PhaseObserver::sample_row(double t, double lx, std::span<const double> dens
   out.append("/phases/dense_density", dense_density_);
   out.append("/phases/bubbles", double(tracker_.confirmed(true)));
   out.append("/phases/dense_regions", double(tracker_.confirmed(false)));
+  out.append("/phases/carried", carried_);
 }
 
 void PhaseObserver::summarize(Summary& summary) const {
@@ -137,7 +156,7 @@ void PhaseObserver::summarize(Summary& summary) const {
 }
 
 void PhaseObserver::write(RunOutput& out) const {
-  std::vector<double> id, dilute, born, last_seen, region, time, left, right, mean, front_left, front_right;
+  std::vector<double> id, dilute, born, last_seen, region, time, left, right, mean, front_left, front_right, carried;
   for (const analysis::TrackedRegion& t : tracker_.tracks()) {
     if (!t.confirmed) continue;
     id.push_back(t.id), dilute.push_back(t.dilute), born.push_back(t.born), last_seen.push_back(t.last_seen);
@@ -148,12 +167,14 @@ void PhaseObserver::write(RunOutput& out) const {
     mean.insert(mean.end(), t.mean.begin(), t.mean.end());
     front_left.insert(front_left.end(), t.front_left.begin(), t.front_left.end());
     front_right.insert(front_right.end(), t.front_right.begin(), t.front_right.end());
+    carried.insert(carried.end(), t.carried.begin(), t.carried.end());
   }
   h5::Handle g = out.group("/phases/regions");
   for (const auto& [name, values] : {std::pair{"id", &id}, {"dilute", &dilute}, {"born", &born},
                                      {"last_seen", &last_seen}, {"history_region", &region}, {"history_time", &time},
                                      {"history_left", &left}, {"history_right", &right}, {"history_mean", &mean},
-                                     {"history_front_left", &front_left}, {"history_front_right", &front_right}})
+                                     {"history_front_left", &front_left}, {"history_front_right", &front_right},
+                                     {"history_carried", &carried}})
     h5::write_array(g.get(), name, *values);
 }
 
@@ -179,6 +200,8 @@ std::string PhaseObserver::format_persistence() const {
 
 void PhaseObserver::save(hid_t g) const {
   h5::set_attribute(g, "last_time", last_time_);
+  h5::set_attribute(g, "carried", carried_);
+  h5::set_attribute(g, "last_flow", last_flow_);
   h5::set_attribute(g, "started", std::int64_t(started_));
   h5::set_attribute(g, "two_phases", std::int64_t(two_phases_));
   h5::set_attribute(g, "bubble_density", bubble_density_);
@@ -197,7 +220,7 @@ void PhaseObserver::save(hid_t g) const {
   const analysis::PhaseTracker::State st = tracker_.state();
   h5::set_attribute(g, "bins", std::int64_t(st.bins));
   h5::set_attribute(g, "next_id", std::int64_t(st.next_id));
-  std::vector<double> head, times, left, right, mean, front_left, front_right;
+  std::vector<double> head, times, left, right, mean, front_left, front_right, carried;
   std::vector<std::uint64_t> offsets{0};
   for (const auto& t : st.tracks) {
     head.insert(head.end(),
@@ -208,6 +231,7 @@ void PhaseObserver::save(hid_t g) const {
     mean.insert(mean.end(), t.mean.begin(), t.mean.end());
     front_left.insert(front_left.end(), t.front_left.begin(), t.front_left.end());
     front_right.insert(front_right.end(), t.front_right.begin(), t.front_right.end());
+    carried.insert(carried.end(), t.carried.begin(), t.carried.end());
     offsets.push_back(times.size());
   }
   h5::write_array(g, "track_head", head);
@@ -218,6 +242,7 @@ void PhaseObserver::save(hid_t g) const {
   h5::write_array(g, "track_mean", mean);
   h5::write_array(g, "track_front_left", front_left);
   h5::write_array(g, "track_front_right", front_right);
+  h5::write_array(g, "track_carried", carried);
   h5::write_array(g, "alive", std::vector<std::uint64_t>(st.alive.begin(), st.alive.end()));
   std::vector<double> last;
   for (const auto& r : st.last_regions)
@@ -228,6 +253,9 @@ void PhaseObserver::save(hid_t g) const {
 void PhaseObserver::load(hid_t g, RunOutput&) {
   read_checked(g, [&] {
     last_time_ = h5::read_double_attribute(g, "last_time");
+    // A checkpoint from before the flow was followed: the gas had not moved.
+    carried_ = h5::has_attribute(g, "carried") ? h5::read_double_attribute(g, "carried") : 0.0;
+    last_flow_ = h5::has_attribute(g, "last_flow") ? h5::read_double_attribute(g, "last_flow") : 0.0;
     started_ = read_count_attribute(g, "started") != 0;
     two_phases_ = read_count_attribute(g, "two_phases") != 0;
     bubble_density_ = h5::read_double_attribute(g, "bubble_density");
@@ -255,14 +283,17 @@ void PhaseObserver::load(hid_t g, RunOutput&) {
     const std::vector<double> times = h5::read_doubles(g, "track_times"), left = h5::read_doubles(g, "track_left"),
                               right = h5::read_doubles(g, "track_right"), mean = h5::read_doubles(g, "track_mean");
     // A checkpoint from before fronts were followed holds none: no front was seen.
-    const auto fronts = [&](const char* name) {
-      return h5::exists(g, name) ? h5::read_doubles(g, name) : std::vector<double>(times.size(), std::nan(""));
+    const auto or_else = [&](const char* name, double otherwise) {
+      return h5::exists(g, name) ? h5::read_doubles(g, name) : std::vector<double>(times.size(), otherwise);
     };
-    const std::vector<double> front_left = fronts("track_front_left"), front_right = fronts("track_front_right");
+    const std::vector<double> front_left = or_else("track_front_left", std::nan("")),
+                              front_right = or_else("track_front_right", std::nan("")),
+                              carried = or_else("track_carried", 0.0);
     const std::size_t n = head.size() / head_width;
     if (head.size() != head_width * n || offsets.size() != n + 1 || offsets.front() != 0 ||
         offsets.back() != times.size() || left.size() != times.size() || right.size() != times.size() ||
-        mean.size() != times.size() || front_left.size() != times.size() || front_right.size() != times.size())
+        mean.size() != times.size() || front_left.size() != times.size() || front_right.size() != times.size() ||
+        carried.size() != times.size())
       throw std::runtime_error("the tracks' arrays do not fit together");
     for (std::size_t k = 0; k < n; ++k) {
       if (offsets[k + 1] < offsets[k]) throw std::runtime_error("track_offsets is not nondecreasing");
@@ -281,6 +312,7 @@ void PhaseObserver::load(hid_t g, RunOutput&) {
       t.mean.assign(mean.begin() + from, mean.begin() + to);
       t.front_left.assign(front_left.begin() + from, front_left.begin() + to);
       t.front_right.assign(front_right.begin() + from, front_right.begin() + to);
+      t.carried.assign(carried.begin() + from, carried.begin() + to);
       st.tracks.push_back(std::move(t));
     }
     for (const std::uint64_t a : h5::read_uint64s(g, "alive")) st.alive.push_back(std::size_t(a));

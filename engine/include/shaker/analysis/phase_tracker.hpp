@@ -20,8 +20,8 @@ struct TrackerSettings {
   double persistence = 500;  // time a region must live to count
   std::size_t min_bins = 1;  // narrowest region (find_regions)
   // A region counts only while its centre has moved less than this share of its width
-  // over the last `persistence`: a light patch carried along by the gas's streaks drifts
-  // past, a bubble stands and grows about its centre.
+  // over the last `persistence` (in the frame of the rows): a light patch carried along
+  // by the gas's streaks drifts past, a bubble stands and grows about its centre.
   double max_drift = 0.5;
   // Where a bubble's densification fronts are looked for (bubble_dynamics.hpp): from this
   // many bins past its edge (where the row is no longer a blend across the interface),
@@ -42,6 +42,9 @@ struct TrackedRegion {
   // A bubble's densification fronts, unwrapped like its edges, nan where there is none
   // (the dense regions hold none).
   std::vector<double> front_left, front_right;
+  // Where the frame of the rows was then (add()'s `carried`): a position in the table is
+  // the stored one plus this.
+  std::vector<double> carried;
   double width() const { return right.back() - left.back(); }
 };
 
@@ -70,8 +73,11 @@ class PhaseTracker {
 
   // A row of rho(x) (smoothed as the caller chose) at time t, split at `threshold` with
   // the hysteresis of `cores` (find_regions). A row on one side of it everywhere is a
-  // uniform background: no region.
-  void add(double t, std::span<const double> row, double threshold, const PhaseCores& cores = {});
+  // uniform background: no region. The row may be taken in a moving frame (the gas's,
+  // on a table tilted along the periodic x, where the whole gas falls): `carried` is
+  // where that frame is, recorded with each entry.
+  void add(double t, std::span<const double> row, double threshold, const PhaseCores& cores = {},
+           double carried = 0);
   // A row in which no two phases were found: every region ends.
   void add_uniform(double t);
 

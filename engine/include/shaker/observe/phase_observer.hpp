@@ -51,9 +51,15 @@ class PhaseObserver {
   explicit PhaseObserver(const PhaseSettings& s = {});
 
   void sample(const SampleView& s, RunOutput& out);
-  // The same from a row of rho(x) at time t, `bins_for(lx)` bins over the box's length
-  // (a run's stored rho(x, t), summed into the observer's bins, analysed again).
+  // The same from a row of rho(x) at time t, `bins_for(lx)` bins over the box's length,
+  // taken in the gas's frame (a run's stored rho(x, t), summed into the observer's bins
+  // and moved by follow_flow(), analysed again).
   void sample_row(double t, double lx, std::span<const double> density, RunOutput& out);
+  // The gas's mean x velocity at time t, before the row of t: returns where the gas's
+  // frame is then (its displacement by the mean flow since the first row). The rows are
+  // taken in that frame, so that on a table tilted along the periodic x, where the whole
+  // gas falls, its phases are found as on the flat table (tests/gravity_test.cpp).
+  double follow_flow(double t, double mean_flow);
   std::size_t bins_for(double lx) const;
   void summarize(const SampleView&, Summary& summary) const { summarize(summary); }
   void summarize(Summary& summary) const;
@@ -73,6 +79,7 @@ class PhaseObserver {
   analysis::PhaseTracker tracker_;
   std::vector<double> smoothed_;  // the time-smoothed row
   double last_time_ = 0;
+  double carried_ = 0, last_flow_ = 0;  // the gas's displacement by its mean flow, the flow at last_time_
   bool started_ = false;
   std::deque<double> window_times_;
   std::deque<std::vector<double>> window_rows_;  // smoothed rows of the split window
