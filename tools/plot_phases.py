@@ -26,8 +26,8 @@ from plot_common import input_and_output, text  # noqa: E402
 
 def region_edges(f, lx, gas_frame=False):
     """Each confirmed region's (dilute, times, left, right, fronts), edges folded into
-    [0, lx); fronts is a list of (times, x) for the sides where a front was seen (none in
-    files written before fronts were followed)."""
+    [0, lx); fronts is a list of (times, x) for the sides where the observer found a
+    front (none in files written before fronts were followed)."""
     if "/phases/regions/id" not in f:
         return []
     g = f["/phases/regions"]
@@ -36,12 +36,18 @@ def region_edges(f, lx, gas_frame=False):
     # Positions in the gas's frame (which a table tilted along x carries along), moved
     # back into the table's unless the picture is drawn in the gas's frame too.
     carried = g["history_carried"][:] if "history_carried" in g and not gas_frame else np.zeros_like(t)
-    sides = [g[name][:] for name in ("history_front_left", "history_front_right") if name in g]
+    # A side's fronts are drawn where the observer took them for one (a finite speed):
+    # the odd step of a noisy row is left out.
+    sides = [(g[name][:], g[speed][:]) for name, speed in
+             (("history_front_left", "front_speed_left"), ("history_front_right", "front_speed_right"))
+             if name in g and speed in g]
     out = []
     for k, i in enumerate(ids):
         sel = owner == i
         fronts = []
-        for side in sides:
+        for side, speed in sides:
+            if not np.isfinite(speed[k]):
+                continue
             seen = sel & np.isfinite(side)
             fronts.append((t[seen], np.mod(side[seen] + carried[seen], lx)))
         out.append((bool(dilute[k]), t[sel], np.mod(left[sel] + carried[sel], lx),

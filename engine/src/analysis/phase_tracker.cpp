@@ -65,10 +65,10 @@ double edge_speed(const TrackedRegion& region, double since) {
   return den > 0 ? 0.5 * num / den : std::nan("");
 }
 
-double front_speed(const TrackedRegion& bubble, double min_span) {
-  double sum = 0;
-  int sides = 0;
-  for (const auto* front : {&bubble.front_left, &bubble.front_right}) {
+std::array<double, 2> side_front_speeds(const TrackedRegion& bubble, double min_span) {
+  std::array<double, 2> speeds{std::nan(""), std::nan("")};
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<double>* front = side == 0 ? &bubble.front_left : &bubble.front_right;
     std::vector<double> t, distance, half_width;
     std::size_t first = 0, last = 0;
     for (std::size_t i = 0; i < bubble.times.size(); ++i)
@@ -88,9 +88,16 @@ double front_speed(const TrackedRegion& bubble, double min_span) {
     // And it outruns the bubble's edge, the layer between them widening: a step that
     // stands or closes in is the edge of some other structure of the dense gas.
     const double speed = theil_sen_slope(t, distance);
-    if (!(speed > theil_sen_slope(t, half_width))) continue;
-    sum += speed, ++sides;
+    if (speed > theil_sen_slope(t, half_width)) speeds[std::size_t(side)] = speed;
   }
+  return speeds;
+}
+
+double front_speed(const TrackedRegion& bubble, double min_span) {
+  double sum = 0;
+  int sides = 0;
+  for (const double v : side_front_speeds(bubble, min_span))
+    if (std::isfinite(v)) sum += v, ++sides;
   return sides > 0 ? sum / sides : std::nan("");
 }
 

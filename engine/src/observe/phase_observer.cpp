@@ -156,10 +156,13 @@ void PhaseObserver::summarize(Summary& summary) const {
 }
 
 void PhaseObserver::write(RunOutput& out) const {
-  std::vector<double> id, dilute, born, last_seen, region, time, left, right, mean, front_left, front_right, carried;
+  std::vector<double> id, dilute, born, last_seen, front_speed_left, front_speed_right, region, time, left, right,
+      mean, front_left, front_right, carried;
   for (const analysis::TrackedRegion& t : tracker_.tracks()) {
     if (!t.confirmed) continue;
     id.push_back(t.id), dilute.push_back(t.dilute), born.push_back(t.born), last_seen.push_back(t.last_seen);
+    const std::array<double, 2> fronts = analysis::side_front_speeds(t, s_.persistence);
+    front_speed_left.push_back(fronts[0]), front_speed_right.push_back(fronts[1]);
     region.insert(region.end(), t.times.size(), double(t.id));
     time.insert(time.end(), t.times.begin(), t.times.end());
     left.insert(left.end(), t.left.begin(), t.left.end());
@@ -171,7 +174,9 @@ void PhaseObserver::write(RunOutput& out) const {
   }
   h5::Handle g = out.group("/phases/regions");
   for (const auto& [name, values] : {std::pair{"id", &id}, {"dilute", &dilute}, {"born", &born},
-                                     {"last_seen", &last_seen}, {"history_region", &region}, {"history_time", &time},
+                                     {"last_seen", &last_seen},
+                                     {"front_speed_left", &front_speed_left}, {"front_speed_right", &front_speed_right},
+                                     {"history_region", &region}, {"history_time", &time},
                                      {"history_left", &left}, {"history_right", &right}, {"history_mean", &mean},
                                      {"history_front_left", &front_left}, {"history_front_right", &front_right},
                                      {"history_carried", &carried}})

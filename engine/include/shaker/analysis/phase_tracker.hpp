@@ -5,6 +5,7 @@
 // counts only once it has lived `persistence` time units without drifting: a light patch
 // of the fluctuating gas that crosses the threshold for a moment, or that is carried
 // along by the gas's streaks, is no bubble.
+#include <array>
 #include <cstddef>
 #include <optional>
 #include <span>
@@ -59,6 +60,8 @@ double edge_speed(const TrackedRegion& region, double since);
 // entries spanning `min_span` and in at least half the entries between its first and
 // last, running away faster than the bubble's edge over them; nan if neither did.
 double front_speed(const TrackedRegion& bubble, double min_span);
+// The same for each side (left, right): nan for a side that had no such front.
+std::array<double, 2> side_front_speeds(const TrackedRegion& bubble, double min_span);
 
 // The damped oscillation of a bubble's width after its fronts have met (the last entry
 // by which at least half the entries of the `window` before it had a front), or over its
