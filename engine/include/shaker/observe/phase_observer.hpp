@@ -1,6 +1,8 @@
 #pragma once
 // The phases of the gas along x, found online from rho(x, t) (analysis/phase_regions.hpp,
-// phase_tracker.hpp): each sample's rho(x) in bins of `bin_width`, smoothed along x over
+// phase_tracker.hpp): each sample's rho(x) in bins of `bin_width`, taken in the gas's
+// frame (moved with the integral of its mean x velocity: on a table tilted along the
+// periodic x the whole gas falls, and its phases are the flat table's), smoothed along x over
 // `smooth_x` and in time over `smooth_t` (an exponential mean), is split at a threshold,
 // either given (between the coexisting densities of the equation of state) or Otsu's
 // split of the smoothed rows of the last `split_window` time units, taken only where
