@@ -49,6 +49,10 @@ TEST_CASE("the Theil-Sen slope ignores a fifth of wild points") {
   }
   CHECK(theil_sen_slope(x, y) == doctest::Approx(0.25).epsilon(1e-9));
   CHECK(std::isnan(theil_sen_slope(std::vector<double>{1, 1}, std::vector<double>{2, 3})));
+  // A long series (a run sampled densely) is thinned, not held pair by pair.
+  std::vector<double> long_x, long_y;
+  for (int i = 0; i < 100000; ++i) long_x.push_back(0.01 * i), long_y.push_back(-2 + 0.5 * 0.01 * i);
+  CHECK(theil_sen_slope(long_x, long_y) == doctest::Approx(0.5).epsilon(1e-9));
 }
 
 TEST_CASE("a damped oscillation on a trend is fitted to its period and damping; noise on a trend holds none") {
@@ -67,6 +71,15 @@ TEST_CASE("a damped oscillation on a trend is fitted to its period and damping; 
   CHECK(fit->damping_time == doctest::Approx(900).epsilon(0.15));
   CHECK(fit->amplitude == doctest::Approx(8).epsilon(0.15));
   CHECK(fit->explained > 0.8);
+  std::vector<double> dense_t, dense_y;  // the same oscillation sampled 100 times as often
+  for (int i = 0; i < 30000; ++i) {
+    const double s = 0.1 * i;
+    dense_t.push_back(s);
+    dense_y.push_back(50 + 0.01 * s + 8 * std::exp(-s / 900) * std::cos(2 * M_PI * s / 330 + 0.7));
+  }
+  const auto dense = fit_damped_oscillation(dense_t, dense_y);
+  REQUIRE(dense);
+  CHECK(dense->period == doctest::Approx(330).epsilon(0.03));
   const auto none = fit_damped_oscillation(t, flat);
   CHECK((!none || none->explained < 0.5));
   CHECK(!fit_damped_oscillation(std::vector<double>(5, 0.0), std::vector<double>(5, 1.0)));

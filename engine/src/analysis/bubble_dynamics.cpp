@@ -36,8 +36,10 @@ std::optional<Step> fit_step(std::span<const double> profile, std::size_t min_bi
 double theil_sen_slope(std::span<const double> x, std::span<const double> y) {
   std::vector<double> slopes;
   const std::size_t n = std::min(x.size(), y.size());
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j)
+  // Every pair costs memory: past theil_sen_points, every stride-th point.
+  const std::size_t stride = (n + theil_sen_points - 1) / theil_sen_points;
+  for (std::size_t i = 0; i < n; i += stride)
+    for (std::size_t j = i + stride; j < n; j += stride)
       if (x[j] != x[i]) slopes.push_back((y[j] - y[i]) / (x[j] - x[i]));
   if (slopes.empty()) return std::nan("");
   const std::size_t m = slopes.size() / 2;
@@ -47,8 +49,14 @@ double theil_sen_slope(std::span<const double> x, std::span<const double> y) {
   return 0.5 * (upper + *std::max_element(slopes.begin(), slopes.begin() + std::ptrdiff_t(m)));
 }
 
-std::optional<DampedOscillation> fit_damped_oscillation(std::span<const double> t, std::span<const double> y) {
-  const std::size_t n = std::min(t.size(), y.size());
+std::optional<DampedOscillation> fit_damped_oscillation(std::span<const double> t_all, std::span<const double> y_all) {
+  // The grid costs 16400 passes over the points: past oscillation_points, every
+  // stride-th point.
+  const std::size_t all = std::min(t_all.size(), y_all.size());
+  const std::size_t stride = std::max<std::size_t>(1, (all + oscillation_points - 1) / oscillation_points);
+  std::vector<double> t, y;
+  for (std::size_t i = 0; i < all; i += stride) t.push_back(t_all[i]), y.push_back(y_all[i]);
+  const std::size_t n = t.size();
   if (n < 12) return std::nullopt;
   const double t0 = t[0], span = t[n - 1] - t[0];
   if (!(span > 0)) return std::nullopt;

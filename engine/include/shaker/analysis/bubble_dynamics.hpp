@@ -37,7 +37,9 @@ std::optional<Step> fit_step(std::span<const double> profile, std::size_t min_bi
 inline constexpr double front_significance = 3;
 
 // The median of the slopes between every pair of points with different x: robust to up
-// to 29% of outliers. Nan with fewer than two distinct x.
+// to 29% of outliers. Nan with fewer than two distinct x. Of a longer series, every
+// stride-th point, at most theil_sen_points of them (the pairs are held in memory).
+inline constexpr std::size_t theil_sen_points = 2000;
 double theil_sen_slope(std::span<const double> x, std::span<const double> y);
 
 struct DampedOscillation {
@@ -47,7 +49,10 @@ struct DampedOscillation {
 };
 
 // The damped oscillation of y(t) about its linear trend, for periods from four sample
-// intervals to a third of the span (three periods seen at least). None with fewer than 12 points or a flat y.
+// intervals to a third of the span (three periods seen at least). None with fewer than
+// 12 points or a flat y. Of a longer series, every stride-th point, at most
+// oscillation_points of them.
+inline constexpr std::size_t oscillation_points = 4000;
 std::optional<DampedOscillation> fit_damped_oscillation(std::span<const double> t, std::span<const double> y);
 
 }  // namespace shaker::analysis
