@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The phase-separation scenes at their fast presets (docs/scenes.md), both engines:
-#  - shaker-bubble separates: nucleation is stochastic (about 4 seeds in 5 nucleate by the
-#    preset's t = 8000, with either engine), so over 6 seeds at least half end with a
+#  - shaker-bubble separates: nucleation is stochastic (about 4 seeds in 5 nucleate by
+#    t = 8000, twice the preset's length, with either engine), so over 6 seeds run to
+#    t = 8000 at least half end with a
 #    confirmed bubble, and the phases' densities (means over the seeds that have them)
 #    agree between the DEM and the event-driven engine within 3 combined standard errors;
 #  - shaker-dense-nucleation (event-driven) forms dense regions;
@@ -13,8 +14,8 @@ bin=$1
 out=$2/scenes
 mkdir -p "$out"
 rm -f "$out"/*
-"$bin/shaker-bubble" --engine ed --ensemble 6 --quiet --out "$out/bubble-ed.h5" | tee "$out/bubble-ed.txt"
-"$bin/shaker-bubble" --engine dem --ensemble 6 --quiet --out "$out/bubble-dem.h5" | tee "$out/bubble-dem.txt"
+"$bin/shaker-bubble" --engine ed --ensemble 6 --t-end 8000 --quiet --out "$out/bubble-ed.h5" | tee "$out/bubble-ed.txt"
+"$bin/shaker-bubble" --engine dem --ensemble 6 --t-end 8000 --quiet --out "$out/bubble-dem.h5" | tee "$out/bubble-dem.txt"
 "$bin/shaker-dense-nucleation" --engine ed --quiet --out "$out/dense-ed.h5" | tee "$out/dense-ed.txt"
 "$bin/shaker-tilted" --gravity 0 -1 --t-end 2000 --quiet --out "$out/tilted-strong.h5" | tee "$out/tilted-strong.txt"
 /usr/bin/python3 - "$out" <<'PY'

@@ -8,9 +8,9 @@ using namespace shaker;
 
 int main(int argc, char** argv) {
   const std::vector<ScenePreset> presets = {
-      fast_preset("N = 14040, Lx = 1800, Ly = 30, n0 = 0.26, q = 0.05, to t = 8000: as far above its upper spinodal as the "
+      fast_preset("N = 14040, Lx = 1800, Ly = 30, n0 = 0.26, q = 0.05, to t = 4000: as far above its upper spinodal as the "
                   "paper's run (docs/scenes.md)",
-                  {"n0=0.26", "lx=1800", "t-end=8000"}),
+                  {"n0=0.26", "lx=1800", "t-end=4000"}),
       paper_preset("the paper's run: N = 153600, Lx = 10240, Ly = 100, n0 = 0.15, q = 0.02, to t = 1e5",
                    0.0743, {"n0=0.15", "q=0.02"}),
   };
