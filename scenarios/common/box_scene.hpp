@@ -91,9 +91,8 @@ int run_dem_box(const std::string& program, const SceneOptions& o, const std::st
   return start_and_run<Engine>(
       program, o, config, observers, files,
       [&] {
-        return std::make_unique<Engine>(settings, law,
-                                        initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()),
-                                        bottom, top, body_force);
+        return std::make_unique<Engine>(settings, law, initial_state(o.initial_state_spec(), o.box()), bottom, top,
+                                        body_force);
       },
       [&](hid_t state) {
         return std::make_unique<Engine>(settings, law, read_dem_state(state, settings), bottom, top, body_force);
@@ -111,8 +110,7 @@ int run_ed_box(const std::string& program, const SceneOptions& o, const std::str
   return start_and_run<EdEngine>(
       program, o, config, observers, files,
       [&] {
-        return std::make_unique<EdEngine>(settings,
-                                          initial_state({o.particle_count(), o.initial_temperature, o.seed}, o.box()));
+        return std::make_unique<EdEngine>(settings, initial_state(o.initial_state_spec(), o.box()));
       },
       [&](hid_t state) { return std::make_unique<EdEngine>(settings, read_ed_state(state, settings)); }, {});
 }

@@ -153,6 +153,12 @@ void add_box_options(CLI::App& app, BoxOptions& o) {
       ->capture_default_str();
   app.add_option("--initial-temperature", o.initial_temperature, "temperature of the initial Maxwellian")
       ->capture_default_str();
+  app.add_option("--nucleus", o.nucleus,
+                 "plant a bubble: a band this wide at x = lx / 2 where the gas starts thinner (0: none) [sigma]")
+      ->capture_default_str();
+  app.add_option("--nucleus-density", o.nucleus_density,
+                 "the planted band's density, as a share of the rest's, in [0, 1)")
+      ->capture_default_str();
   app.add_option("--rho-every", o.rho_every, "interval of rho(x, t) rows")->capture_default_str();
   app.add_option("--rho-bin", o.rho_bin, "bin width of rho(x, t) [sigma]")->capture_default_str();
   app.add_option("--profile-bin", o.profile_bin, "bin height of the y profiles [sigma]")->capture_default_str();
@@ -174,7 +180,8 @@ void validate(const SceneOptions& o) {
                                 {o.t_equil, "--t-equil"}, {o.sample_every, "--sample-every"},
                                 {o.rho_every, "--rho-every"}, {o.rho_bin, "--rho-bin"}, {o.profile_bin, "--profile-bin"},
                                 {o.skin, "--skin"}, {o.checkpoint_every, "--checkpoint-every"},
-                                {o.tc_model_time, "--tc-model-time"}})
+                                {o.tc_model_time, "--tc-model-time"}, {o.nucleus, "--nucleus"},
+                                {o.nucleus_density, "--nucleus-density"}})
     require_finite(v, flag);
   if (o.n0) require_finite(*o.n0, "--n0");
   if (o.stop_at) require_finite(*o.stop_at, "--stop-at");
@@ -212,6 +219,10 @@ void validate(const SceneOptions& o) {
   require(o.vibration_frequency >= 0,
           "--vibration-frequency " + str(o.vibration_frequency) + " must not be negative");
   require(o.initial_temperature >= 0, "--initial-temperature " + str(o.initial_temperature) + " is negative");
+  require(o.nucleus >= 0 && o.nucleus < o.lx,
+          "--nucleus " + str(o.nucleus) + " must be in [0, lx = " + str(o.lx) + ")");
+  require(o.nucleus_density >= 0 && o.nucleus_density < 1,
+          "--nucleus-density " + str(o.nucleus_density) + " must be in [0, 1): a share of the rest's density");
   require(o.t_end > 0, "--t-end " + str(o.t_end) + " must be positive");
   require(o.t_equil >= 0 && o.t_equil < o.t_end,
           "--t-equil " + str(o.t_equil) + " must be in [0, t_end = " + str(o.t_end) + ")");
@@ -449,6 +460,11 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
   const auto was = trajectory_keys(stored), now = trajectory_keys(config_text);
   for (const auto& [key, value] : now) {
     const auto it = was.find(key);
+    // A flag newer than the stopped run left it at the flag's default.
+    if (it == was.end())
+      if (const CLI::Option* flag = first.get_option_no_throw("--" + key);
+          flag != nullptr && canonical_value(flag->get_default_str()) == value.second)
+        continue;
     if (it == was.end() || it->second.second != value.second) {
       std::fprintf(stderr, "%s: error: --resume: --%s %s differs from the checkpointed run's %s\n", name.c_str(),
                    key.c_str(), value.first.c_str(), it == was.end() ? "(unset)" : it->second.first.c_str());

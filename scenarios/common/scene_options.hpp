@@ -10,6 +10,7 @@
 
 #include "scene_preset.hpp"
 #include "shaker/contact/restitution_calibration.hpp"
+#include "shaker/init/initial_state.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/state/box.hpp"
 #include "shaker/walls/wall_rule_registry.hpp"
@@ -66,6 +67,9 @@ struct BoxOptions {
   double vibration_speed = 1;           // vibrating: A w
   double vibration_frequency = 10;      // vibrating: w
   double initial_temperature = 1;
+  // A planted bubble (init/initial_state.hpp): width 0, none.
+  double nucleus = 0;
+  double nucleus_density = 0.3;
   // Fields across the box.
   double rho_every = 10;
   double rho_bin = 4;
@@ -84,6 +88,10 @@ struct BoxOptions {
 struct SceneOptions : RunOptions, BoxOptions {
   // The bottom wall's parameters, for its rule (walls/wall_rule_registry.hpp).
   WallParameters bottom_wall_parameters() const;
+  // The fresh start's disks.
+  InitialStateSpec initial_state_spec() const {
+    return {particle_count(), initial_temperature, seed, {nucleus, nucleus_density}};
+  }
 };
 
 // Registers the shared flags (the run's, then the box's) on `app`, with defaults, units
@@ -119,7 +127,7 @@ void require(bool ok, const std::string& message);
 // should stop (help, or a bad flag, reported on one line), or nullopt to go on. With
 // --resume, the flags of the checkpointed run are the defaults, and only the flags that
 // do not change the trajectory (--t-end, --threads, --quiet, --checkpoint-every, --stop-at, --overwrite) may
-// differ from them. Otherwise, where the scene has `presets`, the flags of the preset
+// differ from them; a flag the checkpointed run did not have must be at its default. Otherwise, where the scene has `presets`, the flags of the preset
 // o.preset names are the defaults. `config_text` receives the flags in effect.
 std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
                                        const SceneOptions& o, std::string& config_text,

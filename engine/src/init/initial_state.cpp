@@ -41,6 +41,23 @@ Lattice lattice_with_spacing(double a, const Box& box) {
   return l;
 }
 
+// Whether a site's x lies in the nucleus's band.
+bool in_band(double x, const Box& box, const Nucleus& nucleus) {
+  return std::abs(x - 0.5 * box.lx) < 0.5 * nucleus.width;
+}
+
+double site_x(const Lattice& l, std::uint32_t site) {
+  const int row = int(site) / l.columns, col = int(site) % l.columns;
+  return (col + 0.5 * (row % 2)) * l.dx;
+}
+
+// How many of the lattice's sites lie in the band.
+std::size_t band_sites(const Lattice& l, const Box& box, const Nucleus& nucleus) {
+  std::size_t count = 0;
+  for (std::uint32_t s = 0; s < l.sites(); ++s) count += in_band(site_x(l, s), box, nucleus);
+  return count;
+}
+
 }  // namespace
 
 Particles initial_state(const InitialStateSpec& spec, const Box& box) {
@@ -51,23 +68,45 @@ Particles initial_state(const InitialStateSpec& spec, const Box& box) {
       << ") is above " << max_area_fraction << " and cannot be packed";
     throw std::invalid_argument(m.str());
   }
-  // Widest spacing whose lattice has room for n disks.
+  // The band's share of the disks: density ratio r over a width w of lx.
+  const Nucleus& nucleus = spec.nucleus;
+  const bool planted = nucleus.width > 0;
+  const double w = std::min(nucleus.width, box.lx), r = nucleus.density;
+  const auto in_nucleus =
+      planted ? std::size_t(std::llround(double(spec.n) * r * w / (r * w + box.lx - w))) : std::size_t(0);
+  const std::size_t outside = spec.n - in_nucleus;
+  // Widest spacing whose lattice has room for n disks (each part's, with a nucleus).
+  const auto fits = [&](const Lattice& l) {
+    if (!planted) return l.sites() >= spec.n;
+    const std::size_t band = band_sites(l, box, nucleus);
+    return band >= in_nucleus && l.sites() - band >= outside;
+  };
   double lo = 1, hi = std::max(box.lx, box.ly) + 1;
-  if (lattice_with_spacing(lo, box).sites() < spec.n)
+  if (!fits(lattice_with_spacing(lo, box)))
     throw std::invalid_argument("cannot place " + std::to_string(spec.n) + " disks in the box");
   for (int it = 0; it < 60; ++it) {
     const double mid = 0.5 * (lo + hi);
-    (lattice_with_spacing(mid, box).sites() >= spec.n ? lo : hi) = mid;
+    (fits(lattice_with_spacing(mid, box)) ? lo : hi) = mid;
   }
   const Lattice lat = lattice_with_spacing(lo, box);
   const CounterRng rng{spec.seed};
 
-  // Choose n of the sites by sorting them on a random key (pure function of the seed).
+  // Choose n of the sites by sorting them on a random key (pure function of the seed);
+  // with a nucleus, the first of the band's and the first of the rest's.
   std::vector<std::uint32_t> sites(lat.sites());
   std::iota(sites.begin(), sites.end(), 0);
   std::vector<double> key(sites.size());
   for (std::uint32_t s = 0; s < sites.size(); ++s) key[s] = rng.uniform(RandomStream::initial_positions, s, 0);
   std::sort(sites.begin(), sites.end(), [&](auto a, auto b) { return key[a] < key[b]; });
+  if (planted) {
+    std::vector<std::uint32_t> chosen;
+    std::size_t band = 0, rest = 0;
+    for (const std::uint32_t s : sites) {
+      const bool inside = in_band(site_x(lat, s), box, nucleus);
+      if (inside ? band < in_nucleus : rest < outside) chosen.push_back(s), ++(inside ? band : rest);
+    }
+    sites = std::move(chosen);
+  }
   sites.resize(spec.n);
   std::sort(sites.begin(), sites.end());
 
