@@ -3,7 +3,7 @@
 # gives (on the command line or in a --config file) overrides them, --n overrides a
 # preset's --n0, the preset is recorded and a resumed run must keep it, and an unknown
 # preset is refused in one line. A short run carries the phase observer's output, and
-# tools/plot.py and tools/export_xyz.py read it.
+# tools/plot.py and tools/export_xyz.py read it. A planted nucleus keeps n0 around it.
 set -u
 bin=$1
 dir=$(mktemp -d)
@@ -91,6 +91,23 @@ refuse "--phase-threshold -1 must be a positive density" "${tiny[@]}" --phase-th
 refuse "--gravity needs --engine dem" "${tiny[@]}" --gravity 0.001 0
 program="$bin/shaker-tilted"
 refuse "--gravity needs --engine dem" "${tiny[@]}"
+
+# A planted nucleus: n0 stays the density around it, the band holds its share on top, and
+# the flags are recorded.
+"$bin/shaker-bubble" "${tiny[@]}" --lx 300 --ly 30 --n0 0.2 --nucleus 100 --nucleus-density 0.5 \
+  --out "$dir/nucleus.h5" >/dev/null || fail "bubble run with a planted nucleus"
+expect "$dir/nucleus.h5" nucleus 100
+/usr/bin/python3 - "$dir/nucleus.h5" <<'PY' || fail "the planted nucleus's densities"
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1]) as f:
+    n = int(f["/parameters"].attrs["n"])
+    x = f["/snapshots"][sorted(f["/snapshots"].keys())[0]]["x"][:] % 300
+    band = np.abs(x - 150) < 50
+    rest, inside = (~band).sum() / (200 * 30), band.sum() / (100 * 30)
+    ok = n == round(0.2 * 30 * (300 - 50)) and abs(rest / 0.2 - 1) < 0.03 and abs(inside / rest - 0.5) < 0.05
+    print(("ok" if ok else "FAIL") + f": N = {n}, the rest at {rest:.4f}, the band at {inside / rest:.3f} of it")
+    sys.exit(0 if ok else 1)
+PY
 
 [[ $failures -eq 0 ]] || { echo "$failures failures"; exit 1; }
 echo "scene presets: all checks passed"

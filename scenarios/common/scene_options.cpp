@@ -1,5 +1,6 @@
 #include "scene_options.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstdint>
@@ -51,7 +52,9 @@ double physical_memory_bytes() {
 
 std::size_t BoxOptions::particle_count() const {
   if (n) return *n;
-  const double count = std::round(n0.value_or(default_density) * lx * ly);
+  // n0 is the density of the gas around a planted nucleus, which holds its share on top.
+  const double planted = std::clamp(nucleus, 0.0, lx) * (1 - nucleus_density);
+  const double count = std::round(n0.value_or(default_density) * (lx - planted) * ly);
   // Saturates rather than overflows; validate() refuses counts past the 32-bit ids.
   return count < 1e18 ? static_cast<std::size_t>(count) : std::size_t(1e18);
 }
@@ -154,7 +157,8 @@ void add_box_options(CLI::App& app, BoxOptions& o) {
   app.add_option("--initial-temperature", o.initial_temperature, "temperature of the initial Maxwellian")
       ->capture_default_str();
   app.add_option("--nucleus", o.nucleus,
-                 "plant a bubble: a band this wide at x = lx / 2 where the gas starts thinner (0: none) [sigma]")
+                 "plant a bubble: a band this wide at x = lx / 2 where the gas starts thinner, n0 staying the "
+                 "density around it (0: none) [sigma]")
       ->capture_default_str();
   app.add_option("--nucleus-density", o.nucleus_density,
                  "the planted band's density, as a share of the rest's, in [0, 1)")

@@ -67,7 +67,9 @@ struct BoxOptions {
   double vibration_speed = 1;           // vibrating: A w
   double vibration_frequency = 10;      // vibrating: w
   double initial_temperature = 1;
-  // A planted bubble (init/initial_state.hpp): width 0, none.
+  // A planted bubble (init/initial_state.hpp): width 0, none. With --n0, n0 stays the
+  // density of the gas around it (N counts the band's disks on top); with --n, the N
+  // disks are shared out.
   double nucleus = 0;
   double nucleus_density = 0.3;
   // Fields across the box.
