@@ -35,6 +35,7 @@ double correlation(const std::vector<double>& a, const std::vector<double>& b) {
   return aa > 0 && bb > 0 ? ab / std::sqrt(aa * bb) : 0.0;
 }
 
+// Collisions made elastic by the TC model (event-driven), none for soft disks.
 template <class Engine>
 std::uint64_t made_elastic(const Engine& e) {
   if constexpr (requires { e.collisions_made_elastic(); })
