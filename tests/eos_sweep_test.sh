@@ -87,7 +87,8 @@ PY
 "$eos" --engine ed --lx 20 --ly 100 --q 0.007 --n0 0.15 0.2 --seeds 2 --collisions 1e6 --jobs 2 --quiet \
   --out "$dir/long.h5" 2>"$dir/long.err" &
 pid=$!
-sleep 1
+# Once the sweep has its output its points are in flight.
+for _ in $(seq 600); do [[ -e $dir/long.h5.partial ]] && break; sleep 0.05; done
 kill -INT $pid
 start=$SECONDS
 rc=0
