@@ -2,8 +2,9 @@
 // reference in the paper's geometry (Ly = 100, q = 0.02) at densities n0, from a state it
 // relaxed itself for --t-relax (a 1536-disk tile laid along x as in the DEM benchmarks:
 // the DEM's soft overlaps are not a hard-disk state), and where the events go: the share
-// of cell exits, the stale queue entries popped per event, the share of collisions the TC
-// model made elastic. Serial; medians over --repeat.
+// of cell exits, the entries that came due with their partner moved on (and were
+// predicted again) per event, the share of collisions the TC model made elastic. Serial;
+// medians over --repeat.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -33,8 +34,8 @@ static int run(int argc, char** argv) {
   const double t_relax = flags.t_relax;
 
   print_build_line("shaker-bench-ed (serial)");
-  std::printf("%8s %6s %12s %12s %9s %8s %11s %11s %7s %8s %10s\n", "N", "n0", "coll/s", "events/s", "s/t-unit",
-              "ev/coll", "bytes/disk", "queue/disk", "exits%", "stale/ev", "TC-elastic");
+  std::printf("%8s %6s %12s %12s %9s %8s %11s %7s %8s %10s\n", "N", "n0", "coll/s", "events/s", "s/t-unit",
+              "ev/coll", "bytes/disk", "exits%", "stale/ev", "TC-elastic");
   nlohmann::json results = nlohmann::json::array();
   for (const double n0 : flags.n0) {
     PaperScene scene = base;
@@ -46,7 +47,7 @@ static int run(int argc, char** argv) {
     // Collision rate per disk of the relaxed tile, to size each measurement.
     const double rate = 2.0 * relax.ledger().pairs.contacts_begun / (tile_n * t_relax);
     for (const std::size_t n : flags.n) {
-      std::vector<double> cps, eps, tus, bytes, queue, exits, stale, elastic;
+      std::vector<double> cps, eps, tus, bytes, exits, stale, elastic;
       for (int r = 0; r < repeat; ++r) {
         EdEngine e(settings_for(n), tiled(relax.particles(), scene.lx(tile_n), n / tile_n));
         const double t_run = 2 * collisions_target / (rate * n);
@@ -66,14 +67,13 @@ static int run(int argc, char** argv) {
         elastic.push_back(double(k.made_elastic - k0.made_elastic) / collisions);
         tus.push_back(wall / t_run);
         bytes.push_back(double(e.memory_bytes()) / n);
-        queue.push_back(double(e.queue_size()) / n);
       }
       const double c = median(cps), ev = median(eps);
-      std::printf("%8zu %6.3g %12.4g %12.4g %9.3g %8.2f %11.1f %11.2f %7.1f %8.2f %10.2g\n", n, n0, c, ev, median(tus),
-                  ev / c, median(bytes), median(queue), 100 * median(exits), median(stale), median(elastic));
+      std::printf("%8zu %6.3g %12.4g %12.4g %9.3g %8.2f %11.1f %7.1f %8.2f %10.2g\n", n, n0, c, ev, median(tus),
+                  ev / c, median(bytes), 100 * median(exits), median(stale), median(elastic));
       results.push_back({{"n", n}, {"n0", n0}, {"collisions_per_s", c}, {"events_per_s", ev},
                          {"wall_seconds_per_time_unit", median(tus)}, {"bytes_per_disk", median(bytes)},
-                         {"queue_entries_per_disk", median(queue)}, {"cell_exit_share", median(exits)},
+                         {"cell_exit_share", median(exits)},
                          {"stale_pops_per_event", median(stale)}, {"made_elastic_share", median(elastic)},
                          {"repeats", repeat}});
     }

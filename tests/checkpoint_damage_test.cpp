@@ -532,15 +532,9 @@ TEST_CASE("an intact event-driven checkpoint holding a bad state is refused, nam
     write(path, d.engine.state(), d.observers, tamper);
     check_refused<EdState>(path, d.settings, field);
   };
-  // A pair event, and the pending cell exit of a disk.
+  // A pair event.
   auto pair_event = [](EdState& s) -> ed::Event& {
     return *std::find_if(s.queue.begin(), s.queue.end(), [](const ed::Event& e) { return e.is_pair(); });
-  };
-  auto exit_of = [](const EdState& s, std::uint32_t i) {
-    return [&s, i](const ed::Event& e) {
-      return e.i == i && (e.partner == ed::cell_exit_x || e.partner == ed::cell_exit_y) && e.stamp_i == s.stamp[i] &&
-             e.time == s.exit_time[i];
-    };
   };
   {
     EdState s = d.engine.state();
@@ -560,8 +554,8 @@ TEST_CASE("an intact event-driven checkpoint holding a bad state is refused, nam
   state_case("event_partner", [&](EdState& s) { pair_event(s).partner = pair_event(s).i; });
   state_case("event_time nan", [](EdState& s) { s.queue[1].time = not_a_number; });
   state_case("event_time", [](EdState& s) { s.queue[1].time = s.ledger.time - 1; });
-  state_case("has no pending cell exit", [&](EdState& s) { std::erase_if(s.queue, exit_of(s, 0)); });
-  state_case("compaction threshold", [](EdState& s) { s.compact_above = s.queue.size() - 1; });
+  state_case("has no pending event", [](EdState& s) { std::erase_if(s.queue, [](const ed::Event& e) { return e.i == 0; }); });
+  state_case("has no pending event", [](EdState& s) { ++s.queue[0].stamp_i; });
   state_case("counts: ", [](EdState& s) { ++s.counts.events; });
   state_case("collisions made elastic", [](EdState& s) { s.counts.made_elastic = s.ledger.pairs.contacts_begun + 1; });
   state_case("events at the stall mark", [](EdState& s) { s.events_at_mark = s.counts.events + 1; });

@@ -1,6 +1,6 @@
 // The event-driven hard-disk engine (engine/include/shaker/ed): free-flight algebra, the
-// binary collision, energy conservation of elastic systems, no overlaps, the heap against the
-// reference queue, the TC model against inelastic collapse, the thermal wall, bad input. P_x
+// binary collision, energy conservation of elastic systems, no overlaps, the indexed heap
+// against the reference schedule, a state saved with every pending prediction, the TC model against inelastic collapse, the thermal wall, bad input. P_x
 // conservation, the energy ledger and determinism, which the DEM promises too, are in
 // engine_properties_test. shaker-bench-ed measures its speed at the paper's geometry
 // (docs/physics.md; Argentina, Clerc & Soto, PRL 89, 044301).
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "shaker/ed/ed_engine.hpp"
+#include "shaker/ed/event_schedule.hpp"
 #include "shaker/ed/free_flight.hpp"
 #include "shaker/init/initial_state.hpp"
 #include "support/statistics.hpp"
@@ -295,9 +296,71 @@ TEST_CASE("no overlap ever: the checking build, dense, dilute and a cluster unde
   }
 }
 
-// ---------------------------------------------------------------- (5) determinism: the event queue
+// ---------------------------------------------------------------- (5) determinism: the event schedule
 
-TEST_CASE("the heap gives bitwise the trajectory of the linear-scan reference queue") {
+TEST_CASE("the indexed heap keeps the least entry of the reference schedule through random updates") {
+  std::mt19937_64 rng(5);
+  const std::uint32_t n = 300;
+  ed::IndexedEventHeap heap;
+  ed::ReferenceEventSchedule reference;
+  heap.reset(n);
+  reference.reset(n);
+  // Coarse times, so that ties (broken by the disk) are common; some disks at `never`.
+  std::uniform_int_distribution<int> tick(0, 50);
+  std::uniform_int_distribution<std::uint32_t> disk(0, n - 1);
+  int mismatches = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const std::uint32_t i = disk(rng);
+    const int t = tick(rng);
+    const ed::Event e{t == 50 ? ed::never : 0.5 * t, i, ed::cell_exit_x, static_cast<std::uint32_t>(k), 0};
+    heap.set(e);
+    reference.set(e);
+    const ed::Event a = heap.top(), b = reference.top();
+    if (a.time != b.time || a.i != b.i || a.stamp_i != b.stamp_i) ++mismatches;
+  }
+  CHECK(mismatches == 0);
+  for (std::uint32_t i = 0; i < n; ++i) CHECK(heap.of(i).stamp_i == reference.of(i).stamp_i);
+}
+
+TEST_CASE("a saved state that holds every pending prediction continues the same trajectory") {
+  // Older builds saved every prediction made, current or not; each disk's next event is
+  // its earliest entry predicted from its current flight (EdState). Entries of earlier
+  // flights (own counter behind) and later predictions of the current one must not change
+  // the run.
+  EdScene scene;
+  scene.restitution = 0.9;
+  EdEngine run = scene.engine();
+  run.advance_to(40);
+  const EdState saved = run.state();
+  EdState padded = saved;
+  std::size_t outdated = 0;
+  for (const ed::Event& e : saved.queue) {
+    if (saved.stamp[e.i] > 0) {
+      ed::Event old = e;
+      old.time = saved.ledger.time;  // due at once, were it current
+      --old.stamp_i;
+      padded.queue.push_back(old);
+      ++outdated;
+    }
+    if (std::isfinite(e.time) && e.time < saved.exit_time[e.i]) {
+      ed::Event later = e;
+      later.time = saved.exit_time[e.i];
+      padded.queue.push_back(later);
+    }
+  }
+  REQUIRE(outdated > scene.n / 2);
+  std::reverse(padded.queue.begin(), padded.queue.end());
+  EdEngine resumed(scene.settings(), saved), resumed_padded(scene.settings(), padded);
+  run.advance_to(120);
+  resumed.advance_to(120);
+  resumed_padded.advance_to(120);
+  CHECK(run.ledger().pairs.contacts_begun > 5000);
+  CHECK(same_state(run.particles(), resumed.particles()));
+  CHECK(same_state(run.particles(), resumed_padded.particles()));
+  CHECK(same_ledger(run.ledger(), resumed_padded.ledger()));
+}
+
+TEST_CASE("the heap gives bitwise the trajectory of the linear-scan reference schedule") {
   for (const bool periodic : {false, true}) {
     EdScene scene;
     scene.n = 120;
@@ -310,7 +373,7 @@ TEST_CASE("the heap gives bitwise the trajectory of the linear-scan reference qu
     ReferenceEdEngine oracle(scene.settings(), scene.initial());
     fast.advance_to(150);
     oracle.advance_to(150);
-    std::printf("ED heap vs reference queue (%s): %llu collisions, %llu events\n", periodic ? "periodic" : "walls",
+    std::printf("ED heap vs reference schedule (%s): %llu collisions, %llu events\n", periodic ? "periodic" : "walls",
                 (unsigned long long)fast.ledger().pairs.contacts_begun, (unsigned long long)fast.events());
     CHECK(fast.ledger().pairs.contacts_begun > 2000);
     CHECK(fast.events() == oracle.events());

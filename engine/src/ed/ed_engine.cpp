@@ -2,13 +2,20 @@
 // which predictions it renews. The geometry is in free_flight.hpp, the collision law in
 // collision_rule.hpp.
 //
-// Why the queue stays small: every disk's pending cell exit bounds its other predictions.
-// A prediction later than the exit of either disk it involves would be invalidated by that
-// exit (every event of a disk bumps its counter) before it comes due, so it is never
-// pushed, and in a flowing gas stale entries die within one cell-crossing time. In a cold
-// dense cluster disks barely move, exits are far off, and the stale predictions of its
-// rapid collisions would pile up: the queue is then compacted (stale entries dropped)
-// whenever it has doubled since the last compaction, O(1) amortized per push.
+// One entry per disk, its next event. When a disk takes part in an event it predicts its
+// cell exit, its wall hit and its contacts with every disk of its 3 x 3 block, and keeps
+// the earliest. Every disk's pending cell exit bounds its other predictions: one later
+// than the exit of either disk would be overtaken by that exit, which renews the
+// predictions of its disk.
+//
+// A pair's prediction belongs to whichever of the two disks predicted last: the other's
+// flight has not changed since, and an event of either renews it. So a disk never
+// updates its partners' entries. When a disk's entry comes due and its partner has had an
+// event in the meantime, the disk predicts again with the disks whose flights are older
+// than its own (those it predicted with before, from the same flight and with the same
+// arithmetic); the newer ones hold their own predictions with it. That keeps the
+// trajectory of a schedule that held every prediction (and bit for bit a run saved by one:
+// see EdState).
 #include "shaker/ed/ed_engine.hpp"
 
 #include <algorithm>
@@ -44,8 +51,8 @@ std::array<Wall<AnyWallRule>, 2> walls_of(const EdSettings& s) {
 
 }  // namespace
 
-template <ed::EventQueue Queue>
-BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, Particles initial)
+template <ed::EventSchedule Schedule>
+BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, Particles initial)
     : s_(validated(settings)),
       walls_(walls_of(s_)),
       grid_(settings.box, settings.cell_side),
@@ -84,14 +91,13 @@ BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, Particles initia
   schedule_all();
 }
 
-template <ed::EventQueue Queue>
-BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, EdState saved)
+template <ed::EventSchedule Schedule>
+BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, EdState saved)
     : s_(validated(settings)),
       walls_(walls_of(s_)),
       grid_(settings.box, settings.cell_side),
       ledger_(saved.ledger),
       counts_(saved.counts),
-      compact_above_(saved.compact_above),
       stall_mark_(saved.stall_mark),
       events_at_mark_(saved.events_at_mark) {
   const std::size_t n = saved.x.size();
@@ -113,12 +119,15 @@ BasicEdEngine<Queue>::BasicEdEngine(const EdSettings& settings, EdState saved)
   grid_.assign(saved.x, saved.y);
   for (std::uint32_t i = 0; i < n; ++i)
     if (grid_.cell_of(i) != saved.cell[i]) grid_.move(i, saved.cell[i]);
-  queue_.assign(std::move(saved.queue));
+  // Each disk's next event: its earliest entry predicted from its current flight.
+  schedule_.reset(n);
+  for (const Event& e : saved.queue)
+    if (e.i < n && e.stamp_i == stamp_[e.i] && earlier(e, schedule_.of(e.i))) schedule_.set(e);
   refresh_view();
 }
 
-template <ed::EventQueue Queue>
-EdState BasicEdEngine<Queue>::state() const {
+template <ed::EventSchedule Schedule>
+EdState BasicEdEngine<Schedule>::state() const {
   EdState s;
   const std::size_t n = flight_.size();
   for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.t, &s.exit_time}) v->resize(n);
@@ -133,17 +142,17 @@ EdState BasicEdEngine<Queue>::state() const {
   s.last_collision = last_collision_;
   s.bottom_hits = wall_hits_[bottom];
   s.top_hits = wall_hits_[top];
-  s.queue = queue_.entries();
+  s.queue.reserve(n);
+  for (std::uint32_t i = 0; i < n; ++i) s.queue.push_back(schedule_.of(i));
   s.ledger = ledger_;
   s.counts = counts_;
-  s.compact_above = compact_above_;
   s.stall_mark = stall_mark_;
   s.events_at_mark = events_at_mark_;
   return s;
 }
 
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::check_initial_state() const {
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::check_initial_state() const {
   const double closest2 = (1 - overlap_tolerance) * (1 - overlap_tolerance);
   for (std::uint32_t i = 0; i < flight_.size(); ++i)
     grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
@@ -158,70 +167,64 @@ void BasicEdEngine<Queue>::check_initial_state() const {
     });
 }
 
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::schedule_all() {
-  queue_.clear();
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::schedule_all() {
+  const auto n = static_cast<std::uint32_t>(flight_.size());
+  schedule_.reset(n);
   // Every disk's exit time first: the pair predictions are bounded by both disks' exits.
-  for (std::uint32_t i = 0; i < flight_.size(); ++i) schedule_exit_and_walls(i);
-  for (std::uint32_t i = 0; i < flight_.size(); ++i) schedule_pairs(i, no_disk, true);
-  compact_above_ = 2 * queue_.size() + 4 * flight_.size() + 1024;
+  std::vector<Event> next(n);
+  for (std::uint32_t i = 0; i < n; ++i) next[i] = next_exit_or_wall(i);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    add_pairs(i, no_disk, Partners::higher, next[i]);
+    schedule_.set(next[i]);
+  }
 }
 
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::advance_to(double t) {
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::advance_to(double t) {
   if (!(t >= time()) || !std::isfinite(t)) {
     std::ostringstream m;
     m << "advance_to(" << t << "): the target time must be finite and not before the engine's time " << time();
     throw std::invalid_argument(m.str());
   }
-  while (!queue_.empty() && queue_.top().time <= t) {
-    const Event e = queue_.top();
-    queue_.pop();
-    if (!is_valid(e)) {
+  while (schedule_.size() > 0 && schedule_.top().time <= t) {
+    const Event e = schedule_.top();
+    if (!is_current(e)) {
       ++counts_.stale_events;
+      predict_again(e.i, no_disk);
       continue;
     }
     guard_progress(e.time);
     process(e);
-    if (queue_.size() > compact_above_) compact_queue();
   }
   ledger_.time = t;
   refresh_view();
 }
 
-// Drops the stale entries; the next compaction when the queue has doubled again (and not
-// before it holds a few entries per disk more than a live queue of a gas does).
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::compact_queue() {
-  queue_.remove_if([this](const Event& e) { return !is_valid(e); });
-  ++counts_.compactions;
-  compact_above_ = 2 * queue_.size() + 4 * flight_.size() + 1024;
-}
-
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::synchronized_velocities(std::vector<double>& vx, std::vector<double>& vy) const {
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::synchronized_velocities(std::vector<double>& vx, std::vector<double>& vy) const {
   vx = view_.vx;
   vy = view_.vy;
 }
 
-template <ed::EventQueue Queue>
-std::size_t BasicEdEngine<Queue>::memory_bytes() const {
+template <ed::EventSchedule Schedule>
+std::size_t BasicEdEngine<Schedule>::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(flight_) + bytes(stamp_) + bytes(last_collision_) + bytes(wall_hits_[bottom]) +
          bytes(wall_hits_[top]) + grid_.memory_bytes() +
-         queue_.memory_bytes() + bytes(view_.x) + bytes(view_.y) + bytes(view_.vx) + bytes(view_.vy) +
+         schedule_.memory_bytes() + bytes(view_.x) + bytes(view_.y) + bytes(view_.vx) + bytes(view_.vy) +
          bytes(view_.fx) + bytes(view_.fy) + bytes(view_.id);
 }
 
-template <ed::EventQueue Queue>
-bool BasicEdEngine<Queue>::is_valid(const Event& e) const {
-  return stamp_[e.i] == e.stamp_i && (!e.is_pair() || stamp_[e.partner] == e.stamp_partner);
+template <ed::EventSchedule Schedule>
+bool BasicEdEngine<Schedule>::is_current(const Event& e) const {
+  return !e.is_pair() || stamp_[e.partner] == e.stamp_partner;
 }
 
 // A collapse that the TC model did not cut (tc_time = 0, or too short for the round-off of
 // the clock) would repeat events at one time for ever: stop it with a message instead.
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::guard_progress(double now) {
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::guard_progress(double now) {
   if (now > stall_mark_ + stall_resolution * std::max(1.0, std::abs(stall_mark_))) {
     stall_mark_ = now;
     events_at_mark_ = counts_.events;
@@ -236,8 +239,8 @@ void BasicEdEngine<Queue>::guard_progress(double now) {
   }
 }
 
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::process(const Event& e) {
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::process(const Event& e) {
   ++counts_.events;
   switch (e.partner) {
     case ed::bottom_wall: hit_wall(e.i, WallSide::bottom, e.time); break;
@@ -248,10 +251,8 @@ void BasicEdEngine<Queue>::process(const Event& e) {
   }
 }
 
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::collide(std::uint32_t i, std::uint32_t j, double now) {
-  stream(i, now);
-  stream(j, now);
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::collide(std::uint32_t i, std::uint32_t j, double now) {
   Flight& a = flight_[i];
   Flight& b = flight_[j];
   const auto [dx, dy] = separation(i, j, now);
@@ -260,10 +261,14 @@ void BasicEdEngine<Queue>::collide(std::uint32_t i, std::uint32_t j, double now)
   const double normal_velocity = (a.vx - b.vx) * nx + (a.vy - b.vy) * ny;
   if (!(normal_velocity < 0)) {
     // Predicted as a touch, separating at contact by round-off: nothing happens, and the
-    // other predictions of both disks still hold.
+    // other predictions of both disks still hold. Their flights are left as they are, so
+    // that i's next event is one of those it predicted with them.
     ++counts_.grazes;
+    predict_again(i, j);
     return;
   }
+  stream(i, now);
+  stream(j, now);
   // TC model (Luding & McNamara 1998): still "in contact" with a previous partner.
   const double tc = s_.tc_time;
   const bool in_contact = tc > 0 && (now - last_collision_[i] < tc || now - last_collision_[j] < tc);
@@ -285,18 +290,19 @@ void BasicEdEngine<Queue>::collide(std::uint32_t i, std::uint32_t j, double now)
   last_collision_[i] = last_collision_[j] = now;
   ++stamp_[i];
   ++stamp_[j];
-  schedule_exit_and_walls(i);
-  schedule_exit_and_walls(j);
-  schedule_pairs(i, no_disk, false);
-  schedule_pairs(j, i, false);
+  Event next_i = next_exit_or_wall(i), next_j = next_exit_or_wall(j);
+  add_pairs(i, no_disk, Partners::all, next_i);
+  add_pairs(j, i, Partners::all, next_j);
+  schedule_.set(next_i);
+  schedule_.set(next_j);
   if (s_.check_overlaps) {
     check_overlaps_of(i, now);
     check_overlaps_of(j, now);
   }
 }
 
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::hit_wall(std::uint32_t i, WallSide side, double now) {
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::hit_wall(std::uint32_t i, WallSide side, double now) {
   stream(i, now);
   Flight& f = flight_[i];
   const std::size_t k = static_cast<std::size_t>(side);
@@ -321,12 +327,12 @@ void BasicEdEngine<Queue>::hit_wall(std::uint32_t i, WallSide side, double now) 
   // A wall hit counts as a collision for the TC model: a disk squeezed between a wall and
   // a neighbor must not collapse either.
   last_collision_[i] = now;
-  reschedule(i, no_disk);
+  reschedule(i);
   if (s_.check_overlaps) check_overlaps_of(i, now);
 }
 
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::exit_cell(std::uint32_t i, int axis, double now) {
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::exit_cell(std::uint32_t i, int axis, double now) {
   stream(i, now);
   Flight& f = flight_[i];
   const int direction = (axis == 0 ? f.vx : f.vy) > 0 ? 1 : -1;
@@ -335,20 +341,31 @@ void BasicEdEngine<Queue>::exit_cell(std::uint32_t i, int axis, double now) {
   if (step.wrapped) (axis == 0 ? f.x : f.y) -= direction * (axis == 0 ? s_.box.lx : s_.box.ly);
   grid_.move(i, step.cell);
   ++counts_.cell_exits;
-  reschedule(i, no_disk);
+  reschedule(i);
   if (s_.check_overlaps) check_overlaps_of(i, now);
 }
 
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::reschedule(std::uint32_t i, std::uint32_t skip_partner) {
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::reschedule(std::uint32_t i) {
   ++stamp_[i];
-  schedule_exit_and_walls(i);
-  schedule_pairs(i, skip_partner, false);
+  Event next = next_exit_or_wall(i);
+  add_pairs(i, no_disk, Partners::all, next);
+  schedule_.set(next);
 }
 
-// Disk i is at its own time. Its exit is always pushed; a wall hit only if it comes first.
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::schedule_exit_and_walls(std::uint32_t i) {
+// Disk i's entry came due with its partner moved on, or as a graze with skip_partner: its
+// next event from its unchanged flight, among the predictions it made with it.
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::predict_again(std::uint32_t i, std::uint32_t skip_partner) {
+  Event next = next_exit_or_wall(i);
+  add_pairs(i, skip_partner, Partners::predicted_before, next);
+  schedule_.set(next);
+}
+
+// Disk i is at its own time: its cell exit, or its wall hit if that comes first. Sets its
+// exit time.
+template <ed::EventSchedule Schedule>
+Event BasicEdEngine<Schedule>::next_exit_or_wall(std::uint32_t i) {
   Flight& f = flight_[i];
   const std::uint32_t cell = grid_.cell_of(i);
   const int cx = grid_.column(cell), cy = grid_.row(cell);
@@ -357,37 +374,42 @@ void BasicEdEngine<Queue>::schedule_exit_and_walls(std::uint32_t i) {
   const ed::CellExit exit = ed::cell_exit(f.x, f.y, f.vx, f.vy, grid_.x_lo(cx), grid_.x_hi(cx), grid_.y_lo(cy),
                                           grid_.y_hi(cy), y_exit_allowed);
   f.exit_time = f.t + exit.time;
-  if (exit.time < never)
-    queue_.push({f.exit_time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, stamp_[i], 0});
-  if (periodic_y || f.vy == 0) return;
+  Event next{.time = never, .i = i, .partner = ed::cell_exit_x, .stamp_i = stamp_[i]};
+  if (exit.time < never) next = {f.exit_time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, stamp_[i], 0};
+  if (periodic_y || f.vy == 0) return next;
   // The wall the disk flies towards; the distance to its contact plane as normal (y - c),
   // which is exact in the sign flip for either normal.
   const std::size_t k = f.vy < 0 ? bottom : top;
   const WallPlane& plane = walls_[k].plane;
   const double arrival = ed::wall_arrival_time(plane.normal * (f.y - plane.contact()), -plane.normal * f.vy);
-  if (arrival < never && f.t + arrival <= f.exit_time)
-    queue_.push({f.t + arrival, i, k == bottom ? ed::bottom_wall : ed::top_wall, stamp_[i], 0});
+  const Event wall{f.t + arrival, i, k == bottom ? ed::bottom_wall : ed::top_wall, stamp_[i], 0};
+  if (arrival < never && f.t + arrival <= f.exit_time && earlier(wall, next)) next = wall;
+  return next;
 }
 
 // Contacts of disk i (at its own time) with the disks of its 3 x 3 block, each bounded by
-// the exits of both disks. `only_higher`: the initial pass, which sees each pair once.
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::schedule_pairs(std::uint32_t i, std::uint32_t skip_partner, bool only_higher) {
+// the exits of both disks; the earliest replaces `next` if it comes first. `partners`:
+// all; only higher indices (the initial pass, which sees each pair once); or only the
+// disks whose flights are no newer than i's (predict_again).
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::add_pairs(std::uint32_t i, std::uint32_t skip_partner, Partners partners,
+                                        Event& next) const {
   const Flight& a = flight_[i];
   const double now = a.t;
   grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
-    if (j == i || j == skip_partner || (only_higher && j < i)) return;
+    if (j == i || j == skip_partner) return;
     const Flight& b = flight_[j];
+    if ((partners == Partners::higher && j < i) || (partners == Partners::predicted_before && b.t > now)) return;
     const auto [dx, dy] = separation(i, j, now);
     const double dt = ed::contact_time(dx, dy, a.vx - b.vx, a.vy - b.vy);
     if (dt == never) return;
-    const double t = now + dt;
-    if (t <= std::min(a.exit_time, b.exit_time)) queue_.push({t, i, j, stamp_[i], stamp_[j]});
+    const Event contact{now + dt, i, j, stamp_[i], stamp_[j]};
+    if (contact.time <= std::min(a.exit_time, b.exit_time) && earlier(contact, next)) next = contact;
   });
 }
 
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::stream(std::uint32_t i, double now) {
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::stream(std::uint32_t i, double now) {
   Flight& f = flight_[i];
   const double dt = now - f.t;
   f.x += f.vx * dt;
@@ -395,8 +417,8 @@ void BasicEdEngine<Queue>::stream(std::uint32_t i, double now) {
   f.t = now;
 }
 
-template <ed::EventQueue Queue>
-Separation BasicEdEngine<Queue>::separation(std::uint32_t i, std::uint32_t j, double now) const {
+template <ed::EventSchedule Schedule>
+Separation BasicEdEngine<Schedule>::separation(std::uint32_t i, std::uint32_t j, double now) const {
   const Flight& a = flight_[i];
   const Flight& b = flight_[j];
   return s_.box.separation((a.x + a.vx * (now - a.t)) - (b.x + b.vx * (now - b.t)),
@@ -405,8 +427,8 @@ Separation BasicEdEngine<Queue>::separation(std::uint32_t i, std::uint32_t j, do
 
 // The checking build's invariant after an event of disk i: no overlap with a neighbor or
 // a wall, and i inside its cell, each beyond round-off.
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::check_overlaps_of(std::uint32_t i, double now) const {
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::check_overlaps_of(std::uint32_t i, double now) const {
   const double closest2 = (1 - overlap_tolerance) * (1 - overlap_tolerance);
   auto fail = [&](const std::string& what) {
     std::ostringstream m;
@@ -431,8 +453,8 @@ void BasicEdEngine<Queue>::check_overlaps_of(std::uint32_t i, double now) const 
     fail("disk " + std::to_string(i) + " has left its cell");
 }
 
-template <ed::EventQueue Queue>
-void BasicEdEngine<Queue>::refresh_view() {
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::refresh_view() {
   const double t = time();
   const Box& box = s_.box;
   for (std::size_t i = 0; i < flight_.size(); ++i) {
@@ -444,7 +466,7 @@ void BasicEdEngine<Queue>::refresh_view() {
   }
 }
 
-template class BasicEdEngine<ed::EventHeap>;
-template class BasicEdEngine<ed::ReferenceEventQueue>;
+template class BasicEdEngine<ed::IndexedEventHeap>;
+template class BasicEdEngine<ed::ReferenceEventSchedule>;
 
 }  // namespace shaker

@@ -179,9 +179,9 @@ void write_engine_state(hid_t e, const EdState& s) {
   h5::write_array(e, "event_stamp_i", stamp_i);
   h5::write_array(e, "event_stamp_partner", stamp_partner);
   const EdEventCounts& c = s.counts;
+  // Places 5 and 6 held the counters of a queue that kept every prediction; 0 now.
   h5::write_array(e, "counts", std::vector<std::uint64_t>{c.events, c.cell_exits, c.grazes, c.made_elastic,
-                                                          c.stale_events, c.compactions, s.compact_above,
-                                                          s.events_at_mark});
+                                                          c.stale_events, 0, 0, s.events_at_mark});
   h5::set_attribute(e, "stall_mark", s.stall_mark);
   h5::Handle l = h5::group(e, "ledger");
   write_ledger(l.get(), s.ledger);
@@ -208,8 +208,7 @@ EdState read_ed_state(hid_t e) {
     for (std::size_t k = 0; k < events; ++k)
       s.queue.push_back({time[k], i[k], partner[k], stamp_i[k], stamp_partner[k]});
     const auto c = h5::read_uint64s(e, "counts", 8);
-    s.counts = {c[0], c[1], c[2], c[3], c[4], c[5]};
-    s.compact_above = c[6];
+    s.counts = {c[0], c[1], c[2], c[3], c[4]};
     s.events_at_mark = c[7];
     s.stall_mark = h5::read_double_attribute(e, "stall_mark");
     h5::Handle l = h5::open_group(e, "ledger");

@@ -203,18 +203,17 @@ std::string dem_fit_problem(const DemState& s, const DemSettings& settings) {
       [&] { return rebuilt_list_problem(s, settings); });
 }
 
-// Each disk's pending cell exit, which bounds its other predictions (ed_engine.cpp): a
-// disk without it would never change cells.
-std::string pending_exit_problem(const EdState& s) {
+// Each disk's next event, predicted from its current flight and no later than its cell
+// exit, which bounds its other predictions (ed_engine.cpp): a disk without it would never
+// change cells.
+std::string pending_event_problem(const EdState& s) {
   const std::size_t n = s.x.size();
   std::vector<bool> found(n, false);
   for (const ed::Event& e : s.queue)
-    if ((e.partner == ed::cell_exit_x || e.partner == ed::cell_exit_y) && e.stamp_i == s.stamp[e.i] &&
-        e.time == s.exit_time[e.i])
-      found[e.i] = true;
+    if (e.i < n && e.stamp_i == s.stamp[e.i] && e.time <= s.exit_time[e.i]) found[e.i] = true;
   for (std::size_t i = 0; i < n; ++i)
     if (std::isfinite(s.exit_time[i]) && !found[i])
-      return "disk " + std::to_string(i) + " has no pending cell exit at its exit_time " + num(s.exit_time[i]);
+      return "disk " + std::to_string(i) + " has no pending event by its exit_time " + num(s.exit_time[i]);
   return "";
 }
 
@@ -224,18 +223,15 @@ std::string queue_problem(const EdState& s) {
   for (std::size_t k = 0; k < s.queue.size(); ++k) {
     const ed::Event& e = s.queue[k];
     const std::string which = "queue entry " + std::to_string(k);
-    // Every event due by the engine's time has been processed.
-    if (!(std::isfinite(e.time) && e.time >= now))
-      return which + ": event_time " + num(e.time) + " is not a finite time from the engine's " + num(now) + " on";
+    // Every event due by the engine's time has been processed; never for a disk at rest.
+    if (!(e.time >= now))
+      return which + ": event_time " + num(e.time) + " is not a time from the engine's " + num(now) + " on";
     if (e.i >= n)
       return which + ": event_i " + std::to_string(e.i) + " is not below the " + std::to_string(n) + " disks";
     if (e.is_pair() && (e.partner >= n || e.partner == e.i))
       return which + ": event_partner " + std::to_string(e.partner) + " is neither another of the " +
              std::to_string(n) + " disks nor a wall or cell exit";
   }
-  if (s.queue.size() > s.compact_above)
-    return "the queue holds " + std::to_string(s.queue.size()) + " entries, more than the compaction threshold " +
-           std::to_string(s.compact_above);
   return "";
 }
 
@@ -389,7 +385,7 @@ std::string ed_state_problem(const EdState& s) {
       [&] { return ed_times_problem(s); },
       [&] { return permutation_problem(s.id); },
       [&] { return queue_problem(s); },
-      [&] { return pending_exit_problem(s); },
+      [&] { return pending_event_problem(s); },
       [&] { return ed_counts_problem(s); });
 }
 

@@ -7,12 +7,12 @@
 // Dynamics Simulation, ch. 14; Poschel & Schwager, Computational Granular Dynamics, ch. 3):
 //   - cells no narrower than a diameter, so a disk is paired only with the 3 x 3 block of
 //     cells around it, and cell exits are events;
-//   - one priority queue of predicted events with lazy invalidation by per-disk event
-//     counters, and per-disk time stamps: a disk is moved to the current time only when it
-//     takes part in an event;
-//   - cost per event O(log N) (the queue) plus the disks of one 3 x 3 block.
+//   - one entry per disk in the schedule, its next event, checked when it comes due
+//     against the event counters of the disks it involves; per-disk time stamps: a disk is
+//     moved to the current time only when it takes part in an event;
+//   - cost per event O(log N) (the schedule) plus the disks of one 3 x 3 block.
 // Free-flight algebra lives in free_flight.hpp, the collision law in collision_rule.hpp,
-// the queues in event_queue.hpp; this class only keeps the books.
+// the schedules in event_schedule.hpp; this class only keeps the books.
 //
 // Inelastic collapse (infinitely many collisions in finite time) is cut by the TC model
 // of Luding & McNamara, Granular Matter 1, 113 (1998): a disk-disk collision is elastic if
@@ -26,7 +26,7 @@
 
 #include "shaker/ed/cell_grid.hpp"
 #include "shaker/ed/ed_settings.hpp"
-#include "shaker/ed/event_queue.hpp"
+#include "shaker/ed/event_schedule.hpp"
 #include "shaker/sim/ledger.hpp"
 #include "shaker/state/particles.hpp"
 #include "shaker/walls/horizontal_wall.hpp"
@@ -40,13 +40,14 @@ struct EdEventCounts {
   std::uint64_t cell_exits = 0;
   std::uint64_t grazes = 0;          // predicted contacts that round-off turned into a miss
   std::uint64_t made_elastic = 0;    // collisions the TC model made elastic (alpha < 1 only)
-  std::uint64_t stale_events = 0;    // popped and discarded as invalidated
-  std::uint64_t compactions = 0;     // of the queue, dropping stale entries
+  std::uint64_t stale_events = 0;    // entries due with a partner moved on: predicted again
 };
 
 // Everything an event-driven run needs to continue bit for bit: each disk's flight since
 // its last event (at its own time), event counters, TC and thermal-wall counters, cell,
-// the pending events, and the books.
+// the pending events, and the books. `queue`: each disk's next event; a state from an
+// older build holds every pending prediction there, and each disk's earliest with its own
+// counter current is its next event, which continues that run bit for bit.
 struct EdState {
   std::vector<double> x, y, vx, vy, t, exit_time;
   std::vector<std::uint32_t> id, stamp, cell;
@@ -55,11 +56,11 @@ struct EdState {
   std::vector<ed::Event> queue;
   Ledger ledger;
   EdEventCounts counts;
-  std::uint64_t compact_above = 0, events_at_mark = 0;
+  std::uint64_t events_at_mark = 0;
   double stall_mark = 0;
 };
 
-template <ed::EventQueue Queue>
+template <ed::EventSchedule Schedule>
 class BasicEdEngine {
  public:
   // `initial`: non-overlapping disks (shaker::initial_state), x wrapped into [0, lx)
@@ -91,7 +92,6 @@ class BasicEdEngine {
   std::uint64_t collisions_made_elastic() const { return counts_.made_elastic; }
   const EdEventCounts& event_counts() const { return counts_; }
   const EdSettings& settings() const { return s_; }
-  std::size_t queue_size() const { return queue_.size(); }
   std::size_t memory_bytes() const;
 
  private:
@@ -102,19 +102,21 @@ class BasicEdEngine {
   };
 
   void check_initial_state() const;
+  // Which neighbors a disk's pair predictions take (ed_engine.cpp).
+  enum class Partners { all, higher, predicted_before };
   void schedule_all();
   void process(const ed::Event& e);
   void collide(std::uint32_t i, std::uint32_t j, double now);
   void hit_wall(std::uint32_t i, WallSide side, double now);
   void exit_cell(std::uint32_t i, int axis, double now);
-  void reschedule(std::uint32_t i, std::uint32_t skip_partner);
-  void schedule_exit_and_walls(std::uint32_t i);
-  void schedule_pairs(std::uint32_t i, std::uint32_t skip_partner, bool only_higher);
+  void reschedule(std::uint32_t i);
+  void predict_again(std::uint32_t i, std::uint32_t skip_partner);
+  ed::Event next_exit_or_wall(std::uint32_t i);
+  void add_pairs(std::uint32_t i, std::uint32_t skip_partner, Partners partners, ed::Event& next) const;
   void stream(std::uint32_t i, double now);
   // Relative position r_i - r_j at time `now`, minimum image.
   Separation separation(std::uint32_t i, std::uint32_t j, double now) const;
-  bool is_valid(const ed::Event& e) const;
-  void compact_queue();
+  bool is_current(const ed::Event& e) const;
   void guard_progress(double now);
   void check_overlaps_of(std::uint32_t i, double now) const;
   void refresh_view();
@@ -128,20 +130,19 @@ class BasicEdEngine {
   // (seed, id, hit number), whatever else happens in the run).
   std::array<std::vector<std::uint64_t>, 2> wall_hits_;
   ed::CellGrid grid_;
-  Queue queue_;
+  Schedule schedule_;
   Particles view_;
   Ledger ledger_;
   EdEventCounts counts_;
-  std::size_t compact_above_ = 0;  // queue size that triggers a compaction
   double stall_mark_ = 0;
   std::uint64_t events_at_mark_ = 0;
 };
 
-using EdEngine = BasicEdEngine<ed::EventHeap>;
-// The same engine on the linear-scan queue: the tests' oracle for the heap.
-using ReferenceEdEngine = BasicEdEngine<ed::ReferenceEventQueue>;
+using EdEngine = BasicEdEngine<ed::IndexedEventHeap>;
+// The same engine on the linear-scan schedule: the tests' oracle for the heap.
+using ReferenceEdEngine = BasicEdEngine<ed::ReferenceEventSchedule>;
 
-extern template class BasicEdEngine<ed::EventHeap>;
-extern template class BasicEdEngine<ed::ReferenceEventQueue>;
+extern template class BasicEdEngine<ed::IndexedEventHeap>;
+extern template class BasicEdEngine<ed::ReferenceEventSchedule>;
 
 }  // namespace shaker

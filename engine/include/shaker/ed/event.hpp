@@ -1,10 +1,10 @@
 #pragma once
-// One scheduled event of the event-driven engine and the total order the queues keep.
+// One scheduled event of the event-driven engine and the total order the schedule keeps.
 //
-// Events are never removed when they become obsolete (lazy invalidation, Rapaport, The Art
-// of Molecular Dynamics Simulation, sec. 14.3): each carries the event counters (stamps) of
-// the disks it involves as they were when it was predicted, and is discarded when popped
-// if a disk has taken part in another event since.
+// Each disk holds one entry, its next event. An entry is not renewed when its partner
+// takes part in another event first: it carries the event counters (stamps) of the disks
+// it involves as they were when it was predicted, and when it comes due with a partner's
+// counter moved on, the disk's next event is predicted again (ed_engine.cpp).
 #include <cstdint>
 #include <tuple>
 

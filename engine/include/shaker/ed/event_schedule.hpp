@@ -1,0 +1,113 @@
+#pragma once
+// The future event list: each disk's next event, one entry per disk (Rapaport, The Art of
+// Molecular Dynamics Simulation, sec. 14.3; DynamO's per-particle scheduling), ordered by
+// `earlier`. The engine takes it as a template parameter (the `EventSchedule` concept): an
+// indexed binary heap for runs, and a slow, obviously correct linear scan that the tests
+// use as an oracle for the heap (DynamO's schedulers/sorters/referenceFEL.hpp plays the
+// same role). Both return the least entry in the total order of `earlier`, so they give
+// bitwise the same trajectory.
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "shaker/ed/event.hpp"
+#include "shaker/ed/free_flight.hpp"
+
+namespace shaker::ed {
+
+template <class S>
+concept EventSchedule = requires(S s, const S cs, std::size_t n, const Event& e) {
+  s.reset(n);  // n disks, none with an event
+  s.set(e);    // disk e.i's next event is e, in place of whatever it was
+  { cs.top() } -> std::convertible_to<Event>;  // the least entry (time `never` when none)
+  { cs.of(std::uint32_t{}) } -> std::convertible_to<Event>;
+  { cs.size() } -> std::convertible_to<std::size_t>;
+  { cs.memory_bytes() } -> std::convertible_to<std::size_t>;
+};
+
+// The disks in a binary min-heap keyed by their entries' (time, disk), with each disk's
+// place in the heap: O(log n) to change one disk's entry. Keys sit in the heap nodes
+// themselves, so that a sift walks one array.
+class IndexedEventHeap {
+ public:
+  void reset(std::size_t n) {
+    entries_.assign(n, Event{});
+    nodes_.resize(n);
+    place_.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i) {
+      entries_[i] = Event{.time = never, .i = i};
+      nodes_[i] = {never, i};
+      place_[i] = i;
+    }
+  }
+  void set(const Event& e) {
+    entries_[e.i] = e;
+    std::size_t k = place_[e.i];
+    const Node node{e.time, e.i};
+    if (k > 0 && node < nodes_[(k - 1) / 2]) {
+      do {
+        const std::size_t parent = (k - 1) / 2;
+        move_node(k, nodes_[parent]);
+        k = parent;
+      } while (k > 0 && node < nodes_[(k - 1) / 2]);
+    } else {
+      const std::size_t n = nodes_.size();
+      for (std::size_t child = 2 * k + 1; child < n; child = 2 * k + 1) {
+        if (child + 1 < n && nodes_[child + 1] < nodes_[child]) ++child;
+        if (!(nodes_[child] < node)) break;
+        move_node(k, nodes_[child]);
+        k = child;
+      }
+    }
+    move_node(k, node);
+  }
+  const Event& top() const { return entries_[nodes_.front().i]; }
+  const Event& of(std::uint32_t i) const { return entries_[i]; }
+  std::size_t size() const { return nodes_.size(); }
+  std::size_t memory_bytes() const {
+    return entries_.capacity() * sizeof(Event) + nodes_.capacity() * sizeof(Node) +
+           place_.capacity() * sizeof(std::uint32_t);
+  }
+
+ private:
+  struct Node {
+    double time;
+    std::uint32_t i;
+    // One entry per disk: (time, disk) orders the entries as `earlier` does.
+    bool operator<(const Node& o) const { return time < o.time || (time == o.time && i < o.i); }
+  };
+  void move_node(std::size_t k, const Node& node) {
+    nodes_[k] = node;
+    place_[node.i] = static_cast<std::uint32_t>(k);
+  }
+  std::vector<Event> entries_;       // per disk
+  std::vector<Node> nodes_;          // the heap
+  std::vector<std::uint32_t> place_;  // per disk: its node
+};
+
+// Each disk's entry in an array, a linear scan for the least: O(n) per event. Tests only.
+class ReferenceEventSchedule {
+ public:
+  void reset(std::size_t n) {
+    entries_.resize(n);
+    for (std::uint32_t i = 0; i < n; ++i) entries_[i] = Event{.time = never, .i = i};
+  }
+  void set(const Event& e) { entries_[e.i] = e; }
+  const Event& top() const {
+    const Event* least = entries_.data();
+    for (const Event& e : entries_)
+      if (earlier(e, *least)) least = &e;
+    return *least;
+  }
+  const Event& of(std::uint32_t i) const { return entries_[i]; }
+  std::size_t size() const { return entries_.size(); }
+  std::size_t memory_bytes() const { return entries_.capacity() * sizeof(Event); }
+
+ private:
+  std::vector<Event> entries_;
+};
+
+static_assert(EventSchedule<IndexedEventHeap> && EventSchedule<ReferenceEventSchedule>);
+
+}  // namespace shaker::ed
