@@ -26,56 +26,71 @@ static int run(int argc, char** argv) {
   flags.takes = {.threads = BenchFlags::absent, .particle_steps = false, .cache = false};
   flags.n_multiple_of = tile_n;
   double collisions_target = 5e6;
+  std::vector<double> cell_sides{EdSettings{}.cell_side};
   PaperScene base;
   flags.add_to(app);
   app.add_option("--collisions", collisions_target, "collisions per measurement")->capture_default_str();
+  app.add_option("--cell-side", cell_sides, "smallest cell sides to measure (diameters, >= 1)")
+      ->capture_default_str();
   if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
+  for (const double side : cell_sides)
+    if (!(side >= 1 && std::isfinite(side))) {
+      std::fprintf(stderr, "shaker-bench-ed: --cell-side %g must be a finite number >= 1\n", side);
+      return 2;
+    }
   const int repeat = flags.repeat;
   const double t_relax = flags.t_relax;
 
   print_build_line("shaker-bench-ed (serial)");
-  std::printf("%8s %6s %12s %12s %9s %8s %11s %7s %8s %10s\n", "N", "n0", "coll/s", "events/s", "s/t-unit",
+  std::printf("%8s %6s %5s %12s %12s %9s %8s %11s %7s %8s %10s\n", "N", "n0", "cell", "coll/s", "events/s", "s/t-unit",
               "ev/coll", "bytes/disk", "exits%", "stale/ev", "TC-elastic");
   nlohmann::json results = nlohmann::json::array();
   for (const double n0 : flags.n0) {
     PaperScene scene = base;
     scene.n0 = n0;
-    auto settings_for = [&](std::size_t n) { return EdSettings{scene.box(n), 1 - 2 * scene.q}; };
-    const EdSettings tile_settings = settings_for(tile_n);
+    auto settings_for = [&](std::size_t n, double cell_side) {
+      EdSettings s{scene.box(n), 1 - 2 * scene.q};
+      s.cell_side = cell_side;
+      return s;
+    };
+    const EdSettings tile_settings = settings_for(tile_n, EdSettings{}.cell_side);
     EdEngine relax(tile_settings, initial_state({tile_n, 1.0, scene.seed}, tile_settings.box));
     relax.advance_to(t_relax);
     // Collision rate per disk of the relaxed tile, to size each measurement.
     const double rate = 2.0 * relax.ledger().pairs.contacts_begun / (tile_n * t_relax);
     for (const std::size_t n : flags.n) {
-      std::vector<double> cps, eps, tus, bytes, exits, stale, elastic;
-      for (int r = 0; r < repeat; ++r) {
-        EdEngine e(settings_for(n), tiled(relax.particles(), scene.lx(tile_n), n / tile_n));
-        const double t_run = 2 * collisions_target / (rate * n);
-        e.advance_to(1);  // queue warm
-        const auto c0 = e.ledger().pairs.contacts_begun;
-        const auto e0 = e.events();
-        const EdEventCounts k0 = e.event_counts();
-        const auto start = std::chrono::steady_clock::now();
-        e.advance_to(1 + t_run);
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const EdEventCounts& k = e.event_counts();
-        const double collisions = double(e.ledger().pairs.contacts_begun - c0), events = double(e.events() - e0);
-        cps.push_back(collisions / wall);
-        eps.push_back(events / wall);
-        exits.push_back(double(k.cell_exits - k0.cell_exits) / events);
-        stale.push_back(double(k.stale_events - k0.stale_events) / events);
-        elastic.push_back(double(k.made_elastic - k0.made_elastic) / collisions);
-        tus.push_back(wall / t_run);
-        bytes.push_back(double(e.memory_bytes()) / n);
+      for (const double cell_side : cell_sides) {
+        std::vector<double> cps, eps, tus, bytes, exits, stale, elastic;
+        for (int r = 0; r < repeat; ++r) {
+          EdEngine e(settings_for(n, cell_side), tiled(relax.particles(), scene.lx(tile_n), n / tile_n));
+          const double t_run = 2 * collisions_target / (rate * n);
+          e.advance_to(1);  // queue warm
+          const auto c0 = e.ledger().pairs.contacts_begun;
+          const auto e0 = e.events();
+          const EdEventCounts k0 = e.event_counts();
+          const auto start = std::chrono::steady_clock::now();
+          e.advance_to(1 + t_run);
+          const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          const EdEventCounts& k = e.event_counts();
+          const double collisions = double(e.ledger().pairs.contacts_begun - c0), events = double(e.events() - e0);
+          cps.push_back(collisions / wall);
+          eps.push_back(events / wall);
+          exits.push_back(double(k.cell_exits - k0.cell_exits) / events);
+          stale.push_back(double(k.stale_events - k0.stale_events) / events);
+          elastic.push_back(double(k.made_elastic - k0.made_elastic) / collisions);
+          tus.push_back(wall / t_run);
+          bytes.push_back(double(e.memory_bytes()) / n);
+        }
+        const double c = median(cps), ev = median(eps);
+        std::printf("%8zu %6.3g %5.3g %12.4g %12.4g %9.3g %8.2f %11.1f %7.1f %8.2f %10.2g\n", n, n0, cell_side, c, ev,
+                    median(tus),
+                    ev / c, median(bytes), 100 * median(exits), median(stale), median(elastic));
+        results.push_back({{"n", n}, {"n0", n0}, {"cell_side", cell_side}, {"collisions_per_s", c}, {"events_per_s", ev},
+                           {"wall_seconds_per_time_unit", median(tus)}, {"bytes_per_disk", median(bytes)},
+                           {"cell_exit_share", median(exits)},
+                           {"stale_pops_per_event", median(stale)}, {"made_elastic_share", median(elastic)},
+                           {"repeats", repeat}});
       }
-      const double c = median(cps), ev = median(eps);
-      std::printf("%8zu %6.3g %12.4g %12.4g %9.3g %8.2f %11.1f %7.1f %8.2f %10.2g\n", n, n0, c, ev, median(tus),
-                  ev / c, median(bytes), 100 * median(exits), median(stale), median(elastic));
-      results.push_back({{"n", n}, {"n0", n0}, {"collisions_per_s", c}, {"events_per_s", ev},
-                         {"wall_seconds_per_time_unit", median(tus)}, {"bytes_per_disk", median(bytes)},
-                         {"cell_exit_share", median(exits)},
-                         {"stale_pops_per_event", median(stale)}, {"made_elastic_share", median(elastic)},
-                         {"repeats", repeat}});
     }
   }
   write_report(flags.json, "ed",

@@ -44,9 +44,7 @@ CellGrid::CellGrid(const Box& box, double side) : lx_(box.lx), ly_(box.ly), peri
 void CellGrid::assign(const std::vector<double>& x, const std::vector<double>& y) {
   const std::size_t n = x.size();
   std::fill(head_.begin(), head_.end(), none);
-  next_.assign(n, none);
-  prev_.assign(n, none);
-  cell_of_.assign(n, none);
+  links_.assign(n, Link{});
   for (std::size_t i = 0; i < n; ++i) {
     const int cx = std::clamp(static_cast<int>(std::floor(x[i] / wx_)), 0, nx_ - 1);
     const int cy = std::clamp(static_cast<int>(std::floor(y[i] / wy_)), 0, ny_ - 1);
@@ -75,25 +73,23 @@ void CellGrid::move(std::uint32_t i, std::uint32_t cell) {
 }
 
 void CellGrid::link(std::uint32_t i, std::uint32_t cell) {
-  cell_of_[i] = cell;
-  prev_[i] = none;
-  next_[i] = head_[cell];
-  if (head_[cell] != none) prev_[head_[cell]] = i;
+  links_[i] = {.next = head_[cell], .prev = none, .cell = cell};
+  if (head_[cell] != none) links_[head_[cell]].prev = i;
   head_[cell] = i;
 }
 
 void CellGrid::unlink(std::uint32_t i) {
-  const std::uint32_t cell = cell_of_[i];
-  if (prev_[i] != none)
-    next_[prev_[i]] = next_[i];
+  const Link l = links_[i];
+  if (l.prev != none)
+    links_[l.prev].next = l.next;
   else
-    head_[cell] = next_[i];
-  if (next_[i] != none) prev_[next_[i]] = prev_[i];
-  next_[i] = prev_[i] = cell_of_[i] = none;
+    head_[l.cell] = l.next;
+  if (l.next != none) links_[l.next].prev = l.prev;
+  links_[i] = Link{};
 }
 
 std::size_t CellGrid::memory_bytes() const {
-  return (head_.capacity() + next_.capacity() + prev_.capacity() + cell_of_.capacity()) * sizeof(std::uint32_t);
+  return head_.capacity() * sizeof(std::uint32_t) + links_.capacity() * sizeof(Link);
 }
 
 }  // namespace shaker::ed

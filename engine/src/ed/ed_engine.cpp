@@ -79,11 +79,10 @@ BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, Particles ini
     }
     view_.x[i] = x;
     view_.y[i] = y;
-    flight_[i] = {x, y, vx, vy, 0.0, never};
+    flight_[i] = {x, y, vx, vy, 0.0, never, 0};
   }
   view_.fx.assign(n, 0.0);
   view_.fy.assign(n, 0.0);
-  stamp_.assign(n, 0);
   last_collision_.assign(n, -never);
   for (auto& hits : wall_hits_) hits.assign(n, 0);
   grid_.assign(view_.x, view_.y);
@@ -107,8 +106,7 @@ BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, EdState saved
     if (size != n) throw std::invalid_argument("saved event-driven state is inconsistent");
   flight_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    flight_[i] = {saved.x[i], saved.y[i], saved.vx[i], saved.vy[i], saved.t[i], saved.exit_time[i]};
-  stamp_ = std::move(saved.stamp);
+    flight_[i] = {saved.x[i], saved.y[i], saved.vx[i], saved.vy[i], saved.t[i], saved.exit_time[i], saved.stamp[i]};
   last_collision_ = std::move(saved.last_collision);
   wall_hits_[bottom] = std::move(saved.bottom_hits);
   wall_hits_[top] = std::move(saved.top_hits);
@@ -122,7 +120,7 @@ BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, EdState saved
   // Each disk's next event: its earliest entry predicted from its current flight.
   schedule_.reset(n);
   for (const Event& e : saved.queue)
-    if (e.i < n && e.stamp_i == stamp_[e.i] && earlier(e, schedule_.of(e.i))) schedule_.set(e);
+    if (e.i < n && e.stamp_i == flight_[e.i].stamp && earlier(e, schedule_.of(e.i))) schedule_.set(e);
   refresh_view();
 }
 
@@ -132,13 +130,14 @@ EdState BasicEdEngine<Schedule>::state() const {
   const std::size_t n = flight_.size();
   for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.t, &s.exit_time}) v->resize(n);
   s.cell.resize(n);
+  s.stamp.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     const Flight& f = flight_[i];
     s.x[i] = f.x, s.y[i] = f.y, s.vx[i] = f.vx, s.vy[i] = f.vy, s.t[i] = f.t, s.exit_time[i] = f.exit_time;
+    s.stamp[i] = f.stamp;
     s.cell[i] = grid_.cell_of(i);
   }
   s.id = view_.id;
-  s.stamp = stamp_;
   s.last_collision = last_collision_;
   s.bottom_hits = wall_hits_[bottom];
   s.top_hits = wall_hits_[top];
@@ -210,7 +209,7 @@ void BasicEdEngine<Schedule>::synchronized_velocities(std::vector<double>& vx, s
 template <ed::EventSchedule Schedule>
 std::size_t BasicEdEngine<Schedule>::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(flight_) + bytes(stamp_) + bytes(last_collision_) + bytes(wall_hits_[bottom]) +
+  return bytes(flight_) + bytes(last_collision_) + bytes(wall_hits_[bottom]) +
          bytes(wall_hits_[top]) + grid_.memory_bytes() +
          schedule_.memory_bytes() + bytes(view_.x) + bytes(view_.y) + bytes(view_.vx) + bytes(view_.vy) +
          bytes(view_.fx) + bytes(view_.fy) + bytes(view_.id);
@@ -218,7 +217,7 @@ std::size_t BasicEdEngine<Schedule>::memory_bytes() const {
 
 template <ed::EventSchedule Schedule>
 bool BasicEdEngine<Schedule>::is_current(const Event& e) const {
-  return !e.is_pair() || stamp_[e.partner] == e.stamp_partner;
+  return !e.is_pair() || flight_[e.partner].stamp == e.stamp_partner;
 }
 
 // A collapse that the TC model did not cut (tc_time = 0, or too short for the round-off of
@@ -288,8 +287,8 @@ void BasicEdEngine<Schedule>::collide(std::uint32_t i, std::uint32_t j, double n
   pairs.virial_yy_time_integral += dy * out.dvy;
 
   last_collision_[i] = last_collision_[j] = now;
-  ++stamp_[i];
-  ++stamp_[j];
+  ++flight_[i].stamp;
+  ++flight_[j].stamp;
   Event next_i = next_exit_or_wall(i), next_j = next_exit_or_wall(j);
   add_pairs(i, no_disk, Partners::all, next_i);
   add_pairs(j, i, Partners::all, next_j);
@@ -347,7 +346,7 @@ void BasicEdEngine<Schedule>::exit_cell(std::uint32_t i, int axis, double now) {
 
 template <ed::EventSchedule Schedule>
 void BasicEdEngine<Schedule>::reschedule(std::uint32_t i) {
-  ++stamp_[i];
+  ++flight_[i].stamp;
   Event next = next_exit_or_wall(i);
   add_pairs(i, no_disk, Partners::all, next);
   schedule_.set(next);
@@ -374,15 +373,15 @@ Event BasicEdEngine<Schedule>::next_exit_or_wall(std::uint32_t i) {
   const ed::CellExit exit = ed::cell_exit(f.x, f.y, f.vx, f.vy, grid_.x_lo(cx), grid_.x_hi(cx), grid_.y_lo(cy),
                                           grid_.y_hi(cy), y_exit_allowed);
   f.exit_time = f.t + exit.time;
-  Event next{.time = never, .i = i, .partner = ed::cell_exit_x, .stamp_i = stamp_[i]};
-  if (exit.time < never) next = {f.exit_time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, stamp_[i], 0};
+  Event next{.time = never, .i = i, .partner = ed::cell_exit_x, .stamp_i = f.stamp};
+  if (exit.time < never) next = {f.exit_time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, f.stamp, 0};
   if (periodic_y || f.vy == 0) return next;
   // The wall the disk flies towards; the distance to its contact plane as normal (y - c),
   // which is exact in the sign flip for either normal.
   const std::size_t k = f.vy < 0 ? bottom : top;
   const WallPlane& plane = walls_[k].plane;
   const double arrival = ed::wall_arrival_time(plane.normal * (f.y - plane.contact()), -plane.normal * f.vy);
-  const Event wall{f.t + arrival, i, k == bottom ? ed::bottom_wall : ed::top_wall, stamp_[i], 0};
+  const Event wall{f.t + arrival, i, k == bottom ? ed::bottom_wall : ed::top_wall, f.stamp, 0};
   if (arrival < never && f.t + arrival <= f.exit_time && earlier(wall, next)) next = wall;
   return next;
 }
@@ -396,14 +395,16 @@ void BasicEdEngine<Schedule>::add_pairs(std::uint32_t i, std::uint32_t skip_part
                                         Event& next) const {
   const Flight& a = flight_[i];
   const double now = a.t;
+  // separation(i, j, now) with i's flight at its own time: the same bits.
   grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
     if (j == i || j == skip_partner) return;
     const Flight& b = flight_[j];
     if ((partners == Partners::higher && j < i) || (partners == Partners::predicted_before && b.t > now)) return;
-    const auto [dx, dy] = separation(i, j, now);
+    const double since = now - b.t;
+    const auto [dx, dy] = s_.box.separation(a.x - (b.x + b.vx * since), a.y - (b.y + b.vy * since));
     const double dt = ed::contact_time(dx, dy, a.vx - b.vx, a.vy - b.vy);
     if (dt == never) return;
-    const Event contact{now + dt, i, j, stamp_[i], stamp_[j]};
+    const Event contact{now + dt, i, j, a.stamp, b.stamp};
     if (contact.time <= std::min(a.exit_time, b.exit_time) && earlier(contact, next)) next = contact;
   });
 }

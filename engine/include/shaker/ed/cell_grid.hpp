@@ -40,7 +40,7 @@ class CellGrid {
   int ny() const { return ny_; }
   int column(std::uint32_t cell) const { return static_cast<int>(cell) % nx_; }
   int row(std::uint32_t cell) const { return static_cast<int>(cell) / nx_; }
-  std::uint32_t cell_of(std::uint32_t i) const { return cell_of_[i]; }
+  std::uint32_t cell_of(std::uint32_t i) const { return links_[i].cell; }
 
   // Sides of a column / row. The last one ends exactly at the box edge.
   double x_lo(int cx) const { return cx * wx_; }
@@ -73,7 +73,7 @@ class CellGrid {
       }
       const std::uint32_t* row_heads = head_.data() + static_cast<std::size_t>(y) * nx_;
       for (const int x : columns)
-        for (std::uint32_t j = row_heads[x]; j != none; j = next_[j]) f(j);
+        for (std::uint32_t j = row_heads[x]; j != none; j = links_[j].next) f(j);
     }
   }
 
@@ -86,8 +86,12 @@ class CellGrid {
   int nx_ = 0, ny_ = 0;
   double wx_ = 0, wy_ = 0, lx_ = 0, ly_ = 0;
   bool periodic_y_ = false;
-  std::vector<std::uint32_t> head_;                 // first disk of each cell
-  std::vector<std::uint32_t> next_, prev_, cell_of_;  // per disk
+  // A disk's neighbors in its cell's list, and its cell: together, as they are read.
+  struct Link {
+    std::uint32_t next = none, prev = none, cell = none;
+  };
+  std::vector<std::uint32_t> head_;  // first disk of each cell
+  std::vector<Link> links_;          // per disk
 };
 
 }  // namespace shaker::ed

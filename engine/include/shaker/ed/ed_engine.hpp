@@ -95,10 +95,12 @@ class BasicEdEngine {
   std::size_t memory_bytes() const;
 
  private:
-  // A disk's motion since its last event: position at its own time t, velocity.
-  struct Flight {
+  // A disk's motion since its last event: position at its own time t, velocity; and the
+  // count of its events. One cache line: a pair prediction reads the partner's whole.
+  struct alignas(64) Flight {
     double x, y, vx, vy, t;
-    double exit_time;  // of its pending cell exit: no event of this disk is later
+    double exit_time;     // of its pending cell exit: no event of this disk is later
+    std::uint32_t stamp;  // events this disk has taken part in
   };
 
   void check_initial_state() const;
@@ -124,7 +126,6 @@ class BasicEdEngine {
   EdSettings s_;
   std::array<Wall<AnyWallRule>, 2> walls_;  // indexed by WallSide
   std::vector<Flight> flight_;
-  std::vector<std::uint32_t> stamp_;        // events each disk has taken part in
   std::vector<double> last_collision_;      // for the TC model
   // Per wall and disk: hits so far, the counter of the rule's draws (a pure function of
   // (seed, id, hit number), whatever else happens in the run).

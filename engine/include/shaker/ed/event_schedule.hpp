@@ -6,6 +6,7 @@
 // use as an oracle for the heap (DynamO's schedulers/sorters/referenceFEL.hpp plays the
 // same role). Both return the least entry in the total order of `earlier`, so they give
 // bitwise the same trajectory.
+#include <algorithm>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -45,19 +46,22 @@ class IndexedEventHeap {
     entries_[e.i] = e;
     std::size_t k = place_[e.i];
     const Node node{e.time, e.i};
-    if (k > 0 && node < nodes_[(k - 1) / 2]) {
+    if (k > 0 && node < nodes_[(k - 1) / arity]) {
       do {
-        const std::size_t parent = (k - 1) / 2;
+        const std::size_t parent = (k - 1) / arity;
         move_node(k, nodes_[parent]);
         k = parent;
-      } while (k > 0 && node < nodes_[(k - 1) / 2]);
+      } while (k > 0 && node < nodes_[(k - 1) / arity]);
     } else {
       const std::size_t n = nodes_.size();
-      for (std::size_t child = 2 * k + 1; child < n; child = 2 * k + 1) {
-        if (child + 1 < n && nodes_[child + 1] < nodes_[child]) ++child;
-        if (!(nodes_[child] < node)) break;
-        move_node(k, nodes_[child]);
-        k = child;
+      for (std::size_t first = arity * k + 1; first < n; first = arity * k + 1) {
+        std::size_t least = first;
+        const std::size_t end = std::min(first + arity, n);
+        for (std::size_t c = first + 1; c < end; ++c)
+          if (nodes_[c] < nodes_[least]) least = c;
+        if (!(nodes_[least] < node)) break;
+        move_node(k, nodes_[least]);
+        k = least;
       }
     }
     move_node(k, node);
@@ -71,6 +75,7 @@ class IndexedEventHeap {
   }
 
  private:
+  static constexpr std::size_t arity = 4;
   struct Node {
     double time;
     std::uint32_t i;
