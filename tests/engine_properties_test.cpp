@@ -97,7 +97,7 @@ struct EdFactory {
 
   // Bound: round-off, as for the DEM (collisions exchange equal and opposite impulses,
   // the walls leave v_x alone).
-  static Trial<Engine> momentum() { return {engine(600, 30, 30, 0.95, seed, seed), 500, 10000, 1000}; }
+  static Trial<Engine> momentum() { return {engine(600, 30, 30, 0.95, seed, seed), 500, 10000, 500}; }
   static constexpr double momentum_tolerance = 1e-11;
 
   // Each collision books the kinetic energy it takes and each wall hit the energy it

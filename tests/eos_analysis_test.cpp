@@ -140,9 +140,11 @@ TEST_CASE("a family of loops opening as q - q_c gives the critical point with it
   CHECK(c.q.error < 0.001);
 }
 
-TEST_CASE("the analysis refuses points without an error") {
+TEST_CASE("the analysis refuses points without an error, and a sweep without points") {
   std::vector<StatePoint> points = sweep(Cubic{}, 0.15, 0.45, 16, 4, 1e-4, 1);
   points[3].per_seed.resize(1);
   CHECK_THROWS_AS(analyse_loop(points), std::invalid_argument);
   CHECK_THROWS_AS(analyse_loop(sweep(Cubic{}, 0.15, 0.45, 5, 4, 1e-4, 1)), std::invalid_argument);  // degree 5 needs 7
+  // Every point of a sweep left out (their seeds collapsed): nothing to fit.
+  CHECK_THROWS_AS(analyse_loop({}), std::invalid_argument);
 }

@@ -123,6 +123,7 @@ LoopShape loop_shape(const PolynomialFit& fit, double n_min, double n_max, doubl
 }
 
 LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSettings& settings) {
+  if (points.empty()) throw std::invalid_argument("no state point to fit");
   std::vector<double> n0, mean, error;
   for (const StatePoint& p : points) {
     if (p.per_seed.size() < 2)

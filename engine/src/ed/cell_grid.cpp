@@ -48,34 +48,32 @@ void CellGrid::assign(const std::vector<double>& x, const std::vector<double>& y
   for (std::size_t i = 0; i < n; ++i) {
     const int cx = std::clamp(static_cast<int>(std::floor(x[i] / wx_)), 0, nx_ - 1);
     const int cy = std::clamp(static_cast<int>(std::floor(y[i] / wy_)), 0, ny_ - 1);
-    link(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(cy * nx_ + cx));
+    link(static_cast<std::uint32_t>(i), cx, cy);
   }
 }
 
-CellGrid::Step CellGrid::neighbor(std::uint32_t cell, int axis, int direction) const {
-  int cx = column(cell), cy = row(cell);
-  bool wrapped = false;
-  if (axis == 0) {
-    cx += direction;
-    wrapped = cx < 0 || cx >= nx_;
-    cx = (cx + nx_) % nx_;
-  } else {
-    cy += direction;
-    wrapped = cy < 0 || cy >= ny_;
-    cy = (cy + ny_) % ny_;
-  }
-  return {static_cast<std::uint32_t>(cy * nx_ + cx), wrapped};
+bool CellGrid::step(std::uint32_t i, int axis, int direction) {
+  int cx = links_[i].column, cy = links_[i].row;
+  int& moved = axis == 0 ? cx : cy;
+  const int cells = axis == 0 ? nx_ : ny_;
+  moved += direction;
+  const bool wrapped = moved < 0 || moved >= cells;
+  if (wrapped) moved = moved < 0 ? cells - 1 : 0;
+  unlink(i);
+  link(i, cx, cy);
+  return wrapped;
 }
 
 void CellGrid::move(std::uint32_t i, std::uint32_t cell) {
   unlink(i);
-  link(i, cell);
+  link(i, column(cell), row(cell));
 }
 
-void CellGrid::link(std::uint32_t i, std::uint32_t cell) {
-  links_[i] = {.next = head_[cell], .prev = none, .cell = cell};
-  if (head_[cell] != none) links_[head_[cell]].prev = i;
-  head_[cell] = i;
+void CellGrid::link(std::uint32_t i, int cx, int cy) {
+  std::uint32_t& head = head_[cell_at(cx, cy)];
+  links_[i] = {.next = head, .prev = none, .column = cx, .row = cy};
+  if (head != none) links_[head].prev = i;
+  head = i;
 }
 
 void CellGrid::unlink(std::uint32_t i) {
@@ -83,7 +81,7 @@ void CellGrid::unlink(std::uint32_t i) {
   if (l.prev != none)
     links_[l.prev].next = l.next;
   else
-    head_[l.cell] = l.next;
+    head_[cell_at(l.column, l.row)] = l.next;
   if (l.next != none) links_[l.next].prev = l.prev;
   links_[i] = Link{};
 }

@@ -2,20 +2,22 @@
 // which predictions it renews. The geometry is in free_flight.hpp, the collision law in
 // collision_rule.hpp.
 //
-// One entry per disk, its next event. When a disk takes part in an event it predicts its
-// cell exit, its wall hit and its contacts with every disk of its 3 x 3 block, and keeps
-// the earliest. Every disk's pending cell exit bounds its other predictions: one later
-// than the exit of either disk would be overtaken by that exit, which renews the
-// predictions of its disk.
+// One entry per disk in the schedule, its next event: the earliest of its cell exit, its
+// wall hit and its earliest predicted contact.
 //
-// A pair's prediction belongs to whichever of the two disks predicted last: the other's
-// flight has not changed since, and an event of either renews it. So a disk never
-// updates its partners' entries. When a disk's entry comes due and its partner has had an
-// event in the meantime, the disk predicts again with the disks whose flights are older
-// than its own (those it predicted with before, from the same flight and with the same
-// arithmetic); the newer ones hold their own predictions with it. That keeps the
-// trajectory of a schedule that held every prediction (and bit for bit a run saved by one:
-// see EdState).
+// Contacts. When a disk's velocity changes (a collision, a wall hit) it predicts its
+// contacts with every disk of its 3 x 3 block and keeps the earliest; when it enters a
+// cell it adds the three cells that come into its block, and keeps what it had: its
+// flight is the same. A pair that will collide is within one block when it does, so the
+// disk that changed last, or last came next to the other, predicted it. A disk does not
+// touch its partners' entries: when its own comes due with the partner changed in the
+// meantime (the partner's counter moved on), or when it enters a cell with its earliest
+// contact out of date, it predicts again over its whole block. Two disks may both hold
+// the same collision; the first to come due processes it and the other is then out of
+// date.
+//
+// Predictions are always made from the current time, with every flight carried forward
+// to it, so that a root of the contact equation is never a touch in the past.
 #include "shaker/ed/ed_engine.hpp"
 
 #include <algorithm>
@@ -83,6 +85,7 @@ BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, Particles ini
   }
   view_.fx.assign(n, 0.0);
   view_.fy.assign(n, 0.0);
+  contact_.assign(n, Contact{});
   last_collision_.assign(n, -never);
   for (auto& hits : wall_hits_) hits.assign(n, 0);
   grid_.assign(view_.x, view_.y);
@@ -117,11 +120,21 @@ BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, EdState saved
   grid_.assign(saved.x, saved.y);
   for (std::uint32_t i = 0; i < n; ++i)
     if (grid_.cell_of(i) != saved.cell[i]) grid_.move(i, saved.cell[i]);
-  // Each disk's next event: its earliest entry predicted from its current flight.
+  refresh_view();
+  if (saved.pair_time.empty()) {
+    // Saved by an older build: every disk's contacts predicted again, from now.
+    for (std::uint32_t i = 0; i < n; ++i) stream(i, ledger_.time);
+    schedule_all();
+    return;
+  }
+  if (saved.pair_time.size() != n || saved.pair_partner.size() != n || saved.pair_stamp.size() != n)
+    throw std::invalid_argument("saved event-driven state is inconsistent");
+  contact_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) contact_[i] = {saved.pair_time[i], saved.pair_partner[i], saved.pair_stamp[i]};
+  // Each disk's next event: its entry predicted from its current flight.
   schedule_.reset(n);
   for (const Event& e : saved.queue)
     if (e.i < n && e.stamp_i == flight_[e.i].stamp && earlier(e, schedule_.of(e.i))) schedule_.set(e);
-  refresh_view();
 }
 
 template <ed::EventSchedule Schedule>
@@ -131,10 +144,16 @@ EdState BasicEdEngine<Schedule>::state() const {
   for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.t, &s.exit_time}) v->resize(n);
   s.cell.resize(n);
   s.stamp.resize(n);
+  s.pair_time.resize(n);
+  s.pair_partner.resize(n);
+  s.pair_stamp.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     const Flight& f = flight_[i];
     s.x[i] = f.x, s.y[i] = f.y, s.vx[i] = f.vx, s.vy[i] = f.vy, s.t[i] = f.t, s.exit_time[i] = f.exit_time;
     s.stamp[i] = f.stamp;
+    s.pair_time[i] = contact_[i].time;
+    s.pair_partner[i] = contact_[i].partner;
+    s.pair_stamp[i] = contact_[i].partner_stamp;
     s.cell[i] = grid_.cell_of(i);
   }
   s.id = view_.id;
@@ -154,7 +173,7 @@ template <ed::EventSchedule Schedule>
 void BasicEdEngine<Schedule>::check_initial_state() const {
   const double closest2 = (1 - overlap_tolerance) * (1 - overlap_tolerance);
   for (std::uint32_t i = 0; i < flight_.size(); ++i)
-    grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
+    grid_.for_each_near(i, [&](std::uint32_t j) {
       if (j <= i) return;
       const auto [dx, dy] = separation(i, j, 0.0);
       if (dx * dx + dy * dy < closest2) {
@@ -170,12 +189,9 @@ template <ed::EventSchedule Schedule>
 void BasicEdEngine<Schedule>::schedule_all() {
   const auto n = static_cast<std::uint32_t>(flight_.size());
   schedule_.reset(n);
-  // Every disk's exit time first: the pair predictions are bounded by both disks' exits.
-  std::vector<Event> next(n);
-  for (std::uint32_t i = 0; i < n; ++i) next[i] = next_exit_or_wall(i);
   for (std::uint32_t i = 0; i < n; ++i) {
-    add_pairs(i, no_disk, Partners::higher, next[i]);
-    schedule_.set(next[i]);
+    predict_contacts(i, no_disk);
+    schedule(i);
   }
 }
 
@@ -190,7 +206,7 @@ void BasicEdEngine<Schedule>::advance_to(double t) {
     const Event e = schedule_.top();
     if (!is_current(e)) {
       ++counts_.stale_events;
-      predict_again(e.i, no_disk);
+      predict_again(e.i, no_disk, e.time);
       continue;
     }
     guard_progress(e.time);
@@ -209,7 +225,7 @@ void BasicEdEngine<Schedule>::synchronized_velocities(std::vector<double>& vx, s
 template <ed::EventSchedule Schedule>
 std::size_t BasicEdEngine<Schedule>::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(flight_) + bytes(last_collision_) + bytes(wall_hits_[bottom]) +
+  return bytes(flight_) + bytes(contact_) + bytes(last_collision_) + bytes(wall_hits_[bottom]) +
          bytes(wall_hits_[top]) + grid_.memory_bytes() +
          schedule_.memory_bytes() + bytes(view_.x) + bytes(view_.y) + bytes(view_.vx) + bytes(view_.vy) +
          bytes(view_.fx) + bytes(view_.fy) + bytes(view_.id);
@@ -260,10 +276,9 @@ void BasicEdEngine<Schedule>::collide(std::uint32_t i, std::uint32_t j, double n
   const double normal_velocity = (a.vx - b.vx) * nx + (a.vy - b.vy) * ny;
   if (!(normal_velocity < 0)) {
     // Predicted as a touch, separating at contact by round-off: nothing happens, and the
-    // other predictions of both disks still hold. Their flights are left as they are, so
-    // that i's next event is one of those it predicted with them.
+    // other predictions of both disks still hold.
     ++counts_.grazes;
-    predict_again(i, j);
+    predict_again(i, j, now);
     return;
   }
   stream(i, now);
@@ -289,11 +304,10 @@ void BasicEdEngine<Schedule>::collide(std::uint32_t i, std::uint32_t j, double n
   last_collision_[i] = last_collision_[j] = now;
   ++flight_[i].stamp;
   ++flight_[j].stamp;
-  Event next_i = next_exit_or_wall(i), next_j = next_exit_or_wall(j);
-  add_pairs(i, no_disk, Partners::all, next_i);
-  add_pairs(j, i, Partners::all, next_j);
-  schedule_.set(next_i);
-  schedule_.set(next_j);
+  predict_contacts(i, no_disk);
+  predict_contacts(j, i);
+  schedule(i);
+  schedule(j);
   if (s_.check_overlaps) {
     check_overlaps_of(i, now);
     check_overlaps_of(j, now);
@@ -326,7 +340,9 @@ void BasicEdEngine<Schedule>::hit_wall(std::uint32_t i, WallSide side, double no
   // A wall hit counts as a collision for the TC model: a disk squeezed between a wall and
   // a neighbor must not collapse either.
   last_collision_[i] = now;
-  reschedule(i);
+  ++f.stamp;
+  predict_contacts(i, no_disk);
+  schedule(i);
   if (s_.check_overlaps) check_overlaps_of(i, now);
 }
 
@@ -335,39 +351,32 @@ void BasicEdEngine<Schedule>::exit_cell(std::uint32_t i, int axis, double now) {
   stream(i, now);
   Flight& f = flight_[i];
   const int direction = (axis == 0 ? f.vx : f.vy) > 0 ? 1 : -1;
-  const ed::CellGrid::Step step = grid_.neighbor(grid_.cell_of(i), axis, direction);
   // Through the periodic boundary: the coordinate follows the cell.
-  if (step.wrapped) (axis == 0 ? f.x : f.y) -= direction * (axis == 0 ? s_.box.lx : s_.box.ly);
-  grid_.move(i, step.cell);
+  if (grid_.step(i, axis, direction)) (axis == 0 ? f.x : f.y) -= direction * (axis == 0 ? s_.box.lx : s_.box.ly);
   ++counts_.cell_exits;
-  reschedule(i);
+  if (contact_current(i))
+    predict_contacts_entering(i, axis, direction);
+  else
+    predict_contacts(i, no_disk);
+  schedule(i);
   if (s_.check_overlaps) check_overlaps_of(i, now);
 }
 
+// Disk i's entry came due with its partner changed, or as a graze with skip_partner: its
+// contacts predicted again from now.
 template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::reschedule(std::uint32_t i) {
-  ++flight_[i].stamp;
-  Event next = next_exit_or_wall(i);
-  add_pairs(i, no_disk, Partners::all, next);
-  schedule_.set(next);
+void BasicEdEngine<Schedule>::predict_again(std::uint32_t i, std::uint32_t skip_partner, double now) {
+  stream(i, now);
+  predict_contacts(i, skip_partner);
+  schedule(i);
 }
 
-// Disk i's entry came due with its partner moved on, or as a graze with skip_partner: its
-// next event from its unchanged flight, among the predictions it made with it.
+// Disk i's next event, i at its own time: its cell exit, its wall hit if that comes
+// first, or its earliest contact. Sets its exit time.
 template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::predict_again(std::uint32_t i, std::uint32_t skip_partner) {
-  Event next = next_exit_or_wall(i);
-  add_pairs(i, skip_partner, Partners::predicted_before, next);
-  schedule_.set(next);
-}
-
-// Disk i is at its own time: its cell exit, or its wall hit if that comes first. Sets its
-// exit time.
-template <ed::EventSchedule Schedule>
-Event BasicEdEngine<Schedule>::next_exit_or_wall(std::uint32_t i) {
+void BasicEdEngine<Schedule>::schedule(std::uint32_t i) {
   Flight& f = flight_[i];
-  const std::uint32_t cell = grid_.cell_of(i);
-  const int cx = grid_.column(cell), cy = grid_.row(cell);
+  const int cx = grid_.column_of(i), cy = grid_.row_of(i);
   const bool periodic_y = s_.box.periodic_y;
   const bool y_exit_allowed = periodic_y || (f.vy < 0 ? cy > 0 : cy + 1 < grid_.ny());
   const ed::CellExit exit = ed::cell_exit(f.x, f.y, f.vx, f.vy, grid_.x_lo(cx), grid_.x_hi(cx), grid_.y_lo(cy),
@@ -375,38 +384,59 @@ Event BasicEdEngine<Schedule>::next_exit_or_wall(std::uint32_t i) {
   f.exit_time = f.t + exit.time;
   Event next{.time = never, .i = i, .partner = ed::cell_exit_x, .stamp_i = f.stamp};
   if (exit.time < never) next = {f.exit_time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, f.stamp, 0};
-  if (periodic_y || f.vy == 0) return next;
-  // The wall the disk flies towards; the distance to its contact plane as normal (y - c),
-  // which is exact in the sign flip for either normal.
-  const std::size_t k = f.vy < 0 ? bottom : top;
-  const WallPlane& plane = walls_[k].plane;
-  const double arrival = ed::wall_arrival_time(plane.normal * (f.y - plane.contact()), -plane.normal * f.vy);
-  const Event wall{f.t + arrival, i, k == bottom ? ed::bottom_wall : ed::top_wall, f.stamp, 0};
-  if (arrival < never && f.t + arrival <= f.exit_time && earlier(wall, next)) next = wall;
-  return next;
+  if (!periodic_y && f.vy != 0) {
+    // The wall the disk flies towards; the distance to its contact plane as normal (y - c),
+    // which is exact in the sign flip for either normal.
+    const std::size_t k = f.vy < 0 ? bottom : top;
+    const WallPlane& plane = walls_[k].plane;
+    const double arrival = ed::wall_arrival_time(plane.normal * (f.y - plane.contact()), -plane.normal * f.vy);
+    const Event wall{f.t + arrival, i, k == bottom ? ed::bottom_wall : ed::top_wall, f.stamp, 0};
+    if (arrival < never && earlier(wall, next)) next = wall;
+  }
+  const Contact& c = contact_[i];
+  const Event contact{c.time, i, c.partner, f.stamp, c.partner_stamp};
+  if (c.partner != no_disk && earlier(contact, next)) next = contact;
+  schedule_.set(next);
 }
 
-// Contacts of disk i (at its own time) with the disks of its 3 x 3 block, each bounded by
-// the exits of both disks; the earliest replaces `next` if it comes first. `partners`:
-// all; only higher indices (the initial pass, which sees each pair once); or only the
-// disks whose flights are no newer than i's (predict_again).
+// Disk i's earliest contact with the disks of its 3 x 3 block but skip_partner; i at the
+// current time.
 template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::add_pairs(std::uint32_t i, std::uint32_t skip_partner, Partners partners,
-                                        Event& next) const {
-  const Flight& a = flight_[i];
-  const double now = a.t;
-  // separation(i, j, now) with i's flight at its own time: the same bits.
-  grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
-    if (j == i || j == skip_partner) return;
-    const Flight& b = flight_[j];
-    if ((partners == Partners::higher && j < i) || (partners == Partners::predicted_before && b.t > now)) return;
-    const double since = now - b.t;
-    const auto [dx, dy] = s_.box.separation(a.x - (b.x + b.vx * since), a.y - (b.y + b.vy * since));
-    const double dt = ed::contact_time(dx, dy, a.vx - b.vx, a.vy - b.vy);
-    if (dt == never) return;
-    const Event contact{now + dt, i, j, a.stamp, b.stamp};
-    if (contact.time <= std::min(a.exit_time, b.exit_time) && earlier(contact, next)) next = contact;
+void BasicEdEngine<Schedule>::predict_contacts(std::uint32_t i, std::uint32_t skip_partner) {
+  contact_[i] = Contact{};
+  grid_.for_each_near(i, [&](std::uint32_t j) {
+    if (j != i && j != skip_partner) consider_contact(i, j);
   });
+}
+
+// Disk i has just stepped into its cell along axis in direction: the disks of the cells
+// that come into its block.
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::predict_contacts_entering(std::uint32_t i, int axis, int direction) {
+  grid_.for_each_entering(i, axis, direction, [&](std::uint32_t j) { consider_contact(i, j); });
+}
+
+// The contact of i (at the current time) with j, kept if it is i's earliest. Ties go to
+// the lower partner, so that the choice does not depend on the order of the cells' lists.
+template <ed::EventSchedule Schedule>
+void BasicEdEngine<Schedule>::consider_contact(std::uint32_t i, std::uint32_t j) {
+  const Flight& a = flight_[i];
+  const Flight& b = flight_[j];
+  const double now = a.t;
+  const double since = now - b.t;
+  const auto [dx, dy] = s_.box.separation(a.x - (b.x + b.vx * since), a.y - (b.y + b.vy * since));
+  const double dt = ed::contact_time(dx, dy, a.vx - b.vx, a.vy - b.vy);
+  if (dt == never) return;
+  Contact& best = contact_[i];
+  const double t = now + dt;
+  if (t < best.time || (t == best.time && j < best.partner)) best = {t, j, b.stamp};
+}
+
+// Whether i's earliest contact still stands: none, or its partner unchanged since.
+template <ed::EventSchedule Schedule>
+bool BasicEdEngine<Schedule>::contact_current(std::uint32_t i) const {
+  const Contact& c = contact_[i];
+  return c.partner == no_disk || flight_[c.partner].stamp == c.partner_stamp;
 }
 
 template <ed::EventSchedule Schedule>
@@ -436,7 +466,7 @@ void BasicEdEngine<Schedule>::check_overlaps_of(std::uint32_t i, double now) con
     m << "overlap check failed at t = " << now << ", event " << counts_.events << ": " << what;
     throw std::runtime_error(m.str());
   };
-  grid_.for_each_near(grid_.cell_of(i), [&](std::uint32_t j) {
+  grid_.for_each_near(i, [&](std::uint32_t j) {
     if (j == i) return;
     const auto [dx, dy] = separation(i, j, now);
     if (dx * dx + dy * dy < closest2)
@@ -447,8 +477,7 @@ void BasicEdEngine<Schedule>::check_overlaps_of(std::uint32_t i, double now) con
   const double y = f.y + f.vy * (now - f.t), x = f.x + f.vx * (now - f.t);
   if (!s_.box.periodic_y && !(y >= 0.5 - overlap_tolerance && y <= s_.box.ly - 0.5 + overlap_tolerance))
     fail("disk " + std::to_string(i) + " at y = " + std::to_string(y) + " crosses a wall");
-  const std::uint32_t cell = grid_.cell_of(i);
-  const int cx = grid_.column(cell), cy = grid_.row(cell);
+  const int cx = grid_.column_of(i), cy = grid_.row_of(i);
   if (!(x >= grid_.x_lo(cx) - overlap_tolerance && x <= grid_.x_hi(cx) + overlap_tolerance &&
         y >= grid_.y_lo(cy) - overlap_tolerance && y <= grid_.y_hi(cy) + overlap_tolerance))
     fail("disk " + std::to_string(i) + " has left its cell");

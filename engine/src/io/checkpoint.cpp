@@ -178,6 +178,9 @@ void write_engine_state(hid_t e, const EdState& s) {
   h5::write_array(e, "event_partner", partner);
   h5::write_array(e, "event_stamp_i", stamp_i);
   h5::write_array(e, "event_stamp_partner", stamp_partner);
+  h5::write_array(e, "pair_time", s.pair_time);
+  h5::write_array(e, "pair_partner", s.pair_partner);
+  h5::write_array(e, "pair_stamp", s.pair_stamp);
   const EdEventCounts& c = s.counts;
   // Places 5 and 6 held the counters of a queue that kept every prediction; 0 now.
   h5::write_array(e, "counts", std::vector<std::uint64_t>{c.events, c.cell_exits, c.grazes, c.made_elastic,
@@ -207,6 +210,12 @@ EdState read_ed_state(hid_t e) {
     s.queue.reserve(events);
     for (std::size_t k = 0; k < events; ++k)
       s.queue.push_back({time[k], i[k], partner[k], stamp_i[k], stamp_partner[k]});
+    // Absent from the checkpoints of older builds (EdState).
+    if (h5::exists(e, "pair_time")) {
+      s.pair_time = h5::read_doubles(e, "pair_time", n);
+      s.pair_partner = h5::read_uint32s(e, "pair_partner", n);
+      s.pair_stamp = h5::read_uint32s(e, "pair_stamp", n);
+    }
     const auto c = h5::read_uint64s(e, "counts", 8);
     s.counts = {c[0], c[1], c[2], c[3], c[4]};
     s.events_at_mark = c[7];

@@ -235,6 +235,25 @@ std::string queue_problem(const EdState& s) {
   return "";
 }
 
+// Each disk's earliest contact: none, or another disk at a time from the engine's on.
+std::string contacts_problem(const EdState& s) {
+  const std::size_t n = s.x.size();
+  if (s.pair_time.empty()) return "";  // an older build's state (EdState)
+  for (const auto& [name, size] : {std::pair{"pair_time", s.pair_time.size()}, {"pair_partner", s.pair_partner.size()},
+                                   {"pair_stamp", s.pair_stamp.size()}})
+    if (size != n) return "dataset " + std::string(name) + " has " + std::to_string(size) + " entries, not " +
+                          std::to_string(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t j = s.pair_partner[i];
+    if (j == ed::CellGrid::none) continue;
+    if (j >= n || j == i)
+      return entry("pair_partner", i, j) + " is neither another of the " + std::to_string(n) + " disks nor none";
+    if (!(s.pair_time[i] >= s.ledger.time))
+      return entry("pair_time", i, s.pair_time[i]) + " is not a time from the engine's " + num(s.ledger.time) + " on";
+  }
+  return "";
+}
+
 std::string ed_counts_problem(const EdState& s) {
   const Ledger& l = s.ledger;
   const EdEventCounts& c = s.counts;
@@ -310,7 +329,7 @@ std::string ed_fit_problem(const EdState& s, const EdSettings& settings) {
   const double closest2 = (1 - tol) * (1 - tol);
   std::string problem;
   for (std::uint32_t i = 0; i < n && problem.empty(); ++i)
-    placed.for_each_near(s.cell[i], [&](std::uint32_t j) {
+    placed.for_each_near(i, [&](std::uint32_t j) {
       if (j <= i || !problem.empty()) return;
       const auto x_now = [&](std::uint32_t k) { return s.x[k] + s.vx[k] * (now - s.t[k]); };
       const auto y_now = [&](std::uint32_t k) { return s.y[k] + s.vy[k] * (now - s.t[k]); };
@@ -386,6 +405,7 @@ std::string ed_state_problem(const EdState& s) {
       [&] { return permutation_problem(s.id); },
       [&] { return queue_problem(s); },
       [&] { return pending_event_problem(s); },
+      [&] { return contacts_problem(s); },
       [&] { return ed_counts_problem(s); });
 }
 

@@ -40,7 +40,10 @@ class CellGrid {
   int ny() const { return ny_; }
   int column(std::uint32_t cell) const { return static_cast<int>(cell) % nx_; }
   int row(std::uint32_t cell) const { return static_cast<int>(cell) / nx_; }
-  std::uint32_t cell_of(std::uint32_t i) const { return links_[i].cell; }
+  // A disk's cell, and its column and row, which are kept (no division at each event).
+  std::uint32_t cell_of(std::uint32_t i) const { return cell_at(links_[i].column, links_[i].row); }
+  int column_of(std::uint32_t i) const { return links_[i].column; }
+  int row_of(std::uint32_t i) const { return links_[i].row; }
 
   // Sides of a column / row. The last one ends exactly at the box edge.
   double x_lo(int cx) const { return cx * wx_; }
@@ -48,21 +51,17 @@ class CellGrid {
   double y_lo(int cy) const { return cy * wy_; }
   double y_hi(int cy) const { return cy + 1 == ny_ ? ly_ : (cy + 1) * wy_; }
 
-  // The cell next to `cell` along axis (0: x, 1: y) in `direction` (+1 or -1), and whether
-  // that step wraps through the periodic boundary. Not for a step through a wall.
-  struct Step {
-    std::uint32_t cell;
-    bool wrapped;
-  };
-  Step neighbor(std::uint32_t cell, int axis, int direction) const;
+  // Moves disk i from its cell to the next along axis (0: x, 1: y) in `direction` (+1 or
+  // -1); true if that step wraps through the periodic boundary. Not through a wall.
+  bool step(std::uint32_t i, int axis, int direction);
 
   // Moves disk i from its cell to `cell`.
   void move(std::uint32_t i, std::uint32_t cell);
 
-  // f(j) for every disk j in the 3 x 3 block of cells around `cell`, i included.
+  // f(j) for every disk j in the 3 x 3 block of cells around disk i's, i included.
   template <class F>
-  void for_each_near(std::uint32_t cell, F&& f) const {
-    const int cx = column(cell), cy = row(cell);
+  void for_each_near(std::uint32_t i, F&& f) const {
+    const int cx = links_[i].column, cy = links_[i].row;
     // Wrapped by comparison, not %: this runs at every event.
     const int columns[3] = {cx == 0 ? nx_ - 1 : cx - 1, cx, cx + 1 == nx_ ? 0 : cx + 1};
     for (int dy = -1; dy <= 1; ++dy) {
@@ -77,10 +76,42 @@ class CellGrid {
     }
   }
 
+  // f(j) for every disk j in the three cells that disk i's step into its cell, along axis
+  // (0: x, 1: y) in `direction`, brought into its 3 x 3 block: the line of the block one
+  // further in `direction` (none past a wall). With at least periodic_cells_at_least
+  // cells along a periodic side, they were not in the block before.
+  template <class F>
+  void for_each_entering(std::uint32_t i, int axis, int direction, F&& f) const {
+    const int cx = links_[i].column, cy = links_[i].row;
+    auto visit = [&](int x, int y) {
+      for (std::uint32_t j = head_[static_cast<std::size_t>(y) * nx_ + x]; j != none; j = links_[j].next) f(j);
+    };
+    auto wrap_x = [&](int x) { return x < 0 ? x + nx_ : (x >= nx_ ? x - nx_ : x); };
+    if (axis == 0) {
+      const int x = wrap_x(cx + direction);
+      for (int dy = -1; dy <= 1; ++dy) {
+        int y = cy + dy;
+        if (y < 0 || y >= ny_) {
+          if (!periodic_y_) continue;
+          y = y < 0 ? ny_ - 1 : 0;
+        }
+        visit(x, y);
+      }
+    } else {
+      int y = cy + direction;
+      if (y < 0 || y >= ny_) {
+        if (!periodic_y_) return;
+        y = y < 0 ? ny_ - 1 : 0;
+      }
+      for (int dx = -1; dx <= 1; ++dx) visit(wrap_x(cx + dx), y);
+    }
+  }
+
   std::size_t memory_bytes() const;
 
  private:
-  void link(std::uint32_t i, std::uint32_t cell);
+  std::uint32_t cell_at(int cx, int cy) const { return static_cast<std::uint32_t>(cy * nx_ + cx); }
+  void link(std::uint32_t i, int cx, int cy);
   void unlink(std::uint32_t i);
 
   int nx_ = 0, ny_ = 0;
@@ -88,7 +119,8 @@ class CellGrid {
   bool periodic_y_ = false;
   // A disk's neighbors in its cell's list, and its cell: together, as they are read.
   struct Link {
-    std::uint32_t next = none, prev = none, cell = none;
+    std::uint32_t next = none, prev = none;
+    int column = -1, row = -1;
   };
   std::vector<std::uint32_t> head_;  // first disk of each cell
   std::vector<Link> links_;          // per disk

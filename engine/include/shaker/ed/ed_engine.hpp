@@ -8,9 +8,10 @@
 //   - cells no narrower than a diameter, so a disk is paired only with the 3 x 3 block of
 //     cells around it, and cell exits are events;
 //   - one entry per disk in the schedule, its next event, checked when it comes due
-//     against the event counters of the disks it involves; per-disk time stamps: a disk is
-//     moved to the current time only when it takes part in an event;
-//   - cost per event O(log N) (the schedule) plus the disks of one 3 x 3 block.
+//     against the event counter of its partner; per-disk time stamps: a disk is moved to
+//     the current time only when it takes part in an event;
+//   - cost per event O(log N) (the schedule) plus the disks of one 3 x 3 block, or of the
+//     three cells a cell exit brings into the block.
 // Free-flight algebra lives in free_flight.hpp, the collision law in collision_rule.hpp,
 // the schedules in event_schedule.hpp; this class only keeps the books.
 //
@@ -45,12 +46,16 @@ struct EdEventCounts {
 
 // Everything an event-driven run needs to continue bit for bit: each disk's flight since
 // its last event (at its own time), event counters, TC and thermal-wall counters, cell,
-// the pending events, and the books. `queue`: each disk's next event; a state from an
-// older build holds every pending prediction there, and each disk's earliest with its own
-// counter current is its next event, which continues that run bit for bit.
+// its earliest contact predicted and its next event, and the books. `queue`: each disk's
+// next event. `pair_*`: each disk's earliest contact (time, partner, the partner's event
+// counter then); empty in a state from an older build, which held every pending
+// prediction in `queue`: such a run continues from its state with every disk's contacts
+// predicted again (the same physics, not the same bits).
 struct EdState {
   std::vector<double> x, y, vx, vy, t, exit_time;
   std::vector<std::uint32_t> id, stamp, cell;
+  std::vector<double> pair_time;
+  std::vector<std::uint32_t> pair_partner, pair_stamp;
   std::vector<double> last_collision;
   std::vector<std::uint64_t> bottom_hits, top_hits;  // per disk: the walls' draw counters
   std::vector<ed::Event> queue;
@@ -96,25 +101,32 @@ class BasicEdEngine {
 
  private:
   // A disk's motion since its last event: position at its own time t, velocity; and the
-  // count of its events. One cache line: a pair prediction reads the partner's whole.
+  // count of the events that changed its velocity. One cache line: a pair prediction
+  // reads the partner's whole.
   struct alignas(64) Flight {
     double x, y, vx, vy, t;
     double exit_time;     // of its pending cell exit: no event of this disk is later
-    std::uint32_t stamp;  // events this disk has taken part in
+    std::uint32_t stamp;  // collisions and wall hits of this disk
+  };
+  // A disk's earliest contact among those it predicted, whatever its cell exits.
+  struct Contact {
+    double time = ed::never;
+    std::uint32_t partner = ed::CellGrid::none;
+    std::uint32_t partner_stamp = 0;  // the partner's counter when predicted
   };
 
   void check_initial_state() const;
-  // Which neighbors a disk's pair predictions take (ed_engine.cpp).
-  enum class Partners { all, higher, predicted_before };
   void schedule_all();
   void process(const ed::Event& e);
   void collide(std::uint32_t i, std::uint32_t j, double now);
   void hit_wall(std::uint32_t i, WallSide side, double now);
   void exit_cell(std::uint32_t i, int axis, double now);
-  void reschedule(std::uint32_t i);
-  void predict_again(std::uint32_t i, std::uint32_t skip_partner);
-  ed::Event next_exit_or_wall(std::uint32_t i);
-  void add_pairs(std::uint32_t i, std::uint32_t skip_partner, Partners partners, ed::Event& next) const;
+  void predict_again(std::uint32_t i, std::uint32_t skip_partner, double now);
+  void schedule(std::uint32_t i);
+  void predict_contacts(std::uint32_t i, std::uint32_t skip_partner);
+  void predict_contacts_entering(std::uint32_t i, int axis, int direction);
+  void consider_contact(std::uint32_t i, std::uint32_t j);
+  bool contact_current(std::uint32_t i) const;
   void stream(std::uint32_t i, double now);
   // Relative position r_i - r_j at time `now`, minimum image.
   Separation separation(std::uint32_t i, std::uint32_t j, double now) const;
@@ -126,6 +138,7 @@ class BasicEdEngine {
   EdSettings s_;
   std::array<Wall<AnyWallRule>, 2> walls_;  // indexed by WallSide
   std::vector<Flight> flight_;
+  std::vector<Contact> contact_;            // per disk
   std::vector<double> last_collision_;      // for the TC model
   // Per wall and disk: hits so far, the counter of the rule's draws (a pure function of
   // (seed, id, hit number), whatever else happens in the run).
