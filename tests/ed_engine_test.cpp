@@ -322,16 +322,15 @@ TEST_CASE("the indexed heap keeps the least entry of the reference schedule thro
   for (std::uint32_t i = 0; i < n; ++i) CHECK(heap.of(i).stamp_i == reference.of(i).stamp_i);
 }
 
-TEST_CASE("a saved state that holds every pending prediction continues the same trajectory") {
-  // Older builds saved every prediction made, current or not; each disk's next event is
-  // its earliest entry predicted from its current flight (EdState). Entries of earlier
-  // flights (own counter behind) and later predictions of the current one must not change
-  // the run.
+TEST_CASE("a saved state continues the same trajectory; one of an older build, the same physics") {
   EdScene scene;
   scene.restitution = 0.9;
   EdEngine run = scene.engine();
   run.advance_to(40);
   const EdState saved = run.state();
+  // Each disk's next event is its earliest entry predicted from its current flight
+  // (EdState): entries of an earlier flight (its counter behind) and later ones of the
+  // current flight, as an older build saved them, must not change the run.
   EdState padded = saved;
   std::size_t outdated = 0;
   for (const ed::Event& e : saved.queue) {
@@ -350,14 +349,28 @@ TEST_CASE("a saved state that holds every pending prediction continues the same 
   }
   REQUIRE(outdated > scene.n / 2);
   std::reverse(padded.queue.begin(), padded.queue.end());
-  EdEngine resumed(scene.settings(), saved), resumed_padded(scene.settings(), padded);
+  // An older build kept no earliest contact apart: every contact is predicted again.
+  EdState older = padded;
+  older.pair_time.clear();
+  older.pair_partner.clear();
+  older.pair_stamp.clear();
+  EdSettings checking = scene.settings();
+  checking.check_overlaps = true;
+  EdEngine resumed(scene.settings(), saved), resumed_padded(scene.settings(), padded), resumed_older(checking, older);
   run.advance_to(120);
   resumed.advance_to(120);
   resumed_padded.advance_to(120);
+  REQUIRE_NOTHROW(resumed_older.advance_to(120));
   CHECK(run.ledger().pairs.contacts_begun > 5000);
   CHECK(same_state(run.particles(), resumed.particles()));
   CHECK(same_state(run.particles(), resumed_padded.particles()));
   CHECK(same_ledger(run.ledger(), resumed_padded.ledger()));
+  // The older state's run: no overlap (checked at every event), and its energy books close.
+  const Ledger& l = resumed_older.ledger();
+  const double books = kinetic_energy(scene.initial()) + l.bottom_wall_injected +
+                       l.top_wall_injected - l.pairs.dissipated_energy;
+  CHECK(std::abs(kinetic_energy(resumed_older.particles()) - books) < 1e-9 * books);
+  CHECK(l.pairs.contacts_begun > run.ledger().pairs.contacts_begun * 9 / 10);
 }
 
 TEST_CASE("the heap gives bitwise the trajectory of the linear-scan reference schedule") {

@@ -124,6 +124,7 @@ BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, EdState saved
   if (saved.pair_time.empty()) {
     // Saved by an older build: every disk's contacts predicted again, from now.
     for (std::uint32_t i = 0; i < n; ++i) stream(i, ledger_.time);
+    contact_.assign(n, Contact{});
     schedule_all();
     return;
   }
