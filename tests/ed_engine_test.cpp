@@ -1,5 +1,5 @@
 // The event-driven hard-disk engine (engine/include/shaker/ed): free-flight algebra, the
-// binary collision, energy conservation of elastic systems, no overlaps, the indexed heap
+// binary collision, energy conservation of elastic systems, no overlaps, the calendar
 // against the reference schedule, a state saved with every pending prediction, the TC model against inelastic collapse, the thermal wall, bad input. P_x
 // conservation, the energy ledger and determinism, which the DEM promises too, are in
 // engine_properties_test. shaker-bench-ed measures its speed at the paper's geometry
@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -298,28 +299,55 @@ TEST_CASE("no overlap ever: the checking build, dense, dilute and a cluster unde
 
 // ---------------------------------------------------------------- (5) determinism: the event schedule
 
-TEST_CASE("the indexed heap keeps the least entry of the reference schedule through random updates") {
-  std::mt19937_64 rng(5);
+TEST_CASE("the calendar keeps the least entry of the reference schedule through random updates") {
   const std::uint32_t n = 300;
-  ed::IndexedEventHeap heap;
-  ed::ReferenceEventSchedule reference;
-  heap.reset(n);
-  reference.reset(n);
-  // Coarse times, so that ties (broken by the disk) are common; some disks at `never`.
-  std::uniform_int_distribution<int> tick(0, 50);
   std::uniform_int_distribution<std::uint32_t> disk(0, n - 1);
-  int mismatches = 0;
-  for (int k = 0; k < 20000; ++k) {
-    const std::uint32_t i = disk(rng);
-    const int t = tick(rng);
-    const ed::Event e{t == 50 ? ed::never : 0.5 * t, i, ed::cell_exit_x, static_cast<std::uint32_t>(k), 0};
-    heap.set(e);
-    reference.set(e);
-    const ed::Event a = heap.top(), b = reference.top();
-    if (a.time != b.time || a.i != b.i || a.stamp_i != b.stamp_i) ++mismatches;
+  // Each case runs the clock forward as the engine does: the least entry is renewed to a
+  // later time, and a few others change.
+  struct Case {
+    const char* what;
+    std::function<double(std::mt19937_64&, double)> next;  // an entry's new time from now
+  };
+  const std::vector<Case> cases = {
+      {"spread times", [](std::mt19937_64& g, double now) { return now + std::exponential_distribution<>(1.0)(g); }},
+      // Many entries at one time (ties broken by the disk), crowding a window; some never.
+      {"ties and never",
+       [](std::mt19937_64& g, double now) {
+         const int t = std::uniform_int_distribution<int>(0, 20)(g);
+         return t == 20 ? ed::never : std::floor(now) + 0.5 * t;
+       }},
+      // Gaps far longer than the calendar after a stretch of rapid events.
+      {"bursts and gaps",
+       [](std::mt19937_64& g, double now) {
+         return now + (std::uniform_int_distribution<int>(0, 9)(g) == 0 ? 1e4 : 1e-6) *
+                          std::exponential_distribution<>(1.0)(g);
+       }},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what);
+    std::mt19937_64 rng(5);
+    ed::CalendarEventSchedule calendar;
+    ed::ReferenceEventSchedule reference;
+    calendar.reset(n);
+    reference.reset(n);
+    std::uint32_t stamp = 0;
+    auto set = [&](std::uint32_t i, double t) {
+      const ed::Event e{t, i, ed::cell_exit_x, ++stamp, 0};
+      calendar.set(e);
+      reference.set(e);
+    };
+    for (std::uint32_t i = 0; i < n; ++i) set(i, c.next(rng, 0));
+    int mismatches = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const ed::Event a = calendar.top(), b = reference.top();
+      if (a.time != b.time || a.i != b.i || a.stamp_i != b.stamp_i) ++mismatches;
+      if (!(b.time < ed::never)) break;
+      set(b.i, c.next(rng, b.time));
+      if (k % 7 == 0) set(disk(rng), c.next(rng, b.time));
+    }
+    CHECK(mismatches == 0);
+    for (std::uint32_t i = 0; i < n; ++i) CHECK(calendar.of(i).stamp_i == reference.of(i).stamp_i);
   }
-  CHECK(mismatches == 0);
-  for (std::uint32_t i = 0; i < n; ++i) CHECK(heap.of(i).stamp_i == reference.of(i).stamp_i);
 }
 
 TEST_CASE("a saved state continues the same trajectory; one of an older build, the same physics") {
@@ -373,7 +401,7 @@ TEST_CASE("a saved state continues the same trajectory; one of an older build, t
   CHECK(l.pairs.contacts_begun > run.ledger().pairs.contacts_begun * 9 / 10);
 }
 
-TEST_CASE("the heap gives bitwise the trajectory of the linear-scan reference schedule") {
+TEST_CASE("the calendar gives bitwise the trajectory of the linear-scan reference schedule") {
   for (const bool periodic : {false, true}) {
     EdScene scene;
     scene.n = 120;
@@ -386,7 +414,7 @@ TEST_CASE("the heap gives bitwise the trajectory of the linear-scan reference sc
     ReferenceEdEngine oracle(scene.settings(), scene.initial());
     fast.advance_to(150);
     oracle.advance_to(150);
-    std::printf("ED heap vs reference schedule (%s): %llu collisions, %llu events\n", periodic ? "periodic" : "walls",
+    std::printf("ED calendar vs reference schedule (%s): %llu collisions, %llu events\n", periodic ? "periodic" : "walls",
                 (unsigned long long)fast.ledger().pairs.contacts_begun, (unsigned long long)fast.events());
     CHECK(fast.ledger().pairs.contacts_begun > 2000);
     CHECK(fast.events() == oracle.events());

@@ -497,7 +497,7 @@ void BasicEdEngine<Schedule>::refresh_view() {
   }
 }
 
-template class BasicEdEngine<ed::IndexedEventHeap>;
+template class BasicEdEngine<ed::CalendarEventSchedule>;
 template class BasicEdEngine<ed::ReferenceEventSchedule>;
 
 }  // namespace shaker

@@ -152,11 +152,11 @@ class BasicEdEngine {
   std::uint64_t events_at_mark_ = 0;
 };
 
-using EdEngine = BasicEdEngine<ed::IndexedEventHeap>;
-// The same engine on the linear-scan schedule: the tests' oracle for the heap.
+using EdEngine = BasicEdEngine<ed::CalendarEventSchedule>;
+// The same engine on the linear-scan schedule: the tests' oracle for the calendar.
 using ReferenceEdEngine = BasicEdEngine<ed::ReferenceEventSchedule>;
 
-extern template class BasicEdEngine<ed::IndexedEventHeap>;
+extern template class BasicEdEngine<ed::CalendarEventSchedule>;
 extern template class BasicEdEngine<ed::ReferenceEventSchedule>;
 
 }  // namespace shaker

@@ -1,13 +1,12 @@
 #pragma once
 // The future event list: each disk's next event, one entry per disk (Rapaport, The Art of
 // Molecular Dynamics Simulation, sec. 14.3; DynamO's per-particle scheduling), ordered by
-// `earlier`. The engine takes it as a template parameter (the `EventSchedule` concept): an
-// indexed binary heap for runs, and a slow, obviously correct linear scan that the tests
-// use as an oracle for the heap (DynamO's schedulers/sorters/referenceFEL.hpp plays the
-// same role). Both return the least entry in the total order of `earlier`, so they give
-// bitwise the same trajectory.
+// `earlier`. The engine takes it as a template parameter (the `EventSchedule` concept): a
+// calendar for runs, and a slow, obviously correct linear scan that the tests use as an
+// oracle for it (DynamO's schedulers/sorters/referenceFEL.hpp plays the same role). Both
+// return the least entry in the total order of `earlier`, so they give bitwise the same
+// trajectory.
 #include <algorithm>
-#include <bit>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -22,82 +21,164 @@ template <class S>
 concept EventSchedule = requires(S s, const S cs, std::size_t n, const Event& e) {
   s.reset(n);  // n disks, none with an event
   s.set(e);    // disk e.i's next event is e, in place of whatever it was
-  { cs.top() } -> std::convertible_to<Event>;  // the least entry (time `never` when none)
+  { s.top() } -> std::convertible_to<Event>;  // the least entry (time `never` when none)
   { cs.of(std::uint32_t{}) } -> std::convertible_to<Event>;
   { cs.size() } -> std::convertible_to<std::size_t>;
   { cs.memory_bytes() } -> std::convertible_to<std::size_t>;
 };
 
-// The disks in a 4-ary min-heap keyed by their entries' (time, disk), with each disk's
-// place in the heap: O(log n) to change one disk's entry. Keys sit in the heap nodes
-// themselves, so that a sift walks one array, four children to a cache line, and each key
-// is one 128-bit integer: the time's bits (an order-preserving map of the non-negative
-// doubles), then the disk. Which child is least is a coin toss that a branch predictor
-// cannot learn, so it is chosen by integer compares without branches.
-class IndexedEventHeap {
+// A calendar (Brown, Commun. ACM 31, 1220 (1988); Paul, J. Comput. Phys. 221, 615 (2007)
+// for event-driven MD): the entries in buckets of a fixed width of time, a bucket per
+// window, the windows wrapping round the buckets; the least entry is the least of the
+// first window that holds any, found by a scan of its bucket. O(1) per change when the
+// width keeps a few entries in a window: it is measured from the pops every n of them.
+class CalendarEventSchedule {
  public:
   void reset(std::size_t n) {
-    entries_.assign(n, Event{});
-    nodes_.resize(n);
-    place_.resize(n);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      entries_[i] = Event{.time = never, .i = i};
-      nodes_[i] = key(never, i);
-      place_[i] = i;
-    }
+    entries_.resize(n);
+    links_.assign(n, Link{});
+    for (std::uint32_t i = 0; i < n; ++i) entries_[i] = Event{.time = never, .i = i};
+    std::size_t buckets = 16;
+    while (buckets < n) buckets *= 2;
+    heads_.assign(buckets, none);
+    mask_ = buckets - 1;
+    width_ = 0;  // set at the first search, from the entries then
+    window_ = 0;
+    least_ = none;
+    pops_ = 0;
   }
   void set(const Event& e) {
-    entries_[e.i] = e;
-    std::size_t k = place_[e.i];
-    const Key node = key(e.time, e.i);
-    if (k > 0 && node < nodes_[(k - 1) / arity]) {
-      do {
-        const std::size_t parent = (k - 1) / arity;
-        move_node(k, nodes_[parent]);
-        k = parent;
-      } while (k > 0 && node < nodes_[(k - 1) / arity]);
-    } else {
-      const std::size_t n = nodes_.size();
-      for (std::size_t first = arity * k + 1; first < n; first = arity * k + 1) {
-        std::size_t least = first;
-        if (first + arity <= n) {
-          const Key* c = &nodes_[first];
-          const std::size_t a = c[1] < c[0], b = 2 + (c[3] < c[2]);
-          least = first + (c[b] < c[a] ? b : a);
-        } else {
-          for (std::size_t c = first + 1; c < n; ++c) least = nodes_[c] < nodes_[least] ? c : least;
-        }
-        if (!(nodes_[least] < node)) break;
-        move_node(k, nodes_[least]);
-        k = least;
-      }
+    const std::uint32_t i = e.i;
+    if (links_[i].window >= 0) unlink(i);
+    entries_[i] = e;
+    if (width_ > 0 && e.time < never) {
+      const std::int64_t w = window_of(e.time);
+      link(i, w);
+      if (w < window_) window_ = w;  // keeps every entry at or after the cursor's window
     }
-    move_node(k, node);
+    if (least_ == i)
+      least_ = none;
+    else if (least_ != none && earlier(e, entries_[least_]))
+      least_ = i;
   }
-  const Event& top() const { return entries_[disk(nodes_.front())]; }
+  const Event& top() {
+    if (least_ == none) find_least();
+    return entries_[least_];
+  }
   const Event& of(std::uint32_t i) const { return entries_[i]; }
-  std::size_t size() const { return nodes_.size(); }
+  std::size_t size() const { return entries_.size(); }
   std::size_t memory_bytes() const {
-    return entries_.capacity() * sizeof(Event) + nodes_.capacity() * sizeof(Key) +
-           place_.capacity() * sizeof(std::uint32_t);
+    return entries_.capacity() * sizeof(Event) + links_.capacity() * sizeof(Link) +
+           heads_.capacity() * sizeof(std::uint32_t);
   }
 
  private:
-  static constexpr std::size_t arity = 4;
-  // One entry per disk: (time, disk) orders the entries as `earlier` does. Event times
-  // are >= 0 or never (+inf); + 0.0 makes a -0 into +0.
-  using Key = unsigned __int128;
-  static Key key(double time, std::uint32_t i) {
-    return static_cast<Key>(std::bit_cast<std::uint64_t>(time + 0.0)) << 32 | i;
+  static constexpr std::uint32_t none = 0xFFFFFFFFu;
+  static constexpr std::size_t crowded = 64;  // entries in one window
+  struct Link {
+    std::uint32_t next = none, prev = none;
+    std::int64_t window = -1;  // -1: in no bucket (never, or before the first search)
+  };
+  std::int64_t window_of(double t) const { return static_cast<std::int64_t>(t / width_); }
+  std::uint32_t& head(std::int64_t window) { return heads_[static_cast<std::size_t>(window) & mask_]; }
+  void link(std::uint32_t i, std::int64_t window) {
+    std::uint32_t& h = head(window);
+    links_[i] = {h, none, window};
+    if (h != none) links_[h].prev = i;
+    h = i;
   }
-  static std::uint32_t disk(Key k) { return static_cast<std::uint32_t>(k); }
-  void move_node(std::size_t k, Key node) {
-    nodes_[k] = node;
-    place_[disk(node)] = static_cast<std::uint32_t>(k);
+  void unlink(std::uint32_t i) {
+    const Link l = links_[i];
+    if (l.prev != none)
+      links_[l.prev].next = l.next;
+    else
+      head(l.window) = l.next;
+    if (l.next != none) links_[l.next].prev = l.prev;
+    links_[i] = Link{};
   }
-  std::vector<Event> entries_;        // per disk
-  std::vector<Key> nodes_;            // the heap
-  std::vector<std::uint32_t> place_;  // per disk: its node
+  void find_least() {
+    if (width_ == 0 || pops_ >= entries_.size()) adapt();
+    ++pops_;
+    for (std::size_t scanned = 0; scanned <= mask_; ++scanned, ++window_) {
+      std::uint32_t best = none;
+      std::size_t in_window = 0;
+      for (std::uint32_t j = head(window_); j != none; j = links_[j].next)
+        if (links_[j].window == window_) {
+          ++in_window;
+          if (best == none || earlier(entries_[j], entries_[best])) best = j;
+        }
+      // A burst (a cold cluster's rapid collisions) crowds a window long before the next
+      // measurement: narrower windows at once, down to the clock's resolution (entries at
+      // one time share a window whatever its width).
+      if (in_window > crowded && width_ > 1e-12 * std::max(1.0, entries_[best].time)) {
+        rebucket(width_ / 8);
+        --pops_;
+        find_least();
+        return;
+      }
+      if (best != none) {
+        least_ = best;
+        last_time_ = entries_[best].time;
+        if (pops_ == 1) mark_time_ = last_time_;
+        return;
+      }
+    }
+    // A gap longer than the calendar: to the least window directly (or every entry never).
+    std::int64_t lowest = -1;
+    for (const Link& l : links_)
+      if (l.window >= 0 && (lowest < 0 || l.window < lowest)) lowest = l.window;
+    if (lowest >= 0) {
+      window_ = lowest;
+      --pops_;
+      find_least();
+      return;
+    }
+    std::uint32_t best = 0;
+    for (std::uint32_t j = 1; j < entries_.size(); ++j)
+      if (earlier(entries_[j], entries_[best])) best = j;
+    least_ = best;
+  }
+  // The width that puts about three pops in a window: at first from the entries' spread
+  // (each disk's next event comes on average that long after the least), then from the
+  // time the last n pops took. The entries are rebucketed when it is off by more than 2.
+  void adapt() {
+    const std::size_t n = entries_.size();
+    double width = width_;
+    if (width_ == 0) {
+      double least = never, sum = 0;
+      std::size_t finite = 0;
+      for (const Event& e : entries_)
+        if (e.time < never) least = std::min(least, e.time), sum += e.time, ++finite;
+      width = finite > 0 && sum > finite * least ? 3 * (sum / finite - least) / n : 1;
+    } else if (pops_ > 1 && last_time_ > mark_time_) {
+      width = 3 * (last_time_ - mark_time_) / (pops_ - 1);
+    }
+    if (width_ == 0 || width > 2 * width_ || width < 0.5 * width_) rebucket(width);
+    pops_ = 0;
+  }
+  void rebucket(double width) {
+    width_ = width;
+    std::fill(heads_.begin(), heads_.end(), none);
+    std::int64_t lowest = -1;
+    for (std::uint32_t i = 0; i < entries_.size(); ++i) {
+      links_[i] = Link{};
+      if (entries_[i].time < never) {
+        const std::int64_t w = window_of(entries_[i].time);
+        link(i, w);
+        if (lowest < 0 || w < lowest) lowest = w;
+      }
+    }
+    window_ = lowest < 0 ? 0 : lowest;
+  }
+  std::vector<Event> entries_;  // per disk
+  std::vector<Link> links_;     // per disk: its bucket's list
+  std::vector<std::uint32_t> heads_;
+  std::size_t mask_ = 0;
+  double width_ = 0;
+  std::int64_t window_ = 0;  // no entry is in an earlier window
+  std::uint32_t least_ = none;
+  std::size_t pops_ = 0;
+  double mark_time_ = 0, last_time_ = 0;
 };
 
 // Each disk's entry in an array, a linear scan for the least: O(n) per event. Tests only.
@@ -122,6 +203,6 @@ class ReferenceEventSchedule {
   std::vector<Event> entries_;
 };
 
-static_assert(EventSchedule<IndexedEventHeap> && EventSchedule<ReferenceEventSchedule>);
+static_assert(EventSchedule<CalendarEventSchedule> && EventSchedule<ReferenceEventSchedule>);
 
 }  // namespace shaker::ed
