@@ -7,6 +7,9 @@
 // medians over --repeat.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cstdlib>
+#include <random>
 #include <chrono>
 #include <cstdio>
 #include <vector>
@@ -62,7 +65,10 @@ static int run(int argc, char** argv) {
       for (const double cell_side : cell_sides) {
         std::vector<double> cps, eps, tus, bytes, exits, stale, elastic;
         for (int r = 0; r < repeat; ++r) {
-          EdEngine e(settings_for(n, cell_side), tiled(relax.particles(), scene.lx(tile_n), n / tile_n));
+          Particles shuffled = tiled(relax.particles(), scene.lx(tile_n), n / tile_n);
+          if (std::getenv("SHUFFLE")) { std::vector<std::uint32_t> order(n); for (std::uint32_t k = 0; k < n; ++k) order[k] = k;
+            std::mt19937 g(3); std::shuffle(order.begin(), order.end(), g); shuffled.permute(order); }
+          EdEngine e(settings_for(n, cell_side), shuffled);
           const double t_run = 2 * collisions_target / (rate * n);
           e.advance_to(1);  // queue warm
           const auto c0 = e.ledger().pairs.contacts_begun;

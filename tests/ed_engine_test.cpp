@@ -316,6 +316,12 @@ TEST_CASE("the calendar keeps the least entry of the reference schedule through 
          const int t = std::uniform_int_distribution<int>(0, 20)(g);
          return t == 20 ? ed::never : std::floor(now) + 0.5 * t;
        }},
+      // Disks all but at rest: events so far off that their windows would overflow.
+      {"far off",
+       [](std::mt19937_64& g, double now) {
+         return now + (std::uniform_int_distribution<int>(0, 9)(g) == 0 ? 1e30 : 1.0) *
+                          std::exponential_distribution<>(1.0)(g);
+       }},
       // Gaps far longer than the calendar after a stretch of rapid events.
       {"bursts and gaps",
        [](std::mt19937_64& g, double now) {

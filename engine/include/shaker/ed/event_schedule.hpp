@@ -46,13 +46,14 @@ class CalendarEventSchedule {
     window_ = 0;
     least_ = none;
     pops_ = 0;
+    scanned_ = 0;
+    narrowed_ = false;
   }
   void set(const Event& e) {
     const std::uint32_t i = e.i;
     if (links_[i].window >= 0) unlink(i);
     entries_[i] = e;
-    if (width_ > 0 && e.time < never) {
-      const std::int64_t w = window_of(e.time);
+    if (const std::int64_t w = window_of(e.time); w >= 0) {
       link(i, w);
       if (w < window_) window_ = w;  // keeps every entry at or after the cursor's window
     }
@@ -77,9 +78,16 @@ class CalendarEventSchedule {
   static constexpr std::size_t crowded = 64;  // entries in one window
   struct Link {
     std::uint32_t next = none, prev = none;
-    std::int64_t window = -1;  // -1: in no bucket (never, or before the first search)
+    std::int64_t window = -1;  // -1: in no bucket
   };
-  std::int64_t window_of(double t) const { return static_cast<std::int64_t>(t / width_); }
+  // -1 for an entry kept out of the buckets: never, or before the first search, or so far
+  // off (a disk all but at rest) that its window would overflow; the direct search of
+  // find_least() finds those.
+  std::int64_t window_of(double t) const {
+    if (width_ == 0) return -1;
+    const double w = t / width_;
+    return w < 0x1p60 ? static_cast<std::int64_t>(w) : -1;
+  }
   std::uint32_t& head(std::int64_t window) { return heads_[static_cast<std::size_t>(window) & mask_]; }
   void link(std::uint32_t i, std::int64_t window) {
     std::uint32_t& h = head(window);
@@ -97,20 +105,26 @@ class CalendarEventSchedule {
     links_[i] = Link{};
   }
   void find_least() {
-    if (width_ == 0 || pops_ >= entries_.size()) adapt();
+    // Measured every n pops, and sooner when the windows have come out far too narrow (many
+    // empty ones scanned per pop, as after a burst).
+    if (width_ == 0 || pops_ >= entries_.size() || scanned_ > 8 * entries_.size() + 64) adapt();
     ++pops_;
-    for (std::size_t scanned = 0; scanned <= mask_; ++scanned, ++window_) {
+    for (std::size_t scanned = 0; scanned <= mask_; ++scanned, ++window_, ++scanned_) {
       std::uint32_t best = none;
       std::size_t in_window = 0;
+      double latest = 0;
       for (std::uint32_t j = head(window_); j != none; j = links_[j].next)
         if (links_[j].window == window_) {
           ++in_window;
+          latest = std::max(latest, entries_[j].time);
           if (best == none || earlier(entries_[j], entries_[best])) best = j;
         }
       // A burst (a cold cluster's rapid collisions) crowds a window long before the next
-      // measurement: narrower windows at once, down to the clock's resolution (entries at
-      // one time share a window whatever its width).
-      if (in_window > crowded && width_ > 1e-12 * std::max(1.0, entries_[best].time)) {
+      // measurement: narrower windows at once, if that parts them (entries at one time,
+      // as in copies of one tile, share a window whatever its width), and once until the
+      // next measurement, which costs O(n) then.
+      if (in_window > crowded && !narrowed_ && latest - entries_[best].time > width_ / 8) {
+        narrowed_ = true;
         rebucket(width_ / 8);
         --pops_;
         find_least();
@@ -123,38 +137,40 @@ class CalendarEventSchedule {
         return;
       }
     }
-    // A gap longer than the calendar: to the least window directly (or every entry never).
-    std::int64_t lowest = -1;
-    for (const Link& l : links_)
-      if (l.window >= 0 && (lowest < 0 || l.window < lowest)) lowest = l.window;
-    if (lowest >= 0) {
-      window_ = lowest;
-      --pops_;
-      find_least();
-      return;
-    }
+    // A gap longer than the calendar, or an entry kept out of the buckets: the least
+    // directly.
     std::uint32_t best = 0;
     for (std::uint32_t j = 1; j < entries_.size(); ++j)
       if (earlier(entries_[j], entries_[best])) best = j;
     least_ = best;
+    if (links_[best].window >= 0) window_ = links_[best].window;
+    if (entries_[best].time < never) last_time_ = entries_[best].time;
   }
-  // The width that puts about three pops in a window: at first from the entries' spread
-  // (each disk's next event comes on average that long after the least), then from the
-  // time the last n pops took. The entries are rebucketed when it is off by more than 2.
+  // The width that puts about three pops in a window: from the time the pops since the
+  // last measurement took, or, at first or after too few of them, from the entries (n
+  // disks whose next events come a median time tau after the least pop at about n / tau).
+  // The entries are rebucketed when it is off by more than 2.
   void adapt() {
     const std::size_t n = entries_.size();
     double width = width_;
-    if (width_ == 0) {
-      double least = never, sum = 0;
-      std::size_t finite = 0;
-      for (const Event& e : entries_)
-        if (e.time < never) least = std::min(least, e.time), sum += e.time, ++finite;
-      width = finite > 0 && sum > finite * least ? 3 * (sum / finite - least) / n : 1;
-    } else if (pops_ > 1 && last_time_ > mark_time_) {
+    if (pops_ > 16 && last_time_ > mark_time_) {
       width = 3 * (last_time_ - mark_time_) / (pops_ - 1);
+    } else {
+      std::vector<double> times;
+      for (const Event& e : entries_)
+        if (e.time < never) times.push_back(e.time);
+      if (!times.empty()) {
+        const double least = *std::min_element(times.begin(), times.end());
+        std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
+        const double tau = times[times.size() / 2] - least;
+        if (tau > 0) width = 3 * tau / n;
+      }
+      if (!(width > 0)) width = 1;
     }
     if (width_ == 0 || width > 2 * width_ || width < 0.5 * width_) rebucket(width);
     pops_ = 0;
+    scanned_ = 0;
+    narrowed_ = false;
   }
   void rebucket(double width) {
     width_ = width;
@@ -162,8 +178,7 @@ class CalendarEventSchedule {
     std::int64_t lowest = -1;
     for (std::uint32_t i = 0; i < entries_.size(); ++i) {
       links_[i] = Link{};
-      if (entries_[i].time < never) {
-        const std::int64_t w = window_of(entries_[i].time);
+      if (const std::int64_t w = window_of(entries_[i].time); w >= 0) {
         link(i, w);
         if (lowest < 0 || w < lowest) lowest = w;
       }
@@ -178,6 +193,8 @@ class CalendarEventSchedule {
   std::int64_t window_ = 0;  // no entry is in an earlier window
   std::uint32_t least_ = none;
   std::size_t pops_ = 0;
+  std::size_t scanned_ = 0;  // windows, since the last measurement
+  bool narrowed_ = false;    // since the last measurement
   double mark_time_ = 0, last_time_ = 0;
 };
 
