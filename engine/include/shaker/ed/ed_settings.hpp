@@ -27,8 +27,9 @@ struct EdSettings {
   AnyWallRule bottom_rule = ThermalRule{.temperature = 1, .rng = {.seed = 1}};
   AnyWallRule top_rule = SpecularRule{};
   // Smallest cell side (>= 1 diameter). Wider cells mean fewer cell exits and more
-  // disks to pair with at each event. At the paper's geometry sides 1, 1.5, 2, 3 gave
-  // 5.5, 5.4, 5.1, 4.3e5 collisions/s: 1 (the narrowest) is the default.
+  // disks to predict with at each event. At the paper's geometry (N = 15360, one run on a
+  // busy machine) sides 1, 1.5, 2, 3 gave 7.8, 5.8, 4.1, 3.1e5 collisions/s (shaker-bench-ed
+  // --cell-side): 1 (the narrowest) is the default.
   double cell_side = 1;
   // Test builds: after every event, throw std::runtime_error if a disk involved overlaps a
   // neighbor or a wall by more than 1e-9.
