@@ -23,9 +23,9 @@ struct Event {
   double time = 0;
   std::uint32_t i = 0;        // the disk whose prediction this is
   std::uint32_t partner = 0;  // the other disk, or an EventPartner
-  // Event counters of i and of the partner disk when predicted. 32 bits: a counter wraps
-  // only after 2^32 events of one disk, and an entry never outlives its disk's next cell
-  // exit (ed_engine.cpp), so a wrapped counter cannot revive a stale entry.
+  // Counters of the velocity changes (collisions, wall hits) of i and of the partner disk
+  // when predicted. 32 bits: a stale entry could pass for current only if its partner had
+  // a multiple of 2^32 collisions, some 4e9, while i had none, which no gas allows.
   std::uint32_t stamp_i = 0, stamp_partner = 0;
 
   bool is_pair() const { return partner < first_special_partner; }
