@@ -116,7 +116,7 @@ BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, EdState saved
   view_.resize(n);
   view_.id = std::move(saved.id);
   // Membership is what matters, not the order within a cell: pair predictions do not
-  // depend on the order they are made in, and the queue pops in its total order.
+  // depend on the order they are made in, and the schedule gives the least in its total order.
   grid_.assign(saved.x, saved.y);
   for (std::uint32_t i = 0; i < n; ++i)
     if (grid_.cell_of(i) != saved.cell[i]) grid_.move(i, saved.cell[i]);

@@ -204,8 +204,7 @@ std::string dem_fit_problem(const DemState& s, const DemSettings& settings) {
 }
 
 // Each disk's next event, predicted from its current flight and no later than its cell
-// exit, which bounds its other predictions (ed_engine.cpp): a disk without it would never
-// change cells.
+// exit: a disk without it would never change cells.
 std::string pending_event_problem(const EdState& s) {
   const std::size_t n = s.x.size();
   std::vector<bool> found(n, false);
