@@ -7,10 +7,8 @@
 // medians over --repeat.
 #include <CLI/CLI.hpp>
 
-#include <algorithm>
-#include <cstdlib>
-#include <random>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -65,10 +63,7 @@ static int run(int argc, char** argv) {
       for (const double cell_side : cell_sides) {
         std::vector<double> cps, eps, tus, bytes, exits, stale, elastic;
         for (int r = 0; r < repeat; ++r) {
-          Particles shuffled = tiled(relax.particles(), scene.lx(tile_n), n / tile_n);
-          if (std::getenv("SHUFFLE")) { std::vector<std::uint32_t> order(n); for (std::uint32_t k = 0; k < n; ++k) order[k] = k;
-            std::mt19937 g(3); std::shuffle(order.begin(), order.end(), g); shuffled.permute(order); }
-          EdEngine e(settings_for(n, cell_side), shuffled);
+          EdEngine e(settings_for(n, cell_side), tiled(relax.particles(), scene.lx(tile_n), n / tile_n));
           const double t_run = 2 * collisions_target / (rate * n);
           e.advance_to(1);  // queue warm
           const auto c0 = e.ledger().pairs.contacts_begun;
@@ -89,8 +84,7 @@ static int run(int argc, char** argv) {
         }
         const double c = median(cps), ev = median(eps);
         std::printf("%8zu %6.3g %5.3g %12.4g %12.4g %9.3g %8.2f %11.1f %7.1f %8.2f %10.2g\n", n, n0, cell_side, c, ev,
-                    median(tus),
-                    ev / c, median(bytes), 100 * median(exits), median(stale), median(elastic));
+                    median(tus), ev / c, median(bytes), 100 * median(exits), median(stale), median(elastic));
         results.push_back({{"n", n}, {"n0", n0}, {"cell_side", cell_side}, {"collisions_per_s", c}, {"events_per_s", ev},
                            {"wall_seconds_per_time_unit", median(tus)}, {"bytes_per_disk", median(bytes)},
                            {"cell_exit_share", median(exits)},

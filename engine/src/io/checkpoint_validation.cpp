@@ -238,10 +238,11 @@ std::string queue_problem(const EdState& s) {
 std::string contacts_problem(const EdState& s) {
   const std::size_t n = s.x.size();
   if (s.pair_time.empty()) return "";  // an older build's state (EdState)
-  for (const auto& [name, size] : {std::pair{"pair_time", s.pair_time.size()}, {"pair_partner", s.pair_partner.size()},
-                                   {"pair_stamp", s.pair_stamp.size()}})
-    if (size != n) return "dataset " + std::string(name) + " has " + std::to_string(size) + " entries, not " +
-                          std::to_string(n);
+  if (const std::string problem = length_problem(
+          {{"pair_time", s.pair_time.size()}, {"pair_partner", s.pair_partner.size()}, {"pair_stamp", s.pair_stamp.size()}},
+          n);
+      !problem.empty())
+    return problem;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t j = s.pair_partner[i];
     if (j == ed::CellGrid::none) continue;

@@ -62,17 +62,11 @@ class CellGrid {
   template <class F>
   void for_each_near(std::uint32_t i, F&& f) const {
     const int cx = links_[i].column, cy = links_[i].row;
-    // Wrapped by comparison, not %: this runs at every event.
-    const int columns[3] = {cx == 0 ? nx_ - 1 : cx - 1, cx, cx + 1 == nx_ ? 0 : cx + 1};
+    const int columns[3] = {wrapped_column(cx - 1), cx, wrapped_column(cx + 1)};
     for (int dy = -1; dy <= 1; ++dy) {
-      int y = cy + dy;
-      if (y < 0 || y >= ny_) {
-        if (!periodic_y_) continue;
-        y = y < 0 ? ny_ - 1 : 0;
-      }
-      const std::uint32_t* row_heads = head_.data() + static_cast<std::size_t>(y) * nx_;
-      for (const int x : columns)
-        for (std::uint32_t j = row_heads[x]; j != none; j = links_[j].next) f(j);
+      const int y = wrapped_row(cy + dy);
+      if (y < 0) continue;
+      for (const int x : columns) for_each_in(x, y, f);
     }
   }
 
@@ -83,27 +77,12 @@ class CellGrid {
   template <class F>
   void for_each_entering(std::uint32_t i, int axis, int direction, F&& f) const {
     const int cx = links_[i].column, cy = links_[i].row;
-    auto visit = [&](int x, int y) {
-      for (std::uint32_t j = head_[static_cast<std::size_t>(y) * nx_ + x]; j != none; j = links_[j].next) f(j);
-    };
-    auto wrap_x = [&](int x) { return x < 0 ? x + nx_ : (x >= nx_ ? x - nx_ : x); };
     if (axis == 0) {
-      const int x = wrap_x(cx + direction);
-      for (int dy = -1; dy <= 1; ++dy) {
-        int y = cy + dy;
-        if (y < 0 || y >= ny_) {
-          if (!periodic_y_) continue;
-          y = y < 0 ? ny_ - 1 : 0;
-        }
-        visit(x, y);
-      }
-    } else {
-      int y = cy + direction;
-      if (y < 0 || y >= ny_) {
-        if (!periodic_y_) return;
-        y = y < 0 ? ny_ - 1 : 0;
-      }
-      for (int dx = -1; dx <= 1; ++dx) visit(wrap_x(cx + dx), y);
+      const int x = wrapped_column(cx + direction);
+      for (int dy = -1; dy <= 1; ++dy)
+        if (const int y = wrapped_row(cy + dy); y >= 0) for_each_in(x, y, f);
+    } else if (const int y = wrapped_row(cy + direction); y >= 0) {
+      for (int dx = -1; dx <= 1; ++dx) for_each_in(wrapped_column(cx + dx), y, f);
     }
   }
 
@@ -111,6 +90,17 @@ class CellGrid {
 
  private:
   std::uint32_t cell_at(int cx, int cy) const { return static_cast<std::uint32_t>(cy * nx_ + cx); }
+  // A column or row one step outside the grid, wrapped by comparison, not %: this runs at
+  // every event. A row past a wall is -1.
+  int wrapped_column(int x) const { return x < 0 ? nx_ - 1 : (x >= nx_ ? 0 : x); }
+  int wrapped_row(int y) const {
+    if (y >= 0 && y < ny_) return y;
+    return periodic_y_ ? (y < 0 ? ny_ - 1 : 0) : -1;
+  }
+  template <class F>
+  void for_each_in(int cx, int cy, F& f) const {
+    for (std::uint32_t j = head_[cell_at(cx, cy)]; j != none; j = links_[j].next) f(j);
+  }
   void link(std::uint32_t i, int cx, int cy);
   void unlink(std::uint32_t i);
 
