@@ -37,6 +37,8 @@ shaker_test(initial_state_test)
 shaker_test(phase_regions_test)
 shaker_test(phase_tracker_test)
 shaker_test(phase_observer_test)
+shaker_test(job_pool_test)
+target_link_libraries(job_pool_test PRIVATE shaker_scene)
 
 add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME output_layout_test

@@ -47,7 +47,9 @@ echo "ok: --report gives the sweep's own report and leaves the file as it was"
 rc=0
 "$eos" "${sweep[@]}" --jobs 2 --max-points 5 --out "$dir/resumed.h5" 2>"$dir/stop.err" || rc=$?
 [[ $rc -eq 130 && -e $dir/resumed.h5.checkpoint ]] || { echo "FAIL: not stopped (rc $rc)"; cat "$dir/stop.err"; exit 1; }
-"$eos" "${sweep[@]}" --out "$dir/resumed.h5" --max-points 3 --resume 2>/dev/null || rc=$?
+rc=0
+"$eos" "${sweep[@]}" --out "$dir/resumed.h5" --max-points 3 --resume 2>"$dir/stop.err" || rc=$?
+[[ $rc -eq 130 && -e $dir/resumed.h5.checkpoint ]] || { echo "FAIL: resumed, not stopped again (rc $rc)"; cat "$dir/stop.err"; exit 1; }
 "$eos" "${sweep[@]}" --out "$dir/resumed.h5" --resume >"$dir/resumed.txt"
 [[ ! -e $dir/resumed.h5.checkpoint ]] || { echo "FAIL: checkpoint left after the sweep completed"; exit 1; }
 if "$eos" "${sweep[@]}" --out "$dir/two.h5" --resume 2>/dev/null; then

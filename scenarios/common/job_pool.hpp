@@ -18,15 +18,21 @@
 namespace shaker {
 
 // Runs compute(0) .. compute(count - 1), handing each result to `done` on the calling
-// thread. `stop()` is asked on the calling thread at least every 200 ms; once it is true
-// no job starts. Returns whether every job ran. The first job that throws stops the rest
-// from starting and is rethrown once the running ones have finished.
+// thread. `stop()` is asked on the calling thread at least every 200 ms and after every
+// result it was handed; once it is true no job starts. Returns whether every job ran.
+// The first job that throws stops the rest from starting and is rethrown once the running
+// ones have finished.
+//
+// A job starts only once stop() has judged every result before it: a limit that counts
+// results (stop after 5 points) must hold however short the jobs are, instead of losing
+// the race to workers that take the next jobs before the caller wakes.
 template <class Result>
 bool run_jobs(std::size_t count, int jobs, const std::function<Result(std::size_t)>& compute,
               const std::function<void(Result&)>& done, const std::function<bool()>& stop) {
   std::mutex m;
-  std::condition_variable ready;
+  std::condition_variable ready, judged_all;
   std::deque<Result> finished;
+  std::size_t produced = 0, judged = 0;  // results pushed; of them, judged by stop()
   std::exception_ptr failure;
   std::atomic<std::size_t> next{0};
   std::atomic<bool> halt{false};
@@ -34,6 +40,10 @@ bool run_jobs(std::size_t count, int jobs, const std::function<Result(std::size_
   auto worker = [&] {
     tbb::task_arena serial(1);
     for (;;) {
+      {
+        std::unique_lock lock(m);
+        judged_all.wait(lock, [&] { return halt.load() || judged == produced; });
+      }
       if (halt.load()) break;
       const std::size_t k = next.fetch_add(1);
       if (k >= count) break;
@@ -41,10 +51,12 @@ bool run_jobs(std::size_t count, int jobs, const std::function<Result(std::size_
         Result r = serial.execute([&] { return compute(k); });
         std::lock_guard lock(m);
         finished.push_back(std::move(r));
+        ++produced;
       } catch (...) {
         std::lock_guard lock(m);
         if (!failure) failure = std::current_exception();
         halt = true;
+        judged_all.notify_all();
       }
       ready.notify_one();
     }
@@ -67,7 +79,10 @@ bool run_jobs(std::size_t count, int jobs, const std::function<Result(std::size_
         ++handed;
         lock.lock();
       }
+      // The lock has been held since the queue emptied: every result produced is handed.
       if (stop()) halt = true;
+      judged = produced;
+      judged_all.notify_all();
       if (running == 0) break;
     }
   }
