@@ -250,17 +250,20 @@ void remove_pair(DemState& s, bool both) {
   out.cutoff = l.cutoff;
   out.offsets.push_back(0);
   std::vector<std::uint8_t> flags;
+  std::vector<double> reach;
   for (std::uint32_t r = 0; r + 1 < l.offsets.size(); ++r) {
     for (std::uint32_t m = l.offsets[r]; m < l.offsets[r + 1]; ++m) {
       const std::uint32_t c = l.neighbors[m];
       if ((r == i && c == j) || (both && r == j && c == i)) continue;
       out.neighbors.push_back(c);
       if (!s.contact_flags.empty()) flags.push_back(s.contact_flags[m]);
+      if (!s.contact_reach.empty()) reach.push_back(s.contact_reach[m]);
     }
     out.offsets.push_back(static_cast<std::uint32_t>(out.neighbors.size()));
   }
   l = out;
   s.contact_flags = flags;
+  s.contact_reach = reach;
 }
 
 }  // namespace
@@ -282,6 +285,39 @@ TEST_CASE("checkpoints of both engines load and continue bit for bit") {
       CHECK(state_digest(resumed.particles(), d.settings.box, resumed.steps()) ==
             state_digest(reference.particles(), d.settings.box, reference.steps()));
     }
+  }
+  SUBCASE("DEM with hard-disk matching: the contacts' reaches are saved") {
+    SmallScene scene = Dem::small();
+    scene.contact_time = 0.08;  // reaches of a few percent of a diameter
+    scene.matched_up_to_speed = 4;
+    const DemSettings settings = scene.settings();
+    auto make = [&](DemState state) {
+      return ThermalBox(settings, scene.law(), std::move(state), thermal_bottom(scene.wall_temperature, scene.seed),
+                        elastic_top(scene.ly));
+    };
+    ThermalBox straight = scene.thermal_box();
+    std::size_t in_contact = 0;
+    for (int k = 0; k < 12; ++k) {
+      straight.run(23);
+      const DemState saved = straight.state();
+      REQUIRE(saved.contact_reach.size() == saved.list.neighbors.size());
+      in_contact += std::count_if(saved.contact_reach.begin(), saved.contact_reach.end(), [](double r) { return r > 0; });
+      const std::string path = temp().file("dem-matched.checkpoint");
+      write(path, saved, Observers{});
+      DemState s;
+      REQUIRE(load_error<DemState>(path, settings, &s) == "");
+      ThermalBox resumed = make(std::move(s)), reference = make(straight.state());
+      resumed.run(50);
+      reference.run(50);
+      CHECK(state_digest(resumed.particles(), settings.box, resumed.steps()) ==
+            state_digest(reference.particles(), settings.box, reference.steps()));
+    }
+    CHECK(in_contact > 0);  // the checkpoints caught contacts with their reach
+    // A state without reaches (saved with the plain law) is refused, not run with every
+    // contact forgotten.
+    DemState plain = straight.state();
+    plain.contact_reach.clear();
+    CHECK_THROWS_WITH_AS(make(plain), doctest::Contains("lacks the contacts' reaches"), std::invalid_argument);
   }
   SUBCASE("DEM periodic, k-d tree list") {
     SmallScene scene = Dem::small();
@@ -416,6 +452,20 @@ TEST_CASE("an intact DEM checkpoint holding a bad state is refused, naming the f
   state_case("of the neighbor list", [](DemState& s) { remove_pair(s, true); });
   state_case("contact_flags has", [](DemState& s) { s.contact_flags.pop_back(); });
   state_case("contact_flags[", [](DemState& s) { s.contact_flags[1] = 2; });
+  state_case("contact_reach has", [](DemState& s) { s.contact_reach.assign(s.list.neighbors.size() + 1, -1.0); });
+  state_case("contact_reach[2] = -0.5 is neither", [](DemState& s) {
+    s.contact_reach.assign(s.list.neighbors.size(), -1.0);
+    s.contact_reach[2] = -0.5;
+  });
+  state_case("contact_reach[1] = nan", [](DemState& s) {
+    s.contact_reach.assign(s.list.neighbors.size(), -1.0);
+    s.contact_reach[1] = not_a_number;
+  });
+  // These settings have no contact reach: a saved reach beyond it is refused.
+  state_case("contact_reach[0] = 0.01 is beyond the largest reach 0", [](DemState& s) {
+    s.contact_reach.assign(s.list.neighbors.size(), -1.0);
+    s.contact_reach[0] = 0.01;
+  });
   state_case("list_cutoff", [](DemState& s) { s.list.cutoff = not_a_number; });
   state_case("list_cutoff = 1.25", [](DemState& s) { s.list.cutoff = 1.25; });
   state_case("displacement_bound = -1", [](DemState& s) { s.displacement_bound = -1; });

@@ -41,11 +41,14 @@ struct Trial {
   std::uint64_t min_wall_hits = 0;
 };
 
-// The soft-disk engine: thermal floor, elastic lid (tests/support/small_scenes.hpp).
-struct DemFactory {
+// The soft-disk engine: thermal floor, elastic lid (tests/support/small_scenes.hpp), with
+// the plain contact law or with hard-disk matching (up to the wall's fastest impacts).
+template <bool matched>
+struct DemFactoryOf {
   using Engine = ThermalBox;
 
-  static Engine engine(const SmallScene& s, std::uint64_t wall_seed) {
+  static Engine engine(SmallScene s, std::uint64_t wall_seed) {
+    if (matched) s.matched_up_to_speed = 4;
     return Engine(s.settings(), s.law(), s.initial(), thermal_bottom(s.wall_temperature, wall_seed), elastic_top(s.ly));
   }
   // `steps` steps of the scene's dt.
@@ -80,6 +83,8 @@ struct DemFactory {
   }
   static constexpr std::uint64_t seed = 7;
 };
+using DemFactory = DemFactoryOf<false>;
+using MatchedDemFactory = DemFactoryOf<true>;
 
 // The event-driven engine: thermal floor, elastic lid, disks from initial_state at T = 1.
 struct EdFactory {
@@ -116,6 +121,7 @@ struct EdFactory {
 }  // namespace
 
 TYPE_TO_STRING(DemFactory);
+TYPE_TO_STRING(MatchedDemFactory);
 TYPE_TO_STRING(EdFactory);
 
 namespace {
@@ -215,7 +221,7 @@ Outcome run_to(std::uint64_t initial_seed, std::uint64_t wall_seed, int calls, d
 // Collisions conserve momentum, both walls leave v_x unchanged and x is periodic, so P_x
 // moves only by round-off.
 TEST_CASE_TEMPLATE("horizontal momentum is conserved to round-off with the thermal wall on", Factory, DemFactory,
-                   EdFactory) {
+                   MatchedDemFactory, EdFactory) {
   INFO("seed " << Factory::seed);
   for (const int threads : serial_scene_limits) {
     CAPTURE(threads);
@@ -238,7 +244,7 @@ TEST_CASE_TEMPLATE("horizontal momentum is conserved to round-off with the therm
 }
 
 TEST_CASE_TEMPLATE("the energy ledger closes: injected - dissipated = change of energy", Factory, DemFactory,
-                   EdFactory) {
+                   MatchedDemFactory, EdFactory) {
   INFO("seed " << Factory::seed);
   for (const int threads : serial_scene_limits) {
     CAPTURE(threads);
@@ -256,7 +262,7 @@ TEST_CASE_TEMPLATE("the energy ledger closes: injected - dissipated = change of 
 
 // Counter-based random numbers, fixed-order sums, -ffp-contract=off (ARCHITECTURE.md).
 TEST_CASE_TEMPLATE("determinism: same seed, same trajectory for 1, 2, 3 and 8 threads; another seed, another one",
-                   Factory, DemFactory, EdFactory) {
+                   Factory, DemFactory, MatchedDemFactory, EdFactory) {
   constexpr std::uint64_t seed = Factory::seed;
   INFO("initial seed " << seed << " wall seed " << seed);
   const Outcome reference = [&] {

@@ -67,6 +67,13 @@ WallParameters SceneOptions::bottom_wall_parameters() const {
           .seed = seed};
 }
 
+ContactSpec SceneOptions::contact() const {
+  ContactSpec c{1 - 2 * q, tc, steps_per_contact};
+  if (contact_model == "matched")
+    c.matched_up_to_speed = fastest_impact_speed * std::sqrt(std::max(driving_temperature(), initial_temperature));
+  return c;
+}
+
 // Thermal: its temperature. Vibrating: a disk leaves with up to its speed plus 2 A w, and
 // a gas driven so has a temperature of order (A w)^2. Elastic: the wall adds nothing.
 double BoxOptions::driving_temperature() const {
@@ -115,6 +122,11 @@ void add_run_options(CLI::App& app, RunOptions& o) {
   app.add_option("--q", o.q, "dissipation: restitution alpha = 1 - 2 q, q in [0, 0.5)")->capture_default_str();
   app.add_option("--tc", o.tc, "contact time t_c [sigma sqrt(m / T_wall)]")->capture_default_str();
   app.add_option("--steps-per-contact", o.steps_per_contact, "time steps per contact time: dt = t_c / this")
+      ->capture_default_str();
+  app.add_option("--contact-model", o.contact_model,
+                 "dem: matched (a contact begins farther out, by an amount set by its approach speed, so that "
+                 "the collision leaves on the hard disks' trajectory) or plain (at touching)")
+      ->check(CLI::IsMember({"matched", "plain"}))
       ->capture_default_str();
   app.add_option("--t-end", o.t_end, "simulated time to reach")->capture_default_str();
   app.add_option("--t-equil", o.t_equil, "time averages start after this time")->capture_default_str();

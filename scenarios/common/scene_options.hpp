@@ -30,6 +30,9 @@ struct RunOptions {
   double q = 0.02;
   double tc = 0.02;
   double steps_per_contact = 20;
+  // "matched": contacts begin where the collision leaves on the hard disks' trajectory
+  // (linear_spring_dashpot.hpp); "plain": at touching.
+  std::string contact_model = "plain";
   // Times.
   double t_end = 2000;
   double t_equil = 500;
@@ -49,7 +52,6 @@ struct RunOptions {
   std::optional<double> stop_at;  // stop as a signal would once the simulated time reaches it
   std::string preset;             // a scene's named run (scene_preset.hpp); empty where a scene has none
 
-  ContactSpec contact() const { return {1 - 2 * q, tc, steps_per_contact}; }
   NeighborMethod neighbor_method() const;
 };
 
@@ -90,6 +92,8 @@ struct BoxOptions {
 struct SceneOptions : RunOptions, BoxOptions {
   // The bottom wall's parameters, for its rule (walls/wall_rule_registry.hpp).
   WallParameters bottom_wall_parameters() const;
+  // The contact law's spec; hard-disk matching covers the fastest expected impacts.
+  ContactSpec contact() const;
   // The fresh start's disks.
   InitialStateSpec initial_state_spec() const {
     return {particle_count(), initial_temperature, seed, {nucleus, nucleus_density}};

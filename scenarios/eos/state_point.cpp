@@ -180,16 +180,18 @@ PointResult run_state_point(const SceneOptions& o, const PointPlan& plan, const 
     return measure(e, o, plan, abandon);
   }
   const ContactSpec contact = o.contact();
+  const LinearSpringDashpot law = calibrated_law(contact);
   const DemSettings settings{.box = o.box(),
                              .dt = contact.time_step(),
                              .skin = o.skin,
+                             .contact_reach = law.reach_limit,
                              .neighbor_method = o.neighbor_method(),
                              .reorder_every = o.reorder_every};
   return with_wall_rule(o.bottom_wall, [&](auto type) {
     using Rule = typename decltype(type)::type;
     constexpr PairNeeds needs{.contacts = true, .virial = true};
     DemEngine<LinearSpringDashpot, Wall<Rule>, Wall<SpecularRule>, NoBodyForce, needs> e(
-        settings, calibrated_law(contact), initial,
+        settings, law, initial,
         {.plane = WallPlane::bottom_of(settings.box), .rule = Rule::from(o.bottom_wall_parameters())},
         {.plane = WallPlane::top_of(settings.box), .rule = {}});
     return measure(e, o, plan, abandon);

@@ -37,12 +37,14 @@ struct SmallScene {
   // false: the textbook coefficients, uncalibrated (at restitution 1 a purely conservative
   // spring, whose integrator the energy tests examine).
   bool calibrated = true;
+  double matched_up_to_speed = 0;  // hard-disk matching up to this approach speed; 0: the plain law
 
-  ContactSpec contact() const { return {restitution, contact_time, steps_per_contact}; }
+  ContactSpec contact() const { return {restitution, contact_time, steps_per_contact, matched_up_to_speed}; }
   DemSettings settings(bool periodic_y = false) const {
     return {.box = {lx, ly, periodic_y},
             .dt = contact().time_step(),
             .skin = skin,
+            .contact_reach = law().reach_limit,
             .neighbor_method = neighbor,
             .reorder_every = 10};
   }

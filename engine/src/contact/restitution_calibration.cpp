@@ -84,6 +84,9 @@ void check_spec(const ContactSpec& spec) {
                                 ") outside (0, 1]: --q must be in [0, 0.5)");
   if (!(spec.contact_time > 0 && std::isfinite(spec.contact_time)))
     throw std::invalid_argument("contact time " + format(spec.contact_time) + " (--tc) must be positive and finite");
+  if (!(spec.matched_up_to_speed >= 0 && std::isfinite(spec.matched_up_to_speed)))
+    throw std::invalid_argument("hard-disk matching up to speed " + format(spec.matched_up_to_speed) +
+                                " must be finite and not negative");
   if (!(spec.steps_per_contact > 0))
     throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) +
                                 " (--steps-per-contact) must be positive");
@@ -123,15 +126,16 @@ LinearSpringDashpot continuous_time_law(double restitution, double contact_time)
   return {reduced_mass * (omega * omega + beta * beta), 2 * reduced_mass * beta};
 }
 
-double discrete_restitution(const LinearSpringDashpot& law, double dt, double phase,
-                            double impact_speed) {
+DiscreteCollision discrete_collision(const LinearSpringDashpot& law, double dt, double phase, double impact_speed) {
   // The relative coordinate of two unit-mass disks under the engine's step: combined kick
   // v += dt f / mu, drift s += dt v, force from the new gap and the half-step velocity.
+  // The gap is measured from the contact distance, which the incoming disks reach at
+  // t = phase dt.
   double gap = phase * impact_speed * dt;
   double w = -impact_speed;  // d(gap)/dt
   double f = 0;
   bool touched = false;
-  for (long step = 0; step < 100000000L; ++step) {
+  for (long step = 1; step < 100000000L; ++step) {
     w += dt * f / reduced_mass;
     gap += dt * w;
     if (gap < 0) {
@@ -139,10 +143,32 @@ double discrete_restitution(const LinearSpringDashpot& law, double dt, double ph
       f = law.evaluate(-gap, -w).normal_force;
     } else {
       f = 0;
-      if (touched) return w / impact_speed;
+      if (touched) {
+        // From here the flight is free: gap(t) = gap + w (t - step dt), against the hard
+        // collision's w (t - phase dt).
+        const double trail = w * (static_cast<double>(step) - phase) * dt - gap;
+        return {w / impact_speed, trail / impact_speed};
+      }
     }
   }
   throw std::runtime_error("binary collision did not end: stiffness " + format(law.stiffness));
+}
+
+double discrete_restitution(const LinearSpringDashpot& law, double dt, double phase, double impact_speed) {
+  return discrete_collision(law, dt, phase, impact_speed).restitution;
+}
+
+double hard_matched_reach_per_speed(const LinearSpringDashpot& law, double dt) {
+  // Each collision costs ~t_c/dt steps; the reach varies little with the phase at many
+  // steps per contact, so fewer samples do there.
+  const double steps = M_PI / (std::sqrt(law.stiffness / reduced_mass) * dt);
+  const int phases = static_cast<int>(std::clamp(4e6 / std::max(steps, 1.0), 64.0, 1024.0));
+  double sum = 0;
+  for (int p = 0; p < phases; ++p) {
+    const DiscreteCollision c = discrete_collision(law, dt, (p + 0.5) / phases);
+    sum += c.lag / (1 + c.restitution);
+  }
+  return sum / phases;
 }
 
 PhaseStatistics discrete_restitution_over_phases(const LinearSpringDashpot& law, double dt,
@@ -287,6 +313,10 @@ Calibration calibrate(const ContactSpec& spec) {
                                 " gives an unstable time step for close-packed disks once damped; raise "
                                 "--steps-per-contact");
 
+  if (spec.matched_up_to_speed > 0) {
+    law.reach_per_speed = hard_matched_reach_per_speed(law, dt);
+    law.reach_limit = law.reach_per_speed * spec.matched_up_to_speed;
+  }
   Calibration c;
   c.law = law;
   c.restitution = phase_averaged_restitution(law, dt);

@@ -121,6 +121,7 @@ void write_engine_state(hid_t e, const DemState& s) {
   h5::write_array(e, "list_neighbors", s.list.neighbors);
   h5::set_attribute(e, "list_cutoff", s.list.cutoff);
   h5::write_array(e, "contact_flags", s.contact_flags);
+  if (!s.contact_reach.empty()) h5::write_array(e, "contact_reach", s.contact_reach);
   h5::set_attribute(e, "first_step", static_cast<std::int64_t>(s.first_step));
   h5::set_attribute(e, "displacement_bound", s.displacement_bound);
   h5::Handle l = h5::group(e, "ledger");
@@ -138,6 +139,8 @@ DemState read_dem_state(hid_t e) {
     s.list.neighbors = h5::read_uint32s(e, "list_neighbors", h5::length(e, "list_neighbors"));
     s.list.cutoff = h5::read_double_attribute(e, "list_cutoff");
     s.contact_flags = h5::read_uint8s(e, "contact_flags", h5::length(e, "contact_flags"));
+    if (h5::exists(e, "contact_reach"))
+      s.contact_reach = h5::read_doubles(e, "contact_reach", h5::length(e, "contact_reach"));
     s.first_step = read_flag(e, "first_step");
     s.displacement_bound = h5::read_double_attribute(e, "displacement_bound");
     h5::Handle l = h5::open_group(e, "ledger");

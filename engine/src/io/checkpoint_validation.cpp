@@ -112,6 +112,18 @@ std::string list_problem(const NeighborList& list, std::size_t n) {
   return "";
 }
 
+// A reach is -1 (no contact) or a finite distance >= 0; a list saved with hard-disk
+// matching has one per entry.
+std::string contact_reach_problem(const std::vector<double>& reach, std::size_t entries) {
+  if (!reach.empty() && reach.size() != entries)
+    return "contact_reach has " + std::to_string(reach.size()) + " values, expected 0 or " + std::to_string(entries) +
+           " (one per list entry)";
+  for (std::size_t m = 0; m < reach.size(); ++m)
+    if (!(reach[m] == -1 || (reach[m] >= 0 && std::isfinite(reach[m]))))
+      return entry("contact_reach", m, reach[m]) + " is neither -1 (no contact) nor a finite reach >= 0";
+  return "";
+}
+
 std::string contact_flags_problem(const std::vector<std::uint8_t>& flags, std::size_t entries) {
   // Empty when the scene counts no collisions.
   if (!flags.empty() && flags.size() != entries)
@@ -156,7 +168,7 @@ std::string rebuilt_list_problem(const DemState& s, const DemSettings& settings)
   at_build.x = s.x_ref;
   at_build.y = s.y_ref;
   NeighborList rebuilt;
-  build_neighbor_list(settings.neighbor_method, at_build, settings.box, 1 + settings.skin, rebuilt);
+  build_neighbor_list(settings.neighbor_method, at_build, settings.box, settings.cutoff(), rebuilt);
   const NeighborList& saved = s.list;
   for (std::size_t i = 0; i < s.particles.size(); ++i) {
     const auto row = [i](const NeighborList& l) {
@@ -182,9 +194,16 @@ std::string dem_fit_problem(const DemState& s, const DemSettings& settings) {
                num(settings.dt) + " = " + num(expected);
       },
       [&]() -> std::string {
-        if (s.list.cutoff == 1 + settings.skin) return "";
-        return "list_cutoff = " + num(s.list.cutoff) + ", but the skin " + num(settings.skin) + " gives " +
-               num(1 + settings.skin);
+        if (s.list.cutoff == settings.cutoff()) return "";
+        return "list_cutoff = " + num(s.list.cutoff) + ", but the skin " + num(settings.skin) + " and the contact reach " +
+               num(settings.contact_reach) + " give " + num(settings.cutoff());
+      },
+      [&]() -> std::string {
+        for (std::size_t m = 0; m < s.contact_reach.size(); ++m)
+          if (s.contact_reach[m] > settings.contact_reach)
+            return entry("contact_reach", m, s.contact_reach[m]) + " is beyond the largest reach " +
+                   num(settings.contact_reach);
+        return "";
       },
       [&]() -> std::string {
         // After every step the bound is at most skin / 2, or the list was rebuilt.
@@ -380,6 +399,7 @@ std::string dem_state_problem(const DemState& s) {
       [&] { return permutation_problem(p.id); },
       [&] { return list_problem(s.list, n); },
       [&] { return contact_flags_problem(s.contact_flags, s.list.neighbors.size()); },
+      [&] { return contact_reach_problem(s.contact_reach, s.list.neighbors.size()); },
       [&] { return displacement_problem(s); },
       [&] { return ledger_problem(s.ledger); });
 }

@@ -61,6 +61,9 @@ struct ContactSpec {
   double restitution = 0.96;     // alpha = 1 - 2 q
   double contact_time = 0.01;    // t_c
   double steps_per_contact = 20; // t_c / dt
+  // Hard-disk matching (linear_spring_dashpot.hpp) up to this approach speed (the reach is
+  // capped there); 0: the plain law, contacts begin at touching.
+  double matched_up_to_speed = 0;
   double time_step() const { return contact_time / steps_per_contact; }
 };
 
@@ -91,6 +94,21 @@ LinearSpringDashpot continuous_time_law(double restitution, double contact_time)
 // Steps the collision as the engine does.
 double discrete_restitution(const LinearSpringDashpot& law, double dt, double phase,
                             double impact_speed = 1.0);
+
+// One head-on collision as discrete_restitution integrates it, with the distance by which
+// the outgoing trajectory trails the hard collision's (contact at the same distance, the
+// same restitution, no duration), per unit impact speed.
+struct DiscreteCollision {
+  double restitution = 0;
+  double lag = 0;  // [time]: trailing distance / impact speed
+};
+DiscreteCollision discrete_collision(const LinearSpringDashpot& law, double dt, double phase,
+                                     double impact_speed = 1.0);
+
+// The reach per unit approach speed that puts the outgoing trajectory on the hard
+// collision's, averaged over contact phases: a contact that begins a distance d farther
+// out leaves (1 + e) d farther out, so d = lag / (1 + e), per phase (midpoint samples).
+double hard_matched_reach_per_speed(const LinearSpringDashpot& law, double dt);
 // Midpoint samples of discrete_restitution at `phases` phases.
 PhaseStatistics discrete_restitution_over_phases(const LinearSpringDashpot& law, double dt,
                                                  int phases = 1024);
@@ -99,7 +117,7 @@ PhaseStatistics discrete_restitution_over_phases(const LinearSpringDashpot& law,
 PhaseStatistics phase_averaged_restitution(const LinearSpringDashpot& law, double dt);
 
 struct Calibration {
-  LinearSpringDashpot law;
+  LinearSpringDashpot law;  // with the reach of hard-disk matching when the spec asks for it
   PhaseStatistics restitution;  // phase_averaged_restitution of law
   // var(e) / (1 - alpha^2): the share of the energy loss a mean-restitution calibration
   // would miss, and how far (as a fraction of 1 - alpha) <e> sits below alpha. 0 at alpha = 1.

@@ -9,6 +9,8 @@
 //                                the largest speeds says it may have)
 //   4. forces                    a distance scan of the list entries of the disks that have
 //                                neighbors, then forces and pair tallies of touching entries
+//                                (with hard-disk matching, of the entries within the
+//                                largest reach, each in contact once inside its own)
 // Velocities are stored at half steps (velocity Verlet in its kick-drift-kick form with the
 // two half kicks merged); synchronized_velocities() gives v(t).
 //
@@ -78,6 +80,13 @@ class DemEngine {
         throw std::invalid_argument("saved engine state lacks contact flags");
       contact_flags_ = std::move(saved.contact_flags);
     }
+    if (law_.matches_hard_disks()) {
+      if (saved.contact_reach.size() != list_.neighbors.size())
+        throw std::invalid_argument("saved engine state lacks the contacts' reaches (saved without hard-disk matching)");
+      reach_ = std::move(saved.contact_reach);
+    } else if (!saved.contact_reach.empty()) {
+      throw std::invalid_argument("saved engine state has contact reaches: it was saved with hard-disk matching");
+    }
     select_from_list();
     forced_.assign((active_.size() + force_grain - 1) / force_grain, {});
     for (std::size_t k = 0; k < active_.size(); ++k)
@@ -90,6 +99,7 @@ class DemEngine {
                .y_ref = y_ref_,
                .list = list_,
                .contact_flags = {},
+               .contact_reach = reach_,
                .ledger = ledger_,
                .first_step = first_step_,
                .displacement_bound = displacement_bound_};
@@ -177,7 +187,8 @@ class DemEngine {
             for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
               const std::uint32_t j = list_.neighbors[m];
               const double r2 = squared_distance(p_, s_.box, i, j);
-              if (i < j && r2 < 1) acc += law_.potential_energy(1 - std::sqrt(r2));
+              const double contact = reach_.empty() ? 1 : 1 + reach_[m];  // reach -1: not in contact
+              if (i < j && r2 < contact * contact) acc += law_.potential_energy(contact - std::sqrt(r2));
             }
           return acc;
         },
@@ -190,10 +201,11 @@ class DemEngine {
     auto list_bytes = [&](const NeighborList& l) { return bytes(l.offsets) + bytes(l.neighbors); };
     std::size_t total = bytes(p_.x) + bytes(p_.y) + bytes(p_.vx) + bytes(p_.vy) + bytes(p_.fx) + bytes(p_.fy) +
                         bytes(p_.id) + list_bytes(list_) + bytes(x_ref_) + bytes(y_ref_) + bytes(active_) +
-                        bytes(row_of_);
+                        bytes(row_of_) + bytes(reach_) + bytes(old_reach_);
     for (const auto& f : forced_) total += bytes(f);
     if constexpr (!needs.contacts) total += bytes(touching_);
-    if constexpr (needs.contacts) total += list_bytes(old_list_) + bytes(contact_flags_) + bytes(old_contact_flags_);
+    if (carries_entries()) total += list_bytes(old_list_);
+    if constexpr (needs.contacts) total += bytes(contact_flags_) + bytes(old_contact_flags_);
     if constexpr (is_wall<BottomWall>) total += bytes(bottom_candidates_);
     if constexpr (is_wall<TopWall>) total += bytes(top_candidates_);
     return total;
@@ -345,15 +357,16 @@ class DemEngine {
         p_.y[i] = s_.box.wrap_y(p_.y[i]);
       }
     });
-    const double cutoff = 1 + s_.skin;
+    const double cutoff = s_.cutoff();
     std::vector<std::uint32_t> new_to_old;
     if (s_.reorder_every > 0 && (ledger_.neighbor_builds - 1) % s_.reorder_every == 0) {
       new_to_old = cell_order(p_, s_.box, cutoff);
       p_.permute(new_to_old);
     }
-    if constexpr (needs.contacts) std::swap(old_list_, list_);
+    if (carries_entries()) std::swap(old_list_, list_);
     build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_);
-    if constexpr (needs.contacts) transfer_contact_flags(new_to_old);
+    if constexpr (needs.contacts) carry_over(contact_flags_, old_contact_flags_, std::uint8_t{0}, new_to_old);
+    if (law_.matches_hard_disks()) carry_over(reach_, old_reach_, not_in_contact, new_to_old);
 
     x_ref_ = p_.x;
     y_ref_ = p_.y;
@@ -387,18 +400,25 @@ class DemEngine {
   void check_settings() const {
     if (!(s_.dt > 0)) throw std::invalid_argument("time step must be positive");
     if (!(s_.skin > 0)) throw std::invalid_argument("skin " + std::to_string(s_.skin) + " must be positive");
-    const double cutoff = 1 + s_.skin;
+    if (!(s_.contact_reach >= law_.reach_limit))
+      throw std::invalid_argument("the list's contact reach " + std::to_string(s_.contact_reach) +
+                                  " is short of the contact law's largest reach " + std::to_string(law_.reach_limit));
+    const double cutoff = s_.cutoff();
     if (s_.box.lx < 3 * cutoff || (s_.box.periodic_y && s_.box.ly < 3 * cutoff))
-      throw std::invalid_argument("box side shorter than 3 (1 + skin) = " + std::to_string(3 * cutoff));
+      throw std::invalid_argument("box side shorter than 3 (1 + contact reach + skin) = " + std::to_string(3 * cutoff));
   }
 
-  // A contact begun is a pair touching now that was not touching at the previous step.
-  // The flags live with the list entries; a rebuild carries them over to the new list.
-  void transfer_contact_flags(const std::vector<std::uint32_t>& new_to_old) {
-    auto& flags = contact_flags_;
-    auto& old_flags = old_contact_flags_;
-    flags.swap(old_flags);
-    flags.assign(list_.neighbors.size(), 0);
+  // Whether per-entry state lives across steps and so crosses list builds.
+  bool carries_entries() const { return needs.contacts || law_.matches_hard_disks(); }
+
+  // Per-entry state (contact flags, reaches) lives with the list entries; a rebuild carries
+  // it over to the new list, entries new to the list get `absent`. A contact begun is a
+  // pair touching now that was not touching at the previous step.
+  template <class T>
+  void carry_over(std::vector<T>& values, std::vector<T>& old_values, T absent,
+                  const std::vector<std::uint32_t>& new_to_old) {
+    values.swap(old_values);
+    values.assign(list_.neighbors.size(), absent);
     if (old_list_.rows() != list_.rows()) return;  // first build: nothing touches yet
     const bool permuted = !new_to_old.empty();
     for_each_block(list_.rows(), [&](std::size_t b, std::size_t e) {
@@ -410,7 +430,7 @@ class DemEngine {
           const std::uint32_t j = list_.neighbors[m];
           const std::uint32_t oj = permuted ? new_to_old[j] : j;
           const auto it = std::lower_bound(row_begin, row_end, oj);
-          if (it != row_end && *it == oj) flags[m] = old_flags[it - old_list_.neighbors.begin()];
+          if (it != row_end && *it == oj) values[m] = old_values[it - old_list_.neighbors.begin()];
         }
       }
     });
@@ -427,6 +447,11 @@ class DemEngine {
   // is exactly the damping's share of velocity Verlet's discrete work sum (trapezoidal
   // work summed by parts), so the energy ledger closes to the spring's O(dt^2) error.
   PairTally compute_forces() {
+    return law_.matches_hard_disks() ? compute_forces_as<true>() : compute_forces_as<false>();
+  }
+
+  template <bool matched>
+  PairTally compute_forces_as() {
     if constexpr (!needs.contacts) touching_.resize(list_.neighbors.size());
     forced_.resize((active_.size() + force_grain - 1) / force_grain);
     closest_.assign(forced_.size(), 1.0);
@@ -438,12 +463,12 @@ class DemEngine {
         touching = contact_flags_.data();
       else
         touching = touching_.data();
-      acc.contacts_begun += scan_distances(m0, m1, touching);
+      acc.contacts_begun += scan_distances<matched>(m0, m1, touching);
       // Only the disks that had a force need it cleared (all forces are zeroed at builds).
       std::vector<std::uint32_t>& forced = forced_[kb / force_grain];
       for (const std::uint32_t i : forced) p_.fx[i] = p_.fy[i] = 0;
       forced.clear();
-      closest_[kb / force_grain] = add_contact_forces(m0, m1, touching, forced, acc);
+      closest_[kb / force_grain] = add_contact_forces<matched>(m0, m1, touching, forced, acc);
       return acc;
     };
     return reduce_blocks(active_.size(), PairTally{}, body,
@@ -452,24 +477,55 @@ class DemEngine {
   }
 
   // touching[m] = (entry m overlaps); returns the contacts begun (i < j, was not touching).
-  std::uint64_t scan_distances(std::uint32_t m0, std::uint32_t m1, std::uint8_t* __restrict touching) const {
+  // With hard-disk matching, touching[m] = (entry m may be in contact): within its reach if
+  // it is in contact (else the contact has ended), or within a bound on the reach its
+  // approach would give if it is not; its contacts are begun in add_contact_forces. The
+  // bound: a contact begins at r < 1 + c u_n, and u_n = closing / r <= closing for r >= 1,
+  // with closing = -(v_i - v_j) . (x_i - x_j), which needs no square root. Most entries
+  // within the largest reach approach slowly, so this leaves few to look at closely.
+  template <bool matched>
+  std::uint64_t scan_distances(std::uint32_t m0, std::uint32_t m1, std::uint8_t* __restrict touching) {
     const double* __restrict x = p_.x.data();
     const double* __restrict y = p_.y.data();
+    const double* __restrict vx = p_.vx.data();
+    const double* __restrict vy = p_.vy.data();
     const std::uint32_t* __restrict row = row_of_.data();
     const std::uint32_t* __restrict col = list_.neighbors.data();
+    double* __restrict reach = reach_.data();
     const Box box = s_.box;
+    const double per_speed = law_.reach_per_speed, limit = law_.reach_limit;
     std::uint64_t begun = 0;
     for (std::uint32_t m = m0; m < m1; ++m) {
       const std::uint32_t i = row[m], j = col[m];
-      const std::uint8_t now = box.separation(x[i] - x[j], y[i] - y[j]).squared() < 1;
-      if constexpr (needs.contacts) begun += now & (touching[m] ^ 1) & (i < j);
-      touching[m] = now;
+      const auto [dx, dy] = box.separation(x[i] - x[j], y[i] - y[j]);
+      const double d2 = dx * dx + dy * dy;
+      if constexpr (matched) {
+        // Under 1% of entries are in contact: the branches on it are predictable, one on
+        // `now` would not be.
+        const double closing = -((vx[i] - vx[j]) * dx + (vy[i] - vy[j]) * dy);
+        const double held = reach[m];
+        const bool in_contact = held != not_in_contact;
+        const double r = in_contact ? held : std::min(limit, per_speed * std::max(0.0, closing));
+        const std::uint8_t now = d2 < (1 + r) * (1 + r);
+        touching[m] = now;
+        if (in_contact && !now) [[unlikely]]
+          reach[m] = not_in_contact;
+      } else {
+        const std::uint8_t now = d2 < 1;
+        if constexpr (needs.contacts) begun += now & (touching[m] ^ 1) & (i < j);
+        touching[m] = now;
+      }
     }
     return begun;
   }
 
   // Forces of the touching entries in [m0, m1), disk by disk; returns the smallest
-  // distance between centres among them (1 if none touch), for the watchdog.
+  // distance between centres among them (1 if none touch), for the watchdog. With
+  // hard-disk matching an entry's contact begins once it is within the reach of its
+  // approach speed, which it then keeps until it is out of it again; both entries of a
+  // pair see the same bits (the separation and the velocity difference change sign
+  // exactly), so they agree on it.
+  template <bool matched>
   double add_contact_forces(std::uint32_t m0, std::uint32_t m1, const std::uint8_t* touching,
                             std::vector<std::uint32_t>& forced, PairTally& acc) {
     double closest = 1;
@@ -494,7 +550,21 @@ class DemEngine {
         closest = std::min(closest, r);
         const double nx = dx / r, ny = dy / r;
         const double approach = -((p_.vx[i] - p_.vx[j]) * nx + (p_.vy[i] - p_.vy[j]) * ny);
-        const ContactForce c = law.evaluate(1 - r, approach);
+        double contact = 1;  // the distance at which the spring is relaxed
+        if constexpr (matched) {
+          double& reach = reach_[m];
+          if (reach == not_in_contact) {
+            const double start = law.reach(approach);
+            if (!(r < 1 + start)) continue;
+            reach = start;
+            if constexpr (needs.contacts) acc.contacts_begun += i < j;
+          } else if (!(r < 1 + reach)) {
+            reach = not_in_contact;
+            continue;
+          }
+          contact = 1 + reach;
+        }
+        const ContactForce c = law.evaluate(contact - r, approach);
         fx += c.normal_force * nx;
         fy += c.normal_force * ny;
         if constexpr (needs.dissipation) {
@@ -576,7 +646,11 @@ class DemEngine {
   [[no_unique_address]] std::conditional_t<needs.contacts, Empty, std::vector<std::uint8_t>> touching_;
   [[no_unique_address]] std::conditional_t<is_wall<BottomWall>, std::vector<std::uint32_t>, Empty> bottom_candidates_;
   [[no_unique_address]] std::conditional_t<is_wall<TopWall>, std::vector<std::uint32_t>, Empty> top_candidates_;
-  [[no_unique_address]] std::conditional_t<needs.contacts, NeighborList, Empty> old_list_;
+  NeighborList old_list_;  // the previous list, while per-entry state is carried over (carries_entries)
+  // Hard-disk matching: each entry's reach while in contact, not_in_contact otherwise
+  // (empty without matching).
+  static constexpr double not_in_contact = -1;
+  std::vector<double> reach_, old_reach_;
   [[no_unique_address]] std::conditional_t<needs.contacts, std::vector<std::uint8_t>, Empty> contact_flags_;
   [[no_unique_address]] std::conditional_t<needs.contacts, std::vector<std::uint8_t>, Empty> old_contact_flags_;
 };

@@ -10,11 +10,17 @@ struct DemSettings {
   Box box;
   double dt = 0;
   double skin = 0.3;
+  // How far beyond touching a contact may begin: the contact law's reach_limit (0 for a
+  // law without hard-disk matching). The list looks that much farther.
+  double contact_reach = 0;
   NeighborMethod neighbor_method = NeighborMethod::cell_list;
   int reorder_every = 10;  // neighbor builds between reorderings by cell; 0 = never
   // The watchdog stops the run when two disks overlap by more than this (diameters): past
   // it a third disk can be pushed into the pair, and disks can pass through each other.
   double overlap_limit = 0.5;
+
+  // The neighbor list's cutoff: every pair that can be in contact before the next build.
+  double cutoff() const { return 1 + contact_reach + skin; }
 };
 
 }  // namespace shaker

@@ -17,6 +17,9 @@ struct DemState {
   std::vector<double> x_ref, y_ref;
   NeighborList list;
   std::vector<std::uint8_t> contact_flags;  // empty when the scene counts no collisions
+  // Per list entry, the reach of its contact, -1 when not in contact; empty without
+  // hard-disk matching.
+  std::vector<double> contact_reach;
   Ledger ledger;
   bool first_step = true;
   double displacement_bound = 0;  // bound on every disk's displacement since the list build
