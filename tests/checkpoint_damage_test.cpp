@@ -461,6 +461,11 @@ TEST_CASE("an intact DEM checkpoint holding a bad state is refused, naming the f
     s.contact_reach.assign(s.list.neighbors.size(), -1.0);
     s.contact_reach[1] = not_a_number;
   });
+  state_case("contact_damping_scale has", [](DemState& s) { s.contact_damping_scale.assign(3, 1.0); });
+  state_case("contact_damping_scale[0] = 2 is outside [0, 1]", [](DemState& s) {
+    s.contact_damping_scale.assign(s.list.neighbors.size(), 1.0);
+    s.contact_damping_scale[0] = 2;
+  });
   // These settings have no contact reach: a saved reach beyond it is refused.
   state_case("contact_reach[0] = 0.01 is beyond the largest reach 0", [](DemState& s) {
     s.contact_reach.assign(s.list.neighbors.size(), -1.0);

@@ -1,8 +1,9 @@
 // Hard-disk matching of the soft contact (linear_spring_dashpot.hpp): a binary collision
 // of the DEM with matched contacts leaves on the exact hard-disk collision's trajectory,
 // to the precision the scheme allows, where the plain law trails it by about t_c times the
-// approach speed; resting contacts are the plain law's; a run with matched contacts keeps
-// its energy books and continues bit for bit from a saved state.
+// approach speed, and takes the hard collision's energy; resting contacts are the plain
+// law's. (Ledger, momentum, determinism: engine_properties_test; resume:
+// checkpoint_damage_test.)
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -123,6 +124,53 @@ TEST_CASE("a matched binary collision leaves on the hard disks' trajectory") {
         if (restitution >= 0.96) CHECK(matched_at[2].position / matched_at[1].position > 3.2);
       }
     }
+  }
+}
+
+// The energy a collision takes, over impact parameters b uniform in [0, 1) (the flux of a
+// 2D gas) and contact phases, against the hard collision's (1 - alpha^2) of the normal
+// kinetic energy at touching. A matched contact begins where an oblique pair closes in
+// faster, so its dashpot is scaled down to the hard loss (dem_engine.hpp,
+// hard_damping_scale); without the scale it took 3% too much at t_c = 0.16, which cooled
+// the driven gas by about as much. What is left is the turn of the pair in contact (its
+// centrifugal push shortens the compression), which the plain law shows alone.
+TEST_CASE("a matched collision takes the hard collision's energy, over impact parameters") {
+  for (const double tc : {0.02, 0.08, 0.16}) {
+    double ratio[2];
+    for (const bool matched : {false, true}) {
+      SmallScene scene{.restitution = 0.96, .contact_time = tc};
+      if (matched) scene.matched_up_to_speed = 8;
+      const DemSettings settings = scene.settings(true);
+      const LinearSpringDashpot law = scene.law();
+      double loss = 0, hard = 0;
+      const int impacts = 40, phases = 8;
+      for (int ib = 0; ib < impacts; ++ib) {
+        const double b = (ib + 0.5) / impacts, u = 1, dt = settings.dt;
+        for (int ip = 0; ip < phases; ++ip) {
+          const double phase = (ip + 0.5) / phases;
+          const double x_touch = std::sqrt(1 - b * b);
+          const double x0 = x_touch + 1 + law.reach_limit + (4 + phase) * u * dt;
+          Particles p;
+          p.resize(2);
+          p.x = {10, 10 + x0};
+          p.y = {10, 10 + b};
+          p.vx = {u / 2, -u / 2};
+          p.vy = {0, 0};
+          PeriodicBox e(settings, law, p);
+          e.advance_to((x0 - x_touch) / u + 3 * tc);
+          std::vector<double> vx, vy;
+          e.synchronized_velocities(vx, vy);
+          const double w2 = (vx[1] - vx[0]) * (vx[1] - vx[0]) + (vy[1] - vy[0]) * (vy[1] - vy[0]);
+          loss += 0.25 * (u * u - w2);  // reduced mass 1/2
+          hard += 0.25 * (1 - scene.restitution * scene.restitution) * u * u * (1 - b * b);
+        }
+      }
+      ratio[matched] = loss / hard;
+    }
+    std::printf("t_c %.2f: energy taken / hard collision's: plain %.4f, matched %.4f\n", tc, ratio[0], ratio[1]);
+    CAPTURE(tc);
+    CHECK(std::abs(ratio[1] - 1) < 0.01);
+    if (tc >= 0.08) CHECK(std::abs(ratio[1] - 1) < std::abs(ratio[0] - 1));
   }
 }
 

@@ -54,16 +54,30 @@ SHORT = {"pxx": "p_xx", "mean temperature": "T", "collision rate per particle": 
 
 
 # ---------------------------------------------------------------------------- plans
-def plans(quick):
+def plans(quick, model="plain"):
     """(tall-box settings, scene settings, cost calibration). A setting: engine, tc, spc,
-    seeds, t_end, t_equil; the calibration: t_end of its runs per part, and rounds."""
+    seeds, t_end, t_equil, the DEM's contact model; the calibration: t_end of its runs per
+    part, and rounds."""
     def s(engine, tc, spc, seeds, t_end, t_equil):
-        return {"engine": engine, "tc": tc, "spc": spc, "seeds": seeds, "t_end": t_end, "t_equil": t_equil}
+        return {"engine": engine, "tc": tc, "spc": spc, "seeds": seeds, "t_end": t_end, "t_equil": t_equil,
+                "model": model if engine == "dem" else None}
     if quick:
         tall = [s("ed", None, None, 8, 3000, 500), s("dem", 0.16, 20, 3, 2500, 500),
                 s("dem", 0.04, 20, 3, 2500, 500), s("dem", 0.04, 10, 3, 2500, 500)]
         scene = [s("ed", None, None, 3, 1500, 1000), s("dem", 0.16, 20, 2, 1500, 1000)]
         return tall, scene, {"tall": 1500, "scene": 1200, "rounds": 1}
+    if model == "matched":
+        # Matched contacts leave the first order in t_c behind, so the sweep reaches to the
+        # largest t_c the overlap check allows (0.39 at the thermal wall), and the steps per
+        # contact are swept at a long t_c, where they would save the most.
+        tall = [s("ed", None, None, 96, 31000, 1000),
+                s("dem", 0.32, 20, 8, 21000, 1000), s("dem", 0.16, 20, 16, 31000, 1000),
+                s("dem", 0.08, 20, 16, 31000, 1000), s("dem", 0.04, 20, 12, 31000, 1000),
+                s("dem", 0.02, 20, 8, 31000, 1000),
+                s("dem", 0.08, 5, 12, 31000, 1000), s("dem", 0.08, 10, 12, 31000, 1000)]
+        scene = [s("ed", None, None, 24, 4000, 2000), s("dem", 0.16, 20, 10, 4000, 2000),
+                 s("dem", 0.08, 20, 10, 4000, 2000), s("dem", 0.04, 20, 8, 4000, 2000)]
+        return tall, scene, {"tall": 6000, "scene": 3000, "rounds": 2}
     # Per-seed windows of 15000-30000 time units; seeds where the points weigh most in
     # the fit (long t_c: the difference is largest there and the DEM cheapest), and ED's
     # many seeds cost little. Relative error of a mean over a total window tau:
@@ -83,11 +97,15 @@ def plans(quick):
 
 
 def label(st):
-    return "ED" if st["engine"] == "ed" else f"t_c {st['tc']:g} / {st['spc']:g}"
+    if st["engine"] == "ed":
+        return "ED"
+    return f"t_c {st['tc']:g} / {st['spc']:g}{' matched' if st.get('model') == 'matched' else ''}"
 
 
 def key_of(st):
-    return "ed" if st["engine"] == "ed" else f"dem-tc{st['tc']:g}-spc{st['spc']:g}"
+    if st["engine"] == "ed":
+        return "ed"
+    return f"dem{'-matched' if st.get('model') == 'matched' else ''}-tc{st['tc']:g}-spc{st['spc']:g}"
 
 
 def estimated_cpu(scene_flags, st):
@@ -136,7 +154,7 @@ def run_flags(part, st, seed, t_end, t_equil):
     flags = {"engine": st["engine"], **(TALL if part == "tall" else SCENE), "t-end": t_end,
              "t-equil": t_equil, "seed": seed, "threads": 1, "quiet": True}
     if st["engine"] == "dem":
-        flags.update({"tc": st["tc"], "steps-per-contact": st["spc"]})
+        flags.update({"tc": st["tc"], "steps-per-contact": st["spc"], "contact-model": st.get("model") or "plain"})
     if part == "tall":
         flags.update({"rho-every": t_end, "profile-bin": 2})
     else:
@@ -592,12 +610,14 @@ def main():
     p.add_argument("out", help="output directory")
     p.add_argument("--quick", action="store_true", help="a smoke test of the pipeline (~1 min), not a measurement")
     p.add_argument("--jobs", type=int, default=2, help="runs at a time (each run is serial)")
+    p.add_argument("--contact-model", choices=["plain", "matched"], default="plain",
+                   help="the DEM's contact model (shaker-box --contact-model); the sweep's t_c suit each")
     args = p.parse_args()
     start = time.time()
     box = os.path.join(args.bin, "shaker-box")
     run_dir = os.path.join(args.out, "runs-quick" if args.quick else "runs")
     os.makedirs(run_dir, exist_ok=True)
-    tall, scene, calibration = plans(args.quick)
+    tall, scene, calibration = plans(args.quick, args.contact_model)
     results = run_all(box, run_dir, args.jobs, tall, scene, calibration)
 
     rows = analyse_part(tall, results, "tall")

@@ -122,6 +122,7 @@ void write_engine_state(hid_t e, const DemState& s) {
   h5::set_attribute(e, "list_cutoff", s.list.cutoff);
   h5::write_array(e, "contact_flags", s.contact_flags);
   if (!s.contact_reach.empty()) h5::write_array(e, "contact_reach", s.contact_reach);
+  if (!s.contact_damping_scale.empty()) h5::write_array(e, "contact_damping_scale", s.contact_damping_scale);
   h5::set_attribute(e, "first_step", static_cast<std::int64_t>(s.first_step));
   h5::set_attribute(e, "displacement_bound", s.displacement_bound);
   h5::Handle l = h5::group(e, "ledger");
@@ -141,6 +142,8 @@ DemState read_dem_state(hid_t e) {
     s.contact_flags = h5::read_uint8s(e, "contact_flags", h5::length(e, "contact_flags"));
     if (h5::exists(e, "contact_reach"))
       s.contact_reach = h5::read_doubles(e, "contact_reach", h5::length(e, "contact_reach"));
+    if (h5::exists(e, "contact_damping_scale"))
+      s.contact_damping_scale = h5::read_doubles(e, "contact_damping_scale", h5::length(e, "contact_damping_scale"));
     s.first_step = read_flag(e, "first_step");
     s.displacement_bound = h5::read_double_attribute(e, "displacement_bound");
     h5::Handle l = h5::open_group(e, "ledger");

@@ -124,6 +124,16 @@ std::string contact_reach_problem(const std::vector<double>& reach, std::size_t 
   return "";
 }
 
+// A matched contact's damping scale lies in [0, 1]; one per entry, or none.
+std::string contact_damping_scale_problem(const std::vector<double>& scale, std::size_t entries) {
+  if (!scale.empty() && scale.size() != entries)
+    return "contact_damping_scale has " + std::to_string(scale.size()) + " values, expected 0 or " +
+           std::to_string(entries) + " (one per list entry)";
+  for (std::size_t m = 0; m < scale.size(); ++m)
+    if (!(scale[m] >= 0 && scale[m] <= 1)) return entry("contact_damping_scale", m, scale[m]) + " is outside [0, 1]";
+  return "";
+}
+
 std::string contact_flags_problem(const std::vector<std::uint8_t>& flags, std::size_t entries) {
   // Empty when the scene counts no collisions.
   if (!flags.empty() && flags.size() != entries)
@@ -400,6 +410,7 @@ std::string dem_state_problem(const DemState& s) {
       [&] { return list_problem(s.list, n); },
       [&] { return contact_flags_problem(s.contact_flags, s.list.neighbors.size()); },
       [&] { return contact_reach_problem(s.contact_reach, s.list.neighbors.size()); },
+      [&] { return contact_damping_scale_problem(s.contact_damping_scale, s.list.neighbors.size()); },
       [&] { return displacement_problem(s); },
       [&] { return ledger_problem(s.ledger); });
 }

@@ -44,6 +44,13 @@ struct LinearSpringDashpot {
     return {f, f - elastic};
   }
 
+  // The same with the damping scaled by `damping_scale` (a matched contact's, dem_engine.hpp).
+  ContactForce evaluate(double overlap, double approach_speed, double damping_scale) const {
+    const double elastic = stiffness * overlap;
+    const double f = std::max(0.0, elastic + damping_scale * damping * approach_speed);
+    return {f, f - elastic};
+  }
+
   double potential_energy(double overlap) const { return 0.5 * stiffness * overlap * overlap; }
 };
 

@@ -83,8 +83,11 @@ class DemEngine {
     if (law_.matches_hard_disks()) {
       if (saved.contact_reach.size() != list_.neighbors.size())
         throw std::invalid_argument("saved engine state lacks the contacts' reaches (saved without hard-disk matching)");
+      if (saved.contact_damping_scale.size() != list_.neighbors.size())
+        throw std::invalid_argument("saved engine state lacks the contacts' damping scales");
       reach_ = std::move(saved.contact_reach);
-    } else if (!saved.contact_reach.empty()) {
+      damping_scale_ = std::move(saved.contact_damping_scale);
+    } else if (!saved.contact_reach.empty() || !saved.contact_damping_scale.empty()) {
       throw std::invalid_argument("saved engine state has contact reaches: it was saved with hard-disk matching");
     }
     select_from_list();
@@ -100,6 +103,7 @@ class DemEngine {
                .list = list_,
                .contact_flags = {},
                .contact_reach = reach_,
+               .contact_damping_scale = damping_scale_,
                .ledger = ledger_,
                .first_step = first_step_,
                .displacement_bound = displacement_bound_};
@@ -201,10 +205,11 @@ class DemEngine {
     auto list_bytes = [&](const NeighborList& l) { return bytes(l.offsets) + bytes(l.neighbors); };
     std::size_t total = bytes(p_.x) + bytes(p_.y) + bytes(p_.vx) + bytes(p_.vy) + bytes(p_.fx) + bytes(p_.fy) +
                         bytes(p_.id) + list_bytes(list_) + bytes(x_ref_) + bytes(y_ref_) + bytes(active_) +
-                        bytes(row_of_) + bytes(reach_) + bytes(old_reach_);
+                        bytes(row_of_) + bytes(reach_) + bytes(old_reach_) + bytes(damping_scale_) +
+                        bytes(old_damping_scale_);
     for (const auto& f : forced_) total += bytes(f);
     if constexpr (!needs.contacts) total += bytes(touching_);
-    if (carries_entries()) total += list_bytes(old_list_);
+    if (carries_entries()) total += list_bytes(old_list_) + bytes(entry_origin_);
     if constexpr (needs.contacts) total += bytes(contact_flags_) + bytes(old_contact_flags_);
     if constexpr (is_wall<BottomWall>) total += bytes(bottom_candidates_);
     if constexpr (is_wall<TopWall>) total += bytes(top_candidates_);
@@ -365,8 +370,12 @@ class DemEngine {
     }
     if (carries_entries()) std::swap(old_list_, list_);
     build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_);
-    if constexpr (needs.contacts) carry_over(contact_flags_, old_contact_flags_, std::uint8_t{0}, new_to_old);
-    if (law_.matches_hard_disks()) carry_over(reach_, old_reach_, not_in_contact, new_to_old);
+    if (carries_entries()) map_entries(new_to_old);
+    if constexpr (needs.contacts) carry_over(contact_flags_, old_contact_flags_, std::uint8_t{0});
+    if (law_.matches_hard_disks()) {
+      carry_over(reach_, old_reach_, not_in_contact);
+      carry_over(damping_scale_, old_damping_scale_, 1.0);
+    }
 
     x_ref_ = p_.x;
     y_ref_ = p_.y;
@@ -413,12 +422,12 @@ class DemEngine {
 
   // Per-entry state (contact flags, reaches) lives with the list entries; a rebuild carries
   // it over to the new list, entries new to the list get `absent`. A contact begun is a
-  // pair touching now that was not touching at the previous step.
-  template <class T>
-  void carry_over(std::vector<T>& values, std::vector<T>& old_values, T absent,
-                  const std::vector<std::uint32_t>& new_to_old) {
-    values.swap(old_values);
-    values.assign(list_.neighbors.size(), absent);
+  // pair touching now that was not touching at the previous step. entry_origin_ maps each
+  // new entry to the old one of the same pair (no_entry if new), found once per build for
+  // all the arrays.
+  static constexpr std::uint32_t no_entry = ~std::uint32_t{0};
+  void map_entries(const std::vector<std::uint32_t>& new_to_old) {
+    entry_origin_.assign(list_.neighbors.size(), no_entry);
     if (old_list_.rows() != list_.rows()) return;  // first build: nothing touches yet
     const bool permuted = !new_to_old.empty();
     for_each_block(list_.rows(), [&](std::size_t b, std::size_t e) {
@@ -430,9 +439,18 @@ class DemEngine {
           const std::uint32_t j = list_.neighbors[m];
           const std::uint32_t oj = permuted ? new_to_old[j] : j;
           const auto it = std::lower_bound(row_begin, row_end, oj);
-          if (it != row_end && *it == oj) values[m] = old_values[it - old_list_.neighbors.begin()];
+          if (it != row_end && *it == oj) entry_origin_[m] = static_cast<std::uint32_t>(it - old_list_.neighbors.begin());
         }
       }
+    });
+  }
+
+  template <class T>
+  void carry_over(std::vector<T>& values, std::vector<T>& old_values, T absent) {
+    values.swap(old_values);
+    values.resize(list_.neighbors.size());
+    for_each_block(values.size(), [&](std::size_t b, std::size_t e) {
+      for (std::size_t m = b; m < e; ++m) values[m] = entry_origin_[m] == no_entry ? absent : old_values[entry_origin_[m]];
     });
   }
 
@@ -554,9 +572,15 @@ class DemEngine {
         if constexpr (matched) {
           double& reach = reach_[m];
           if (reach == not_in_contact) {
-            const double start = law.reach(approach);
+            // A contact begins as it crosses in: at most one step's approach inside its
+            // reach. A pair already deeper in (its approach sped up by a third disk while
+            // it sat within the new reach) begins one step's approach inside where it is,
+            // else the spring would start loaded and put energy in. A pair overlapping
+            // (r < 1) is in contact whatever its motion, at reach 0, as with the plain law.
+            const double start = std::max(0.0, std::min(law.reach(approach), r - 1 + approach * dt));
             if (!(r < 1 + start)) continue;
             reach = start;
+            damping_scale_[m] = start > 0 ? hard_damping_scale(r, approach, p_.vx[i] - p_.vx[j], p_.vy[i] - p_.vy[j]) : 1;
             if constexpr (needs.contacts) acc.contacts_begun += i < j;
           } else if (!(r < 1 + reach)) {
             reach = not_in_contact;
@@ -564,7 +588,8 @@ class DemEngine {
           }
           contact = 1 + reach;
         }
-        const ContactForce c = law.evaluate(contact - r, approach);
+        const ContactForce c =
+            matched ? law.evaluate(contact - r, approach, damping_scale_[m]) : law.evaluate(contact - r, approach);
         fx += c.normal_force * nx;
         fy += c.normal_force * ny;
         if constexpr (needs.dissipation) {
@@ -589,6 +614,21 @@ class DemEngine {
         acc.dissipated_energy -= dt * (fdx * vx + fdy * vy);
       }
     }
+  }
+
+  // A matched contact begins farther out than the hard disks touch, where an oblique pair
+  // approaches faster along its line of centres (the line turns as they close in), so the
+  // dashpot, calibrated head-on, would take more energy than the hard collision takes,
+  // (1 - alpha^2) of the normal kinetic energy at touching. Scaling the damping of this
+  // contact by (u_n at touching / u_n now)^2 gives the hard loss to first order in the
+  // damping. The straight flight keeps the relative speed w and the angular momentum r u_t,
+  // so at touching u_n^2 = w^2 - (r u_t)^2; a pair that would miss as hard disks
+  // (u_n^2 < 0 there) grazes undamped.
+  static double hard_damping_scale(double r, double approach, double dvx, double dvy) {
+    const double w2 = dvx * dvx + dvy * dvy;
+    const double tangential2 = std::max(0.0, w2 - approach * approach);
+    const double at_touching2 = w2 - r * r * tangential2;
+    return std::clamp(at_touching2 / (approach * approach), 0.0, 1.0);
   }
 
   double closest_distance() const {
@@ -647,10 +687,12 @@ class DemEngine {
   [[no_unique_address]] std::conditional_t<is_wall<BottomWall>, std::vector<std::uint32_t>, Empty> bottom_candidates_;
   [[no_unique_address]] std::conditional_t<is_wall<TopWall>, std::vector<std::uint32_t>, Empty> top_candidates_;
   NeighborList old_list_;  // the previous list, while per-entry state is carried over (carries_entries)
+  std::vector<std::uint32_t> entry_origin_;  // per entry of list_, its entry in old_list_ (map_entries)
   // Hard-disk matching: each entry's reach while in contact, not_in_contact otherwise
   // (empty without matching).
   static constexpr double not_in_contact = -1;
   std::vector<double> reach_, old_reach_;
+  std::vector<double> damping_scale_, old_damping_scale_;  // per entry, while in contact (hard_damping_scale)
   [[no_unique_address]] std::conditional_t<needs.contacts, std::vector<std::uint8_t>, Empty> contact_flags_;
   [[no_unique_address]] std::conditional_t<needs.contacts, std::vector<std::uint8_t>, Empty> old_contact_flags_;
 };

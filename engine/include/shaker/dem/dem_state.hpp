@@ -20,6 +20,7 @@ struct DemState {
   // Per list entry, the reach of its contact, -1 when not in contact; empty without
   // hard-disk matching.
   std::vector<double> contact_reach;
+  std::vector<double> contact_damping_scale;  // per list entry with hard-disk matching; 1 when not in contact
   Ledger ledger;
   bool first_step = true;
   double displacement_bound = 0;  // bound on every disk's displacement since the list build
