@@ -693,6 +693,7 @@ def main():
     elapsed = time.time() - start
     cpu_total = sum(v["cpu seconds"] for runs in results.values() for v in runs)
     doc = {"description": __doc__.split("\n")[0], "quick": args.quick, "command": " ".join(sys.argv),
+           "contact_model": args.contact_model,
            "git_commit": git_commit(os.path.dirname(os.path.abspath(__file__))), "machine": machine(),
            "jobs": args.jobs, "elapsed_wall_s_this_invocation": elapsed, "cpu_seconds_of_runs": cpu_total,
            "reused_runs": sum(bool(v["reused"]) for runs in results.values() for v in runs),

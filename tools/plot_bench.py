@@ -8,6 +8,7 @@ neighbors.png, peer.png and report.md beside them. Missing reports are skipped.
 Usage: /usr/bin/python3 tools/plot_bench.py RESULTS_DIR
 """
 import json
+import math
 import os
 import sys
 
@@ -204,16 +205,44 @@ def main():
         neighbors_section(reports["neighbors"], d, md)
     if reports["peer"]:
         peer_section(reports["peer"], d, md)
-    acc = os.path.join(d, "accuracy")
-    if os.path.isdir(acc):
-        md.append("## Accuracy against cost\n")
-        md.append("See [accuracy/](accuracy/) (table, JSON and the Pareto plot).\n")
-        for f in sorted(os.listdir(acc)):
-            if f.endswith(".png"):
-                md.append(f"\n![{f}](accuracy/{f})\n")
+    accuracy_section(d, md)
     with open(os.path.join(d, "report.md"), "w") as f:
         f.write("\n".join(md))
     print(f"plot_bench: wrote {os.path.join(d, 'report.md')}")
+
+
+def accuracy_section(d, md):
+    """The accuracy sweeps (plain and matched contacts), if run: where the mean temperature
+    of the tall box reaches 1% of ED's, and its cost."""
+    dirs = [(name, os.path.join(d, name)) for name in ("accuracy", "accuracy-matched")
+            if os.path.isdir(os.path.join(d, name))]
+    if not dirs:
+        return
+    md.append("## Accuracy against cost\n")
+    md.append("| contact model | t_c where mean T reaches 1% of ED (68%) | cost there, x ED | within 1% (95%) up to t_c |")
+    md.append("|---|---|---|---|")
+    for name, path in dirs:
+        j = os.path.join(path, "accuracy_cost.json")
+        if not os.path.exists(j):
+            continue
+        with open(j) as fh:
+            doc = json.load(fh)
+        fk = doc["fits"]["mean temperature"]
+        if not fk["chosen"]:
+            md.append(f"| {doc.get('contact_model', 'plain')} | no fit | - | - |")
+            continue
+        c = fk["fits"][fk["chosen"]]["crossing"]
+        cost = c.get("cost_relative_to_ed_at_tc")
+
+        def tc(v):
+            return "> 1" if v is None or v == "inf" or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.3g}"
+        md.append(f"| {doc.get('contact_model', 'plain')} | {tc(c['tc'])} ({tc(c['tc_low'])} to {tc(c['tc_high'])}) | "
+                  f"{'-' if cost is None else f'{cost:.1f}'} | {tc(c['tc_lower_95'])} |")
+    for name, path in dirs:
+        md.append(f"\nSee [{name}/]({name}/) (table, JSON and the Pareto plot).\n")
+        for f in sorted(os.listdir(path)):
+            if f.endswith(".png"):
+                md.append(f"\n![{f}]({name}/{f})\n")
 
 
 if __name__ == "__main__":
