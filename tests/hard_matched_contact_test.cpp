@@ -16,6 +16,17 @@ using namespace shaker::testing;
 
 namespace {
 
+// Disk 2 at x0 along x and b across from disk 1, closing in along x at relative speed u.
+Particles approaching_pair(double x0, double b, double u) {
+  Particles p;
+  p.resize(2);
+  p.x = {10, 10 + x0};
+  p.y = {10, 10 + b};
+  p.vx = {u / 2, -u / 2};
+  p.vy = {0, 0};
+  return p;
+}
+
 struct Outcome {
   double position_error = 0;  // |r_rel(DEM) - r_rel(hard)| after the collision
   double velocity_error = 0;  // |v_rel(DEM) - v_rel(hard)|
@@ -33,13 +44,7 @@ Outcome binary_collision(const SmallScene& scene, double u, double b, double pha
   const double x_touch = std::sqrt(1 - b * b);
   const double x0 = x_touch + 1.0 + law.reach_limit + (4 + phase) * u * dt;
   const double t_hit = (x0 - x_touch) / u;
-  Particles p;
-  p.resize(2);
-  p.x = {10, 10 + x0};
-  p.y = {10, 10 + b};
-  p.vx = {u / 2, -u / 2};
-  p.vy = {0, 0};
-  PeriodicBox e(settings, law, p);
+  PeriodicBox e(settings, law, approaching_pair(x0, b, u));
   // A contact lasts about t_c and begins at most reach / u before t_hit: at t_end every
   // collision is over, and the comparison is little blurred by the spread of the
   // restitution over contact phases (it grows with the time since the collision).
@@ -150,13 +155,7 @@ TEST_CASE("a matched collision takes the hard collision's energy, over impact pa
           const double phase = (ip + 0.5) / phases;
           const double x_touch = std::sqrt(1 - b * b);
           const double x0 = x_touch + 1 + law.reach_limit + (4 + phase) * u * dt;
-          Particles p;
-          p.resize(2);
-          p.x = {10, 10 + x0};
-          p.y = {10, 10 + b};
-          p.vx = {u / 2, -u / 2};
-          p.vy = {0, 0};
-          PeriodicBox e(settings, law, p);
+          PeriodicBox e(settings, law, approaching_pair(x0, b, u));
           e.advance_to((x0 - x_touch) / u + 3 * tc);
           std::vector<double> vx, vy;
           e.synchronized_velocities(vx, vy);
