@@ -152,8 +152,10 @@ def one_run(box, run_dir, name, flags, extract, keep_h5):
 
 
 def run_flags(part, st, seed, t_end, t_equil):
+    # --overwrite: a run of an invocation that was stopped left a stopped run under its name,
+    # which this tool does not continue (a run's cache entry is written only once it ends).
     flags = {"engine": st["engine"], **(TALL if part == "tall" else SCENE), "t-end": t_end,
-             "t-equil": t_equil, "seed": seed, "threads": 1, "quiet": True}
+             "t-equil": t_equil, "seed": seed, "threads": 1, "quiet": True, "overwrite": True}
     if st["engine"] == "dem":
         flags.update({"tc": st["tc"], "steps-per-contact": st["spc"], "contact-model": st.get("model") or "plain"})
     if part == "tall":
