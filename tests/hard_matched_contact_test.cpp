@@ -16,15 +16,24 @@ using namespace shaker::testing;
 
 namespace {
 
-// Disk 2 at x0 along x and b across from disk 1, closing in along x at relative speed u.
-Particles approaching_pair(double x0, double b, double u) {
-  Particles p;
-  p.resize(2);
-  p.x = {10, 10 + x0};
-  p.y = {10, 10 + b};
-  p.vx = {u / 2, -u / 2};
-  p.vy = {0, 0};
-  return p;
+// Two disks, the second b across from the first and closing in along x at relative speed
+// u, a few steps (and `phase` of one) outside the law's largest reach; as hard disks they
+// would touch at t_touch, at x = sqrt(1 - b^2).
+struct ApproachingPair {
+  Particles disks;
+  double t_touch = 0;
+};
+ApproachingPair approaching_pair(const LinearSpringDashpot& law, double dt, double u, double b, double phase) {
+  const double x_touch = std::sqrt(1 - b * b);
+  const double x0 = x_touch + 1 + law.reach_limit + (4 + phase) * u * dt;
+  ApproachingPair a;
+  a.disks.resize(2);
+  a.disks.x = {10, 10 + x0};
+  a.disks.y = {10, 10 + b};
+  a.disks.vx = {u / 2, -u / 2};
+  a.disks.vy = {0, 0};
+  a.t_touch = (x0 - x_touch) / u;
+  return a;
 }
 
 struct Outcome {
@@ -39,12 +48,10 @@ Outcome binary_collision(const SmallScene& scene, double u, double b, double pha
   const DemSettings settings = scene.settings(true);
   const LinearSpringDashpot law = scene.law();
   const double dt = settings.dt;
-  // Relative coordinate r = x_2 - x_1, moving at -u along x; the hard disks touch at
-  // x = sqrt(1 - b^2) (contact distance 1), reached at t_hit.
-  const double x_touch = std::sqrt(1 - b * b);
-  const double x0 = x_touch + 1.0 + law.reach_limit + (4 + phase) * u * dt;
-  const double t_hit = (x0 - x_touch) / u;
-  PeriodicBox e(settings, law, approaching_pair(x0, b, u));
+  // Relative coordinate r = x_2 - x_1, moving at -u along x.
+  const ApproachingPair pair = approaching_pair(law, dt, u, b, phase);
+  const double t_hit = pair.t_touch;
+  PeriodicBox e(settings, law, pair.disks);
   // A contact lasts about t_c and begins at most reach / u before t_hit: at t_end every
   // collision is over, and the comparison is little blurred by the spread of the
   // restitution over contact phases (it grows with the time since the collision).
@@ -57,7 +64,7 @@ Outcome binary_collision(const SmallScene& scene, double u, double b, double pha
   const auto sep = settings.box.separation(q.x[1] - q.x[0], q.y[1] - q.y[0]);
   // Hard collision: the normal component of the relative velocity is reversed and scaled
   // by alpha, the tangential one kept.
-  const double nx = x_touch, ny = b;  // unit normal at contact, from disk 1 to disk 2
+  const double nx = std::sqrt(1 - b * b), ny = b;  // unit normal at contact, from disk 1 to disk 2
   const double alpha = scene.restitution;
   const double vn = -u * nx, vt = -u * -ny;  // relative velocity (-u, 0) on n and t = (-ny, nx)
   const double wn = -alpha * vn, wt = vt;
@@ -153,10 +160,9 @@ TEST_CASE("a matched collision takes the hard collision's energy, over impact pa
         const double b = (ib + 0.5) / impacts, u = 1, dt = settings.dt;
         for (int ip = 0; ip < phases; ++ip) {
           const double phase = (ip + 0.5) / phases;
-          const double x_touch = std::sqrt(1 - b * b);
-          const double x0 = x_touch + 1 + law.reach_limit + (4 + phase) * u * dt;
-          PeriodicBox e(settings, law, approaching_pair(x0, b, u));
-          e.advance_to((x0 - x_touch) / u + 3 * tc);
+          const ApproachingPair pair = approaching_pair(law, dt, u, b, phase);
+          PeriodicBox e(settings, law, pair.disks);
+          e.advance_to(pair.t_touch + 3 * tc);
           std::vector<double> vx, vy;
           e.synchronized_velocities(vx, vy);
           const double w2 = (vx[1] - vx[0]) * (vx[1] - vx[0]) + (vy[1] - vy[0]) * (vy[1] - vy[0]);

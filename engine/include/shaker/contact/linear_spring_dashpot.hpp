@@ -37,15 +37,9 @@ struct LinearSpringDashpot {
     return std::min(reach_limit, reach_per_speed * std::max(0.0, approach_speed));
   }
 
-  // Pure function of the contact geometry.
-  ContactForce evaluate(double overlap, double approach_speed) const {
-    const double elastic = stiffness * overlap;
-    const double f = std::max(0.0, elastic + damping * approach_speed);
-    return {f, f - elastic};
-  }
-
-  // The same with the damping scaled by `damping_scale` (a matched contact's, dem_engine.hpp).
-  ContactForce evaluate(double overlap, double approach_speed, double damping_scale) const {
+  // Pure function of the contact geometry; `damping_scale` scales the dashpot (a matched
+  // contact's, dem_engine.hpp; 1 gives the same bits as no scale).
+  ContactForce evaluate(double overlap, double approach_speed, double damping_scale = 1) const {
     const double elastic = stiffness * overlap;
     const double f = std::max(0.0, elastic + damping_scale * damping * approach_speed);
     return {f, f - elastic};

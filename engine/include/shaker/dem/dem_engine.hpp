@@ -588,8 +588,7 @@ class DemEngine {
           }
           contact = 1 + reach;
         }
-        const ContactForce c =
-            matched ? law.evaluate(contact - r, approach, damping_scale_[m]) : law.evaluate(contact - r, approach);
+        const ContactForce c = law.evaluate(contact - r, approach, matched ? damping_scale_[m] : 1.0);
         fx += c.normal_force * nx;
         fy += c.normal_force * ny;
         if constexpr (needs.dissipation) {
