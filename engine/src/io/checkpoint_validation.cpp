@@ -112,36 +112,35 @@ std::string list_problem(const NeighborList& list, std::size_t n) {
   return "";
 }
 
-// A reach is -1 (no contact) or a finite distance >= 0; a list saved with hard-disk
-// matching has one per entry.
-std::string contact_reach_problem(const std::vector<double>& reach, std::size_t entries) {
-  if (!reach.empty() && reach.size() != entries)
-    return "contact_reach has " + std::to_string(reach.size()) + " values, expected 0 or " + std::to_string(entries) +
-           " (one per list entry)";
-  for (std::size_t m = 0; m < reach.size(); ++m)
-    if (!(reach[m] == -1 || (reach[m] >= 0 && std::isfinite(reach[m]))))
-      return entry("contact_reach", m, reach[m]) + " is neither -1 (no contact) nor a finite reach >= 0";
-  return "";
-}
-
-// A matched contact's damping scale lies in [0, 1]; one per entry, or none.
-std::string contact_damping_scale_problem(const std::vector<double>& scale, std::size_t entries) {
-  if (!scale.empty() && scale.size() != entries)
-    return "contact_damping_scale has " + std::to_string(scale.size()) + " values, expected 0 or " +
+// Values a state holds for every list entry, or for none (the scene keeps no such state);
+// `why_bad(v)` says what is wrong with a value, nullptr if nothing.
+template <class T, class WhyBad>
+std::string per_entry_problem(const char* name, const std::vector<T>& values, std::size_t entries, WhyBad why_bad) {
+  if (!values.empty() && values.size() != entries)
+    return std::string(name) + " has " + std::to_string(values.size()) + " values, expected 0 or " +
            std::to_string(entries) + " (one per list entry)";
-  for (std::size_t m = 0; m < scale.size(); ++m)
-    if (!(scale[m] >= 0 && scale[m] <= 1)) return entry("contact_damping_scale", m, scale[m]) + " is outside [0, 1]";
+  for (std::size_t m = 0; m < values.size(); ++m)
+    if (const char* why = why_bad(values[m])) return entry(name, m, values[m]) + why;
   return "";
 }
 
+// Empty when the scene counts no collisions.
 std::string contact_flags_problem(const std::vector<std::uint8_t>& flags, std::size_t entries) {
-  // Empty when the scene counts no collisions.
-  if (!flags.empty() && flags.size() != entries)
-    return "contact_flags has " + std::to_string(flags.size()) + " values, expected 0 or " + std::to_string(entries) +
-           " (one per list entry)";
-  for (std::size_t m = 0; m < flags.size(); ++m)
-    if (flags[m] > 1) return entry("contact_flags", m, flags[m]) + " is neither 0 nor 1";
-  return "";
+  return per_entry_problem("contact_flags", flags, entries,
+                           [](std::uint8_t f) { return f > 1 ? " is neither 0 nor 1" : nullptr; });
+}
+
+// With matched contacts: a reach is -1 (no contact) or a finite distance >= 0, a damping
+// scale lies in [0, 1].
+std::string contact_reach_problem(const std::vector<double>& reach, std::size_t entries) {
+  return per_entry_problem("contact_reach", reach, entries, [](double r) {
+    return r == -1 || (r >= 0 && std::isfinite(r)) ? nullptr : " is neither -1 (no contact) nor a finite reach >= 0";
+  });
+}
+
+std::string contact_damping_scale_problem(const std::vector<double>& scale, std::size_t entries) {
+  return per_entry_problem("contact_damping_scale", scale, entries,
+                           [](double v) { return v >= 0 && v <= 1 ? nullptr : " is outside [0, 1]"; });
 }
 
 // The engine keeps displacement_bound >= every disk's distance from where it was at the
