@@ -1,24 +1,32 @@
 #pragma once
-// The time-stepped soft-disk engine. One step:
-//   1. kick + drift              v += dt f for the disks with a contact force; over all N
-//                                (v += dt g;) x += dt v and the largest |v| (the first
-//                                kick is dt / 2)
+// The time-stepped soft-disk engine. One step, tile by tile (tile_sweep.hpp):
+//   1. kick + drift              v += dt f for the disks with a contact force; over all
+//                                disks (v += dt g;) x += dt v and the largest |v| (the
+//                                first kick is dt / 2)
 //   2. walls                     only the disks listed near each wall at the last build
-//   3. neighbor list             rebuilt when a disk has moved more than skin / 2 since
+//   3. forces                    once the tiles a tile's rows reach have drifted: a distance
+//                                scan of its list entries, then forces and pair tallies of
+//                                touching entries (with hard-disk matching, of the entries
+//                                within the largest reach, each in contact once inside its own)
+//   4. neighbor list             rebuilt when a disk has moved more than skin / 2 since
 //                                the last build (checked exactly only when a bound from
-//                                the largest speeds says it may have)
-//   4. forces                    a distance scan of the list entries of the disks that have
-//                                neighbors, then forces and pair tallies of touching entries
-//                                (with hard-disk matching, of the entries within the
-//                                largest reach, each in contact once inside its own)
+//                                the largest speeds says it may have); the forces are then
+//                                computed again on the new list
 // Velocities are stored at half steps (velocity Verlet in its kick-drift-kick form with the
 // two half kicks merged); synchronized_velocities() gives v(t).
+//
+// The forces of step 3 use the list of the last build. Where the step then finds that a
+// disk has moved more than skin / 2, the list is rebuilt and the forces computed anew, with
+// the same result as had the list been rebuilt before step 3: the first pass kept the
+// contact flags of the old list's entries up to date (a contact begun is counted once, by
+// whichever pass first sees it), and its forces and tallies are replaced.
 //
 // The contact law, the walls and the body force are the engine's physics, given as values
 // whose types are template parameters, as are the pair tallies: what a scene leaves out is
 // not compiled in and holds no state. DemSettings holds the numerics.
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <concepts>
 #include <cstring>
@@ -33,6 +41,7 @@
 #include "shaker/contact/contact_law.hpp"
 #include "shaker/dem/dem_settings.hpp"
 #include "shaker/dem/dem_state.hpp"
+#include "shaker/dem/tile_sweep.hpp"
 #include "shaker/effects/body_force.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/sim/ledger.hpp"
@@ -48,10 +57,13 @@ namespace shaker {
 
 struct Empty {};
 
-// A disk with neighbors costs more than a kick-drift (its list entries): smaller blocks,
-// and parallel from fewer disks on.
-inline constexpr std::size_t force_grain = 256;
-inline constexpr std::size_t force_serial_below = 2048;
+// Disks by tile of the sweep: those of tile t are disks[tile_start[t], tile_start[t + 1]).
+struct TiledDisks {
+  std::vector<std::uint32_t> disks, tile_start;
+  std::span<const std::uint32_t> of_tile(std::size_t t) const {
+    return std::span(disks).subspan(tile_start[t], tile_start[t + 1] - tile_start[t]);
+  }
+};
 
 template <ContactLaw Law, DemWall BottomWall, DemWall TopWall, BodyForceField BodyForce, PairNeeds needs>
 class DemEngine {
@@ -61,7 +73,7 @@ class DemEngine {
       : s_(settings), law_(law), p_(std::move(initial)), bottom_(bottom), top_(top), body_force_(body_force) {
     check_settings();
     rebuild();
-    ledger_.pairs += compute_forces();
+    ledger_.pairs += compute_forces().pairs;
   }
 
   // Continues from a saved state (same settings and walls as the run that saved it).
@@ -91,9 +103,8 @@ class DemEngine {
       throw std::invalid_argument("saved engine state has contact reaches: it was saved with hard-disk matching");
     }
     select_from_list();
-    forced_.assign((active_.size() + force_grain - 1) / force_grain, {});
-    for (std::size_t k = 0; k < active_.size(); ++k)
-      if (p_.fx[active_[k]] != 0 || p_.fy[active_[k]] != 0) forced_[k / force_grain].push_back(active_[k]);
+    for (std::uint32_t i = 0; i < p_.size(); ++i)
+      if (p_.fx[i] != 0 || p_.fy[i] != 0) forced_[sweep_.tile_of(i)].push_back(i);
   }
 
   DemState state() const {
@@ -130,24 +141,31 @@ class DemEngine {
 
   void step() {
     const double half_skin = 0.5 * s_.skin;
-    {
-      ScopedTimer t(times_.integrate);
-      const double fastest = std::sqrt(kick_drift(first_step_ ? 0.5 * s_.dt : s_.dt));
-      if (!std::isfinite(fastest)) throw_non_finite(p_, p_.vx, p_.vy, watchdog_where(ledger_.steps + 1, time()));
-      // Two disks each moving (1 - overlap_limit) / 2 per step close by 1 - overlap_limit:
-      // beyond that a pair can go from apart to past the limit, or through each other,
-      // between two looks of the overlap check.
-      if (s_.dt * fastest > 0.5 * (1 - s_.overlap_limit)) throw_too_fast(fastest);
-      first_step_ = false;
-      // Inflated by far more than the round-off of x += dt v, so that it stays a bound.
-      displacement_bound_ += s_.dt * fastest * (1 + 1e-9);
-    }
-    ++ledger_.steps;
-    ledger_.time = ledger_.steps * s_.dt;
-    {
-      ScopedTimer t(times_.walls);
-      displacement_bound_ = std::max(displacement_bound_, apply_walls());
-    }
+    const std::uint64_t step_number = ledger_.steps + 1;
+    const double step_time = step_number * s_.dt;
+    const double kick = first_step_ ? 0.5 * s_.dt : s_.dt;
+    first_step_ = false;  // the forces of the sweep are at the step's end, a whole kick on
+    const auto sweep_start = std::chrono::steady_clock::now();
+    const bool timed = step_number % timed_every == 0;
+    if (law_.matches_hard_disks())
+      sweep<true>(kick, step_number, step_time, timed);
+    else
+      sweep<false>(kick, step_number, step_time, timed);
+    TileTally done = sweep_totals();
+    account_sweep(sweep_start, timed);
+
+    const double fastest = std::sqrt(done.fastest2);
+    if (!std::isfinite(fastest)) throw_non_finite(p_, p_.vx, p_.vy, watchdog_where(step_number, time()));
+    // Two disks each moving (1 - overlap_limit) / 2 per step close by 1 - overlap_limit:
+    // beyond that a pair can go from apart to past the limit, or through each other,
+    // between two looks of the overlap check.
+    if (s_.dt * fastest > 0.5 * (1 - s_.overlap_limit)) throw_too_fast(fastest);
+    // Inflated by far more than the round-off of x += dt v, so that it stays a bound.
+    displacement_bound_ += s_.dt * fastest * (1 + 1e-9);
+    ledger_.steps = step_number;
+    ledger_.time = step_time;
+    add_wall_tallies(done);
+    displacement_bound_ = std::max(displacement_bound_, std::sqrt(done.wall_largest2));
     if (displacement_bound_ > half_skin) {
       ScopedTimer t(times_.integrate);
       displacement_bound_ = largest_displacement();
@@ -156,12 +174,19 @@ class DemEngine {
                                  ") since the last neighbor build: the time step is too large for the speeds present");
     }
     if (displacement_bound_ > half_skin) {
-      ScopedTimer t(times_.neighbors);
-      rebuild();
+      {
+        ScopedTimer t(times_.neighbors);
+        rebuild();
+      }
+      ScopedTimer t(times_.forces);
+      const ForcePass again = compute_forces();
+      const std::uint64_t begun_in_sweep = done.pairs.contacts_begun;
+      done.pairs = again.pairs;
+      done.pairs.contacts_begun += begun_in_sweep;
+      done.closest = again.closest;
     }
-    ScopedTimer t(times_.forces);
-    ledger_.pairs += compute_forces();
-    if (1 - closest_distance() > s_.overlap_limit) throw_overlap();
+    ledger_.pairs += done.pairs;
+    if (1 - done.closest > s_.overlap_limit) throw_overlap();
   }
 
   // v(t) = v(t - dt/2) + dt/2 f(t)/m (+ g dt/2): the velocities at the current time.
@@ -204,15 +229,14 @@ class DemEngine {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     auto list_bytes = [&](const NeighborList& l) { return bytes(l.offsets) + bytes(l.neighbors); };
     std::size_t total = bytes(p_.x) + bytes(p_.y) + bytes(p_.vx) + bytes(p_.vy) + bytes(p_.fx) + bytes(p_.fy) +
-                        bytes(p_.id) + list_bytes(list_) + bytes(x_ref_) + bytes(y_ref_) + bytes(active_) +
-                        bytes(row_of_) + bytes(reach_) + bytes(old_reach_) + bytes(damping_scale_) +
+                        bytes(p_.id) + list_bytes(list_) + bytes(x_ref_) + bytes(y_ref_) + bytes(row_of_) + bytes(reach_) + bytes(old_reach_) + bytes(damping_scale_) +
                         bytes(old_damping_scale_);
     for (const auto& f : forced_) total += bytes(f);
     if constexpr (!needs.contacts) total += bytes(touching_);
     if (carries_entries()) total += list_bytes(old_list_) + bytes(entry_origin_);
     if constexpr (needs.contacts) total += bytes(contact_flags_) + bytes(old_contact_flags_);
-    if constexpr (is_wall<BottomWall>) total += bytes(bottom_candidates_);
-    if constexpr (is_wall<TopWall>) total += bytes(top_candidates_);
+    if constexpr (is_wall<BottomWall>) total += bytes(bottom_candidates_.disks);
+    if constexpr (is_wall<TopWall>) total += bytes(top_candidates_.disks);
     return total;
   }
 
@@ -226,49 +250,120 @@ class DemEngine {
   std::uint64_t steps() const { return ledger_.steps; }
 
  private:
+  // What one tile of a step's sweep found; joined in tile order.
+  struct TileTally {
+    double fastest2 = 0;       // the largest |v|^2 after the kick
+    double wall_largest2 = 0;  // the largest squared displacement since the build of a disk near a wall
+    WallTally bottom, top;
+    PairTally pairs;
+    double closest = 1;  // the smallest distance between centres of touching entries (1 if none)
+    double drift_seconds = 0, wall_seconds = 0, force_seconds = 0;  // on timed steps
+
+    void join(const TileTally& o) {
+      fastest2 = std::max(fastest2, o.fastest2);
+      wall_largest2 = std::max(wall_largest2, o.wall_largest2);
+      for (auto [a, b] : {std::pair{&bottom, &o.bottom}, std::pair{&top, &o.top}}) {
+        a->hits += b->hits;
+        a->injected_energy += b->injected_energy;
+        a->impulse += b->impulse;
+      }
+      pairs += o.pairs;
+      closest = std::min(closest, o.closest);
+      drift_seconds += o.drift_seconds;
+      wall_seconds += o.wall_seconds;
+      force_seconds += o.force_seconds;
+    }
+  };
+
+  // The phase split is clocked on one step in this many (the clock costs ~1% if read
+  // around every tile of every step), and scaled up.
+  static constexpr std::uint64_t timed_every = 16;
+  using Clock = std::chrono::steady_clock;
+  static double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+  std::size_t chunks() const { return sweep_.chunks_for(available_threads()); }
+
+  // One pass over the tiles: kick, drift and walls, then the forces on the current list.
+  template <bool matched>
+  void sweep(double kick, std::uint64_t step_number, double step_time, bool timed) {
+    tiles_.assign(sweep_.tiles(), TileTally{});
+    chunks_now_ = chunks();
+    sweep_.run(
+        chunks_now_, [&](std::size_t t) { drift_tile(t, kick, step_number, step_time, timed); },
+        [&](std::size_t t) { forces_tile<matched>(t, timed); });
+  }
+
+  TileTally sweep_totals() const {
+    TileTally total;
+    for (const TileTally& t : tiles_) total.join(t);
+    return total;
+  }
+
+  // Books the sampled phase split (thread-seconds: the chunks' busy time, and the time
+  // they waited for each other).
+  void account_sweep(Clock::time_point start, bool timed) {
+    if (!timed) return;
+    const double wall = seconds_since(start);
+    double drift = 0, walls = 0, forces = 0;
+    for (const TileTally& t : tiles_) drift += t.drift_seconds, walls += t.wall_seconds, forces += t.force_seconds;
+    times_.integrate += timed_every * drift;
+    times_.walls += timed_every * walls;
+    times_.forces += timed_every * forces;
+    times_.idle += timed_every * std::max(0.0, chunks_now_ * wall - drift - walls - forces);
+  }
+
+  void add_wall_tallies(const TileTally& done) {
+    ledger_.bottom_wall_hits += done.bottom.hits;
+    ledger_.bottom_wall_injected += done.bottom.injected_energy;
+    ledger_.bottom_wall_impulse += done.bottom.impulse;
+    ledger_.top_wall_hits += done.top.hits;
+    ledger_.top_wall_injected += done.top.injected_energy;
+    ledger_.top_wall_impulse += done.top.impulse;
+  }
+
   // The contact forces act on the few disks that touch (under 1% of list entries at the
-  // paper's densities), so they are kicked apart, from the per-block lists of disks given a
-  // force; the stream over all N then only drifts (and applies the body force). A disk
+  // paper's densities), so they are kicked apart from the tile's list of disks given a
+  // force; the stream over the tile then only drifts (and applies the body force). A disk
   // without force gets the same bits either way (v + kick * 0 = v). The stream reads four
   // arrays and writes two: the displacements since the list build are not computed at
-  // every step. It returns the largest |v|^2, and the step keeps a bound on every
+  // every step. It keeps the largest |v|^2, and the step keeps a bound on every
   // displacement (the largest displacement at the last exact check, plus dt |v|_max per
   // step since); only when the bound passes skin / 2 are the displacements computed, and
   // the list is rebuilt at the first step where one exceeds skin / 2, as with a check at
-  // every step.
-  double kick_drift(double kick) {
-    kick_forced(kick);
-    const double dt = s_.dt;
+  // every step. The walls then resolve the tile's disks near them.
+  void drift_tile(std::size_t t, double kick, std::uint64_t step_number, double step_time, bool timed) {
+    const Clock::time_point t0 = timed ? Clock::now() : Clock::time_point{};
+    TileTally& out = tiles_[t];
+    for (const std::uint32_t i : forced_[t]) {
+      p_.vx[i] += kick * p_.fx[i];
+      p_.vy[i] += kick * p_.fy[i];
+    }
     double gx = 0, gy = 0;
     if constexpr (has_body_force<BodyForce>) {
       gx = kick * body_force_.gx;
       gy = kick * body_force_.gy;
     }
-    return reduce_any_split(
-        p_.size(), 0.0,
-        [&](std::size_t b, std::size_t e, double acc) {
-          return std::max(acc, drift_block<has_body_force<BodyForce>>(p_.x.data(), p_.y.data(), p_.vx.data(),
-                                                                      p_.vy.data(), b, e, dt, gx, gy));
-        },
-        [](double a, double b) { return std::max(a, b); });
-  }
-
-  // v += kick f for the disks the last force computation gave a force. They are few
-  // (~1% of N in the paper's states), so the loop runs on the calling thread unless they
-  // are many: a parallel region would cost more than it saves.
-  void kick_forced(double kick) {
-    std::size_t forced = 0;
-    for (const auto& f : forced_) forced += f.size();
-    for_each_block(
-        forced_.size(),
-        [&](std::size_t b, std::size_t e) {
-          for (std::size_t k = b; k < e; ++k)
-            for (const std::uint32_t i : forced_[k]) {
-              p_.vx[i] += kick * p_.fx[i];
-              p_.vy[i] += kick * p_.fy[i];
-            }
-        },
-        1, forced < serial_below ? forced_.size() + 1 : 0);
+    out.fastest2 = drift_block<has_body_force<BodyForce>>(p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(),
+                                                          sweep_.first_disk(t), sweep_.end_disk(t), s_.dt, gx, gy);
+    if (!(is_wall<BottomWall> || is_wall<TopWall>)) {
+      if (timed) out.drift_seconds = seconds_since(t0);
+      return;
+    }
+    const Clock::time_point t1 = timed ? Clock::now() : Clock::time_point{};
+    auto resolve = [&](const auto& wall, const TiledDisks& candidates, WallTally& tally) {
+      const auto mine = candidates.of_tile(t);
+      wall.apply(p_, mine, step_number, step_time, tally);
+      for (const std::uint32_t i : mine) {
+        const double dx = p_.x[i] - x_ref_[i], dy = p_.y[i] - y_ref_[i];
+        out.wall_largest2 = std::max(out.wall_largest2, dx * dx + dy * dy);
+      }
+    };
+    if constexpr (is_wall<BottomWall>) resolve(bottom_, bottom_candidates_, out.bottom);
+    if constexpr (is_wall<TopWall>) resolve(top_, top_candidates_, out.top);
+    if (timed) {
+      out.drift_seconds = std::chrono::duration<double>(t1 - t0).count();
+      out.wall_seconds = seconds_since(t1);
+    }
   }
 
   // The hot loop, a plain function of restrict pointers so that it vectorizes. Returns
@@ -312,46 +407,6 @@ class DemEngine {
     return std::sqrt(d2);
   }
 
-  // Resolves the wall contacts; returns the largest displacement since the list build of
-  // the disks near the walls (those the walls may have moved), after the walls.
-  double apply_walls() {
-    double largest2 = 0;
-    struct Block {
-      WallTally tally;
-      double largest2 = 0;
-    };
-    auto resolve = [&](const auto& wall, const std::vector<std::uint32_t>& candidates, std::uint64_t& hits,
-                       double& injected, double& impulse) {
-      const Block r = reduce_blocks(
-          candidates.size(), Block{},
-          [&](std::size_t b, std::size_t e, Block acc) {
-            wall.apply(p_, std::span(candidates).subspan(b, e - b), ledger_.steps, ledger_.time, acc.tally);
-            for (std::size_t k = b; k < e; ++k) {
-              const std::uint32_t i = candidates[k];
-              const double dx = p_.x[i] - x_ref_[i], dy = p_.y[i] - y_ref_[i];
-              acc.largest2 = std::max(acc.largest2, dx * dx + dy * dy);
-            }
-            return acc;
-          },
-          [](Block a, const Block& b) {
-            return Block{{a.tally.hits + b.tally.hits, a.tally.injected_energy + b.tally.injected_energy,
-                          a.tally.impulse + b.tally.impulse},
-                         std::max(a.largest2, b.largest2)};
-          },
-          default_grain, 2 * default_grain);
-      hits += r.tally.hits;
-      injected += r.tally.injected_energy;
-      impulse += r.tally.impulse;
-      largest2 = std::max(largest2, r.largest2);
-    };
-    if constexpr (is_wall<BottomWall>)
-      resolve(bottom_, bottom_candidates_, ledger_.bottom_wall_hits, ledger_.bottom_wall_injected,
-              ledger_.bottom_wall_impulse);
-    if constexpr (is_wall<TopWall>)
-      resolve(top_, top_candidates_, ledger_.top_wall_hits, ledger_.top_wall_injected, ledger_.top_wall_impulse);
-    return std::sqrt(largest2);
-  }
-
   void rebuild() {
     ++ledger_.neighbor_builds;
     displacement_bound_ = 0;
@@ -371,39 +426,70 @@ class DemEngine {
     if (carries_entries()) std::swap(old_list_, list_);
     build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_);
     if (carries_entries()) map_entries(new_to_old);
+    x_ref_.resize(n);
+    y_ref_.resize(n);
     if constexpr (needs.contacts) carry_over(contact_flags_, old_contact_flags_, std::uint8_t{0});
     if (law_.matches_hard_disks()) {
       carry_over(reach_, old_reach_, not_in_contact);
       carry_over(damping_scale_, old_damping_scale_, 1.0);
     }
 
-    x_ref_ = p_.x;
-    y_ref_ = p_.y;
-    std::fill(p_.fx.begin(), p_.fx.end(), 0.0);
-    std::fill(p_.fy.begin(), p_.fy.end(), 0.0);
-    for (auto& f : forced_) f.clear();
+    for_each_block(n, [&](std::size_t b, std::size_t e) {
+      std::copy(p_.x.begin() + b, p_.x.begin() + e, x_ref_.begin() + b);
+      std::copy(p_.y.begin() + b, p_.y.begin() + e, y_ref_.begin() + b);
+      std::fill(p_.fx.begin() + b, p_.fx.begin() + e, 0.0);
+      std::fill(p_.fy.begin() + b, p_.fy.begin() + e, 0.0);
+    });
     select_from_list();
   }
 
-  // The disks the force loop and the wall kernels visit, from the list and the positions
-  // at the last build.
+  // What the sweep visits, from the list and the positions at the last build: the tiles'
+  // reach, the row of each entry, and the disks near each wall. Tile by tile, in parallel.
   void select_from_list() {
     const std::size_t n = p_.size();
-    active_.clear();
+    sweep_.plan(list_);
+    const std::size_t tiles = sweep_.tiles();
+    if constexpr (!needs.contacts) touching_.resize(list_.neighbors.size());
+    forced_.resize(tiles);
+    for (auto& f : forced_) f.clear();
     row_of_.resize(list_.neighbors.size());
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if (list_.offsets[i + 1] > list_.offsets[i]) active_.push_back(i);
-      std::fill(row_of_.begin() + list_.offsets[i], row_of_.begin() + list_.offsets[i + 1], i);
-    }
+    for_each_block(
+        tiles,
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t i = sweep_.first_disk(b); i < sweep_.end_disk(e - 1); ++i)
+            std::fill(row_of_.begin() + list_.offsets[i], row_of_.begin() + list_.offsets[i + 1],
+                      static_cast<std::uint32_t>(i));
+        },
+        1, 16);
     // Between builds no disk moves more than skin / 2 plus one step, which the step()
     // guard keeps below skin / 2: disks farther than the skin from a wall cannot reach it.
-    auto select = [&](const auto& wall, std::vector<std::uint32_t>& out) {
-      out.clear();
-      for (std::uint32_t i = 0; i < n; ++i)
-        if (wall.plane.gap(y_ref_[i]) < s_.skin) out.push_back(i);
+    // Counted per tile, then written in place.
+    auto select = [&](const auto& wall, TiledDisks& out) {
+      auto near = [&](std::size_t i) { return wall.plane.gap(y_ref_[i]) < s_.skin; };
+      out.tile_start.assign(tiles + 1, 0);
+      for_each_block(
+          tiles,
+          [&](std::size_t b, std::size_t e) {
+            for (std::size_t t = b; t < e; ++t)
+              for (std::size_t i = sweep_.first_disk(t); i < sweep_.end_disk(t); ++i) out.tile_start[t + 1] += near(i);
+          },
+          1, 16);
+      std::partial_sum(out.tile_start.begin(), out.tile_start.end(), out.tile_start.begin());
+      out.disks.resize(out.tile_start[tiles]);
+      for_each_block(
+          tiles,
+          [&](std::size_t b, std::size_t e) {
+            for (std::size_t t = b; t < e; ++t) {
+              std::uint32_t k = out.tile_start[t];
+              for (std::size_t i = sweep_.first_disk(t); i < sweep_.end_disk(t); ++i)
+                if (near(i)) out.disks[k++] = static_cast<std::uint32_t>(i);
+            }
+          },
+          1, 16);
     };
     if constexpr (is_wall<BottomWall>) select(bottom_, bottom_candidates_);
     if constexpr (is_wall<TopWall>) select(top_, top_candidates_);
+    (void)n;
   }
 
   void check_settings() const {
@@ -464,34 +550,50 @@ class DemEngine {
   // as -dt F_i^d . v_i(t) with the synchronized velocity. With v(t) (not v(t + dt/2)) this
   // is exactly the damping's share of velocity Verlet's discrete work sum (trapezoidal
   // work summed by parts), so the energy ledger closes to the spring's O(dt^2) error.
-  PairTally compute_forces() {
+  struct ForcePass {
+    PairTally pairs;
+    double closest = 1;
+  };
+  ForcePass compute_forces() {
     return law_.matches_hard_disks() ? compute_forces_as<true>() : compute_forces_as<false>();
   }
 
+  // The forces of every tile on the current list, outside a sweep (after a build).
   template <bool matched>
-  PairTally compute_forces_as() {
-    if constexpr (!needs.contacts) touching_.resize(list_.neighbors.size());
-    forced_.resize((active_.size() + force_grain - 1) / force_grain);
-    closest_.assign(forced_.size(), 1.0);
-    auto body = [this](std::size_t kb, std::size_t ke, PairTally acc) {
-      const std::uint32_t first = active_[kb], last = active_[ke - 1];
-      const std::uint32_t m0 = list_.offsets[first], m1 = list_.offsets[last + 1];
-      std::uint8_t* touching;
-      if constexpr (needs.contacts)
-        touching = contact_flags_.data();
-      else
-        touching = touching_.data();
-      acc.contacts_begun += scan_distances<matched>(m0, m1, touching);
-      // Only the disks that had a force need it cleared (all forces are zeroed at builds).
-      std::vector<std::uint32_t>& forced = forced_[kb / force_grain];
-      for (const std::uint32_t i : forced) p_.fx[i] = p_.fy[i] = 0;
-      forced.clear();
-      closest_[kb / force_grain] = add_contact_forces<matched>(m0, m1, touching, forced, acc);
-      return acc;
-    };
-    return reduce_blocks(active_.size(), PairTally{}, body,
-                         [](PairTally a, const PairTally& b) { return a += b; }, force_grain,
-                         force_serial_below);
+  ForcePass compute_forces_as() {
+    const std::size_t tiles = sweep_.tiles();
+    tiles_.assign(tiles, TileTally{});
+    for_each_block(
+        tiles,
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t t = b; t < e; ++t) forces_tile<matched>(t, false);
+        },
+        1, chunks() > 1 ? 2 : tiles + 1);
+    ForcePass pass;
+    for (const TileTally& t : tiles_) {
+      pass.pairs += t.pairs;
+      pass.closest = std::min(pass.closest, t.closest);
+    }
+    return pass;
+  }
+
+  template <bool matched>
+  void forces_tile(std::size_t t, bool timed) {
+    const Clock::time_point t0 = timed ? Clock::now() : Clock::time_point{};
+    const std::uint32_t m0 = list_.offsets[sweep_.first_disk(t)], m1 = list_.offsets[sweep_.end_disk(t)];
+    std::uint8_t* touching;
+    if constexpr (needs.contacts)
+      touching = contact_flags_.data();
+    else
+      touching = touching_.data();
+    TileTally& out = tiles_[t];
+    out.pairs.contacts_begun += scan_distances<matched>(m0, m1, touching);
+    // Only the disks that had a force need it cleared (all forces are zeroed at builds).
+    std::vector<std::uint32_t>& forced = forced_[t];
+    for (const std::uint32_t i : forced) p_.fx[i] = p_.fy[i] = 0;
+    forced.clear();
+    out.closest = add_contact_forces<matched>(m0, m1, touching, forced, out.pairs);
+    if (timed) out.force_seconds = seconds_since(t0);
   }
 
   // touching[m] = (entry m overlaps); returns the contacts begun (i < j, was not touching).
@@ -630,12 +732,6 @@ class DemEngine {
     return std::clamp(at_touching2 / (approach * approach), 0.0, 1.0);
   }
 
-  double closest_distance() const {
-    double closest = 1;
-    for (const double c : closest_) closest = std::min(closest, c);
-    return closest;
-  }
-
   [[noreturn]] void throw_too_fast(double fastest) const {
     std::size_t k = 0;
     for (std::size_t i = 0; i < p_.size(); ++i)
@@ -677,14 +773,15 @@ class DemEngine {
 
   NeighborList list_;
   std::vector<double> x_ref_, y_ref_;
-  std::vector<std::uint32_t> active_;  // disks with at least one neighbor
+  TileSweep sweep_;
+  std::size_t chunks_now_ = 1;         // of the last sweep
+  std::vector<TileTally> tiles_;       // of the last sweep or force pass
   std::vector<std::uint32_t> row_of_;  // the disk whose row holds each list entry
-  std::vector<std::vector<std::uint32_t>> forced_;  // per force block: disks given a force
-  std::vector<double> closest_;                     // per force block: closest pair's distance
+  std::vector<std::vector<std::uint32_t>> forced_;  // per tile: disks given a force
   // Which entries touch now: the contact flags themselves when collisions are counted.
   [[no_unique_address]] std::conditional_t<needs.contacts, Empty, std::vector<std::uint8_t>> touching_;
-  [[no_unique_address]] std::conditional_t<is_wall<BottomWall>, std::vector<std::uint32_t>, Empty> bottom_candidates_;
-  [[no_unique_address]] std::conditional_t<is_wall<TopWall>, std::vector<std::uint32_t>, Empty> top_candidates_;
+  [[no_unique_address]] std::conditional_t<is_wall<BottomWall>, TiledDisks, Empty> bottom_candidates_;
+  [[no_unique_address]] std::conditional_t<is_wall<TopWall>, TiledDisks, Empty> top_candidates_;
   NeighborList old_list_;  // the previous list, while per-entry state is carried over (carries_entries)
   std::vector<std::uint32_t> entry_origin_;  // per entry of list_, its entry in old_list_ (map_entries)
   // Hard-disk matching: each entry's reach while in contact, not_in_contact otherwise

@@ -9,13 +9,17 @@
 // split (elementwise updates with an exact join), and lets TBB choose the chunks.
 // Loops shorter than `serial_below` run the same blocks on the calling thread: for small
 // systems waking the workers costs more than the loop (one body, serial or parallel).
+#include <algorithm>
 #include <cstddef>
 #include <tuple>
 #include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 #include "shaker/util/tsan.hpp"
 
@@ -53,6 +57,32 @@ void for_each_block(std::size_t n, const Body& body, std::size_t grain = default
   if (n == 0) return;
   const std::size_t blocks = (n + grain - 1) / grain;
   detail::for_blocks(blocks, n < serial_limit, [&](std::size_t k) { body(k * grain, std::min(n, (k + 1) * grain)); });
+}
+
+// The threads a parallel loop started here may use.
+inline std::size_t available_threads() {
+  const auto arena = static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+  return std::min(arena, tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+}
+
+// body(k) for k in [0, tasks), one task each, spread over the threads so that task k runs
+// on the same thread from one call to the next (TBB's static partitioner keeps that
+// affinity): for work that should stay in one core's cache across calls.
+template <class Body>
+void for_each_task(std::size_t tasks, const Body& body) {
+  if (tasks == 1) return body(std::size_t{0});
+  tsan::LoopEdges edges;
+  edges.before_loop();
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, tasks, 1),
+      [&](const tbb::blocked_range<std::size_t>& r) {
+        const auto task = tsan::read_task_fields([&] { return std::tuple(r.begin(), r.end(), &body, &edges); });
+        std::get<3>(task)->block_begins();
+        for (std::size_t k = std::get<0>(task); k < std::get<1>(task); ++k) (*std::get<2>(task))(k);
+        std::get<3>(task)->block_ends();
+      },
+      tbb::static_partitioner());
+  edges.after_loop();
 }
 
 // acc_k = body(begin, end, identity) per block; returns join(...join(join(identity, acc_0), acc_1)..., acc_last).

@@ -1,0 +1,127 @@
+#pragma once
+// The order in which one step visits the disks: in tiles of consecutive indices, each tile
+// drifted (and put through the walls) and, as soon as every tile its list rows reach has
+// been drifted, given its contact forces. Disks are kept in cell order (columns of cells
+// along x), so a tile's neighbors lie in the tile itself or the next and previous ones:
+// a tile's data is still in cache when its forces are computed, and the step streams the
+// particle arrays once instead of twice.
+//
+// With several threads each takes a contiguous run of tiles (a chunk), the same run at
+// every step, so its disks stay in its core's cache: a drift on one core followed by a
+// force pass on another would move every cache line between the cores at each step,
+// which costs more than the work at the paper's sizes. The tiles whose rows reach into
+// another chunk (at the chunk boundaries and across the periodic seam) get their forces
+// once every chunk has drifted.
+//
+// What a tile computes depends on the tile alone, and results are joined in tile order,
+// so the trajectory is the same for any number of chunks.
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "shaker/neighbor/neighbor_list.hpp"
+#include "shaker/util/parallel.hpp"
+
+namespace shaker {
+
+class TileSweep {
+ public:
+  // ~50 kB of particle data and list entries at the paper's densities: several tiles of a
+  // chunk fit a core's L2 cache.
+  static constexpr std::size_t disks_per_tile = 512;
+  // A chunk is worth a thread from this many tiles on (smaller systems use fewer threads).
+  static constexpr std::size_t tiles_per_chunk = 8;
+
+  std::size_t tiles() const { return lo_.size(); }
+  std::size_t first_disk(std::size_t tile) const { return tile * disks_per_tile; }
+  std::size_t end_disk(std::size_t tile) const { return std::min(n_, (tile + 1) * disks_per_tile); }
+  std::size_t tile_of(std::size_t disk) const { return disk / disks_per_tile; }
+
+  // After each list build: the range of tiles each tile's rows reach.
+  void plan(const NeighborList& list) {
+    n_ = list.rows();
+    const std::size_t t_count = (n_ + disks_per_tile - 1) / disks_per_tile;
+    lo_.resize(t_count);
+    hi_.resize(t_count);
+    for_each_block(
+        t_count,
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t t = b; t < e; ++t) {
+            std::uint32_t lo = static_cast<std::uint32_t>(t), hi = lo;
+            for (std::uint32_t m = list.offsets[first_disk(t)]; m < list.offsets[end_disk(t)]; ++m) {
+              const auto j = static_cast<std::uint32_t>(tile_of(list.neighbors[m]));
+              lo = std::min(lo, j);
+              hi = std::max(hi, j);
+            }
+            lo_[t] = lo;
+            hi_[t] = hi;
+          }
+        },
+        1, 64);
+    chunks_ = 0;  // the order for a chunk count is made on first use
+  }
+
+  // The number of chunks for up to `threads` threads.
+  std::size_t chunks_for(std::size_t threads) const {
+    return std::clamp<std::size_t>(tiles() / tiles_per_chunk, 1, std::max<std::size_t>(threads, 1));
+  }
+
+  // drift(t) once for every tile, and forces(u) once for every tile, after drift(t) for
+  // every t in lo(u)..hi(u); in `chunks` chunks run as parallel tasks (one per thread).
+  template <class Drift, class Forces>
+  void run(std::size_t chunks, const Drift& drift, const Forces& forces) {
+    if (tiles() == 0) return;
+    chunks = std::clamp<std::size_t>(chunks, 1, tiles());
+    if (chunks != chunks_) order_for(chunks);
+    for_each_task(chunks, [&](std::size_t c) {
+      std::uint32_t next = local_begin_[c];
+      for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
+        drift(t);
+        for (; next < local_begin_[c + 1] && hi_[local_[next]] <= t; ++next) forces(local_[next]);
+      }
+    });
+    for_each_block(
+        deferred_.size(),
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t k = b; k < e; ++k) forces(deferred_[k]);
+        },
+        1, chunks > 1 ? 2 : deferred_.size() + 1);
+  }
+
+  // The tiles whose forces wait for every chunk (for the tests).
+  std::size_t deferred(std::size_t chunks) {
+    order_for(chunks);
+    return deferred_.size();
+  }
+
+ private:
+  std::size_t chunk_begin(std::size_t c) const { return c * tiles() / chunks_; }
+
+  // Per chunk, its tiles whose rows stay within it, by the last tile they need.
+  void order_for(std::size_t chunks) {
+    chunks_ = chunks;
+    local_.clear();
+    deferred_.clear();
+    local_begin_.assign(1, 0);
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t first = local_.size();
+      for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
+        if (lo_[t] >= chunk_begin(c) && hi_[t] < chunk_begin(c + 1))
+          local_.push_back(static_cast<std::uint32_t>(t));
+        else
+          deferred_.push_back(static_cast<std::uint32_t>(t));
+      }
+      std::stable_sort(local_.begin() + first, local_.end(),
+                       [&](std::uint32_t a, std::uint32_t b) { return hi_[a] < hi_[b]; });
+      local_begin_.push_back(static_cast<std::uint32_t>(local_.size()));
+    }
+  }
+
+  std::size_t n_ = 0;
+  std::vector<std::uint32_t> lo_, hi_;  // per tile: the first and last tile its rows reach
+  std::size_t chunks_ = 0;              // the chunk count local_ and deferred_ are for
+  std::vector<std::uint32_t> local_begin_, local_, deferred_;
+};
+
+}  // namespace shaker
