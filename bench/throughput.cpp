@@ -64,8 +64,8 @@ static int run(int argc, char** argv) {
   const double particle_steps = flags.particle_steps, t_relax = flags.t_relax;
 
   print_build_line("shaker-bench-throughput");
-  std::printf("%8s %6s %7s %12s %11s %9s %6s %7s %7s %7s %7s %10s %10s\n", "N", "n0", "threads", "p-steps/s",
-              "coll/s", "s/t-unit", "eff", "integ%", "walls%", "neigh%", "force%", "steps/bld", "bytes/disk");
+  std::printf("%8s %6s %7s %12s %11s %9s %6s %7s %7s %7s %7s %7s %10s %10s\n", "N", "n0", "threads", "p-steps/s",
+              "coll/s", "s/t-unit", "eff", "integ%", "walls%", "neigh%", "force%", "idle%", "steps/bld", "bytes/disk");
   nlohmann::json results = nlohmann::json::array();
   for (const double n0 : flags.n0)
     for (const std::size_t n : flags.n) {
@@ -90,15 +90,17 @@ static int run(int argc, char** argv) {
         const double per_time_unit = n / (scene.dt() * p);  // wall seconds per unit of simulated time
         const double steps_per_build = double(steps) / rs.front().builds;
         const double bytes = rs.front().bytes_per_disk;
-        std::printf("%8zu %6.3g %7d %12.4g %11.4g %9.3g %6.3f %7.1f %7.1f %7.1f %7.1f %10.1f %10.0f\n", n, n0, t, p,
-                    c, per_time_unit, eff, share(&PhaseTimes::integrate), share(&PhaseTimes::walls),
-                    share(&PhaseTimes::neighbors), share(&PhaseTimes::forces), steps_per_build, bytes);
+        std::printf("%8zu %6.3g %7d %12.4g %11.4g %9.3g %6.3f %7.1f %7.1f %7.1f %7.1f %7.1f %10.1f %10.0f\n", n, n0,
+                    t, p, c, per_time_unit, eff, share(&PhaseTimes::integrate), share(&PhaseTimes::walls),
+                    share(&PhaseTimes::neighbors), share(&PhaseTimes::forces), share(&PhaseTimes::idle),
+                    steps_per_build, bytes);
         results.push_back({{"n", n}, {"n0", n0}, {"threads", t}, {"particle_steps_per_s", p},
                            {"collisions_per_s", c}, {"wall_seconds_per_time_unit", per_time_unit},
                            {"efficiency", eff}, {"integrate_share", share(&PhaseTimes::integrate) / 100},
                            {"walls_share", share(&PhaseTimes::walls) / 100},
                            {"neighbors_share", share(&PhaseTimes::neighbors) / 100},
                            {"forces_share", share(&PhaseTimes::forces) / 100},
+                           {"idle_share", share(&PhaseTimes::idle) / 100},
                            {"steps_per_build", steps_per_build}, {"bytes_per_disk", bytes}, {"steps", steps},
                            {"repeats", repeat}});
       }

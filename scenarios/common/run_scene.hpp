@@ -162,6 +162,7 @@ Summary summarize_run(const Engine& engine, std::tuple<Obs...>& observers, const
     s.add("seconds walls", t.walls);
     s.add("seconds neighbors", t.neighbors);
     s.add("seconds forces", t.forces);
+    s.add("seconds idle", t.idle);
   } else {
     s.add("events", static_cast<double>(engine.events()));
     s.add("events/s", work / wall);

@@ -167,19 +167,20 @@ class DemEngine {
     add_wall_tallies(done);
     displacement_bound_ = std::max(displacement_bound_, std::sqrt(done.wall_largest2));
     if (displacement_bound_ > half_skin) {
-      ScopedTimer t(times_.integrate);
+      const Clock::time_point t0 = Clock::now();
       displacement_bound_ = largest_displacement();
+      times_.integrate += chunks_now_ * seconds_since(t0);
       if (displacement_bound_ > s_.skin)
         throw std::runtime_error("a disk moved farther than the skin (" + std::to_string(s_.skin) +
                                  ") since the last neighbor build: the time step is too large for the speeds present");
     }
     if (displacement_bound_ > half_skin) {
-      {
-        ScopedTimer t(times_.neighbors);
-        rebuild();
-      }
-      ScopedTimer t(times_.forces);
+      const Clock::time_point t0 = Clock::now();
+      rebuild();
+      const Clock::time_point t1 = Clock::now();
       const ForcePass again = compute_forces();
+      times_.neighbors += chunks_now_ * std::chrono::duration<double>(t1 - t0).count();
+      times_.forces += chunks_now_ * seconds_since(t1);
       const std::uint64_t begun_in_sweep = done.pairs.contacts_begun;
       done.pairs = again.pairs;
       done.pairs.contacts_begun += begun_in_sweep;

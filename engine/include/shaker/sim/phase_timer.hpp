@@ -5,8 +5,8 @@
 namespace shaker {
 
 // The DEM's step phases in thread-seconds: inside a sweep the threads' busy time per
-// phase (sampled) and the time they waited for each other (idle); outside it, the wall
-// time of the calling thread.
+// phase (sampled) and the time they waited for each other (idle); outside it (list
+// builds, exact displacement checks), the wall time times the threads.
 struct PhaseTimes {
   double integrate = 0, walls = 0, neighbors = 0, forces = 0, idle = 0;
   double total() const { return integrate + walls + neighbors + forces + idle; }
