@@ -62,50 +62,110 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   const Binning cells = bin(p, grid);
   const std::size_t n = p.size();
   const double rc2 = cutoff * cutoff;
+  // The candidates' coordinates in cell order, so that the search streams them.
+  std::vector<double> xs(n), ys(n);
+  for_each_block(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      xs[k] = p.x[cells.sorted[k]];
+      ys[k] = p.y[cells.sorted[k]];
+    }
+  });
   // The stencil's offsets along a periodic axis: -1, 0, 1 with 3 cells or more; with 2
   // (a box of exactly 3 cutoffs can round down to 2 cells) -1 and 0, which are both
   // columns, since +1 is the same as -1; with 1 only the cell itself.
   const int x_first = grid.nx >= 2 ? -1 : 0, x_last = grid.nx >= 3 ? 1 : 0;
   const int y_first = (!box.periodic_y || grid.ny >= 2) ? -1 : 0, y_last = (!box.periodic_y || grid.ny >= 3) ? 1 : 0;
+  // With 3 cells or more along a periodic axis, a pair closer than the cutoff (at most one
+  // cell) is seen through the image of the stencil cell it lies in, so each stencil cell
+  // gets one shift of the candidates (a box length across the seam) instead of a minimum
+  // image per pair. With fewer, the minimum image per pair.
+  const bool shift_x = grid.nx >= 3, shift_y = box.periodic_y && grid.ny >= 3;
 
-  // Visits every candidate j of particle i once, in a fixed order. With walls in y the
-  // three cells of a column around i are consecutive in the column-major order, so each
-  // column is one contiguous range of the sorted particles.
-  auto for_candidates = [&](std::size_t i, auto&& visit) {
+  // The stencil of particle i: up to 9 ranges of sorted positions, each with the shift
+  // its candidates are seen with.
+  struct Range {
+    std::uint32_t begin, end;
+    double sx, sy;
+  };
+  auto stencil = [&](std::size_t i, Range* ranges) {
+    int count = 0;
     const int cx = grid.cx(p.x[i]), cy = grid.cy(p.y[i]);
-    auto visit_range = [&](std::uint32_t begin, std::uint32_t end) {
-      for (std::uint32_t k = begin; k < end; ++k) {
-        const std::uint32_t j = cells.sorted[k];
-        if (j != i && squared_distance(p, box, i, j) < rc2) visit(j);
-      }
-    };
     for (int dx = x_first; dx <= x_last; ++dx) {
-      const int column = ((cx + dx + grid.nx) % grid.nx) * grid.ny;
+      const int unwrapped = cx + dx;
+      const int column = ((unwrapped + grid.nx) % grid.nx) * grid.ny;
+      const double sx = !shift_x || (unwrapped >= 0 && unwrapped < grid.nx) ? 0.0 : (unwrapped < 0 ? -box.lx : box.lx);
       if (!box.periodic_y) {
+        // With walls in y the three cells of a column around i are consecutive in the
+        // column-major order: one contiguous range.
         const int y0 = std::max(cy - 1, 0), y1 = std::min(cy + 1, grid.ny - 1);
-        visit_range(cells.start[column + y0], cells.start[column + y1 + 1]);
+        ranges[count++] = {cells.start[column + y0], cells.start[column + y1 + 1], sx, 0.0};
         continue;
       }
       for (int dy = y_first; dy <= y_last; ++dy) {
-        const int c = column + (cy + dy + grid.ny) % grid.ny;
-        visit_range(cells.start[c], cells.start[c + 1]);
+        const int unwrapped_y = cy + dy;
+        const int c = column + (unwrapped_y + grid.ny) % grid.ny;
+        const double sy =
+            !shift_y || (unwrapped_y >= 0 && unwrapped_y < grid.ny) ? 0.0 : (unwrapped_y < 0 ? -box.ly : box.ly);
+        ranges[count++] = {cells.start[c], cells.start[c + 1], sx, sy};
       }
     }
+    return count;
+  };
+
+  // Appends to `row` every candidate closer than the cutoff, without branches on the
+  // outcome: each candidate is written, and kept by the count.
+  auto gather_row = [&](std::size_t i, std::vector<std::uint32_t>& row) {
+    Range ranges[9];
+    const int count = stencil(i, ranges);
+    std::size_t candidates = 0;
+    for (int r = 0; r < count; ++r) candidates += ranges[r].end - ranges[r].begin;
+    std::size_t kept = row.size();
+    row.resize(kept + candidates);
+    std::uint32_t* __restrict into = row.data();
+    const double* __restrict cx = xs.data();
+    const double* __restrict cy = ys.data();
+    const std::uint32_t* __restrict id = cells.sorted.data();
+    const double xi = p.x[i], yi = p.y[i];
+    const auto self = static_cast<std::uint32_t>(i);
+    for (int r = 0; r < count; ++r) {
+      const Range& g = ranges[r];
+      const double qx = xi - g.sx, qy = yi - g.sy;
+      if (shift_x && (shift_y || !box.periodic_y)) {
+        for (std::uint32_t k = g.begin; k < g.end; ++k) {
+          const double dx = qx - cx[k], dy = qy - cy[k];
+          into[kept] = id[k];
+          kept += (dx * dx + dy * dy < rc2) & (id[k] != self);
+        }
+      } else {
+        for (std::uint32_t k = g.begin; k < g.end; ++k) {
+          const auto [dx, dy] = box.separation(qx - cx[k], qy - cy[k]);
+          into[kept] = id[k];
+          kept += (dx * dx + dy * dy < rc2) & (id[k] != self);
+        }
+      }
+    }
+    row.resize(kept);
   };
 
   // One pass: each block of particles gathers its rows into its own buffer; the buffers
-  // are then laid end to end.
+  // are then laid end to end. Rows come out nearly sorted (particles are kept in cell
+  // order), which an insertion sort finishes in about one pass.
   out.cutoff = cutoff;
   out.offsets.assign(n + 1, 0);
   const std::size_t grain = default_grain;
   std::vector<std::vector<std::uint32_t>> block_rows((n + grain - 1) / grain);
   for_each_block(n, [&](std::size_t b, std::size_t e) {
     std::vector<std::uint32_t>& rows = block_rows[b / grain];
-    rows.reserve(8 * (e - b));
+    rows.reserve(16 * (e - b));
     for (std::size_t i = b; i < e; ++i) {
       const std::size_t first = rows.size();
-      for_candidates(i, [&](std::uint32_t j) { rows.push_back(j); });
-      std::sort(rows.begin() + first, rows.end());
+      gather_row(i, rows);
+      for (std::size_t k = first + 1; k < rows.size(); ++k) {
+        const std::uint32_t v = rows[k];
+        std::size_t m = k;
+        for (; m > first && rows[m - 1] > v; --m) rows[m] = rows[m - 1];
+        rows[m] = v;
+      }
       out.offsets[i + 1] = static_cast<std::uint32_t>(rows.size() - first);
     }
   }, grain);

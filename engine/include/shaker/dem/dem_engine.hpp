@@ -511,7 +511,8 @@ class DemEngine {
   // it over to the new list, entries new to the list get `absent`. A contact begun is a
   // pair touching now that was not touching at the previous step. entry_origin_ maps each
   // new entry to the old one of the same pair (no_entry if new), found once per build for
-  // all the arrays.
+  // all the arrays: by merging the two sorted rows, or, after a reordering (whose new
+  // indices the old rows are not sorted by), by a binary search per entry.
   static constexpr std::uint32_t no_entry = ~std::uint32_t{0};
   void map_entries(const std::vector<std::uint32_t>& new_to_old) {
     entry_origin_.assign(list_.neighbors.size(), no_entry);
@@ -522,9 +523,18 @@ class DemEngine {
         const std::uint32_t oi = permuted ? new_to_old[i] : static_cast<std::uint32_t>(i);
         const auto row_begin = old_list_.neighbors.begin() + old_list_.offsets[oi];
         const auto row_end = old_list_.neighbors.begin() + old_list_.offsets[oi + 1];
+        if (!permuted) {
+          // Both rows are sorted by the same indices: one merge.
+          auto it = row_begin;
+          for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
+            const std::uint32_t j = list_.neighbors[m];
+            while (it != row_end && *it < j) ++it;
+            if (it != row_end && *it == j) entry_origin_[m] = static_cast<std::uint32_t>(it - old_list_.neighbors.begin());
+          }
+          continue;
+        }
         for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
-          const std::uint32_t j = list_.neighbors[m];
-          const std::uint32_t oj = permuted ? new_to_old[j] : j;
+          const std::uint32_t oj = new_to_old[list_.neighbors[m]];
           const auto it = std::lower_bound(row_begin, row_end, oj);
           if (it != row_end && *it == oj) entry_origin_[m] = static_cast<std::uint32_t>(it - old_list_.neighbors.begin());
         }
