@@ -58,12 +58,23 @@ static int run(int argc, char** argv) {
   PaperScene base;
   flags.add_to(app);
   app.add_option("--skin", base.skin, "Verlet skin")->capture_default_str();
+  app.add_option("--tc", base.tc, "contact time t_c")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--steps-per-contact", base.steps_per_contact, "t_c / dt")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  std::string contact_model = "plain";
+  app.add_option("--contact-model", contact_model, "plain or matched (hard-disk matching), as in shaker-box")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"plain", "matched"}));
   if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
+  base.matched = contact_model == "matched";
   const std::vector<int>& threads = flags.threads;
   const int repeat = flags.repeat;
   const double particle_steps = flags.particle_steps, t_relax = flags.t_relax;
 
   print_build_line("shaker-bench-throughput");
+  std::printf("# t_c %g, %g steps per contact (dt %g), %s contacts, skin %g\n", base.tc, base.steps_per_contact,
+              base.dt(), contact_model.c_str(), base.skin);
   std::printf("%8s %6s %7s %12s %11s %9s %6s %7s %7s %7s %7s %7s %10s %10s\n", "N", "n0", "threads", "p-steps/s",
               "coll/s", "s/t-unit", "eff", "integ%", "walls%", "neigh%", "force%", "idle%", "steps/bld", "bytes/disk");
   nlohmann::json results = nlohmann::json::array();
@@ -107,6 +118,7 @@ static int run(int argc, char** argv) {
     }
   write_report(flags.json, "throughput",
                {{"q", base.q}, {"ly", base.ly}, {"tc", base.tc}, {"steps_per_contact", base.steps_per_contact},
+                {"contact_model", contact_model},
                 {"skin", base.skin}, {"t_relax", t_relax}, {"particle_steps", particle_steps}},
                results);
   return 0;

@@ -26,7 +26,7 @@ Particles relax(PaperScene scene, std::size_t n, double t_relax) {
 std::string cache_name(const PaperScene& s, std::size_t n, double t_relax) {
   std::ostringstream name;
   name << "steady-n" << n << "-n0_" << s.n0 << "-ly_" << s.ly << "-q_" << s.q << "-tc_" << s.tc << "-spc_"
-       << s.steps_per_contact << "-t_" << t_relax << "-seed_" << s.seed << ".h5";
+       << s.steps_per_contact << (s.matched ? "-matched" : "") << "-t_" << t_relax << "-seed_" << s.seed << ".h5";
   return name.str();
 }
 

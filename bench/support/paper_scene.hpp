@@ -34,10 +34,21 @@ struct PaperScene {
 
   double lx(std::size_t n) const { return n / (n0 * ly); }
   Box box(std::size_t n) const { return {lx(n), ly, false}; }
-  ContactSpec contact() const { return {1 - 2 * q, tc, steps_per_contact}; }
+  bool matched = false;  // shaker-box's --contact-model matched
+  ContactSpec contact() const {
+    ContactSpec c{1 - 2 * q, tc, steps_per_contact};
+    // As shaker-box sets it for a thermal wall at T = 1 from a start no hotter.
+    if (matched) c.matched_up_to_speed = fastest_impact_speed;
+    return c;
+  }
   double dt() const { return contact().time_step(); }
   DemSettings settings(std::size_t n) const {
-    return {.box = box(n), .dt = dt(), .skin = skin, .neighbor_method = neighbor_method, .reorder_every = 10};
+    return {.box = box(n),
+            .dt = dt(),
+            .skin = skin,
+            .contact_reach = law().reach_limit,
+            .neighbor_method = neighbor_method,
+            .reorder_every = 10};
   }
   LinearSpringDashpot law() const { return calibrated_law(contact()); }
   Wall<ThermalRule> thermal_bottom() const {

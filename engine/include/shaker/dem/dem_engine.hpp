@@ -57,9 +57,12 @@ namespace shaker {
 
 struct Empty {};
 
-// Disks by tile of the sweep: those of tile t are disks[tile_start[t], tile_start[t + 1]).
+// Disks by tile of the sweep: those of tile t are disks[tile_start[t], tile_start[t + 1]),
+// with their positions at the list build beside them (read where the disks' own are in
+// cache, the reference arrays are not).
 struct TiledDisks {
   std::vector<std::uint32_t> disks, tile_start;
+  std::vector<double> x_ref, y_ref;
   std::span<const std::uint32_t> of_tile(std::size_t t) const {
     return std::span(disks).subspan(tile_start[t], tile_start[t + 1] - tile_start[t]);
   }
@@ -236,8 +239,11 @@ class DemEngine {
     if constexpr (!needs.contacts) total += bytes(touching_);
     if (carries_entries()) total += list_bytes(old_list_) + bytes(entry_origin_);
     if constexpr (needs.contacts) total += bytes(contact_flags_) + bytes(old_contact_flags_);
-    if constexpr (is_wall<BottomWall>) total += bytes(bottom_candidates_.disks);
-    if constexpr (is_wall<TopWall>) total += bytes(top_candidates_.disks);
+    auto candidate_bytes = [&](const TiledDisks& c) {
+      return bytes(c.disks) + bytes(c.tile_start) + bytes(c.x_ref) + bytes(c.y_ref);
+    };
+    if constexpr (is_wall<BottomWall>) total += candidate_bytes(bottom_candidates_);
+    if constexpr (is_wall<TopWall>) total += candidate_bytes(top_candidates_);
     return total;
   }
 
@@ -354,8 +360,9 @@ class DemEngine {
     auto resolve = [&](const auto& wall, const TiledDisks& candidates, WallTally& tally) {
       const auto mine = candidates.of_tile(t);
       wall.apply(p_, mine, step_number, step_time, tally);
-      for (const std::uint32_t i : mine) {
-        const double dx = p_.x[i] - x_ref_[i], dy = p_.y[i] - y_ref_[i];
+      for (std::size_t k = candidates.tile_start[t]; k < candidates.tile_start[t + 1]; ++k) {
+        const std::uint32_t i = candidates.disks[k];
+        const double dx = p_.x[i] - candidates.x_ref[k], dy = p_.y[i] - candidates.y_ref[k];
         out.wall_largest2 = std::max(out.wall_largest2, dx * dx + dy * dy);
       }
     };
@@ -477,13 +484,19 @@ class DemEngine {
           1, 16);
       std::partial_sum(out.tile_start.begin(), out.tile_start.end(), out.tile_start.begin());
       out.disks.resize(out.tile_start[tiles]);
+      out.x_ref.resize(out.disks.size());
+      out.y_ref.resize(out.disks.size());
       for_each_block(
           tiles,
           [&](std::size_t b, std::size_t e) {
             for (std::size_t t = b; t < e; ++t) {
               std::uint32_t k = out.tile_start[t];
               for (std::size_t i = sweep_.first_disk(t); i < sweep_.end_disk(t); ++i)
-                if (near(i)) out.disks[k++] = static_cast<std::uint32_t>(i);
+                if (near(i)) {
+                  out.disks[k] = static_cast<std::uint32_t>(i);
+                  out.x_ref[k] = x_ref_[i];
+                  out.y_ref[k++] = y_ref_[i];
+                }
             }
           },
           1, 16);
