@@ -14,6 +14,14 @@ common=(--t-relax 20 --repeat 1 --cache "$dir/cache")
   --json "$dir/density.json" >/dev/null
 "$bin/shaker-bench-ed" --n 1536 --n0 0.05 0.3 --collisions 2e4 --t-relax 20 --repeat 1 \
   --json "$dir/ed_density.json" >/dev/null
+"$bin/shaker-bench-ed" --n 1536 --collisions 2e4 --t-relax 20 --repeat 1 --json "$dir/ed.json" >/dev/null
+# A setting of the paper-cost table: matched contacts at a long step and a wide skin.
+"$bin/shaker-bench-throughput" --n 1536 --threads 1 --contact-model matched --tc 0.08 --steps-per-contact 5 \
+  --skin 1 --particle-steps 1e6 "${common[@]}" --json "$dir/cost-matched-0.08-5.json" >/dev/null
+if "$bin/shaker-bench-throughput" --contact-model soft >"$dir/err" 2>&1; then
+  echo "FAIL: an unknown contact model was accepted" >&2; exit 1
+fi
+grep -q "soft" "$dir/err" || { echo "FAIL: the error does not name the model: $(cat "$dir/err")" >&2; exit 1; }
 "$bin/shaker-bench-effects" --n 1536 --particle-steps 3e6 "${common[@]}" --json "$dir/effects.json" >/dev/null
 "$bin/shaker-bench-neighbors" --n 1536 --n0 0.15 --skin 0.2 0.4 --particle-steps 1e6 "${common[@]}" \
   --json "$dir/neighbors.json" >/dev/null
@@ -26,6 +34,7 @@ grep -q "skin -1" "$dir/err" || { echo "FAIL: the error does not name the skin: 
 import json, os, sys
 d = sys.argv[1]
 expect = {"throughput": "particle_steps_per_s", "density": "particle_steps_per_s", "ed_density": "collisions_per_s",
+          "ed": "collisions_per_s", "cost-matched-0.08-5": "particle_steps_per_s",
           "effects": "particle_steps_per_s", "neighbors": "particle_steps_per_s"}
 for name, key in expect.items():
     rep = json.load(open(os.path.join(d, name + ".json")))
@@ -34,9 +43,12 @@ for name, key in expect.items():
 scenes = [r["scene"] for r in json.load(open(os.path.join(d, "effects.json")))["results"]]
 assert scenes[0].startswith("bare") and "without effect code" in scenes[-1], scenes
 assert len({(r["n"], r["threads"]) for r in json.load(open(os.path.join(d, "throughput.json")))["results"]}) == 4
+cost = json.load(open(os.path.join(d, "cost-matched-0.08-5.json")))["parameters"]
+assert cost["contact_model"] == "matched" and cost["tc"] == 0.08 and cost["skin"] == 1, cost
 PY
 /usr/bin/python3 "$src/tools/plot_bench.py" "$dir" >/dev/null
-for section in "DEM throughput" "Cost against density" "Effect costs" "Neighbor lists"; do
+for section in "The speed targets" "What the paper's runs cost" "DEM throughput" "Cost against density" "Effect costs" \
+  "Neighbor lists"; do
   grep -q "$section" "$dir/report.md" || { echo "FAIL: report.md lacks '$section'" >&2; exit 1; }
 done
 for png in scaling density effects neighbors; do

@@ -2,8 +2,9 @@
 """Plots and tabulates one benchmark-suite run (the directory tools/bench writes).
 
 Reads the JSON reports there (throughput, density, ed, ed_density, effects, neighbors,
-peer, and accuracy/ if present), writes scaling.png, density.png, effects.png,
-neighbors.png, peer.png and report.md beside them. Missing reports are skipped.
+peer, lammps_like, cost-*, and accuracy/ if present), writes scaling.png, density.png,
+effects.png, neighbors.png, peer.png and report.md beside them. Missing reports are
+skipped.
 
 Usage: /usr/bin/python3 tools/plot_bench.py RESULTS_DIR
 """
@@ -179,12 +180,87 @@ def peer_section(rep, d, md):
     md.append("\n![peer](peer.png)\n")
 
 
+def ratio_of_threads(rep, n):
+    """particle-steps/s at the most threads over one thread at N = n, or None."""
+    by = {(r["n"], r["threads"]): r["particle_steps_per_s"] for r in rep["results"]}
+    threads = sorted(t for (m, t) in by if m == n)
+    if len(threads) < 2 or threads[0] != 1:
+        return None
+    return threads[-1], by[(n, threads[-1])] / by[(n, 1)]
+
+
+def targets_section(reports, md):
+    """The speed targets' rows, each a ratio measured within this run."""
+    rows = []
+    tp = reports["throughput"]
+    if tp:
+        for n, target in ((15360, 1.7), (153600, 1.85)):
+            r = ratio_of_threads(tp, n)
+            if r:
+                rows.append([f"DEM, relaxed paper scene, N = {n}: {r[0]} threads / 1", f"{r[1]:.2f}", f">= {target}"])
+        res = tp["results"]
+        ns = sorted({r["n"] for r in res})
+        by = {(r["n"], r["threads"]): r["particle_steps_per_s"] for r in res}
+        if (ns[0] <= 2e4 and ns[-1] >= 1e6 and (ns[0], 1) in by and (ns[-1], 1) in by):
+            small = min(n for n in ns if n >= 1e4)
+            rows.append([f"DEM, 1 thread, N = {small} -> {ns[-1]}", f"{100 * (by[(ns[-1], 1)] / by[(small, 1)] - 1):+.0f}%",
+                         "within 20%"])
+    ll = reports["lammps_like"]
+    if ll:
+        for n in sorted({r["n"] for r in ll["results"]}):
+            r = ratio_of_threads(ll, n)
+            if r:
+                rows.append([f"DEM at t_c = {ll['parameters']['tc']:g}, dt = t_c / {ll['parameters']['steps_per_contact']:g},"
+                             f" N = {n}: {r[0]} threads / 1", f"{r[1]:.2f}", ">= 1.7"])
+    peer = reports["peer"]
+    if peer and peer.get("results"):
+        for r in peer["results"]:
+            rows.append([f"shaker / LAMMPS, N = {r['n']}, {r['threads']} thread(s) / rank(s)", f"{r['ratio']:.1f}",
+                         ">= 10 at 1, >= 8 at 2"])
+    ed = reports["ed"]
+    if ed:
+        for r in ed["results"]:
+            rows.append([f"event-driven engine, N = {r['n']}, n0 = {r['n0']:g}: collisions/s", g(r["collisions_per_s"]),
+                         "2.5x the engine of commit 4638987 (5.47e5 at N = 15360, 1.89e5 at 153600 on the 2-core "
+                         "AMD EPYC, bench/README.md)"])
+    if not rows:
+        return
+    md.append("## The speed targets (bench/README.md)\n")
+    md.append(table(["figure", "this run", "target"], rows))
+
+
+def paper_cost_section(d, ed, md):
+    """The paper's Fig. 3 run (N = 153600 to t = 1e5) at each measured setting."""
+    costs = []
+    for f in sorted(os.listdir(d)):
+        if f.startswith("cost-") and f.endswith(".json"):
+            with open(os.path.join(d, f)) as fh:
+                costs.append(json.load(fh))
+    if not costs:
+        return
+    ed_by_n = {r["n"]: r["wall_seconds_per_time_unit"] for r in ed["results"]} if ed else {}
+    rows = []
+    for c in costs:
+        p = c["parameters"]
+        for r in c["results"]:
+            hours = r["wall_seconds_per_time_unit"] * 1e5 / 3600
+            x_ed = r["wall_seconds_per_time_unit"] / ed_by_n[r["n"]] if r["n"] in ed_by_n else None
+            rows.append([f"DEM {p.get('contact_model', 'plain')}, t_c = {p['tc']:g}, {p['steps_per_contact']:g} steps, "
+                         f"skin {p['skin']:g}", r["n"], r["threads"], g(r["wall_seconds_per_time_unit"]), f"{hours:.3g}",
+                         "-" if x_ed is None else f"{x_ed:.1f}"])
+    for n, s in sorted(ed_by_n.items()):
+        rows.append(["event-driven (serial)", n, 1, g(s), f"{s * 1e5 / 3600:.3g}", "1"])
+    md.append("## What the paper's runs cost: Fig. 3 (t = 1e5) at the settings within 1% of hard disks\n")
+    md.append(table(["engine, setting", "N", "threads", "wall s per time unit", "hours to t = 1e5", "x event-driven"],
+                    rows))
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
     d = sys.argv[1]
     reports = {name: load(d, name) for name in
-               ("throughput", "density", "ed", "ed_density", "effects", "neighbors", "peer")}
+               ("throughput", "density", "ed", "ed_density", "effects", "neighbors", "peer", "lammps_like")}
     first = next((r for r in reports.values() if r), None)
     if first is None:
         sys.exit(f"plot_bench: no benchmark reports in {d}")
@@ -193,6 +269,8 @@ def main():
           f"Machine: {m['cpu']}, {m['logical_cores']} logical cores, {m['memory']}, {m['os']}. "
           f"Build: shaker {m['shaker_version']} ({m['commit']}), {m['compiler']}, `{m['flags']}`. "
           f"Started {m['date']}. Figures are medians of repeated runs; ratios are taken within one run.\n"]
+    targets_section(reports, md)
+    paper_cost_section(d, reports["ed"], md)
     if reports["throughput"]:
         throughput_section(reports["throughput"], d, md)
     if reports["density"] or reports["ed_density"]:
