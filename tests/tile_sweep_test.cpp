@@ -132,3 +132,42 @@ TEST_CASE("small systems use fewer threads than are available") {
   CHECK(sweep.chunks_for(2) == 2);
   CHECK(sweep.chunks_for(1) == 1);
 }
+
+TEST_CASE("the chunks' boundaries move towards the split at which the chunks would end together") {
+  const NeighborList list = random_list(32 * TileSweep::disks_per_tile, 100, 6, 0, 5);
+  TileSweep sweep;
+  sweep.plan(list);
+  CHECK(sweep.deferred(2) >= 2);
+  CHECK(sweep.chunk_begin(1) == 16);
+  // Chunk 0 runs at 8 tiles per second, chunk 1 at 16: they end together at 32 / 3 tiles.
+  const double speed[] = {8, 16};
+  std::size_t previous = sweep.chunk_begin(1), largest_move = 0;
+  for (int call = 0; call < 40; ++call) {
+    std::vector<double> busy(2);
+    for (std::size_t c = 0; c < 2; ++c) busy[c] = (sweep.chunk_begin(c + 1) - sweep.chunk_begin(c)) / speed[c];
+    sweep.rebalance(busy);
+    const std::size_t now = sweep.chunk_begin(1);
+    largest_move = std::max(largest_move, now > previous ? now - previous : previous - now);
+    previous = now;
+  }
+  CHECK(largest_move == 1);
+  CHECK(sweep.chunk_begin(1) >= 10);
+  CHECK(sweep.chunk_begin(1) <= 11);
+  // Balanced speeds leave it where it is (no wandering within a tile).
+  for (int call = 0; call < 40; ++call) {
+    const std::size_t b = sweep.chunk_begin(1);
+    sweep.rebalance({double(b) / speed[0], double(32 - b) / speed[1]});
+  }
+  CHECK(sweep.chunk_begin(1) >= 10);
+  CHECK(sweep.chunk_begin(1) <= 11);
+  // The moved boundary still gives every tile its drift and forces in order.
+  const std::vector<Visits> v = sweep_once(sweep, list, 2);
+  int wrong = 0;
+  for (const Visits& t : v) wrong += t.drifted != 1 || t.forces != 1 || t.forces_before_neighbors_drifted;
+  CHECK(wrong == 0);
+  // A new list of the same size keeps the split; the chunk count back to equal chunks.
+  sweep.plan(list);
+  CHECK(sweep.chunk_begin(1) <= 11);
+  CHECK(sweep.deferred(4) >= 4);
+  CHECK(sweep.chunk_begin(1) == 8);
+}

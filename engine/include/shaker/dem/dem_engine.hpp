@@ -147,8 +147,10 @@ class DemEngine {
     const std::uint64_t step_number = ledger_.steps + 1;
     const double step_time = step_number * s_.dt;
     const double kick = first_step_ ? 0.5 * s_.dt : s_.dt;
-    first_step_ = false;  // the forces of the sweep are at the step's end, a whole kick on
-    const auto sweep_start = std::chrono::steady_clock::now();
+    // From here v is half a step behind x, as the sweep's forces take it (the synchronized
+    // velocity of their dissipated energy).
+    first_step_ = false;
+    const Clock::time_point sweep_start = Clock::now();
     const bool timed = step_number % timed_every == 0;
     if (law_.matches_hard_disks())
       sweep<true>(kick, step_number, step_time, timed);
@@ -233,8 +235,8 @@ class DemEngine {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     auto list_bytes = [&](const NeighborList& l) { return bytes(l.offsets) + bytes(l.neighbors); };
     std::size_t total = bytes(p_.x) + bytes(p_.y) + bytes(p_.vx) + bytes(p_.vy) + bytes(p_.fx) + bytes(p_.fy) +
-                        bytes(p_.id) + list_bytes(list_) + bytes(x_ref_) + bytes(y_ref_) + bytes(row_of_) + bytes(reach_) + bytes(old_reach_) + bytes(damping_scale_) +
-                        bytes(old_damping_scale_);
+                        bytes(p_.id) + list_bytes(list_) + bytes(x_ref_) + bytes(y_ref_) + bytes(row_of_) +
+                        bytes(reach_) + bytes(old_reach_) + bytes(damping_scale_) + bytes(old_damping_scale_);
     for (const auto& f : forced_) total += bytes(f);
     if constexpr (!needs.contacts) total += bytes(touching_);
     if (carries_entries()) total += list_bytes(old_list_) + bytes(entry_origin_);
@@ -269,16 +271,18 @@ class DemEngine {
     void join(const TileTally& o) {
       fastest2 = std::max(fastest2, o.fastest2);
       wall_largest2 = std::max(wall_largest2, o.wall_largest2);
-      for (auto [a, b] : {std::pair{&bottom, &o.bottom}, std::pair{&top, &o.top}}) {
-        a->hits += b->hits;
-        a->injected_energy += b->injected_energy;
-        a->impulse += b->impulse;
-      }
+      add(bottom, o.bottom);
+      add(top, o.top);
       pairs += o.pairs;
       closest = std::min(closest, o.closest);
       drift_seconds += o.drift_seconds;
       wall_seconds += o.wall_seconds;
       force_seconds += o.force_seconds;
+    }
+    static void add(WallTally& a, const WallTally& b) {
+      a.hits += b.hits;
+      a.injected_energy += b.injected_energy;
+      a.impulse += b.impulse;
     }
   };
 
@@ -297,7 +301,7 @@ class DemEngine {
     chunks_now_ = chunks();
     sweep_.run(
         chunks_now_, [&](std::size_t t) { drift_tile(t, kick, step_number, step_time, timed); },
-        [&](std::size_t t) { forces_tile<matched>(t, timed); });
+        [&](std::size_t t) { forces_tile<matched>(t, timed); }, timed);
   }
 
   TileTally sweep_totals() const {
@@ -434,14 +438,14 @@ class DemEngine {
     if (carries_entries()) std::swap(old_list_, list_);
     build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_);
     if (carries_entries()) map_entries(new_to_old);
-    x_ref_.resize(n);
-    y_ref_.resize(n);
     if constexpr (needs.contacts) carry_over(contact_flags_, old_contact_flags_, std::uint8_t{0});
     if (law_.matches_hard_disks()) {
       carry_over(reach_, old_reach_, not_in_contact);
       carry_over(damping_scale_, old_damping_scale_, 1.0);
     }
 
+    x_ref_.resize(n);
+    y_ref_.resize(n);
     for_each_block(n, [&](std::size_t b, std::size_t e) {
       std::copy(p_.x.begin() + b, p_.x.begin() + e, x_ref_.begin() + b);
       std::copy(p_.y.begin() + b, p_.y.begin() + e, y_ref_.begin() + b);
@@ -454,7 +458,6 @@ class DemEngine {
   // What the sweep visits, from the list and the positions at the last build: the tiles'
   // reach, the row of each entry, and the disks near each wall. Tile by tile, in parallel.
   void select_from_list() {
-    const std::size_t n = p_.size();
     sweep_.plan(list_);
     const std::size_t tiles = sweep_.tiles();
     if constexpr (!needs.contacts) touching_.resize(list_.neighbors.size());
@@ -503,7 +506,6 @@ class DemEngine {
     };
     if constexpr (is_wall<BottomWall>) select(bottom_, bottom_candidates_);
     if constexpr (is_wall<TopWall>) select(top_, top_candidates_);
-    (void)n;
   }
 
   void check_settings() const {

@@ -11,11 +11,14 @@
 // force pass on another would move every cache line between the cores at each step,
 // which costs more than the work at the paper's sizes. The tiles whose rows reach into
 // another chunk (at the chunk boundaries and across the periodic seam) get their forces
-// once every chunk has drifted.
+// once every chunk has drifted. The chunks start equal; on the steps the caller times,
+// each boundary moves by up to one tile towards the split that would let the chunks end
+// together (cores do not run alike, and the work per tile varies with the density).
 //
 // What a tile computes depends on the tile alone, and results are joined in tile order,
 // so the trajectory is the same for any number of chunks.
 #include <algorithm>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -59,7 +62,8 @@ class TileSweep {
           }
         },
         1, 64);
-    chunks_ = 0;  // the order for a chunk count is made on first use
+    if (bounds_.empty() || bounds_.back() != t_count) chunks_ = 0;  // a new size: the chunks start equal
+    ordered_ = false;
   }
 
   // The number of chunks for up to `threads` threads.
@@ -69,17 +73,22 @@ class TileSweep {
 
   // drift(t) once for every tile, and forces(u) once for every tile, after drift(t) for
   // every t in lo(u)..hi(u); in `chunks` chunks run as parallel tasks (one per thread).
+  // `timed`: the chunks' busy times are measured and the chunks rebalanced.
   template <class Drift, class Forces>
-  void run(std::size_t chunks, const Drift& drift, const Forces& forces) {
+  void run(std::size_t chunks, const Drift& drift, const Forces& forces, bool timed = false) {
     if (tiles() == 0) return;
-    chunks = std::clamp<std::size_t>(chunks, 1, tiles());
-    if (chunks != chunks_) order_for(chunks);
+    use_chunks(chunks);
+    chunks = chunks_;
+    if (!ordered_) order();
+    timed = timed && chunks > 1;
     for_each_task(chunks, [&](std::size_t c) {
+      const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
       std::uint32_t next = local_begin_[c];
       for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
         drift(t);
         for (; next < local_begin_[c + 1] && hi_[local_[next]] <= t; ++next) forces(local_[next]);
       }
+      if (timed) busy_[c] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     });
     for_each_block(
         deferred_.size(),
@@ -87,24 +96,66 @@ class TileSweep {
           for (std::size_t k = b; k < e; ++k) forces(deferred_[k]);
         },
         1, chunks > 1 ? 2 : deferred_.size() + 1);
+    if (timed) rebalance(busy_);
   }
+
+  // Moves each boundary between chunks by at most one tile towards the split at which
+  // chunks running at the speeds seen (tiles per busy second, smoothed over calls) would
+  // end together.
+  void rebalance(const std::vector<double>& busy_seconds) {
+    const std::size_t chunks = chunks_;
+    if (chunks < 2 || busy_seconds.size() != chunks) return;
+    double total_speed = 0;
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const double seen = (chunk_begin(c + 1) - chunk_begin(c)) / std::max(busy_seconds[c], 1e-12);
+      speed_[c] = speed_[c] > 0 ? 0.75 * speed_[c] + 0.25 * seen : seen;
+      total_speed += speed_[c];
+    }
+    double target = 0;
+    bool moved = false;
+    for (std::size_t c = 1; c < chunks; ++c) {
+      target += tiles() * speed_[c - 1] / total_speed;
+      std::uint32_t& boundary = bounds_[c];
+      if (target > boundary + 1.0 && boundary + 1 < bounds_[c + 1]) {
+        ++boundary;
+        moved = true;
+      } else if (target < boundary - 1.0 && boundary - 1 > bounds_[c - 1]) {
+        --boundary;
+        moved = true;
+      }
+    }
+    if (moved) ordered_ = false;
+  }
+
+  std::size_t chunk_begin(std::size_t c) const { return bounds_[c]; }
 
   // The tiles whose forces wait for every chunk (for the tests).
   std::size_t deferred(std::size_t chunks) {
-    order_for(chunks);
+    use_chunks(chunks);
+    if (!ordered_) order();
     return deferred_.size();
   }
 
  private:
-  std::size_t chunk_begin(std::size_t c) const { return c * tiles() / chunks_; }
+  // Equal chunks when the count changes.
+  void use_chunks(std::size_t chunks) {
+    chunks = std::clamp<std::size_t>(chunks, 1, tiles());
+    if (chunks == chunks_) return;
+    chunks_ = chunks;
+    bounds_.resize(chunks + 1);
+    for (std::size_t c = 0; c <= chunks; ++c) bounds_[c] = static_cast<std::uint32_t>(c * tiles() / chunks);
+    busy_.assign(chunks, 0);
+    speed_.assign(chunks, 0);
+    ordered_ = false;
+  }
 
   // Per chunk, its tiles whose rows stay within it, by the last tile they need.
-  void order_for(std::size_t chunks) {
-    chunks_ = chunks;
+  void order() {
+    ordered_ = true;
     local_.clear();
     deferred_.clear();
     local_begin_.assign(1, 0);
-    for (std::size_t c = 0; c < chunks; ++c) {
+    for (std::size_t c = 0; c < chunks_; ++c) {
       const std::size_t first = local_.size();
       for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
         if (lo_[t] >= chunk_begin(c) && hi_[t] < chunk_begin(c + 1))
@@ -120,7 +171,10 @@ class TileSweep {
 
   std::size_t n_ = 0;
   std::vector<std::uint32_t> lo_, hi_;  // per tile: the first and last tile its rows reach
-  std::size_t chunks_ = 0;              // the chunk count local_ and deferred_ are for
+  std::size_t chunks_ = 0;
+  std::vector<std::uint32_t> bounds_;  // chunk c: tiles [bounds_[c], bounds_[c + 1])
+  std::vector<double> busy_, speed_;   // per chunk: seconds of the last timed run, tiles per second
+  bool ordered_ = false;               // local_ and deferred_ are for the current bounds and plan
   std::vector<std::uint32_t> local_begin_, local_, deferred_;
 };
 

@@ -29,8 +29,10 @@ inline constexpr std::size_t default_grain = 1024;
 inline constexpr std::size_t serial_below = 8192;
 
 namespace detail {
-template <class BlockBody>
-void for_blocks(std::size_t blocks, bool serial, const BlockBody& body) {
+// The simple partitioner hands out blocks as threads come free; the static one gives each
+// thread the same contiguous share at every call.
+template <class BlockBody, class Partitioner = tbb::simple_partitioner>
+void for_blocks(std::size_t blocks, bool serial, const BlockBody& body, Partitioner partitioner = {}) {
   if (serial || blocks == 1) {
     for (std::size_t k = 0; k < blocks; ++k) body(k);
     return;
@@ -45,7 +47,7 @@ void for_blocks(std::size_t blocks, bool serial, const BlockBody& body) {
         for (std::size_t k = std::get<0>(task); k < std::get<1>(task); ++k) (*std::get<2>(task))(k);
         std::get<3>(task)->block_ends();
       },
-      tbb::simple_partitioner());
+      partitioner);
   edges.after_loop();
 }
 }  // namespace detail
@@ -70,19 +72,7 @@ inline std::size_t available_threads() {
 // affinity): for work that should stay in one core's cache across calls.
 template <class Body>
 void for_each_task(std::size_t tasks, const Body& body) {
-  if (tasks == 1) return body(std::size_t{0});
-  tsan::LoopEdges edges;
-  edges.before_loop();
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, tasks, 1),
-      [&](const tbb::blocked_range<std::size_t>& r) {
-        const auto task = tsan::read_task_fields([&] { return std::tuple(r.begin(), r.end(), &body, &edges); });
-        std::get<3>(task)->block_begins();
-        for (std::size_t k = std::get<0>(task); k < std::get<1>(task); ++k) (*std::get<2>(task))(k);
-        std::get<3>(task)->block_ends();
-      },
-      tbb::static_partitioner());
-  edges.after_loop();
+  detail::for_blocks(tasks, false, body, tbb::static_partitioner());
 }
 
 // acc_k = body(begin, end, identity) per block; returns join(...join(join(identity, acc_0), acc_1)..., acc_last).
