@@ -107,16 +107,16 @@ TEST_CASE("every tile drifts once and gets its forces once, after the tiles its 
   }
 }
 
-TEST_CASE("in cell order only the tiles at the chunk boundaries and the seam wait for every chunk") {
+TEST_CASE("in cell order only the tiles at the chunk boundaries and the seam reach another chunk") {
   // Rows within a third of a tile: each tile reaches its two neighbors at most.
   const NeighborList list = random_list(32 * TileSweep::disks_per_tile, TileSweep::disks_per_tile / 3, 6, 0, 3);
   TileSweep sweep;
   sweep.plan(list);
-  CHECK(sweep.deferred(1) == 0);  // one chunk: the seam's tiles wait for the last tile, in the chunk
+  CHECK(sweep.edge_tiles(1) == 0);  // one chunk: the seam's tiles wait for the last tile, in the chunk
   for (std::size_t chunks : {2, 4}) {
     INFO(chunks << " chunks");
-    CHECK(sweep.deferred(chunks) <= 2 * chunks);
-    CHECK(sweep.deferred(chunks) >= chunks);
+    CHECK(sweep.edge_tiles(chunks) <= 2 * chunks);
+    CHECK(sweep.edge_tiles(chunks) >= chunks);
   }
 }
 
@@ -137,7 +137,7 @@ TEST_CASE("the chunks' boundaries move towards the split at which the chunks wou
   const NeighborList list = random_list(32 * TileSweep::disks_per_tile, 100, 6, 0, 5);
   TileSweep sweep;
   sweep.plan(list);
-  CHECK(sweep.deferred(2) >= 2);
+  CHECK(sweep.edge_tiles(2) >= 2);
   CHECK(sweep.chunk_begin(1) == 16);
   // Chunk 0 runs at 8 tiles per second, chunk 1 at 16: they end together at 32 / 3 tiles.
   const double speed[] = {8, 16};
@@ -168,6 +168,6 @@ TEST_CASE("the chunks' boundaries move towards the split at which the chunks wou
   // A new list of the same size keeps the split; the chunk count back to equal chunks.
   sweep.plan(list);
   CHECK(sweep.chunk_begin(1) <= 11);
-  CHECK(sweep.deferred(4) >= 4);
+  CHECK(sweep.edge_tiles(4) >= 4);
   CHECK(sweep.chunk_begin(1) == 8);
 }

@@ -11,16 +11,19 @@
 // force pass on another would move every cache line between the cores at each step,
 // which costs more than the work at the paper's sizes. The tiles whose rows reach into
 // another chunk (at the chunk boundaries and across the periodic seam) get their forces
-// once every chunk has drifted. The chunks start equal; on the steps the caller times,
+// at the end of their chunk if the tiles they reach have drifted by then, else once every
+// chunk has drifted. The chunks start equal; on the steps the caller times,
 // each boundary moves by up to one tile towards the split that would let the chunks end
 // together (cores do not run alike, and the work per tile varies with the density).
 //
 // What a tile computes depends on the tile alone, and results are joined in tile order,
 // so the trajectory is the same for any number of chunks.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "shaker/neighbor/neighbor_list.hpp"
@@ -41,28 +44,41 @@ class TileSweep {
   std::size_t end_disk(std::size_t tile) const { return std::min(n_, (tile + 1) * disks_per_tile); }
   std::size_t tile_of(std::size_t disk) const { return disk / disks_per_tile; }
 
-  // After each list build: the range of tiles each tile's rows reach.
+  // After each list build: the tiles each tile's rows reach (itself included).
   void plan(const NeighborList& list) {
     n_ = list.rows();
     const std::size_t t_count = (n_ + disks_per_tile - 1) / disks_per_tile;
+    reached_.resize(t_count);
     lo_.resize(t_count);
     hi_.resize(t_count);
     for_each_block(
         t_count,
         [&](std::size_t b, std::size_t e) {
           for (std::size_t t = b; t < e; ++t) {
-            std::uint32_t lo = static_cast<std::uint32_t>(t), hi = lo;
+            // Rows reach two or three tiles: a short list, searched only when the tile
+            // changes from one entry to the next.
+            std::vector<std::uint32_t>& reached = reached_[t];
+            reached.assign(1, static_cast<std::uint32_t>(t));
+            std::uint32_t last = reached[0];
             for (std::uint32_t m = list.offsets[first_disk(t)]; m < list.offsets[end_disk(t)]; ++m) {
               const auto j = static_cast<std::uint32_t>(tile_of(list.neighbors[m]));
-              lo = std::min(lo, j);
-              hi = std::max(hi, j);
+              if (j == last) continue;
+              last = j;
+              if (std::find(reached.begin(), reached.end(), j) == reached.end()) reached.push_back(j);
             }
-            lo_[t] = lo;
-            hi_[t] = hi;
+            std::sort(reached.begin(), reached.end());
+            lo_[t] = reached.front();
+            hi_[t] = reached.back();
           }
         },
         1, 64);
     if (bounds_.empty() || bounds_.back() != t_count) chunks_ = 0;  // a new size: the chunks start equal
+    if (drifted_size_ != t_count) {
+      drifted_in_ = std::make_unique<std::atomic<std::uint32_t>[]>(t_count);
+      for (std::size_t t = 0; t < t_count; ++t) drifted_in_[t].store(0, std::memory_order_relaxed);
+      drifted_size_ = t_count;
+      sweep_id_ = 0;
+    }
     ordered_ = false;
   }
 
@@ -81,21 +97,38 @@ class TileSweep {
     chunks = chunks_;
     if (!ordered_) order();
     timed = timed && chunks > 1;
+    if (++sweep_id_ == 0) sweep_id_ = 1;  // 0 marks "never drifted"
+    const std::uint32_t id = sweep_id_;
     for_each_task(chunks, [&](std::size_t c) {
       const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
       std::uint32_t next = local_begin_[c];
       for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
         drift(t);
+        drifted_in_[t].store(id, std::memory_order_release);
         for (; next < local_begin_[c + 1] && hi_[local_[next]] <= t; ++next) forces(local_[next]);
+      }
+      std::vector<std::uint32_t>& waiting = waiting_[c];
+      waiting.clear();
+      for (std::uint32_t k = edge_begin_[c]; k < edge_begin_[c + 1]; ++k) {
+        const std::uint32_t u = edge_[k];
+        const bool ready = std::all_of(reached_[u].begin(), reached_[u].end(), [&](std::uint32_t t) {
+          return drifted_in_[t].load(std::memory_order_acquire) == id;
+        });
+        if (ready)
+          forces(u);
+        else
+          waiting.push_back(u);
       }
       if (timed) busy_[c] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     });
+    left_.clear();
+    for (const auto& w : waiting_) left_.insert(left_.end(), w.begin(), w.end());
     for_each_block(
-        deferred_.size(),
+        left_.size(),
         [&](std::size_t b, std::size_t e) {
-          for (std::size_t k = b; k < e; ++k) forces(deferred_[k]);
+          for (std::size_t k = b; k < e; ++k) forces(left_[k]);
         },
-        1, chunks > 1 ? 2 : deferred_.size() + 1);
+        1, 2);
     if (timed) rebalance(busy_);
   }
 
@@ -129,11 +162,11 @@ class TileSweep {
 
   std::size_t chunk_begin(std::size_t c) const { return bounds_[c]; }
 
-  // The tiles whose forces wait for every chunk (for the tests).
-  std::size_t deferred(std::size_t chunks) {
+  // The tiles whose rows reach another chunk's tiles (for the tests).
+  std::size_t edge_tiles(std::size_t chunks) {
     use_chunks(chunks);
     if (!ordered_) order();
-    return deferred_.size();
+    return edge_.size();
   }
 
  private:
@@ -149,33 +182,44 @@ class TileSweep {
     ordered_ = false;
   }
 
-  // Per chunk, its tiles whose rows stay within it, by the last tile they need.
+  // Per chunk, its tiles whose rows stay within it, by the last tile they need, and those
+  // whose rows reach other chunks (its edge tiles).
   void order() {
     ordered_ = true;
     local_.clear();
-    deferred_.clear();
+    edge_.clear();
     local_begin_.assign(1, 0);
+    edge_begin_.assign(1, 0);
     for (std::size_t c = 0; c < chunks_; ++c) {
       const std::size_t first = local_.size();
       for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
         if (lo_[t] >= chunk_begin(c) && hi_[t] < chunk_begin(c + 1))
           local_.push_back(static_cast<std::uint32_t>(t));
         else
-          deferred_.push_back(static_cast<std::uint32_t>(t));
+          edge_.push_back(static_cast<std::uint32_t>(t));
       }
       std::stable_sort(local_.begin() + first, local_.end(),
                        [&](std::uint32_t a, std::uint32_t b) { return hi_[a] < hi_[b]; });
       local_begin_.push_back(static_cast<std::uint32_t>(local_.size()));
+      edge_begin_.push_back(static_cast<std::uint32_t>(edge_.size()));
     }
+    waiting_.resize(chunks_);
   }
 
   std::size_t n_ = 0;
-  std::vector<std::uint32_t> lo_, hi_;  // per tile: the first and last tile its rows reach
+  std::vector<std::vector<std::uint32_t>> reached_;  // per tile: the tiles its rows reach, sorted
+  std::vector<std::uint32_t> lo_, hi_;               // per tile: the first and last of them
   std::size_t chunks_ = 0;
   std::vector<std::uint32_t> bounds_;  // chunk c: tiles [bounds_[c], bounds_[c + 1])
   std::vector<double> busy_, speed_;   // per chunk: seconds of the last timed run, tiles per second
-  bool ordered_ = false;               // local_ and deferred_ are for the current bounds and plan
-  std::vector<std::uint32_t> local_begin_, local_, deferred_;
+  bool ordered_ = false;               // local_ and edge_ are for the current bounds and plan
+  std::vector<std::uint32_t> local_begin_, local_, edge_begin_, edge_;
+  std::vector<std::vector<std::uint32_t>> waiting_;  // per chunk: its edge tiles not ready at its end
+  std::vector<std::uint32_t> left_;                  // all of them, for after the chunks
+  // The sweep each tile last drifted in, read by the other chunks' edge tiles.
+  std::unique_ptr<std::atomic<std::uint32_t>[]> drifted_in_;
+  std::size_t drifted_size_ = 0;
+  std::uint32_t sweep_id_ = 0;
 };
 
 }  // namespace shaker
