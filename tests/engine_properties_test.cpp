@@ -27,7 +27,7 @@ namespace {
 // The thread limits (tbb::global_control) determinism compares bits under.
 constexpr int thread_limits[] = {1, 2, 3, 8};
 // The momentum and ledger scenes are below the sizes where the DEM's loops go parallel
-// (8192 disks, 2048 for forces), so every limit runs the same serial code: they run at 1
+// (8192 disks: the step's sweep takes a thread per 8 tiles of 512), so every limit runs the same serial code: they run at 1
 // thread and at the most of thread_limits, not at all four, to keep the suite's time.
 constexpr int serial_scene_limits[] = {1, 8};
 
@@ -75,8 +75,9 @@ struct DemFactoryOf {
   static constexpr double min_dissipated = 100;
   static constexpr double halving_ratio_min = 3, halving_ratio_max = 5.5;
 
-  // Enough disks for many parallel blocks (grain 1024 particles, 256 disks with
-  // neighbors): the one scene whose loops run in parallel. 3000 steps.
+  // Enough disks for many parallel blocks (grain 1024 particles; 59 tiles of 512, so the
+  // sweep runs in 2, 3 and 7 chunks at 2, 3 and 8 threads): the one scene whose loops run
+  // in parallel. 3000 steps.
   static Trial<Engine> determinism(std::uint64_t initial_seed, std::uint64_t wall_seed) {
     const SmallScene s{.n = 30000, .lx = 1000, .ly = 100, .restitution = 0.9, .seed = initial_seed};
     return {engine(s, wall_seed), time_of(s, 3000), 10000, 100};
