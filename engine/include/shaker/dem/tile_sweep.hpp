@@ -36,7 +36,9 @@ class TileSweep {
   // ~50 kB of particle data and list entries at the paper's densities: several tiles of a
   // chunk fit a core's L2 cache.
   static constexpr std::size_t disks_per_tile = 512;
-  // A chunk is worth a thread from this many tiles on (smaller systems use fewer threads).
+  // A thread per this many tiles at most (smaller systems use fewer threads): at N = 15360
+  // (30 tiles) two threads ran ~1.5x one on a 2-core machine; at N = 1536 (3 tiles) one
+  // thread runs it, as fast as two were.
   static constexpr std::size_t tiles_per_chunk = 8;
 
   std::size_t tiles() const { return lo_.size(); }
