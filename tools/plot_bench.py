@@ -37,6 +37,18 @@ def g(x, digits=3):
     return f"{x:.{digits}g}"
 
 
+def weak_scaling(rep, threads):
+    """(N from, N to, relative change) of particle-steps/s from the first N in [1e4, 1e5) to
+    the largest N >= 1e6 at this thread count, or None."""
+    by = {(r["n"], r["threads"]): r["particle_steps_per_s"] for r in rep["results"]}
+    ns = sorted({r["n"] for r in rep["results"]})
+    small = [n for n in ns if 1e4 <= n < 1e5 and (n, threads) in by]
+    large = [n for n in ns if n >= 1e6 and (n, threads) in by]
+    if not small or not large:
+        return None
+    return small[0], large[-1], by[(large[-1], threads)] / by[(small[0], threads)] - 1
+
+
 def throughput_section(rep, d, md):
     res = rep["results"]
     ns = sorted({r["n"] for r in res})
@@ -48,13 +60,11 @@ def throughput_section(rep, d, md):
                       g(r["wall_seconds_per_time_unit"]), f"{r['efficiency']:.2f}", f"{r['bytes_per_disk']:.0f}"]
                      for r in res]))
     by = {(r["n"], r["threads"]): r for r in res}
-    small = [n for n in ns if 1e4 <= n < 1e5]
-    large = [n for n in ns if n >= 1e6]
-    if small and large:
-        for t in threads:
-            a, b = by[(small[0], t)]["particle_steps_per_s"], by[(large[-1], t)]["particle_steps_per_s"]
-            md.append(f"- {t} thread(s): throughput per disk changes by {100 * (b / a - 1):+.0f}% from N = "
-                      f"{small[0]} to {large[-1]} (target: within 20%).\n")
+    for t in threads:
+        w = weak_scaling(rep, t)
+        if w:
+            md.append(f"- {t} thread(s): throughput per disk changes by {100 * w[2]:+.0f}% from N = "
+                      f"{w[0]} to {w[1]} (target: within 20%).\n")
     for n in ns:
         if n >= 1e5 and (n, threads[-1]) in by and len(threads) > 1:
             md.append(f"- Parallel efficiency at N = {n}, {threads[-1]} threads: "
@@ -198,13 +208,9 @@ def targets_section(reports, md):
             r = ratio_of_threads(tp, n)
             if r:
                 rows.append([f"DEM, relaxed paper scene, N = {n}: {r[0]} threads / 1", f"{r[1]:.2f}", f">= {target}"])
-        res = tp["results"]
-        ns = sorted({r["n"] for r in res})
-        by = {(r["n"], r["threads"]): r["particle_steps_per_s"] for r in res}
-        if (ns[0] <= 2e4 and ns[-1] >= 1e6 and (ns[0], 1) in by and (ns[-1], 1) in by):
-            small = min(n for n in ns if n >= 1e4)
-            rows.append([f"DEM, 1 thread, N = {small} -> {ns[-1]}", f"{100 * (by[(ns[-1], 1)] / by[(small, 1)] - 1):+.0f}%",
-                         "within 20%"])
+        w = weak_scaling(tp, 1)
+        if w:
+            rows.append([f"DEM, 1 thread, N = {w[0]} -> {w[1]}", f"{100 * w[2]:+.0f}%", "within 20%"])
     ll = reports["lammps_like"]
     if ll:
         for n in sorted({r["n"] for r in ll["results"]}):

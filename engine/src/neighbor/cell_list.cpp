@@ -87,13 +87,19 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     std::uint32_t begin, end;
     double sx, sy;
   };
+  // The shift of a stencil cell at `unwrapped` (its index before wrapping) along an axis
+  // of `cells` cells and length `length`: a box length across the seam, else none.
+  auto shift_of = [](bool shifted, int unwrapped, int cells, double length) {
+    if (!shifted || (unwrapped >= 0 && unwrapped < cells)) return 0.0;
+    return unwrapped < 0 ? -length : length;
+  };
   auto stencil = [&](std::size_t i, Range* ranges) {
     int count = 0;
     const int cx = grid.cx(p.x[i]), cy = grid.cy(p.y[i]);
     for (int dx = x_first; dx <= x_last; ++dx) {
       const int unwrapped = cx + dx;
       const int column = ((unwrapped + grid.nx) % grid.nx) * grid.ny;
-      const double sx = !shift_x || (unwrapped >= 0 && unwrapped < grid.nx) ? 0.0 : (unwrapped < 0 ? -box.lx : box.lx);
+      const double sx = shift_of(shift_x, unwrapped, grid.nx, box.lx);
       if (!box.periodic_y) {
         // With walls in y the three cells of a column around i are consecutive in the
         // column-major order: one contiguous range.
@@ -104,8 +110,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
       for (int dy = y_first; dy <= y_last; ++dy) {
         const int unwrapped_y = cy + dy;
         const int c = column + (unwrapped_y + grid.ny) % grid.ny;
-        const double sy =
-            !shift_y || (unwrapped_y >= 0 && unwrapped_y < grid.ny) ? 0.0 : (unwrapped_y < 0 ? -box.ly : box.ly);
+        const double sy = shift_of(shift_y, unwrapped_y, grid.ny, box.ly);
         ranges[count++] = {cells.start[c], cells.start[c + 1], sx, sy};
       }
     }

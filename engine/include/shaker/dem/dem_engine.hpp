@@ -172,20 +172,24 @@ class DemEngine {
     add_wall_tallies(done);
     displacement_bound_ = std::max(displacement_bound_, std::sqrt(done.wall_largest2));
     if (displacement_bound_ > half_skin) {
-      const Clock::time_point t0 = Clock::now();
-      displacement_bound_ = largest_displacement();
-      times_.integrate += chunks_now_ * seconds_since(t0);
+      {
+        ScopedTimer t(times_.integrate, chunks_now_);
+        displacement_bound_ = largest_displacement();
+      }
       if (displacement_bound_ > s_.skin)
         throw std::runtime_error("a disk moved farther than the skin (" + std::to_string(s_.skin) +
                                  ") since the last neighbor build: the time step is too large for the speeds present");
     }
     if (displacement_bound_ > half_skin) {
-      const Clock::time_point t0 = Clock::now();
-      rebuild();
-      const Clock::time_point t1 = Clock::now();
-      const ForcePass again = compute_forces();
-      times_.neighbors += chunks_now_ * std::chrono::duration<double>(t1 - t0).count();
-      times_.forces += chunks_now_ * seconds_since(t1);
+      {
+        ScopedTimer t(times_.neighbors, chunks_now_);
+        rebuild();
+      }
+      ForcePass again;
+      {
+        ScopedTimer t(times_.forces, chunks_now_);
+        again = compute_forces();
+      }
       const std::uint64_t begun_in_sweep = done.pairs.contacts_begun;
       done.pairs = again.pairs;
       done.pairs.contacts_begun += begun_in_sweep;
@@ -271,18 +275,13 @@ class DemEngine {
     void join(const TileTally& o) {
       fastest2 = std::max(fastest2, o.fastest2);
       wall_largest2 = std::max(wall_largest2, o.wall_largest2);
-      add(bottom, o.bottom);
-      add(top, o.top);
+      bottom += o.bottom;
+      top += o.top;
       pairs += o.pairs;
       closest = std::min(closest, o.closest);
       drift_seconds += o.drift_seconds;
       wall_seconds += o.wall_seconds;
       force_seconds += o.force_seconds;
-    }
-    static void add(WallTally& a, const WallTally& b) {
-      a.hits += b.hits;
-      a.injected_energy += b.injected_energy;
-      a.impulse += b.impulse;
     }
   };
 

@@ -41,7 +41,7 @@ class TileSweep {
   // thread runs it, as fast as two were.
   static constexpr std::size_t tiles_per_chunk = 8;
 
-  std::size_t tiles() const { return lo_.size(); }
+  std::size_t tiles() const { return reached_.size(); }
   std::size_t first_disk(std::size_t tile) const { return tile * disks_per_tile; }
   std::size_t end_disk(std::size_t tile) const { return std::min(n_, (tile + 1) * disks_per_tile); }
   std::size_t tile_of(std::size_t disk) const { return disk / disks_per_tile; }
@@ -51,8 +51,6 @@ class TileSweep {
     n_ = list.rows();
     const std::size_t t_count = (n_ + disks_per_tile - 1) / disks_per_tile;
     reached_.resize(t_count);
-    lo_.resize(t_count);
-    hi_.resize(t_count);
     for_each_block(
         t_count,
         [&](std::size_t b, std::size_t e) {
@@ -69,8 +67,6 @@ class TileSweep {
               if (std::find(reached.begin(), reached.end(), j) == reached.end()) reached.push_back(j);
             }
             std::sort(reached.begin(), reached.end());
-            lo_[t] = reached.front();
-            hi_[t] = reached.back();
           }
         },
         1, 64);
@@ -90,7 +86,7 @@ class TileSweep {
   }
 
   // drift(t) once for every tile, and forces(u) once for every tile, after drift(t) for
-  // every t in lo(u)..hi(u); in `chunks` chunks run as parallel tasks (one per thread).
+  // every tile its rows reach; in `chunks` chunks run as parallel tasks (one per thread).
   // `timed`: the chunks' busy times are measured and the chunks rebalanced.
   template <class Drift, class Forces>
   void run(std::size_t chunks, const Drift& drift, const Forces& forces, bool timed = false) {
@@ -107,7 +103,7 @@ class TileSweep {
       for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
         drift(t);
         drifted_in_[t].store(id, std::memory_order_release);
-        for (; next < local_begin_[c + 1] && hi_[local_[next]] <= t; ++next) forces(local_[next]);
+        for (; next < local_begin_[c + 1] && last_reached(local_[next]) <= t; ++next) forces(local_[next]);
       }
       std::vector<std::uint32_t>& waiting = waiting_[c];
       waiting.clear();
@@ -172,6 +168,8 @@ class TileSweep {
   }
 
  private:
+  std::uint32_t last_reached(std::size_t t) const { return reached_[t].back(); }
+
   // Equal chunks when the count changes.
   void use_chunks(std::size_t chunks) {
     chunks = std::clamp<std::size_t>(chunks, 1, tiles());
@@ -195,13 +193,13 @@ class TileSweep {
     for (std::size_t c = 0; c < chunks_; ++c) {
       const std::size_t first = local_.size();
       for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
-        if (lo_[t] >= chunk_begin(c) && hi_[t] < chunk_begin(c + 1))
+        if (reached_[t].front() >= chunk_begin(c) && last_reached(t) < chunk_begin(c + 1))
           local_.push_back(static_cast<std::uint32_t>(t));
         else
           edge_.push_back(static_cast<std::uint32_t>(t));
       }
       std::stable_sort(local_.begin() + first, local_.end(),
-                       [&](std::uint32_t a, std::uint32_t b) { return hi_[a] < hi_[b]; });
+                       [&](std::uint32_t a, std::uint32_t b) { return last_reached(a) < last_reached(b); });
       local_begin_.push_back(static_cast<std::uint32_t>(local_.size()));
       edge_begin_.push_back(static_cast<std::uint32_t>(edge_.size()));
     }
@@ -210,7 +208,6 @@ class TileSweep {
 
   std::size_t n_ = 0;
   std::vector<std::vector<std::uint32_t>> reached_;  // per tile: the tiles its rows reach, sorted
-  std::vector<std::uint32_t> lo_, hi_;               // per tile: the first and last of them
   std::size_t chunks_ = 0;
   std::vector<std::uint32_t> bounds_;  // chunk c: tiles [bounds_[c], bounds_[c + 1])
   std::vector<double> busy_, speed_;   // per chunk: seconds of the last timed run, tiles per second

@@ -12,16 +12,21 @@ struct PhaseTimes {
   double total() const { return integrate + walls + neighbors + forces + idle; }
 };
 
-// Adds the lifetime of the scope to `slot`.
+// Adds the lifetime of the scope to `slot`, times `threads` (thread-seconds of a section
+// that holds that many threads).
 class ScopedTimer {
  public:
-  explicit ScopedTimer(double& slot) : slot_(slot), start_(std::chrono::steady_clock::now()) {}
-  ~ScopedTimer() { slot_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  explicit ScopedTimer(double& slot, double threads = 1)
+      : slot_(slot), threads_(threads), start_(std::chrono::steady_clock::now()) {}
+  ~ScopedTimer() {
+    slot_ += threads_ * std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
   ScopedTimer(const ScopedTimer&) = delete;
   ScopedTimer& operator=(const ScopedTimer&) = delete;
 
  private:
   double& slot_;
+  double threads_;
   std::chrono::steady_clock::time_point start_;
 };
 

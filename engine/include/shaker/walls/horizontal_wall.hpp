@@ -24,6 +24,13 @@ struct WallTally {
   std::uint64_t hits = 0;
   double injected_energy = 0;  // kinetic energy given to the disks (negative if taken)
   double impulse = 0;          // normal momentum given to the disks, into the box
+
+  WallTally& operator+=(const WallTally& o) {
+    hits += o.hits;
+    injected_energy += o.injected_energy;
+    impulse += o.impulse;
+    return *this;
+  }
 };
 
 struct WallPlane {
