@@ -82,8 +82,8 @@ LammpsTiming run_lammps(const LammpsJob& job) {
   cmd << "cd " << quoted(job.work_dir) << " && mpirun -np " << job.ranks << " lmp -nocite -screen none -log "
       << quoted(log) << " -in " << quoted((inputs_dir / "in.peer").string()) << " -var data "
       << quoted(job.data_file) << " -var kn " << job.law.kn << " -var gn " << job.law.gamma_n << " -var dt "
-      << job.dt << " -var steps " << job.steps << " -var wall_lo 0.5 -var wall_hi " << job.ly - 0.5
-      << " -var thermal " << job.thermal_every << " -var wall_py "
+      << job.dt << " -var skin " << job.skin << " -var steps " << job.steps << " -var wall_lo 0.5 -var wall_hi "
+      << job.ly - 0.5 << " -var thermal " << job.thermal_every << " -var wall_py "
       << quoted((inputs_dir / "thermal_wall.py").string()) << " -var seed " << job.seed << " >/dev/null 2>&1";
   std::filesystem::remove(log);
   const int rc = std::system(cmd.str().c_str());

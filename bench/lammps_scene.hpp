@@ -33,6 +33,7 @@ struct LammpsJob {
   std::string tag;       // names the log
   GranHooke law;
   double dt = 0;
+  double skin = 0;  // neighbor skin
   double ly = 0;
   std::uint64_t steps = 0;
   int ranks = 1;

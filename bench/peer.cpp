@@ -69,7 +69,14 @@ static int run(int argc, char** argv) {
   flags.threads_help = "shaker threads, and LAMMPS MPI ranks";
   int wall_every = 10;
   std::string work_dir;
+  PaperScene scene;
   flags.add_to(app);
+  // The contact settings as in shaker-bench-throughput: LAMMPS gets the same law, step and skin.
+  app.add_option("--skin", scene.skin, "Verlet skin (LAMMPS's neighbor skin too)")->capture_default_str();
+  app.add_option("--tc", scene.tc, "contact time t_c")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--steps-per-contact", scene.steps_per_contact, "t_c / dt")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_option("--wall-every", wall_every, "steps between LAMMPS's thermal-wall callbacks")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -87,11 +94,12 @@ static int run(int argc, char** argv) {
     return 0;
   }
   print_build_line("shaker-bench-peer");
-  const PaperScene scene;
   const GranHooke law = gran_hooke(calibrated_law(scene.contact()));
   const bool temporary = work_dir.empty();
   if (temporary) work_dir = make_temp_dir();
   std::filesystem::create_directories(work_dir);
+  std::printf("# t_c %g, %g steps per contact (dt %g), skin %g\n", scene.tc, scene.steps_per_contact, scene.dt(),
+              scene.skin);
   std::printf("# LAMMPS: gran/hooke kn = %.10g, gamma_n = %.10g, limit_damping; thermal-wall callback every %d "
               "steps; files in %s\n",
               law.kn, law.gamma_n, wall_every, work_dir.c_str());
@@ -106,7 +114,7 @@ static int run(int argc, char** argv) {
     const std::string data = (std::filesystem::path(work_dir) / ("peer-n" + std::to_string(n) + ".data")).string();
     write_lammps_data(data, start, scene.box(n));
     const auto steps = std::max<std::uint64_t>(100, static_cast<std::uint64_t>(particle_steps / n));
-    LammpsJob job{data, work_dir, "", law, scene.dt(), scene.ly, steps};
+    LammpsJob job{data, work_dir, "", law, scene.dt(), scene.skin, scene.ly, steps};
     std::map<int, Cell> cells;
     for (int r = 0; r < repeat; ++r)
       for (const int t : threads) {

@@ -167,27 +167,31 @@ def neighbors_section(rep, d, md):
     md.append("\n![neighbors](neighbors.png)\n")
 
 
-def peer_section(rep, d, md):
-    md.append("## Peer: LAMMPS on the same scene\n")
+def peer_section(rep, name, d, md):
+    p = rep["parameters"]
     res = rep.get("results", [])
     if not res:
-        md.append(rep["parameters"].get("skipped", "not run") + "\n")
+        md.append("## Peer: LAMMPS on the same scene\n")
+        md.append(p.get("skipped", "not run") + "\n")
         return
+    md.append(f"## Peer: LAMMPS on the same scene, t_c = {p['tc']:g}, dt = t_c / {p['steps_per_contact']:g}, "
+              f"skin {p['skin']:g}\n")
     md.append(table(["N", "threads / ranks", "shaker particle-steps/s", "LAMMPS (thermal wall)", "LAMMPS (elastic walls)",
                      "shaker / LAMMPS", "LAMMPS Pair / Neigh / Comm / Modify / Other %"],
                     [[r["n"], r["threads"], g(r["shaker_particle_steps_per_s"]), g(r["lammps_particle_steps_per_s"]),
                       g(r["lammps_elastic_particle_steps_per_s"]), f"{r['ratio']:.1f}",
                       " / ".join(f"{100 * r['lammps_' + k + '_share']:.0f}"
                                  for k in ("Pair", "Neigh", "Comm", "Modify", "Other"))] for r in res]))
-    md.append("\nTarget: shaker at least 3x LAMMPS at 1 and 2 threads.\n")
+    md.append("\nTargets: at least 10x LAMMPS at 1 thread / rank, 8x at 2.\n")
     fig, ax = plt.subplots(figsize=(6, 3.6))
     ax.bar([f"N={r['n']}\n{r['threads']} thr/rank" for r in res], [r["ratio"] for r in res])
-    ax.axhline(3, color="grey", ls=":", label="target 3x")
+    ax.axhline(10, color="grey", ls=":", label="target at 1 (10x)")
+    ax.axhline(8, color="grey", ls="--", label="target at 2 (8x)")
     ax.set(ylabel="shaker / LAMMPS particle-steps/s")
     ax.legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(d, "peer.png"), dpi=120)
-    md.append("\n![peer](peer.png)\n")
+    fig.savefig(os.path.join(d, name + ".png"), dpi=120)
+    md.append(f"\n![{name}]({name}.png)\n")
 
 
 def ratio_of_threads(rep, n):
@@ -218,17 +222,18 @@ def targets_section(reports, md):
             if r:
                 rows.append([f"DEM at t_c = {ll['parameters']['tc']:g}, dt = t_c / {ll['parameters']['steps_per_contact']:g},"
                              f" N = {n}: {r[0]} threads / 1", f"{r[1]:.2f}", ">= 1.7"])
-    peer = reports["peer"]
-    if peer and peer.get("results"):
-        for r in peer["results"]:
-            rows.append([f"shaker / LAMMPS, N = {r['n']}, {r['threads']} thread(s) / rank(s)", f"{r['ratio']:.1f}",
-                         ">= 10 at 1, >= 8 at 2"])
+    for name in ("peer", "peer_lammps_like"):
+        peer = reports[name]
+        if peer and peer.get("results"):
+            p = peer["parameters"]
+            for r in peer["results"]:
+                rows.append([f"shaker / LAMMPS, t_c = {p['tc']:g}, dt = t_c / {p['steps_per_contact']:g}, N = {r['n']}, "
+                             f"{r['threads']} thread(s) / rank(s)", f"{r['ratio']:.1f}", ">= 10" if r["threads"] == 1 else ">= 8"])
     ed = reports["ed"]
     if ed:
         for r in ed["results"]:
             rows.append([f"event-driven engine, N = {r['n']}, n0 = {r['n0']:g}: collisions/s", g(r["collisions_per_s"]),
-                         "2.5x the engine of commit 4638987 (5.47e5 at N = 15360, 1.89e5 at 153600 on the 2-core "
-                         "AMD EPYC, bench/README.md)"])
+                         "2.5x the engine of commit 4638987, run beside it (bench/README.md)"])
     if not rows:
         return
     md.append("## The speed targets (bench/README.md)\n")
@@ -266,7 +271,8 @@ def main():
         sys.exit(__doc__)
     d = sys.argv[1]
     reports = {name: load(d, name) for name in
-               ("throughput", "density", "ed", "ed_density", "effects", "neighbors", "peer", "lammps_like")}
+               ("throughput", "density", "ed", "ed_density", "effects", "neighbors", "peer", "peer_lammps_like",
+                "lammps_like")}
     first = next((r for r in reports.values() if r), None)
     if first is None:
         sys.exit(f"plot_bench: no benchmark reports in {d}")
@@ -287,8 +293,9 @@ def main():
         effects_section(reports["effects"], d, md)
     if reports["neighbors"]:
         neighbors_section(reports["neighbors"], d, md)
-    if reports["peer"]:
-        peer_section(reports["peer"], d, md)
+    for name in ("peer", "peer_lammps_like"):
+        if reports[name]:
+            peer_section(reports[name], name, d, md)
     accuracy_section(d, md)
     with open(os.path.join(d, "report.md"), "w") as f:
         f.write("\n".join(md))
