@@ -1,7 +1,8 @@
 // shaker-bench-ed: collisions/s, events/s and memory per disk of the event-driven
 // reference in the paper's geometry (Ly = 100, q = 0.02) at densities n0, from a state it
 // relaxed itself for --t-relax (a 1536-disk tile laid along x as in the DEM benchmarks:
-// the DEM's soft overlaps are not a hard-disk state), and where the events go: the share
+// the DEM's soft overlaps are not a hard-disk state; every disk's velocity then turned to
+// a direction of its own, see unsynchronized()), and where the events go: the share
 // of cell exits, the entries that came due with their partner moved on (and were
 // predicted again) per event, the share of collisions the TC model made elastic. Serial;
 // medians over --repeat.
@@ -14,12 +15,34 @@
 
 #include "shaker/ed/ed_engine.hpp"
 #include "shaker/init/initial_state.hpp"
+#include "shaker/util/counter_rng.hpp"
 #include "support/bench_flags.hpp"
 #include "support/paper_scene.hpp"
 #include "support/report.hpp"
 
 using namespace shaker;
 using namespace shaker::bench;
+
+namespace {
+
+// Copies of one tile would collide in step, each event repeated at nearly one time by
+// every copy, for as long as chaos takes to part them (~100 time units at n0 = 0.15): no
+// gas does that, and it crowds the schedule's time windows. Each disk keeps its position
+// and speed and flies off in a direction of its own.
+Particles unsynchronized(Particles p) {
+  constexpr double two_pi = 6.283185307179586;
+  const CounterRng rng{.seed = 1};
+  constexpr std::uint64_t counter = 1u << 20;  // clear of initial_state's draws
+  for (std::uint32_t i = 0; i < p.size(); ++i) {
+    const double speed = std::hypot(p.vx[i], p.vy[i]);
+    const double angle = two_pi * rng.uniform(RandomStream::initial_velocities, i, counter);
+    p.vx[i] = speed * std::cos(angle);
+    p.vy[i] = speed * std::sin(angle);
+  }
+  return p;
+}
+
+}  // namespace
 
 static int run(int argc, char** argv) {
   CLI::App app{"shaker-bench-ed: event-driven reference throughput in the paper's geometry", "shaker-bench-ed"};
@@ -63,7 +86,8 @@ static int run(int argc, char** argv) {
       for (const double cell_side : cell_sides) {
         std::vector<double> cps, eps, tus, bytes, exits, stale, elastic;
         for (int r = 0; r < repeat; ++r) {
-          EdEngine e(settings_for(n, cell_side), tiled(relax.particles(), scene.lx(tile_n), n / tile_n));
+          EdEngine e(settings_for(n, cell_side),
+                     unsynchronized(tiled(relax.particles(), scene.lx(tile_n), n / tile_n)));
           const double t_run = 2 * collisions_target / (rate * n);
           e.advance_to(1);  // queue warm
           const auto c0 = e.ledger().pairs.contacts_begun;
