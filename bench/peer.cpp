@@ -4,7 +4,9 @@
 // walls, shaker at each thread count and LAMMPS at as many MPI ranks, interleaved within
 // each repeat so that every ratio is taken within one run. LAMMPS runs twice: with the
 // thermal bottom wall (a Python callback, bench/lammps/thermal_wall.py) and with both
-// walls elastic, the lower bound of its cost. Skipped, exit 0, without lmp and mpirun.
+// walls elastic, the lower bound of its cost. `--fresh-start` runs both from a fresh
+// run's lattice instead (disks apart: the first time units of a run, before any cluster
+// forms). Skipped, exit 0, without lmp and mpirun.
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "lammps_scene.hpp"
+#include "shaker/init/initial_state.hpp"
 #include "support/bench_flags.hpp"
 #include "support/paper_scene.hpp"
 #include "support/report.hpp"
@@ -77,6 +80,9 @@ static int run(int argc, char** argv) {
   app.add_option("--steps-per-contact", scene.steps_per_contact, "t_c / dt")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  bool fresh_start = false;
+  app.add_flag("--fresh-start", fresh_start,
+               "start from a fresh run's lattice (disks apart, T = 1) instead of the relaxed steady state");
   app.add_option("--wall-every", wall_every, "steps between LAMMPS's thermal-wall callbacks")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -98,8 +104,8 @@ static int run(int argc, char** argv) {
   const bool temporary = work_dir.empty();
   if (temporary) work_dir = make_temp_dir();
   std::filesystem::create_directories(work_dir);
-  std::printf("# t_c %g, %g steps per contact (dt %g), skin %g\n", scene.tc, scene.steps_per_contact, scene.dt(),
-              scene.skin);
+  std::printf("# t_c %g, %g steps per contact (dt %g), skin %g, from %s\n", scene.tc, scene.steps_per_contact,
+              scene.dt(), scene.skin, fresh_start ? "a fresh start" : "the relaxed steady state");
   std::printf("# LAMMPS: gran/hooke kn = %.10g, gamma_n = %.10g, limit_damping; thermal-wall callback every %d "
               "steps; files in %s\n",
               law.kn, law.gamma_n, wall_every, work_dir.c_str());
@@ -110,7 +116,8 @@ static int run(int argc, char** argv) {
   nlohmann::json results = nlohmann::json::array();
   std::string lammps_version;
   for (const std::size_t n : flags.n) {
-    const Particles start = steady_state(scene, n, t_relax, flags.cache);
+    const Particles start =
+        fresh_start ? initial_state({n, 1.0, scene.seed}, scene.box(n)) : steady_state(scene, n, t_relax, flags.cache);
     const std::string data = (std::filesystem::path(work_dir) / ("peer-n" + std::to_string(n) + ".data")).string();
     write_lammps_data(data, start, scene.box(n));
     const auto steps = std::max<std::uint64_t>(100, static_cast<std::uint64_t>(particle_steps / n));
@@ -156,7 +163,7 @@ static int run(int argc, char** argv) {
   write_report(json, "peer",
                {{"n0", scene.n0}, {"q", scene.q}, {"ly", scene.ly}, {"tc", scene.tc},
                 {"steps_per_contact", scene.steps_per_contact}, {"skin", scene.skin}, {"t_relax", t_relax},
-                {"particle_steps", particle_steps}, {"lammps_version", lammps_version}, {"lammps_kn", law.kn},
+                {"particle_steps", particle_steps}, {"fresh_start", fresh_start}, {"lammps_version", lammps_version}, {"lammps_kn", law.kn},
                 {"lammps_gamma_n", law.gamma_n}, {"thermal_wall_every", wall_every}},
                results);
   if (temporary) std::filesystem::remove_all(work_dir);

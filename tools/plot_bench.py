@@ -174,8 +174,9 @@ def peer_section(rep, name, d, md):
         md.append("## Peer: LAMMPS on the same scene\n")
         md.append(p.get("skipped", "not run") + "\n")
         return
-    md.append(f"## Peer: LAMMPS on the same scene, t_c = {p['tc']:g}, dt = t_c / {p['steps_per_contact']:g}, "
-              f"skin {p['skin']:g}\n")
+    start = "a fresh start" if p.get("fresh_start") else "the relaxed steady state"
+    md.append(f"## Peer: LAMMPS on the same scene from {start}, t_c = {p['tc']:g}, "
+              f"dt = t_c / {p['steps_per_contact']:g}, skin {p['skin']:g}\n")
     md.append(table(["N", "threads / ranks", "shaker particle-steps/s", "LAMMPS (thermal wall)", "LAMMPS (elastic walls)",
                      "shaker / LAMMPS", "LAMMPS Pair / Neigh / Comm / Modify / Other %"],
                     [[r["n"], r["threads"], g(r["shaker_particle_steps_per_s"]), g(r["lammps_particle_steps_per_s"]),
@@ -222,12 +223,14 @@ def targets_section(reports, md):
             if r:
                 rows.append([f"DEM at t_c = {ll['parameters']['tc']:g}, dt = t_c / {ll['parameters']['steps_per_contact']:g},"
                              f" N = {n}: {r[0]} threads / 1", f"{r[1]:.2f}", ">= 1.7"])
-    for name in ("peer", "peer_lammps_like"):
+    for name in ("peer", "peer_lammps_like", "peer_fresh"):
         peer = reports[name]
         if peer and peer.get("results"):
             p = peer["parameters"]
+            start = "fresh start" if p.get("fresh_start") else "relaxed"
             for r in peer["results"]:
-                rows.append([f"shaker / LAMMPS, t_c = {p['tc']:g}, dt = t_c / {p['steps_per_contact']:g}, N = {r['n']}, "
+                rows.append([f"shaker / LAMMPS, {start}, t_c = {p['tc']:g}, dt = t_c / {p['steps_per_contact']:g}, "
+                             f"N = {r['n']}, "
                              f"{r['threads']} thread(s) / rank(s)", f"{r['ratio']:.1f}", ">= 10" if r["threads"] == 1 else ">= 8"])
     ed = reports["ed"]
     if ed:
@@ -272,7 +275,7 @@ def main():
     d = sys.argv[1]
     reports = {name: load(d, name) for name in
                ("throughput", "density", "ed", "ed_density", "effects", "neighbors", "peer", "peer_lammps_like",
-                "lammps_like")}
+                "peer_fresh", "lammps_like")}
     first = next((r for r in reports.values() if r), None)
     if first is None:
         sys.exit(f"plot_bench: no benchmark reports in {d}")
@@ -293,7 +296,7 @@ def main():
         effects_section(reports["effects"], d, md)
     if reports["neighbors"]:
         neighbors_section(reports["neighbors"], d, md)
-    for name in ("peer", "peer_lammps_like"):
+    for name in ("peer", "peer_lammps_like", "peer_fresh"):
         if reports[name]:
             peer_section(reports[name], name, d, md)
     accuracy_section(d, md)
