@@ -72,14 +72,8 @@ static int run(int argc, char** argv) {
   flags.threads_help = "shaker threads, and LAMMPS MPI ranks";
   int wall_every = 10;
   std::string work_dir;
-  PaperScene scene;
+  flags.takes.contact = true;  // LAMMPS gets the same law, time step and neighbor skin
   flags.add_to(app);
-  // The contact settings as in shaker-bench-throughput: LAMMPS gets the same law, step and skin.
-  app.add_option("--skin", scene.skin, "Verlet skin (LAMMPS's neighbor skin too)")->capture_default_str();
-  app.add_option("--tc", scene.tc, "contact time t_c")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--steps-per-contact", scene.steps_per_contact, "t_c / dt")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
   bool fresh_start = false;
   app.add_flag("--fresh-start", fresh_start,
                "start from a fresh run's lattice (disks apart, T = 1) instead of the relaxed steady state");
@@ -88,6 +82,8 @@ static int run(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--workdir", work_dir, "directory for the LAMMPS data files and logs (default: a temporary one)");
   if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
+  PaperScene scene;
+  scene.tc = flags.tc, scene.steps_per_contact = flags.steps_per_contact, scene.skin = flags.skin;
   const std::vector<int>& threads = flags.threads;
   const int repeat = flags.repeat;
   const double particle_steps = flags.particle_steps, t_relax = flags.t_relax;

@@ -55,18 +55,15 @@ static int run(int argc, char** argv) {
   std::iota(flags.threads.begin(), flags.threads.end(), 1);
   flags.threads_help = "thread counts (default 1 .. all cores)";
   flags.particle_steps = 2e8;
-  PaperScene base;
+  flags.takes.contact = true;
   flags.add_to(app);
-  app.add_option("--skin", base.skin, "Verlet skin")->capture_default_str();
-  app.add_option("--tc", base.tc, "contact time t_c")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--steps-per-contact", base.steps_per_contact, "t_c / dt")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
   std::string contact_model = "plain";
   app.add_option("--contact-model", contact_model, "plain or matched (hard-disk matching), as in shaker-box")
       ->capture_default_str()
       ->check(CLI::IsMember({"plain", "matched"}));
   if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
+  PaperScene base;
+  base.tc = flags.tc, base.steps_per_contact = flags.steps_per_contact, base.skin = flags.skin;
   base.matched = contact_model == "matched";
   const std::vector<int>& threads = flags.threads;
   const int repeat = flags.repeat;

@@ -22,6 +22,11 @@ if "$bin/shaker-bench-throughput" --contact-model soft >"$dir/err" 2>&1; then
   echo "FAIL: an unknown contact model was accepted" >&2; exit 1
 fi
 grep -q "soft" "$dir/err" || { echo "FAIL: the error does not name the model: $(cat "$dir/err")" >&2; exit 1; }
+# The peer comparison checks its contact settings before it looks for LAMMPS.
+if "$bin/shaker-bench-peer" --tc 0 --steps-per-contact 50 >"$dir/err" 2>&1; then
+  echo "FAIL: shaker-bench-peer accepted t_c = 0" >&2; exit 1
+fi
+grep -q -- "--tc" "$dir/err" || { echo "FAIL: the error does not name --tc: $(cat "$dir/err")" >&2; exit 1; }
 "$bin/shaker-bench-effects" --n 1536 --particle-steps 3e6 "${common[@]}" --json "$dir/effects.json" >/dev/null
 "$bin/shaker-bench-neighbors" --n 1536 --n0 0.15 --skin 0.2 0.4 --particle-steps 1e6 "${common[@]}" \
   --json "$dir/neighbors.json" >/dev/null

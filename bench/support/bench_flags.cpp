@@ -52,6 +52,11 @@ void BenchFlags::add_to(CLI::App& app) {
   app.add_option("--repeat", repeat, "repeats; medians are reported")->capture_default_str();
   app.add_option("--t-relax", t_relax, "relaxation of the starting state, from the lattice start")
       ->capture_default_str();
+  if (takes.contact) {
+    app.add_option("--tc", tc, "contact time t_c")->capture_default_str();
+    app.add_option("--steps-per-contact", steps_per_contact, "t_c / dt")->capture_default_str();
+    app.add_option("--skin", skin, "Verlet skin")->capture_default_str();
+  }
   if (takes.cache) app.add_option("--cache", cache, "directory keeping relaxed starting states between runs");
   app.add_option("--json", json, "write the results as a JSON report to this file");
 }
@@ -73,6 +78,12 @@ std::optional<std::string> BenchFlags::error() const {
     return "--particle-steps " + str(particle_steps) + " must be a positive number";
   if (repeat < 1) return "--repeat " + std::to_string(repeat) + " must be at least 1";
   if (!(t_relax > 0 && std::isfinite(t_relax))) return "--t-relax " + str(t_relax) + " must be a positive number";
+  if (takes.contact) {
+    if (!(tc > 0 && std::isfinite(tc))) return "--tc " + str(tc) + " must be a positive number";
+    if (!(steps_per_contact > 0 && std::isfinite(steps_per_contact)))
+      return "--steps-per-contact " + str(steps_per_contact) + " must be a positive number";
+    if (!(skin >= 0 && std::isfinite(skin))) return "--skin " + str(skin) + " must be a finite number >= 0";
+  }
   return std::nullopt;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // The command-line flags the benchmarks share (--n, --n0, --threads, --particle-steps,
-// --repeat, --t-relax, --cache, --json), their values and their checks. A benchmark sets
+// --repeat, --t-relax, --cache, --json, and the contact settings --tc,
+// --steps-per-contact, --skin), their values and their checks. A benchmark sets
 // the defaults it wants and which of the flags it takes, adds them to its CLI::App, adds
 // its own flags after them, and parses with parse_bench_flags().
 #include <CLI/CLI.hpp>
@@ -20,6 +21,7 @@ struct BenchFlags {
   struct Takes {
     Count n = list, n0 = list, threads = list;
     bool particle_steps = true, cache = true;
+    bool contact = false;  // --tc, --steps-per-contact, --skin
   };
   Takes takes;
 
@@ -35,6 +37,10 @@ struct BenchFlags {
   double t_relax = 600;            // --t-relax: relaxation of the starting state
   std::string cache;               // --cache: directory of relaxed starting states
   std::string json;                // --json: the JSON report, empty: none
+  // The contact settings, as shaker-box's: --tc, --steps-per-contact (t_c / dt), --skin.
+  double tc = SceneOptions{}.tc;
+  double steps_per_contact = SceneOptions{}.steps_per_contact;
+  double skin = SceneOptions{}.skin;
 
   // Adds the flags `takes` names, in the order above, with their defaults shown.
   void add_to(CLI::App& app);
