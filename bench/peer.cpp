@@ -159,8 +159,8 @@ static int run(int argc, char** argv) {
   write_report(json, "peer",
                {{"n0", scene.n0}, {"q", scene.q}, {"ly", scene.ly}, {"tc", scene.tc},
                 {"steps_per_contact", scene.steps_per_contact}, {"skin", scene.skin}, {"t_relax", t_relax},
-                {"particle_steps", particle_steps}, {"fresh_start", fresh_start}, {"lammps_version", lammps_version}, {"lammps_kn", law.kn},
-                {"lammps_gamma_n", law.gamma_n}, {"thermal_wall_every", wall_every}},
+                {"particle_steps", particle_steps}, {"fresh_start", fresh_start}, {"lammps_version", lammps_version},
+                {"lammps_kn", law.kn}, {"lammps_gamma_n", law.gamma_n}, {"thermal_wall_every", wall_every}},
                results);
   if (temporary) std::filesystem::remove_all(work_dir);
   return 0;
