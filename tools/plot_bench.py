@@ -167,6 +167,16 @@ def neighbors_section(rep, d, md):
     md.append("\n![neighbors](neighbors.png)\n")
 
 
+# The peer runs of tools/bench: the default setting, the LAMMPS-like one, the same from a fresh start.
+PEER_RUNS = ("peer", "peer_lammps_like", "peer_fresh")
+
+
+def peer_setting(p):
+    """A peer run's start and contact setting, from its report's parameters."""
+    start = "fresh start" if p.get("fresh_start") else "relaxed"
+    return f"{start}, t_c = {p['tc']:g}, dt = t_c / {p['steps_per_contact']:g}, skin {p['skin']:g}"
+
+
 def peer_section(rep, name, d, md):
     p = rep["parameters"]
     res = rep.get("results", [])
@@ -174,9 +184,7 @@ def peer_section(rep, name, d, md):
         md.append("## Peer: LAMMPS on the same scene\n")
         md.append(p.get("skipped", "not run") + "\n")
         return
-    start = "a fresh start" if p.get("fresh_start") else "the relaxed steady state"
-    md.append(f"## Peer: LAMMPS on the same scene from {start}, t_c = {p['tc']:g}, "
-              f"dt = t_c / {p['steps_per_contact']:g}, skin {p['skin']:g}\n")
+    md.append(f"## Peer: LAMMPS on the same scene ({peer_setting(p)})\n")
     md.append(table(["N", "threads / ranks", "shaker particle-steps/s", "LAMMPS (thermal wall)", "LAMMPS (elastic walls)",
                      "shaker / LAMMPS", "LAMMPS Pair / Neigh / Comm / Modify / Other %"],
                     [[r["n"], r["threads"], g(r["shaker_particle_steps_per_s"]), g(r["lammps_particle_steps_per_s"]),
@@ -223,20 +231,18 @@ def targets_section(reports, md):
             if r:
                 rows.append([f"DEM at t_c = {ll['parameters']['tc']:g}, dt = t_c / {ll['parameters']['steps_per_contact']:g},"
                              f" N = {n}: {r[0]} threads / 1", f"{r[1]:.2f}", ">= 1.7"])
-    for name in ("peer", "peer_lammps_like", "peer_fresh"):
+    for name in PEER_RUNS:
         peer = reports[name]
         if peer and peer.get("results"):
-            p = peer["parameters"]
-            start = "fresh start" if p.get("fresh_start") else "relaxed"
             for r in peer["results"]:
-                rows.append([f"shaker / LAMMPS, {start}, t_c = {p['tc']:g}, dt = t_c / {p['steps_per_contact']:g}, "
-                             f"N = {r['n']}, "
-                             f"{r['threads']} thread(s) / rank(s)", f"{r['ratio']:.1f}", ">= 10" if r["threads"] == 1 else ">= 8"])
+                rows.append([f"shaker / LAMMPS, {peer_setting(peer['parameters'])}, N = {r['n']}, "
+                             f"{r['threads']} thread(s) / rank(s)", f"{r['ratio']:.1f}",
+                             ">= 10" if r["threads"] == 1 else ">= 8"])
     ed = reports["ed"]
     if ed:
         for r in ed["results"]:
             rows.append([f"event-driven engine, N = {r['n']}, n0 = {r['n0']:g}: collisions/s", g(r["collisions_per_s"]),
-                         "2.5x the engine of commit 4638987, run beside it (bench/README.md)"])
+                         "2.5x the engine of commit 4638987, a ratio measured beside that build (bench/README.md)"])
     if not rows:
         return
     md.append("## The speed targets (bench/README.md)\n")
@@ -274,8 +280,7 @@ def main():
         sys.exit(__doc__)
     d = sys.argv[1]
     reports = {name: load(d, name) for name in
-               ("throughput", "density", "ed", "ed_density", "effects", "neighbors", "peer", "peer_lammps_like",
-                "peer_fresh", "lammps_like")}
+               ("throughput", "density", "ed", "ed_density", "effects", "neighbors", "lammps_like") + PEER_RUNS}
     first = next((r for r in reports.values() if r), None)
     if first is None:
         sys.exit(f"plot_bench: no benchmark reports in {d}")
@@ -296,7 +301,7 @@ def main():
         effects_section(reports["effects"], d, md)
     if reports["neighbors"]:
         neighbors_section(reports["neighbors"], d, md)
-    for name in ("peer", "peer_lammps_like", "peer_fresh"):
+    for name in PEER_RUNS:
         if reports[name]:
             peer_section(reports[name], name, d, md)
     accuracy_section(d, md)
