@@ -28,6 +28,7 @@ struct Sample {
   double wall = 0, particle_steps_per_s = 0, collisions_per_s = 0, bytes_per_disk = 0;
   PhaseTimes phases;
   std::uint64_t builds = 0;
+  double skin_end = 0;  // the skin of the last list (the adapted one with --adapt-skin)
 };
 
 Sample measure(const PaperScene& s, const Particles& start, int threads, std::uint64_t steps) {
@@ -43,6 +44,7 @@ Sample measure(const PaperScene& s, const Particles& start, int threads, std::ui
   r.bytes_per_disk = double(e.memory_bytes()) / n;
   r.phases = e.phase_times();
   r.builds = e.ledger().neighbor_builds;
+  r.skin_end = e.settings().skin;
   return r;
 }
 
@@ -61,17 +63,20 @@ static int run(int argc, char** argv) {
   app.add_option("--contact-model", contact_model, "plain or matched (hard-disk matching), as in shaker-box")
       ->capture_default_str()
       ->check(CLI::IsMember({"plain", "matched"}));
+  bool adapt_skin = false;
+  app.add_flag("--adapt-skin", adapt_skin, "the skin chosen at each list build, from --skin on, as in shaker-box");
   if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
   PaperScene base;
   base.tc = flags.tc, base.steps_per_contact = flags.steps_per_contact, base.skin = flags.skin;
   base.matched = contact_model == "matched";
+  base.adapt_skin = adapt_skin;
   const std::vector<int>& threads = flags.threads;
   const int repeat = flags.repeat;
   const double particle_steps = flags.particle_steps, t_relax = flags.t_relax;
 
   print_build_line("shaker-bench-throughput");
-  std::printf("# t_c %g, %g steps per contact (dt %g), %s contacts, skin %g\n", base.tc, base.steps_per_contact,
-              base.dt(), contact_model.c_str(), base.skin);
+  std::printf("# t_c %g, %g steps per contact (dt %g), %s contacts, skin %g%s\n", base.tc, base.steps_per_contact,
+              base.dt(), contact_model.c_str(), base.skin, adapt_skin ? " adapted from its first build on" : "");
   std::printf("%8s %6s %7s %12s %11s %9s %6s %7s %7s %7s %7s %7s %10s %10s\n", "N", "n0", "threads", "p-steps/s",
               "coll/s", "s/t-unit", "eff", "integ%", "walls%", "neigh%", "force%", "idle%", "steps/bld", "bytes/disk");
   nlohmann::json results = nlohmann::json::array();
@@ -102,6 +107,8 @@ static int run(int argc, char** argv) {
                     t, p, c, per_time_unit, eff, share(&PhaseTimes::integrate), share(&PhaseTimes::walls),
                     share(&PhaseTimes::neighbors), share(&PhaseTimes::forces), share(&PhaseTimes::idle),
                     steps_per_build, bytes);
+        const double skin_end = median_of(rs, [](const Sample& s) { return s.skin_end; });
+        if (adapt_skin) std::printf("# N = %zu, %d threads: adapted skin %.3f at the end\n", n, t, skin_end);
         results.push_back({{"n", n}, {"n0", n0}, {"threads", t}, {"particle_steps_per_s", p},
                            {"collisions_per_s", c}, {"wall_seconds_per_time_unit", per_time_unit},
                            {"efficiency", eff}, {"integrate_share", share(&PhaseTimes::integrate) / 100},
@@ -110,13 +117,14 @@ static int run(int argc, char** argv) {
                            {"forces_share", share(&PhaseTimes::forces) / 100},
                            {"idle_share", share(&PhaseTimes::idle) / 100},
                            {"steps_per_build", steps_per_build}, {"bytes_per_disk", bytes}, {"steps", steps},
+                           {"skin_end", skin_end},
                            {"repeats", repeat}});
       }
     }
   write_report(flags.json, "throughput",
                {{"q", base.q}, {"ly", base.ly}, {"tc", base.tc}, {"steps_per_contact", base.steps_per_contact},
                 {"contact_model", contact_model},
-                {"skin", base.skin}, {"t_relax", t_relax}, {"particle_steps", particle_steps}},
+                {"skin", base.skin}, {"adapt_skin", adapt_skin}, {"t_relax", t_relax}, {"particle_steps", particle_steps}},
                results);
   return 0;
 }

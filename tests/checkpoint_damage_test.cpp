@@ -319,6 +319,32 @@ TEST_CASE("checkpoints of both engines load and continue bit for bit") {
     plain.contact_reach.clear();
     CHECK_THROWS_WITH_AS(make(plain), doctest::Contains("lacks the contacts' reaches"), std::invalid_argument);
   }
+  SUBCASE("DEM with an adapted skin: a resumed run takes the skins the straight one takes") {
+    SmallScene scene = Dem::small();
+    scene.adapt_skin = true;
+    scene.skin = 0.8;  // far from where it settles: the skin changes at the builds
+    const DemSettings settings = scene.settings();
+    auto make = [&](DemState state) {
+      return ThermalBox(settings, scene.law(), std::move(state), thermal_bottom(scene.wall_temperature, scene.seed),
+                        elastic_top(scene.ly));
+    };
+    ThermalBox straight = scene.thermal_box();
+    for (int k = 0; k < 8; ++k) {
+      straight.run(41);
+      const std::string path = temp().file("dem-adapted.checkpoint");
+      write(path, straight.state(), Observers{});
+      DemState s;
+      REQUIRE(load_error<DemState>(path, settings, &s) == "");
+      ThermalBox resumed = make(std::move(s));
+      CHECK(resumed.settings().skin == straight.settings().skin);
+      resumed.run(60);
+      straight.run(60);
+      CHECK(resumed.settings().skin == straight.settings().skin);
+      CHECK(state_digest(resumed.particles(), settings.box, resumed.steps()) ==
+            state_digest(straight.particles(), settings.box, straight.steps()));
+    }
+    CHECK(straight.settings().skin != scene.skin);
+  }
   SUBCASE("DEM periodic, k-d tree list") {
     SmallScene scene = Dem::small();
     scene.neighbor = NeighborMethod::kd_tree;
@@ -475,6 +501,7 @@ TEST_CASE("an intact DEM checkpoint holding a bad state is refused, naming the f
   state_case("list_cutoff = 1.25", [](DemState& s) { s.list.cutoff = 1.25; });
   state_case("displacement_bound = -1", [](DemState& s) { s.displacement_bound = -1; });
   state_case("exceeds half the skin", [](DemState& s) { s.displacement_bound = 0.2; });
+  state_case("is after the ledger's step", [](DemState& s) { s.last_build_step = s.ledger.steps + 5; });
   state_case("beyond displacement_bound", [](DemState& s) { s.particles.x[4] += 0.5; });
   state_case("x_ref[0]", [&](DemState& s) {
     s.x_ref[0] += d.scene.lx;

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "shaker/neighbor/adaptive_skin.hpp"
 #include "shaker/util/digest.hpp"
 #include "support/small_scenes.hpp"
 
@@ -194,13 +195,12 @@ struct RebuildStats {
 };
 
 // After every step: each touching pair is in the list; after every rebuild: the list is
-// the oracle's at 1 + skin for the positions it was built from (still the current ones:
-// forces do not move disks).
+// the oracle's at 1 + skin (the skin of that build, which an adapted skin changes) for the
+// positions it was built from (still the current ones: forces do not move disks).
 template <class Engine>
 RebuildStats follow_rebuilds(Engine& engine, std::uint64_t steps) {
   RebuildStats s;
   const Box box = engine.settings().box;
-  const double cutoff = 1 + engine.settings().skin;
   std::uint64_t builds = engine.ledger().neighbor_builds;
   for (std::uint64_t k = 0; k < steps; ++k) {
     engine.step();
@@ -209,6 +209,8 @@ RebuildStats follow_rebuilds(Engine& engine, std::uint64_t steps) {
     if (engine.ledger().neighbor_builds != builds) {
       builds = engine.ledger().neighbor_builds;
       ++s.rebuilds_checked;
+      const double cutoff = 1 + engine.settings().skin;
+      if (list.cutoff != cutoff && s.wrong_builds++ == 0 && s.missing_contacts == 0) s.first_bad_step = engine.steps();
       const PairSet found = list_pairs(list);
       if (list.rows() != p.size() || mismatches(found, brute_force_pairs(p, box, cutoff)) != 0) {
         if (s.wrong_builds++ == 0 && s.missing_contacts == 0) s.first_bad_step = engine.steps();
@@ -239,30 +241,71 @@ SmallScene dense_scene(NeighborMethod method) {
 TEST_CASE("the engine's neighbor list is exact after every rebuild and valid after every step") {
   const std::uint64_t steps = 2500;
   for (const NeighborMethod method : methods)
-    for (const bool periodic : {false, true}) {
-      const SmallScene scene = dense_scene(method);
-      INFO(method_name(method) << (periodic ? " periodic box" : " thermal box") << " seed " << scene.seed << " n "
-                               << scene.n << " box " << scene.lx << " x " << scene.ly);
-      RebuildStats s;
-      std::uint64_t contacts = 0;
-      if (periodic) {
-        auto engine = scene.periodic_box();
-        s = follow_rebuilds(engine, steps);
-        contacts = engine.ledger().pairs.contacts_begun;
-      } else {
-        auto engine = scene.thermal_box();
-        s = follow_rebuilds(engine, steps);
-        contacts = engine.ledger().pairs.contacts_begun;
+    for (const bool periodic : {false, true})
+      for (const bool adapt : {false, true}) {
+        SmallScene scene = dense_scene(method);
+        // Adapted from a skin far from the one it settles at, so that the builds' cutoffs change.
+        scene.adapt_skin = adapt;
+        if (adapt) scene.skin = 0.8;
+        INFO(method_name(method) << (periodic ? " periodic box" : " thermal box") << (adapt ? ", skin adapted" : "")
+                                 << " seed " << scene.seed << " n " << scene.n << " box " << scene.lx << " x "
+                                 << scene.ly);
+        RebuildStats s;
+        std::uint64_t contacts = 0;
+        double skin = 0;
+        auto follow = [&](auto engine) {
+          s = follow_rebuilds(engine, steps);
+          contacts = engine.ledger().pairs.contacts_begun;
+          skin = engine.settings().skin;
+        };
+        if (periodic)
+          follow(scene.periodic_box());
+        else
+          follow(scene.thermal_box());
+        std::printf("%s %s%s: %llu rebuilds checked, %llu contacts, %zu wrong builds, %zu missing contacts, skin %.3f\n",
+                    method_name(method), periodic ? "periodic" : "thermal", adapt ? " adapted" : "",
+                    (unsigned long long)s.rebuilds_checked, (unsigned long long)contacts, s.wrong_builds,
+                    s.missing_contacts, skin);
+        INFO("first bad step " << s.first_bad_step);
+        CHECK(s.rebuilds_checked >= 20);
+        CHECK(contacts > 100);
+        CHECK(s.wrong_builds == 0);
+        CHECK(s.missing_contacts == 0);
+        // The skin moved from where it started only where it adapts.
+        CHECK((skin != scene.skin) == adapt);
       }
-      std::printf("%s %s: %llu rebuilds checked, %llu contacts, %zu wrong builds, %zu missing contacts\n",
-                  method_name(method), periodic ? "periodic" : "thermal", (unsigned long long)s.rebuilds_checked,
-                  (unsigned long long)contacts, s.wrong_builds, s.missing_contacts);
-      INFO("first bad step " << s.first_bad_step);
-      CHECK(s.rebuilds_checked >= 20);
-      CHECK(contacts > 100);
-      CHECK(s.wrong_builds == 0);
-      CHECK(s.missing_contacts == 0);
+}
+
+TEST_CASE("the adapted skin settles at the least of its cost model, within the box and two steps a build") {
+  // The model's cost per disk and step (neighbor/adaptive_skin.hpp) at fastest-disk rate r.
+  auto cost = [](double s, double rate, double base) {
+    return (base + s) * (base + s) * (1 + 2 * AdaptiveSkin::build_to_scan_cost * rate / s);
+  };
+  double previous = 0;
+  for (const double rate : {5e-4, 2.5e-3, 1e-2, 5e-2}) {
+    for (const double base : {1.0, 1.1}) {
+      // The builds a fastest disk moving `rate` per step forces: the list is rebuilt at the
+      // first step it has moved half the skin.
+      double skin = 0.3;
+      for (int build = 0; build < 40; ++build) {
+        const auto steps = static_cast<std::uint64_t>(std::ceil(0.5 * skin / rate));
+        skin = AdaptiveSkin::next(skin, steps, base, 10);
+      }
+      INFO("rate " << rate << " per step, base " << base << ": settled at skin " << skin);
+      // Least where it settles, to within the whole steps of an interval.
+      const double at = cost(skin, rate, base);
+      CHECK(at <= 1.01 * cost(0.8 * skin, rate, base));
+      CHECK(at <= 1.01 * cost(1.25 * skin, rate, base));
+      CHECK(0.5 * skin / rate >= AdaptiveSkin::min_steps_per_build - 1);
+      if (base == 1.0) {
+        CHECK(skin > previous);  // faster disks, a wider skin
+        previous = skin;
+      }
     }
+  }
+  // Never wider than the box allows, never so narrow that the list is rebuilt at every step.
+  CHECK(AdaptiveSkin::next(1.0, 2, 1, 0.4) == 0.4);
+  for (const double skin : {0.01, 0.05, 0.3}) CHECK(AdaptiveSkin::next(skin, 1, 1, 10) >= 2 * skin);
 }
 
 TEST_CASE("cell list and k-d tree give bitwise identical trajectories") {

@@ -29,6 +29,7 @@ struct PaperScene {
   double tc = SceneOptions{}.tc;
   double steps_per_contact = SceneOptions{}.steps_per_contact;
   double skin = SceneOptions{}.skin;
+  bool adapt_skin = false;  // shaker-box's --adapt-skin
   NeighborMethod neighbor_method = NeighborMethod::cell_list;
   std::uint64_t seed = SceneOptions{}.seed;
 
@@ -46,6 +47,7 @@ struct PaperScene {
     return {.box = box(n),
             .dt = dt(),
             .skin = skin,
+            .adapt_skin = adapt_skin,
             .contact_reach = law().reach_limit,
             .neighbor_method = neighbor_method,
             .reorder_every = 10};

@@ -82,6 +82,7 @@ int run_dem_box(const std::string& program, const SceneOptions& o, const std::st
   const DemSettings settings{.box = o.box(),
                              .dt = contact.time_step(),
                              .skin = o.skin,
+                             .adapt_skin = o.adapt_skin,
                              .contact_reach = calibration.law.reach_limit,
                              .neighbor_method = o.neighbor_method(),
                              .reorder_every = o.reorder_every};

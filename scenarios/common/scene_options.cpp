@@ -134,6 +134,9 @@ void add_run_options(CLI::App& app, RunOptions& o) {
       ->capture_default_str();
   app.add_option("--skin", o.skin, "Verlet skin; the list is rebuilt when a disk has moved skin / 2 [sigma]")
       ->capture_default_str();
+  app.add_flag("--adapt-skin", o.adapt_skin,
+               "dem: each list build chooses the next skin from how soon the fastest disks forced it, balancing "
+               "builds against the list's length (--skin is the first list's)");
   app.add_option("--neighbor", o.neighbor, "neighbor list builder")
       ->check(CLI::IsMember({"cells", "kdtree"}))
       ->capture_default_str();

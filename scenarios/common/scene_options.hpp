@@ -39,6 +39,7 @@ struct RunOptions {
   double sample_every = 1;
   // Numerics.
   double skin = 0.3;
+  bool adapt_skin = false;
   std::string neighbor = "cells";
   int reorder_every = 10;
   std::uint64_t seed = 1;

@@ -38,6 +38,7 @@ void record_scene(RunOutput& out, const SceneOptions& o, const std::string& conf
   h5::set_attribute(p.get(), "sample_every", o.sample_every);
   h5::set_attribute(p.get(), "rho_every", o.rho_every);
   h5::set_attribute(p.get(), "skin", o.skin);
+  h5::set_attribute(p.get(), "adapt_skin", static_cast<std::int64_t>(o.adapt_skin));
   h5::set_attribute(p.get(), "neighbor", o.neighbor);
   h5::set_attribute(p.get(), "seed", static_cast<std::int64_t>(o.seed));
   h5::set_attribute(p.get(), "threads",

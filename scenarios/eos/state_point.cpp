@@ -184,6 +184,7 @@ PointResult run_state_point(const SceneOptions& o, const PointPlan& plan, const 
   const DemSettings settings{.box = o.box(),
                              .dt = contact.time_step(),
                              .skin = o.skin,
+                             .adapt_skin = o.adapt_skin,
                              .contact_reach = law.reach_limit,
                              .neighbor_method = o.neighbor_method(),
                              .reorder_every = o.reorder_every};

@@ -30,6 +30,7 @@ struct SmallScene {
   double contact_time = 0.01;
   double steps_per_contact = 20;
   double skin = 0.3;
+  bool adapt_skin = false;
   NeighborMethod neighbor = NeighborMethod::cell_list;
   std::uint64_t seed = 7;
   double wall_temperature = 1;
@@ -44,6 +45,7 @@ struct SmallScene {
     return {.box = {lx, ly, periodic_y},
             .dt = contact().time_step(),
             .skin = skin,
+            .adapt_skin = adapt_skin,
             .contact_reach = law().reach_limit,
             .neighbor_method = neighbor,
             .reorder_every = 10};

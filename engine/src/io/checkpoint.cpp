@@ -125,6 +125,8 @@ void write_engine_state(hid_t e, const DemState& s) {
   if (!s.contact_damping_scale.empty()) h5::write_array(e, "contact_damping_scale", s.contact_damping_scale);
   h5::set_attribute(e, "first_step", static_cast<std::int64_t>(s.first_step));
   h5::set_attribute(e, "displacement_bound", s.displacement_bound);
+  h5::set_attribute(e, "skin", s.skin);
+  h5::set_attribute(e, "last_build_step", static_cast<std::int64_t>(s.last_build_step));
   h5::Handle l = h5::group(e, "ledger");
   write_ledger(l.get(), s.ledger);
 }
@@ -146,6 +148,9 @@ DemState read_dem_state(hid_t e) {
       s.contact_damping_scale = h5::read_doubles(e, "contact_damping_scale", h5::length(e, "contact_damping_scale"));
     s.first_step = read_flag(e, "first_step");
     s.displacement_bound = h5::read_double_attribute(e, "displacement_bound");
+    // Absent from a state saved before the skin could adapt, whose skin stays as it was.
+    if (h5::has_attribute(e, "skin")) s.skin = read_finite_attribute(e, "skin");
+    if (h5::has_attribute(e, "last_build_step")) s.last_build_step = read_count_attribute(e, "last_build_step");
     h5::Handle l = h5::open_group(e, "ledger");
     s.ledger = read_checked(l.get(), [&] { return read_ledger(l.get()); });
     return s;

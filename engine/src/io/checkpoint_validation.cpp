@@ -411,11 +411,26 @@ std::string dem_state_problem(const DemState& s) {
       [&] { return contact_reach_problem(s.contact_reach, s.list.neighbors.size()); },
       [&] { return contact_damping_scale_problem(s.contact_damping_scale, s.list.neighbors.size()); },
       [&] { return displacement_problem(s); },
-      [&] { return ledger_problem(s.ledger); });
+      [&] { return ledger_problem(s.ledger); },
+      [&]() -> std::string {
+        if (s.last_build_step <= s.ledger.steps) return "";
+        return "last_build_step = " + std::to_string(s.last_build_step) + " is after the ledger's step " +
+               std::to_string(s.ledger.steps);
+      });
 }
 
 std::string dem_state_problem(const DemState& s, const DemSettings& settings) {
-  return first_problem([&] { return dem_state_problem(s); }, [&] { return dem_fit_problem(s, settings); });
+  // An adapted skin is the saved list's; the settings' is only the first list's.
+  DemSettings present = settings;
+  if (settings.adapt_skin) present.skin = s.skin > 0 ? s.skin : s.list.cutoff - 1 - settings.contact_reach;
+  return first_problem([&] { return dem_state_problem(s); },
+                       [&]() -> std::string {
+                         if (!settings.adapt_skin || (present.skin > 0 && present.skin <= present.largest_skin()))
+                           return "";
+                         return "the adapted skin " + num(present.skin) + " is outside (0, " +
+                                num(present.largest_skin()) + "], the skins this box allows";
+                       },
+                       [&] { return dem_fit_problem(s, present); });
 }
 
 std::string ed_state_problem(const EdState& s) {

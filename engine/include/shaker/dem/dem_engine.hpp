@@ -43,6 +43,7 @@
 #include "shaker/dem/dem_state.hpp"
 #include "shaker/dem/tile_sweep.hpp"
 #include "shaker/effects/body_force.hpp"
+#include "shaker/neighbor/adaptive_skin.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/sim/ledger.hpp"
 #include "shaker/sim/pair_needs.hpp"
@@ -85,8 +86,10 @@ class DemEngine {
       : s_(settings), law_(law), p_(std::move(saved.particles)), bottom_(bottom), top_(top),
         body_force_(body_force),
         ledger_(saved.ledger), first_step_(saved.first_step), displacement_bound_(saved.displacement_bound),
-        list_(std::move(saved.list)),
+        last_build_step_(saved.last_build_step), list_(std::move(saved.list)),
         x_ref_(std::move(saved.x_ref)), y_ref_(std::move(saved.y_ref)) {
+    // An adapted skin is the saved list's (from its cutoff, to round-off, in an older state).
+    if (s_.adapt_skin) s_.skin = saved.skin > 0 ? saved.skin : list_.cutoff - 1 - s_.contact_reach;
     check_settings();
     if (list_.rows() != p_.size() || x_ref_.size() != p_.size() || y_ref_.size() != p_.size())
       throw std::invalid_argument("saved engine state is inconsistent");
@@ -120,7 +123,9 @@ class DemEngine {
                .contact_damping_scale = damping_scale_,
                .ledger = ledger_,
                .first_step = first_step_,
-               .displacement_bound = displacement_bound_};
+               .displacement_bound = displacement_bound_,
+               .skin = s_.skin,
+               .last_build_step = last_build_step_};
     if constexpr (needs.contacts) s.contact_flags = contact_flags_;
     return s;
   }
@@ -419,6 +424,9 @@ class DemEngine {
   }
 
   void rebuild() {
+    if (s_.adapt_skin && ledger_.neighbor_builds > 0)
+      s_.skin = AdaptiveSkin::next(s_.skin, ledger_.steps - last_build_step_, 1 + s_.contact_reach, s_.largest_skin());
+    last_build_step_ = ledger_.steps;
     ++ledger_.neighbor_builds;
     displacement_bound_ = 0;
     const std::size_t n = p_.size();
@@ -795,6 +803,7 @@ class DemEngine {
   PhaseTimes times_;
   bool first_step_ = true;
   double displacement_bound_ = 0;  // >= every disk's distance from its position at the list build
+  std::uint64_t last_build_step_ = 0;
 
   NeighborList list_;
   std::vector<double> x_ref_, y_ref_;

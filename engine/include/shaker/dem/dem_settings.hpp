@@ -1,6 +1,8 @@
 #pragma once
 // The numerics of the soft-disk engine (dem_engine.hpp): box, time step, neighbor list,
 // and the watchdog's overlap limit. The contact law is the engine's (a template argument).
+#include <algorithm>
+
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/state/box.hpp"
 
@@ -9,7 +11,10 @@ namespace shaker {
 struct DemSettings {
   Box box;
   double dt = 0;
-  double skin = 0.3;
+  double skin = 0.3;  // with adapt_skin, the first list's; the engine's settings() give the present one
+  // Each list build chooses the next skin from how soon the fastest disks forced it
+  // (neighbor/adaptive_skin.hpp).
+  bool adapt_skin = false;
   // How far beyond touching a contact may begin: the contact law's reach_limit (0 for a
   // law without hard-disk matching). The list looks that much farther.
   double contact_reach = 0;
@@ -21,6 +26,11 @@ struct DemSettings {
 
   // The neighbor list's cutoff: every pair that can be in contact before the next build.
   double cutoff() const { return 1 + contact_reach + skin; }
+  // The widest skin the box allows: three cells of the cutoff across each periodic side.
+  double largest_skin() const {
+    const double side = box.periodic_y ? std::min(box.lx, box.ly) : box.lx;
+    return side / 3 - 1 - contact_reach;
+  }
 };
 
 }  // namespace shaker

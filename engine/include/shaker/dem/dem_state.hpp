@@ -24,6 +24,10 @@ struct DemState {
   Ledger ledger;
   bool first_step = true;
   double displacement_bound = 0;  // bound on every disk's displacement since the list build
+  // The list's skin and the step it was built at (the interval sets an adapted skin); 0 and
+  // 0 in a state saved before the skin could adapt.
+  double skin = 0;
+  std::uint64_t last_build_step = 0;
 };
 
 }  // namespace shaker
