@@ -2,8 +2,10 @@
 // and the Verlet skin. A larger skin means fewer list builds but longer lists to scan at
 // every step; the best skin balances the two and depends on the density and the speeds.
 // For each density, builder and skin: particle-steps/s, steps between builds, the cost of
-// one build per disk, and list entries per disk. Runs interleaved within each repeat,
-// from one relaxed state per density; medians over repeats.
+// one build per disk, and list entries per disk; and the same for the skin the engine
+// adapts (from the default, --adapt-skin in shaker-box), with the skin it settled at.
+// Runs interleaved within each repeat, from one relaxed state per density; medians over
+// repeats.
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 
@@ -26,6 +28,7 @@ using Engine = BoxEngine;
 
 struct Sample {
   double particle_steps_per_s, steps_per_build, build_ns_per_disk, entries_per_disk, neighbor_share;
+  double skin_end;  // the last list's skin
 };
 
 Sample measure(const PaperScene& s, const Particles& start, std::uint64_t steps) {
@@ -40,7 +43,7 @@ Sample measure(const PaperScene& s, const Particles& start, std::uint64_t steps)
   const double build_seconds = e.phase_times().neighbors - before.neighbors;
   return {double(steps) * n / wall, double(steps) / std::max<std::uint64_t>(builds, 1),
           builds ? 1e9 * build_seconds / (double(builds) * n) : 0.0,
-          double(e.neighbor_list().neighbors.size()) / n, build_seconds / wall};
+          double(e.neighbor_list().neighbors.size()) / n, build_seconds / wall, e.settings().skin};
 }
 
 const char* method_name(NeighborMethod m) { return m == NeighborMethod::cell_list ? "cells" : "kd-tree"; }
@@ -68,34 +71,39 @@ static int run(int argc, char** argv) {
 
   print_build_line("shaker-bench-neighbors");
   std::printf("# N = %zu, %d thread(s), %d repeats\n", n, threads, repeat);
-  std::printf("%6s %8s %6s %12s %10s %14s %13s %8s\n", "n0", "builder", "skin", "p-steps/s", "steps/bld",
-              "ns/disk/build", "entries/disk", "neigh%");
+  std::printf("%6s %8s %6s %12s %10s %14s %13s %8s %8s\n", "n0", "builder", "skin", "p-steps/s", "steps/bld",
+              "ns/disk/build", "entries/disk", "neigh%", "adapted");
   const auto steps = std::max<std::uint64_t>(100, std::uint64_t(flags.particle_steps / n));
   nlohmann::json results = nlohmann::json::array();
   for (const double n0 : flags.n0) {
     PaperScene scene;
     scene.n0 = n0;
     const Particles start = steady_state(scene, n, flags.t_relax, flags.cache);
-    using Key = std::tuple<NeighborMethod, double>;
+    // (builder, adapted, skin): an adapted run is keyed by the skin it starts from.
+    using Key = std::tuple<NeighborMethod, bool, double>;
     std::map<Key, std::vector<Sample>> runs;
     for (int r = 0; r < repeat; ++r)
       for (const auto method : {NeighborMethod::cell_list, NeighborMethod::kd_tree})
-        for (const double skin : skins) {
-          PaperScene s = scene;
-          s.neighbor_method = method;
-          s.skin = skin;
-          runs[{method, skin}].push_back(measure(s, start, steps));
-        }
+        for (const bool adapt : {false, true})
+          for (const double skin : adapt ? std::vector<double>{PaperScene{}.skin} : skins) {
+            PaperScene s = scene;
+            s.neighbor_method = method;
+            s.skin = skin;
+            s.adapt_skin = adapt;
+            runs[{method, adapt, skin}].push_back(measure(s, start, steps));
+          }
     for (const auto& [key, samples] : runs) {
-      const auto [method, skin] = key;
+      const auto [method, adapt, skin_start] = key;
       // An init-capture: clang before 16 cannot capture a structured binding.
       auto med = [&samples = samples](double Sample::*field) { return median_of(samples, field); };
       const Sample m{med(&Sample::particle_steps_per_s), med(&Sample::steps_per_build),
-                     med(&Sample::build_ns_per_disk), med(&Sample::entries_per_disk), med(&Sample::neighbor_share)};
-      std::printf("%6.3g %8s %6.2f %12.4g %10.1f %14.1f %13.3f %8.1f\n", n0, method_name(method), skin,
+                     med(&Sample::build_ns_per_disk), med(&Sample::entries_per_disk), med(&Sample::neighbor_share),
+                     med(&Sample::skin_end)};
+      const double skin = adapt ? m.skin_end : skin_start;
+      std::printf("%6.3g %8s %6.2f %12.4g %10.1f %14.1f %13.3f %8.1f %8s\n", n0, method_name(method), skin,
                   m.particle_steps_per_s, m.steps_per_build, m.build_ns_per_disk, m.entries_per_disk,
-                  100 * m.neighbor_share);
-      results.push_back({{"n0", n0}, {"builder", method_name(method)}, {"skin", skin},
+                  100 * m.neighbor_share, adapt ? "yes" : "no");
+      results.push_back({{"n0", n0}, {"builder", method_name(method)}, {"skin", skin}, {"adapted", adapt},
                          {"particle_steps_per_s", m.particle_steps_per_s}, {"steps_per_build", m.steps_per_build},
                          {"build_ns_per_disk", m.build_ns_per_disk}, {"entries_per_disk", m.entries_per_disk},
                          {"neighbors_share", m.neighbor_share}});

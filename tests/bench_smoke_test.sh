@@ -48,6 +48,8 @@ for name, key in expect.items():
 scenes = [r["scene"] for r in json.load(open(os.path.join(d, "effects.json")))["results"]]
 assert scenes[0].startswith("bare") and "without effect code" in scenes[-1], scenes
 assert len({(r["n"], r["threads"]) for r in json.load(open(os.path.join(d, "throughput.json")))["results"]}) == 4
+adapted = [r for r in json.load(open(os.path.join(d, "neighbors.json")))["results"] if r["adapted"]]
+assert len(adapted) == 2 and all(r["skin"] > 0 for r in adapted), adapted  # one per builder
 cost = json.load(open(os.path.join(d, "cost-matched-0.08-5.json")))["parameters"]
 assert cost["contact_model"] == "matched" and cost["tc"] == 0.08 and cost["skin"] == 1, cost
 PY

@@ -277,35 +277,63 @@ TEST_CASE("the engine's neighbor list is exact after every rebuild and valid aft
 }
 
 TEST_CASE("the adapted skin settles at the least of its cost model, within the box and two steps a build") {
-  // The model's cost per disk and step (neighbor/adaptive_skin.hpp) at fastest-disk rate r.
-  auto cost = [](double s, double rate, double base) {
-    return (base + s) * (base + s) * (1 + 2 * AdaptiveSkin::build_to_scan_cost * rate / s);
-  };
-  double previous = 0;
-  for (const double rate : {5e-4, 2.5e-3, 1e-2, 5e-2}) {
-    for (const double base : {1.0, 1.1}) {
-      // The builds a fastest disk moving `rate` per step forces: the list is rebuilt at the
-      // first step it has moved half the skin.
+  // A gas whose fastest disks move `rate` per step, with `inside` list entries per disk
+  // within the base and `shell` per unit of shell area beyond it: the builds it forces,
+  // each seeing the entries its skin gives.
+  struct Gas {
+    double rate, base, inside, shell;
+    AdaptiveSkin::Build build(double skin) const {
+      return {.skin = skin,
+              .steps = static_cast<std::uint64_t>(std::ceil(0.5 * skin / rate)),
+              .base = base,
+              .entries_inside = inside,
+              .entries_inner_shell = shell * area(0.5 * skin),
+              .entries_outer_shell = shell * (area(skin) - area(0.5 * skin))};
+    }
+    double area(double x) const { return (base + x) * (base + x) - base * base; }
+    double settled() const {
       double skin = 0.3;
-      for (int build = 0; build < 40; ++build) {
-        const auto steps = static_cast<std::uint64_t>(std::ceil(0.5 * skin / rate));
-        skin = AdaptiveSkin::next(skin, steps, base, 10);
-      }
-      INFO("rate " << rate << " per step, base " << base << ": settled at skin " << skin);
-      // Least where it settles, to within the whole steps of an interval.
-      const double at = cost(skin, rate, base);
-      CHECK(at <= 1.01 * cost(0.8 * skin, rate, base));
-      CHECK(at <= 1.01 * cost(1.25 * skin, rate, base));
-      CHECK(0.5 * skin / rate >= AdaptiveSkin::min_steps_per_build - 1);
-      if (base == 1.0) {
-        CHECK(skin > previous);  // faster disks, a wider skin
-        previous = skin;
+      for (int k = 0; k < 40; ++k) skin = AdaptiveSkin::next(build(skin), 10);
+      return skin;
+    }
+  };
+  double previous_rate_skin = 0;
+  for (const double rate : {5e-4, 2.5e-3, 1e-2, 5e-2}) {
+    double previous_shell_skin = 100;
+    for (const double shell : {0.1, 0.6, 2.0}) {
+      for (const double base : {1.0, 1.1}) {
+        const Gas gas{rate, base, 0.5, shell};
+        const double skin = gas.settled();
+        INFO("rate " << rate << " per step, shell " << shell << ", base " << base << ": settled at skin " << skin);
+        CHECK(skin >= AdaptiveSkin::narrowest);
+        CHECK(0.5 * skin / rate >= AdaptiveSkin::min_steps_per_build - 1);
+        // Least where it settles (the model at the true rate), to within the whole steps of
+        // an interval, unless held at the narrowest.
+        const auto cost = [&](double s) { return AdaptiveSkin::cost(gas.build(skin), rate, s); };
+        if (skin > 1.01 * AdaptiveSkin::narrowest) CHECK(cost(skin) <= 1.02 * cost(0.8 * skin));
+        CHECK(cost(skin) <= 1.02 * cost(1.25 * skin));
+        if (base == 1.0) {
+          CHECK(skin <= previous_shell_skin);  // more pairs in a wider shell, a skin no wider
+          previous_shell_skin = skin;
+          if (shell == 0.6) {
+            CHECK(skin >= previous_rate_skin);  // faster disks, a skin no narrower
+            previous_rate_skin = skin;
+          }
+        }
       }
     }
   }
+  // Strictly, where neither is held at the narrowest.
+  CHECK(Gas{1e-2, 1, 0.5, 0.1}.settled() > Gas{1e-2, 1, 0.5, 2.0}.settled());
+  CHECK(Gas{5e-2, 1, 0.5, 0.6}.settled() > Gas{1e-2, 1, 0.5, 0.6}.settled());
   // Never wider than the box allows, never so narrow that the list is rebuilt at every step.
-  CHECK(AdaptiveSkin::next(1.0, 2, 1, 0.4) == 0.4);
-  for (const double skin : {0.01, 0.05, 0.3}) CHECK(AdaptiveSkin::next(skin, 1, 1, 10) >= 2 * skin);
+  const Gas fast{0.2, 1, 0.5, 0.6};
+  CHECK(AdaptiveSkin::next(fast.build(1.0), 0.4) == 0.4);
+  for (const double skin : {0.01, 0.05, 0.3}) {
+    AdaptiveSkin::Build every_step = fast.build(skin);
+    every_step.steps = 1;
+    CHECK(AdaptiveSkin::next(every_step, 10) >= 2 * skin);
+  }
 }
 
 TEST_CASE("cell list and k-d tree give bitwise identical trajectories") {

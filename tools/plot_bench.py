@@ -148,22 +148,31 @@ def neighbors_section(rep, d, md):
     fig, axes = plt.subplots(1, len(dens), figsize=(4 * len(dens), 3.6), squeeze=False)
     for ax, n0 in zip(axes[0], dens):
         for b in ("cells", "kd-tree"):
-            pts = sorted((r["skin"], r["particle_steps_per_s"]) for r in res if r["n0"] == n0 and r["builder"] == b)
+            mine = [r for r in res if r["n0"] == n0 and r["builder"] == b]
+            pts = sorted((r["skin"], r["particle_steps_per_s"]) for r in mine if not r.get("adapted"))
+            adapted = [r for r in mine if r.get("adapted")]
             if pts:
-                ax.plot(*zip(*pts), "o-", label=b)
+                line, = ax.plot(*zip(*pts), "o-", label=b)
                 top = max(pts, key=lambda p: p[1])
-                best.append([n0, b, top[0], g(top[1])])
+                row = [n0, b, top[0], g(top[1]), "", ""]
+                if adapted:
+                    a = adapted[0]
+                    ax.plot([a["skin"]], [a["particle_steps_per_s"]], "*", ms=12, color=line.get_color(),
+                            label=f"{b}, adapted")
+                    row[4:] = [f"{a['skin']:.2f}", f"{a['particle_steps_per_s'] / top[1]:.2f}"]
+                best.append(row)
         ax.set(title=f"n0 = {n0}", xlabel="skin", ylabel="particle-steps/s")
         ax.set_ylim(bottom=0)
         ax.legend()
     fig.tight_layout()
     fig.savefig(os.path.join(d, "neighbors.png"), dpi=120)
-    md.append(table(["n0", "builder", "skin", "particle-steps/s", "steps per build", "ns per disk per build",
-                     "list entries per disk"],
-                    [[r["n0"], r["builder"], r["skin"], g(r["particle_steps_per_s"]), f"{r['steps_per_build']:.0f}",
+    md.append(table(["n0", "builder", "skin", "adapted", "particle-steps/s", "steps per build",
+                     "ns per disk per build", "list entries per disk"],
+                    [[r["n0"], r["builder"], r["skin"], "yes" if r.get("adapted") else "no",
+                      g(r["particle_steps_per_s"]), f"{r['steps_per_build']:.0f}",
                       f"{r['build_ns_per_disk']:.0f}", f"{r['entries_per_disk']:.2f}"] for r in res]))
-    md.append("\nFastest skin per density and builder:\n\n")
-    md.append(table(["n0", "builder", "best skin", "particle-steps/s"], best))
+    md.append("\nFastest fixed skin per density and builder, and the adapted skin (from the default) against it:\n\n")
+    md.append(table(["n0", "builder", "best skin", "particle-steps/s", "adapted skin", "adapted / best"], best))
     md.append("\n![neighbors](neighbors.png)\n")
 
 

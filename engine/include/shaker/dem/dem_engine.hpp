@@ -29,6 +29,7 @@
 #include <chrono>
 #include <cmath>
 #include <concepts>
+#include <functional>
 #include <cstring>
 #include <numeric>
 #include <sstream>
@@ -109,6 +110,7 @@ class DemEngine {
       throw std::invalid_argument("saved engine state has contact reaches: it was saved with hard-disk matching");
     }
     select_from_list();
+    if (s_.adapt_skin) count_entries_at_build();
     for (std::uint32_t i = 0; i < p_.size(); ++i)
       if (p_.fx[i] != 0 || p_.fy[i] != 0) forced_[sweep_.tile_of(i)].push_back(i);
   }
@@ -425,7 +427,13 @@ class DemEngine {
 
   void rebuild() {
     if (s_.adapt_skin && ledger_.neighbor_builds > 0)
-      s_.skin = AdaptiveSkin::next(s_.skin, ledger_.steps - last_build_step_, 1 + s_.contact_reach, s_.largest_skin());
+      s_.skin = AdaptiveSkin::next({.skin = s_.skin,
+                                    .steps = ledger_.steps - last_build_step_,
+                                    .base = 1 + s_.contact_reach,
+                                    .entries_inside = entries_inside_,
+                                    .entries_inner_shell = entries_inner_shell_,
+                                    .entries_outer_shell = entries_outer_shell_},
+                                   s_.largest_skin());
     last_build_step_ = ledger_.steps;
     ++ledger_.neighbor_builds;
     displacement_bound_ = 0;
@@ -460,6 +468,36 @@ class DemEngine {
       std::fill(p_.fy.begin() + b, p_.fy.begin() + e, 0.0);
     });
     select_from_list();
+    if (s_.adapt_skin) count_entries_at_build();
+  }
+
+  // What an adapted skin's next choice weighs (AdaptiveSkin::Build): the list's entries
+  // per disk within 1 + contact reach of their disk at the build, and in the inner and outer
+  // half of the shell beyond. From the positions at the build, so that a continued run
+  // counts what the straight one did. Integer counts: any split sums them alike.
+  void count_entries_at_build() {
+    const double base = 1 + s_.contact_reach, mid = base + 0.5 * s_.skin;
+    const double base2 = base * base, mid2 = mid * mid;
+    struct Counts {
+      std::uint64_t inside = 0, inner = 0;
+    };
+    const Counts c = reduce_any_split(
+        p_.size(), Counts{},
+        [&](std::size_t b, std::size_t e, Counts acc) {
+          for (std::size_t i = b; i < e; ++i)
+            for (std::uint32_t k = list_.offsets[i]; k < list_.offsets[i + 1]; ++k) {
+              const std::uint32_t j = list_.neighbors[k];
+              const double r2 = s_.box.separation(x_ref_[i] - x_ref_[j], y_ref_[i] - y_ref_[j]).squared();
+              acc.inside += r2 < base2;
+              acc.inner += r2 >= base2 && r2 < mid2;
+            }
+          return acc;
+        },
+        [](Counts a, Counts b) { return Counts{a.inside + b.inside, a.inner + b.inner}; });
+    const double n = static_cast<double>(std::max<std::size_t>(p_.size(), 1));
+    entries_inside_ = static_cast<double>(c.inside) / n;
+    entries_inner_shell_ = static_cast<double>(c.inner) / n;
+    entries_outer_shell_ = static_cast<double>(list_.neighbors.size() - c.inside - c.inner) / n;
   }
 
   // What the sweep visits, from the list and the positions at the last build: the tiles'
@@ -804,6 +842,7 @@ class DemEngine {
   bool first_step_ = true;
   double displacement_bound_ = 0;  // >= every disk's distance from its position at the list build
   std::uint64_t last_build_step_ = 0;
+  double entries_inside_ = 0, entries_inner_shell_ = 0, entries_outer_shell_ = 0;  // per disk, at the build (adapt_skin only)
 
   NeighborList list_;
   std::vector<double> x_ref_, y_ref_;

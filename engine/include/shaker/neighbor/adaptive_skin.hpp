@@ -1,24 +1,29 @@
 #pragma once
 // The Verlet skin chosen by the run itself (DemSettings::adapt_skin). A wider skin makes
 // list builds rarer and each step's scan of the list longer; where the balance lies
-// depends on how fast the fastest disks move per step, which the time step and the scene
-// set: the default skin 0.3 suits the default dt = t_c / 20 with t_c = 0.02, but at
-// dt = 0.016 (matched contacts, t_c = 0.08 at 5 steps) it rebuilds every ~4 steps and
-// costs 1.4x the best skin.
+// depends on how fast the fastest disks move per step (the time step, the wall's
+// temperature) and on how many pairs a wider shell adds (the density): at the default dt
+// the best fixed skin is 0.5 at n0 = 0.05, 0.15-0.2 at 0.15 and 0.3 at 0.3; at dt = 0.016
+// (matched contacts, t_c = 0.08 at 5 steps) 0.5-1; at dt = 1.3e-4 about 0.1.
 //
 // The cost model, per disk and step, for a list of cutoff b + s (b = 1 + contact reach):
-// the scan of the list entries, ~ (b + s)^2, and a build every s / (2 r) steps, where r
-// is the fastest disks' displacement per step, each build ~ K (b + s)^2 (its candidates
-// and entries), so
-//     cost(s) ~ (b + s)^2 (1 + c / s),   c = 2 K r,
-// least at s* = (-c + sqrt(c^2 + 8 b c)) / 4 (between sqrt(b c / 2) for small c and b
-// for large c). K, the cost of a build against a step's scan per entry, is measured:
-// the best skin on the paper's scene at the default setting is 0.3 (61 steps a build).
-// r comes from the build just done: the list was rebuilt when the fastest disk had moved
-// s / 2, `steps` steps after the build before. The next skin goes halfway (geometric
-// mean) from the present one towards s*, which damps the scatter of one interval's
-// fastest disk; it is a function of the skin and the interval only, so that a run
-// continued from a saved state takes the same skins.
+//     cost(s) = E(s) + (build_per_disk + build_per_entry E(s)) * 2 r / s
+// in units of one list entry's scan in a step. E(s) is the list entries per disk: those
+// within b of the disk, which no skin changes, and those of the shell between b and b + s,
+// counted at each build in its inner and outer half. Between the counts E(s) goes linearly
+// in the shell's area; beyond the skin, at the outer half's density of entries per area
+// (in a dense layer the pairs crowd at contact: the outer half is the one nearer to what a
+// wider shell adds). A build comes every
+// s / (2 r) steps, r being the fastest disks' displacement per step: the list was rebuilt
+// when the fastest disk had moved s / 2, `steps` steps after the build before. The
+// constants are measured (shaker-bench-neighbors, one thread, cell lists): ~3.5 ns per
+// entry per step, ~90 ns per disk and ~25 ns per entry a build. The model puts the best
+// skin where the measurements do at the three densities above.
+//
+// The next skin goes halfway (geometric mean) from the present one towards the least of
+// the model, which damps the scatter of one interval's fastest disk. It is a function of
+// the present skin, the interval and the counts only, so that a run continued from a saved
+// state takes the same skins, and the same for any thread count.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -26,20 +31,67 @@
 namespace shaker {
 
 struct AdaptiveSkin {
-  // K above: a build's cost per candidate against a step's scan per list entry.
-  static constexpr double build_to_scan_cost = 52;
+  // A build's cost per disk and per list entry, in scans of one entry in one step.
+  static constexpr double build_per_disk = 26;
+  static constexpr double build_per_entry = 7;
   // At least this many steps between builds: a skin below it rebuilds at nearly every step.
   static constexpr double min_steps_per_build = 2;
+  // No narrower than this: a narrower shell lies within the peak of the pair correlation
+  // at contact, where a dense layer's disks sit, so that even its outer half overstates
+  // what a wider shell adds, and the skin would stay narrow (with one count for the whole
+  // shell it settled at 0.06 at n0 = 0.3, 35% slower than any fixed skin in 0.1 .. 0.3).
+  static constexpr double narrowest = 0.1;
 
-  // The skin for the next list: `skin` the present one, `steps` the steps since the build
-  // before, `base` the list's cutoff less the skin (1 + contact reach), `largest` the
-  // widest skin the box allows.
-  static double next(double skin, std::uint64_t steps, double base, double largest) {
-    const double rate = 0.5 * skin / static_cast<double>(std::max<std::uint64_t>(steps, 1));
-    const double c = 2 * build_to_scan_cost * rate;
-    const double best = (-c + std::sqrt(c * c + 8 * base * c)) / 4;
-    const double smallest = 2 * min_steps_per_build * rate;
-    return std::clamp(std::sqrt(skin * best), std::min(smallest, largest), largest);
+  // What a build saw: its skin, the steps since the build before, the list entries per
+  // disk within `base` (1 + contact reach), in the inner half of the shell beyond (out to
+  // base + skin / 2) and in its outer half.
+  struct Build {
+    double skin;
+    std::uint64_t steps;
+    double base;
+    double entries_inside, entries_inner_shell, entries_outer_shell;
+  };
+
+  // The list entries per disk the model expects at skin s.
+  static double entries(const Build& b, double s) {
+    auto area = [&](double x) { return (b.base + x) * (b.base + x) - b.base * b.base; };  // of the shell to base + x
+    const double half = area(0.5 * b.skin), whole = area(b.skin), at = area(s);
+    if (at <= half) return b.entries_inside + b.entries_inner_shell * at / half;
+    return b.entries_inside + b.entries_inner_shell + b.entries_outer_shell * (at - half) / (whole - half);
+  }
+
+  // The model's cost per disk and step at skin s, with the fastest disks moving `rate` per step.
+  static double cost(const Build& b, double rate, double s) {
+    const double e = entries(b, s);
+    return e + (build_per_disk + build_per_entry * e) * 2 * rate / s;
+  }
+
+  static double rate(const Build& b) {
+    return 0.5 * b.skin / static_cast<double>(std::max<std::uint64_t>(b.steps, 1));
+  }
+
+  // The least of the model on [lo, hi] (it has one minimum: the scan's cost grows with s,
+  // the builds' falls), by golden-section search to a relative 1e-3.
+  static double least(const Build& b, double lo, double hi) {
+    const double r = rate(b), g = (std::sqrt(5.0) - 1) / 2;
+    double a = lo, d = hi;
+    while (d - a > 1e-3 * d) {
+      const double x1 = d - g * (d - a), x2 = a + g * (d - a);
+      if (cost(b, r, x1) <= cost(b, r, x2))
+        d = x2;
+      else
+        a = x1;
+    }
+    return 0.5 * (a + d);
+  }
+
+  // The skin for the next list, no wider than `largest` (what the box allows) nor than
+  // widest_per_base times b, past which the model's shell has no measurement behind it.
+  static constexpr double widest_per_base = 3;
+  static double next(const Build& b, double largest) {
+    const double hi = std::min(largest, widest_per_base * b.base);
+    const double lo = std::min(std::max(2 * min_steps_per_build * rate(b), narrowest), hi);
+    return std::clamp(std::sqrt(b.skin * least(b, lo, hi)), lo, hi);
   }
 };
 
