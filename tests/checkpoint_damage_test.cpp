@@ -502,6 +502,7 @@ TEST_CASE("an intact DEM checkpoint holding a bad state is refused, naming the f
   state_case("displacement_bound = -1", [](DemState& s) { s.displacement_bound = -1; });
   state_case("exceeds half the skin", [](DemState& s) { s.displacement_bound = 0.2; });
   state_case("is after the ledger's step", [](DemState& s) { s.last_build_step = s.ledger.steps + 5; });
+  state_case("do not nest within the list's", [](DemState& s) { s.entries_within_base = s.list.neighbors.size() + 1; });
   state_case("beyond displacement_bound", [](DemState& s) { s.particles.x[4] += 0.5; });
   state_case("x_ref[0]", [&](DemState& s) {
     s.x_ref[0] += d.scene.lx;

@@ -127,6 +127,8 @@ void write_engine_state(hid_t e, const DemState& s) {
   h5::set_attribute(e, "displacement_bound", s.displacement_bound);
   h5::set_attribute(e, "skin", s.skin);
   h5::set_attribute(e, "last_build_step", static_cast<std::int64_t>(s.last_build_step));
+  h5::set_attribute(e, "entries_within_base", static_cast<std::int64_t>(s.entries_within_base));
+  h5::set_attribute(e, "entries_within_mid", static_cast<std::int64_t>(s.entries_within_mid));
   h5::Handle l = h5::group(e, "ledger");
   write_ledger(l.get(), s.ledger);
 }
@@ -151,6 +153,9 @@ DemState read_dem_state(hid_t e) {
     // Absent from a state saved before the skin could adapt, whose skin stays as it was.
     if (h5::has_attribute(e, "skin")) s.skin = read_finite_attribute(e, "skin");
     if (h5::has_attribute(e, "last_build_step")) s.last_build_step = read_count_attribute(e, "last_build_step");
+    for (auto [name, count] : {std::pair{"entries_within_base", &s.entries_within_base},
+                               {"entries_within_mid", &s.entries_within_mid}})
+      if (h5::has_attribute(e, name)) *count = read_count_attribute(e, name);
     h5::Handle l = h5::open_group(e, "ledger");
     s.ledger = read_checked(l.get(), [&] { return read_ledger(l.get()); });
     return s;

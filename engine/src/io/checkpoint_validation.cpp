@@ -413,6 +413,13 @@ std::string dem_state_problem(const DemState& s) {
       [&] { return displacement_problem(s); },
       [&] { return ledger_problem(s.ledger); },
       [&]() -> std::string {
+        if (s.entries_within_base <= s.entries_within_mid && s.entries_within_mid <= s.list.neighbors.size())
+          return "";
+        return "entries_within_base = " + std::to_string(s.entries_within_base) + " and entries_within_mid = " +
+               std::to_string(s.entries_within_mid) + " do not nest within the list's " +
+               std::to_string(s.list.neighbors.size()) + " entries";
+      },
+      [&]() -> std::string {
         if (s.last_build_step <= s.ledger.steps) return "";
         return "last_build_step = " + std::to_string(s.last_build_step) + " is after the ledger's step " +
                std::to_string(s.ledger.steps);

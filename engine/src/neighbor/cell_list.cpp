@@ -57,7 +57,7 @@ std::vector<std::uint32_t> cell_order(const Particles& p, const Box& box, double
   return bin(p, CellGrid(box, cell_size)).sorted;
 }
 
-void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out) {
+void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out, EntryCounts* counts) {
   const CellGrid grid(box, cutoff);
   const Binning cells = bin(p, grid);
   const std::size_t n = p.size();
@@ -118,8 +118,13 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   };
 
   // Appends to `row` every candidate closer than the cutoff, without branches on the
-  // outcome: each candidate is written, and kept by the count.
-  auto gather_row = [&](std::size_t i, std::vector<std::uint32_t>& row) {
+  // outcome: each candidate is written, and kept by the count. `Counted`: also counts the
+  // kept ones within the radii of `counts` into `tally`.
+  const double inner2 = counts ? counts->inner * counts->inner : 0, middle2 = counts ? counts->middle * counts->middle : 0;
+  struct Tally {
+    std::uint64_t inner = 0, middle = 0;
+  };
+  auto gather_row = [&]<bool Counted>(std::size_t i, std::vector<std::uint32_t>& row, Tally& tally) {
     Range ranges[9];
     const int count = stencil(i, ranges);
     std::size_t candidates = 0;
@@ -132,24 +137,34 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     const std::uint32_t* __restrict id = cells.sorted.data();
     const double xi = p.x[i], yi = p.y[i];
     const auto self = static_cast<std::uint32_t>(i);
+    std::uint64_t inner = 0, middle = 0;  // kept in registers, not in `tally`, through the row
     for (int r = 0; r < count; ++r) {
       const Range& g = ranges[r];
       const double qx = xi - g.sx, qy = yi - g.sy;
+      auto take = [&](std::uint32_t k, double d2) {
+        into[kept] = id[k];
+        const bool keep = (d2 < rc2) & (id[k] != self);
+        kept += keep;
+        if constexpr (Counted) {
+          inner += keep & (d2 < inner2);
+          middle += keep & (d2 < middle2);
+        }
+      };
       if (shift_x && (shift_y || !box.periodic_y)) {
         for (std::uint32_t k = g.begin; k < g.end; ++k) {
           const double dx = qx - cx[k], dy = qy - cy[k];
-          into[kept] = id[k];
-          kept += (dx * dx + dy * dy < rc2) & (id[k] != self);
+          take(k, dx * dx + dy * dy);
         }
       } else {
         for (std::uint32_t k = g.begin; k < g.end; ++k) {
           const auto [dx, dy] = box.separation(qx - cx[k], qy - cy[k]);
-          into[kept] = id[k];
-          kept += (dx * dx + dy * dy < rc2) & (id[k] != self);
+          take(k, dx * dx + dy * dy);
         }
       }
     }
     row.resize(kept);
+    tally.inner += inner;
+    tally.middle += middle;
   };
 
   // One pass: each block of particles gathers its rows into its own buffer; the buffers
@@ -159,12 +174,17 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   out.offsets.assign(n + 1, 0);
   const std::size_t grain = default_grain;
   std::vector<std::vector<std::uint32_t>> block_rows((n + grain - 1) / grain);
+  std::vector<Tally> block_tally(block_rows.size());
   for_each_block(n, [&](std::size_t b, std::size_t e) {
     std::vector<std::uint32_t>& rows = block_rows[b / grain];
+    Tally& tally = block_tally[b / grain];
     rows.reserve(16 * (e - b));
     for (std::size_t i = b; i < e; ++i) {
       const std::size_t first = rows.size();
-      gather_row(i, rows);
+      if (counts)
+        gather_row.template operator()<true>(i, rows, tally);
+      else
+        gather_row.template operator()<false>(i, rows, tally);
       for (std::size_t k = first + 1; k < rows.size(); ++k) {
         const std::uint32_t v = rows[k];
         std::size_t m = k;
@@ -180,6 +200,10 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     const auto& rows = block_rows[b / grain];
     std::copy(rows.begin(), rows.end(), out.neighbors.begin() + out.offsets[b]);
   }, grain);
+  if (counts) {
+    counts->within_inner = counts->within_middle = 0;
+    for (const Tally& t : block_tally) counts->within_inner += t.inner, counts->within_middle += t.middle;
+  }
 }
 
 }  // namespace shaker

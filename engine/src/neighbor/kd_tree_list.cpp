@@ -51,7 +51,7 @@ ImageCloud images(const Particles& p, const Box& box, double cutoff) {
 
 }  // namespace
 
-void build_kd_tree_list(const Particles& p, const Box& box, double cutoff, NeighborList& out) {
+void build_kd_tree_list(const Particles& p, const Box& box, double cutoff, NeighborList& out, EntryCounts* counts) {
   const ImageCloud cloud = images(p, box, cutoff);
   Tree tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();
@@ -59,16 +59,26 @@ void build_kd_tree_list(const Particles& p, const Box& box, double cutoff, Neigh
   const std::size_t n = p.size();
   std::vector<std::vector<std::uint32_t>> rows(n);
   const double r2 = cutoff * cutoff;  // L2_Simple_Adaptor works in squared distances
+  const double inner2 = counts ? counts->inner * counts->inner : 0, middle2 = counts ? counts->middle * counts->middle : 0;
+  std::vector<std::uint64_t> within_inner(n, 0), within_middle(n, 0);
   for_each_block(n, [&](std::size_t b, std::size_t e) {
     std::vector<std::pair<std::uint32_t, double>> found;
     for (std::size_t i = b; i < e; ++i) {
       const double q[2] = {p.x[i], p.y[i]};
       tree.radiusSearch(q, r2, found, nanoflann::SearchParams(0, 0, false));
       for (const auto& [k, d2] : found)
-        if (cloud.owner[k] != i) rows[i].push_back(cloud.owner[k]);
+        if (cloud.owner[k] != i) {
+          rows[i].push_back(cloud.owner[k]);
+          within_inner[i] += d2 < inner2;
+          within_middle[i] += d2 < middle2;
+        }
       std::sort(rows[i].begin(), rows[i].end());
     }
   });
+  if (counts) {
+    counts->within_inner = std::accumulate(within_inner.begin(), within_inner.end(), std::uint64_t{0});
+    counts->within_middle = std::accumulate(within_middle.begin(), within_middle.end(), std::uint64_t{0});
+  }
 
   out.cutoff = cutoff;
   out.offsets.assign(n + 1, 0);

@@ -29,7 +29,6 @@
 #include <chrono>
 #include <cmath>
 #include <concepts>
-#include <functional>
 #include <cstring>
 #include <numeric>
 #include <sstream>
@@ -87,7 +86,8 @@ class DemEngine {
       : s_(settings), law_(law), p_(std::move(saved.particles)), bottom_(bottom), top_(top),
         body_force_(body_force),
         ledger_(saved.ledger), first_step_(saved.first_step), displacement_bound_(saved.displacement_bound),
-        last_build_step_(saved.last_build_step), list_(std::move(saved.list)),
+        last_build_step_(saved.last_build_step), entries_within_base_(saved.entries_within_base),
+        entries_within_mid_(saved.entries_within_mid), list_(std::move(saved.list)),
         x_ref_(std::move(saved.x_ref)), y_ref_(std::move(saved.y_ref)) {
     // An adapted skin is the saved list's (from its cutoff, to round-off, in an older state).
     if (s_.adapt_skin) s_.skin = saved.skin > 0 ? saved.skin : list_.cutoff - 1 - s_.contact_reach;
@@ -110,7 +110,6 @@ class DemEngine {
       throw std::invalid_argument("saved engine state has contact reaches: it was saved with hard-disk matching");
     }
     select_from_list();
-    if (s_.adapt_skin) count_entries_at_build();
     for (std::uint32_t i = 0; i < p_.size(); ++i)
       if (p_.fx[i] != 0 || p_.fy[i] != 0) forced_[sweep_.tile_of(i)].push_back(i);
   }
@@ -127,7 +126,9 @@ class DemEngine {
                .first_step = first_step_,
                .displacement_bound = displacement_bound_,
                .skin = s_.skin,
-               .last_build_step = last_build_step_};
+               .last_build_step = last_build_step_,
+               .entries_within_base = entries_within_base_,
+               .entries_within_mid = entries_within_mid_};
     if constexpr (needs.contacts) s.contact_flags = contact_flags_;
     return s;
   }
@@ -426,14 +427,20 @@ class DemEngine {
   }
 
   void rebuild() {
-    if (s_.adapt_skin && ledger_.neighbor_builds > 0)
-      s_.skin = AdaptiveSkin::next({.skin = s_.skin,
-                                    .steps = ledger_.steps - last_build_step_,
-                                    .base = 1 + s_.contact_reach,
-                                    .entries_inside = entries_inside_,
-                                    .entries_inner_shell = entries_inner_shell_,
-                                    .entries_outer_shell = entries_outer_shell_},
-                                   s_.largest_skin());
+    const double base = 1 + s_.contact_reach;
+    if (s_.adapt_skin && ledger_.neighbor_builds > 0) {
+      // Per disk, what the list about to be replaced held within the base, and in the two
+      // halves of its shell, when it was built.
+      const double n = static_cast<double>(std::max<std::size_t>(p_.size(), 1));
+      s_.skin = AdaptiveSkin::next(
+          {.skin = s_.skin,
+           .steps = ledger_.steps - last_build_step_,
+           .base = base,
+           .entries_inside = static_cast<double>(entries_within_base_) / n,
+           .entries_inner_shell = static_cast<double>(entries_within_mid_ - entries_within_base_) / n,
+           .entries_outer_shell = static_cast<double>(list_.neighbors.size() - entries_within_mid_) / n},
+          s_.largest_skin());
+    }
     last_build_step_ = ledger_.steps;
     ++ledger_.neighbor_builds;
     displacement_bound_ = 0;
@@ -451,7 +458,10 @@ class DemEngine {
       p_.permute(new_to_old);
     }
     if (carries_entries()) std::swap(old_list_, list_);
-    build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_);
+    EntryCounts counts{.inner = base, .middle = base + 0.5 * s_.skin};
+    build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_, s_.adapt_skin ? &counts : nullptr);
+    entries_within_base_ = counts.within_inner;
+    entries_within_mid_ = counts.within_middle;
     if (carries_entries()) map_entries(new_to_old);
     if constexpr (needs.contacts) carry_over(contact_flags_, old_contact_flags_, std::uint8_t{0});
     if (law_.matches_hard_disks()) {
@@ -468,36 +478,6 @@ class DemEngine {
       std::fill(p_.fy.begin() + b, p_.fy.begin() + e, 0.0);
     });
     select_from_list();
-    if (s_.adapt_skin) count_entries_at_build();
-  }
-
-  // What an adapted skin's next choice weighs (AdaptiveSkin::Build): the list's entries
-  // per disk within 1 + contact reach of their disk at the build, and in the inner and outer
-  // half of the shell beyond. From the positions at the build, so that a continued run
-  // counts what the straight one did. Integer counts: any split sums them alike.
-  void count_entries_at_build() {
-    const double base = 1 + s_.contact_reach, mid = base + 0.5 * s_.skin;
-    const double base2 = base * base, mid2 = mid * mid;
-    struct Counts {
-      std::uint64_t inside = 0, inner = 0;
-    };
-    const Counts c = reduce_any_split(
-        p_.size(), Counts{},
-        [&](std::size_t b, std::size_t e, Counts acc) {
-          for (std::size_t i = b; i < e; ++i)
-            for (std::uint32_t k = list_.offsets[i]; k < list_.offsets[i + 1]; ++k) {
-              const std::uint32_t j = list_.neighbors[k];
-              const double r2 = s_.box.separation(x_ref_[i] - x_ref_[j], y_ref_[i] - y_ref_[j]).squared();
-              acc.inside += r2 < base2;
-              acc.inner += r2 >= base2 && r2 < mid2;
-            }
-          return acc;
-        },
-        [](Counts a, Counts b) { return Counts{a.inside + b.inside, a.inner + b.inner}; });
-    const double n = static_cast<double>(std::max<std::size_t>(p_.size(), 1));
-    entries_inside_ = static_cast<double>(c.inside) / n;
-    entries_inner_shell_ = static_cast<double>(c.inner) / n;
-    entries_outer_shell_ = static_cast<double>(list_.neighbors.size() - c.inside - c.inner) / n;
   }
 
   // What the sweep visits, from the list and the positions at the last build: the tiles'
@@ -842,7 +822,9 @@ class DemEngine {
   bool first_step_ = true;
   double displacement_bound_ = 0;  // >= every disk's distance from its position at the list build
   std::uint64_t last_build_step_ = 0;
-  double entries_inside_ = 0, entries_inner_shell_ = 0, entries_outer_shell_ = 0;  // per disk, at the build (adapt_skin only)
+  // The list's entries within 1 + contact reach, and within that plus skin / 2, of their
+  // disk when it was built: what an adapted skin weighs (counted only with adapt_skin).
+  std::uint64_t entries_within_base_ = 0, entries_within_mid_ = 0;
 
   NeighborList list_;
   std::vector<double> x_ref_, y_ref_;

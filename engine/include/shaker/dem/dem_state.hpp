@@ -28,6 +28,9 @@ struct DemState {
   // 0 in a state saved before the skin could adapt.
   double skin = 0;
   std::uint64_t last_build_step = 0;
+  // The list's entries within 1 + contact reach of their disk at the build, and within
+  // that plus skin / 2: an adapted skin's counts (0 without it).
+  std::uint64_t entries_within_base = 0, entries_within_mid = 0;
 };
 
 }  // namespace shaker

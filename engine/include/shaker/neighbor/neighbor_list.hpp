@@ -23,16 +23,27 @@ struct NeighborList {
 
 enum class NeighborMethod { cell_list, kd_tree };
 
-// Builds `out` for the current positions. x (and y if periodic) must lie in the box.
-void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out);
-void build_kd_tree_list(const Particles& p, const Box& box, double cutoff, NeighborList& out);
+// The entries of a list closer than two radii (inner <= middle <= the cutoff), counted by
+// its build from the distances it computes anyway: the adapted skin's shell
+// (neighbor/adaptive_skin.hpp).
+struct EntryCounts {
+  double inner = 0, middle = 0;
+  std::uint64_t within_inner = 0, within_middle = 0;
+};
+
+// Builds `out` for the current positions. x (and y if periodic) must lie in the box. With
+// `counts`, also counts its entries within the two radii there.
+void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out,
+                     EntryCounts* counts = nullptr);
+void build_kd_tree_list(const Particles& p, const Box& box, double cutoff, NeighborList& out,
+                        EntryCounts* counts = nullptr);
 
 inline void build_neighbor_list(NeighborMethod method, const Particles& p, const Box& box,
-                                double cutoff, NeighborList& out) {
+                                double cutoff, NeighborList& out, EntryCounts* counts = nullptr) {
   if (method == NeighborMethod::cell_list)
-    build_cell_list(p, box, cutoff, out);
+    build_cell_list(p, box, cutoff, out, counts);
   else
-    build_kd_tree_list(p, box, cutoff, out);
+    build_kd_tree_list(p, box, cutoff, out, counts);
 }
 
 // Permutation new_to_old that orders particles by cell (column by column along x), stable
