@@ -124,7 +124,8 @@ static int run(int argc, char** argv) {
   write_report(flags.json, "throughput",
                {{"q", base.q}, {"ly", base.ly}, {"tc", base.tc}, {"steps_per_contact", base.steps_per_contact},
                 {"contact_model", contact_model},
-                {"skin", base.skin}, {"adapt_skin", adapt_skin}, {"t_relax", t_relax}, {"particle_steps", particle_steps}},
+                {"skin", base.skin}, {"adapt_skin", adapt_skin}, {"t_relax", t_relax},
+                {"particle_steps", particle_steps}},
                results);
   return 0;
 }

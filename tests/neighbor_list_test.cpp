@@ -108,6 +108,20 @@ void check_builders_against_oracle(const Particles& p, const Box& box, double cu
     const PairSet found = list_pairs(list);
     INFO("pairs found " << found.size() / 2 << ", oracle " << oracle.size() / 2);
     CHECK(mismatches(found, oracle) == 0);
+    // The entries within two radii, as the adapted skin has the builder count them: the
+    // oracle's pairs (each in both rows) closer than each; the list itself unchanged.
+    EntryCounts counts{.inner = std::min(1.0, 0.8 * cutoff), .middle = 0.5 * (1 + cutoff)};
+    NeighborList counted;
+    build_neighbor_list(method, p, box, cutoff, counted, &counts);
+    CHECK(counted.neighbors == list.neighbors);
+    std::uint64_t within_inner = 0, within_middle = 0;
+    for (const auto& [i, j] : oracle) {
+      const double d2 = squared_distance(p, box, i, j);
+      within_inner += d2 < counts.inner * counts.inner;
+      within_middle += d2 < counts.middle * counts.middle;
+    }
+    CHECK(counts.within_inner == within_inner);
+    CHECK(counts.within_middle == within_middle);
   }
 }
 
@@ -262,7 +276,8 @@ TEST_CASE("the engine's neighbor list is exact after every rebuild and valid aft
           follow(scene.periodic_box());
         else
           follow(scene.thermal_box());
-        std::printf("%s %s%s: %llu rebuilds checked, %llu contacts, %zu wrong builds, %zu missing contacts, skin %.3f\n",
+        std::printf("%s %s%s: %llu rebuilds checked, %llu contacts, %zu wrong builds, %zu missing contacts, "
+                    "skin %.3f\n",
                     method_name(method), periodic ? "periodic" : "thermal", adapt ? " adapted" : "",
                     (unsigned long long)s.rebuilds_checked, (unsigned long long)contacts, s.wrong_builds,
                     s.missing_contacts, skin);

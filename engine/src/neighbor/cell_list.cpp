@@ -120,7 +120,8 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   // Appends to `row` every candidate closer than the cutoff, without branches on the
   // outcome: each candidate is written, and kept by the count. `Counted`: also counts the
   // kept ones within the radii of `counts` into `tally`.
-  const double inner2 = counts ? counts->inner * counts->inner : 0, middle2 = counts ? counts->middle * counts->middle : 0;
+  const double inner2 = counts ? counts->inner * counts->inner : 0;
+  const double middle2 = counts ? counts->middle * counts->middle : 0;
   struct Tally {
     std::uint64_t inner = 0, middle = 0;
   };

@@ -59,8 +59,9 @@ void build_kd_tree_list(const Particles& p, const Box& box, double cutoff, Neigh
   const std::size_t n = p.size();
   std::vector<std::vector<std::uint32_t>> rows(n);
   const double r2 = cutoff * cutoff;  // L2_Simple_Adaptor works in squared distances
-  const double inner2 = counts ? counts->inner * counts->inner : 0, middle2 = counts ? counts->middle * counts->middle : 0;
-  std::vector<std::uint64_t> within_inner(n, 0), within_middle(n, 0);
+  const double inner2 = counts ? counts->inner * counts->inner : 0;
+  const double middle2 = counts ? counts->middle * counts->middle : 0;
+  std::vector<std::uint64_t> within_inner(counts ? n : 0, 0), within_middle(counts ? n : 0, 0);
   for_each_block(n, [&](std::size_t b, std::size_t e) {
     std::vector<std::pair<std::uint32_t, double>> found;
     for (std::size_t i = b; i < e; ++i) {
@@ -69,8 +70,10 @@ void build_kd_tree_list(const Particles& p, const Box& box, double cutoff, Neigh
       for (const auto& [k, d2] : found)
         if (cloud.owner[k] != i) {
           rows[i].push_back(cloud.owner[k]);
-          within_inner[i] += d2 < inner2;
-          within_middle[i] += d2 < middle2;
+          if (counts) {
+            within_inner[i] += d2 < inner2;
+            within_middle[i] += d2 < middle2;
+          }
         }
       std::sort(rows[i].begin(), rows[i].end());
     }
