@@ -303,7 +303,8 @@ TEST_CASE("the adapted skin settles at the least of its cost model, within the b
               .base = base,
               .entries_inside = inside,
               .entries_inner_shell = shell * area(0.5 * skin),
-              .entries_outer_shell = shell * (area(skin) - area(0.5 * skin))};
+              .entries_outer_shell = shell * (area(skin) - area(0.5 * skin)),
+              .pair_density = shell / M_PI};
     }
     double area(double x) const { return (base + x) * (base + x) - base * base; }
     double settled() const {
@@ -349,6 +350,27 @@ TEST_CASE("the adapted skin settles at the least of its cost model, within the b
     every_step.steps = 1;
     CHECK(AdaptiveSkin::next(every_step, 10) >= 2 * skin);
   }
+}
+
+TEST_CASE("the adapted skin's pair density is the disk-weighted density") {
+  // Points uniform at density rho: the pairs per disk per unit area are rho, up to the
+  // Poisson scatter of the squares' counts (~1% here). Put in half the box, the same points
+  // see twice the density: it is weighted by the disks, not by the area.
+  std::mt19937_64 gen(5);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const Box box{120, 90, false};
+  const std::size_t n = 20000;
+  std::vector<double> x(n), y(n), y_half(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = box.lx * u01(gen);
+    y[i] = box.ly * u01(gen);
+    y_half[i] = 0.5 * y[i];
+  }
+  const double rho = n / box.area();
+  INFO("rho " << rho);
+  CHECK(AdaptiveSkin::pair_density(x, y, box) == doctest::Approx(rho).epsilon(0.05));
+  CHECK(AdaptiveSkin::pair_density(x, y_half, box) == doctest::Approx(2 * rho).epsilon(0.05));
+  CHECK(AdaptiveSkin::pair_density({1.0}, {1.0}, box) == 0);
 }
 
 TEST_CASE("cell list and k-d tree give bitwise identical trajectories") {

@@ -110,6 +110,8 @@ class DemEngine {
       throw std::invalid_argument("saved engine state has contact reaches: it was saved with hard-disk matching");
     }
     select_from_list();
+    // A function of the positions at the build, which the state holds: counted again.
+    if (s_.adapt_skin) pair_density_ = AdaptiveSkin::pair_density(x_ref_, y_ref_, s_.box);
     for (std::uint32_t i = 0; i < p_.size(); ++i)
       if (p_.fx[i] != 0 || p_.fy[i] != 0) forced_[sweep_.tile_of(i)].push_back(i);
   }
@@ -438,7 +440,8 @@ class DemEngine {
            .base = base,
            .entries_inside = static_cast<double>(entries_within_base_) / n,
            .entries_inner_shell = static_cast<double>(entries_within_mid_ - entries_within_base_) / n,
-           .entries_outer_shell = static_cast<double>(list_.neighbors.size() - entries_within_mid_) / n},
+           .entries_outer_shell = static_cast<double>(list_.neighbors.size() - entries_within_mid_) / n,
+           .pair_density = pair_density_},
           s_.largest_skin());
     }
     last_build_step_ = ledger_.steps;
@@ -478,6 +481,7 @@ class DemEngine {
       std::fill(p_.fy.begin() + b, p_.fy.begin() + e, 0.0);
     });
     select_from_list();
+    if (s_.adapt_skin) pair_density_ = AdaptiveSkin::pair_density(x_ref_, y_ref_, s_.box);
   }
 
   // What the sweep visits, from the list and the positions at the last build: the tiles'
@@ -825,6 +829,7 @@ class DemEngine {
   // The list's entries within 1 + contact reach, and within that plus skin / 2, of their
   // disk when it was built: what an adapted skin weighs (counted only with adapt_skin).
   std::uint64_t entries_within_base_ = 0, entries_within_mid_ = 0;
+  double pair_density_ = 0;  // of the disks at the build (AdaptiveSkin::pair_density), with adapt_skin
 
   NeighborList list_;
   std::vector<double> x_ref_, y_ref_;

@@ -8,25 +8,31 @@
 //
 // The cost model, per disk and step, for a list of cutoff b + s (b = 1 + contact reach):
 //     cost(s) = E(s) + (build_per_disk + build_per_entry E(s)) * 2 r / s
-// in units of one list entry's scan in a step. E(s) is the list entries per disk: those
-// within b of the disk, which no skin changes, and those of the shell between b and b + s,
-// counted at each build in its inner and outer half. Between the counts E(s) goes linearly
-// in the shell's area; beyond the skin, at the outer half's density of entries per area
-// (in a dense layer the pairs crowd at contact: the outer half is the one nearer to what a
-// wider shell adds). A build comes every
-// s / (2 r) steps, r being the fastest disks' displacement per step: the list was rebuilt
-// when the fastest disk had moved s / 2, `steps` steps after the build before. The
-// constants are measured (shaker-bench-neighbors, one thread, cell lists): ~3.5 ns per
-// entry per step, ~90 ns per disk and ~25 ns per entry a build. The model puts the best
-// skin where the measurements do at the three densities above.
+// in units of one list entry's scan in a step. A build comes every s / (2 r) steps, r
+// being the fastest disks' displacement per step: the list was rebuilt when the fastest
+// disk had moved s / 2, `steps` steps after the build before. E(s) is the list entries per
+// disk:
+//   - within the present skin, from the counts of the build: the entries within b of
+//     their disk, which no skin changes, and those of the shell's inner and outer half,
+//     E going linearly in the shell's area between them;
+//   - beyond it, at the disk-weighted density of the disks at the build (pairs per disk
+//     per unit area, from squares of a few diameters), since the shell's own counts do not
+//     say what lies beyond it: in a dense layer the pairs crowd at contact, and from a
+//     skin of 0.1 its outer half's density, carried outwards, put 3.5 times the entries
+//     a skin of 0.3 holds.
+// The constants are measured (shaker-bench-neighbors, one thread, cell lists): ~3.5 ns per
+// entry per step, ~90 ns per disk and ~25 ns per entry a build.
 //
 // The next skin goes halfway (geometric mean) from the present one towards the least of
 // the model, which damps the scatter of one interval's fastest disk. It is a function of
-// the present skin, the interval and the counts only, so that a run continued from a saved
+// the present skin, the interval and counts only, so that a run continued from a saved
 // state takes the same skins, and the same for any thread count.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
+
+#include "shaker/state/box.hpp"
 
 namespace shaker {
 
@@ -37,27 +43,51 @@ struct AdaptiveSkin {
   // At least this many steps between builds: a skin below it rebuilds at nearly every step.
   static constexpr double min_steps_per_build = 2;
   // No narrower than this: a narrower shell lies within the peak of the pair correlation
-  // at contact, where a dense layer's disks sit, so that even its outer half overstates
-  // what a wider shell adds, and the skin would stay narrow (with one count for the whole
-  // shell it settled at 0.06 at n0 = 0.3, 35% slower than any fixed skin in 0.1 .. 0.3).
+  // at contact, whose shape the counts of its two halves do not resolve.
   static constexpr double narrowest = 0.1;
+  // The side of the squares the disk-weighted density is counted in, in diameters: wide
+  // enough to hold pairs beyond the peak at contact, narrow enough for a dense layer.
+  static constexpr double density_square = 3;
 
   // What a build saw: its skin, the steps since the build before, the list entries per
   // disk within `base` (1 + contact reach), in the inner half of the shell beyond (out to
-  // base + skin / 2) and in its outer half.
+  // base + skin / 2) and in its outer half, and the disks' pair density (pair_density()).
   struct Build {
     double skin;
     std::uint64_t steps;
     double base;
     double entries_inside, entries_inner_shell, entries_outer_shell;
+    double pair_density;
   };
+
+  // Pairs per disk per unit area among the disks at (x, y): the sum over squares of about
+  // density_square diameters of N_c (N_c - 1), over N times a square's area.
+  static double pair_density(const std::vector<double>& x, const std::vector<double>& y, const Box& box) {
+    const std::size_t n = x.size();
+    if (n < 2) return 0;
+    const auto nx = static_cast<std::size_t>(std::max(1.0, std::floor(box.lx / density_square)));
+    const auto ny = static_cast<std::size_t>(std::max(1.0, std::floor(box.ly / density_square)));
+    const double wx = box.lx / nx, wy = box.ly / ny;
+    std::vector<std::uint32_t> count(nx * ny, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto cx = std::min(nx - 1, static_cast<std::size_t>(std::max(0.0, x[i] / wx)));
+      const auto cy = std::min(ny - 1, static_cast<std::size_t>(std::max(0.0, y[i] / wy)));
+      ++count[cx * ny + cy];
+    }
+    std::uint64_t pairs = 0;
+    for (const std::uint32_t c : count) pairs += std::uint64_t{c} * (c > 0 ? c - 1 : 0);
+    return static_cast<double>(pairs) / (static_cast<double>(n) * wx * wy);
+  }
 
   // The list entries per disk the model expects at skin s.
   static double entries(const Build& b, double s) {
-    auto area = [&](double x) { return (b.base + x) * (b.base + x) - b.base * b.base; };  // of the shell to base + x
+    // The shell's area out to base + x, over pi.
+    auto area = [&](double x) { return (b.base + x) * (b.base + x) - b.base * b.base; };
     const double half = area(0.5 * b.skin), whole = area(b.skin), at = area(s);
     if (at <= half) return b.entries_inside + b.entries_inner_shell * at / half;
-    return b.entries_inside + b.entries_inner_shell + b.entries_outer_shell * (at - half) / (whole - half);
+    const double within = b.entries_inside + b.entries_inner_shell;
+    if (at <= whole) return within + b.entries_outer_shell * (at - half) / (whole - half);
+    return within + b.entries_outer_shell + M_PI * b.pair_density * (at - whole);
   }
 
   // The model's cost per disk and step at skin s, with the fastest disks moving `rate` per step.
