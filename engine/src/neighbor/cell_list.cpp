@@ -178,7 +178,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   std::vector<Tally> block_tally(block_rows.size());
   for_each_block(n, [&](std::size_t b, std::size_t e) {
     std::vector<std::uint32_t>& rows = block_rows[b / grain];
-    Tally& tally = block_tally[b / grain];
+    Tally tally;  // written to block_tally once: neighbouring blocks' tallies share a cache line
     rows.reserve(16 * (e - b));
     for (std::size_t i = b; i < e; ++i) {
       const std::size_t first = rows.size();
@@ -194,6 +194,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
       }
       out.offsets[i + 1] = static_cast<std::uint32_t>(rows.size() - first);
     }
+    block_tally[b / grain] = tally;
   }, grain);
   std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
   out.neighbors.resize(out.offsets[n]);
