@@ -429,7 +429,7 @@ std::string dem_state_problem(const DemState& s) {
 std::string dem_state_problem(const DemState& s, const DemSettings& settings) {
   // An adapted skin is the saved list's; the settings' is only the first list's.
   DemSettings present = settings;
-  if (settings.adapt_skin) present.skin = s.skin > 0 ? s.skin : s.list.cutoff - 1 - settings.contact_reach;
+  if (settings.adapt_skin) present.skin = saved_list_skin(s.skin, s.list.cutoff, settings.contact_reach);
   return first_problem([&] { return dem_state_problem(s); },
                        [&]() -> std::string {
                          if (!settings.adapt_skin || (present.skin > 0 && present.skin <= present.largest_skin()))

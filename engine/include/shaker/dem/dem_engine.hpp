@@ -89,8 +89,8 @@ class DemEngine {
         last_build_step_(saved.last_build_step), entries_within_base_(saved.entries_within_base),
         entries_within_mid_(saved.entries_within_mid), list_(std::move(saved.list)),
         x_ref_(std::move(saved.x_ref)), y_ref_(std::move(saved.y_ref)) {
-    // An adapted skin is the saved list's (from its cutoff, to round-off, in an older state).
-    if (s_.adapt_skin) s_.skin = saved.skin > 0 ? saved.skin : list_.cutoff - 1 - s_.contact_reach;
+    // An adapted skin is the saved list's.
+    if (s_.adapt_skin) s_.skin = saved_list_skin(saved.skin, list_.cutoff, s_.contact_reach);
     check_settings();
     if (list_.rows() != p_.size() || x_ref_.size() != p_.size() || y_ref_.size() != p_.size())
       throw std::invalid_argument("saved engine state is inconsistent");

@@ -33,4 +33,10 @@ struct DemState {
   std::uint64_t entries_within_base = 0, entries_within_mid = 0;
 };
 
+// The skin of a saved list: the state's `skin`, or, in a state saved before the skin could
+// adapt (skin 0), the list's cutoff less 1 + contact reach (to round-off).
+inline double saved_list_skin(double skin, double list_cutoff, double contact_reach) {
+  return skin > 0 ? skin : list_cutoff - 1 - contact_reach;
+}
+
 }  // namespace shaker
