@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "shaker/neighbor/adaptive_skin.hpp"
+#include "shaker/neighbor/pair_density.hpp"
 #include "shaker/util/digest.hpp"
 #include "support/small_scenes.hpp"
 
@@ -122,6 +123,9 @@ void check_builders_against_oracle(const Particles& p, const Box& box, double cu
     }
     CHECK(counts.within_inner == within_inner);
     CHECK(counts.within_middle == within_middle);
+    // The cell list sums the density from its own cells: the bits of binning the
+    // positions afresh, which is how a state read back recounts it.
+    CHECK(counts.pair_density == pair_density(p.x, p.y, box, cutoff));
   }
 }
 
@@ -367,10 +371,14 @@ TEST_CASE("the adapted skin's pair density is the disk-weighted density") {
     y_half[i] = 0.5 * y[i];
   }
   const double rho = n / box.area();
-  INFO("rho " << rho);
-  CHECK(AdaptiveSkin::pair_density(x, y, box) == doctest::Approx(rho).epsilon(0.05));
-  CHECK(AdaptiveSkin::pair_density(x, y_half, box) == doctest::Approx(2 * rho).epsilon(0.05));
-  CHECK(AdaptiveSkin::pair_density({1.0}, {1.0}, box) == 0);
+  // On the grids of the cutoffs a list is built with, whose squares are 2-4 cells of
+  // 1-1.6 a side (the box's width is not a whole number of squares for most).
+  for (const double cell_size : {1.05, 1.3, 1.6, 2.2}) {
+    INFO("rho " << rho << ", cell size " << cell_size);
+    CHECK(pair_density(x, y, box, cell_size) == doctest::Approx(rho).epsilon(0.05));
+    CHECK(pair_density(x, y_half, box, cell_size) == doctest::Approx(2 * rho).epsilon(0.05));
+  }
+  CHECK(pair_density({1.0}, {1.0}, box, 1.3) == 0);
 }
 
 TEST_CASE("cell list and k-d tree give bitwise identical trajectories") {

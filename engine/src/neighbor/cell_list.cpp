@@ -3,31 +3,14 @@
 #include <algorithm>
 #include <numeric>
 
+#include "shaker/neighbor/cell_grid.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
+#include "shaker/neighbor/pair_density.hpp"
 #include "shaker/util/parallel.hpp"
 
 namespace shaker {
 
 namespace {
-
-struct CellGrid {
-  int nx = 1, ny = 1;
-  double inv_wx = 1, inv_wy = 1;
-
-  CellGrid(const Box& box, double cell_size) {
-    nx = std::max(1, static_cast<int>(box.lx / cell_size));
-    ny = std::max(1, static_cast<int>(box.ly / cell_size));
-    inv_wx = nx / box.lx;
-    inv_wy = ny / box.ly;
-  }
-  // Particles pushed slightly past a wall during a step are binned into the edge cell.
-  int cx(double x) const { return std::clamp(static_cast<int>(x * inv_wx), 0, nx - 1); }
-  int cy(double y) const { return std::clamp(static_cast<int>(std::floor(y * inv_wy)), 0, ny - 1); }
-  // Column-major: the paper's boxes are wide, so neighbors in the next column of cells
-  // are ~ny cells away in memory rather than ~nx.
-  int cell(double x, double y) const { return cx(x) * ny + cy(y); }
-  int cells() const { return nx * ny; }
-};
 
 // Counting sort of particle indices by cell.
 struct Binning {
@@ -205,6 +188,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   if (counts) {
     counts->within_inner = counts->within_middle = 0;
     for (const Tally& t : block_tally) counts->within_inner += t.inner, counts->within_middle += t.middle;
+    counts->pair_density = pair_density_of_cells(grid, box, cells.start);
   }
 }
 

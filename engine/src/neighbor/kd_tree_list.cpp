@@ -7,6 +7,7 @@
 #include <nanoflann.hpp>
 
 #include "shaker/neighbor/neighbor_list.hpp"
+#include "shaker/neighbor/pair_density.hpp"
 #include "shaker/util/parallel.hpp"
 
 namespace shaker {
@@ -81,6 +82,7 @@ void build_kd_tree_list(const Particles& p, const Box& box, double cutoff, Neigh
   if (counts) {
     counts->within_inner = std::accumulate(within_inner.begin(), within_inner.end(), std::uint64_t{0});
     counts->within_middle = std::accumulate(within_middle.begin(), within_middle.end(), std::uint64_t{0});
+    counts->pair_density = pair_density(p.x, p.y, box, cutoff);
   }
 
   out.cutoff = cutoff;

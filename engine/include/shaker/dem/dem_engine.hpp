@@ -44,6 +44,7 @@
 #include "shaker/dem/tile_sweep.hpp"
 #include "shaker/effects/body_force.hpp"
 #include "shaker/neighbor/adaptive_skin.hpp"
+#include "shaker/neighbor/pair_density.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/sim/ledger.hpp"
 #include "shaker/sim/pair_needs.hpp"
@@ -111,7 +112,7 @@ class DemEngine {
     }
     select_from_list();
     // A function of the positions at the build, which the state holds: counted again.
-    if (s_.adapt_skin) pair_density_ = AdaptiveSkin::pair_density(x_ref_, y_ref_, s_.box);
+    if (s_.adapt_skin) pair_density_ = pair_density(x_ref_, y_ref_, s_.box, list_.cutoff);
     for (std::uint32_t i = 0; i < p_.size(); ++i)
       if (p_.fx[i] != 0 || p_.fy[i] != 0) forced_[sweep_.tile_of(i)].push_back(i);
   }
@@ -465,6 +466,7 @@ class DemEngine {
     build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_, s_.adapt_skin ? &counts : nullptr);
     entries_within_base_ = counts.within_inner;
     entries_within_mid_ = counts.within_middle;
+    pair_density_ = counts.pair_density;
     if (carries_entries()) map_entries(new_to_old);
     if constexpr (needs.contacts) carry_over(contact_flags_, old_contact_flags_, std::uint8_t{0});
     if (law_.matches_hard_disks()) {
@@ -481,7 +483,6 @@ class DemEngine {
       std::fill(p_.fy.begin() + b, p_.fy.begin() + e, 0.0);
     });
     select_from_list();
-    if (s_.adapt_skin) pair_density_ = AdaptiveSkin::pair_density(x_ref_, y_ref_, s_.box);
   }
 
   // What the sweep visits, from the list and the positions at the last build: the tiles'
@@ -829,7 +830,7 @@ class DemEngine {
   // The list's entries within 1 + contact reach, and within that plus skin / 2, of their
   // disk when it was built: what an adapted skin weighs (counted only with adapt_skin).
   std::uint64_t entries_within_base_ = 0, entries_within_mid_ = 0;
-  double pair_density_ = 0;  // of the disks at the build (AdaptiveSkin::pair_density), with adapt_skin
+  double pair_density_ = 0;  // of the disks at the build (neighbor/pair_density.hpp), with adapt_skin
 
   NeighborList list_;
   std::vector<double> x_ref_, y_ref_;

@@ -16,11 +16,11 @@
 //   - within the present skin, from the counts of the build: the entries within b of
 //     their disk, which no skin changes, and those of the shell's inner and outer half,
 //     E going linearly in the shell's area between them;
-//   - beyond it, at the disk-weighted density of the disks at the build (pairs per disk
-//     per unit area, from squares of a few diameters), since the shell's own counts do not
-//     say what lies beyond it: in a dense layer the pairs crowd at contact, and from a
-//     skin of 0.1 its outer half's density, carried outwards, put 3.5 times the entries
-//     a skin of 0.3 holds.
+//   - beyond it, at the disk-weighted pair density of the disks at the build
+//     (neighbor/pair_density.hpp), since the shell's own counts do not say what lies
+//     beyond it: in a dense layer the pairs crowd at contact, and from a skin of 0.1 its
+//     outer half's density, carried outwards, put 3.5 times the entries a skin of 0.3
+//     holds.
 // The constants are measured (shaker-bench-neighbors, one thread, cell lists): ~3.5 ns per
 // entry per step, ~90 ns per disk and ~25 ns per entry a build.
 //
@@ -31,9 +31,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <vector>
-
-#include "shaker/state/box.hpp"
 
 namespace shaker {
 
@@ -46,13 +43,9 @@ struct AdaptiveSkin {
   // No narrower than this: a narrower shell lies within the peak of the pair correlation
   // at contact, whose shape the counts of its two halves do not resolve.
   static constexpr double narrowest = 0.1;
-  // The side of the squares the disk-weighted density is counted in, in diameters: wide
-  // enough to hold pairs beyond the peak at contact, narrow enough for a dense layer.
-  static constexpr double density_square = 3;
-
   // What a build saw: its skin, the steps since the build before, the list entries per
   // disk within `base` (1 + contact reach), in the inner half of the shell beyond (out to
-  // base + skin / 2) and in its outer half, and the disks' pair density (pair_density()).
+  // base + skin / 2) and in its outer half, and the disks' pair density (pair_density.hpp).
   struct Build {
     double skin;
     std::uint64_t steps;
@@ -60,25 +53,6 @@ struct AdaptiveSkin {
     double entries_inside, entries_inner_shell, entries_outer_shell;
     double pair_density;
   };
-
-  // Pairs per disk per unit area among the disks at (x, y): the sum over squares of about
-  // density_square diameters of N_c (N_c - 1), over N times a square's area.
-  static double pair_density(const std::vector<double>& x, const std::vector<double>& y, const Box& box) {
-    const std::size_t n = x.size();
-    if (n < 2) return 0;
-    const auto nx = static_cast<std::size_t>(std::max(1.0, std::floor(box.lx / density_square)));
-    const auto ny = static_cast<std::size_t>(std::max(1.0, std::floor(box.ly / density_square)));
-    const double wx = box.lx / nx, wy = box.ly / ny;
-    std::vector<std::uint32_t> count(nx * ny, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto cx = std::min(nx - 1, static_cast<std::size_t>(std::max(0.0, x[i] / wx)));
-      const auto cy = std::min(ny - 1, static_cast<std::size_t>(std::max(0.0, y[i] / wy)));
-      ++count[cx * ny + cy];
-    }
-    std::uint64_t pairs = 0;
-    for (const std::uint32_t c : count) pairs += std::uint64_t{c} * (c > 0 ? c - 1 : 0);
-    return static_cast<double>(pairs) / (static_cast<double>(n) * wx * wy);
-  }
 
   // The list entries per disk the model expects at skin s.
   static double entries(const Build& b, double s) {

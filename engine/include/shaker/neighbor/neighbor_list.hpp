@@ -23,12 +23,14 @@ struct NeighborList {
 
 enum class NeighborMethod { cell_list, kd_tree };
 
-// The entries of a list closer than two radii (inner <= middle <= the cutoff), counted by
-// its build from the distances it computes anyway: the adapted skin's shell
-// (neighbor/adaptive_skin.hpp).
+// What the adapted skin (neighbor/adaptive_skin.hpp) needs from a build: the entries of
+// the list closer than two radii (inner <= middle <= the cutoff), counted from the
+// distances the build computes anyway, and the disks' pair density on the grid of the
+// cutoff (neighbor/pair_density.hpp).
 struct EntryCounts {
   double inner = 0, middle = 0;
   std::uint64_t within_inner = 0, within_middle = 0;
+  double pair_density = 0;
 };
 
 // Builds `out` for the current positions. x (and y if periodic) must lie in the box. With
