@@ -67,4 +67,37 @@ if bad:
     sys.exit(1)
 print("ok: resumed run equals the uninterrupted one in every dataset and summary value")
 PY
-echo "4 passed, 0 failed"
+if [[ $engine == dem ]]; then
+  # A checkpoint whose flags predate --adapt-skin (the key absent) ran with a fixed skin, and
+  # continues with it although the skin is adapted by default now: the flag's line is taken
+  # out of a stopped run's checkpoint, which is sealed again, and the run resumed.
+  fixed=(--engine dem --lx 40 --t-end 120 --t-equil 10 --seed 5 --quiet --no-adapt-skin)
+  "$box" "${fixed[@]}" --out "$dir/fixed.h5" >"$dir/fixed.txt"
+  rc=0
+  "$box" "${fixed[@]}" --out "$dir/legacy.h5" --stop-at 60 >/dev/null 2>&1 || rc=$?
+  [[ $rc -eq 130 ]] || { echo "FAIL: the legacy run was not stopped (rc $rc)"; exit 1; }
+  /usr/bin/python3 - "$dir/legacy.h5.checkpoint" <<'PY'
+import ctypes, re, sys
+import h5py
+path = sys.argv[1]
+with h5py.File(path, "r+") as f:
+    config = f.attrs["config"]
+    config = config.decode() if isinstance(config, bytes) else config
+    assert "adapt-skin=false\n" in config, config
+    f.attrs.modify("config", config.replace("adapt-skin=false\n", ""))
+data = bytearray(open(path, "rb").read())
+header = 512
+fmt = re.search(rb"format (\d+)\n", data[:header]).group(1).decode()
+xxh64 = ctypes.CDLL("libxxhash.so.0").XXH64
+xxh64.restype, xxh64.argtypes = ctypes.c_uint64, [ctypes.c_char_p, ctypes.c_size_t, ctypes.c_uint64]
+body = bytes(data[header:])
+text = f"shaker checkpoint\nformat {fmt}\nbytes {len(data)}\nxxh64 {xxh64(body, len(body), 0):016x}\n".encode()
+data[:header] = text + bytes(header - len(text))
+open(path, "wb").write(data)
+PY
+  "$box" --out "$dir/legacy.h5" --resume --quiet >"$dir/legacy.txt"
+  want=$(grep '^state digest' "$dir/fixed.txt"); got=$(grep '^state digest' "$dir/legacy.txt")
+  [[ -n $want && $want == "$got" ]] || { echo "FAIL: the legacy run resumed to '$got', the fixed-skin run ends at '$want'"; exit 1; }
+  echo "ok: a checkpoint without the adapt-skin flag continued with its fixed skin ($got)"
+fi
+echo "passed"

@@ -132,11 +132,14 @@ void add_run_options(CLI::App& app, RunOptions& o) {
   app.add_option("--t-equil", o.t_equil, "time averages start after this time")->capture_default_str();
   app.add_option("--sample-every", o.sample_every, "interval of time series and profile samples")
       ->capture_default_str();
-  app.add_option("--skin", o.skin, "Verlet skin; the list is rebuilt when a disk has moved skin / 2 [sigma]")
+  app.add_option("--skin", o.skin,
+                 "Verlet skin of the first list (of every list with --no-adapt-skin); a list is rebuilt when a disk "
+                 "has moved skin / 2 [sigma]")
       ->capture_default_str();
-  app.add_flag("--adapt-skin", o.adapt_skin,
+  app.add_flag("--adapt-skin,!--no-adapt-skin", o.adapt_skin,
                "dem: each list build chooses the next skin from how soon the fastest disks forced it, balancing "
-               "builds against the list's length (--skin is the first list's)");
+               "builds against the list's length (the default); --no-adapt-skin holds --skin fixed")
+      ->default_str(o.adapt_skin ? "true" : "false");  // a flag captures none: the config would read "false"
   app.add_option("--neighbor", o.neighbor, "neighbor list builder")
       ->check(CLI::IsMember({"cells", "kdtree"}))
       ->capture_default_str();
@@ -466,6 +469,12 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
       std::fprintf(stderr, "%s: error: --resume: %s\n", name.c_str(), e.what());
     return 2;
   }
+  // A flag whose default changed after it was introduced: a stopped run whose flags lack
+  // it ran with its first default.
+  for (const auto& [key, first_default] : {std::pair<std::string, std::string>{"adapt-skin", "false"}})
+    if (first.get_option_no_throw("--" + key) != nullptr && stored.find("\n" + key + "=") == std::string::npos &&
+        !stored.starts_with(key + "="))
+      stored += key + "=" + first_default + "\n";
   // The stopped run's flags become the defaults, less its own --stop-at, which is spent
   // (a new one may be given).
   std::vector<std::pair<std::string, std::string>> defaults;

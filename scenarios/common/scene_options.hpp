@@ -39,7 +39,7 @@ struct RunOptions {
   double sample_every = 1;
   // Numerics.
   double skin = 0.3;
-  bool adapt_skin = false;
+  bool adapt_skin = true;  // each build chooses the next skin (neighbor/adaptive_skin.hpp)
   std::string neighbor = "cells";
   int reorder_every = 10;
   std::uint64_t seed = 1;
