@@ -156,6 +156,7 @@ Summary summarize_run(const Engine& engine, std::tuple<Obs...>& observers, const
   s.add("wall seconds per time unit", wall / (engine.time() > 0 ? engine.time() : 1));
   if constexpr (is_time_stepped<Engine>) {
     s.add("neighbor builds", static_cast<double>(l.neighbor_builds));
+    s.add("neighbor skin", engine.settings().skin);  // the last list's: the adapted one, or --skin held fixed
     s.add("particle-steps/s", work / wall);
     const PhaseTimes& t = engine.phase_times();
     s.add("seconds integrate", t.integrate);
