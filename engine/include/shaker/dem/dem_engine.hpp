@@ -274,8 +274,9 @@ class DemEngine {
   std::uint64_t steps() const { return ledger_.steps; }
 
  private:
-  // What one tile of a step's sweep found; joined in tile order.
-  struct TileTally {
+  // What one tile of a step's sweep found; joined in tile order. A cache line of its own:
+  // the tile's thread writes it, and a neighbouring tile may be another thread's.
+  struct alignas(64) TileTally {
     double fastest2 = 0;       // the largest |v|^2 after the kick
     double wall_largest2 = 0;  // the largest squared displacement since the build of a disk near a wall
     WallTally bottom, top;
@@ -307,7 +308,9 @@ class DemEngine {
   // One pass over the tiles: kick, drift and walls, then the forces on the current list.
   template <bool matched>
   void sweep(double kick, std::uint64_t step_number, double step_time, bool timed) {
-    tiles_.assign(sweep_.tiles(), TileTally{});
+    // Each tile's tally is cleared by the thread that drifts it: cleared here, on the
+    // calling thread, every tally would move between the cores' caches at every step.
+    if (tiles_.size() != sweep_.tiles()) tiles_.resize(sweep_.tiles());
     chunks_now_ = chunks();
     sweep_.run(
         chunks_now_, [&](std::size_t t) { drift_tile(t, kick, step_number, step_time, timed); },
@@ -355,6 +358,7 @@ class DemEngine {
   void drift_tile(std::size_t t, double kick, std::uint64_t step_number, double step_time, bool timed) {
     const Clock::time_point t0 = timed ? Clock::now() : Clock::time_point{};
     TileTally& out = tiles_[t];
+    out = TileTally{};
     for (const std::uint32_t i : forced_[t]) {
       p_.vx[i] += kick * p_.fx[i];
       p_.vy[i] += kick * p_.fy[i];
