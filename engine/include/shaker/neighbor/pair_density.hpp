@@ -4,8 +4,10 @@
 // entries a shell wider than the present one would add. The squares are blocks of whole
 // cells of a CellGrid, about density_square diameters a side: wide enough to hold pairs
 // beyond the peak at contact, narrow enough for a dense layer. The cell-list builder sums
-// the density from the cells it has just filled, at no cost per disk; the k-d tree builder
-// and a state read back bin the positions on the same grid, which gives the same bits.
+// the density from the cells it has just filled, without a second pass over the disks;
+// the k-d tree builder and a state read back bin the positions on the same grid, which
+// gives the same bits.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
