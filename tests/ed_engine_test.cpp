@@ -322,6 +322,12 @@ TEST_CASE("the calendar keeps the least entry of the reference schedule through 
          return now + (std::uniform_int_distribution<int>(0, 9)(g) == 0 ? 1e30 : 1.0) *
                           std::exponential_distribution<>(1.0)(g);
        }},
+      // A rate that changes a thousandfold every few time units: the buckets' width is
+      // measured again and the entries filed anew.
+      {"changing rate",
+       [](std::mt19937_64& g, double now) {
+         return now + (static_cast<int>(now / 3) % 2 == 0 ? 1.0 : 1e-3) * std::exponential_distribution<>(1.0)(g);
+       }},
       // Gaps far longer than the calendar after a stretch of rapid events.
       {"bursts and gaps",
        [](std::mt19937_64& g, double now) {
