@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -16,6 +17,7 @@
 #include "support/bench_flags.hpp"
 #include "support/paper_scene.hpp"
 #include "support/report.hpp"
+#include "shaker/util/parallel.hpp"
 
 using namespace shaker;
 using namespace shaker::bench;
@@ -24,8 +26,32 @@ namespace {
 
 using Engine = BoxEngine;
 
+// What one parallel region of `threads` tasks costs beyond its work, when each task works
+// for `work` seconds (a step's length: the sweep is one such region per step): the start
+// of the tasks on the other threads and the join. The median of batches, so that a
+// preempted batch does not count. Under the caller's thread limit; 0 for one thread.
+double region_overhead_seconds(int threads, double work) {
+  if (threads < 2) return 0;
+  auto busy = [work] {
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < work) {
+    }
+  };
+  constexpr int batches = 11;
+  const int per_batch = std::max(10, static_cast<int>(2e-3 / work));
+  std::vector<double> batch(batches);
+  for (double& b : batch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < per_batch; ++k) for_each_task(static_cast<std::size_t>(threads), [&](std::size_t) { busy(); });
+    b = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / per_batch - work;
+  }
+  std::nth_element(batch.begin(), batch.begin() + batches / 2, batch.end());
+  return std::max(0.0, batch[batches / 2]);
+}
+
 struct Sample {
   double wall = 0, particle_steps_per_s = 0, collisions_per_s = 0, bytes_per_disk = 0;
+  double region_seconds = 0;  // a parallel region's cost beyond its work (one per step)
   PhaseTimes phases;
   std::uint64_t builds = 0;
   double skin_end = 0;  // the skin of the last list (the adapted one with --adapt-skin)
@@ -45,6 +71,7 @@ Sample measure(const PaperScene& s, const Particles& start, int threads, std::ui
   r.phases = e.phase_times();
   r.builds = e.ledger().neighbor_builds;
   r.skin_end = e.settings().skin;
+  r.region_seconds = region_overhead_seconds(threads, r.wall / static_cast<double>(steps));
   return r;
 }
 
@@ -77,8 +104,9 @@ static int run(int argc, char** argv) {
   print_build_line("shaker-bench-throughput");
   std::printf("# t_c %g, %g steps per contact (dt %g), %s contacts, skin %g%s\n", base.tc, base.steps_per_contact,
               base.dt(), contact_model.c_str(), base.skin, adapt_skin ? " adapted from its first build on" : "");
-  std::printf("%8s %6s %7s %12s %11s %9s %6s %7s %7s %7s %7s %7s %10s %10s\n", "N", "n0", "threads", "p-steps/s",
-              "coll/s", "s/t-unit", "eff", "integ%", "walls%", "neigh%", "force%", "idle%", "steps/bld", "bytes/disk");
+  std::printf("%8s %6s %7s %12s %11s %9s %6s %7s %7s %7s %7s %7s %8s %10s %10s\n", "N", "n0", "threads", "p-steps/s",
+              "coll/s", "s/t-unit", "eff", "integ%", "walls%", "neigh%", "force%", "idle%", "region%", "steps/bld",
+              "bytes/disk");
   nlohmann::json results = nlohmann::json::array();
   for (const double n0 : flags.n0)
     for (const std::size_t n : flags.n) {
@@ -103,10 +131,13 @@ static int run(int argc, char** argv) {
         const double per_time_unit = n / (scene.dt() * p);  // wall seconds per unit of simulated time
         const double steps_per_build = double(steps) / rs.front().builds;
         const double bytes = rs.front().bytes_per_disk;
-        std::printf("%8zu %6.3g %7d %12.4g %11.4g %9.3g %6.3f %7.1f %7.1f %7.1f %7.1f %7.1f %10.1f %10.0f\n", n, n0,
-                    t, p, c, per_time_unit, eff, share(&PhaseTimes::integrate), share(&PhaseTimes::walls),
+        // The sweep's region against the wall time of a step.
+        const double region = median_of(rs, [](const Sample& s) { return s.region_seconds; });
+        const double region_share = region * p / n;
+        std::printf("%8zu %6.3g %7d %12.4g %11.4g %9.3g %6.3f %7.1f %7.1f %7.1f %7.1f %7.1f %8.1f %10.1f %10.0f\n", n,
+                    n0, t, p, c, per_time_unit, eff, share(&PhaseTimes::integrate), share(&PhaseTimes::walls),
                     share(&PhaseTimes::neighbors), share(&PhaseTimes::forces), share(&PhaseTimes::idle),
-                    steps_per_build, bytes);
+                    100 * region_share, steps_per_build, bytes);
         const double skin_end = median_of(rs, [](const Sample& s) { return s.skin_end; });
         if (adapt_skin) std::printf("# N = %zu, %d threads: adapted skin %.3f at the end\n", n, t, skin_end);
         results.push_back({{"n", n}, {"n0", n0}, {"threads", t}, {"particle_steps_per_s", p},
@@ -116,6 +147,7 @@ static int run(int argc, char** argv) {
                            {"neighbors_share", share(&PhaseTimes::neighbors) / 100},
                            {"forces_share", share(&PhaseTimes::forces) / 100},
                            {"idle_share", share(&PhaseTimes::idle) / 100},
+                           {"parallel_region_seconds", region}, {"parallel_region_share", region_share},
                            {"steps_per_build", steps_per_build}, {"bytes_per_disk", bytes}, {"steps", steps},
                            {"skin_end", skin_end},
                            {"repeats", repeat}});
