@@ -11,8 +11,10 @@
 // force pass on another would move every cache line between the cores at each step,
 // which costs more than the work at the paper's sizes. The tiles whose rows reach into
 // another chunk (at the chunk boundaries and across the periodic seam) get their forces
-// at the end of their chunk if the tiles they reach have drifted by then, else once every
-// chunk has drifted. The chunks start equal; on the steps the caller times,
+// at the end of their chunk once the tiles they reach have drifted: at once if they have,
+// after a short wait if their chunk is running, else once every chunk has drifted. A
+// chunk then waits for the chunks still running, so that the parallel region ends with
+// its last chunk and no thread sleeps in the join. The chunks start equal; on the steps the caller times,
 // each boundary moves by up to one tile towards the split that would let the chunks end
 // together (cores do not run alike, and the work per tile varies with the density).
 //
