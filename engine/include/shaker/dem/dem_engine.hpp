@@ -564,10 +564,13 @@ class DemEngine {
   // indices the old rows are not sorted by), by a binary search per entry.
   static constexpr std::uint32_t no_entry = ~std::uint32_t{0};
   void map_entries(const std::vector<std::uint32_t>& new_to_old) {
-    entry_origin_.assign(list_.neighbors.size(), no_entry);
-    if (old_list_.rows() != list_.rows()) return;  // first build: nothing touches yet
+    // Every entry is written in the parallel loop (no serial fill of the whole array first).
+    entry_origin_.resize(list_.neighbors.size());
+    const bool first_build = old_list_.rows() != list_.rows();  // nothing touches yet
     const bool permuted = !new_to_old.empty();
     for_each_block(list_.rows(), [&](std::size_t b, std::size_t e) {
+      std::fill(entry_origin_.begin() + list_.offsets[b], entry_origin_.begin() + list_.offsets[e], no_entry);
+      if (first_build) return;
       for (std::size_t i = b; i < e; ++i) {
         const std::uint32_t oi = permuted ? new_to_old[i] : static_cast<std::uint32_t>(i);
         const auto row_begin = old_list_.neighbors.begin() + old_list_.offsets[oi];
