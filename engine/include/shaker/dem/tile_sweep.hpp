@@ -14,9 +14,10 @@
 // at the end of their chunk once the tiles they reach have drifted: at once if they have,
 // after a short wait if their chunk is running, else once every chunk has drifted. A
 // chunk then waits for the chunks still running, so that the parallel region ends with
-// its last chunk and no thread sleeps in the join. The chunks start equal; on the steps the caller times,
-// each boundary moves by up to one tile towards the split that would let the chunks end
-// together (cores do not run alike, and the work per tile varies with the density).
+// its last chunk and no thread sleeps in the join. The chunks start equal; on the steps
+// the caller times, each boundary moves by up to one tile towards the split that would
+// let the chunks end together (cores do not run alike, and the work per tile varies with
+// the density).
 //
 // What a tile computes depends on the tile alone, and results are joined in tile order,
 // so the trajectory is the same for any number of chunks.
