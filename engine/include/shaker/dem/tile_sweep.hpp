@@ -12,12 +12,11 @@
 // which costs more than the work at the paper's sizes. The tiles whose rows reach into
 // another chunk (at the chunk boundaries and across the periodic seam) get their forces
 // at the end of their chunk once the tiles they reach have drifted: at once if they have,
-// after a short wait if their chunk is running, else once every chunk has drifted. A
-// chunk then waits for the chunks still running, so that the parallel region ends with
-// its last chunk and no thread sleeps in the join. The chunks start equal; on the steps
-// the caller times, each boundary moves by up to one tile towards the split that would
-// let the chunks end together (cores do not run alike, and the work per tile varies with
-// the density).
+// after a short wait if their chunk is running, else once every chunk has drifted (the
+// region, for_each_task, ends with its last chunk: no thread sleeps in its join). The
+// chunks start equal; on the steps the caller times, each boundary moves by up to one
+// tile towards the split that would let the chunks end together (cores do not run alike,
+// and the work per tile varies with the density).
 //
 // What a tile computes depends on the tile alone, and results are joined in tile order,
 // so the trajectory is the same for any number of chunks.
@@ -27,7 +26,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <thread>
 #include <vector>
 
 #include "shaker/neighbor/neighbor_list.hpp"
@@ -101,16 +99,18 @@ class TileSweep {
     timed = timed && chunks > 1;
     if (++sweep_id_ == 0) sweep_id_ = 1;  // 0 marks "never drifted"
     const std::uint32_t id = sweep_id_;
+    // Chunks started, and those of them that have drifted all their tiles.
+    std::atomic<std::size_t> started{0}, drifted{0};
     for_each_task(chunks, [&](std::size_t c) {
       const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
-      chunk_started_[c].store(id, std::memory_order_release);
+      started.fetch_add(1, std::memory_order_acq_rel);
       std::uint32_t next = local_begin_[c];
       for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
         drift(t);
         drifted_in_[t].store(id, std::memory_order_release);
         for (; next < local_begin_[c + 1] && last_reached(local_[next]) <= t; ++next) forces(local_[next]);
       }
-      chunk_drifted_[c].store(id, std::memory_order_release);
+      drifted.fetch_add(1, std::memory_order_acq_rel);
       std::vector<std::uint32_t>& waiting = waiting_[c];
       waiting.clear();
       for (std::uint32_t k = edge_begin_[c]; k < edge_begin_[c + 1]; ++k) {
@@ -121,25 +121,26 @@ class TileSweep {
           waiting.push_back(u);
       }
       // The tiles still waiting reach a chunk that is still drifting; if it has started it
-      // will soon be done, so wait for it rather than leave them to after the region.
-      // (The wait is left out of the chunk's busy time, which measures its speed.)
+      // will soon be done, so wait for it rather than leave them to after the region (a
+      // chunk not started may be waiting for this very thread). The wait counts chunks, so
+      // one started later that drifts first can end it early; ready() decides each tile.
+      // It is left out of the chunk's busy time, which measures its speed.
       double waited = 0;
-      if (!waiting.empty() && timed_wait(c, chunk_drifted_.get(), id, timed, waited)) {
-        std::size_t kept = 0;
-        for (const std::uint32_t u : waiting)
-          if (ready(u, id))
-            forces(u);
-          else
-            waiting[kept++] = u;
-        waiting.resize(kept);
+      if (!waiting.empty()) {
+        const auto w0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
+        const std::size_t running = started.load(std::memory_order_acquire);
+        if (spin_until([&] { return drifted.load(std::memory_order_acquire) >= running; })) {
+          std::size_t kept = 0;
+          for (const std::uint32_t u : waiting)
+            if (ready(u, id))
+              forces(u);
+            else
+              waiting[kept++] = u;
+          waiting.resize(kept);
+        }
+        if (timed) waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
       }
       if (timed) busy_[c] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - waited;
-      // And wait for the running chunks to finish before returning, so that the region
-      // ends with the last of them: a thread that waits in TBB's join instead goes to sleep
-      // after a few microseconds, and waking it took ~25 us on a virtual machine (against a
-      // 420 us sweep at N = 153600 on two threads).
-      chunk_finished_[c].store(id, std::memory_order_release);
-      wait_for_chunks(c, chunk_finished_.get(), id);
     });
     left_.clear();
     for (const auto& w : waiting_) left_.insert(left_.end(), w.begin(), w.end());
@@ -197,48 +198,6 @@ class TileSweep {
                        [&](std::uint32_t t) { return drifted_in_[t].load(std::memory_order_acquire) == id; });
   }
 
-  // Spins until the chunks that were running when it was called (started this sweep, and
-  // not yet at `mark`, one of the per-chunk marks below) have reached `mark`. A chunk not
-  // started may be waiting for this very thread, and one started later may be this
-  // thread's next, so neither is waited for. Gives the core away after ~20 us (another
-  // thread may need it) and gives up after ~200 us, where sleeping costs little against
-  // the wait. True if they all got there.
-  bool wait_for_chunks(std::size_t c, const std::atomic<std::uint32_t>* mark, std::uint32_t id) {
-    std::vector<std::uint32_t>& running = running_[c];
-    running.clear();
-    for (std::size_t d = 0; d < chunks_; ++d)
-      if (chunk_started_[d].load(std::memory_order_acquire) == id && mark[d].load(std::memory_order_acquire) != id)
-        running.push_back(static_cast<std::uint32_t>(d));
-    using Clock = std::chrono::steady_clock;
-    const Clock::time_point start = running.empty() ? Clock::time_point{} : Clock::now();
-    for (std::uint32_t spins = 0; !running.empty(); ++spins) {
-      if (mark[running.back()].load(std::memory_order_acquire) == id) {
-        running.pop_back();
-        continue;
-      }
-      if (spins % 64 == 63) {
-        const double waited = std::chrono::duration<double>(Clock::now() - start).count();
-        if (waited > 200e-6) return false;
-        if (waited > 20e-6) std::this_thread::yield();
-      }
-      pause();
-    }
-    return true;
-  }
-  bool timed_wait(std::size_t c, const std::atomic<std::uint32_t>* mark, std::uint32_t id, bool timed,
-                  double& seconds) {
-    if (!timed) return wait_for_chunks(c, mark, id);
-    const auto t0 = std::chrono::steady_clock::now();
-    const bool all = wait_for_chunks(c, mark, id);
-    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return all;
-  }
-  static void pause() {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#endif
-  }
-
   // Equal chunks when the count changes.
   void use_chunks(std::size_t chunks) {
     chunks = std::clamp<std::size_t>(chunks, 1, tiles());
@@ -248,12 +207,6 @@ class TileSweep {
     for (std::size_t c = 0; c <= chunks; ++c) bounds_[c] = static_cast<std::uint32_t>(c * tiles() / chunks);
     busy_.assign(chunks, 0);
     speed_.assign(chunks, 0);
-    for (auto* marks : {&chunk_started_, &chunk_drifted_, &chunk_finished_}) {
-      *marks = std::make_unique<std::atomic<std::uint32_t>[]>(chunks);
-      for (std::size_t c = 0; c < chunks; ++c) (*marks)[c].store(0, std::memory_order_relaxed);
-    }
-    running_.assign(chunks, {});
-    for (auto& r : running_) r.reserve(chunks);
     ordered_ = false;
   }
 
@@ -294,9 +247,6 @@ class TileSweep {
   std::unique_ptr<std::atomic<std::uint32_t>[]> drifted_in_;
   std::size_t drifted_size_ = 0;
   std::uint32_t sweep_id_ = 0;
-  // Per chunk, the sweep in which it last started, drifted all its tiles, and finished.
-  std::unique_ptr<std::atomic<std::uint32_t>[]> chunk_started_, chunk_drifted_, chunk_finished_;
-  std::vector<std::vector<std::uint32_t>> running_;  // per chunk: the chunks it waits for
 };
 
 }  // namespace shaker

@@ -10,7 +10,11 @@
 // Loops shorter than `serial_below` run the same blocks on the calling thread: for small
 // systems waking the workers costs more than the loop (one body, serial or parallel).
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cstddef>
+#include <cstdint>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -67,12 +71,51 @@ inline std::size_t available_threads() {
   return std::min(arena, tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
 }
 
+// Spins until done() holds, for a wait of microseconds on work another thread is running:
+// a thread that blocks instead took ~25 us to wake on a virtual machine. Gives the core
+// away after ~20 us (another thread may need it) and gives up after ~200 us, where
+// sleeping costs little against the wait. True if done() held.
+template <class Done>
+bool spin_until(const Done& done) {
+  using Clock = std::chrono::steady_clock;
+  if (done()) return true;
+  const Clock::time_point start = Clock::now();
+  for (std::uint32_t spins = 1;; ++spins) {
+    if (done()) return true;
+    if (spins % 64 == 0) {
+      const double waited = std::chrono::duration<double>(Clock::now() - start).count();
+      if (waited > 200e-6) return false;
+      if (waited > 20e-6) std::this_thread::yield();
+    }
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+}
+
 // body(k) for k in [0, tasks), one task each, spread over the threads so that task k runs
 // on the same thread from one call to the next (TBB's static partitioner keeps that
 // affinity): for work that should stay in one core's cache across calls.
+//
+// Each task, once done, waits (spin_until) for the tasks then running on other threads,
+// so that the region ends with its last task: a thread left in TBB's join goes to sleep
+// after a few microseconds, and its wake-up cost ~26 us of a 420 us DEM step at
+// N = 153600 on two threads. Only tasks already started are waited for: one not started
+// may be this thread's next. (The wait counts tasks, so one started later that ends first
+// can end it early; TBB's join still waits for every task.)
 template <class Body>
 void for_each_task(std::size_t tasks, const Body& body) {
-  detail::for_blocks(tasks, false, body, tbb::static_partitioner());
+  std::atomic<std::size_t> started{0}, finished{0};
+  detail::for_blocks(
+      tasks, false,
+      [&](std::size_t k) {
+        started.fetch_add(1, std::memory_order_acq_rel);
+        body(k);
+        const std::size_t running = started.load(std::memory_order_acquire);
+        finished.fetch_add(1, std::memory_order_acq_rel);
+        spin_until([&] { return finished.load(std::memory_order_acquire) >= running; });
+      },
+      tbb::static_partitioner());
 }
 
 // acc_k = body(begin, end, identity) per block; returns join(...join(join(identity, acc_0), acc_1)..., acc_last).
