@@ -1,17 +1,21 @@
-// Neighbor lists (neighbor/neighbor_list.hpp) against an O(N^2) oracle: both builders on
-// static configurations, the engine's list through many rebuilds, the builders'
+// Neighbor lists (neighbor/neighbor_list.hpp) against an O(N^2) oracle: the binning by
+// cell against a plain stable sort, both builders on static configurations, the engine's list through many rebuilds, the builders'
 // interchangeability, and identities kept through reordering.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <random>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <tbb/global_control.h>
+
 #include "shaker/neighbor/adaptive_skin.hpp"
+#include "shaker/neighbor/cell_binning.hpp"
 #include "shaker/neighbor/pair_density.hpp"
 #include "shaker/util/digest.hpp"
 #include "support/small_scenes.hpp"
@@ -130,6 +134,51 @@ void check_builders_against_oracle(const Particles& p, const Box& box, double cu
 }
 
 }  // namespace
+
+TEST_CASE("binning by cell is the stable sort by cell at any thread count") {
+  // Large enough for the parallel passes (from 8192 disks) and for many blocks and groups
+  // of cells, with grids of more cells than disks (the paper's gas), of fewer cells than
+  // the 64 groups, and of a single column; and one size below the parallel threshold.
+  struct Case {
+    Box box;
+    double cell_size;
+    std::size_t n;
+    bool clustered;  // half the disks in one corner cell, the rest spread
+  };
+  const Case cases[] = {{{400, 100, false}, 1.3, 20000, false},
+                        {{400, 100, false}, 1.3, 20000, true},
+                        {{12, 9, true}, 2.5, 17000, false},
+                        {{3.9, 300, true}, 1.3, 9000, true},
+                        {{60, 40, false}, 1.3, 5000, false}};
+  for (const Case& c : cases) {
+    const CellGrid grid(c.box, c.cell_size);
+    std::mt19937_64 gen(2024 + c.n + grid.cells());
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    Particles p;
+    p.resize(c.n);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const bool corner = c.clustered && i % 2 == 0;
+      p.x[i] = (corner ? 0.5 * c.cell_size : c.box.lx) * u01(gen);
+      p.y[i] = (corner ? 0.5 * c.cell_size : c.box.ly) * u01(gen);
+    }
+    std::vector<std::uint32_t> expected(c.n);
+    std::iota(expected.begin(), expected.end(), 0u);
+    std::stable_sort(expected.begin(), expected.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return grid.cell(p.x[a], p.y[a]) < grid.cell(p.x[b], p.y[b]);
+    });
+    scratch_vector<std::uint32_t> expected_start(grid.cells() + 1, 0);
+    for (std::size_t i = 0; i < c.n; ++i) ++expected_start[grid.cell(p.x[i], p.y[i]) + 1];
+    std::partial_sum(expected_start.begin(), expected_start.end(), expected_start.begin());
+    for (const int threads : {1, 2, 3, 8}) {
+      INFO(c.n << " disks on " << grid.nx << " x " << grid.ny << " cells, " << threads << " threads"
+               << (c.clustered ? ", clustered" : ""));
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      const CellBinning binning = bin_by_cell(p, grid);
+      CHECK(binning.sorted == expected);
+      CHECK(binning.start == expected_start);
+    }
+  }
+}
 
 TEST_CASE("both builders find exactly the oracle's pairs in initial states") {
   const double cutoff = 1.3;

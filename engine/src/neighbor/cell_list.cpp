@@ -1,52 +1,27 @@
 // Cell-list builder: bin particles into cells no smaller than the cutoff, then search the
 // 3 x 3 block of cells around each particle.
 #include <algorithm>
-#include <numeric>
 
+#include "shaker/neighbor/cell_binning.hpp"
 #include "shaker/neighbor/cell_grid.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/neighbor/pair_density.hpp"
 #include "shaker/util/parallel.hpp"
+#include "shaker/util/scratch_vector.hpp"
 
 namespace shaker {
 
-namespace {
-
-// Counting sort of particle indices by cell.
-struct Binning {
-  std::vector<std::uint32_t> start;   // size cells + 1
-  std::vector<std::uint32_t> sorted;  // particle indices, cell by cell, stable
-};
-
-Binning bin(const Particles& p, const CellGrid& grid) {
-  const std::size_t n = p.size();
-  std::vector<std::uint32_t> cell_of(n);
-  for_each_block(n, [&](std::size_t b, std::size_t e) {
-    for (std::size_t i = b; i < e; ++i) cell_of[i] = grid.cell(p.x[i], p.y[i]);
-  });
-  Binning out;
-  out.start.assign(grid.cells() + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++out.start[cell_of[i] + 1];
-  std::partial_sum(out.start.begin(), out.start.end(), out.start.begin());
-  std::vector<std::uint32_t> fill(out.start.begin(), out.start.end() - 1);
-  out.sorted.resize(n);
-  for (std::size_t i = 0; i < n; ++i) out.sorted[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-  return out;
-}
-
-}  // namespace
-
 std::vector<std::uint32_t> cell_order(const Particles& p, const Box& box, double cell_size) {
-  return bin(p, CellGrid(box, cell_size)).sorted;
+  return bin_by_cell(p, CellGrid(box, cell_size)).sorted;
 }
 
 void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out, EntryCounts* counts) {
   const CellGrid grid(box, cutoff);
-  const Binning cells = bin(p, grid);
+  const CellBinning cells = bin_by_cell(p, grid);
   const std::size_t n = p.size();
   const double rc2 = cutoff * cutoff;
   // The candidates' coordinates in cell order, so that the search streams them.
-  std::vector<double> xs(n), ys(n);
+  scratch_vector<double> xs(n), ys(n);
   for_each_block(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       xs[k] = p.x[cells.sorted[k]];
@@ -108,7 +83,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   struct Tally {
     std::uint64_t inner = 0, middle = 0;
   };
-  auto gather_row = [&]<bool Counted>(std::size_t i, std::vector<std::uint32_t>& row, Tally& tally) {
+  auto gather_row = [&]<bool Counted>(std::size_t i, scratch_vector<std::uint32_t>& row, Tally& tally) {
     Range ranges[9];
     const int count = stencil(i, ranges);
     std::size_t candidates = 0;
@@ -151,16 +126,18 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     tally.middle += middle;
   };
 
-  // One pass: each block of particles gathers its rows into its own buffer; the buffers
-  // are then laid end to end. Rows come out nearly sorted (particles are kept in cell
-  // order), which an insertion sort finishes in about one pass.
+  // One pass: each block of particles gathers its rows into its own buffer, and counts
+  // each row's length into offsets[i + 1]; the buffers are then laid end to end, and each
+  // block turns its lengths into offsets on the way. Rows come out nearly sorted
+  // (particles are kept in cell order), which an insertion sort finishes in about one pass.
   out.cutoff = cutoff;
-  out.offsets.assign(n + 1, 0);
+  out.offsets.resize(n + 1);
+  out.offsets[0] = 0;
   const std::size_t grain = default_grain;
-  std::vector<std::vector<std::uint32_t>> block_rows((n + grain - 1) / grain);
+  std::vector<scratch_vector<std::uint32_t>> block_rows((n + grain - 1) / grain);
   std::vector<Tally> block_tally(block_rows.size());
   for_each_block(n, [&](std::size_t b, std::size_t e) {
-    std::vector<std::uint32_t>& rows = block_rows[b / grain];
+    scratch_vector<std::uint32_t>& rows = block_rows[b / grain];
     Tally tally;  // written to block_tally once: neighbouring blocks' tallies share a cache line
     rows.reserve(16 * (e - b));
     for (std::size_t i = b; i < e; ++i) {
@@ -179,11 +156,15 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     }
     block_tally[b / grain] = tally;
   }, grain);
-  std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
-  out.neighbors.resize(out.offsets[n]);
-  for_each_block(n, [&](std::size_t b, std::size_t) {
+  std::vector<std::uint32_t> block_start(block_rows.size() + 1, 0);
+  for (std::size_t k = 0; k < block_rows.size(); ++k)
+    block_start[k + 1] = block_start[k] + static_cast<std::uint32_t>(block_rows[k].size());
+  out.neighbors.resize(block_start.back());
+  for_each_block(n, [&](std::size_t b, std::size_t e) {
     const auto& rows = block_rows[b / grain];
-    std::copy(rows.begin(), rows.end(), out.neighbors.begin() + out.offsets[b]);
+    std::uint32_t offset = block_start[b / grain];
+    std::copy(rows.begin(), rows.end(), out.neighbors.begin() + offset);
+    for (std::size_t i = b; i < e; ++i) out.offsets[i + 1] = offset += out.offsets[i + 1];
   }, grain);
   if (counts) {
     counts->within_inner = counts->within_middle = 0;

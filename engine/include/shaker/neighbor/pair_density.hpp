@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <span>
 #include <vector>
 
 #include "shaker/neighbor/cell_grid.hpp"
@@ -23,7 +24,7 @@ inline constexpr double density_square = 3;
 
 // The disks binned on `grid`: start[c] is the first of cell c's in the cells' order
 // (column-major, as the cell-list builder sorts them), start[cells] their number.
-inline double pair_density_of_cells(const CellGrid& grid, const Box& box, const std::vector<std::uint32_t>& start) {
+inline double pair_density_of_cells(const CellGrid& grid, const Box& box, std::span<const std::uint32_t> start) {
   const std::uint32_t n = start.back();
   if (n < 2) return 0;
   const int kx = std::max(1, static_cast<int>(std::lround(density_square * grid.inv_wx)));
