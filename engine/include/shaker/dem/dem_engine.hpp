@@ -497,49 +497,76 @@ class DemEngine {
     if constexpr (!needs.contacts) touching_.resize(list_.neighbors.size());
     forced_.resize(tiles);
     for (auto& f : forced_) f.clear();
+    // The row of each entry: each row's first entry marked with its disk, then a running
+    // maximum down the entries (rows ascend). Branch-free, unlike a fill per row: at the
+    // paper's density most rows hold 0-3 entries, and their lengths defeat the predictor.
     row_of_.resize(list_.neighbors.size());
     for_each_block(
         tiles,
         [&](std::size_t b, std::size_t e) {
-          for (std::size_t i = sweep_.first_disk(b); i < sweep_.end_disk(e - 1); ++i)
-            std::fill(row_of_.begin() + list_.offsets[i], row_of_.begin() + list_.offsets[i + 1],
-                      static_cast<std::uint32_t>(i));
+          const std::uint32_t* __restrict offsets = list_.offsets.data();
+          std::size_t i0 = sweep_.first_disk(b), i1 = sweep_.end_disk(e - 1);
+          const std::uint32_t m0 = offsets[i0], m1 = offsets[i1];
+          if (m0 == m1) return;
+          while (offsets[i1 - 1] == m1) --i1;  // the empty rows at the end mark nothing
+          std::uint32_t* __restrict row = row_of_.data();
+          std::fill(row + m0, row + m1, 0u);
+          for (std::size_t i = i0; i < i1; ++i) row[offsets[i]] = static_cast<std::uint32_t>(i);
+          std::uint32_t disk = 0;
+          for (std::uint32_t m = m0; m < m1; ++m) row[m] = disk = std::max(disk, row[m]);
         },
         1, 16);
     // Between builds no disk moves more than skin / 2 plus one step, which the step()
     // guard keeps below skin / 2: disks farther than the skin from a wall cannot reach it.
-    // Counted per tile, then written in place.
-    auto select = [&](const auto& wall, TiledDisks& out) {
-      auto near = [&](std::size_t i) { return wall.plane.gap(y_ref_[i]) < s_.skin; };
-      out.tile_start.assign(tiles + 1, 0);
-      for_each_block(
-          tiles,
-          [&](std::size_t b, std::size_t e) {
-            for (std::size_t t = b; t < e; ++t)
-              for (std::size_t i = sweep_.first_disk(t); i < sweep_.end_disk(t); ++i) out.tile_start[t + 1] += near(i);
-          },
-          1, 16);
-      std::partial_sum(out.tile_start.begin(), out.tile_start.end(), out.tile_start.begin());
-      out.disks.resize(out.tile_start[tiles]);
-      out.x_ref.resize(out.disks.size());
-      out.y_ref.resize(out.disks.size());
+    // Counted per tile for both walls in one pass, then written in place in another.
+    constexpr bool bottom = is_wall<BottomWall>, top = is_wall<TopWall>;
+    if constexpr (bottom || top) {
+      auto near = [&](const auto& wall, std::size_t i) { return wall.plane.gap(y_ref_[i]) < s_.skin; };
+      if constexpr (bottom) bottom_candidates_.tile_start.assign(tiles + 1, 0);
+      if constexpr (top) top_candidates_.tile_start.assign(tiles + 1, 0);
       for_each_block(
           tiles,
           [&](std::size_t b, std::size_t e) {
             for (std::size_t t = b; t < e; ++t) {
-              std::uint32_t k = out.tile_start[t];
-              for (std::size_t i = sweep_.first_disk(t); i < sweep_.end_disk(t); ++i)
-                if (near(i)) {
-                  out.disks[k] = static_cast<std::uint32_t>(i);
-                  out.x_ref[k] = x_ref_[i];
-                  out.y_ref[k++] = y_ref_[i];
-                }
+              std::uint32_t near_bottom = 0, near_top = 0;
+              for (std::size_t i = sweep_.first_disk(t); i < sweep_.end_disk(t); ++i) {
+                if constexpr (bottom) near_bottom += near(bottom_, i);
+                if constexpr (top) near_top += near(top_, i);
+              }
+              if constexpr (bottom) bottom_candidates_.tile_start[t + 1] = near_bottom;
+              if constexpr (top) top_candidates_.tile_start[t + 1] = near_top;
             }
           },
           1, 16);
-    };
-    if constexpr (is_wall<BottomWall>) select(bottom_, bottom_candidates_);
-    if constexpr (is_wall<TopWall>) select(top_, top_candidates_);
+      auto size = [&](TiledDisks& out) {
+        std::partial_sum(out.tile_start.begin(), out.tile_start.end(), out.tile_start.begin());
+        out.disks.resize(out.tile_start[tiles]);
+        out.x_ref.resize(out.disks.size());
+        out.y_ref.resize(out.disks.size());
+      };
+      if constexpr (bottom) size(bottom_candidates_);
+      if constexpr (top) size(top_candidates_);
+      auto put = [&](TiledDisks& out, std::uint32_t& k, std::size_t i) {
+        out.disks[k] = static_cast<std::uint32_t>(i);
+        out.x_ref[k] = x_ref_[i];
+        out.y_ref[k++] = y_ref_[i];
+      };
+      for_each_block(
+          tiles,
+          [&](std::size_t b, std::size_t e) {
+            for (std::size_t t = b; t < e; ++t) {
+              std::uint32_t k_bottom = bottom ? bottom_candidates_.tile_start[t] : 0;
+              std::uint32_t k_top = top ? top_candidates_.tile_start[t] : 0;
+              for (std::size_t i = sweep_.first_disk(t); i < sweep_.end_disk(t); ++i) {
+                if constexpr (bottom)
+                  if (near(bottom_, i)) put(bottom_candidates_, k_bottom, i);
+                if constexpr (top)
+                  if (near(top_, i)) put(top_candidates_, k_top, i);
+              }
+            }
+          },
+          1, 16);
+    }
   }
 
   void check_settings() const {
