@@ -92,18 +92,27 @@ static int run(int argc, char** argv) {
       ->check(CLI::IsMember({"plain", "matched"}));
   bool adapt_skin = false;
   app.add_flag("--adapt-skin", adapt_skin, "the skin chosen at each list build, from --skin on, as in shaker-box");
+  double prune_shell = -1;
+  app.add_option("--prune-shell", prune_shell,
+                 "the shell of the list entries each step scans (diameters; the same trajectory for any): "
+                 "negative chooses it, 0 scans every entry")
+      ->capture_default_str();
   if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
   PaperScene base;
   base.tc = flags.tc, base.steps_per_contact = flags.steps_per_contact, base.skin = flags.skin;
   base.matched = contact_model == "matched";
   base.adapt_skin = adapt_skin;
+  base.prune_shell = prune_shell;
   const std::vector<int>& threads = flags.threads;
   const int repeat = flags.repeat;
   const double particle_steps = flags.particle_steps, t_relax = flags.t_relax;
 
   print_build_line("shaker-bench-throughput");
-  std::printf("# t_c %g, %g steps per contact (dt %g), %s contacts, skin %g%s\n", base.tc, base.steps_per_contact,
-              base.dt(), contact_model.c_str(), base.skin, adapt_skin ? " adapted from its first build on" : "");
+  std::printf("# t_c %g, %g steps per contact (dt %g), %s contacts, skin %g%s%s\n", base.tc, base.steps_per_contact,
+              base.dt(), contact_model.c_str(), base.skin, adapt_skin ? " adapted from its first build on" : "",
+              prune_shell == 0  ? ", every entry scanned"
+              : prune_shell > 0 ? (", entries pruned to a shell of " + std::to_string(prune_shell)).c_str()
+                                : "");
   std::printf("%8s %6s %7s %12s %11s %9s %6s %7s %7s %7s %7s %7s %8s %10s %10s\n", "N", "n0", "threads", "p-steps/s",
               "coll/s", "s/t-unit", "eff", "integ%", "walls%", "neigh%", "force%", "idle%", "region%", "steps/bld",
               "bytes/disk");
@@ -156,7 +165,7 @@ static int run(int argc, char** argv) {
   write_report(flags.json, "throughput",
                {{"q", base.q}, {"ly", base.ly}, {"tc", base.tc}, {"steps_per_contact", base.steps_per_contact},
                 {"contact_model", contact_model},
-                {"skin", base.skin}, {"adapt_skin", adapt_skin}, {"t_relax", t_relax},
+                {"skin", base.skin}, {"adapt_skin", adapt_skin}, {"prune_shell", prune_shell}, {"t_relax", t_relax},
                 {"particle_steps", particle_steps}},
                results);
   return 0;

@@ -30,6 +30,7 @@ struct PaperScene {
   double steps_per_contact = SceneOptions{}.steps_per_contact;
   double skin = SceneOptions{}.skin;
   bool adapt_skin = false;  // shaker-box's --adapt-skin
+  double prune_shell = -1;  // DemSettings::prune_shell (the benchmarks' --prune-shell)
   NeighborMethod neighbor_method = NeighborMethod::cell_list;
   std::uint64_t seed = SceneOptions{}.seed;
 
@@ -50,7 +51,8 @@ struct PaperScene {
             .adapt_skin = adapt_skin,
             .contact_reach = law().reach_limit,
             .neighbor_method = neighbor_method,
-            .reorder_every = 10};
+            .reorder_every = 10,
+            .prune_shell = prune_shell};
   }
   LinearSpringDashpot law() const { return calibrated_law(contact()); }
   Wall<ThermalRule> thermal_bottom() const {

@@ -31,6 +31,7 @@
 #include <concepts>
 #include <cstring>
 #include <numeric>
+#include <ranges>
 #include <sstream>
 #include <span>
 #include <stdexcept>
@@ -41,6 +42,7 @@
 #include "shaker/contact/contact_law.hpp"
 #include "shaker/dem/dem_settings.hpp"
 #include "shaker/dem/dem_state.hpp"
+#include "shaker/dem/pruned_entries.hpp"
 #include "shaker/dem/tile_sweep.hpp"
 #include "shaker/effects/body_force.hpp"
 #include "shaker/neighbor/adaptive_skin.hpp"
@@ -65,6 +67,7 @@ struct Empty {};
 struct TiledDisks {
   std::vector<std::uint32_t> disks, tile_start;
   std::vector<double> x_ref, y_ref;
+  std::vector<double> y_before;  // scratch of the walls: each disk's y before the step's drift
   std::span<const std::uint32_t> of_tile(std::size_t t) const {
     return std::span(disks).subspan(tile_start[t], tile_start[t + 1] - tile_start[t]);
   }
@@ -75,7 +78,8 @@ class DemEngine {
  public:
   DemEngine(const DemSettings& settings, Law law, Particles initial, BottomWall bottom = {}, TopWall top = {},
             BodyForce body_force = {})
-      : s_(settings), law_(law), p_(std::move(initial)), bottom_(bottom), top_(top), body_force_(body_force) {
+      : s_(settings), law_(law), p_(std::move(initial)), bottom_(bottom), top_(top), body_force_(body_force),
+        pruned_(settings.prune_shell) {
     check_settings();
     rebuild();
     ledger_.pairs += compute_forces().pairs;
@@ -85,7 +89,7 @@ class DemEngine {
   DemEngine(const DemSettings& settings, Law law, DemState saved, BottomWall bottom = {}, TopWall top = {},
             BodyForce body_force = {})
       : s_(settings), law_(law), p_(std::move(saved.particles)), bottom_(bottom), top_(top),
-        body_force_(body_force),
+        body_force_(body_force), pruned_(settings.prune_shell),
         ledger_(saved.ledger), first_step_(saved.first_step), displacement_bound_(saved.displacement_bound),
         last_build_step_(saved.last_build_step), entries_within_base_(saved.entries_within_base),
         entries_within_mid_(saved.entries_within_mid), list_(std::move(saved.list)),
@@ -161,6 +165,7 @@ class DemEngine {
     // From here v is half a step behind x, as the sweep's forces take it (the synchronized
     // velocity of their dissipated energy).
     first_step_ = false;
+    pruned_.begin_step(s_.dt, 1 + law_.reach_limit, s_.cutoff());
     const Clock::time_point sweep_start = Clock::now();
     const bool timed = step_number % timed_every == 0;
     if (law_.matches_hard_disks())
@@ -205,7 +210,12 @@ class DemEngine {
       done.pairs = again.pairs;
       done.pairs.contacts_begun += begun_in_sweep;
       done.closest = again.closest;
+      done.forced_next2 = again.forced_next2;
     }
+    double body_speed = 0;
+    if constexpr (has_body_force<BodyForce>) body_speed = s_.dt * std::hypot(body_force_.gx, body_force_.gy);
+    pruned_.end_step(std::sqrt(done.wall_move2), std::max({done.fastest2, done.wall_speed2, done.forced_next2}),
+                     body_speed);
     ledger_.pairs += done.pairs;
     if (1 - done.closest > s_.overlap_limit) throw_overlap();
   }
@@ -253,11 +263,12 @@ class DemEngine {
                         bytes(p_.id) + list_bytes(list_) + bytes(x_ref_) + bytes(y_ref_) + bytes(row_of_) +
                         bytes(reach_) + bytes(old_reach_) + bytes(damping_scale_) + bytes(old_damping_scale_);
     for (const auto& f : forced_) total += bytes(f);
+    total += pruned_.bytes();
     if constexpr (!needs.contacts) total += bytes(touching_);
     if (carries_entries()) total += list_bytes(old_list_) + bytes(entry_origin_);
     if constexpr (needs.contacts) total += bytes(contact_flags_) + bytes(old_contact_flags_);
     auto candidate_bytes = [&](const TiledDisks& c) {
-      return bytes(c.disks) + bytes(c.tile_start) + bytes(c.x_ref) + bytes(c.y_ref);
+      return bytes(c.disks) + bytes(c.tile_start) + bytes(c.x_ref) + bytes(c.y_ref) + bytes(c.y_before);
     };
     if constexpr (is_wall<BottomWall>) total += candidate_bytes(bottom_candidates_);
     if constexpr (is_wall<TopWall>) total += candidate_bytes(top_candidates_);
@@ -267,6 +278,7 @@ class DemEngine {
   const Particles& particles() const { return p_; }
   const Ledger& ledger() const { return ledger_; }
   const PhaseTimes& phase_times() const { return times_; }
+  const PrunedEntries& pruned_entries() const { return pruned_; }
   const NeighborList& neighbor_list() const { return list_; }
   const DemSettings& settings() const { return s_; }
   const Law& law() const { return law_; }
@@ -282,6 +294,11 @@ class DemEngine {
     WallTally bottom, top;
     PairTally pairs;
     double closest = 1;  // the smallest distance between centres of touching entries (1 if none)
+    // For the pruned entries' bound (pruned_entries.hpp): the largest squared distance a
+    // disk near a wall moved in the step (drift and wall together), the largest |v|^2 of
+    // those disks after the walls, and of v + dt f of the disks given a force (the
+    // velocity their next drift takes).
+    double wall_move2 = 0, wall_speed2 = 0, forced_next2 = 0;
     double drift_seconds = 0, wall_seconds = 0, force_seconds = 0;  // on timed steps
 
     void join(const TileTally& o) {
@@ -291,6 +308,9 @@ class DemEngine {
       top += o.top;
       pairs += o.pairs;
       closest = std::min(closest, o.closest);
+      wall_move2 = std::max(wall_move2, o.wall_move2);
+      wall_speed2 = std::max(wall_speed2, o.wall_speed2);
+      forced_next2 = std::max(forced_next2, o.forced_next2);
       drift_seconds += o.drift_seconds;
       wall_seconds += o.wall_seconds;
       force_seconds += o.force_seconds;
@@ -375,9 +395,20 @@ class DemEngine {
       return;
     }
     const Clock::time_point t1 = timed ? Clock::now() : Clock::time_point{};
-    auto resolve = [&](const auto& wall, const TiledDisks& candidates, WallTally& tally) {
+    auto resolve = [&](const auto& wall, TiledDisks& candidates, WallTally& tally) {
       const auto mine = candidates.of_tile(t);
+      // Where the drift started (to the round-off of x += dt v), for the distance moved.
+      double* before = candidates.y_before.data() + candidates.tile_start[t];
+      if (pruned_.enabled())
+        for (std::size_t k = 0; k < mine.size(); ++k) before[k] = p_.y[mine[k]] - s_.dt * p_.vy[mine[k]];
       wall.apply(p_, mine, step_number, step_time, tally);
+      if (pruned_.enabled())
+        for (std::size_t k = 0; k < mine.size(); ++k) {
+          const std::uint32_t i = mine[k];
+          const double dx = s_.dt * p_.vx[i], dy = p_.y[i] - before[k];
+          out.wall_move2 = std::max(out.wall_move2, dx * dx + dy * dy);
+          out.wall_speed2 = std::max(out.wall_speed2, p_.vx[i] * p_.vx[i] + p_.vy[i] * p_.vy[i]);
+        }
       for (std::size_t k = candidates.tile_start[t]; k < candidates.tile_start[t + 1]; ++k) {
         const std::uint32_t i = candidates.disks[k];
         const double dx = p_.x[i] - candidates.x_ref[k], dy = p_.y[i] - candidates.y_ref[k];
@@ -497,6 +528,7 @@ class DemEngine {
     if constexpr (!needs.contacts) touching_.resize(list_.neighbors.size());
     forced_.resize(tiles);
     for (auto& f : forced_) f.clear();
+    pruned_.invalidate(tiles);
     // The row of each entry: each row's first entry marked with its disk, then a running
     // maximum down the entries (rows ascend). Branch-free, unlike a fill per row: at the
     // paper's density most rows hold 0-3 entries, and their lengths defeat the predictor.
@@ -543,6 +575,7 @@ class DemEngine {
         out.disks.resize(out.tile_start[tiles]);
         out.x_ref.resize(out.disks.size());
         out.y_ref.resize(out.disks.size());
+        out.y_before.resize(out.disks.size());
       };
       if constexpr (bottom) size(bottom_candidates_);
       if constexpr (top) size(top_candidates_);
@@ -643,6 +676,7 @@ class DemEngine {
   struct ForcePass {
     PairTally pairs;
     double closest = 1;
+    double forced_next2 = 0;
   };
   ForcePass compute_forces() {
     return law_.matches_hard_disks() ? compute_forces_as<true>() : compute_forces_as<false>();
@@ -663,6 +697,7 @@ class DemEngine {
     for (const TileTally& t : tiles_) {
       pass.pairs += t.pairs;
       pass.closest = std::min(pass.closest, t.closest);
+      pass.forced_next2 = std::max(pass.forced_next2, t.forced_next2);
     }
     return pass;
   }
@@ -677,13 +712,59 @@ class DemEngine {
     else
       touching = touching_.data();
     TileTally& out = tiles_[t];
-    out.pairs.contacts_begun += scan_distances<matched>(m0, m1, touching);
+    if (pruned_.enabled()) {
+      double wall_move2 = 0;
+      for (const std::uint32_t u : sweep_.reached(t)) wall_move2 = std::max(wall_move2, tiles_[u].wall_move2);
+      if (pruned_.stale(t, std::sqrt(wall_move2))) {
+        if (pruned_.shell_now() > 0) prune<matched>(t, m0, m1, touching, pruned_.shell_now());
+        pruned_.pruned(t);
+      }
+    }
+    if (pruned_.enabled() && !pruned_.scans_all(t))
+      out.pairs.contacts_begun += scan_distances<matched>(pruned_.entries(t), touching);
+    else
+      out.pairs.contacts_begun += scan_distances<matched>(std::views::iota(m0, m1), touching);
     // Only the disks that had a force need it cleared (all forces are zeroed at builds).
     std::vector<std::uint32_t>& forced = forced_[t];
     for (const std::uint32_t i : forced) p_.fx[i] = p_.fy[i] = 0;
     forced.clear();
     out.closest = add_contact_forces<matched>(m0, m1, touching, forced, out.pairs);
+    const double dt = s_.dt;
+    for (const std::uint32_t i : forced) {
+      const double vx = p_.vx[i] + dt * p_.fx[i], vy = p_.vy[i] + dt * p_.fy[i];
+      out.forced_next2 = std::max(out.forced_next2, vx * vx + vy * vy);
+    }
     if (timed) out.force_seconds = seconds_since(t0);
+  }
+
+  // Tile t's entries in [m0, m1) closer than 1 + the law's largest reach + shell become
+  // the ones it scans (pruned_entries.hpp). The others are marked not touching, as their
+  // scan would mark them, and a contact of theirs has ended; a contact is touching, so
+  // only the few touching ones need it.
+  template <bool matched>
+  void prune(std::size_t t, std::uint32_t m0, std::uint32_t m1, std::uint8_t* __restrict touching, double shell) {
+    const double* __restrict x = p_.x.data();
+    const double* __restrict y = p_.y.data();
+    const std::uint32_t* __restrict row = row_of_.data();
+    const std::uint32_t* __restrict col = list_.neighbors.data();
+    const Box box = s_.box;
+    const double within = 1 + law_.reach_limit + shell, within2 = within * within;
+    auto& kept = pruned_.entries(t);
+    kept.resize(m1 - m0);
+    std::uint32_t* __restrict into = kept.data();
+    std::uint32_t count = 0;
+    for (std::uint32_t m = m0; m < m1; ++m) {
+      const std::uint32_t i = row[m], j = col[m];
+      const auto [dx, dy] = box.separation(x[i] - x[j], y[i] - y[j]);
+      const bool keep = dx * dx + dy * dy < within2;
+      into[count] = m;
+      count += keep;
+      if (!keep && touching[m]) [[unlikely]] {
+        touching[m] = 0;
+        if constexpr (matched) reach_[m] = not_in_contact;
+      }
+    }
+    kept.resize(count);
   }
 
   // touching[m] = (entry m overlaps); returns the contacts begun (i < j, was not touching).
@@ -693,8 +774,8 @@ class DemEngine {
   // bound: a contact begins at r < 1 + c u_n, and u_n = closing / r <= closing for r >= 1,
   // with closing = -(v_i - v_j) . (x_i - x_j), which needs no square root. Most entries
   // within the largest reach approach slowly, so this leaves few to look at closely.
-  template <bool matched>
-  std::uint64_t scan_distances(std::uint32_t m0, std::uint32_t m1, std::uint8_t* __restrict touching) {
+  template <bool matched, class Entries>
+  std::uint64_t scan_distances(const Entries& entries, std::uint8_t* __restrict touching) {
     const double* __restrict x = p_.x.data();
     const double* __restrict y = p_.y.data();
     const double* __restrict vx = p_.vx.data();
@@ -705,7 +786,7 @@ class DemEngine {
     const Box box = s_.box;
     const double per_speed = law_.reach_per_speed, limit = law_.reach_limit;
     std::uint64_t begun = 0;
-    for (std::uint32_t m = m0; m < m1; ++m) {
+    for (const std::uint32_t m : entries) {
       const std::uint32_t i = row[m], j = col[m];
       const auto [dx, dy] = box.separation(x[i] - x[j], y[i] - y[j]);
       const double d2 = dx * dx + dy * dy;
@@ -856,6 +937,7 @@ class DemEngine {
   BottomWall bottom_;
   TopWall top_;
   BodyForce body_force_;
+  PrunedEntries pruned_;
   Ledger ledger_;
   PhaseTimes times_;
   bool first_step_ = true;

@@ -20,6 +20,11 @@ struct DemSettings {
   double contact_reach = 0;
   NeighborMethod neighbor_method = NeighborMethod::cell_list;
   int reorder_every = 10;  // neighbor builds between reorderings by cell; 0 = never
+  // Each step scans only the list entries within a shell of touching, pruned again before
+  // a disk can have crossed half of it (pruned_entries.hpp): the same trajectory as
+  // scanning every entry, for less. < 0: the shell chosen by the cost model; 0: every
+  // entry scanned; > 0: this shell (diameters).
+  double prune_shell = -1;
   // The watchdog stops the run when two disks overlap by more than this (diameters): past
   // it a third disk can be pushed into the pair, and disks can pass through each other.
   double overlap_limit = 0.5;

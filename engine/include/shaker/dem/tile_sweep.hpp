@@ -47,6 +47,8 @@ class TileSweep {
   std::size_t first_disk(std::size_t tile) const { return tile * disks_per_tile; }
   std::size_t end_disk(std::size_t tile) const { return std::min(n_, (tile + 1) * disks_per_tile); }
   std::size_t tile_of(std::size_t disk) const { return disk / disks_per_tile; }
+  // The tiles tile t's rows reach (itself included), ascending.
+  const std::vector<std::uint32_t>& reached(std::size_t t) const { return reached_[t]; }
 
   // After each list build: the tiles each tile's rows reach (itself included).
   void plan(const NeighborList& list) {
