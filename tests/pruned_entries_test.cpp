@@ -1,4 +1,4 @@
-// Pruned list entries (dem/pruned_entries.hpp): a step that scans only the entries within
+// Pruned list entries (neighbor/pruned_entries.hpp): a step that scans only the entries within
 // a shell of touching gives bitwise the trajectory of one that scans every entry. Each
 // scene runs with every entry scanned, with shells narrow enough that the bound on the
 // disks' moves decides a prune every few steps, and with the shell the cost model

@@ -26,8 +26,8 @@
 // scan, and the scan the share of entries kept, taken as for a gas of uniform density;
 // the shell is the one that minimizes the sum, at the typical step move, and tiles scan
 // every entry where no shell brings the sum under worth_below. The constants are
-// measured (bench/README.md): one prune costs ~2 scans of the entries it reads, and a
-// list of entries scanned through their indices costs more than a range.
+// measured (bench/README.md). The adapted skin (adaptive_skin.hpp) still weighs a scan of
+// every entry.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -42,6 +42,12 @@ class PrunedEntries {
  public:
   // `shell` < 0: chosen by the cost model; 0: every entry scanned; > 0: this shell.
   explicit PrunedEntries(double shell) : fixed_shell_(shell) {}
+
+  // One prune costs ~prune_cost scans of the entries it reads; a shell is taken where its
+  // cost is under worth_below of the full scan's (the scan through a list of indices costs
+  // more than over a range, which the full scan is).
+  static constexpr double prune_cost = 2.2;
+  static constexpr double worth_below = 0.7;
 
   bool enabled() const { return fixed_shell_ != 0; }
   std::uint64_t prunes() const { return prunes_; }
@@ -106,8 +112,6 @@ class PrunedEntries {
   }
 
  private:
-  static constexpr double prune_cost = 2.2;
-  static constexpr double worth_below = 0.7;
   static constexpr std::uint64_t rechoose_every = 16;
   // Far above the round-off of the sums (a run of 1e9 steps keeps `moved` below 1e8 here,
   // where a double resolves 1e-8), far below any shell.
