@@ -31,7 +31,6 @@
 #include <concepts>
 #include <cstring>
 #include <numeric>
-#include <ranges>
 #include <sstream>
 #include <span>
 #include <stdexcept>
@@ -720,10 +719,13 @@ class DemEngine {
         pruned_.pruned(t);
       }
     }
-    if (pruned_.enabled() && !pruned_.scans_all(t))
-      out.pairs.contacts_begun += scan_distances<matched>(pruned_.entries(t), touching);
-    else
-      out.pairs.contacts_begun += scan_distances<matched>(std::views::iota(m0, m1), touching);
+    if (pruned_.enabled() && !pruned_.scans_all(t)) {
+      const auto& kept = pruned_.entries(t);
+      out.pairs.contacts_begun +=
+          scan_distances<matched, true>(0, static_cast<std::uint32_t>(kept.size()), kept.data(), touching);
+    } else {
+      out.pairs.contacts_begun += scan_distances<matched, false>(m0, m1, nullptr, touching);
+    }
     // Only the disks that had a force need it cleared (all forces are zeroed at builds).
     std::vector<std::uint32_t>& forced = forced_[t];
     for (const std::uint32_t i : forced) p_.fx[i] = p_.fy[i] = 0;
@@ -774,8 +776,10 @@ class DemEngine {
   // bound: a contact begins at r < 1 + c u_n, and u_n = closing / r <= closing for r >= 1,
   // with closing = -(v_i - v_j) . (x_i - x_j), which needs no square root. Most entries
   // within the largest reach approach slowly, so this leaves few to look at closely.
-  template <bool matched, class Entries>
-  std::uint64_t scan_distances(const Entries& entries, std::uint8_t* __restrict touching) {
+  // The entries scanned: [k0, k1) itself, or `listed`: those that listed[k0, k1) names.
+  template <bool matched, bool listed>
+  std::uint64_t scan_distances(std::uint32_t k0, std::uint32_t k1, const std::uint32_t* __restrict entries,
+                               std::uint8_t* __restrict touching) {
     const double* __restrict x = p_.x.data();
     const double* __restrict y = p_.y.data();
     const double* __restrict vx = p_.vx.data();
@@ -786,7 +790,8 @@ class DemEngine {
     const Box box = s_.box;
     const double per_speed = law_.reach_per_speed, limit = law_.reach_limit;
     std::uint64_t begun = 0;
-    for (const std::uint32_t m : entries) {
+    for (std::uint32_t k = k0; k < k1; ++k) {
+      const std::uint32_t m = listed ? entries[k] : k;
       const std::uint32_t i = row[m], j = col[m];
       const auto [dx, dy] = box.separation(x[i] - x[j], y[i] - y[j]);
       const double d2 = dx * dx + dy * dy;

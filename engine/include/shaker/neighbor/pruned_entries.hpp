@@ -50,12 +50,18 @@ class PrunedEntries {
   static constexpr double worth_below = 0.7;
 
   bool enabled() const { return fixed_shell_ != 0; }
-  std::uint64_t prunes() const { return prunes_; }
+  // Prunes so far, all tiles (read between steps).
+  std::uint64_t prunes() const {
+    std::uint64_t total = 0;
+    for (const std::uint64_t p : prunes_) total += p;
+    return total;
+  }
 
   // After a list build (and at the start): every tile scans all its entries until it
   // prunes.
   void invalidate(std::size_t tiles) {
     entries_.resize(tiles);
+    prunes_.resize(tiles);
     base_.assign(tiles, 0);
     shell_.assign(tiles, 0);
   }
@@ -89,7 +95,7 @@ class PrunedEntries {
     base_[t] = moved_before_;
     shell_[t] = chosen_shell_;
     if (chosen_shell_ == 0) entries_[t].clear();
-    prunes_ += chosen_shell_ > 0;
+    prunes_[t] += chosen_shell_ > 0;  // per tile: tiles prune on several threads
   }
   bool scans_all(std::size_t t) const { return shell_[t] == 0; }
   scratch_vector<std::uint32_t>& entries(std::size_t t) { return entries_[t]; }
@@ -142,7 +148,8 @@ class PrunedEntries {
   double typical_move_ = 0;  // a running mean of the steps' moves
   double chosen_shell_ = 0;
   bool speed_known_ = false;
-  std::uint64_t steps_ = 0, prunes_ = 0;
+  std::uint64_t steps_ = 0;
+  std::vector<std::uint64_t> prunes_;  // per tile
 };
 
 }  // namespace shaker
