@@ -44,6 +44,17 @@ Run finish(Engine& e, std::uint64_t steps) {
           e.pruned_entries().prunes(), e.ledger().neighbor_builds};
 }
 
+// The scene's thermal box at a given prune shell, run for `steps`.
+auto thermal_box_runs(const SmallScene& scene, std::uint64_t steps) {
+  return [scene, steps](double shell) {
+    DemSettings s = scene.settings();
+    s.prune_shell = shell;
+    ThermalBox e(s, scene.law(), scene.initial(), thermal_bottom(scene.wall_temperature, scene.seed),
+                 elastic_top(scene.ly));
+    return finish(e, steps);
+  };
+}
+
 // Runs make(prune_shell) at each shell and checks every run against the full scan.
 template <class Make>
 void check_same_bits(const char* what, const Make& make, double skin) {
@@ -69,14 +80,7 @@ TEST_CASE("pruned entries: the thermal box's trajectory is the full scan's, at 1
   const SmallScene scene = dense_hot_scene();
   for (const int threads : {1, 2}) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    check_same_bits(("thermal box, " + std::to_string(threads) + " threads").c_str(),
-                    [&](double shell) {
-                      DemSettings s = scene.settings();
-                      s.prune_shell = shell;
-                      ThermalBox e(s, scene.law(), scene.initial(), thermal_bottom(scene.wall_temperature, scene.seed),
-                                   elastic_top(scene.ly));
-                      return finish(e, 4000);
-                    },
+    check_same_bits(("thermal box, " + std::to_string(threads) + " threads").c_str(), thermal_box_runs(scene, 4000),
                     scene.skin);
   }
 }
@@ -88,15 +92,7 @@ TEST_CASE("pruned entries: a wall far hotter than the gas, whose fresh speeds se
   scene.wall_temperature = 400;
   scene.initial_temperature = 0.01;
   scene.contact_time = 0.002;
-  check_same_bits("hot wall, cold gas",
-                  [&](double shell) {
-                    DemSettings s = scene.settings();
-                    s.prune_shell = shell;
-                    ThermalBox e(s, scene.law(), scene.initial(), thermal_bottom(scene.wall_temperature, scene.seed),
-                                 elastic_top(scene.ly));
-                    return finish(e, 3000);
-                  },
-                  scene.skin);
+  check_same_bits("hot wall, cold gas", thermal_box_runs(scene, 3000), scene.skin);
 }
 
 TEST_CASE("pruned entries: hard-disk matched contacts, whose reach the prune keeps") {
@@ -104,15 +100,7 @@ TEST_CASE("pruned entries: hard-disk matched contacts, whose reach the prune kee
   scene.matched_up_to_speed = 6;
   scene.contact_time = 0.04;
   scene.steps_per_contact = 10;
-  check_same_bits("matched contacts",
-                  [&](double shell) {
-                    DemSettings s = scene.settings();
-                    s.prune_shell = shell;
-                    ThermalBox e(s, scene.law(), scene.initial(), thermal_bottom(scene.wall_temperature, scene.seed),
-                                 elastic_top(scene.ly));
-                    return finish(e, 3000);
-                  },
-                  scene.skin);
+  check_same_bits("matched contacts", thermal_box_runs(scene, 3000), scene.skin);
 }
 
 TEST_CASE("pruned entries: tilted gravity kicks every disk, and an engine without tallies keeps no flags") {
