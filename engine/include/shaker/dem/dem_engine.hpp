@@ -731,10 +731,12 @@ class DemEngine {
     for (const std::uint32_t i : forced) p_.fx[i] = p_.fy[i] = 0;
     forced.clear();
     out.closest = add_contact_forces<matched>(m0, m1, touching, forced, out.pairs);
-    const double dt = s_.dt;
-    for (const std::uint32_t i : forced) {
-      const double vx = p_.vx[i] + dt * p_.fx[i], vy = p_.vy[i] + dt * p_.fy[i];
-      out.forced_next2 = std::max(out.forced_next2, vx * vx + vy * vy);
+    if (pruned_.enabled()) {  // the next drift's speeds bound the pruned entries' moves
+      const double dt = s_.dt;
+      for (const std::uint32_t i : forced) {
+        const double vx = p_.vx[i] + dt * p_.fx[i], vy = p_.vy[i] + dt * p_.fy[i];
+        out.forced_next2 = std::max(out.forced_next2, vx * vx + vy * vy);
+      }
     }
     if (timed) out.force_seconds = seconds_since(t0);
   }
