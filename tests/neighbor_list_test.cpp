@@ -344,28 +344,35 @@ TEST_CASE("the engine's neighbor list is exact after every rebuild and valid aft
       }
 }
 
+// A gas whose fastest disks move `rate` per step, with `inside` list entries per disk
+// within the base and `shell` per unit of shell area beyond it: the builds it forces, each
+// seeing the entries its skin gives. `prune_shell` as DemSettings'.
+struct SkinGas {
+  double rate, base, inside, shell, prune_shell = 0;
+  AdaptiveSkin::Build build(double skin) const {
+    return {.skin = skin,
+            .steps = static_cast<std::uint64_t>(std::ceil(0.5 * skin / rate)),
+            .base = base,
+            .entries_inside = inside,
+            .entries_inner_shell = shell * area(0.5 * skin),
+            .entries_outer_shell = shell * (area(skin) - area(0.5 * skin)),
+            .pair_density = shell / M_PI,
+            .prune_shell = prune_shell};
+  }
+  double area(double x) const { return (base + x) * (base + x) - base * base; }
+  // The skins of `builds` builds from `skin` on.
+  std::vector<double> skins(double skin = 0.3, int builds = 40) const {
+    std::vector<double> out;
+    for (int k = 0; k < builds; ++k) out.push_back(skin = AdaptiveSkin::next(build(skin), 10));
+    return out;
+  }
+  double settled(double from = 0.3) const { return skins(from).back(); }
+  // The model at the true rate (every build's counts are the gas's whatever its skin).
+  double cost(double s) const { return AdaptiveSkin::cost(build(0.3), rate, s); }
+};
+
 TEST_CASE("the adapted skin settles at the least of its cost model, within the box and two steps a build") {
-  // A gas whose fastest disks move `rate` per step, with `inside` list entries per disk
-  // within the base and `shell` per unit of shell area beyond it: the builds it forces,
-  // each seeing the entries its skin gives.
-  struct Gas {
-    double rate, base, inside, shell;
-    AdaptiveSkin::Build build(double skin) const {
-      return {.skin = skin,
-              .steps = static_cast<std::uint64_t>(std::ceil(0.5 * skin / rate)),
-              .base = base,
-              .entries_inside = inside,
-              .entries_inner_shell = shell * area(0.5 * skin),
-              .entries_outer_shell = shell * (area(skin) - area(0.5 * skin)),
-              .pair_density = shell / M_PI};
-    }
-    double area(double x) const { return (base + x) * (base + x) - base * base; }
-    double settled() const {
-      double skin = 0.3;
-      for (int k = 0; k < 40; ++k) skin = AdaptiveSkin::next(build(skin), 10);
-      return skin;
-    }
-  };
+  using Gas = SkinGas;
   double previous_rate_skin = 0;
   for (const double rate : {5e-4, 2.5e-3, 1e-2, 5e-2}) {
     double previous_shell_skin = 100;
@@ -403,6 +410,56 @@ TEST_CASE("the adapted skin settles at the least of its cost model, within the b
     every_step.steps = 1;
     CHECK(AdaptiveSkin::next(every_step, 10) >= 2 * skin);
   }
+}
+
+TEST_CASE("the adapted skin weighing pruned entries settles in one valley of its model, and leaves it for a cheaper one") {
+  // Pruning (pruned_entries.hpp) makes a wide skin's entries cheaper to carry, so the model
+  // can have two valleys: the skin of a scan of every entry, and a wider one.
+  for (const double rate : {5e-4, 2.5e-3, 1e-2}) {
+    for (const double inside : {0.5, 2.0}) {
+      for (const double shell : {0.1, 0.6, 2.0}) {
+        const SkinGas pruned{rate, 1.0, inside, shell, -1}, every_entry{rate, 1.0, inside, shell, 0};
+        const std::vector<double> skins = pruned.skins();
+        const double skin = skins.back();
+        INFO("rate " << rate << ", inside " << inside << ", shell " << shell << ": settled at " << skin);
+        CHECK(skin >= AdaptiveSkin::narrowest);
+        CHECK(0.5 * skin / rate >= AdaptiveSkin::min_steps_per_build - 1);
+        // Settled: the last builds' skins within a few % (the whole steps of an interval).
+        const auto [lo, hi] = std::minmax_element(skins.end() - 10, skins.end());
+        CHECK(*hi <= 1.03 * *lo);
+        // At a least of the model, and no costlier than the skin a scan of every entry takes
+        // but by the gain it needs to change valleys.
+        if (skin > 1.01 * AdaptiveSkin::narrowest) CHECK(pruned.cost(skin) <= 1.02 * pruned.cost(0.8 * skin));
+        CHECK(pruned.cost(skin) <= 1.02 * pruned.cost(1.25 * skin));
+        CHECK(pruned.cost(skin) <= (1.02 / (1 - AdaptiveSkin::switch_gain)) * pruned.cost(every_entry.settled()));
+        // Pruning only lowers the model.
+        for (const double s : {0.1, 0.3, 1.0}) CHECK(pruned.cost(s) <= every_entry.cost(s));
+      }
+    }
+  }
+  // Two valleys 2% apart in cost (at ~0.31 and ~0.67): the skin stays in the one it starts
+  // in, so that the scatter of the fastest disk does not send it back and forth.
+  const SkinGas close{2.5e-3, 1.0, 0.5, 0.6, -1};
+  REQUIRE(close.cost(0.31) < close.cost(0.45));
+  REQUIRE(close.cost(0.67) < close.cost(0.45));
+  REQUIRE(std::abs(close.cost(0.31) / close.cost(0.67) - 1) < AdaptiveSkin::switch_gain);
+  CHECK(close.settled(0.2) < 0.4);
+  CHECK(close.settled(1.0) > 0.55);
+  // Two valleys 13% and 9% apart in cost, a low hill between (where pruning starts to pay):
+  // from the dearer it leaves for the cheaper, the narrower one in the first gas, the wider
+  // in the second.
+  const SkinGas narrow_cheaper{5e-4, 1.0, 0.3, 0.05, -1}, wide_cheaper{2e-4, 1.0, 0.1, 0.1, -1};
+  REQUIRE(narrow_cheaper.cost(0.44) < (1 - AdaptiveSkin::switch_gain) * narrow_cheaper.cost(1.85));
+  REQUIRE(narrow_cheaper.cost(1.09) > narrow_cheaper.cost(1.85));
+  CHECK(narrow_cheaper.settled(2.0) < 0.7);
+  CHECK(narrow_cheaper.settled(0.3) < 0.7);
+  REQUIRE(wide_cheaper.cost(0.9) < (1 - AdaptiveSkin::switch_gain) * wide_cheaper.cost(0.216));
+  REQUIRE(wide_cheaper.cost(0.252) > wide_cheaper.cost(0.216));
+  CHECK(wide_cheaper.settled(0.2) > 0.5);
+  CHECK(wide_cheaper.settled(1.0) > 0.5);
+  // A fixed shell: the model weighs that shell's prunes, however costly.
+  const SkinGas fixed{1e-2, 1.0, 0.5, 0.6, 0.05};
+  CHECK(fixed.cost(0.5) > SkinGas{1e-2, 1.0, 0.5, 0.6, 0}.cost(0.5));
 }
 
 TEST_CASE("the adapted skin's pair density is the disk-weighted density") {

@@ -476,7 +476,8 @@ class DemEngine {
            .entries_inside = static_cast<double>(entries_within_base_) / n,
            .entries_inner_shell = static_cast<double>(entries_within_mid_ - entries_within_base_) / n,
            .entries_outer_shell = static_cast<double>(list_.neighbors.size() - entries_within_mid_) / n,
-           .pair_density = pair_density_},
+           .pair_density = pair_density_,
+           .prune_shell = s_.prune_shell},
           s_.largest_skin());
     }
     last_build_step_ = ledger_.steps;

@@ -8,7 +8,7 @@
 // about 0.1.
 //
 // The cost model, per disk and step, for a list of cutoff b + s (b = 1 + contact reach):
-//     cost(s) = E(s) + (build_per_disk + build_per_entry E(s)) * 2 r / s
+//     cost(s) = scan(s) + (build_per_disk + build_per_entry E(s)) * 2 r / s
 // in units of one list entry's scan in a step. A build comes every s / (2 r) steps, r
 // being the fastest disks' displacement per step: the list was rebuilt when the fastest
 // disk had moved s / 2, `steps` steps after the build before. E(s) is the list entries per
@@ -21,16 +21,31 @@
 //     beyond it: in a dense layer the pairs crowd at contact, and from a skin of 0.1 its
 //     outer half's density, carried outwards, put 3.5 times the entries a skin of 0.3
 //     holds.
+// scan(s) is E(s) where each step scans every entry. Where the engine prunes its entries
+// (pruned_entries.hpp) a step scans those within a shell x of touching, E(x), and prunes
+// every x / (2 r) - 1 steps, reading all E(s): per step PrunedEntries' model, the least
+// over x of prune_cost E(s) / (x / (2 r) - 1) + E(x), which the engine takes where it is
+// under worth_below E(s). Over worth_below, the model is E(s) where pruning starts to pay,
+// which is what the threshold says (a listed entry costs more to scan than one in a range):
+//     scan(s) = min(E(s), least over x of the pruned model / worth_below).
+// The pruned scan grows more slowly with s than E(s) does, so its least lies at wider
+// skins, and the whole model can have two minima, one each side of where pruning starts to
+// pay.
 // The constants are measured (shaker-bench-neighbors, one thread, cell lists): ~3.5 ns per
 // entry per step, ~90 ns per disk and ~25 ns per entry a build.
 //
 // The next skin goes halfway (geometric mean) from the present one towards the least of
-// the model, which damps the scatter of one interval's fastest disk. It is a function of
-// the present skin, the interval and counts only, so that a run continued from a saved
-// state takes the same skins, and the same for any thread count.
+// the model, which damps the scatter of one interval's fastest disk. The least is the one
+// of the present skin's valley, unless another valley's is cheaper by switch_gain: with two
+// minima of nearly one cost, the scatter of the fastest disk would otherwise send the skin
+// from one to the other and back. It is a function of the present skin, the interval and
+// counts only, so that a run continued from a saved state takes the same skins, and the
+// same for any thread count.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+
+#include "shaker/neighbor/pruned_entries.hpp"
 
 namespace shaker {
 
@@ -43,15 +58,20 @@ struct AdaptiveSkin {
   // No narrower than this: a narrower shell lies within the peak of the pair correlation
   // at contact, whose shape the counts of its two halves do not resolve.
   static constexpr double narrowest = 0.1;
+  // The model's grid: of skins for its least, of shells for the pruned scan.
+  static constexpr int grid = 48;
+  static constexpr int shells = 32;
   // What a build saw: its skin, the steps since the build before, the list entries per
   // disk within `base` (1 + contact reach), in the inner half of the shell beyond (out to
-  // base + skin / 2) and in its outer half, and the disks' pair density (pair_density.hpp).
+  // base + skin / 2) and in its outer half, the disks' pair density (pair_density.hpp), and
+  // the engine's DemSettings::prune_shell (< 0 chosen, 0 every entry scanned, > 0 fixed).
   struct Build {
     double skin;
     std::uint64_t steps;
     double base;
     double entries_inside, entries_inner_shell, entries_outer_shell;
     double pair_density;
+    double prune_shell = 0;
   };
 
   // The list entries per disk the model expects at skin s.
@@ -65,21 +85,56 @@ struct AdaptiveSkin {
     return within + b.entries_outer_shell + M_PI * b.pair_density * (at - whole);
   }
 
+  // The scan's cost per disk and step at skin s (above).
+  static double scan_cost(const Build& b, double rate, double s) {
+    const double e = entries(b, s);
+    if (b.prune_shell == 0 || !(rate > 0)) return e;
+    // The engine prunes at least once a step, however narrow the shell.
+    auto pruned = [&](double x) {
+      const double lasts = std::max(x / (2 * rate) - 1, 1.0);
+      return (PrunedEntries::prune_cost * e / lasts + entries(b, x)) / PrunedEntries::worth_below;
+    };
+    if (b.prune_shell > 0) return pruned(std::min(b.prune_shell, s));
+    double least = e;
+    for (int k = 1; k <= shells; ++k) least = std::min(least, pruned(s * k / shells));
+    return least;
+  }
+
   // The model's cost per disk and step at skin s, with the fastest disks moving `rate` per step.
   static double cost(const Build& b, double rate, double s) {
-    const double e = entries(b, s);
-    return e + (build_per_disk + build_per_entry * e) * 2 * rate / s;
+    return scan_cost(b, rate, s) + (build_per_disk + build_per_entry * entries(b, s)) * 2 * rate / s;
   }
 
   static double rate(const Build& b) {
     return 0.5 * b.skin / static_cast<double>(std::max<std::uint64_t>(b.steps, 1));
   }
 
-  // The least of the model on [lo, hi] (it has one minimum: the scan's cost grows with s,
-  // the builds' falls), by golden-section search to a relative 1e-3.
-  static double least(const Build& b, double lo, double hi) {
-    const double r = rate(b), g = (std::sqrt(5.0) - 1) / 2;
-    double a = lo, d = hi;
+  // The least of the model on [lo, hi] in the valley of `from`, or in another valley where
+  // that is cheaper by switch_gain: the valleys found on a grid of skins, evenly spaced in
+  // log s, the least refined by golden-section search between its grid neighbours to a
+  // relative 1e-3.
+  static constexpr double switch_gain = 0.05;
+  static double least(const Build& b, double lo, double hi, double from) {
+    if (!(hi > lo)) return lo;
+    const double r = rate(b);
+    auto at = [&](int k) { return lo * std::pow(hi / lo, static_cast<double>(k) / (grid - 1)); };
+    double c[grid];
+    int global = 0;
+    for (int k = 0; k < grid; ++k) {
+      c[k] = cost(b, r, at(k));
+      if (c[k] < c[global]) global = k;
+    }
+    // Downhill from the grid point nearest `from`.
+    int local = static_cast<int>(
+        std::lround(std::clamp(std::log(from / lo) / std::log(hi / lo), 0.0, 1.0) * (grid - 1)));
+    for (bool moved = true; moved;) {
+      moved = false;
+      for (const int k : {local - 1, local + 1})
+        if (k >= 0 && k < grid && c[k] < c[local]) local = k, moved = true;
+    }
+    const int k = c[global] < (1 - switch_gain) * c[local] ? global : local;
+    const double g = (std::sqrt(5.0) - 1) / 2;
+    double a = at(std::max(k - 1, 0)), d = at(std::min(k + 1, grid - 1));
     while (d - a > 1e-3 * d) {
       const double x1 = d - g * (d - a), x2 = a + g * (d - a);
       if (cost(b, r, x1) <= cost(b, r, x2))
@@ -96,7 +151,7 @@ struct AdaptiveSkin {
   static double next(const Build& b, double largest) {
     const double hi = std::min(largest, widest_per_base * b.base);
     const double lo = std::min(std::max(2 * min_steps_per_build * rate(b), narrowest), hi);
-    return std::clamp(std::sqrt(b.skin * least(b, lo, hi)), lo, hi);
+    return std::clamp(std::sqrt(b.skin * least(b, lo, hi, b.skin)), lo, hi);
   }
 };
 

@@ -26,8 +26,7 @@
 // scan, and the scan the share of entries kept, taken as for a gas of uniform density;
 // the shell is the one that minimizes the sum, at the typical step move, and tiles scan
 // every entry where no shell brings the sum under worth_below. The constants are
-// measured (bench/README.md). The adapted skin (adaptive_skin.hpp) still weighs a scan of
-// every entry.
+// measured (bench/README.md). The adapted skin (adaptive_skin.hpp) weighs this model.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
