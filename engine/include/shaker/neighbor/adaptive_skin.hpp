@@ -2,10 +2,11 @@
 // The Verlet skin chosen by the run itself (DemSettings::adapt_skin). A wider skin makes
 // list builds rarer and each step's scan of the list longer; where the balance lies
 // depends on how fast the fastest disks move per step (the time step, the wall's
-// temperature) and on how many pairs a wider shell adds (the density): at the default dt
-// the best fixed skin is 0.5 at n0 = 0.05, 0.15-0.3 at 0.15 and anywhere in 0.15-0.5 at
-// 0.3; at dt = 0.016 (matched contacts, t_c = 0.08 at 5 steps) 0.5-1; at dt = 1.3e-4
-// about 0.1.
+// temperature), on how many pairs a wider shell adds (the density) and on whether the
+// steps scan every entry or the pruned ones: scanning every entry, at the default dt the
+// best fixed skin was 0.5 at n0 = 0.05, 0.15-0.3 at 0.15 and anywhere in 0.15-0.5 at 0.3;
+// at dt = 0.016 (matched contacts, t_c = 0.08 at 5 steps) 0.5-1; at dt = 1.3e-4 about 0.1.
+// Pruning moves the best skins wider (bench/README.md).
 //
 // The cost model, per disk and step, for a list of cutoff b + s (b = 1 + contact reach):
 //     cost(s) = scan(s) + (build_per_disk + build_per_entry E(s)) * 2 r / s
