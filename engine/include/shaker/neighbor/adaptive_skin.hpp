@@ -59,9 +59,8 @@ struct AdaptiveSkin {
   // No narrower than this: a narrower shell lies within the peak of the pair correlation
   // at contact, whose shape the counts of its two halves do not resolve.
   static constexpr double narrowest = 0.1;
-  // The model's grid: of skins for its least, of shells for the pruned scan.
+  // The model's grid of skins for its least.
   static constexpr int grid = 48;
-  static constexpr int shells = 32;
   // What a build saw: its skin, the steps since the build before, the list entries per
   // disk within `base` (1 + contact reach), in the inner half of the shell beyond (out to
   // base + skin / 2) and in its outer half, the disks' pair density (pair_density.hpp), and
@@ -90,14 +89,13 @@ struct AdaptiveSkin {
   static double scan_cost(const Build& b, double rate, double s) {
     const double e = entries(b, s);
     if (b.prune_shell == 0 || !(rate > 0)) return e;
-    // The engine prunes at least once a step, however narrow the shell.
     auto pruned = [&](double x) {
-      const double lasts = std::max(x / (2 * rate) - 1, 1.0);
-      return (PrunedEntries::prune_cost * e / lasts + entries(b, x)) / PrunedEntries::worth_below;
+      return PrunedEntries::cost(e, entries(b, x), x, rate) / PrunedEntries::worth_below;
     };
     if (b.prune_shell > 0) return pruned(std::min(b.prune_shell, s));
     double least = e;
-    for (int k = 1; k <= shells; ++k) least = std::min(least, pruned(s * k / shells));
+    for (int k = 1; k <= PrunedEntries::shells_weighed; ++k)
+      least = std::min(least, pruned(s * k / PrunedEntries::shells_weighed));
     return least;
   }
 
@@ -110,12 +108,12 @@ struct AdaptiveSkin {
     return 0.5 * b.skin / static_cast<double>(std::max<std::uint64_t>(b.steps, 1));
   }
 
-  // The least of the model on [lo, hi] in the valley of `from`, or in another valley where
-  // that is cheaper by switch_gain: the valleys found on a grid of skins, evenly spaced in
-  // log s, the least refined by golden-section search between its grid neighbours to a
-  // relative 1e-3.
+  // The least of the model on [lo, hi] in the valley of the present skin, or in another
+  // valley where that is cheaper by switch_gain: the valleys found on a grid of skins,
+  // evenly spaced in log s, the least refined by golden-section search between its grid
+  // neighbours to a relative 1e-3.
   static constexpr double switch_gain = 0.05;
-  static double least(const Build& b, double lo, double hi, double from) {
+  static double least(const Build& b, double lo, double hi) {
     if (!(hi > lo)) return lo;
     const double r = rate(b);
     auto at = [&](int k) { return lo * std::pow(hi / lo, static_cast<double>(k) / (grid - 1)); };
@@ -125,9 +123,9 @@ struct AdaptiveSkin {
       c[k] = cost(b, r, at(k));
       if (c[k] < c[global]) global = k;
     }
-    // Downhill from the grid point nearest `from`.
+    // Downhill from the grid point nearest the present skin.
     int local = static_cast<int>(
-        std::lround(std::clamp(std::log(from / lo) / std::log(hi / lo), 0.0, 1.0) * (grid - 1)));
+        std::lround(std::clamp(std::log(b.skin / lo) / std::log(hi / lo), 0.0, 1.0) * (grid - 1)));
     for (bool moved = true; moved;) {
       moved = false;
       for (const int k : {local - 1, local + 1})
@@ -152,7 +150,7 @@ struct AdaptiveSkin {
   static double next(const Build& b, double largest) {
     const double hi = std::min(largest, widest_per_base * b.base);
     const double lo = std::min(std::max(2 * min_steps_per_build * rate(b), narrowest), hi);
-    return std::clamp(std::sqrt(b.skin * least(b, lo, hi, b.skin)), lo, hi);
+    return std::clamp(std::sqrt(b.skin * least(b, lo, hi)), lo, hi);
   }
 };
 

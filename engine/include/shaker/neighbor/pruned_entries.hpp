@@ -47,6 +47,16 @@ class PrunedEntries {
   // more than over a range, which the full scan is).
   static constexpr double prune_cost = 2.2;
   static constexpr double worth_below = 0.7;
+  // The shells the model weighs: this many, evenly spaced up to the list's own shell.
+  static constexpr int shells_weighed = 32;
+
+  // The model per step, in scans of one entry: the prunes of `all` entries, one each time
+  // a disk may have moved shell / 2 at `move` a step (a prune every step at the least),
+  // and the scan of the `kept` ones. `all` and `kept` in one unit: entries, or shares.
+  static double cost(double all, double kept, double shell, double move) {
+    const double lasts = std::max(shell / (2 * move) - 1, 1.0);  // steps, less the one counted twice
+    return prune_cost * all / lasts + kept;
+  }
 
   bool enabled() const { return fixed_shell_ != 0; }
   // Prunes so far, all tiles (read between steps).
@@ -125,14 +135,13 @@ class PrunedEntries {
   double best_shell(double reach, double cutoff) const {
     const double u = typical_move_;
     if (!(u > 0) || !(cutoff > reach)) return 0;
+    // A shell pruned at every step costs at least prune_cost > worth_below: never taken.
     double best = 0, least = worth_below;
-    for (int k = 1; k <= 32; ++k) {
-      const double shell = (cutoff - reach) * k / 32;
-      const double lasts = shell / (2 * u) - 1;  // steps, less the one counted twice
-      if (lasts < 1) continue;
+    for (int k = 1; k <= shells_weighed; ++k) {
+      const double shell = (cutoff - reach) * k / shells_weighed;
       const double kept = ((reach + shell) * (reach + shell) - 1) / (cutoff * cutoff - 1);
-      const double cost = prune_cost / lasts + kept;
-      if (cost < least) least = cost, best = shell;
+      const double c = cost(1, kept, shell, u);
+      if (c < least) least = c, best = shell;
     }
     return best;
   }
