@@ -4,6 +4,7 @@ add_library(shaker_engine
   src/neighbor/cell_binning.cpp
   src/neighbor/cell_list.cpp
   src/neighbor/kd_tree_list.cpp
+  src/neighbor/once_within_tiles.cpp
   src/init/initial_state.cpp
   src/io/h5_file.cpp
   src/io/run_output.cpp

@@ -243,9 +243,15 @@ void check_checksum_catches_damage(const std::string& pristine, const Settings& 
 // Removes the entries (i, j) and, if `both`, (j, i) of the first row with a neighbor.
 void remove_pair(DemState& s, bool both) {
   NeighborList& l = s.list;
-  std::uint32_t i = 0;
-  while (l.offsets[i + 1] == l.offsets[i]) ++i;
-  const std::uint32_t j = l.neighbors[l.offsets[i]];
+  // A pair in both rows (pairs of one tile are in the lower disk's row alone).
+  auto in_row = [&](std::uint32_t r, std::uint32_t c) {
+    return std::binary_search(l.neighbors.begin() + l.offsets[r], l.neighbors.begin() + l.offsets[r + 1], c);
+  };
+  std::uint32_t i = 0, j = 0;
+  for (bool found = false; !found; ++i)
+    for (std::uint32_t m = l.offsets[i]; m < l.offsets[i + 1] && !found; ++m)
+      if (in_row(l.neighbors[m], i)) j = l.neighbors[m], found = true;
+  --i;
   NeighborList out;
   out.cutoff = l.cutoff;
   out.offsets.push_back(0);

@@ -16,6 +16,7 @@
 
 #include "shaker/neighbor/adaptive_skin.hpp"
 #include "shaker/neighbor/cell_binning.hpp"
+#include "shaker/neighbor/once_within_tiles.hpp"
 #include "shaker/neighbor/pair_density.hpp"
 #include "shaker/util/digest.hpp"
 #include "support/small_scenes.hpp"
@@ -37,16 +38,24 @@ PairSet brute_force_pairs(const Particles& p, const Box& box, double cutoff) {
   return out;
 }
 
+// Every ordered pair the list pairs, whether it holds the pair in both rows or once.
 PairSet list_pairs(const NeighborList& list) {
   PairSet out;
-  for (std::uint32_t i = 0; i < list.rows(); ++i)
-    for (std::uint32_t m = list.offsets[i]; m < list.offsets[i + 1]; ++m) out.emplace_back(i, list.neighbors[m]);
+  for (std::uint32_t i = 0; i < list.rows(); ++i) list.for_each_partner(i, [&](std::uint32_t j) { out.emplace_back(i, j); });
+  std::sort(out.begin(), out.end());
   return out;
 }
 
 bool in_row(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
   const auto b = list.neighbors.begin() + list.offsets[i], e = list.neighbors.begin() + list.offsets[i + 1];
   return std::binary_search(b, e, j);
+}
+
+// Whether the list pairs i < j as it should: in i's row alone where it lists pairs of one
+// block once, in both rows otherwise.
+bool paired(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
+  if (list.once_within > 0 && in_one_tile(i, j, list.once_within)) return in_row(list, i, j) && !in_row(list, j, i);
+  return in_row(list, i, j) && in_row(list, j, i);
 }
 
 // Shape of a compressed-row list: N rows, consistent offsets, rows strictly ascending and
@@ -130,6 +139,47 @@ void check_builders_against_oracle(const Particles& p, const Box& box, double cu
     // The cell list sums the density from its own cells: the bits of binning the
     // positions afresh, which is how a state read back recounts it.
     CHECK(counts.pair_density == pair_density(p.x, p.y, box, cutoff));
+    // Pairs listed once within blocks of consecutive disks, as the engine has them built:
+    // the full rows less the disks of each row's block below its own, the same counts of
+    // the full list, the pairs of one block counted; and the same list as the full one
+    // halved afterwards, each kept entry traced to its entry in the full list.
+    for (const std::size_t block : {std::size_t{1}, std::size_t{7}, std::size_t{32}, p.size()}) {
+      INFO("pairs listed once within blocks of " << block);
+      EntryCounts once_counts = counts;
+      NeighborList once;
+      build_neighbor_list(method, p, box, cutoff, once, &once_counts, block);
+      CHECK(once.once_within == block);
+      CHECK(list_pairs(once) == oracle);
+      std::size_t wrong_rows = 0;
+      for (std::uint32_t i = 0; i < p.size(); ++i) {
+        std::vector<std::uint32_t> expected;
+        for (std::uint32_t m = list.offsets[i]; m < list.offsets[i + 1]; ++m)
+          if (const std::uint32_t j = list.neighbors[m]; !(j < i && in_one_tile(i, j, block))) expected.push_back(j);
+        wrong_rows += !std::equal(expected.begin(), expected.end(), once.neighbors.begin() + once.offsets[i],
+                                  once.neighbors.begin() + once.offsets[i + 1]) ||
+                      expected.size() != once.offsets[i + 1] - once.offsets[i];
+      }
+      CHECK(wrong_rows == 0);
+      std::uint64_t in_one_block = 0;
+      for (const auto& [i, j] : oracle) in_one_block += i < j && in_one_tile(i, j, block);
+      CHECK(once_counts.listed_once == in_one_block);
+      CHECK(once.pairs() == oracle.size() / 2);
+      CHECK(once_counts.within_inner == within_inner);
+      CHECK(once_counts.within_middle == within_middle);
+      NeighborList halved = list;
+      std::vector<std::uint32_t> kept_from;
+      CHECK(list_once_within_tiles(halved, block, &kept_from) == in_one_block);
+      CHECK(halved.offsets == once.offsets);
+      CHECK(halved.neighbors == once.neighbors);
+      REQUIRE(kept_from.size() == halved.neighbors.size());
+      std::size_t traced_wrong = 0;
+      for (std::size_t m = 0; m < kept_from.size(); ++m) traced_wrong += list.neighbors[kept_from[m]] != halved.neighbors[m];
+      CHECK(traced_wrong == 0);
+      // Halving again changes nothing.
+      NeighborList again = halved;
+      CHECK(list_once_within_tiles(again, block) == in_one_block);
+      CHECK(again.neighbors == halved.neighbors);
+    }
   }
 }
 
@@ -285,7 +335,7 @@ RebuildStats follow_rebuilds(Engine& engine, std::uint64_t steps) {
     }
     for (std::uint32_t i = 0; i < p.size(); ++i)
       for (std::uint32_t j = i + 1; j < p.size(); ++j)
-        if (squared_distance(p, box, i, j) < 1 && !(in_row(list, i, j) && in_row(list, j, i))) {
+        if (squared_distance(p, box, i, j) < 1 && !paired(list, i, j)) {
           if (s.missing_contacts++ == 0 && s.wrong_builds == 0) s.first_bad_step = engine.steps();
         }
   }

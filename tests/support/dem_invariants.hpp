@@ -80,9 +80,7 @@ inline PairAudit audit_all_pairs(const Particles& p, const Box& box, const Linea
 // The entries of the engine's list (complete for every touching pair: neighbor_list_test).
 inline PairAudit audit_listed_pairs(const Particles& p, const Box& box, const LinearSpringDashpot& law,
                                     const NeighborList& list) {
-  return detail::audit(p, box, law, [&](std::uint32_t i, auto&& visit) {
-    for (std::uint32_t m = list.offsets[i]; m < list.offsets[i + 1]; ++m) visit(list.neighbors[m]);
-  });
+  return detail::audit(p, box, law, [&](std::uint32_t i, auto&& visit) { list.for_each_partner(i, visit); });
 }
 
 // Figures over the checked steps of a run.

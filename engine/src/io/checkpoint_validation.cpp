@@ -100,10 +100,13 @@ std::string list_problem(const NeighborList& list, std::size_t n) {
       if (m > offsets[i] && j <= neighbors[m - 1])
         return entry("list_neighbors", m, j) + " breaks the increasing order of row " + std::to_string(i);
     }
-  // A full list: each pair in both rows, or the two disks would feel different forces.
+  // Each pair in both rows, or the two disks would feel different forces; but a pair in
+  // one tile of the sweep may be in its lower disk's row alone (once_within_tiles.hpp).
+  const std::size_t tile = TileSweep::disks_per_tile;
   for (std::uint32_t i = 0; i < n; ++i)
     for (std::uint32_t m = offsets[i]; m < offsets[i + 1]; ++m) {
       const std::uint32_t j = neighbors[m];
+      if (i < j && in_one_tile(i, j, tile)) continue;
       const auto row_begin = neighbors.begin() + offsets[j], row_end = neighbors.begin() + offsets[j + 1];
       if (!std::binary_search(row_begin, row_end, i))
         return "list_neighbors: row " + std::to_string(i) + " lists disk " + std::to_string(j) + ", but row " +
@@ -177,8 +180,11 @@ std::string rebuilt_list_problem(const DemState& s, const DemSettings& settings)
   at_build.x = s.x_ref;
   at_build.y = s.y_ref;
   NeighborList rebuilt;
-  build_neighbor_list(settings.neighbor_method, at_build, settings.box, settings.cutoff(), rebuilt);
-  const NeighborList& saved = s.list;
+  build_neighbor_list(settings.neighbor_method, at_build, settings.box, settings.cutoff(), rebuilt, nullptr,
+                      TileSweep::disks_per_tile);
+  // In the engine's form (a state from an older build lists every pair twice).
+  NeighborList saved = s.list;
+  list_once_within_tiles(saved, TileSweep::disks_per_tile);
   for (std::size_t i = 0; i < s.particles.size(); ++i) {
     const auto row = [i](const NeighborList& l) {
       return std::vector<std::uint32_t>(l.neighbors.begin() + l.offsets[i], l.neighbors.begin() + l.offsets[i + 1]);
@@ -413,7 +419,8 @@ std::string dem_state_problem(const DemState& s) {
       [&] { return displacement_problem(s); },
       [&] { return ledger_problem(s.ledger); },
       [&]() -> std::string {
-        if (s.entries_within_base <= s.entries_within_mid && s.entries_within_mid <= s.list.neighbors.size())
+        if (s.entries_within_base <= s.entries_within_mid &&
+            s.entries_within_mid <= full_list_entries(s.list, TileSweep::disks_per_tile))
           return "";
         return "entries_within_base = " + std::to_string(s.entries_within_base) + " and entries_within_mid = " +
                std::to_string(s.entries_within_mid) + " do not nest within the list's " +

@@ -15,7 +15,8 @@ std::vector<std::uint32_t> cell_order(const Particles& p, const Box& box, double
   return bin_by_cell(p, CellGrid(box, cell_size)).sorted;
 }
 
-void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out, EntryCounts* counts) {
+void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out, EntryCounts* counts,
+                     std::size_t once_within) {
   const CellGrid grid(box, cutoff);
   const CellBinning cells = bin_by_cell(p, grid);
   const std::size_t n = p.size();
@@ -76,12 +77,14 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   };
 
   // Appends to `row` every candidate closer than the cutoff, without branches on the
-  // outcome: each candidate is written, and kept by the count. `Counted`: also counts the
-  // kept ones within the radii of `counts` into `tally`.
+  // outcome: each candidate is written, and kept by the count; with once_within, not the
+  // disks of i's block below i (their row holds the pair). `Counted`: also counts the
+  // pairs within the radii of `counts`, in both rows whatever once_within, and the entries
+  // of pairs in one block, into `tally`.
   const double inner2 = counts ? counts->inner * counts->inner : 0;
   const double middle2 = counts ? counts->middle * counts->middle : 0;
   struct Tally {
-    std::uint64_t inner = 0, middle = 0;
+    std::uint64_t inner = 0, middle = 0, once = 0;
   };
   auto gather_row = [&]<bool Counted>(std::size_t i, scratch_vector<std::uint32_t>& row, Tally& tally) {
     Range ranges[9];
@@ -96,17 +99,22 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     const std::uint32_t* __restrict id = cells.sorted.data();
     const double xi = p.x[i], yi = p.y[i];
     const auto self = static_cast<std::uint32_t>(i);
-    std::uint64_t inner = 0, middle = 0;  // kept in registers, not in `tally`, through the row
+    // Disks of [lo, self) are listed in their own rows, and [lo, hi) is i's block.
+    const auto lo = static_cast<std::uint32_t>(once_within ? i - i % once_within : i);
+    const auto hi = static_cast<std::uint32_t>(once_within ? std::min(n, lo + once_within) : i);
+    std::uint64_t inner = 0, middle = 0, once = 0;  // kept in registers, not in `tally`, through the row
     for (int r = 0; r < count; ++r) {
       const Range& g = ranges[r];
       const double qx = xi - g.sx, qy = yi - g.sy;
       auto take = [&](std::uint32_t k, double d2) {
-        into[kept] = id[k];
-        const bool keep = (d2 < rc2) & (id[k] != self);
-        kept += keep;
+        const std::uint32_t j = id[k];
+        into[kept] = j;
+        const bool near = (d2 < rc2) & (j != self);
+        kept += near & !((j >= lo) & (j < self));
         if constexpr (Counted) {
-          inner += keep & (d2 < inner2);
-          middle += keep & (d2 < middle2);
+          inner += near & (d2 < inner2);
+          middle += near & (d2 < middle2);
+          once += near & (j > self) & (j < hi);
         }
       };
       if (shift_x && (shift_y || !box.periodic_y)) {
@@ -124,6 +132,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     row.resize(kept);
     tally.inner += inner;
     tally.middle += middle;
+    tally.once += once;
   };
 
   // One pass: each block of particles gathers its rows into its own buffer, and counts
@@ -131,6 +140,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   // block turns its lengths into offsets on the way. Rows come out nearly sorted
   // (particles are kept in cell order), which an insertion sort finishes in about one pass.
   out.cutoff = cutoff;
+  out.once_within = once_within;
   out.offsets.resize(n + 1);
   out.offsets[0] = 0;
   const std::size_t grain = default_grain;
@@ -167,8 +177,9 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     for (std::size_t i = b; i < e; ++i) out.offsets[i + 1] = offset += out.offsets[i + 1];
   }, grain);
   if (counts) {
-    counts->within_inner = counts->within_middle = 0;
-    for (const Tally& t : block_tally) counts->within_inner += t.inner, counts->within_middle += t.middle;
+    counts->within_inner = counts->within_middle = counts->listed_once = 0;
+    for (const Tally& t : block_tally)
+      counts->within_inner += t.inner, counts->within_middle += t.middle, counts->listed_once += t.once;
     counts->pair_density = pair_density_of_cells(grid, box, cells.start);
   }
 }

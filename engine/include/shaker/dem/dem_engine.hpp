@@ -44,6 +44,7 @@
 #include "shaker/dem/tile_sweep.hpp"
 #include "shaker/effects/body_force.hpp"
 #include "shaker/neighbor/adaptive_skin.hpp"
+#include "shaker/neighbor/once_within_tiles.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/neighbor/pair_density.hpp"
 #include "shaker/neighbor/pruned_entries.hpp"
@@ -112,6 +113,19 @@ class DemEngine {
       damping_scale_ = std::move(saved.contact_damping_scale);
     } else if (!saved.contact_reach.empty() || !saved.contact_damping_scale.empty()) {
       throw std::invalid_argument("saved engine state has contact reaches: it was saved with hard-disk matching");
+    }
+    // A state saves its list as the engine holds it; one saved with every pair twice (an
+    // older build) is brought to the same form, its entries' state with it.
+    std::vector<std::uint32_t> kept_from;
+    note_scanned_share(list_once_within_tiles(list_, TileSweep::disks_per_tile, &kept_from));
+    auto keep = [&](auto& values) {
+      for (std::size_t m = 0; m < kept_from.size(); ++m) values[m] = values[kept_from[m]];
+      values.resize(kept_from.size());
+    };
+    if constexpr (needs.contacts) keep(contact_flags_);
+    if (law_.matches_hard_disks()) {
+      keep(reach_);
+      keep(damping_scale_);
     }
     select_from_list();
     // A function of the positions at the build, which the state holds: counted again.
@@ -265,6 +279,7 @@ class DemEngine {
     total += pruned_.bytes();
     if constexpr (!needs.contacts) total += bytes(touching_);
     if (carries_entries()) total += list_bytes(old_list_) + bytes(entry_origin_);
+    total += bytes(forced_now_) + bytes(dissipative_fx_) + bytes(dissipative_fy_);
     if constexpr (needs.contacts) total += bytes(contact_flags_) + bytes(old_contact_flags_);
     auto candidate_bytes = [&](const TiledDisks& c) {
       return bytes(c.disks) + bytes(c.tile_start) + bytes(c.x_ref) + bytes(c.y_ref) + bytes(c.y_before);
@@ -477,7 +492,8 @@ class DemEngine {
            .entries_inner_shell = static_cast<double>(entries_within_mid_ - entries_within_base_) / n,
            .entries_outer_shell = static_cast<double>(list_.neighbors.size() - entries_within_mid_) / n,
            .pair_density = pair_density_,
-           .prune_shell = s_.prune_shell},
+           .prune_shell = s_.prune_shell,
+           .scanned_share = scanned_share_},
           s_.largest_skin());
     }
     last_build_step_ = ledger_.steps;
@@ -498,7 +514,9 @@ class DemEngine {
     }
     if (carries_entries()) std::swap(old_list_, list_);
     EntryCounts counts{.inner = base, .middle = base + 0.5 * s_.skin};
-    build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_, s_.adapt_skin ? &counts : nullptr);
+    build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_, s_.adapt_skin ? &counts : nullptr,
+                        TileSweep::disks_per_tile);
+    note_scanned_share(counts.listed_once);
     entries_within_base_ = counts.within_inner;
     entries_within_mid_ = counts.within_middle;
     pair_density_ = counts.pair_density;
@@ -528,6 +546,11 @@ class DemEngine {
     if constexpr (!needs.contacts) touching_.resize(list_.neighbors.size());
     forced_.resize(tiles);
     for (auto& f : forced_) f.clear();
+    forced_now_.assign(p_.size(), 0);
+    if constexpr (needs.dissipation) {
+      dissipative_fx_.assign(p_.size(), 0.0);
+      dissipative_fy_.assign(p_.size(), 0.0);
+    }
     pruned_.invalidate(tiles);
     // The row of each entry: each row's first entry marked with its disk, then a running
     // maximum down the entries (rows ascend). Branch-free, unlike a fill per row: at the
@@ -633,10 +656,11 @@ class DemEngine {
       if (first_build) return;
       for (std::size_t i = b; i < e; ++i) {
         const std::uint32_t oi = permuted ? new_to_old[i] : static_cast<std::uint32_t>(i);
-        const auto row_begin = old_list_.neighbors.begin() + old_list_.offsets[oi];
-        const auto row_end = old_list_.neighbors.begin() + old_list_.offsets[oi + 1];
         if (!permuted) {
-          // Both rows are sorted by the same indices: one merge.
+          // Both rows are sorted by the same indices, and both lists dropped the same
+          // entries: one merge.
+          const auto row_begin = old_list_.neighbors.begin() + old_list_.offsets[oi];
+          const auto row_end = old_list_.neighbors.begin() + old_list_.offsets[oi + 1];
           auto it = row_begin;
           for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
             const std::uint32_t j = list_.neighbors[m];
@@ -647,8 +671,13 @@ class DemEngine {
         }
         for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
           const std::uint32_t oj = new_to_old[list_.neighbors[m]];
-          const auto it = std::lower_bound(row_begin, row_end, oj);
-          if (it != row_end && *it == oj) entry_origin_[m] = static_cast<std::uint32_t>(it - old_list_.neighbors.begin());
+          // The old list held a pair of one tile in its lower disk's row only.
+          const bool in_lower = old_list_.once_within > 0 && oj < oi && in_one_tile(oi, oj, old_list_.once_within);
+          const std::uint32_t row = in_lower ? oj : oi, partner = in_lower ? oi : oj;
+          const auto begin = old_list_.neighbors.begin() + old_list_.offsets[row];
+          const auto end = old_list_.neighbors.begin() + old_list_.offsets[row + 1];
+          const auto it = std::lower_bound(begin, end, partner);
+          if (it != end && *it == partner) entry_origin_[m] = static_cast<std::uint32_t>(it - old_list_.neighbors.begin());
         }
       }
     });
@@ -729,9 +758,13 @@ class DemEngine {
     }
     // Only the disks that had a force need it cleared (all forces are zeroed at builds).
     std::vector<std::uint32_t>& forced = forced_[t];
-    for (const std::uint32_t i : forced) p_.fx[i] = p_.fy[i] = 0;
+    for (const std::uint32_t i : forced) {
+      p_.fx[i] = p_.fy[i] = 0;
+      forced_now_[i] = 0;
+    }
     forced.clear();
-    out.closest = add_contact_forces<matched>(m0, m1, touching, forced, out.pairs);
+    out.closest = add_contact_forces<matched>(m0, m1, sweep_.first_disk(t), sweep_.end_disk(t), touching, forced,
+                                              out.pairs);
     if (pruned_.enabled()) {  // the next drift's speeds bound the pruned entries' moves
       const double dt = s_.dt;
       for (const std::uint32_t i : forced) {
@@ -825,20 +858,25 @@ class DemEngine {
   // pair see the same bits (the separation and the velocity difference change sign
   // exactly), so they agree on it.
   template <bool matched>
-  double add_contact_forces(std::uint32_t m0, std::uint32_t m1, const std::uint8_t* touching,
-                            std::vector<std::uint32_t>& forced, PairTally& acc) {
+  double add_contact_forces(std::uint32_t m0, std::uint32_t m1, std::size_t tile_begin, std::size_t tile_end,
+                            const std::uint8_t* touching, std::vector<std::uint32_t>& forced, PairTally& acc) {
     double closest = 1;
     const double dt = s_.dt;
-    const double h = first_step_ ? 0.0 : 0.5 * dt;
     const Law law = law_;
     const Box box = s_.box;
+    auto mark = [&](std::uint32_t k) {
+      if (!forced_now_[k]) {
+        forced_now_[k] = 1;
+        forced.push_back(k);
+      }
+    };
     std::uint32_t m = m0;
     while (true) {
       const void* next = m < m1 ? std::memchr(touching + m, 1, m1 - m) : nullptr;
-      if (!next) return closest;
+      if (!next) break;
       m = static_cast<std::uint32_t>(static_cast<const std::uint8_t*>(next) - touching);
       const std::uint32_t i = row_of_[m];
-      forced.push_back(i);
+      mark(i);
       const std::uint32_t row_end = list_.offsets[i + 1];
       double fx = 0, fy = 0, fdx = 0, fdy = 0;
       for (; m < row_end; ++m) {
@@ -870,30 +908,53 @@ class DemEngine {
           contact = 1 + reach;
         }
         const ContactForce c = law.evaluate(contact - r, approach, matched ? damping_scale_[m] : 1.0);
-        fx += c.normal_force * nx;
-        fy += c.normal_force * ny;
+        const double px = c.normal_force * nx, py = c.normal_force * ny;
+        fx += px;
+        fy += py;
+        // The pair's only entry (both disks in this tile): j's force too.
+        const bool once = j >= tile_begin && j < tile_end;
+        if (once) {
+          mark(j);
+          p_.fx[j] -= px;
+          p_.fy[j] -= py;
+        }
         if constexpr (needs.dissipation) {
-          fdx += c.dissipative_force * nx;
-          fdy += c.dissipative_force * ny;
+          const double qx = c.dissipative_force * nx, qy = c.dissipative_force * ny;
+          fdx += qx;
+          fdy += qy;
+          if (once) {
+            dissipative_fx_[j] -= qx;
+            dissipative_fy_[j] -= qy;
+          }
         }
         if constexpr (needs.virial) {
           if (i < j) {
-            acc.virial_xx_time_integral += dx * c.normal_force * nx * dt;
-            acc.virial_yy_time_integral += dy * c.normal_force * ny * dt;
+            acc.virial_xx_time_integral += dx * px * dt;
+            acc.virial_yy_time_integral += dy * py * dt;
           }
         }
       }
-      p_.fx[i] = fx;
-      p_.fy[i] = fy;
+      p_.fx[i] += fx;
+      p_.fy[i] += fy;
       if constexpr (needs.dissipation) {
-        double vx = p_.vx[i] + h * fx, vy = p_.vy[i] + h * fy;
+        dissipative_fx_[i] += fdx;
+        dissipative_fy_[i] += fdy;
+      }
+    }
+    // Each disk's dissipation once its force is whole: j's comes from rows before and after.
+    if constexpr (needs.dissipation) {
+      const double h = first_step_ ? 0.0 : 0.5 * dt;
+      for (const std::uint32_t k : forced) {
+        double vx = p_.vx[k] + h * p_.fx[k], vy = p_.vy[k] + h * p_.fy[k];
         if constexpr (has_body_force<BodyForce>) {
           vx += h * body_force_.gx;
           vy += h * body_force_.gy;
         }
-        acc.dissipated_energy -= dt * (fdx * vx + fdy * vy);
+        acc.dissipated_energy -= dt * (dissipative_fx_[k] * vx + dissipative_fy_[k] * vy);
+        dissipative_fx_[k] = dissipative_fy_[k] = 0;
       }
     }
+    return closest;
   }
 
   // A matched contact begins farther out than the hard disks touch, where an oblique pair
@@ -967,6 +1028,16 @@ class DemEngine {
   [[no_unique_address]] std::conditional_t<needs.contacts, Empty, std::vector<std::uint8_t>> touching_;
   [[no_unique_address]] std::conditional_t<is_wall<BottomWall>, TiledDisks, Empty> bottom_candidates_;
   [[no_unique_address]] std::conditional_t<is_wall<TopWall>, TiledDisks, Empty> top_candidates_;
+  // Per disk: whether it is in its tile's forced_ list this step (a pair listed once gives
+  // a force to a disk from another's row), and its contact forces' dissipative part, summed
+  // until its force is whole (needs.dissipation).
+  std::vector<std::uint8_t> forced_now_;
+  std::vector<double> dissipative_fx_, dissipative_fy_;
+  double scanned_share_ = 1;  // the list's entries over the full list's (once_within_tiles.hpp)
+  void note_scanned_share(std::size_t once) {
+    const double kept = static_cast<double>(list_.neighbors.size());
+    scanned_share_ = kept > 0 ? kept / (kept + static_cast<double>(once)) : 1;
+  }
   NeighborList old_list_;  // the previous list, while per-entry state is carried over (carries_entries)
   std::vector<std::uint32_t> entry_origin_;  // per entry of list_, its entry in old_list_ (map_entries)
   // Hard-disk matching: each entry's reach while in contact, not_in_contact otherwise

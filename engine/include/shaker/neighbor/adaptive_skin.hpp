@@ -63,8 +63,10 @@ struct AdaptiveSkin {
   static constexpr int grid = 48;
   // What a build saw: its skin, the steps since the build before, the list entries per
   // disk within `base` (1 + contact reach), in the inner half of the shell beyond (out to
-  // base + skin / 2) and in its outer half, the disks' pair density (pair_density.hpp), and
-  // the engine's DemSettings::prune_shell (< 0 chosen, 0 every entry scanned, > 0 fixed).
+  // base + skin / 2) and in its outer half, the disks' pair density (pair_density.hpp),
+  // the engine's DemSettings::prune_shell (< 0 chosen, 0 every entry scanned, > 0 fixed),
+  // and the share of the build's entries the steps scan (pairs within a tile are listed
+  // once: once_within_tiles.hpp).
   struct Build {
     double skin;
     std::uint64_t steps;
@@ -72,6 +74,7 @@ struct AdaptiveSkin {
     double entries_inside, entries_inner_shell, entries_outer_shell;
     double pair_density;
     double prune_shell = 0;
+    double scanned_share = 1;
   };
 
   // The list entries per disk the model expects at skin s.
@@ -86,7 +89,10 @@ struct AdaptiveSkin {
   }
 
   // The scan's cost per disk and step at skin s (above).
-  static double scan_cost(const Build& b, double rate, double s) {
+  static double scan_cost(const Build& b, double rate, double s) { return b.scanned_share * full_scan_cost(b, rate, s); }
+  // The same for a list of every entry the build finds (the pruned model is linear in the
+  // entries, so a share of them costs that share).
+  static double full_scan_cost(const Build& b, double rate, double s) {
     const double e = entries(b, s);
     if (b.prune_shell == 0 || !(rate > 0)) return e;
     auto pruned = [&](double x) {

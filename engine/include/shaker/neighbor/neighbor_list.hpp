@@ -1,9 +1,10 @@
 #pragma once
-// Full Verlet list in compressed-row form: row i holds every j != i closer than the
-// cutoff (contact distance 1 plus skin) when the list was built, sorted by j. A full list
-// lets each particle gather its own force, so sums run in a fixed order whatever the
-// thread count; at the paper's densities a disk has ~0.2 pairs, so the doubled pair work
-// is cheap next to the per-particle integration.
+// Verlet list in compressed-row form: row i holds every j != i closer than the cutoff
+// (contact distance 1 plus skin) when the list was built, sorted by j. The builders make
+// a full list, each pair in both rows, so that each disk can gather its own force and sums
+// run in a fixed order whatever the thread count; the engine then lists a pair once where
+// one thread handles both disks (once_within, neighbor/once_within_tiles.hpp).
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -16,9 +17,28 @@ struct NeighborList {
   std::vector<std::uint32_t> offsets;    // size N + 1
   std::vector<std::uint32_t> neighbors;  // size offsets[N]
   double cutoff = 0;
+  // 0: every pair in both rows. Else a pair whose disks lie in one block of this many
+  // consecutive disks is in the lower disk's row only (neighbor/once_within_tiles.hpp).
+  std::size_t once_within = 0;
 
   std::size_t rows() const { return offsets.empty() ? 0 : offsets.size() - 1; }
-  std::size_t pairs() const { return neighbors.size() / 2; }
+  std::size_t pairs() const {
+    if (once_within == 0) return neighbors.size() / 2;
+    std::size_t twice = 0;  // entries whose pair has a second one
+    for (std::size_t i = 0; i < rows(); ++i)
+      for (std::uint32_t m = offsets[i]; m < offsets[i + 1]; ++m) twice += i / once_within != neighbors[m] / once_within;
+    return (neighbors.size() - twice) + twice / 2;
+  }
+  // f(j) for every disk j paired with disk i: its row, and where pairs are listed once,
+  // the lower disks of i's block whose rows hold i. For checks, not for steps.
+  template <class F>
+  void for_each_partner(std::uint32_t i, F&& f) const {
+    for (std::uint32_t m = offsets[i]; m < offsets[i + 1]; ++m) f(neighbors[m]);
+    if (once_within == 0) return;
+    for (std::uint32_t k = static_cast<std::uint32_t>(i / once_within * once_within); k < i; ++k)
+      for (std::uint32_t m = offsets[k]; m < offsets[k + 1]; ++m)
+        if (neighbors[m] == i) f(k);
+  }
 };
 
 enum class NeighborMethod { cell_list, kd_tree };
@@ -29,24 +49,21 @@ enum class NeighborMethod { cell_list, kd_tree };
 // cutoff (neighbor/pair_density.hpp).
 struct EntryCounts {
   double inner = 0, middle = 0;
-  std::uint64_t within_inner = 0, within_middle = 0;
+  std::uint64_t within_inner = 0, within_middle = 0;  // of the full list, whatever once_within
   double pair_density = 0;
+  std::uint64_t listed_once = 0;  // entries of pairs listed once (once_within)
 };
 
 // Builds `out` for the current positions. x (and y if periodic) must lie in the box. With
-// `counts`, also counts its entries within the two radii there.
+// `counts`, also counts its entries within the two radii there. `once_within` > 0: a pair
+// in one block of that many consecutive disks is listed in the lower disk's row only.
 void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out,
-                     EntryCounts* counts = nullptr);
+                     EntryCounts* counts = nullptr, std::size_t once_within = 0);
 void build_kd_tree_list(const Particles& p, const Box& box, double cutoff, NeighborList& out,
                         EntryCounts* counts = nullptr);
 
-inline void build_neighbor_list(NeighborMethod method, const Particles& p, const Box& box,
-                                double cutoff, NeighborList& out, EntryCounts* counts = nullptr) {
-  if (method == NeighborMethod::cell_list)
-    build_cell_list(p, box, cutoff, out, counts);
-  else
-    build_kd_tree_list(p, box, cutoff, out, counts);
-}
+void build_neighbor_list(NeighborMethod method, const Particles& p, const Box& box, double cutoff,
+                         NeighborList& out, EntryCounts* counts = nullptr, std::size_t once_within = 0);
 
 // Permutation new_to_old that orders particles by cell (column by column along x), stable
 // within a cell, so that particles close in space are close in memory.
