@@ -6,12 +6,14 @@
 #include <doctest/doctest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -240,36 +242,46 @@ void check_checksum_catches_damage(const std::string& pristine, const Settings& 
     }
 }
 
-// Removes the entries (i, j) and, if `both`, (j, i) of the first row with a neighbor.
-void remove_pair(DemState& s, bool both) {
-  NeighborList& l = s.list;
-  // A pair in both rows (pairs of one tile are in the lower disk's row alone).
-  auto in_row = [&](std::uint32_t r, std::uint32_t c) {
-    return std::binary_search(l.neighbors.begin() + l.offsets[r], l.neighbors.begin() + l.offsets[r + 1], c);
+// The list's first pair, mislisted: with `both`, gone from both rows; else in one row
+// where it must be in another (a pair of one tile in its upper disk's row instead of its
+// lower's, or a pair across tiles in one of its two rows). The entries' values go along.
+void mislist_pair(DemState& s, bool both) {
+  const NeighborList& l = s.list;
+  struct Entry {
+    std::uint32_t row, partner, from;
   };
-  std::uint32_t i = 0, j = 0;
-  for (bool found = false; !found; ++i)
-    for (std::uint32_t m = l.offsets[i]; m < l.offsets[i + 1] && !found; ++m)
-      if (in_row(l.neighbors[m], i)) j = l.neighbors[m], found = true;
-  --i;
+  std::vector<Entry> entries;
+  for (std::uint32_t r = 0; r + 1 < l.offsets.size(); ++r)
+    for (std::uint32_t m = l.offsets[r]; m < l.offsets[r + 1]; ++m) entries.push_back({r, l.neighbors[m], m});
+  REQUIRE(!entries.empty());
+  const std::uint32_t i = std::min(entries[0].row, entries[0].partner), j = std::max(entries[0].row, entries[0].partner);
+  const std::uint32_t moved_from = entries[0].from;
+  std::erase_if(entries, [&](const Entry& e) {
+    const bool of_pair = std::min(e.row, e.partner) == i && std::max(e.row, e.partner) == j;
+    return of_pair && (both || e.row == i);
+  });
+  const bool listed_in_j = std::any_of(entries.begin(), entries.end(), [&](const Entry& e) { return e.row == j && e.partner == i; });
+  if (!both && !listed_in_j) entries.push_back({j, i, moved_from});
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+    return a.row != b.row ? a.row < b.row : a.partner < b.partner;
+  });
   NeighborList out;
   out.cutoff = l.cutoff;
-  out.offsets.push_back(0);
+  out.offsets.assign(l.offsets.size(), 0);
   std::vector<std::uint8_t> flags;
-  std::vector<double> reach;
-  for (std::uint32_t r = 0; r + 1 < l.offsets.size(); ++r) {
-    for (std::uint32_t m = l.offsets[r]; m < l.offsets[r + 1]; ++m) {
-      const std::uint32_t c = l.neighbors[m];
-      if ((r == i && c == j) || (both && r == j && c == i)) continue;
-      out.neighbors.push_back(c);
-      if (!s.contact_flags.empty()) flags.push_back(s.contact_flags[m]);
-      if (!s.contact_reach.empty()) reach.push_back(s.contact_reach[m]);
-    }
-    out.offsets.push_back(static_cast<std::uint32_t>(out.neighbors.size()));
+  std::vector<double> reach, damping;
+  for (const Entry& e : entries) {
+    ++out.offsets[e.row + 1];
+    out.neighbors.push_back(e.partner);
+    if (!s.contact_flags.empty()) flags.push_back(s.contact_flags[e.from]);
+    if (!s.contact_reach.empty()) reach.push_back(s.contact_reach[e.from]);
+    if (!s.contact_damping_scale.empty()) damping.push_back(s.contact_damping_scale[e.from]);
   }
-  l = out;
+  std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
+  s.list = out;
   s.contact_flags = flags;
   s.contact_reach = reach;
+  s.contact_damping_scale = damping;
 }
 
 }  // namespace
@@ -480,8 +492,8 @@ TEST_CASE("an intact DEM checkpoint holding a bad state is refused, naming the f
   });
   state_case("list_offsets[0]", [](DemState& s) { s.list.offsets[0] = 1; });
   state_case("but list_neighbors has", [](DemState& s) { s.list.neighbors.push_back(0); });
-  state_case("does not list disk", [](DemState& s) { remove_pair(s, false); });
-  state_case("of the neighbor list", [](DemState& s) { remove_pair(s, true); });
+  state_case("does not list disk", [](DemState& s) { mislist_pair(s, false); });
+  state_case("of the neighbor list", [](DemState& s) { mislist_pair(s, true); });
   state_case("contact_flags has", [](DemState& s) { s.contact_flags.pop_back(); });
   state_case("contact_flags[", [](DemState& s) { s.contact_flags[1] = 2; });
   state_case("contact_reach has", [](DemState& s) { s.contact_reach.assign(s.list.neighbors.size() + 1, -1.0); });
