@@ -493,7 +493,9 @@ class DemEngine {
            .entries_outer_shell = static_cast<double>(list_.neighbors.size() - entries_within_mid_) / n,
            .pair_density = pair_density_,
            .prune_shell = s_.prune_shell,
-           .scanned_share = scanned_share_},
+           .scanned_share = scanned_share_,
+           .walls_inner = static_cast<double>(wall_candidates_inner_) / n,
+           .walls_outer = static_cast<double>(wall_candidates_ - wall_candidates_inner_) / n},
           s_.largest_skin());
     }
     last_build_step_ = ledger_.steps;
@@ -602,6 +604,7 @@ class DemEngine {
       };
       if constexpr (bottom) size(bottom_candidates_);
       if constexpr (top) size(top_candidates_);
+      wall_candidates_ = wall_candidates_inner_ = 0;
       auto put = [&](TiledDisks& out, std::uint32_t& k, std::size_t i) {
         out.disks[k] = static_cast<std::uint32_t>(i);
         out.x_ref[k] = x_ref_[i];
@@ -622,6 +625,13 @@ class DemEngine {
             }
           },
           1, 16);
+      // What the adapted skin weighs: the candidates, and those within half the skin.
+      auto count = [&](const auto& wall, const TiledDisks& c) {
+        wall_candidates_ += c.disks.size();
+        for (const double y : c.y_ref) wall_candidates_inner_ += wall.plane.gap(y) < 0.5 * s_.skin;
+      };
+      if constexpr (bottom) count(bottom_, bottom_candidates_);
+      if constexpr (top) count(top_, top_candidates_);
     }
   }
 
@@ -1034,6 +1044,7 @@ class DemEngine {
   std::vector<std::uint8_t> forced_now_;
   std::vector<double> dissipative_fx_, dissipative_fy_;
   double scanned_share_ = 1;  // the list's entries over the full list's (once_within_tiles.hpp)
+  std::uint64_t wall_candidates_ = 0, wall_candidates_inner_ = 0;  // at the build, within skin and skin / 2
   void note_scanned_share(std::size_t once) {
     const double kept = static_cast<double>(list_.neighbors.size());
     scanned_share_ = kept > 0 ? kept / (kept + static_cast<double>(once)) : 1;

@@ -35,6 +35,14 @@
 // The constants are measured (shaker-bench-neighbors, one thread, cell lists): ~3.5 ns per
 // entry per step, ~90 ns per disk and ~25 ns per entry a build.
 //
+// The walls. A disk within the skin of a wall is put through the wall at every step, at
+// ~6.5 ns (thin boxes at skins 0.8-1.7, two threads), about two entries' scans: in a box
+// 30 diameters high with a dense layer at the lid, a skin of 1.7 makes 15% of the disks
+// wall candidates, and their cost grew by as much as the scan's when the skin went from
+// 1.2 to 1.7. The candidates per disk W(s) go linearly in the skin between the counts of
+// the present skin's inner and outer half (the distance to a flat wall, not an area), at
+// the outer half's density beyond it; the model adds wall_per_candidate W(s).
+//
 // The next skin goes halfway (geometric mean) from the present one towards the least of
 // the model, which damps the scatter of one interval's fastest disk. The least is the one
 // of the present skin's valley, unless another valley's is cheaper by switch_gain: with two
@@ -54,6 +62,8 @@ struct AdaptiveSkin {
   // A build's cost per disk and per list entry, in scans of one entry in one step.
   static constexpr double build_per_disk = 26;
   static constexpr double build_per_entry = 7;
+  // A wall candidate's cost per step, in the same units.
+  static constexpr double wall_per_candidate = 2;
   // At least this many steps between builds: a skin below it rebuilds at nearly every step.
   static constexpr double min_steps_per_build = 2;
   // No narrower than this: a narrower shell lies within the peak of the pair correlation
@@ -75,7 +85,17 @@ struct AdaptiveSkin {
     double pair_density;
     double prune_shell = 0;
     double scanned_share = 1;
+    // Wall candidates per disk (both walls) within skin / 2 of a wall and in the rest of
+    // the skin, at the build.
+    double walls_inner = 0, walls_outer = 0;
   };
+
+  // The wall candidates per disk the model expects at skin s.
+  static double wall_candidates(const Build& b, double s) {
+    const double half = 0.5 * b.skin;
+    if (s <= half) return b.walls_inner * s / half;
+    return b.walls_inner + b.walls_outer * (s - half) / half;
+  }
 
   // The list entries per disk the model expects at skin s.
   static double entries(const Build& b, double s) {
@@ -107,7 +127,8 @@ struct AdaptiveSkin {
 
   // The model's cost per disk and step at skin s, with the fastest disks moving `rate` per step.
   static double cost(const Build& b, double rate, double s) {
-    return scan_cost(b, rate, s) + (build_per_disk + build_per_entry * entries(b, s)) * 2 * rate / s;
+    return scan_cost(b, rate, s) + wall_per_candidate * wall_candidates(b, s) +
+           (build_per_disk + build_per_entry * entries(b, s)) * 2 * rate / s;
   }
 
   static double rate(const Build& b) {
