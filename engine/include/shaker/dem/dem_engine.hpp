@@ -706,7 +706,9 @@ class DemEngine {
   // under 1% of list entries touch, so the first pass is a branch-free scan of every
   // entry's distance (which also books contacts begun, as a change of the entry's touching
   // flag), and the second computes forces for the touching entries only. Entries stay in
-  // row order, so each disk sums its contacts in the order of its sorted row.
+  // row order: each disk sums its row's contacts in the order of its sorted row, and a
+  // pair listed once (both disks in the tile) adds its force to the other disk as its row
+  // is summed, so the order is the tile's, whatever the threads.
   //
   // Dissipated energy: the work of the non-conservative contact forces, summed per disk
   // as -dt F_i^d . v_i(t) with the synchronized velocity. With v(t) (not v(t + dt/2)) this
@@ -861,12 +863,13 @@ class DemEngine {
     return begun;
   }
 
-  // Forces of the touching entries in [m0, m1), disk by disk; returns the smallest
-  // distance between centres among them (1 if none touch), for the watchdog. With
-  // hard-disk matching an entry's contact begins once it is within the reach of its
-  // approach speed, which it then keeps until it is out of it again; both entries of a
-  // pair see the same bits (the separation and the velocity difference change sign
-  // exactly), so they agree on it.
+  // Forces of the touching entries in [m0, m1) (tile [tile_begin, tile_end)'s rows), disk by
+  // disk, and of a pair listed once on its other disk too; every disk with a force is
+  // listed once in `forced`. Returns the smallest distance between centres among them (1
+  // if none touch), for the watchdog. With hard-disk matching an entry's contact begins
+  // once it is within the reach of its approach speed, which it then keeps until it is out
+  // of it again; where a pair is in both rows, both entries see the same bits (the
+  // separation and the velocity difference change sign exactly), so they agree on it.
   template <bool matched>
   double add_contact_forces(std::uint32_t m0, std::uint32_t m1, std::size_t tile_begin, std::size_t tile_end,
                             const std::uint8_t* touching, std::vector<std::uint32_t>& forced, PairTally& acc) {
