@@ -490,7 +490,7 @@ class DemEngine {
            .base = base,
            .entries_inside = static_cast<double>(entries_within_base_) / n,
            .entries_inner_shell = static_cast<double>(entries_within_mid_ - entries_within_base_) / n,
-           .entries_outer_shell = static_cast<double>(list_.neighbors.size() - entries_within_mid_) / n,
+           .entries_outer_shell = static_cast<double>(full_entries_ - entries_within_mid_) / n,
            .pair_density = pair_density_,
            .prune_shell = s_.prune_shell,
            .scanned_share = scanned_share_,
@@ -1046,11 +1046,14 @@ class DemEngine {
   // until its force is whole (needs.dissipation).
   std::vector<std::uint8_t> forced_now_;
   std::vector<double> dissipative_fx_, dissipative_fy_;
-  double scanned_share_ = 1;  // the list's entries over the full list's (once_within_tiles.hpp)
+  // The entries of the full list (each pair in both rows), which the builder's counts are
+  // of, and the share of them the list holds (once_within_tiles.hpp).
+  std::uint64_t full_entries_ = 0;
+  double scanned_share_ = 1;
   std::uint64_t wall_candidates_ = 0, wall_candidates_inner_ = 0;  // at the build, within skin and skin / 2
   void note_scanned_share(std::size_t once) {
-    const double kept = static_cast<double>(list_.neighbors.size());
-    scanned_share_ = kept > 0 ? kept / (kept + static_cast<double>(once)) : 1;
+    full_entries_ = list_.neighbors.size() + once;
+    scanned_share_ = full_entries_ > 0 ? static_cast<double>(list_.neighbors.size()) / full_entries_ : 1;
   }
   NeighborList old_list_;  // the previous list, while per-entry state is carried over (carries_entries)
   std::vector<std::uint32_t> entry_origin_;  // per entry of list_, its entry in old_list_ (map_entries)
