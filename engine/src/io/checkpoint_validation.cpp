@@ -419,12 +419,12 @@ std::string dem_state_problem(const DemState& s) {
       [&] { return displacement_problem(s); },
       [&] { return ledger_problem(s.ledger); },
       [&]() -> std::string {
-        if (s.entries_within_base <= s.entries_within_mid &&
-            s.entries_within_mid <= full_list_entries(s.list, TileSweep::disks_per_tile))
-          return "";
+        // The counts are of the full list (each pair in both rows), whatever the saved form.
+        const std::size_t full = full_list_entries(s.list, TileSweep::disks_per_tile);
+        if (s.entries_within_base <= s.entries_within_mid && s.entries_within_mid <= full) return "";
         return "entries_within_base = " + std::to_string(s.entries_within_base) + " and entries_within_mid = " +
-               std::to_string(s.entries_within_mid) + " do not nest within the list's " +
-               std::to_string(s.list.neighbors.size()) + " entries";
+               std::to_string(s.entries_within_mid) + " do not nest within the list's " + std::to_string(full) +
+               " entries (each pair counted in both rows)";
       },
       [&]() -> std::string {
         if (s.last_build_step <= s.ledger.steps) return "";
