@@ -38,7 +38,7 @@
 // The walls. A disk within the skin of a wall is put through the wall at every step, at
 // ~6.5 ns (thin boxes at skins 0.8-1.7, two threads), about two entries' scans: in a box
 // 30 diameters high with a dense layer at the lid, a skin of 1.7 makes 15% of the disks
-// wall candidates, and their cost grew by 40% of what the scan's did when the skin went from
+// wall candidates, whose cost grew by 40% of the scan's growth when the skin went from
 // 1.2 to 1.7. The candidates per disk W(s) go linearly in the skin between the counts of
 // the present skin's inner and outer half (the distance to a flat wall, not an area), at
 // the outer half's density beyond it; the model adds wall_per_candidate W(s).
