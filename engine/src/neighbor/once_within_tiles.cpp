@@ -76,6 +76,10 @@ std::size_t list_once_within_tiles(NeighborList& list, std::size_t tile, std::ve
   return std::accumulate(once_in_block.begin(), once_in_block.end(), std::size_t{0});
 }
 
+std::size_t NeighborList::pairs() const {
+  return (once_within == 0 ? neighbors.size() : full_list_entries(*this, once_within)) / 2;
+}
+
 std::size_t full_list_entries(const NeighborList& list, std::size_t tile) {
   std::size_t entries = list.neighbors.size();
   for (std::uint32_t i = 0; i < list.rows(); ++i)

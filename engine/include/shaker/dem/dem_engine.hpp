@@ -117,7 +117,7 @@ class DemEngine {
     // A state saves its list as the engine holds it; one saved with every pair twice (an
     // older build) is brought to the same form, its entries' state with it.
     std::vector<std::uint32_t> kept_from;
-    note_scanned_share(list_once_within_tiles(list_, TileSweep::disks_per_tile, &kept_from));
+    note_full_entries(list_once_within_tiles(list_, TileSweep::disks_per_tile, &kept_from));
     auto keep = [&](auto& values) {
       for (std::size_t m = 0; m < kept_from.size(); ++m) values[m] = values[kept_from[m]];
       values.resize(kept_from.size());
@@ -493,7 +493,7 @@ class DemEngine {
            .entries_outer_shell = static_cast<double>(full_entries_ - entries_within_mid_) / n,
            .pair_density = pair_density_,
            .prune_shell = s_.prune_shell,
-           .scanned_share = scanned_share_,
+           .scanned_share = full_entries_ > 0 ? static_cast<double>(list_.neighbors.size()) / full_entries_ : 1,
            .walls_inner = static_cast<double>(wall_candidates_inner_) / n,
            .walls_outer = static_cast<double>(wall_candidates_ - wall_candidates_inner_) / n},
           s_.largest_skin());
@@ -518,7 +518,7 @@ class DemEngine {
     EntryCounts counts{.inner = base, .middle = base + 0.5 * s_.skin};
     build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_, s_.adapt_skin ? &counts : nullptr,
                         TileSweep::disks_per_tile);
-    note_scanned_share(counts.listed_once);
+    note_full_entries(counts.listed_once);
     entries_within_base_ = counts.within_inner;
     entries_within_mid_ = counts.within_middle;
     pair_density_ = counts.pair_density;
@@ -1047,14 +1047,10 @@ class DemEngine {
   std::vector<std::uint8_t> forced_now_;
   std::vector<double> dissipative_fx_, dissipative_fy_;
   // The entries of the full list (each pair in both rows), which the builder's counts are
-  // of, and the share of them the list holds (once_within_tiles.hpp).
+  // of (once_within_tiles.hpp); with adapt_skin only.
   std::uint64_t full_entries_ = 0;
-  double scanned_share_ = 1;
   std::uint64_t wall_candidates_ = 0, wall_candidates_inner_ = 0;  // at the build, within skin and skin / 2
-  void note_scanned_share(std::size_t once) {
-    full_entries_ = list_.neighbors.size() + once;
-    scanned_share_ = full_entries_ > 0 ? static_cast<double>(list_.neighbors.size()) / full_entries_ : 1;
-  }
+  void note_full_entries(std::size_t once) { full_entries_ = list_.neighbors.size() + once; }
   NeighborList old_list_;  // the previous list, while per-entry state is carried over (carries_entries)
   std::vector<std::uint32_t> entry_origin_;  // per entry of list_, its entry in old_list_ (map_entries)
   // Hard-disk matching: each entry's reach while in contact, not_in_contact otherwise

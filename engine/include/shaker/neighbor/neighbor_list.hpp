@@ -22,13 +22,7 @@ struct NeighborList {
   std::size_t once_within = 0;
 
   std::size_t rows() const { return offsets.empty() ? 0 : offsets.size() - 1; }
-  std::size_t pairs() const {
-    if (once_within == 0) return neighbors.size() / 2;
-    std::size_t twice = 0;  // entries whose pair has a second one
-    for (std::size_t i = 0; i < rows(); ++i)
-      for (std::uint32_t m = offsets[i]; m < offsets[i + 1]; ++m) twice += i / once_within != neighbors[m] / once_within;
-    return (neighbors.size() - twice) + twice / 2;
-  }
+  std::size_t pairs() const;  // half the full list's entries (once_within_tiles.cpp)
   // f(j) for every disk j paired with disk i: its row, and where pairs are listed once,
   // the lower disks of i's block whose rows hold i. For checks, not for steps.
   template <class F>
