@@ -512,6 +512,68 @@ TEST_CASE("the adapted skin weighing pruned entries settles in one valley of its
   CHECK(fixed.cost(0.5) > SkinGas{1e-2, 1.0, 0.5, 0.6, 0}.cost(0.5));
 }
 
+// What the engine feeds the adapted skin, against counts made here from the positions at
+// each build: the entries of the full list (each pair in both rows) within the base, in
+// each half of the shell, the share of them the engine's list holds, and the wall
+// candidates within each half of the skin.
+TEST_CASE("the adapted skin weighs the counts of the list's build") {
+  for (const NeighborMethod method : methods)
+    for (const bool periodic : {false, true}) {
+      SmallScene scene = dense_scene(method);
+      scene.adapt_skin = true;
+      scene.skin = 0.8;
+      INFO(method_name(method) << (periodic ? " periodic box" : " thermal box"));
+      auto check_builds = [&](auto engine) {
+        std::uint64_t builds = engine.ledger().neighbor_builds, checked = 0;
+        double walls_seen = 0;
+        for (std::uint64_t k = 0; k < 1500 && checked < 8; ++k) {
+          engine.step();
+          if (engine.ledger().neighbor_builds == builds) continue;
+          builds = engine.ledger().neighbor_builds;
+          ++checked;
+          // Right after a build the positions are those it was made from.
+          const Particles& p = engine.particles();
+          const Box box = engine.settings().box;
+          const AdaptiveSkin::Build b = engine.skin_build();
+          const double skin = engine.settings().skin, base = b.base, mid = base + 0.5 * skin;
+          INFO("build " << builds << ", skin " << skin);
+          REQUIRE(b.skin == skin);
+          CHECK(b.steps == 0);
+          double inside = 0, inner = 0, outer = 0;
+          for (const auto& [i, j] : brute_force_pairs(p, box, base + skin)) {
+            const double r = std::sqrt(squared_distance(p, box, i, j));
+            (r < base ? inside : r < mid ? inner : outer) += 1;  // ordered pairs: both rows of the full list
+          }
+          const double n = static_cast<double>(p.size());
+          CHECK(b.entries_inside == doctest::Approx(inside / n).epsilon(1e-12));
+          CHECK(b.entries_inner_shell == doctest::Approx(inner / n).epsilon(1e-12));
+          CHECK(b.entries_outer_shell == doctest::Approx(outer / n).epsilon(1e-12));
+          const double full = inside + inner + outer;
+          CHECK(b.scanned_share == doctest::Approx(engine.neighbor_list().neighbors.size() / full).epsilon(1e-12));
+          CHECK(b.scanned_share < 1);  // the pairs within a tile are listed once
+          double near_inner = 0, near_outer = 0;
+          if (!periodic)
+            for (const double y : p.y)
+              for (const double gap : {y - 0.5, box.ly - y - 0.5}) {
+                if (gap < 0.5 * skin)
+                  ++near_inner;
+                else if (gap < skin)
+                  ++near_outer;
+              }
+          CHECK(b.walls_inner == doctest::Approx(near_inner / n).epsilon(1e-12));
+          CHECK(b.walls_outer == doctest::Approx(near_outer / n).epsilon(1e-12));
+          walls_seen += near_inner + near_outer;
+        }
+        CHECK(checked == 8);
+        CHECK((walls_seen > 0) == !periodic);
+      };
+      if (periodic)
+        check_builds(scene.periodic_box());
+      else
+        check_builds(scene.thermal_box());
+    }
+}
+
 TEST_CASE("the adapted skin's pair density is the disk-weighted density") {
   // Points uniform at density rho: the pairs per disk per unit area are rho, up to the
   // Poisson scatter of the squares' counts (~1% here). Put in half the box, the same points

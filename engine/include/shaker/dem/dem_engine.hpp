@@ -289,6 +289,24 @@ class DemEngine {
     return total;
   }
 
+  // What the adapted skin weighs at the next build: per disk, what the present list held
+  // within the base and in the two halves of its shell, and the wall candidates, when it
+  // was built (the counts are taken with adapt_skin only), and the steps since.
+  AdaptiveSkin::Build skin_build() const {
+    const double n = static_cast<double>(std::max<std::size_t>(p_.size(), 1));
+    return {.skin = s_.skin,
+            .steps = ledger_.steps - last_build_step_,
+            .base = 1 + s_.contact_reach,
+            .entries_inside = static_cast<double>(entries_within_base_) / n,
+            .entries_inner_shell = static_cast<double>(entries_within_mid_ - entries_within_base_) / n,
+            .entries_outer_shell = static_cast<double>(full_entries_ - entries_within_mid_) / n,
+            .pair_density = pair_density_,
+            .prune_shell = s_.prune_shell,
+            .scanned_share = full_entries_ > 0 ? static_cast<double>(list_.neighbors.size()) / full_entries_ : 1,
+            .walls_inner = static_cast<double>(wall_candidates_inner_) / n,
+            .walls_outer = static_cast<double>(wall_candidates_ - wall_candidates_inner_) / n};
+  }
+
   const Particles& particles() const { return p_; }
   const Ledger& ledger() const { return ledger_; }
   const PhaseTimes& phase_times() const { return times_; }
@@ -481,22 +499,7 @@ class DemEngine {
   void rebuild() {
     const double base = 1 + s_.contact_reach;
     if (s_.adapt_skin && ledger_.neighbor_builds > 0) {
-      // Per disk, what the list about to be replaced held within the base, and in the two
-      // halves of its shell, when it was built.
-      const double n = static_cast<double>(std::max<std::size_t>(p_.size(), 1));
-      s_.skin = AdaptiveSkin::next(
-          {.skin = s_.skin,
-           .steps = ledger_.steps - last_build_step_,
-           .base = base,
-           .entries_inside = static_cast<double>(entries_within_base_) / n,
-           .entries_inner_shell = static_cast<double>(entries_within_mid_ - entries_within_base_) / n,
-           .entries_outer_shell = static_cast<double>(full_entries_ - entries_within_mid_) / n,
-           .pair_density = pair_density_,
-           .prune_shell = s_.prune_shell,
-           .scanned_share = full_entries_ > 0 ? static_cast<double>(list_.neighbors.size()) / full_entries_ : 1,
-           .walls_inner = static_cast<double>(wall_candidates_inner_) / n,
-           .walls_outer = static_cast<double>(wall_candidates_ - wall_candidates_inner_) / n},
-          s_.largest_skin());
+      s_.skin = AdaptiveSkin::next(skin_build(), s_.largest_skin());
     }
     last_build_step_ = ledger_.steps;
     ++ledger_.neighbor_builds;
