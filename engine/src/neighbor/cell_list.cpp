@@ -52,12 +52,17 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     if (!shifted || (unwrapped >= 0 && unwrapped < cells)) return 0.0;
     return unwrapped < 0 ? -length : length;
   };
+  // A stencil cell's index along an axis of `cells` cells, from one within a cell of it:
+  // a compare, not the division of a modulo (three of them a row).
+  auto wrap = [](int unwrapped, int cells) {
+    return unwrapped < 0 ? unwrapped + cells : unwrapped >= cells ? unwrapped - cells : unwrapped;
+  };
   auto stencil = [&](std::size_t i, Range* ranges) {
     int count = 0;
     const int cx = grid.cx(p.x[i]), cy = grid.cy(p.y[i]);
     for (int dx = x_first; dx <= x_last; ++dx) {
       const int unwrapped = cx + dx;
-      const int column = ((unwrapped + grid.nx) % grid.nx) * grid.ny;
+      const int column = wrap(unwrapped, grid.nx) * grid.ny;
       const double sx = shift_of(shift_x, unwrapped, grid.nx, box.lx);
       if (!box.periodic_y) {
         // With walls in y the three cells of a column around i are consecutive in the
@@ -68,7 +73,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
       }
       for (int dy = y_first; dy <= y_last; ++dy) {
         const int unwrapped_y = cy + dy;
-        const int c = column + (unwrapped_y + grid.ny) % grid.ny;
+        const int c = column + wrap(unwrapped_y, grid.ny);
         const double sy = shift_of(shift_y, unwrapped_y, grid.ny, box.ly);
         ranges[count++] = {cells.start[c], cells.start[c + 1], sx, sy};
       }
@@ -88,7 +93,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   };
   auto gather_row = [&]<bool Counted>(std::size_t i, scratch_vector<std::uint32_t>& row, Tally& tally) {
     Range ranges[9];
-    const int count = stencil(i, ranges);
+    int count = stencil(i, ranges);
     std::size_t candidates = 0;
     for (int r = 0; r < count; ++r) candidates += ranges[r].end - ranges[r].begin;
     std::size_t kept = row.size();
@@ -103,20 +108,36 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     const auto lo = static_cast<std::uint32_t>(once_within ? i - i % once_within : i);
     const auto hi = static_cast<std::uint32_t>(once_within ? std::min(n, lo + once_within) : i);
     std::uint64_t inner = 0, middle = 0, once = 0;  // kept in registers, not in `tally`, through the row
+    auto take = [&](std::uint32_t k, double d2) {
+      const std::uint32_t j = id[k];
+      into[kept] = j;
+      const bool near = (d2 < rc2) & (j != self);
+      kept += near & !((j >= lo) & (j < self));
+      if constexpr (Counted) {
+        inner += near & (d2 < inner2);
+        middle += near & (d2 < middle2);
+        once += near & (j > self) & (j < hi);
+      }
+    };
+    if (count == 3 && shift_x && !box.periodic_y) {
+      // The three columns of a box with walls in y as one loop: each range's short loop
+      // ends in a branch the predictor mostly misses, one loop ends in one. The range of
+      // the t-th candidate is the number of range ends at or below t.
+      const std::uint32_t end0 = ranges[0].end - ranges[0].begin, end1 = end0 + ranges[1].end - ranges[1].begin;
+      const std::uint32_t total = end1 + ranges[2].end - ranges[2].begin;
+      const std::uint32_t first[3] = {ranges[0].begin, ranges[1].begin - end0, ranges[2].begin - end1};
+      const double qx[3] = {xi - ranges[0].sx, xi - ranges[1].sx, xi - ranges[2].sx};
+      for (std::uint32_t t = 0; t < total; ++t) {
+        const unsigned r = (t >= end0) + (t >= end1);
+        const std::uint32_t k = t + first[r];
+        const double dx = qx[r] - cx[k], dy = yi - cy[k];
+        take(k, dx * dx + dy * dy);
+      }
+      count = 0;
+    }
     for (int r = 0; r < count; ++r) {
       const Range& g = ranges[r];
       const double qx = xi - g.sx, qy = yi - g.sy;
-      auto take = [&](std::uint32_t k, double d2) {
-        const std::uint32_t j = id[k];
-        into[kept] = j;
-        const bool near = (d2 < rc2) & (j != self);
-        kept += near & !((j >= lo) & (j < self));
-        if constexpr (Counted) {
-          inner += near & (d2 < inner2);
-          middle += near & (d2 < middle2);
-          once += near & (j > self) & (j < hi);
-        }
-      };
       if (shift_x && (shift_y || !box.periodic_y)) {
         for (std::uint32_t k = g.begin; k < g.end; ++k) {
           const double dx = qx - cx[k], dy = qy - cy[k];
