@@ -93,7 +93,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   };
   auto gather_row = [&]<bool Counted>(std::size_t i, scratch_vector<std::uint32_t>& row, Tally& tally) {
     Range ranges[9];
-    int count = stencil(i, ranges);
+    const int count = stencil(i, ranges);
     std::size_t candidates = 0;
     for (int r = 0; r < count; ++r) candidates += ranges[r].end - ranges[r].begin;
     std::size_t kept = row.size();
@@ -133,20 +133,20 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
         const double dx = qx[r] - cx[k], dy = yi - cy[k];
         take(k, dx * dx + dy * dy);
       }
-      count = 0;
-    }
-    for (int r = 0; r < count; ++r) {
-      const Range& g = ranges[r];
-      const double qx = xi - g.sx, qy = yi - g.sy;
-      if (shift_x && (shift_y || !box.periodic_y)) {
-        for (std::uint32_t k = g.begin; k < g.end; ++k) {
-          const double dx = qx - cx[k], dy = qy - cy[k];
-          take(k, dx * dx + dy * dy);
-        }
-      } else {
-        for (std::uint32_t k = g.begin; k < g.end; ++k) {
-          const auto [dx, dy] = box.separation(qx - cx[k], qy - cy[k]);
-          take(k, dx * dx + dy * dy);
+    } else {
+      for (int r = 0; r < count; ++r) {
+        const Range& g = ranges[r];
+        const double qx = xi - g.sx, qy = yi - g.sy;
+        if (shift_x && (shift_y || !box.periodic_y)) {
+          for (std::uint32_t k = g.begin; k < g.end; ++k) {
+            const double dx = qx - cx[k], dy = qy - cy[k];
+            take(k, dx * dx + dy * dy);
+          }
+        } else {
+          for (std::uint32_t k = g.begin; k < g.end; ++k) {
+            const auto [dx, dy] = box.separation(qx - cx[k], qy - cy[k]);
+            take(k, dx * dx + dy * dy);
+          }
         }
       }
     }
