@@ -278,7 +278,7 @@ class DemEngine {
     for (const auto& f : forced_) total += bytes(f);
     total += pruned_.bytes();
     if constexpr (!needs.contacts) total += bytes(touching_);
-    if (carries_entries()) total += list_bytes(old_list_) + bytes(entry_origin_);
+    if (carries_entries()) total += list_bytes(old_list_) + bytes(carried_);
     total += bytes(forced_now_) + bytes(dissipative_fx_) + bytes(dissipative_fy_);
     if constexpr (needs.contacts) total += bytes(contact_flags_) + bytes(old_contact_flags_);
     auto candidate_bytes = [&](const TiledDisks& c) {
@@ -654,55 +654,70 @@ class DemEngine {
 
   // Per-entry state (contact flags, reaches) lives with the list entries; a rebuild carries
   // it over to the new list, entries new to the list get `absent`. A contact begun is a
-  // pair touching now that was not touching at the previous step. entry_origin_ maps each
-  // new entry to the old one of the same pair (no_entry if new), found once per build for
-  // all the arrays: by merging the two sorted rows, or, after a reordering (whose new
-  // indices the old rows are not sorted by), by a binary search per entry.
-  static constexpr std::uint32_t no_entry = ~std::uint32_t{0};
+  // pair touching now that was not touching at the previous step. Only the old entries
+  // whose state is not `absent` (the touching ones, under 1% at the paper's densities) need
+  // carrying: they are found in a scan of the old state, and each is looked up in the new
+  // list by a binary search of its row, once per build for all the arrays. carried_ holds
+  // (new entry, old entry) for them.
   void map_entries(const std::vector<std::uint32_t>& new_to_old) {
-    // Every entry is written in the parallel loop (no serial fill of the whole array first).
-    entry_origin_.resize(list_.neighbors.size());
-    const bool first_build = old_list_.rows() != list_.rows();  // nothing touches yet
-    const bool permuted = !new_to_old.empty();
-    for_each_block(list_.rows(), [&](std::size_t b, std::size_t e) {
-      std::fill(entry_origin_.begin() + list_.offsets[b], entry_origin_.begin() + list_.offsets[e], no_entry);
-      if (first_build) return;
-      for (std::size_t i = b; i < e; ++i) {
-        const std::uint32_t oi = permuted ? new_to_old[i] : static_cast<std::uint32_t>(i);
-        if (!permuted) {
-          // Both rows are sorted by the same indices, and both lists dropped the same
-          // entries: one merge.
-          const auto row_begin = old_list_.neighbors.begin() + old_list_.offsets[oi];
-          const auto row_end = old_list_.neighbors.begin() + old_list_.offsets[oi + 1];
-          auto it = row_begin;
-          for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
-            const std::uint32_t j = list_.neighbors[m];
-            while (it != row_end && *it < j) ++it;
-            if (it != row_end && *it == j) entry_origin_[m] = static_cast<std::uint32_t>(it - old_list_.neighbors.begin());
+    carried_.clear();
+    if (old_list_.rows() != list_.rows()) return;  // the first build: nothing touches yet
+    const std::size_t n = list_.rows();
+    std::vector<std::uint32_t> old_to_new;
+    if (!new_to_old.empty()) {
+      old_to_new.resize(n);
+      for_each_block(n, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) old_to_new[new_to_old[i]] = static_cast<std::uint32_t>(i);
+      });
+    }
+    auto new_index = [&](std::uint32_t old) { return old_to_new.empty() ? old : old_to_new[old]; };
+    auto old_index = [&](std::uint32_t i) { return new_to_old.empty() ? i : new_to_old[i]; };
+    auto holds_state = [&](std::uint32_t m) {
+      bool held = false;
+      if constexpr (needs.contacts) held = contact_flags_[m] != 0;
+      if (law_.matches_hard_disks()) held = held || reach_[m] != not_in_contact;
+      return held;
+    };
+    // The row of pair (i, j) in a list: i's, unless the list holds a pair of one tile in its
+    // lower disk's row only.
+    auto row_of_pair = [](const NeighborList& list, std::uint32_t i, std::uint32_t j) {
+      return list.once_within > 0 && j < i && in_one_tile(i, j, list.once_within) ? j : i;
+    };
+    const std::size_t grain = default_grain;
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found((n + grain - 1) / grain);
+    for_each_block(n, [&](std::size_t b, std::size_t e) {
+      auto& out = found[b / grain];
+      out.clear();
+      for (std::size_t oi = b; oi < e; ++oi)
+        for (std::uint32_t m = old_list_.offsets[oi]; m < old_list_.offsets[oi + 1]; ++m) {
+          if (!holds_state(m)) continue;
+          const std::uint32_t oj = old_list_.neighbors[m];
+          const std::uint32_t i = new_index(static_cast<std::uint32_t>(oi)), j = new_index(oj);
+          // The new list holds the pair in one row or in both. Each of its entries takes the
+          // state of the old list's entry in its own disk's row where the old list has one,
+          // else of the one in the partner's: a pair held once in the old list and twice
+          // in the new gives its state to both entries, and one held twice and now once
+          // takes it from one of them.
+          for (const auto& [row, partner] : {std::pair{i, j}, std::pair{j, i}}) {
+            if (row_of_pair(list_, row, partner) != row) continue;
+            if (row_of_pair(old_list_, old_index(row), old_index(partner)) != oi) continue;
+            const auto begin = list_.neighbors.begin() + list_.offsets[row];
+            const auto end = list_.neighbors.begin() + list_.offsets[row + 1];
+            const auto it = std::lower_bound(begin, end, partner);
+            if (it != end && *it == partner)
+              out.emplace_back(static_cast<std::uint32_t>(it - list_.neighbors.begin()), m);
           }
-          continue;
         }
-        for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
-          const std::uint32_t oj = new_to_old[list_.neighbors[m]];
-          // The old list held a pair of one tile in its lower disk's row only.
-          const bool in_lower = old_list_.once_within > 0 && oj < oi && in_one_tile(oi, oj, old_list_.once_within);
-          const std::uint32_t row = in_lower ? oj : oi, partner = in_lower ? oi : oj;
-          const auto begin = old_list_.neighbors.begin() + old_list_.offsets[row];
-          const auto end = old_list_.neighbors.begin() + old_list_.offsets[row + 1];
-          const auto it = std::lower_bound(begin, end, partner);
-          if (it != end && *it == partner) entry_origin_[m] = static_cast<std::uint32_t>(it - old_list_.neighbors.begin());
-        }
-      }
-    });
+    }, grain);
+    for (const auto& f : found) carried_.insert(carried_.end(), f.begin(), f.end());
   }
 
   template <class T>
   void carry_over(std::vector<T>& values, std::vector<T>& old_values, T absent) {
     values.swap(old_values);
     values.resize(list_.neighbors.size());
-    for_each_block(values.size(), [&](std::size_t b, std::size_t e) {
-      for (std::size_t m = b; m < e; ++m) values[m] = entry_origin_[m] == no_entry ? absent : old_values[entry_origin_[m]];
-    });
+    for_each_block(values.size(), [&](std::size_t b, std::size_t e) { std::fill(values.begin() + b, values.begin() + e, absent); });
+    for (const auto& [to, from] : carried_) values[to] = old_values[from];
   }
 
   // Forces in two passes per block of disks with neighbors. At the paper's densities
@@ -814,7 +829,7 @@ class DemEngine {
       count += keep;
       if (!keep && touching[m]) [[unlikely]] {
         touching[m] = 0;
-        if constexpr (matched) reach_[m] = not_in_contact;
+        if constexpr (matched) end_contact(m);
       }
     }
     kept.resize(count);
@@ -838,6 +853,7 @@ class DemEngine {
     const std::uint32_t* __restrict row = row_of_.data();
     const std::uint32_t* __restrict col = list_.neighbors.data();
     double* __restrict reach = reach_.data();
+    double* __restrict damping = damping_scale_.data();
     const Box box = s_.box;
     const double per_speed = law_.reach_per_speed, limit = law_.reach_limit;
     std::uint64_t begun = 0;
@@ -855,8 +871,10 @@ class DemEngine {
         const double r = in_contact ? held : std::min(limit, per_speed * std::max(0.0, closing));
         const std::uint8_t now = d2 < (1 + r) * (1 + r);
         touching[m] = now;
-        if (in_contact && !now) [[unlikely]]
-          reach[m] = not_in_contact;
+        if (in_contact && !now) [[unlikely]] {
+          reach[m] = not_in_contact;  // end_contact, through the restrict pointers
+          damping[m] = 1;
+        }
       } else {
         const std::uint8_t now = d2 < 1;
         if constexpr (needs.contacts) begun += now & (touching[m] ^ 1) & (i < j);
@@ -918,7 +936,7 @@ class DemEngine {
             damping_scale_[m] = start > 0 ? hard_damping_scale(r, approach, p_.vx[i] - p_.vx[j], p_.vy[i] - p_.vy[j]) : 1;
             if constexpr (needs.contacts) acc.contacts_begun += i < j;
           } else if (!(r < 1 + reach)) {
-            reach = not_in_contact;
+            end_contact(m);
             continue;
           }
           contact = 1 + reach;
@@ -1055,12 +1073,16 @@ class DemEngine {
   std::uint64_t wall_candidates_ = 0, wall_candidates_inner_ = 0;  // at the build, within skin and skin / 2
   void note_full_entries(std::size_t once) { full_entries_ = list_.neighbors.size() + once; }
   NeighborList old_list_;  // the previous list, while per-entry state is carried over (carries_entries)
-  std::vector<std::uint32_t> entry_origin_;  // per entry of list_, its entry in old_list_ (map_entries)
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> carried_;  // (entry of list_, its entry in old_list_) with state (map_entries)
   // Hard-disk matching: each entry's reach while in contact, not_in_contact otherwise
   // (empty without matching).
   static constexpr double not_in_contact = -1;
   std::vector<double> reach_, old_reach_;
-  std::vector<double> damping_scale_, old_damping_scale_;  // per entry, while in contact (hard_damping_scale)
+  std::vector<double> damping_scale_, old_damping_scale_;  // per entry, while in contact (hard_damping_scale), else 1
+  void end_contact(std::uint32_t m) {
+    reach_[m] = not_in_contact;
+    damping_scale_[m] = 1;
+  }
   [[no_unique_address]] std::conditional_t<needs.contacts, std::vector<std::uint8_t>, Empty> contact_flags_;
   [[no_unique_address]] std::conditional_t<needs.contacts, std::vector<std::uint8_t>, Empty> old_contact_flags_;
 };
