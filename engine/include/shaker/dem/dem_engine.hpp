@@ -683,31 +683,44 @@ class DemEngine {
     auto row_of_pair = [](const NeighborList& list, std::uint32_t i, std::uint32_t j) {
       return list.once_within > 0 && j < i && in_one_tile(i, j, list.once_within) ? j : i;
     };
-    const std::size_t grain = default_grain;
-    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found((n + grain - 1) / grain);
-    for_each_block(n, [&](std::size_t b, std::size_t e) {
+    // The old entries in blocks; row_of_ still names the old list's rows.
+    const std::size_t entries = old_list_.neighbors.size(), grain = 16 * default_grain;
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> found((entries + grain - 1) / grain);
+    for_each_block(entries, [&](std::size_t b, std::size_t e) {
       auto& out = found[b / grain];
       out.clear();
-      for (std::size_t oi = b; oi < e; ++oi)
-        for (std::uint32_t m = old_list_.offsets[oi]; m < old_list_.offsets[oi + 1]; ++m) {
-          if (!holds_state(m)) continue;
-          const std::uint32_t oj = old_list_.neighbors[m];
-          const std::uint32_t i = new_index(static_cast<std::uint32_t>(oi)), j = new_index(oj);
-          // The new list holds the pair in one row or in both. Each of its entries takes the
-          // state of the old list's entry in its own disk's row where the old list has one,
-          // else of the one in the partner's: a pair held once in the old list and twice
-          // in the new gives its state to both entries, and one held twice and now once
-          // takes it from one of them.
-          for (const auto& [row, partner] : {std::pair{i, j}, std::pair{j, i}}) {
-            if (row_of_pair(list_, row, partner) != row) continue;
-            if (row_of_pair(old_list_, old_index(row), old_index(partner)) != oi) continue;
-            const auto begin = list_.neighbors.begin() + list_.offsets[row];
-            const auto end = list_.neighbors.begin() + list_.offsets[row + 1];
-            const auto it = std::lower_bound(begin, end, partner);
-            if (it != end && *it == partner)
-              out.emplace_back(static_cast<std::uint32_t>(it - list_.neighbors.begin()), m);
+      auto carry = [&](std::uint32_t m) {
+        const std::uint32_t oi = row_of_[m], oj = old_list_.neighbors[m];
+        const std::uint32_t i = new_index(oi), j = new_index(oj);
+        // The new list holds the pair in one row or in both. Each of its entries takes the
+        // state of the old list's entry in its own disk's row where the old list has one,
+        // else of the one in the partner's: a pair held once in the old list and twice
+        // in the new gives its state to both entries, and one held twice and now once
+        // takes it from one of them.
+        for (const auto& [row, partner] : {std::pair{i, j}, std::pair{j, i}}) {
+          if (row_of_pair(list_, row, partner) != row) continue;
+          if (row_of_pair(old_list_, old_index(row), old_index(partner)) != oi) continue;
+          const auto begin = list_.neighbors.begin() + list_.offsets[row];
+          const auto end = list_.neighbors.begin() + list_.offsets[row + 1];
+          const auto it = std::lower_bound(begin, end, partner);
+          if (it != end && *it == partner) out.emplace_back(static_cast<std::uint32_t>(it - list_.neighbors.begin()), m);
+        }
+      };
+      std::size_t m = b;
+      if constexpr (needs.contacts)
+        if (!law_.matches_hard_disks()) {
+          // The flags alone, eight at a time: nearly all are 0.
+          const std::uint8_t* flags = contact_flags_.data();
+          for (; m + 8 <= e; m += 8) {
+            std::uint64_t word;
+            std::memcpy(&word, flags + m, 8);
+            if (word != 0)
+              for (std::size_t k = m; k < m + 8; ++k)
+                if (flags[k]) carry(static_cast<std::uint32_t>(k));
           }
         }
+      for (; m < e; ++m)
+        if (holds_state(static_cast<std::uint32_t>(m))) carry(static_cast<std::uint32_t>(m));
     }, grain);
     for (const auto& f : found) carried_.insert(carried_.end(), f.begin(), f.end());
   }
