@@ -85,20 +85,26 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   // outcome: each candidate is written, and kept by the count; with once_within, not the
   // disks of i's block below i (their row holds the pair). `Counted`: also counts the
   // pairs within the radii of `counts`, in both rows whatever once_within, and the entries
-  // of pairs in one block, into `tally`.
+  // of pairs in one block, into `tally`: from the distances of the row's kept entries, kept
+  // beside them in `dist2` (a store per candidate, where counting every candidate cost a
+  // quarter of the build), an entry of a pair in one block counting for both rows.
   const double inner2 = counts ? counts->inner * counts->inner : 0;
   const double middle2 = counts ? counts->middle * counts->middle : 0;
   struct Tally {
     std::uint64_t inner = 0, middle = 0, once = 0;
   };
-  auto gather_row = [&]<bool Counted>(std::size_t i, scratch_vector<std::uint32_t>& row, Tally& tally) {
+  auto gather_row = [&]<bool Counted>(std::size_t i, scratch_vector<std::uint32_t>& row, scratch_vector<double>& dist2,
+                                      Tally& tally) {
     Range ranges[9];
     const int count = stencil(i, ranges);
     std::size_t candidates = 0;
     for (int r = 0; r < count; ++r) candidates += ranges[r].end - ranges[r].begin;
     std::size_t kept = row.size();
+    const std::size_t row_start = kept;
     row.resize(kept + candidates);
     std::uint32_t* __restrict into = row.data();
+    if constexpr (Counted) dist2.resize(candidates);
+    double* __restrict row_dist2 = dist2.data();  // of candidate `kept` at kept - row_start
     const double* __restrict cx = xs.data();
     const double* __restrict cy = ys.data();
     const std::uint32_t* __restrict id = cells.sorted.data();
@@ -107,17 +113,12 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     // Disks of [lo, self) are listed in their own rows, and [lo, hi) is i's block.
     const auto lo = static_cast<std::uint32_t>(once_within ? i - i % once_within : i);
     const auto hi = static_cast<std::uint32_t>(once_within ? std::min(n, lo + once_within) : i);
-    std::uint64_t inner = 0, middle = 0, once = 0;  // kept in registers, not in `tally`, through the row
     auto take = [&](std::uint32_t k, double d2) {
       const std::uint32_t j = id[k];
       into[kept] = j;
+      if constexpr (Counted) row_dist2[kept - row_start] = d2;
       const bool near = (d2 < rc2) & (j != self);
       kept += near & !((j >= lo) & (j < self));
-      if constexpr (Counted) {
-        inner += near & (d2 < inner2);
-        middle += near & (d2 < middle2);
-        once += near & (j > self) & (j < hi);
-      }
     };
     if (count == 3 && shift_x && !box.periodic_y) {
       // The three columns of a box with walls in y as one loop: each range's short loop
@@ -151,9 +152,20 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
       }
     }
     row.resize(kept);
-    tally.inner += inner;
-    tally.middle += middle;
-    tally.once += once;
+    if constexpr (Counted) {
+      std::uint64_t inner = 0, middle = 0, once = 0;
+      for (std::size_t q = row_start; q < kept; ++q) {
+        const std::uint32_t j = into[q];
+        const std::uint64_t in_block = (j > self) & (j < hi);  // listed here only: both rows
+        const double d2 = row_dist2[q - row_start];
+        inner += (d2 < inner2) * (1 + in_block);
+        middle += (d2 < middle2) * (1 + in_block);
+        once += in_block;
+      }
+      tally.inner += inner;
+      tally.middle += middle;
+      tally.once += once;
+    }
   };
 
   // One pass: each block of particles gathers its rows into its own buffer, and counts
@@ -169,14 +181,15 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   std::vector<Tally> block_tally(block_rows.size());
   for_each_block(n, [&](std::size_t b, std::size_t e) {
     scratch_vector<std::uint32_t>& rows = block_rows[b / grain];
+    scratch_vector<double> dist2;
     Tally tally;  // written to block_tally once: neighbouring blocks' tallies share a cache line
     rows.reserve(16 * (e - b));
     for (std::size_t i = b; i < e; ++i) {
       const std::size_t first = rows.size();
       if (counts)
-        gather_row.template operator()<true>(i, rows, tally);
+        gather_row.template operator()<true>(i, rows, dist2, tally);
       else
-        gather_row.template operator()<false>(i, rows, tally);
+        gather_row.template operator()<false>(i, rows, dist2, tally);
       for (std::size_t k = first + 1; k < rows.size(); ++k) {
         const std::uint32_t v = rows[k];
         std::size_t m = k;
