@@ -1092,6 +1092,7 @@ class DemEngine {
   static constexpr double not_in_contact = -1;
   std::vector<double> reach_, old_reach_;
   std::vector<double> damping_scale_, old_damping_scale_;  // per entry, while in contact (hard_damping_scale), else 1
+  // (a state saved by an older build may hold its last contact's until the next build; it is never read)
   void end_contact(std::uint32_t m) {
     reach_[m] = not_in_contact;
     damping_scale_[m] = 1;
