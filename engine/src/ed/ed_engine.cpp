@@ -385,8 +385,10 @@ void BasicEdEngine<Schedule>::schedule(std::uint32_t i) {
   f.exit_time = f.t + exit.time;
   Event next{.time = never, .i = i, .partner = ed::cell_exit_x, .stamp_i = f.stamp};
   if (exit.time < never) next = {f.exit_time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, f.stamp, 0};
-  if (!periodic_y && f.vy != 0) {
-    // The wall the disk flies towards; the distance to its contact plane as normal (y - c),
+  if (!y_exit_allowed && f.vy != 0) {
+    // The wall the disk flies towards, from the row of cells at it: from any other row the
+    // disk leaves its cell first (a row's side is a diameter or more from the wall, its
+    // contact plane half of one). The distance to its contact plane as normal (y - c),
     // which is exact in the sign flip for either normal.
     const std::size_t k = f.vy < 0 ? bottom : top;
     const WallPlane& plane = walls_[k].plane;
