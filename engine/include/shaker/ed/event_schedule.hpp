@@ -35,9 +35,8 @@ concept EventSchedule = requires(S s, const S cs, std::size_t n, const Event& e)
 class CalendarEventSchedule {
  public:
   void reset(std::size_t n) {
-    entries_.resize(n);
-    links_.assign(n, Link{});
-    for (std::uint32_t i = 0; i < n; ++i) entries_[i] = Event{.time = never, .i = i};
+    slots_.assign(n, Slot{});
+    for (std::uint32_t i = 0; i < n; ++i) slots_[i].event = Event{.time = never, .i = i};
     std::size_t buckets = 16;
     while (buckets < n) buckets *= 2;
     heads_.assign(buckets, none);
@@ -51,32 +50,34 @@ class CalendarEventSchedule {
   }
   void set(const Event& e) {
     const std::uint32_t i = e.i;
-    if (links_[i].window >= 0) unlink(i);
-    entries_[i] = e;
+    if (slots_[i].window >= 0) unlink(i);
+    slots_[i].event = e;
     if (const std::int64_t w = window_of(e.time); w >= 0) {
       link(i, w);
       if (w < window_) window_ = w;  // keeps every entry at or after the cursor's window
     }
     if (least_ == i)
       least_ = none;
-    else if (least_ != none && earlier(e, entries_[least_]))
+    else if (least_ != none && earlier(e, slots_[least_].event))
       least_ = i;
   }
   const Event& top() {
     if (least_ == none) find_least();
-    return entries_[least_];
+    return slots_[least_].event;
   }
-  const Event& of(std::uint32_t i) const { return entries_[i]; }
-  std::size_t size() const { return entries_.size(); }
+  const Event& of(std::uint32_t i) const { return slots_[i].event; }
+  std::size_t size() const { return slots_.size(); }
   std::size_t memory_bytes() const {
-    return entries_.capacity() * sizeof(Event) + links_.capacity() * sizeof(Link) +
-           heads_.capacity() * sizeof(std::uint32_t);
+    return slots_.capacity() * sizeof(Slot) + heads_.capacity() * sizeof(std::uint32_t);
   }
 
  private:
   static constexpr std::uint32_t none = 0xFFFFFFFFu;
   static constexpr std::size_t crowded = 64;  // entries in one window
-  struct Link {
+  // A disk's entry and its place in its bucket's list, together: the scan of a bucket
+  // reads both.
+  struct Slot {
+    Event event;
     std::uint32_t next = none, prev = none;
     std::int64_t window = -1;  // -1: in no bucket
   };
@@ -91,39 +92,43 @@ class CalendarEventSchedule {
   std::uint32_t& head(std::int64_t window) { return heads_[static_cast<std::size_t>(window) & mask_]; }
   void link(std::uint32_t i, std::int64_t window) {
     std::uint32_t& h = head(window);
-    links_[i] = {h, none, window};
-    if (h != none) links_[h].prev = i;
+    Slot& slot = slots_[i];
+    slot.next = h;
+    slot.prev = none;
+    slot.window = window;
+    if (h != none) slots_[h].prev = i;
     h = i;
   }
   void unlink(std::uint32_t i) {
-    const Link l = links_[i];
-    if (l.prev != none)
-      links_[l.prev].next = l.next;
+    Slot& slot = slots_[i];
+    if (slot.prev != none)
+      slots_[slot.prev].next = slot.next;
     else
-      head(l.window) = l.next;
-    if (l.next != none) links_[l.next].prev = l.prev;
-    links_[i] = Link{};
+      head(slot.window) = slot.next;
+    if (slot.next != none) slots_[slot.next].prev = slot.prev;
+    slot.next = slot.prev = none;
+    slot.window = -1;
   }
   void find_least() {
     // Measured every n pops, and sooner when the windows have come out far too narrow (many
     // empty ones scanned per pop, as after a burst).
-    if (width_ == 0 || pops_ >= entries_.size() || scanned_ > 8 * entries_.size() + 64) adapt();
+    if (width_ == 0 || pops_ >= slots_.size() || scanned_ > 8 * slots_.size() + 64) adapt();
     ++pops_;
     for (std::size_t scanned = 0; scanned <= mask_; ++scanned, ++window_, ++scanned_) {
       std::uint32_t best = none;
       std::size_t in_window = 0;
       double latest = 0;
-      for (std::uint32_t j = head(window_); j != none; j = links_[j].next)
-        if (links_[j].window == window_) {
+      for (std::uint32_t j = head(window_); j != none; j = slots_[j].next)
+        if (slots_[j].window == window_) {
           ++in_window;
-          latest = std::max(latest, entries_[j].time);
-          if (best == none || earlier(entries_[j], entries_[best])) best = j;
+          latest = std::max(latest, slots_[j].event.time);
+          if (best == none || earlier(slots_[j].event, slots_[best].event)) best = j;
         }
       // A burst (a cold cluster's rapid collisions) crowds a window long before the next
       // measurement: narrower windows at once, if that parts them (entries at one time,
       // as in copies of one tile, share a window whatever its width), and once until the
       // next measurement, which costs O(n) then.
-      if (in_window > crowded && !narrowed_ && latest - entries_[best].time > width_ / 8) {
+      if (in_window > crowded && !narrowed_ && latest - slots_[best].event.time > width_ / 8) {
         narrowed_ = true;
         rebucket(width_ / 8);
         --pops_;
@@ -132,7 +137,7 @@ class CalendarEventSchedule {
       }
       if (best != none) {
         least_ = best;
-        last_time_ = entries_[best].time;
+        last_time_ = slots_[best].event.time;
         if (pops_ == 1) mark_time_ = last_time_;
         return;
       }
@@ -140,25 +145,25 @@ class CalendarEventSchedule {
     // A gap longer than the calendar, or an entry kept out of the buckets: the least
     // directly.
     std::uint32_t best = 0;
-    for (std::uint32_t j = 1; j < entries_.size(); ++j)
-      if (earlier(entries_[j], entries_[best])) best = j;
+    for (std::uint32_t j = 1; j < slots_.size(); ++j)
+      if (earlier(slots_[j].event, slots_[best].event)) best = j;
     least_ = best;
-    if (links_[best].window >= 0) window_ = links_[best].window;
-    if (entries_[best].time < never) last_time_ = entries_[best].time;
+    if (slots_[best].window >= 0) window_ = slots_[best].window;
+    if (slots_[best].event.time < never) last_time_ = slots_[best].event.time;
   }
   // The width that puts about three pops in a window: from the time the pops since the
   // last measurement took, or, at first or after too few of them, from the entries (n
   // disks whose next events come a median time tau after the least pop at about n / tau).
   // The entries are rebucketed when it is off by more than 2.
   void adapt() {
-    const std::size_t n = entries_.size();
+    const std::size_t n = slots_.size();
     double width = width_;
     if (pops_ > 16 && last_time_ > mark_time_) {
       width = 3 * (last_time_ - mark_time_) / (pops_ - 1);
     } else {
       std::vector<double> times;
-      for (const Event& e : entries_)
-        if (e.time < never) times.push_back(e.time);
+      for (const Slot& slot : slots_)
+        if (slot.event.time < never) times.push_back(slot.event.time);
       if (!times.empty()) {
         const double least = *std::min_element(times.begin(), times.end());
         std::nth_element(times.begin(), times.begin() + times.size() / 2, times.end());
@@ -176,17 +181,17 @@ class CalendarEventSchedule {
     width_ = width;
     std::fill(heads_.begin(), heads_.end(), none);
     std::int64_t lowest = -1;
-    for (std::uint32_t i = 0; i < entries_.size(); ++i) {
-      links_[i] = Link{};
-      if (const std::int64_t w = window_of(entries_[i].time); w >= 0) {
+    for (std::uint32_t i = 0; i < slots_.size(); ++i) {
+      slots_[i].next = slots_[i].prev = none;
+      slots_[i].window = -1;
+      if (const std::int64_t w = window_of(slots_[i].event.time); w >= 0) {
         link(i, w);
         if (lowest < 0 || w < lowest) lowest = w;
       }
     }
     window_ = lowest < 0 ? 0 : lowest;
   }
-  std::vector<Event> entries_;  // per disk
-  std::vector<Link> links_;     // per disk: its bucket's list
+  std::vector<Slot> slots_;  // per disk
   std::vector<std::uint32_t> heads_;
   std::size_t mask_ = 0;
   double width_ = 0;
