@@ -6,6 +6,12 @@
 // of cell exits, the entries that came due with their partner moved on (and were
 // predicted again) per event, the share of collisions the TC model made elastic. Serial;
 // medians over --repeat.
+//
+// The relaxation is 2000 time units, not the DEM benchmarks' 600: at t = 600 the tile is
+// still changing, and as each measurement spans the time of a fixed number of collisions,
+// a larger N measured an earlier stretch of it. At n0 = 0.15, events per collision were
+// 3.4 over the 65 time units N = 153600 spans and 2.9 over N = 15360's 650 (5.3 and 3.3
+// after a relaxation of 200); after 2000, 2.8-2.9 over either.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -49,6 +55,7 @@ static int run(int argc, char** argv) {
   BenchFlags flags;
   flags.takes = {.threads = BenchFlags::absent, .particle_steps = false, .cache = false};
   flags.n_multiple_of = tile_n;
+  flags.t_relax = 2000;
   double collisions_target = 5e6;
   std::vector<double> cell_sides{EdSettings{}.cell_side};
   PaperScene base;
