@@ -3,7 +3,7 @@ find_package(nlohmann_json REQUIRED)
 # What the benchmarks share: the paper's scene and its relaxed steady state, the machine
 # description and the JSON reports, the command-line flags.
 add_library(shaker_bench_support STATIC support/paper_scene.cpp support/report.cpp support/state_file.cpp
-                                        support/bench_flags.cpp)
+                                        support/bench_flags.cpp support/core_latency.cpp)
 target_include_directories(shaker_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shaker_bench_support PUBLIC shaker_scene nlohmann_json::nlohmann_json CLI11::CLI11)
 

@@ -294,8 +294,13 @@ def main():
     if first is None:
         sys.exit(f"plot_bench: no benchmark reports in {d}")
     m = first["machine"]
+    # What one synchronization between two threads costs (bench/README.md); older reports lack it.
+    round_trips = [r["machine"].get("core_round_trip_ns", 0) for r in reports.values() if r]
+    round_trips = [t for t in round_trips if t > 0]
+    between_cores = (f" A cache line between cores 0 and 1 and back: {min(round_trips):.0f}-{max(round_trips):.0f} ns "
+                     "over the benchmarks." if round_trips else "")
     md = ["# shaker benchmark report\n",
-          f"Machine: {m['cpu']}, {m['logical_cores']} logical cores, {m['memory']}, {m['os']}. "
+          f"Machine: {m['cpu']}, {m['logical_cores']} logical cores, {m['memory']}, {m['os']}.{between_cores} "
           f"Build: shaker {m['shaker_version']} ({m['commit']}), {m['compiler']}, `{m['flags']}`. "
           f"Started {m['date']}. Figures are medians of repeated runs; ratios are taken within one run.\n"]
     targets_section(reports, md)

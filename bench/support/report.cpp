@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core_latency.hpp"
 #include "shaker/util/build_info.hpp"
 
 namespace shaker::bench {
@@ -46,6 +47,7 @@ nlohmann::json machine_description() {
   return {{"cpu", proc_field("/proc/cpuinfo", "model name")},
           {"logical_cores", std::thread::hardware_concurrency()},
           {"tbb_concurrency", tbb::info::default_concurrency()},
+          {"core_round_trip_ns", core_round_trip_ns()},
           {"memory", proc_field("/proc/meminfo", "MemTotal")},
           {"os", std::string(u.sysname) + " " + u.release},
           {"host", u.nodename},
@@ -78,9 +80,12 @@ void write_report(const std::string& path, const std::string& bench, const nlohm
 }
 
 void print_build_line(const char* what) {
-  std::printf("# %s: shaker %s (%s), %s, %s; %s, %u logical cores\n", what, build_version(), build_commit(),
+  std::printf("# %s: shaker %s (%s), %s, %s; %s, %u logical cores", what, build_version(), build_commit(),
               build_compiler(), build_flags(), proc_field("/proc/cpuinfo", "model name").c_str(),
               std::thread::hardware_concurrency());
+  if (const double round_trip = core_round_trip_ns(); round_trip > 0)
+    std::printf(", a cache line between cores 0 and 1 and back in %.0f ns", round_trip);
+  std::printf("\n");
 }
 
 }  // namespace shaker::bench

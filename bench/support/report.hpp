@@ -12,7 +12,8 @@
 
 namespace shaker::bench {
 
-// CPU model, logical cores, memory, OS, compiler, flags, commit, date.
+// CPU model, logical cores, the round trip of a cache line between two cores (measured),
+// memory, OS, compiler, flags, commit, date.
 nlohmann::json machine_description();
 
 double median(std::vector<double> v);
