@@ -18,9 +18,7 @@ bool pin_to(int cpu) {
   return pthread_setaffinity_np(pthread_self(), sizeof set, &set) == 0;
 }
 
-}  // namespace
-
-double core_round_trip_ns() {
+double measure_round_trip_ns() {
   if (std::thread::hardware_concurrency() < 2) return 0;
   // Up to 200000 round trips or 0.2 s, whichever ends first (a partner that shares its
   // core with other work answers once per time slice). -1 ends the partner.
@@ -54,6 +52,14 @@ double core_round_trip_ns() {
   partner.join();
   if (had_mask) pthread_setaffinity_np(pthread_self(), sizeof before, &before);  // the benchmark's threads roam again
   return pinned.load() ? 1e9 * seconds / rounds : 0;
+}
+
+}  // namespace
+
+// The build line and the JSON machine description both report it: one measurement.
+double core_round_trip_ns() {
+  static const double round_trip = measure_round_trip_ns();
+  return round_trip;
 }
 
 }  // namespace shaker::bench

@@ -7,7 +7,8 @@
 namespace shaker::bench {
 
 // Mean round trip in nanoseconds of a value passed between two threads pinned to logical
-// CPUs 0 and 1 (~0.1-0.2 s); 0 when there are fewer than two or they cannot be pinned.
+// CPUs 0 and 1 (~0.1-0.2 s, once per process); 0 when there are fewer than two or they
+// cannot be pinned.
 double core_round_trip_ns();
 
 }  // namespace shaker::bench
