@@ -72,6 +72,28 @@ assert all(0 <= float(l.split()[1]) < lx for l in lines[2:n + 2])
 print(f"ok: extended XYZ with {len(frames)} frames of {n} disks")
 PY
 
+# The paper's dense nucleation keeps N = 153600 and Ly = 100 as n0 is lowered: the box
+# widens to Lx = N / (n0 Ly) at the --n0 and --ly in effect (flag or --config), unless
+# --lx is given; a --n is the count held, at the preset's n0.
+count_value() {  # count_value FILE: the run's number of disks
+  /usr/bin/python3 -c 'import sys, h5py; print(int(h5py.File(sys.argv[1])["/parameters"].attrs["n"]))' "$1"
+}
+held() {  # held NAME LX N FLAGS...: the run with FLAGS has Lx = LX and N disks
+  local name=$1 lx=$2 n=$3; shift 3
+  "$bin/shaker-dense-nucleation" --engine ed --t-end 2 --t-equil 0 --rho-every 1 --quiet --preset paper "$@" \
+    --out "$dir/$name.h5" >/dev/null || { fail "dense-nucleation paper run $*"; return; }
+  expect "$dir/$name.h5" lx "$lx"
+  [[ $(count_value "$dir/$name.h5") == "$n" ]] && echo "ok: $name has $n disks" ||
+    fail "$name: $(count_value "$dir/$name.h5") disks, expected $n"
+}
+held held-preset 51200 153600
+held held-n0 30720 153600 --n0 0.05
+held held-ly 61440 153600 --n0 0.05 --ly 50
+printf 'n0 = 0.06\n' >"$dir/dilute.ini"
+held held-config 25600 153600 --config "$dir/dilute.ini"
+held held-lx 20000 60000 --lx 20000
+held held-n 16000 48000 --n 48000
+
 # A resumed run keeps its preset; a stopped one continues to the same state.
 "$bin/shaker-dense-nucleation" "${tiny[@]}" --out "$dir/c.h5" >"$dir/full.txt" || fail "dense-nucleation run"
 "$bin/shaker-dense-nucleation" "${tiny[@]}" --stop-at 8 --out "$dir/d.h5" >/dev/null 2>&1

@@ -380,12 +380,54 @@ std::string config_text_of(const CLI::App& app) {
   return text;
 }
 
+// The value of `key` in effect before the command line: its last line in `defaults`
+// ("key=value", the value perhaps quoted as a --config file's), or nan.
+double default_value(const std::vector<std::pair<std::string, std::string>>& defaults, const std::string& key) {
+  for (auto it = defaults.rbegin(); it != defaults.rend(); ++it)
+    if (it->first == key) {
+      std::string value = it->second.substr(it->second.find('=') + 1);
+      std::erase(value, '"');
+      char* end = nullptr;
+      const double v = std::strtod(value.c_str(), &end);
+      return end != value.c_str() && *end == '\0' ? v : std::nan("");
+    }
+  return std::nan("");
+}
+
+// A preset that keeps N (ScenePreset::held_count): the box's width from the density and
+// height in effect, unless --lx is set. A --n given is the count held, at the preset's
+// density (which --n otherwise replaces).
+void hold_count(const CLI::App& first, const ScenePreset& preset,
+                std::vector<std::pair<std::string, std::string>>& defaults) {
+  if (first.get_option("--lx")->count() > 0 ||
+      std::any_of(defaults.begin(), defaults.end(), [](const auto& d) { return d.first == "lx"; }))
+    return;
+  std::vector<std::pair<std::string, std::string>> preset_lines;
+  for (const std::string& line : preset.flags) preset_lines.emplace_back(line.substr(0, line.find('=')), line);
+  auto in_effect = [&](const std::string& key) {
+    const CLI::Option* flag = first.get_option("--" + key);
+    if (flag->count() > 0) return flag->as<double>();
+    double value = default_value(defaults, key);
+    if (std::isnan(value)) value = default_value(preset_lines, key);
+    return std::isnan(value) ? std::strtod(flag->get_default_str().c_str(), nullptr) : value;
+  };
+  const CLI::Option* n = first.get_option("--n");
+  const double configured = default_value(defaults, "n");
+  const double count = n->count() > 0 ? n->as<double>() : std::isnan(configured) ? double(preset.held_count) : configured;
+  const double n0 = in_effect("n0"), ly = in_effect("ly");
+  // Left to validation when the density or height is not a positive number.
+  if (!(n0 > 0) || !(ly > 0) || !std::isfinite(count / (n0 * ly))) return;
+  char lx[40];
+  std::snprintf(lx, sizeof lx, "lx=%.12g", count / (n0 * ly));
+  defaults.emplace_back("lx", lx);
+}
+
 // Parses argv again over `defaults` (key, config line; in order): a --config of the
 // user's is folded in over them (CLI11 reads one config file) and the command line goes
 // over both. `config_text` receives the flags in effect.
 std::optional<int> parse_over(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
                               const CLI::App& first, std::vector<std::pair<std::string, std::string>> defaults,
-                              std::string& config_text) {
+                              std::string& config_text, const ScenePreset* held = nullptr) {
   auto set_default = [&](const std::string& key, const std::string& line) {
     for (auto& d : defaults)
       if (d.first == key) return void(d.second = line);
@@ -410,6 +452,7 @@ std::optional<int> parse_over(const std::function<void(CLI::App&)>& declare, int
       set_default(item.name, item.name + "=" + (item.inputs.size() == 1 ? value : "[" + value + "]"));
     }
   }
+  if (held != nullptr && held->held_count > 0) hold_count(first, *held, defaults);
   const auto file = std::filesystem::temp_directory_path() / ("shaker-defaults-" + std::to_string(::getpid()) + ".ini");
   {
     std::ofstream f(file);
@@ -453,7 +496,8 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
   config_text = config_text_of(first);
   if (!o.resume) {
     if (presets.empty()) return std::nullopt;
-    return parse_over(declare, argc, argv, first, preset_defaults(first, find_preset(presets, o.preset)), config_text);
+    const ScenePreset& preset = find_preset(presets, o.preset);
+    return parse_over(declare, argc, argv, first, preset_defaults(first, preset), config_text, &preset);
   }
 
   // Parse again on top of the checkpointed run's flags (its preset's among them).

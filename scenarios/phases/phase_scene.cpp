@@ -74,6 +74,14 @@ ScenePreset paper_preset(const std::string& description, double maxwell_density,
   return {"paper", description, std::move(flags)};
 }
 
+ScenePreset paper_count_preset(const std::string& description, double maxwell_density, std::size_t count,
+                               std::vector<std::string> flags) {
+  ScenePreset preset = paper_preset(description, maxwell_density, std::move(flags));
+  std::erase_if(preset.flags, [](const std::string& line) { return line.starts_with("lx="); });
+  preset.held_count = count;
+  return preset;
+}
+
 int phase_scene_main(const std::string& program, const std::string& description,
                      const std::vector<ScenePreset>& presets, int argc, char** argv) {
   PhaseFlags f;

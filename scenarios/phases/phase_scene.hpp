@@ -25,6 +25,10 @@ namespace shaker {
 //         0.0963 at q = 0.01).
 ScenePreset fast_preset(const std::string& description, std::vector<std::string> flags);
 ScenePreset paper_preset(const std::string& description, double maxwell_density, std::vector<std::string> flags);
+// The paper's box at a fixed count of disks: Lx = count / (n0 Ly) at whatever --n0 is in
+// effect (the paper's dense nucleation keeps N = 153600 and Ly = 100 as n0 is lowered).
+ScenePreset paper_count_preset(const std::string& description, double maxwell_density, std::size_t count,
+                               std::vector<std::string> flags);
 
 int phase_scene_main(const std::string& program, const std::string& description,
                      const std::vector<ScenePreset>& presets, int argc, char** argv);
