@@ -94,6 +94,11 @@ endforeach()
 add_test(NAME scene_presets_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scene_presets_test.sh ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME ensemble_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_test.sh ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME phases_reanalysis_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/phases_reanalysis_test.sh ${CMAKE_BINARY_DIR}/bin)
+# tools/paper: the paper's set in --quick mode (stopped, continued, recorded, checked), and
+# the report's CSV and tables against the records of the paper-size runs (docs/paper/).
+add_test(NAME paper_pipeline_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper_pipeline_test.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME paper_report_test COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/paper.py --check
+                                        --report ${CMAKE_SOURCE_DIR}/docs/paper)
 # The fast presets of the phase-separation scenes show their phenomena, with both engines.
 add_test(NAME scenes_validation_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenes_validation_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/validation)
