@@ -1,5 +1,5 @@
 # One executable per file; each is one ctest entry. Labels: `validation` for long validations
-# (not in the default suite, see README).
+# (not in the default suite, see docs/testing.md).
 add_library(shaker_test_main OBJECT test_main.cpp)
 target_link_libraries(shaker_test_main PUBLIC doctest::doctest)
 
