@@ -62,6 +62,7 @@ expect_refusal "gravity nan"    "${base[@]}" --n0 0.1 --gravity nan 0
 expect_refusal "q has an empty value" "${base[@]}" --n0 0.1 --q ''
 expect_refusal "seed.*beyond 2^64" "${base[@]}" --n0 0.1 --seed 18446744073709551616
 expect_refusal "seed.*not a non-negative integer" "${base[@]}" --n0 0.1 --seed -3
+expect_refusal "n: -1 is not a non-negative integer" "${base[@]}" --n -1
 # Physics and machine limits, each naming the flag to change.
 expect_refusal "tc 0.5 lets the fastest expected impacts" "${base[@]}" --n0 0.1 --tc 0.5
 expect_refusal "lx 3.5 is below 4 diameters" --engine ed --n0 0.1 --lx 3.5 --ly 20 --t-end 1 --t-equil 0

@@ -106,6 +106,7 @@ refuse "give --n0 and --q" --q 0.01
 refuse "n0 -0.1" --q 0.01 --n0 -0.1 0.2
 refuse "--collisions nan" --q 0.01 --n0 0.1 --collisions nan
 refuse "not a preset" --preset huge
+refuse "first-seed: -1 is not a non-negative integer" --q 0.01 --n0 0.1 0.2 --first-seed -1
 if "$eos" --report "$dir/missing.h5" 2>"$dir/err"; then echo "FAIL: reported a missing file"; exit 1; fi
 [[ $(wc -l <"$dir/err") -eq 1 ]] || { echo "FAIL: --report of a missing file:"; cat "$dir/err"; exit 1; }
 echo "ok: $(cat "$dir/err")"

@@ -34,6 +34,7 @@ expect_refusal "--dt 5000 is beyond the stability limit" --dt 5000 --sample-ever
 expect_refusal "--dt -1 must be positive" --dt -1
 expect_refusal "--nu -2 must not be negative" --nu -2
 expect_refusal "--points 63 must be even" --points 63
+expect_refusal "points: -2 is not a non-negative integer" --points -2
 expect_refusal "--length 0 must be positive" --length 0
 expect_refusal "--noise -1 must not be negative" --noise -1
 expect_refusal "--perturbation width 0 must be positive" --perturbation 0.01 0

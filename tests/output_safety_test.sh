@@ -103,7 +103,7 @@ refused "no checkpoint" --out "$dir/never.h5" --resume
 # A write that fails (file size limit: EFBIG, as a full disk gives ENOSPC) keeps the
 # earlier result and the last checkpoint, prints the summary and one error line.
 echo precious >"$dir/full.h5"
-(ulimit -f 200; trap '' XFSZ
+(ulimit -f 200
  exec "$box" --lx 40 --ly 40 --n0 0.1 --t-end 400 --t-equil 0 --rho-every 0.5 --rho-bin 0.5 --checkpoint-every 1e-9 \
    --quiet --overwrite --out "$dir/full.h5") >"$dir/stdout" 2>"$dir/stderr"
 rc=$?

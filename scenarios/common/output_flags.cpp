@@ -14,7 +14,7 @@ CLI::Option* add_output_flags(CLI::App& app, std::string& out, bool& overwrite, 
   return option;
 }
 
-CLI::Validator seed_validator() {
+CLI::Validator uint64_validator() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos)

@@ -12,8 +12,8 @@ namespace shaker {
 CLI::Option* add_output_flags(CLI::App& app, std::string& out, bool& overwrite, bool& resume, bool& quiet,
                               const std::string& what);
 
-// Seeds are 64-bit: a longer number must not saturate to 2^64 - 1 unnoticed, nor a sign
-// wrap round.
-CLI::Validator seed_validator();
+// Seeds and counts are unsigned 64-bit: a longer number must not saturate to 2^64 - 1
+// unnoticed, nor a sign wrap round (-1 read as 18446744073709551615).
+CLI::Validator uint64_validator();
 
 }  // namespace shaker

@@ -36,6 +36,7 @@ constexpr bool samples_field() {
 
 // SIGINT / SIGTERM: the first asks the run to stop (within about a second of wall time,
 // with a checkpoint), a second one ends the process at once, keeping the last checkpoint.
+// SIGXFSZ is ignored, so that a file size limit is a failed write.
 inline std::atomic<int> stop_signals{0};
 inline bool stop_requested() { return stop_signals.load(std::memory_order_relaxed) > 0; }
 
@@ -52,6 +53,10 @@ inline void install_stop_handlers() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  // A file size limit (ulimit -f) would otherwise kill the process at the write that
+  // passes it, leaving a .partial and a .lock; ignored, that write fails with EFBIG and
+  // takes the failed-write path: one error line and the last checkpoint, or a .failed.
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 enum class RunEnd { completed, stopped, failed };

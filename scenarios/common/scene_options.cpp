@@ -146,7 +146,7 @@ void add_run_options(CLI::App& app, RunOptions& o) {
   app.add_option("--reorder-every", o.reorder_every, "neighbor builds between reorderings by cell (0: never)")
       ->capture_default_str();
   app.add_option("--seed", o.seed, "random seed (initial state and thermal wall), 0 to 2^64 - 1")
-      ->check(seed_validator())
+      ->check(uint64_validator())
       ->capture_default_str();
   app.add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str();
   add_output_flags(app, o.out, o.overwrite, o.resume, o.quiet, "run");
@@ -157,7 +157,7 @@ void add_run_options(CLI::App& app, RunOptions& o) {
 }
 
 void add_box_options(CLI::App& app, BoxOptions& o) {
-  auto* n = app.add_option("--n", o.n, "number of disks");
+  auto* n = app.add_option("--n", o.n, "number of disks")->check(uint64_validator());
   auto* n0 = app.add_option("--n0", o.n0, "global number density N / (Lx Ly) [1/sigma^2] (default 0.15)");
   n->excludes(n0);
   app.add_option("--lx", o.lx, "box width, periodic [sigma]")->capture_default_str();

@@ -166,7 +166,9 @@ int main(int argc, char** argv) {
   app.add_option("--n0", s.n0, "densities N / (Lx Ly)");
   app.add_option("--q", s.q, "dissipations (restitution 1 - 2 q)");
   app.add_option("--seeds", s.seeds, "independent runs per point")->capture_default_str();
-  app.add_option("--first-seed", s.first_seed, "seed of the first run of each point")->capture_default_str();
+  app.add_option("--first-seed", s.first_seed, "seed of the first run of each point")
+      ->check(uint64_validator())
+      ->capture_default_str();
   app.add_option("--jobs", s.jobs, "points run at once by each process, each serial (0: all its cores)")
       ->capture_default_str();
   app.add_option("--preset", s.preset, "fast (Ly = 50, event-driven, minutes) or paper (Ly = 100, the paper's q)");
@@ -193,7 +195,8 @@ int main(int argc, char** argv) {
                  "this command's --degree and --significance; the file is not changed")
       ->excludes("--out");
   app.add_option("--max-points", max_points,
-                 "stop, as SIGINT would, once this many points have run (0: no limit); continue with --resume");
+                 "stop, as SIGINT would, once this many points have run (0: no limit); continue with --resume")
+      ->check(uint64_validator());
   try {
     app.parse(argc, argv);
     if (!s.preset.empty()) {

@@ -130,19 +130,20 @@ int main(int argc, char** argv) {
   app.add_option("--mean", o.mean, "means of u (default: 0.0025 to 0.04)");
   app.add_option("--nu", o.nu, "viscosity")->capture_default_str();
   app.add_option("--length", o.length, "periodic domain")->capture_default_str();
-  app.add_option("--points", o.points, "grid points (even)")->capture_default_str();
+  app.add_option("--points", o.points, "grid points (even)")->check(uint64_validator())->capture_default_str();
   app.add_option("--dt", o.dt, "time step (lowered to half the stability limit where it is beyond it)")
       ->capture_default_str();
   app.add_option("--t-end", o.probe.t_end, "length of each probe run")->capture_default_str();
   app.add_option("--noise", o.probe.noise, "small noise: uniform in [-noise, noise] per grid value")
       ->capture_default_str();
-  app.add_option("--seed", o.probe.seed, "seed of the noise")->check(seed_validator())->capture_default_str();
+  app.add_option("--seed", o.probe.seed, "seed of the noise")->check(uint64_validator())->capture_default_str();
   app.add_option("--nucleus-lengths", o.probe.nucleus_lengths,
                  "width of the nucleus (a dip to the other phase) in gradient lengths 1 / sqrt|eps|")
       ->capture_default_str();
   app.add_option("--jobs", o.jobs, "cells probed at once (0: all cores)")->capture_default_str();
   add_output_flags(app, o.out, o.overwrite, o.resume, o.quiet, "diagram");
-  app.add_option("--max-cells", o.max_cells, "stop, as SIGINT would, after this many cells (0: no limit)");
+  app.add_option("--max-cells", o.max_cells, "stop, as SIGINT would, after this many cells (0: no limit)")
+      ->check(uint64_validator());
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -102,14 +102,16 @@ void declare(CLI::App& app, Options& o, SceneOptions& files) {
   app.add_option("--eps", o.eps, "control parameter eps (< 0: two phases, u = +- sqrt(-eps))")->capture_default_str();
   app.add_option("--nu", o.nu, "viscosity nu (>= 0)")->capture_default_str();
   app.add_option("--length", o.length, "length L of the periodic domain")->capture_default_str();
-  app.add_option("--points", o.points, "grid points (even); modes |n| < points / 2 are kept")->capture_default_str();
+  app.add_option("--points", o.points, "grid points (even); modes |n| < points / 2 are kept")
+      ->check(uint64_validator())
+      ->capture_default_str();
   app.add_option("--dt", o.dt, "time step (refused beyond the scheme's stability limit)")->capture_default_str();
   app.add_option("--t-end", o.t_end, "time to reach (the first step at or after it)")->capture_default_str();
   app.add_option("--mean", o.mean, "mean of u (conserved)")->capture_default_str();
   app.add_option("--noise", o.noise, "initial noise: each grid value + uniform in [-noise, noise]")
       ->capture_default_str();
   app.add_option("--seed", o.seed, "random seed of the noise, 0 to 2^64 - 1")
-      ->check(seed_validator())
+      ->check(uint64_validator())
       ->capture_default_str();
   app.add_option("--perturbation", o.perturbation,
                  "DEPTH WIDTH: a Gaussian dip of u, depth DEPTH at x = L / 2, standard deviation WIDTH, its mean "
