@@ -199,6 +199,20 @@ TEST_CASE("a time step beyond the stability limit is refused, naming the step an
   CHECK_THROWS_AS(NormalFormSolver(p, u, j), std::invalid_argument);
 }
 
+TEST_CASE("small time steps are stable, and the limit found from them is the limit found from large ones") {
+  // The paper's parameters on a short domain (shaker-normal-form --points 64 --length 400).
+  NormalFormParameters p{.eps = paper_eps, .nu = paper_nu, .length = 400, .points = 64, .dt = 1};
+  const std::vector<double> u = initial_u(p, {.mean = 0.0, .noise = 1e-4}), j(p.points, 0.0);
+  const double amplitude = checked_amplitude(p, u);
+  const double from_large = stable_time_step_limit(p, amplitude);
+  for (const double dt : {1e-3, 1e-5, 1e-7}) {
+    p.dt = dt;
+    CAPTURE(dt);
+    CHECK(check_stability(p, etd2_propagators(p), amplitude).stable);
+    CHECK(stable_time_step_limit(p, amplitude) == doctest::Approx(from_large).epsilon(0.003));
+  }
+}
+
 TEST_CASE("the same seed gives the same bits") {
   const NormalFormParameters p = small_domain();
   auto run = [&](std::uint64_t seed) {

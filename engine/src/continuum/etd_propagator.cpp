@@ -34,10 +34,13 @@ ModePropagator mode_propagator(const NormalFormParameters& p, double k) {
   return r;
 }
 
-// Spectral radius of a real 2x2 matrix.
+// Spectral radius of a real 2x2 matrix. The discriminant is taken as ((a - d) / 2)^2 + b c,
+// not tr^2 / 4 - det: at small steps the matrix is near the identity, and the difference
+// of two numbers near 1 would leave round-off of 1e-16 under the root, an error of 1e-8
+// in the radius, past the check's tolerance.
 double spectral_radius(double a, double b, double c, double d) {
-  const double tr = a + d, det = a * d - b * c;
-  const std::complex<double> s = std::sqrt(std::complex<double>(tr * tr / 4 - det));
+  const double tr = a + d, half_gap = (a - d) / 2;
+  const std::complex<double> s = std::sqrt(std::complex<double>(half_gap * half_gap + b * c));
   return std::max(std::abs(tr / 2 + s), std::abs(tr / 2 - s));
 }
 
@@ -86,7 +89,7 @@ double stable_time_step_limit(NormalFormParameters p, double amplitude) {
   double lo = start, hi = start;
   if (stable(start)) {
     for (int i = 0; stable(hi); ++i) {
-      if (i == 10) return std::numeric_limits<double>::infinity();
+      if (i == 40) return std::numeric_limits<double>::infinity();
       lo = hi;
       hi *= 10;
     }

@@ -49,7 +49,8 @@ StabilityCheck check_stability(const NormalFormParameters& p, const std::vector<
                                double amplitude);
 // The largest time step that passes check_stability at `amplitude`: from p.dt by decades
 // up (or down) to a failing (passing) step, then bisection on a logarithmic scale, to
-// 0.1%. Returns infinity if steps up to 1e10 p.dt all pass.
+// 0.1%. Returns infinity if steps up to 1e40 p.dt all pass (the search starts from the
+// step given, however small).
 double stable_time_step_limit(NormalFormParameters p, double amplitude);
 
 }  // namespace shaker::continuum
