@@ -4,13 +4,15 @@
 # mean-field lines say; the file holds every cell; a diagram stopped after one cell
 # continues with --resume to the same cells; bad grids are refused in one line.
 set -euo pipefail
+passed=0  # the checks made; each failure exits at once
+ok() { echo "ok: $*"; passed=$((passed + 1)); }
 diagram=$1
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 grid=(--eps -6.6e-4 --mean 0.006 0.0185 0.031 --quiet)
 "$diagram" "${grid[@]}" --out "$dir/full.h5" >"$dir/full.txt"
 grep -q "^as the lines predict: 3$" "$dir/full.txt" || { echo "FAIL: three cells as the lines predict"; cat "$dir/full.txt"; exit 1; }
-echo "ok: $(tr '\n' ' ' <"$dir/full.txt")"
+ok "$(tr '\n' ' ' <"$dir/full.txt")"
 
 rc=0
 "$diagram" "${grid[@]}" --jobs 1 --max-cells 1 --out "$dir/resumed.h5" 2>"$dir/stop.err" || rc=$?
@@ -29,12 +31,15 @@ assert len(a) == 3 and a == b, (a, b)
 assert sorted(v[0] for v in a.values()) == [0, 1, 2], a
 print("ok: stopped after one cell and resumed: the same 3 cells, bit for bit")
 PY
+passed=$((passed + 1))  # the block above exits non-zero on a failed check
 
 program=$diagram
 source "$(dirname "$0")/support/refuse.sh"
 refuse "--eps 0 must be finite and not 0" --eps 0 --mean 0.01
 refuse "--noise 0 must be positive" --eps -1e-3 --mean 0.01 --noise 0
 refuse "--points 511 must be even" --eps -1e-3 --mean 0.01 --points 511
+refuse "--mean 1e+06 at --eps -0.001 is stable only with a step of" --eps -1e-3 --mean 1e6
+refuse "--dt 1e-05 takes more than 1e9 steps" --eps -1e-3 --mean 0.01 --dt 1e-5
 refuse "--mean nan must be finite" --eps -1e-3 --mean nan
 refuse "is not a non-negative integer" --eps -1e-3 --mean 0.01 --seed -1
-echo "3 passed, 0 failed"
+echo "$passed passed, 0 failed"

@@ -116,6 +116,19 @@ void validate(const Options& o) {
   require(std::isfinite(o.probe.nucleus_lengths) && o.probe.nucleus_lengths > 0,
           "--nucleus-lengths " + format_number(o.probe.nucleus_lengths) + " must be positive");
   require(o.jobs >= 0, "--jobs " + std::to_string(o.jobs) + " must not be negative");
+  // A cell whose amplitude needs a far shorter step than --dt would run for hours or for
+  // ever: at most 1e9 steps a run (the default grid takes 1.75e5).
+  for (double e : o.eps)
+    for (double m : o.mean) {
+      const NormalFormParameters p{.eps = e, .nu = o.nu, .length = o.length, .points = o.points, .dt = o.dt};
+      const double dt = probe_time_step(p, m, o.probe);
+      if (dt == o.dt)
+        require(o.probe.t_end / dt <= 1e9, "--dt " + format_number(dt) + " takes more than 1e9 steps to --t-end " +
+                                               format_number(o.probe.t_end) + " in each run of a cell");
+      require(dt > 0 && o.probe.t_end / dt <= 1e9,
+              "--mean " + format_number(m) + " at --eps " + format_number(e) + " is stable only with a step of " +
+                  format_number(dt) + ", more than 1e9 steps to --t-end " + format_number(o.probe.t_end));
+    }
 }
 
 }  // namespace

@@ -42,4 +42,9 @@ struct ProbeResult {
 // sqrt|eps|); throws std::invalid_argument otherwise.
 ProbeResult probe_stability(const NormalFormParameters& p, double mean, const StabilityProbe& probe);
 
+// The steps probe_stability takes for `mean`: the smaller of its two runs' (p.dt, or half
+// the stability limit at the amplitude a run can reach), so that a caller can refuse a
+// cell whose runs would take more steps than it allows before any cell runs.
+double probe_time_step(const NormalFormParameters& p, double mean, const StabilityProbe& probe);
+
 }  // namespace shaker::continuum
