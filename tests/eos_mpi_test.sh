@@ -3,6 +3,8 @@
 # report as one process with --jobs 2; a sweep stopped under mpirun continues with
 # --resume under mpirun; a refused sweep is said once, by the lead, and nothing is written.
 set -euo pipefail
+passed=0  # the checks made; each failure exits at once
+ok() { echo "ok: $*"; passed=$((passed + 1)); }
 eos=$1
 mpirun=$2
 dir=$(mktemp -d)
@@ -18,7 +20,7 @@ sweep=(--engine ed --lx 20 --ly 30 --q 0 0.02 --n0 0.05 0.15 0.25 0.35 --seeds 2
 # The report must not depend on which process ran which point, or in what order they came.
 diff <(grep -v '^output:' "$dir/jobs.txt") <(grep -v '^output:' "$dir/ranks.txt") ||
   { echo "FAIL: the reports differ"; exit 1; }
-echo "ok: the same report from 2 ranks as from 2 jobs ($(grep -c . "$dir/ranks.txt") lines)"
+ok "the same report from 2 ranks as from 2 jobs ($(grep -c . "$dir/ranks.txt") lines)"
 
 rc=0
 "${ranks[@]}" "$eos" "${sweep[@]}" --jobs 1 --max-points 5 --out "$dir/resumed.h5" 2>"$dir/stop.err" || rc=$?
@@ -26,7 +28,7 @@ rc=0
   { echo "FAIL: not stopped (rc $rc)"; cat "$dir/stop.err"; exit 1; }
 grep -q "stopped with" "$dir/stop.err" || { echo "FAIL: no stop message"; cat "$dir/stop.err"; exit 1; }
 "${ranks[@]}" "$eos" "${sweep[@]}" --jobs 1 --out "$dir/resumed.h5" --resume >"$dir/resumed.txt"
-echo "ok: stopped under mpirun, $(grep -o 'stopped with [0-9]* of [0-9]*' "$dir/stop.err"), resumed"
+ok "stopped under mpirun, $(grep -o 'stopped with [0-9]* of [0-9]*' "$dir/stop.err"), resumed"
 
 /usr/bin/python3 - "$dir/jobs.h5" "$dir/ranks.h5" "$dir/resumed.h5" <<'PY'
 import sys
@@ -51,6 +53,7 @@ for f, name in zip(files[1:], ["2 ranks", "2 ranks, stopped and resumed"]):
     assert not bad, (name, bad)
 print("ok: 16 points, the same bits from 2 jobs, 2 ranks, and 2 ranks stopped and resumed")
 PY
+passed=$((passed + 1))  # the block above exits non-zero on a failed check
 
 # A sweep the lead refuses (its result exists) is refused on every rank, said once.
 if "${ranks[@]}" "$eos" "${sweep[@]}" --jobs 1 --out "$dir/ranks.h5" 2>"$dir/err" >/dev/null; then
@@ -58,5 +61,5 @@ if "${ranks[@]}" "$eos" "${sweep[@]}" --jobs 1 --out "$dir/ranks.h5" 2>"$dir/err
 fi
 [[ $(grep -c "shaker-eos: error:" "$dir/err") -eq 1 ]] && grep -q "ranks.h5 exists" "$dir/err" ||
   { echo "FAIL: the refusal should be said once:"; cat "$dir/err"; exit 1; }
-echo "ok: $(grep "shaker-eos: error:" "$dir/err")"
-echo "4 passed, 0 failed"
+ok "$(grep "shaker-eos: error:" "$dir/err")"
+echo "$passed passed, 0 failed"

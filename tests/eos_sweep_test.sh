@@ -6,6 +6,8 @@
 # a signal stops a sweep within seconds even in the middle of a long point, and bad
 # sweeps are refused in one line.
 set -euo pipefail
+passed=0  # the checks made; each failure exits at once
+ok() { echo "ok: $*"; passed=$((passed + 1)); }
 eos=$1
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
@@ -15,7 +17,7 @@ sweep=(--engine ed --lx 20 --ly 30 --q 0 --n0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.
 "$eos" "${sweep[@]}" --jobs 1 --out "$dir/one.h5" >"$dir/one.txt"
 grep -q "^q 0: loop no" "$dir/two.txt" || { echo "FAIL: q = 0 should have no loop"; cat "$dir/two.txt"; exit 1; }
 grep -q "^points: 16$" "$dir/two.txt" || { echo "FAIL: 16 points expected"; cat "$dir/two.txt"; exit 1; }
-echo "ok: $(grep '^q 0:' "$dir/two.txt")"
+ok "$(grep '^q 0:' "$dir/two.txt")"
 /usr/bin/python3 - "$dir/two.h5" "$dir/one.h5" <<'PY'
 import sys
 import h5py
@@ -37,12 +39,13 @@ pxx = np.array([np.mean([ta[k][0] for k in ta if k[1] == n]) for n in sorted({k[
 assert np.all(np.diff(pxx) > 0), pxx
 print("ok: 16 points, the same bits with 1 and 2 jobs, p_xx rising:", np.round(pxx, 4))
 PY
+passed=$((passed + 1))  # the block above exits non-zero on a failed check
 # --report analyses a finished file again, to the same report, and leaves it as it was.
 sum_before=$(md5sum <"$dir/two.h5")
 "$eos" --report "$dir/two.h5" >"$dir/report.txt"
 diff <(grep -v '^output:' "$dir/two.txt") "$dir/report.txt" || { echo "FAIL: --report differs from the sweep's report"; exit 1; }
 [[ $(md5sum <"$dir/two.h5") == "$sum_before" ]] || { echo "FAIL: --report changed the file"; exit 1; }
-echo "ok: --report gives the sweep's own report and leaves the file as it was"
+ok "--report gives the sweep's own report and leaves the file as it was"
 # A sweep stopped after 5 points and resumed is the uninterrupted sweep, point for point.
 rc=0
 "$eos" "${sweep[@]}" --jobs 2 --max-points 5 --out "$dir/resumed.h5" 2>"$dir/stop.err" || rc=$?
@@ -65,6 +68,7 @@ assert table(a) == table(b), "resumed sweep differs"
 assert len(b["points/pxx"]) == 16
 print("ok: stopped twice and resumed, the same 16 points as the uninterrupted sweep")
 PY
+passed=$((passed + 1))  # the block above exits non-zero on a failed check
 
 # The hard case: q = 0.02 at n0 = 0.3 in the paper's Ly = 100 box collapses (the TC model
 # makes most collisions elastic, the simulated time crawls). Before the collapse flag, a
@@ -85,6 +89,7 @@ with h5py.File(sys.argv[1]) as f:
     print(f"ok: {collapsed.sum()} of {len(collapsed)} points collapsed (share made elastic "
           f"{share[collapsed].min():.2f} to {share[collapsed].max():.2f}) and left out of the fits")
 PY
+passed=$((passed + 1))  # the block above exits non-zero on a failed check
 # A long point in flight is given up on SIGINT (a resumed sweep runs it again).
 "$eos" --engine ed --lx 20 --ly 100 --q 0.007 --n0 0.15 0.2 --seeds 2 --collisions 1e6 --jobs 2 --quiet \
   --out "$dir/long.h5" 2>"$dir/long.err" &
@@ -97,7 +102,7 @@ rc=0
 wait $pid || rc=$?
 [[ $rc -eq 130 && $((SECONDS - start)) -le 5 ]] ||
   { echo "FAIL: stop took $((SECONDS - start)) s, rc $rc"; cat "$dir/long.err"; exit 1; }
-echo "ok: a sweep in the middle of long points stopped within $((SECONDS - start)) s"
+ok "a sweep in the middle of long points stopped within $((SECONDS - start)) s"
 
 program=$eos
 source "$(dirname "$0")/support/refuse.sh"
@@ -109,5 +114,5 @@ refuse "not a preset" --preset huge
 refuse "first-seed: -1 is not a non-negative integer" --q 0.01 --n0 0.1 0.2 --first-seed -1
 if "$eos" --report "$dir/missing.h5" 2>"$dir/err"; then echo "FAIL: reported a missing file"; exit 1; fi
 [[ $(wc -l <"$dir/err") -eq 1 ]] || { echo "FAIL: --report of a missing file:"; cat "$dir/err"; exit 1; }
-echo "ok: $(cat "$dir/err")"
-echo "7 passed, 0 failed"
+ok "$(cat "$dir/err")"
+echo "$passed passed, 0 failed"
