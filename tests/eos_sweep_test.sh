@@ -112,6 +112,19 @@ refuse "n0 -0.1" --q 0.01 --n0 -0.1 0.2
 refuse "--collisions nan" --q 0.01 --n0 0.1 --collisions nan
 refuse "not a preset" --preset huge
 refuse "first-seed: -1 is not a non-negative integer" --q 0.01 --n0 0.1 0.2 --first-seed -1
+# Identical points would count one state's runs as independent seeds.
+refuse "--q 0.03 is given twice: its points" --q 0.03 0.03 --n0 0.1 0.2
+refuse "--q 0.03 is given twice (as printed)" --q 0.03 0.030000000001 --n0 0.1 0.2
+refuse "--n0 0.05 is given twice" --q 0.01 --n0 0.05 0.1 0.05
+# The analysis and the plan, before any point runs.
+for bad in "--degree 0" "--degree -1" "--degree 100"; do refuse "$bad must be from 1 to 20" --q 0.01 --n0 0.1 0.2 $bad; done
+for bad in "--significance -1" "--significance 0" "--significance nan"; do
+  refuse "$bad must be a positive number" --q 0.01 --n0 0.1 0.2 $bad
+done
+refuse "--block 1e+300 is longer than a point's measurement" --q 0.01 --n0 0.1 0.2 --block 1e300
+refuse "--block 1e-09 is shorter than the sampling interval" --q 0.01 --n0 0.1 0.2 --block 1e-9
+refuse "--collisions 0 must be finite and positive" --q 0.01 --n0 0.1 0.2 --collisions 0
+refuse "--seeds 1000000000 makes 2e+09 points" --q 0.01 --n0 0.1 0.2 --seeds 1000000000
 if "$eos" --report "$dir/missing.h5" 2>"$dir/err"; then echo "FAIL: reported a missing file"; exit 1; fi
 [[ $(wc -l <"$dir/err") -eq 1 ]] || { echo "FAIL: --report of a missing file:"; cat "$dir/err"; exit 1; }
 ok "$(cat "$dir/err")"

@@ -73,6 +73,53 @@ std::string describe(const SweepOptions& s, const SceneOptions& o, const PointPl
   return d.str();
 }
 
+// The analysis flags, checked before any work (a sweep's and --report's alike).
+void check_analysis(const analysis::LoopSettings& loop) {
+  if (loop.degree < 1 || loop.degree > 20)
+    throw std::invalid_argument("--degree " + std::to_string(loop.degree) + " must be from 1 to 20");
+  if (!(std::isfinite(loop.significance) && loop.significance > 0))
+    throw std::invalid_argument("--significance " + format_number(loop.significance) +
+                                " must be a positive number of standard errors");
+}
+
+// A list flag's values, distinct: two points the same (or the same as printed, %g) would
+// count one state's runs as independent seeds and understate every error.
+void check_distinct(const std::vector<double>& values, const char* flag) {
+  for (std::size_t i = 0; i < values.size(); ++i)
+    for (std::size_t j = i + 1; j < values.size(); ++j)
+      if (format_number(values[i]) == format_number(values[j]))
+        throw std::invalid_argument(std::string(flag) + " " + format_number(values[i]) + " is given twice" +
+                                    (values[i] == values[j] ? "" : " (as printed)") +
+                                    ": its points would be counted as independent; give each value once");
+}
+
+// A sweep's plan and size, before any work.
+void check_sweep(const SweepOptions& s, const PointPlan& plan) {
+  check_distinct(s.q, "--q");
+  check_distinct(s.n0, "--n0");
+  if (s.seeds < 2) throw std::invalid_argument("--seeds " + std::to_string(s.seeds) + ": errors need at least 2");
+  const double points = double(s.q.size()) * double(s.n0.size()) * double(s.seeds);
+  if (points > 1e6)
+    throw std::invalid_argument("--seeds " + std::to_string(s.seeds) + " makes " + format_number(points) +
+                                " points over the --q and --n0 lists: at most 1e6");
+  if (s.jobs < 0) throw std::invalid_argument("--jobs " + std::to_string(s.jobs) + " must not be negative");
+  for (const auto& [v, name] : {std::pair{plan.measured_collisions, "--collisions"}, {plan.block, "--block"}})
+    if (!std::isfinite(v) || v <= 0)
+      throw std::invalid_argument(std::string(name) + " " + format_number(v) + " must be finite and positive");
+  if (!std::isfinite(plan.transient_collisions) || plan.transient_collisions < 0)
+    throw std::invalid_argument("--transient " + format_number(plan.transient_collisions) +
+                                " must be finite and not negative");
+  if (plan.block < plan.sample_every)
+    throw std::invalid_argument("--block " + format_number(plan.block) + " is shorter than the sampling interval " +
+                                format_number(plan.sample_every) + ": a block would hold no sample");
+  // A point measures at least 4 blocks, within its time cap (state_point.cpp).
+  const double longest = 1e3 * std::max(1.0, plan.measured_collisions) / 4;
+  if (plan.block > longest)
+    throw std::invalid_argument("--block " + format_number(plan.block) + " is longer than a point's measurement " +
+                                "runs (4 blocks within 1000 time units per collision asked: at most " +
+                                format_number(longest) + ")");
+}
+
 // --report: the analysis of a sweep's file, printed; the file is opened read-only.
 void print_report(const std::string& path, const analysis::LoopSettings& loop) {
   if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument("--report " + path + " is not a file");
@@ -215,6 +262,7 @@ int main(int argc, char** argv) {
   if (!report.empty()) {
     if (!ranks->lead()) return 0;
     try {
+      check_analysis(s.loop);
       print_report(report, s.loop);
       return 0;
     } catch (const std::exception& e) {
@@ -225,12 +273,8 @@ int main(int argc, char** argv) {
   try {
     if (o.out.empty()) throw std::invalid_argument("give --out (or --report FILE)");
     if (s.n0.empty() || s.q.empty()) throw std::invalid_argument("give --n0 and --q lists, or a --preset");
-    if (s.seeds < 2) throw std::invalid_argument("--seeds " + std::to_string(s.seeds) + ": errors need at least 2");
-    if (s.jobs < 0) throw std::invalid_argument("--jobs " + std::to_string(s.jobs) + " must not be negative");
-    for (const auto& [v, name] : {std::pair{plan.transient_collisions, "--transient"},
-                                  {plan.measured_collisions, "--collisions"}, {plan.block, "--block"}})
-      if (!std::isfinite(v) || v < 0 || (v == 0 && std::string(name) == "--block"))
-        throw std::invalid_argument(std::string(name) + " " + format_number(v) + " must be finite and positive");
+    check_sweep(s, plan);
+    check_analysis(s.loop);
     o.t_end = 10, o.t_equil = 0, o.sample_every = plan.sample_every, o.rho_every = 10;
     all = sweep_points(s.q, s.n0, s.first_seed, s.seeds);
     for (const SweepPoint& p : all) validate(point_options(o, p));  // every point's box, before any work
