@@ -76,6 +76,16 @@ kept=$(sha256sum "$dir/again.h5")
 refuse "an existing result" "again\.h5 exists" "$dir/run.h5" --out "$dir/again.h5"
 [[ $(sha256sum "$dir/again.h5") == "$kept" ]] || fail "an existing result was replaced"
 for f in n b p r x; do [[ -e $dir/$f.h5 ]] && fail "a refused analysis left $f.h5"; done
+# The run it reads is never replaced, by any name of it; nor a run's working files.
+kept=$(sha256sum "$dir/run.h5")
+ln -s run.h5 "$dir/link.h5"
+refuse "the input as --out" "is the run .* being read" "$dir/run.h5" --out "$dir/run.h5" --overwrite
+refuse "the input through ./" "is the run .* being read" "$dir/run.h5" --out "$dir/./run.h5" --overwrite
+refuse "the input through a link" "is the run .* being read" "$dir/run.h5" --out "$dir/link.h5" --overwrite
+[[ $(sha256sum "$dir/run.h5") == "$kept" ]] && echo "ok: the run read is unchanged" || fail "the input was replaced"
+for suffix in partial checkpoint lock failed; do
+  refuse "a run's .$suffix" "names a run's .$suffix file" "$dir/run.h5" --out "$dir/live.h5.$suffix" --overwrite
+done
 
 [[ $failures -eq 0 ]] && echo "phases_reanalysis_test: all passed" || echo "phases_reanalysis_test: $failures failed"
 exit $((failures > 0))

@@ -148,6 +148,10 @@ int main(int argc, char** argv) {
                 ", which do not sum into " + std::to_string(bins) + " bins of " +
                 format_number(lx / double(bins)));
     const std::size_t group = rho.width / bins;
+    // The analysis must never replace the run it reads, by whatever name (./run.h5, a link).
+    std::error_code same_error;
+    require(!std::filesystem::equivalent(run, RunFiles::resolve(out), same_error),
+            "--out " + out + " is the run " + run + " being read: choose another --out");
     RunFiles files = RunFiles::claim(out, false, overwrite);
     if (!quiet)
       std::fprintf(stderr, "%s: %s: %zu rows of %zu bins, t = %g to %g, phases in %zu bins of %g\n", program,

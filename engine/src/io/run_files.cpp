@@ -58,6 +58,11 @@ RunFiles RunFiles::claim(const std::string& requested, bool resume, bool overwri
   const fs::path path = resolve(requested);
   const std::string out = path.string();
   exists_as_regular_file(path, flag);
+  // Another run's working files: writing a result over one destroys that run (its
+  // .partial or .checkpoint, which --resume needs), live or stopped.
+  for (const char* suffix : {".partial", ".checkpoint", ".lock", ".failed"})
+    if (out.ends_with(suffix))
+      refuse(flag + " names a run's " + suffix + " file, which a result must not replace: choose another --out");
 
   const fs::path parent = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   fs::create_directories(parent, ec);
