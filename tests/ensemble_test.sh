@@ -53,5 +53,34 @@ refuse "--resume: an ensemble continues" "${run[@]}" --ensemble 2 --resume
 if "$program" "${run[@]}" --seed 4 --ensemble 3 --out ens.h5 >/dev/null 2>err; then fail "replaced an existing ensemble"; fi
 grep -q "overwrite" err && echo "ok: $(cat err)" || fail "$(cat err)"
 
+# A file in a member's place that is not that member is refused before any member runs:
+# another q, another program's file, not HDF5, another seed, another length of run.
+short=(--engine ed --lx 200 --t-equil 0 --t-end 200 --quiet)
+member_refused() {  # member_refused WHAT PATTERN ENSEMBLE-OUT: the ensemble of 2 on it is refused
+  local what=$1 pattern=$2 out=$3
+  if "$program" "${short[@]}" --ensemble 2 --q 0.04 --out "$out" >/dev/null 2>err; then
+    fail "$what: accepted"
+  elif [[ $(wc -l <err) -eq 1 ]] && grep -q -- "$pattern" err && [[ ! -e ${out%.h5}-seed2.h5.partial && ! -e $out ]]; then
+    echo "ok: $what: $(cat err)"
+  else
+    fail "$what: $(cat err)"
+  fi
+}
+"$program" "${short[@]}" --q 0.05 --seed 1 --out U-seed1.h5 >/dev/null || fail "member-to-be U-seed1"
+member_refused "a member of another q" "has --q 0.05, not the ensemble's 0.04" U.h5
+"$bin/shaker-box" --engine ed --lx 200 --ly 30 --t-equil 0 --t-end 10 --quiet --out V-seed1.h5 >/dev/null ||
+  fail "shaker-box run"
+member_refused "a shaker-box file" "written by shaker-box, not shaker-bubble" V.h5
+echo "not a run" >G-seed1.h5
+member_refused "a text file" "is not a readable shaker result" G.h5
+"$program" "${short[@]}" --q 0.04 --seed 7 --out W-seed7.h5 >/dev/null && mv W-seed7.h5 W-seed1.h5
+member_refused "a member of another seed" "has --seed 7, not 1" W.h5
+"$program" "${short[@]/200/100}" --q 0.04 --seed 1 --out X-seed1.h5 >/dev/null || fail "X-seed1"
+member_refused "a member of another --t-end" "ran to another --t-end" X.h5
+# The member it would have run is accepted, and counted.
+"$program" "${short[@]}" --q 0.04 --seed 1 --out Y-seed1.h5 >/dev/null || fail "Y-seed1"
+"$program" "${short[@]}" --ensemble 2 --q 0.04 --out Y.h5 >y.txt 2>y.err && grep -q "^members: 2$" y.txt &&
+  echo "ok: the matching member kept, the ensemble completed" || fail "matching member: $(cat y.err)"
+
 [[ $failures -eq 0 ]] || { echo "$failures failures"; exit 1; }
 echo "ensemble: all checks passed"

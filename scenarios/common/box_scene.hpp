@@ -66,7 +66,7 @@ int start_and_run(const std::string& program, const SceneOptions& o, const std::
     out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
     engine = fresh();
   }
-  record_scene(*out, o, config);
+  record_scene(*out, program, o, config);
   if (record) record(*out, *engine);
   return run_to_end(program, o, config, *engine, observers, *out, files);
 }

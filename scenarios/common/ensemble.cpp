@@ -19,7 +19,9 @@
 #include <thread>
 
 #include "run_scene.hpp"
+#include "scene_options.hpp"
 #include "shaker/analysis/mean_error.hpp"
+#include "shaker/io/checkpoint.hpp"
 #include "shaker/io/run_files.hpp"
 #include "shaker/io/run_output.hpp"
 
@@ -121,6 +123,68 @@ void summarize_figure(const std::string& name, const std::vector<double>& values
   s.add(name + " max", v.back());
 }
 
+// Refuses, before any member runs, a member's file that is not this ensemble's member of
+// seed `seed`: not a file of `program`, another seed, or another trajectory's flags
+// (compared by value, as a resume compares them). A completed member must also have run
+// to the ensemble's --t-end; a stopped one (its checkpoint) may continue to it.
+void check_member(const std::string& program, const std::string& config, const std::string& path,
+                  std::uint64_t seed, bool completed) {
+  const std::string what = "--ensemble: the member " + path;
+  std::string stored;
+  if (completed) {
+    try {
+      const h5::File f = h5::File::open_read(path);
+      const h5::Handle root = h5::open_group(f.id(), "/");
+      const std::string writer =
+          h5::has_attribute(root.get(), "program") ? h5::read_string_attribute(root.get(), "program") : "";
+      require(writer == program, what + " was written by " + (writer.empty() ? "no shaker program" : writer) +
+                                     ", not " + program + ": move it away, or give --overwrite");
+      require(!h5::exists(f.id(), "/members"),
+              what + " is an ensemble's file, not a member's: move it away, or give --overwrite");
+      stored = h5::has_attribute(root.get(), "config") ? h5::read_string_attribute(root.get(), "config") : "";
+    } catch (const std::invalid_argument&) {
+      throw;
+    } catch (const std::exception&) {
+      throw std::invalid_argument(what + " is not a readable shaker result: move it away, or give --overwrite");
+    }
+  } else {
+    try {
+      stored = read_checkpoint_config(path + ".checkpoint");
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(what + ".checkpoint cannot be resumed (" + e.what() +
+                                  "): move it away, or give --overwrite");
+    }
+  }
+  auto mine = trajectory_keys(stored), wanted = trajectory_keys(config);
+  const std::string member_seed = std::to_string(seed);
+  if (!mine.count("seed") || mine.at("seed").second != canonical_value(member_seed))
+    throw std::invalid_argument(what + " has --seed " + (mine.count("seed") ? mine.at("seed").first : "(unset)") +
+                                ", not " + member_seed + ": move it away, or give --overwrite");
+  for (const char* key : {"seed", "ensemble", "out", "jobs"}) mine.erase(key), wanted.erase(key);
+  if (completed) {
+    auto t_end = [](const std::string& text) {
+      for (std::size_t at = 0; at < text.size();) {
+        const std::size_t eol = std::min(text.find('\n', at), text.size());
+        if (text.compare(at, 6, "t-end=") == 0) return canonical_value(text.substr(at + 6, eol - at - 6));
+        at = eol + 1;
+      }
+      return std::string("(unset)");
+    };
+    if (t_end(stored) != t_end(config))
+      throw std::invalid_argument(what + " ran to another --t-end: move it away, or give --overwrite");
+  }
+  for (const auto& [key, value] : wanted) {
+    const auto it = mine.find(key);
+    if (it == mine.end() || it->second.second != value.second)
+      throw std::invalid_argument(what + " has --" + key + " " + (it == mine.end() ? "(unset)" : it->second.first) +
+                                  ", not the ensemble's " + value.first + ": move it away, or give --overwrite");
+  }
+  for (const auto& [key, value] : mine)
+    if (!wanted.count(key))
+      throw std::invalid_argument(what + " has --" + key + " " + value.first +
+                                  ", which the ensemble does not set: move it away, or give --overwrite");
+}
+
 }  // namespace
 
 int run_ensemble(const std::string& program, const SceneOptions& o, const std::string& config, int argc,
@@ -140,10 +204,14 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
     Member& m = members[k];
     m.seed = o.seed + k;
     m.out = member_path(files.out(), m.seed);
-    if (std::filesystem::exists(m.out) && !o.overwrite)
+    if (std::filesystem::exists(m.out) && !o.overwrite) {
+      check_member(program, config, m.out, m.seed, true);
       m.status = 0;  // completed by an earlier invocation
-    else
+    } else {
+      if (!o.overwrite && std::filesystem::exists(m.out + ".checkpoint"))
+        check_member(program, config, m.out, m.seed, false);
       todo.push_back(k);
+    }
   }
   if (!o.quiet)
     std::fprintf(stderr, "%s: ensemble of %d seeds from %llu, %zu to run, %d at a time\n", program.c_str(),
@@ -214,7 +282,7 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
   RunOutput out(files.out(), RunFiles::new_run_id());
   {
     h5::Handle root = out.group("/");
-    h5::set_attribute(root.get(), "program", std::string("shaker"));
+    h5::set_attribute(root.get(), "program", program);
     h5::set_attribute(root.get(), "engine", o.engine);
     h5::set_attribute(root.get(), "config", config);
     h5::Handle g = out.group("/members");

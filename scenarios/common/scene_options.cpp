@@ -327,6 +327,8 @@ std::optional<int> parse_into(CLI::App& app, int argc, const char* const* argv) 
   return std::nullopt;
 }
 
+}  // namespace
+
 // A value as the comparison of a resumed run's flags sees it: numbers (and lists of
 // them) by value, so that 200.0 is 200; anything else as written.
 std::string canonical_value(const std::string& text) {
@@ -369,6 +371,9 @@ std::map<std::string, std::pair<std::string, std::string>> trajectory_keys(const
   }
   return keys;
 }
+
+namespace {
+
 
 // Every flag in effect as a config file. Unset optional flags (written as an empty
 // string) are left out so that the text parses back to the same options.

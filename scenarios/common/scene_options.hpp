@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -139,5 +140,11 @@ void require(bool ok, const std::string& message);
 std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
                                        const SceneOptions& o, std::string& config_text,
                                        const std::vector<ScenePreset>& presets = {});
+
+// The key=value lines of a config text that set the trajectory (all but --t-end,
+// --threads, --quiet, --resume, --checkpoint-every, --overwrite, --config, --stop-at):
+// key -> (value as written, value as compared: numbers by value, so that 200.0 is 200).
+std::map<std::string, std::pair<std::string, std::string>> trajectory_keys(const std::string& config);
+std::string canonical_value(const std::string& text);
 
 }  // namespace shaker

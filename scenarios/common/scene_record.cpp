@@ -6,9 +6,9 @@
 
 namespace shaker {
 
-void record_scene(RunOutput& out, const SceneOptions& o, const std::string& config_text) {
+void record_scene(RunOutput& out, const std::string& program, const SceneOptions& o, const std::string& config_text) {
   h5::Handle root = out.group("/");
-  h5::set_attribute(root.get(), "program", std::string("shaker"));
+  h5::set_attribute(root.get(), "program", program);
   h5::set_attribute(root.get(), "version", std::string(build_version()));
   h5::set_attribute(root.get(), "git_commit", std::string(build_commit()));
   h5::set_attribute(root.get(), "compiler", std::string(build_compiler()));

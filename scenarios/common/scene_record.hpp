@@ -9,8 +9,9 @@
 
 namespace shaker {
 
-// What every engine's run records.
-void record_scene(RunOutput& out, const SceneOptions& o, const std::string& config_text);
+// What every engine's run records; `program` is the executable that wrote it (shaker-box,
+// shaker-bubble, ...), so that a file can be told from another program's.
+void record_scene(RunOutput& out, const std::string& program, const SceneOptions& o, const std::string& config_text);
 // The soft-disk contact law: coefficients and the restitution of the scheme as integrated.
 void record_contact_law(RunOutput& out, const LinearSpringDashpot& law, double dt, const ContactSpec& contact);
 

@@ -178,7 +178,7 @@ std::string hex(std::uint64_t v) {
 
 void record(RunOutput& out, const Options& o, const std::string& config, double dt_limit, double amplitude) {
   h5::Handle root = out.group("/");
-  h5::set_attribute(root.get(), "program", std::string("shaker"));
+  h5::set_attribute(root.get(), "program", std::string(program));
   h5::set_attribute(root.get(), "version", std::string(build_version()));
   h5::set_attribute(root.get(), "git_commit", std::string(build_commit()));
   h5::set_attribute(root.get(), "compiler", std::string(build_compiler()));
