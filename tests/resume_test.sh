@@ -38,10 +38,11 @@ echo "ok: $(cat "$dir/refused.err")"
 # A second stop due a hair before a sample (within a step of it) comes right after that
 # sample, so the resumed run neither repeats nor skips it.
 rc=0
-"$box" --out "$dir/stopped.h5" --resume --config "$dir/run.toml" --quiet --stop-at 199.9999 >/dev/null 2>"$dir/stop2.err" || rc=$?
+# The same --out spelt otherwise (./, then relative to another directory) is the same run.
+"$box" --out "$dir/./stopped.h5" --resume --config "$dir/run.toml" --quiet --stop-at 199.9999 >/dev/null 2>"$dir/stop2.err" || rc=$?
 [[ $rc -eq 130 ]] || { echo "FAIL: the second stop did not happen (rc $rc)"; cat "$dir/stop2.err"; exit 1; }
 echo "ok: stopped again -> $(cat "$dir/stop2.err")"
-"$box" --out "$dir/stopped.h5" --resume --quiet --threads 1 >"$dir/resumed.txt"
+(cd "$dir" && "$box" --out stopped.h5 --resume --quiet --threads 1) >"$dir/resumed.txt"
 echo "ok: resumed ($engine)"
 [[ ! -e $dir/stopped.h5.checkpoint && ! -e $dir/stopped.h5.partial ]] || { echo "FAIL: leftovers after resume"; exit 1; }
 

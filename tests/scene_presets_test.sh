@@ -105,6 +105,16 @@ grep -q -- '--preset "paper" differs' "$dir/err" && echo "ok: $(cat "$dir/err")"
 [[ $(grep "state digest" "$dir/full.txt") == $(grep "state digest" "$dir/resumed.txt") ]] &&
   echo "ok: stopped and resumed, same state digest" || fail "resumed run differs from the straight one"
 
+# Another program's stopped run is named as such, not read as unknown flags.
+"$bin/shaker-box" --lx 40 --ly 20 --n0 0.1 --t-end 50 --t-equil 0 --stop-at 5 --quiet --out "$dir/box.h5" \
+  >/dev/null 2>&1
+for other in shaker-bubble shaker-normal-form; do
+  if "$bin/$other" --out "$dir/box.h5" --resume 2>"$dir/err" >/dev/null; then fail "$other resumed a shaker-box run"
+  elif [[ $(wc -l <"$dir/err") -eq 1 ]] && grep -q "is a stopped shaker-box run, not a $other one" "$dir/err"; then
+    echo "ok: $(cat "$dir/err")"
+  else fail "$other on a shaker-box run: $(cat "$dir/err")"; fi
+done
+
 source "$(dirname "$0")/support/refuse.sh"
 program="$bin/shaker-bubble"
 refuse "--preset: nope not in {fast,paper}" --preset nope

@@ -19,6 +19,7 @@
 #include "shaker/ed/cell_grid.hpp"
 #include "shaker/init/initial_state.hpp"
 #include "shaker/io/checkpoint.hpp"
+#include "shaker/io/h5_file.hpp"
 #include "shaker/io/run_files.hpp"
 
 namespace shaker {
@@ -358,8 +359,10 @@ std::string canonical_value(const std::string& text) {
 // key=value lines of a CLI11 config text, without the keys a resumed run may change:
 // key -> (value as written, value as compared).
 std::map<std::string, std::pair<std::string, std::string>> trajectory_keys(const std::string& config) {
+  // --out too: the checkpoint was found through it, whatever its spelling (rel.h5,
+  // ./rel.h5, its absolute path, a link to it).
   static const std::set<std::string> free = {"t-end", "threads", "quiet", "resume", "checkpoint-every",
-                                             "overwrite", "config", "stop-at"};
+                                             "overwrite", "config", "stop-at", "out"};
   std::map<std::string, std::pair<std::string, std::string>> keys;
   std::istringstream in(config);
   for (std::string line; std::getline(in, line);) {
@@ -425,6 +428,20 @@ void hold_count(const CLI::App& first, const ScenePreset& preset,
   char lx[40];
   std::snprintf(lx, sizeof lx, "lx=%.12g", count / (n0 * ly));
   defaults.emplace_back("lx", lx);
+}
+
+// The program attribute of a run's file ("" if the file or the attribute is not there, or
+// it cannot be read).
+std::string program_of(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return "";
+  try {
+    const h5::File f = h5::File::open_read(path);
+    const h5::Handle root = h5::open_group(f.id(), "/");
+    return h5::has_attribute(root.get(), "program") ? h5::read_string_attribute(root.get(), "program") : "";
+  } catch (const std::exception&) {
+    return "";
+  }
 }
 
 // Parses argv again over `defaults` (key, config line; in order): a --config of the
@@ -508,6 +525,13 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
   // Parse again on top of the checkpointed run's flags (its preset's among them).
   const std::string name = first.get_name();
   const std::string checkpoint = checkpoint_path_for(RunFiles::resolve(o.out));
+  // Another program's stopped run: its flags would read as unknown keys of this one's.
+  if (const std::string writer = program_of(RunFiles::resolve(o.out) + ".partial");
+      !writer.empty() && writer != "shaker" && writer != name) {
+    std::fprintf(stderr, "%s: error: --resume: %s is a stopped %s run, not a %s one: continue it with %s\n",
+                 name.c_str(), o.out.c_str(), writer.c_str(), name.c_str(), writer.c_str());
+    return 2;
+  }
   std::string stored;
   try {
     stored = read_checkpoint_config(checkpoint);

@@ -142,7 +142,8 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
                                        const std::vector<ScenePreset>& presets = {});
 
 // The key=value lines of a config text that set the trajectory (all but --t-end,
-// --threads, --quiet, --resume, --checkpoint-every, --overwrite, --config, --stop-at):
+// --threads, --quiet, --resume, --checkpoint-every, --overwrite, --config, --stop-at,
+// --out):
 // key -> (value as written, value as compared: numbers by value, so that 200.0 is 200).
 std::map<std::string, std::pair<std::string, std::string>> trajectory_keys(const std::string& config);
 std::string canonical_value(const std::string& text);
