@@ -22,7 +22,8 @@ import os
 import re
 
 HEADER = ["figure", "engine", "seeds", "quantity", "value", "error"]
-SCENE_QUANTITIES = ["bubble density", "dense density", "nucleation time", "bubbles at end", "dense regions at end",
+SCENE_QUANTITIES = ["bubble density", "dense density", "nucleation time", "first standing bubble born",
+                    "bubbles at end", "dense regions at end",
                     "bubble edge speed", "front speed", "size oscillation period", "size oscillation damping time",
                     "merges", "evaporations", "simulated time", "wall seconds per time unit"]
 NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)(?:\s*\+-\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?))?")
@@ -192,15 +193,17 @@ def cell(v, e=math.nan, digits=3):
 def tables(records):
     """name -> markdown of each generated table of docs/paper.md."""
     out = {}
-    lines = ["| run | end | nucleation time | bubbles / dense regions at end | bubble density | dense density | "
-             "edge speed | front speed | oscillation period, damping | merges, evaporations | wall s per time unit |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| run | end | nucleation time | standing bubbles born at | bubbles / dense regions at end | "
+             "bubble density | dense density | edge speed | front speed | oscillation period, damping | "
+             "merges, evaporations | wall s per time unit |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for i, r in records.items():
         figure, engine, _, _ = kind(i)
         if figure not in ("fig3", "fig4"):
             continue
         v = lambda q: value_of(r, q)  # noqa: E731
         lines.append(f"| {i} | {end_time(r)} | {cell(v('nucleation time'), digits=5)} | "
+                     f"{r['derived'].get('standing bubbles born at', '-')} | "
                      f"{cell(v('bubbles'))} / {cell(v('dense regions'))} | {cell(v('bubble density'))} | "
                      f"{cell(v('dense density'))} | {cell(v('bubble edge speed'))} | {cell(v('front speed'))} | "
                      f"{cell(v('size oscillation period'))}, {cell(v('size oscillation damping time'))} | "
@@ -279,6 +282,11 @@ def derive(h5_path):
                     break
             merges += merged
             evaporations += not merged
+        born = g["born"][:]
+        standing = [born[k] for k in range(len(ids)) if dilute[k] and last[k] >= end]
+        lines.append("standing bubbles born at: " + (" ".join(f"{b:g}" for b in sorted(standing)) or "none"))
+        lines.append(f"first standing bubble born: {min(standing):g}" if standing else
+                     "first standing bubble born: none")
         lines.append(f"confirmed bubbles: {int(np.sum(dilute > 0))}")
         lines.append(f"confirmed dense regions: {int(np.sum(dilute == 0))}")
         lines.append(f"merges: {merges}")
