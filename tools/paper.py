@@ -1,7 +1,7 @@
 """tools/paper: the paper's runs (Argentina, Clerc & Soto, PRL 89, 044301) at the paper's
 size with both engines, and the report held against the paper (docs/paper.md).
 
-  tools/paper [--jobs J] [--dir D] [--only FIG,...] [--stop-at T]   run the set (or continue it)
+  tools/paper [--jobs J] [--dir D] [--only FIG|ID,...] [--stop-at T] run the set (or continue it)
   tools/paper --quick [--dir D]                                     the pipeline at t_end = 100, in minutes
   tools/paper --list                                                the runs and their state
   tools/paper --record [--dir D] [--report R]                       records, CSV, tables and pictures only
@@ -38,7 +38,7 @@ def parse(argv):
     p.add_argument("--dir", help="where the runs' files go (default results/paper, or results/paper-quick)")
     p.add_argument("--report", help="where records, results.csv and pictures go")
     p.add_argument("--quick", action="store_true", help="every figure at t_end = 100 and a toy sweep")
-    p.add_argument("--only", help="comma-separated figures: fig3, fig4, dense, fig5, lever")
+    p.add_argument("--only", help="comma-separated figures (fig3, fig4, dense, fig5, lever) or run ids (--list)")
     p.add_argument("--ed-seeds", type=int, default=2, help="event-driven seeds of Figs. 3 and 4 (default 2)")
     p.add_argument("--dem-seeds", type=int, default=1, help="DEM seeds of Figs. 3, 4 and dense nucleation (default 1)")
     p.add_argument("--stop-at", type=float, help="stop every scene run at this simulated time")
@@ -54,16 +54,18 @@ def parse(argv):
         p.error(f"--stop-at {a.stop_at} must be a positive time")
     a.dir = a.dir or os.path.join(ROOT, "results", "paper-quick" if a.quick else "paper")
     a.report = a.report or (os.path.join(a.dir, "report") if a.quick else os.path.join(ROOT, "docs", "paper"))
-    figures = {"fig3", "fig4", "dense", "fig5", "lever"}
-    a.figures = set(a.only.split(",")) if a.only else figures
-    if a.figures - figures:
-        p.error(f"--only {a.only}: not figures of the set ({', '.join(sorted(figures))})")
+    a.only = set(a.only.split(",")) if a.only else None
+    if a.only is not None:
+        known = {"fig3", "fig4", "dense", "fig5", "lever"} | {r.id for r in the_set(a, every=True)}
+        if a.only - known:
+            p.error(f"--only {','.join(sorted(a.only - known))}: neither a figure (fig3, fig4, dense, fig5, lever) "
+                    "nor a run of the set (tools/paper --list)")
     return a
 
 
-def the_set(a):
+def the_set(a, every=False):
     runs = paper_set.paper_set(a.jobs, a.quick, a.ed_seeds, a.dem_seeds)
-    return [r for r in runs if r.figure in a.figures]
+    return [r for r in runs if every or a.only is None or r.figure in a.only or r.id in a.only]
 
 
 def ended(a, run):
