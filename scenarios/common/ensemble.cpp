@@ -137,8 +137,10 @@ void check_member(const std::string& program, const std::string& config, const s
       const h5::Handle root = h5::open_group(f.id(), "/");
       const std::string writer =
           h5::has_attribute(root.get(), "program") ? h5::read_string_attribute(root.get(), "program") : "";
-      require(writer == program, what + " was written by " + (writer.empty() ? "no shaker program" : writer) +
-                                     ", not " + program + ": move it away, or give --overwrite");
+      // Files of older builds say "shaker" whatever wrote them: their flags decide below.
+      require(writer == program || writer == "shaker",
+              what + " was written by " + (writer.empty() ? "no shaker program" : writer) + ", not " + program +
+                  ": move it away, or give --overwrite");
       require(!h5::exists(f.id(), "/members"),
               what + " is an ensemble's file, not a member's: move it away, or give --overwrite");
       stored = h5::has_attribute(root.get(), "config") ? h5::read_string_attribute(root.get(), "config") : "";
