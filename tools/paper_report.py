@@ -132,6 +132,10 @@ def results_rows(records):
             continue
         dense = [n0 for n0, r in scan if nucleated(r) and value_of(r, "dense regions") > 0]
         seeds = str(len({kind(i)[2] for i in records if kind(i)[:2] == ("dense", engine)}))
+        # The band is bounded only by the densities scanned: their count and range say how far.
+        rows.append(["dense", engine, seeds, "n0 scanned", str(len(scan)), ""])
+        rows.append(["dense", engine, seeds, "lowest n0 scanned", fmt(scan[0][0]), ""])
+        rows.append(["dense", engine, seeds, "highest n0 scanned", fmt(scan[-1][0]), ""])
         rows.append(["dense", engine, seeds, "band low", fmt(min(dense)) if dense else "", ""])
         rows.append(["dense", engine, seeds, "band high", fmt(max(dense)) if dense else "", ""])
         for n0, r in scan:
