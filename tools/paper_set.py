@@ -24,10 +24,11 @@ T_END = 100000.0
 DENSE_N0 = [0.02, 0.03, 0.04, 0.05, 0.06, 0.08, 0.10]
 QUICK_DENSE_N0 = [0.03, 0.06]
 
-# Wall seconds per simulated time unit on one core of the 2-core reference machine
-# (docs/paper.md, "Run times"), for the ETA of runs not yet started; a running run's
-# own rate replaces it.
-NOMINAL_CORE_SECONDS_PER_TIME = {"ed": 0.035, "dem": 0.21}
+# Core-seconds per simulated time unit over a whole run to t = 1e5 on the 2-core Zen 5
+# EPYC, for the ETA of runs not yet started (a running run's own rate replaces it): the
+# event-driven runs of Figs. 3 and 4 took 0.079 and 0.068 (docs/paper.md, "Run times");
+# the DEM's 0.106 wall seconds on 2 threads over a run's first 1500 time units.
+NOMINAL_CORE_SECONDS_PER_TIME = {"ed": 0.075, "dem": 0.21}
 
 
 @dataclass
