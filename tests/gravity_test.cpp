@@ -62,6 +62,7 @@ TEST_CASE("tilted gravity: P_x grows as N g_x t, and energy with the gravitation
     return k + u + box.potential_energy();
   };
   const double e0 = energy_y();
+  const double mechanical0 = kinetic_energy(box) + box.potential_energy();
   box.run(200000);
   const double t = box.time();
   const double px = momentum_x(box);
@@ -71,6 +72,16 @@ TEST_CASE("tilted gravity: P_x grows as N g_x t, and energy with the gravitation
   CHECK(px - p0 == doctest::Approx(scene.n * g.gx * t).epsilon(1e-9));
   CHECK(box.ledger().bottom_wall_hits > 100);
   CHECK(drift < 2e-3);
+  // The ledger's books: the kinetic and spring energy changed by the work of gravity (the
+  // walls are elastic and the contacts conservative).
+  const Ledger& l = box.ledger();
+  const double books = mechanical0 + l.bottom_wall_injected + l.top_wall_injected - l.pairs.dissipated_energy +
+                       l.body_force_work;
+  const double mechanical = kinetic_energy(box) + box.potential_energy();
+  std::printf("tilted gravity: work of gravity %.4f, books off by %.2e of the energy\n", l.body_force_work,
+              std::abs(mechanical - books) / mechanical0);
+  CHECK(std::abs(l.body_force_work) > 0.1 * mechanical0);
+  CHECK(std::abs(mechanical - books) < 2e-3 * mechanical0);
 }
 
 // With x periodic, frictionless disks and walls that keep the tangential velocity (the

@@ -120,9 +120,12 @@ program="$bin/shaker-bubble"
 refuse "--preset: nope not in {fast,paper}" --preset nope
 refuse "--phase-bin 0 must be positive" "${tiny[@]}" --phase-bin 0
 refuse "--phase-threshold -1 must be a positive density" "${tiny[@]}" --phase-threshold -1
-refuse "--gravity needs --engine dem" "${tiny[@]}" --gravity 0.001 0
-program="$bin/shaker-tilted"
-refuse "--gravity needs --engine dem" "${tiny[@]}"
+refuse "--gravity nan is not a finite number" "${tiny[@]}" --gravity nan 0
+
+# The tilted table runs with the event-driven engine too, its gravity recorded.
+"$bin/shaker-tilted" "${tiny[@]}" --out "$dir/tilted.h5" >/dev/null || fail "event-driven tilted run"
+expect "$dir/tilted.h5" engine '"ed"'
+expect "$dir/tilted.h5" gravity '[0,-0.001]'
 
 # A planted nucleus: n0 stays the density around it, the band holds its share on top, and
 # the flags are recorded.

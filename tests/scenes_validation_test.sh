@@ -6,6 +6,9 @@
 #    confirmed bubble, and the phases' densities (means over the seeds that have them)
 #    agree between the DEM and the event-driven engine within 3 combined standard errors;
 #  - shaker-dense-nucleation (event-driven) forms dense regions;
+#  - shaker-tilted at its fast preset (m g Ly = 0.03 T_wall) separates with either engine,
+#    and the phases' densities (means over 4 seeds) agree between the DEM and the
+#    event-driven engine within 3 combined standard errors;
 #  - shaker-tilted with a strong gravity along -y (m g Ly = 30 T_wall: the gas lies on the
 #    bottom) does not separate along x.
 # Usage: scenes_validation_test.sh BIN_DIR OUT_DIR (the runs are kept there).
@@ -17,6 +20,8 @@ rm -f "$out"/*
 "$bin/shaker-bubble" --engine ed --ensemble 6 --t-end 8000 --quiet --out "$out/bubble-ed.h5" | tee "$out/bubble-ed.txt"
 "$bin/shaker-bubble" --engine dem --ensemble 6 --t-end 8000 --quiet --out "$out/bubble-dem.h5" | tee "$out/bubble-dem.txt"
 "$bin/shaker-dense-nucleation" --engine ed --quiet --out "$out/dense-ed.h5" | tee "$out/dense-ed.txt"
+"$bin/shaker-tilted" --engine ed --ensemble 4 --quiet --out "$out/tilted-ed.h5" | tee "$out/tilted-ed.txt"
+"$bin/shaker-tilted" --engine dem --ensemble 4 --quiet --out "$out/tilted-dem.h5" | tee "$out/tilted-dem.txt"
 "$bin/shaker-tilted" --gravity 0 -1 --t-end 2000 --quiet --out "$out/tilted-strong.h5" | tee "$out/tilted-strong.txt"
 /usr/bin/python3 - "$out" <<'PY'
 import sys
@@ -25,23 +30,24 @@ import numpy as np
 out = sys.argv[1]
 failures = []
 means = {}
-for engine in ("ed", "dem"):
-    with h5py.File(f"{out}/bubble-{engine}.h5") as f:
-        m = f["/members"]
-        bubbles, times = m["bubbles"][:], m["nucleation_time"][:]
-        print(f"bubble ({engine}): bubbles at the end {bubbles}, nucleation times {times}")
-        if not 2 * (bubbles >= 1).sum() >= len(bubbles):
-            failures.append(f"bubble ({engine}): fewer than half the seeds ended with a bubble: {bubbles}")
-        for phase in ("bubble_density", "dense_density"):
-            v = m[phase][:]
-            v = v[np.isfinite(v)]
-            means[engine, phase] = (v.mean(), v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else np.inf)
-for phase in ("bubble_density", "dense_density"):
-    (a, ea), (b, eb) = means["ed", phase], means["dem", phase]
-    z = abs(a - b) / np.hypot(ea, eb)
-    print(f"{phase}: ed {a:.4f} +- {ea:.4f}, dem {b:.4f} +- {eb:.4f}: {z:.1f} combined errors apart")
-    if not z <= 3:
-        failures.append(f"{phase} differs between the engines by {z:.1f} errors")
+for scene in ("bubble", "tilted"):
+    for engine in ("ed", "dem"):
+        with h5py.File(f"{out}/{scene}-{engine}.h5") as f:
+            m = f["/members"]
+            bubbles, times = m["bubbles"][:], m["nucleation_time"][:]
+            print(f"{scene} ({engine}): bubbles at the end {bubbles}, nucleation times {times}")
+            if not 2 * (bubbles >= 1).sum() >= len(bubbles):
+                failures.append(f"{scene} ({engine}): fewer than half the seeds ended with a bubble: {bubbles}")
+            for phase in ("bubble_density", "dense_density"):
+                v = m[phase][:]
+                v = v[np.isfinite(v)]
+                means[scene, engine, phase] = (v.mean(), v.std(ddof=1) / np.sqrt(len(v)) if len(v) > 1 else np.inf)
+    for phase in ("bubble_density", "dense_density"):
+        (a, ea), (b, eb) = means[scene, "ed", phase], means[scene, "dem", phase]
+        z = abs(a - b) / np.hypot(ea, eb)
+        print(f"{scene} {phase}: ed {a:.4f} +- {ea:.4f}, dem {b:.4f} +- {eb:.4f}: {z:.1f} combined errors apart")
+        if not z <= 3:
+            failures.append(f"{scene}: {phase} differs between the engines by {z:.1f} errors")
 with h5py.File(f"{out}/dense-ed.h5") as f:
     dense = f["/summary"].attrs["dense regions"]
     print(f"dense nucleation (ed): {dense:g} dense regions at the end")

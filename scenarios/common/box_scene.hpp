@@ -18,6 +18,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "run_to_end.hpp"
@@ -102,34 +103,36 @@ int run_dem_box(const std::string& program, const SceneOptions& o, const std::st
       [&](RunOutput& out, const Engine& e) { record_contact_law(out, e.law(), settings.dt, contact); });
 }
 
+// The flat engine, or the falling one when the scene has gravity.
 template <class Observers>
 int run_ed_box(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
-               const RunFiles& files) {
+               const RunFiles& files, const std::optional<UniformGravity>& gravity) {
   const EdSettings settings{.box = o.box(),
                             .restitution = o.contact().restitution,
                             .tc_time = o.tc_model_time,
-                            .bottom_rule = make_wall_rule(o.bottom_wall, o.bottom_wall_parameters())};
-  return start_and_run<EdEngine>(
-      program, o, config, observers, files,
-      [&] {
-        return std::make_unique<EdEngine>(settings, initial_state(o.initial_state_spec(), o.box()));
-      },
-      [&](hid_t state) { return std::make_unique<EdEngine>(settings, read_ed_state(state, settings)); }, {});
+                            .bottom_rule = make_wall_rule(o.bottom_wall, o.bottom_wall_parameters()),
+                            .gravity = gravity.value_or(UniformGravity{})};
+  auto run = [&]<class Engine>(std::type_identity<Engine>) {
+    return start_and_run<Engine>(
+        program, o, config, observers, files,
+        [&] { return std::make_unique<Engine>(settings, initial_state(o.initial_state_spec(), o.box())); },
+        [&](hid_t state) { return std::make_unique<Engine>(settings, read_ed_state(state, settings)); }, {});
+  };
+  return gravity ? run(std::type_identity<FallingEdEngine>{}) : run(std::type_identity<EdEngine>{});
 }
 
-// The box of `o` with `observers`: either engine, the bottom wall `o.bottom_wall`, and, for
-// the DEM, gravity when given. Claims the output and limits the threads first.
+// The box of `o` with `observers`: either engine, the bottom wall `o.bottom_wall`, and
+// gravity when given. Claims the output and limits the threads first.
 template <class Observers>
 int run_box_scene(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
                   const std::optional<UniformGravity>& gravity = std::nullopt) {
-  if (gravity && o.engine == "ed") throw std::invalid_argument("--gravity needs --engine dem");
   // Before any file exists: a signal that comes once the .partial is there is a stop (with
   // a checkpoint), never the default action.
   install_stop_handlers();
   const RunFiles files = RunFiles::claim(o.out, o.resume, o.overwrite);
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  if (o.engine == "ed") return run_ed_box(program, o, config, std::move(observers), files);
+  if (o.engine == "ed") return run_ed_box(program, o, config, std::move(observers), files, gravity);
   return with_wall_rule(o.bottom_wall, [&](auto bottom_rule) {
     using Rule = typename decltype(bottom_rule)::type;
     return gravity ? run_dem_box<Rule>(program, o, config, std::move(observers), files, *gravity)

@@ -32,7 +32,7 @@ struct PhaseFlags {
 
 void declare(CLI::App& app, PhaseFlags& f) {
   declare_phase_flags(app, f.phases);
-  app.add_option("--gravity", f.gravity, "uniform gravity gx gy, dem only (default: none)")->expected(2);
+  app.add_option("--gravity", f.gravity, "uniform gravity gx gy (default: none)")->expected(2);
   app.add_option("--snapshot-every", f.snapshot_every, "interval of particle snapshots (0: none)")
       ->capture_default_str();
   app.add_option("--ensemble", f.ensemble.members,

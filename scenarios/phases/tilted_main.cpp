@@ -4,8 +4,8 @@
 // wall temperature and stops where it does not (docs/scenes.md: a sweep of g). The
 // presets put m g Ly = 0.03 T_wall on the coarsening boxes. A gravity along the periodic x
 // (--gravity gx 0) is a Galilean boost: the gas falls as a whole and, in its own frame
-// (where the phase observer looks), separates exactly as on the flat table. DEM only: the
-// event-driven engine has no body force.
+// (where the phase observer looks), separates exactly as on the flat table. Both engines:
+// the event-driven one flies its disks on parabolas (FallingEdEngine).
 #include "phase_scene.hpp"
 
 using namespace shaker;

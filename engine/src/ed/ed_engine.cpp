@@ -51,14 +51,25 @@ std::array<Wall<AnyWallRule>, 2> walls_of(const EdSettings& s) {
   return walls;
 }
 
+// The flat engine's flights are straight: a gravity given to it would be silently left out.
+template <bool falls>
+void refuse_gravity_unless(const EdSettings& s) {
+  if (!falls && (s.gravity.gx != 0 || s.gravity.gy != 0)) {
+    std::ostringstream m;
+    m << "gravity (" << s.gravity.gx << ", " << s.gravity.gy << ") needs the falling engine (FallingEdEngine)";
+    throw std::invalid_argument(m.str());
+  }
+}
+
 }  // namespace
 
-template <ed::EventSchedule Schedule>
-BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, Particles initial)
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+BasicEdEngine<Schedule, BodyForce>::BasicEdEngine(const EdSettings& settings, Particles initial)
     : s_(validated(settings)),
       walls_(walls_of(s_)),
       grid_(settings.box, settings.cell_side),
       view_(std::move(initial)) {
+  refuse_gravity_unless<falls>(s_);
   const std::size_t n = view_.x.size();
   if (view_.y.size() != n || view_.vx.size() != n || view_.vy.size() != n || view_.id.size() != n)
     throw std::invalid_argument("initial particle arrays have different lengths");
@@ -93,15 +104,17 @@ BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, Particles ini
   schedule_all();
 }
 
-template <ed::EventSchedule Schedule>
-BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, EdState saved)
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+BasicEdEngine<Schedule, BodyForce>::BasicEdEngine(const EdSettings& settings, EdState saved)
     : s_(validated(settings)),
       walls_(walls_of(s_)),
       grid_(settings.box, settings.cell_side),
       ledger_(saved.ledger),
       counts_(saved.counts),
       stall_mark_(saved.stall_mark),
-      events_at_mark_(saved.events_at_mark) {
+      events_at_mark_(saved.events_at_mark),
+      booked_work_(saved.booked_body_force_work) {
+  refuse_gravity_unless<falls>(s_);
   const std::size_t n = saved.x.size();
   for (const std::size_t size : {saved.y.size(), saved.vx.size(), saved.vy.size(), saved.t.size(),
                                  saved.exit_time.size(), saved.id.size(), saved.stamp.size(), saved.cell.size(),
@@ -138,8 +151,8 @@ BasicEdEngine<Schedule>::BasicEdEngine(const EdSettings& settings, EdState saved
     if (e.i < n && e.stamp_i == flight_[e.i].stamp && earlier(e, schedule_.of(e.i))) schedule_.set(e);
 }
 
-template <ed::EventSchedule Schedule>
-EdState BasicEdEngine<Schedule>::state() const {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+EdState BasicEdEngine<Schedule, BodyForce>::state() const {
   EdState s;
   const std::size_t n = flight_.size();
   for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.t, &s.exit_time}) v->resize(n);
@@ -167,11 +180,12 @@ EdState BasicEdEngine<Schedule>::state() const {
   s.counts = counts_;
   s.stall_mark = stall_mark_;
   s.events_at_mark = events_at_mark_;
+  s.booked_body_force_work = booked_work_;
   return s;
 }
 
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::check_initial_state() const {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::check_initial_state() const {
   const double closest2 = (1 - overlap_tolerance) * (1 - overlap_tolerance);
   for (std::uint32_t i = 0; i < flight_.size(); ++i)
     grid_.for_each_near(i, [&](std::uint32_t j) {
@@ -186,8 +200,8 @@ void BasicEdEngine<Schedule>::check_initial_state() const {
     });
 }
 
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::schedule_all() {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::schedule_all() {
   const auto n = static_cast<std::uint32_t>(flight_.size());
   schedule_.reset(n);
   for (std::uint32_t i = 0; i < n; ++i) {
@@ -196,8 +210,8 @@ void BasicEdEngine<Schedule>::schedule_all() {
   }
 }
 
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::advance_to(double t) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::advance_to(double t) {
   if (!(t >= time()) || !std::isfinite(t)) {
     std::ostringstream m;
     m << "advance_to(" << t << "): the target time must be finite and not before the engine's time " << time();
@@ -217,14 +231,14 @@ void BasicEdEngine<Schedule>::advance_to(double t) {
   refresh_view();
 }
 
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::synchronized_velocities(std::vector<double>& vx, std::vector<double>& vy) const {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::synchronized_velocities(std::vector<double>& vx, std::vector<double>& vy) const {
   vx = view_.vx;
   vy = view_.vy;
 }
 
-template <ed::EventSchedule Schedule>
-std::size_t BasicEdEngine<Schedule>::memory_bytes() const {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+std::size_t BasicEdEngine<Schedule, BodyForce>::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(flight_) + bytes(contact_) + bytes(last_collision_) + bytes(wall_hits_[bottom]) +
          bytes(wall_hits_[top]) + grid_.memory_bytes() +
@@ -232,15 +246,15 @@ std::size_t BasicEdEngine<Schedule>::memory_bytes() const {
          bytes(view_.fx) + bytes(view_.fy) + bytes(view_.id);
 }
 
-template <ed::EventSchedule Schedule>
-bool BasicEdEngine<Schedule>::is_current(const Event& e) const {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+bool BasicEdEngine<Schedule, BodyForce>::is_current(const Event& e) const {
   return !e.is_pair() || flight_[e.partner].stamp == e.stamp_partner;
 }
 
 // A collapse that the TC model did not cut (tc_time = 0, or too short for the round-off of
 // the clock) would repeat events at one time for ever: stop it with a message instead.
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::guard_progress(double now) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::guard_progress(double now) {
   if (now > stall_mark_ + stall_resolution * std::max(1.0, std::abs(stall_mark_))) {
     stall_mark_ = now;
     events_at_mark_ = counts_.events;
@@ -255,8 +269,8 @@ void BasicEdEngine<Schedule>::guard_progress(double now) {
   }
 }
 
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::process(const Event& e) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::process(const Event& e) {
   ++counts_.events;
   switch (e.partner) {
     case ed::bottom_wall: hit_wall(e.i, WallSide::bottom, e.time); break;
@@ -267,14 +281,15 @@ void BasicEdEngine<Schedule>::process(const Event& e) {
   }
 }
 
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::collide(std::uint32_t i, std::uint32_t j, double now) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::collide(std::uint32_t i, std::uint32_t j, double now) {
   Flight& a = flight_[i];
   Flight& b = flight_[j];
   const auto [dx, dy] = separation(i, j, now);
   const double r = std::sqrt(dx * dx + dy * dy);
   const double nx = dx / r, ny = dy / r;
-  const double normal_velocity = (a.vx - b.vx) * nx + (a.vy - b.vy) * ny;
+  const double normal_velocity = (vx_after(a, now - a.t) - vx_after(b, now - b.t)) * nx +
+                                 (vy_after(a, now - a.t) - vy_after(b, now - b.t)) * ny;
   if (!(normal_velocity < 0)) {
     // Predicted as a touch, separating at contact by round-off: nothing happens, and the
     // other predictions of both disks still hold.
@@ -315,15 +330,24 @@ void BasicEdEngine<Schedule>::collide(std::uint32_t i, std::uint32_t j, double n
   }
 }
 
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::hit_wall(std::uint32_t i, WallSide side, double now) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::hit_wall(std::uint32_t i, WallSide side, double now) {
   stream(i, now);
   Flight& f = flight_[i];
   const std::size_t k = static_cast<std::size_t>(side);
   const Wall<AnyWallRule>& wall = walls_[k];
   const double incoming = -wall.plane.normal * f.vy;
-  const double outgoing =
+  double outgoing =
       wall.outgoing_speed({.incoming = incoming, .id = view_.id[i], .counter = wall_hits_[k][i], .time = now});
+  if constexpr (falls) {
+    // Gravity into the wall returns the disk after 2 v / pull: a disk the wall gives (next
+    // to) no speed would hit it again and again at one time. As the TC model does for
+    // pairs, no contact is shorter than tc_time: the disk leaves with at least the speed
+    // that keeps it off the wall that long (it rises pull tc^2 / 8, ~1e-14 diameters at
+    // the scenes' gravities). The energy this gives is the wall's, in the ledger.
+    const double pull = -wall.plane.normal * s_.gravity.gy;
+    if (pull > 0) outgoing = std::max(outgoing, 0.5 * pull * s_.tc_time);
+  }
   ++wall_hits_[k][i];
   f.vy = wall.plane.normal * outgoing;
   // On the contact plane exactly: round-off of the flight never accumulates into the wall.
@@ -347,11 +371,19 @@ void BasicEdEngine<Schedule>::hit_wall(std::uint32_t i, WallSide side, double no
   if (s_.check_overlaps) check_overlaps_of(i, now);
 }
 
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::exit_cell(std::uint32_t i, int axis, double now) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::exit_cell(std::uint32_t i, int axis, double now) {
   stream(i, now);
   Flight& f = flight_[i];
-  const int direction = (axis == 0 ? f.vx : f.vy) > 0 ? 1 : -1;
+  int direction = (axis == 0 ? f.vx : f.vy) > 0 ? 1 : -1;
+  if constexpr (falls) {
+    // At a side it meets at the top of its arc the velocity along the axis is ~0: the side
+    // is the one it is at.
+    const double at = axis == 0 ? f.x : f.y;
+    const int c = axis == 0 ? grid_.column_of(i) : grid_.row_of(i);
+    const double lo = axis == 0 ? grid_.x_lo(c) : grid_.y_lo(c), hi = axis == 0 ? grid_.x_hi(c) : grid_.y_hi(c);
+    direction = at - lo > hi - at ? 1 : -1;
+  }
   // Through the periodic boundary: the coordinate follows the cell.
   if (grid_.step(i, axis, direction)) (axis == 0 ? f.x : f.y) -= direction * (axis == 0 ? s_.box.lx : s_.box.ly);
   ++counts_.cell_exits;
@@ -365,8 +397,8 @@ void BasicEdEngine<Schedule>::exit_cell(std::uint32_t i, int axis, double now) {
 
 // Disk i's entry came due with its partner changed, or as a graze with skip_partner: its
 // contacts predicted again from now.
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::predict_again(std::uint32_t i, std::uint32_t skip_partner, double now) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::predict_again(std::uint32_t i, std::uint32_t skip_partner, double now) {
   stream(i, now);
   predict_contacts(i, skip_partner);
   schedule(i);
@@ -374,8 +406,16 @@ void BasicEdEngine<Schedule>::predict_again(std::uint32_t i, std::uint32_t skip_
 
 // Disk i's next event, i at its own time: its cell exit, its wall hit if that comes
 // first, or its earliest contact. Sets its exit time.
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::schedule(std::uint32_t i) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::schedule(std::uint32_t i) {
+  if constexpr (falls) {
+    Event next = next_event_falling(i);
+    const Contact& c = contact_[i];
+    const Event contact{c.time, i, c.partner, flight_[i].stamp, c.partner_stamp};
+    if (c.partner != no_disk && earlier(contact, next)) next = contact;
+    schedule_.set(next);
+    return;
+  }
   Flight& f = flight_[i];
   const int cx = grid_.column_of(i), cy = grid_.row_of(i);
   const bool periodic_y = s_.box.periodic_y;
@@ -402,10 +442,38 @@ void BasicEdEngine<Schedule>::schedule(std::uint32_t i) {
   schedule_.set(next);
 }
 
+// The falling engine's cell exit or wall hit, whichever comes first; sets the exit time.
+// A parabola can turn back, so every side is looked at: the x sides, the y sides that are
+// not walls, and a wall from the row of cells at it (from any other row the disk leaves
+// its cell first).
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+ed::Event BasicEdEngine<Schedule, BodyForce>::next_event_falling(std::uint32_t i) {
+  Flight& f = flight_[i];
+  const int cx = grid_.column_of(i), cy = grid_.row_of(i);
+  const bool periodic_y = s_.box.periodic_y;
+  const double gx = s_.gravity.gx, gy = s_.gravity.gy;
+  const ed::CellExit exit =
+      ed::accelerated_cell_exit(f.x, f.y, f.vx, f.vy, gx, gy, grid_.x_lo(cx), grid_.x_hi(cx), grid_.y_lo(cy),
+                                grid_.y_hi(cy), periodic_y || cy > 0, periodic_y || cy + 1 < grid_.ny());
+  f.exit_time = f.t + exit.time;
+  Event next{.time = never, .i = i, .partner = ed::cell_exit_x, .stamp_i = f.stamp};
+  if (exit.time < never) next = {f.exit_time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, f.stamp, 0};
+  if (periodic_y) return next;
+  for (const std::size_t k : {bottom, top}) {
+    if (k == bottom ? cy != 0 : cy + 1 != grid_.ny()) continue;
+    const WallPlane& plane = walls_[k].plane;
+    const double arrival = ed::accelerated_arrival_time(plane.normal * (f.y - plane.contact()), -plane.normal * f.vy,
+                                                        -plane.normal * gy);
+    const Event wall{f.t + arrival, i, k == bottom ? ed::bottom_wall : ed::top_wall, f.stamp, 0};
+    if (arrival < never && earlier(wall, next)) next = wall;
+  }
+  return next;
+}
+
 // Disk i's earliest contact with the disks of its 3 x 3 block but skip_partner; i at the
 // current time.
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::predict_contacts(std::uint32_t i, std::uint32_t skip_partner) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::predict_contacts(std::uint32_t i, std::uint32_t skip_partner) {
   contact_[i] = Contact{};
   grid_.for_each_near(i, [&](std::uint32_t j) {
     if (j != i && j != skip_partner) consider_contact(i, j);
@@ -414,21 +482,21 @@ void BasicEdEngine<Schedule>::predict_contacts(std::uint32_t i, std::uint32_t sk
 
 // Disk i has just stepped into its cell along axis in direction: the disks of the cells
 // that come into its block.
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::predict_contacts_entering(std::uint32_t i, int axis, int direction) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::predict_contacts_entering(std::uint32_t i, int axis, int direction) {
   grid_.for_each_entering(i, axis, direction, [&](std::uint32_t j) { consider_contact(i, j); });
 }
 
 // The contact of i (at the current time) with j, kept if it is i's earliest. Ties go to
 // the lower partner, so that the choice does not depend on the order of the cells' lists.
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::consider_contact(std::uint32_t i, std::uint32_t j) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::consider_contact(std::uint32_t i, std::uint32_t j) {
   const Flight& a = flight_[i];
   const Flight& b = flight_[j];
   const double now = a.t;
   const double since = now - b.t;
-  const auto [dx, dy] = s_.box.separation(a.x - (b.x + b.vx * since), a.y - (b.y + b.vy * since));
-  const double dt = ed::contact_time(dx, dy, a.vx - b.vx, a.vy - b.vy);
+  const auto [dx, dy] = s_.box.separation(a.x - x_after(b, since), a.y - y_after(b, since));
+  const double dt = ed::contact_time(dx, dy, a.vx - vx_after(b, since), a.vy - vy_after(b, since));
   if (dt == never) return;
   Contact& best = contact_[i];
   const double t = now + dt;
@@ -436,33 +504,41 @@ void BasicEdEngine<Schedule>::consider_contact(std::uint32_t i, std::uint32_t j)
 }
 
 // Whether i's earliest contact still stands: none, or its partner unchanged since.
-template <ed::EventSchedule Schedule>
-bool BasicEdEngine<Schedule>::contact_current(std::uint32_t i) const {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+bool BasicEdEngine<Schedule, BodyForce>::contact_current(std::uint32_t i) const {
   const Contact& c = contact_[i];
   return c.partner == no_disk || flight_[c.partner].stamp == c.partner_stamp;
 }
 
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::stream(std::uint32_t i, double now) {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::stream(std::uint32_t i, double now) {
   Flight& f = flight_[i];
   const double dt = now - f.t;
-  f.x += f.vx * dt;
-  f.y += f.vy * dt;
+  if constexpr (falls) {
+    const double x = x_after(f, dt), y = y_after(f, dt);
+    booked_work_ += s_.gravity.gx * (x - f.x) + s_.gravity.gy * (y - f.y);
+    f.vx = vx_after(f, dt);
+    f.vy = vy_after(f, dt);
+    f.x = x;
+    f.y = y;
+  } else {
+    f.x += f.vx * dt;
+    f.y += f.vy * dt;
+  }
   f.t = now;
 }
 
-template <ed::EventSchedule Schedule>
-Separation BasicEdEngine<Schedule>::separation(std::uint32_t i, std::uint32_t j, double now) const {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+Separation BasicEdEngine<Schedule, BodyForce>::separation(std::uint32_t i, std::uint32_t j, double now) const {
   const Flight& a = flight_[i];
   const Flight& b = flight_[j];
-  return s_.box.separation((a.x + a.vx * (now - a.t)) - (b.x + b.vx * (now - b.t)),
-                           (a.y + a.vy * (now - a.t)) - (b.y + b.vy * (now - b.t)));
+  return s_.box.separation(x_after(a, now - a.t) - x_after(b, now - b.t), y_after(a, now - a.t) - y_after(b, now - b.t));
 }
 
 // The checking build's invariant after an event of disk i: no overlap with a neighbor or
 // a wall, and i inside its cell, each beyond round-off.
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::check_overlaps_of(std::uint32_t i, double now) const {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::check_overlaps_of(std::uint32_t i, double now) const {
   const double closest2 = (1 - overlap_tolerance) * (1 - overlap_tolerance);
   auto fail = [&](const std::string& what) {
     std::ostringstream m;
@@ -477,7 +553,7 @@ void BasicEdEngine<Schedule>::check_overlaps_of(std::uint32_t i, double now) con
            std::to_string(std::sqrt(dx * dx + dy * dy)));
   });
   const Flight& f = flight_[i];
-  const double y = f.y + f.vy * (now - f.t), x = f.x + f.vx * (now - f.t);
+  const double y = y_after(f, now - f.t), x = x_after(f, now - f.t);
   if (!s_.box.periodic_y && !(y >= 0.5 - overlap_tolerance && y <= s_.box.ly - 0.5 + overlap_tolerance))
     fail("disk " + std::to_string(i) + " at y = " + std::to_string(y) + " crosses a wall");
   const int cx = grid_.column_of(i), cy = grid_.row_of(i);
@@ -486,20 +562,25 @@ void BasicEdEngine<Schedule>::check_overlaps_of(std::uint32_t i, double now) con
     fail("disk " + std::to_string(i) + " has left its cell");
 }
 
-template <ed::EventSchedule Schedule>
-void BasicEdEngine<Schedule>::refresh_view() {
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+void BasicEdEngine<Schedule, BodyForce>::refresh_view() {
   const double t = time();
   const Box& box = s_.box;
+  double pending_work = 0;  // of the flights since each disk's own time
   for (std::size_t i = 0; i < flight_.size(); ++i) {
     const Flight& f = flight_[i];
-    view_.x[i] = box.wrap_x(f.x + f.vx * (t - f.t));
-    view_.y[i] = box.wrap_y(f.y + f.vy * (t - f.t));
-    view_.vx[i] = f.vx;
-    view_.vy[i] = f.vy;
+    const double x = x_after(f, t - f.t), y = y_after(f, t - f.t);
+    if constexpr (falls) pending_work += s_.gravity.gx * (x - f.x) + s_.gravity.gy * (y - f.y);
+    view_.x[i] = box.wrap_x(x);
+    view_.y[i] = box.wrap_y(y);
+    view_.vx[i] = vx_after(f, t - f.t);
+    view_.vy[i] = vy_after(f, t - f.t);
   }
+  if constexpr (falls) ledger_.body_force_work = booked_work_ + pending_work;
 }
 
 template class BasicEdEngine<ed::CalendarEventSchedule>;
 template class BasicEdEngine<ed::ReferenceEventSchedule>;
+template class BasicEdEngine<ed::CalendarEventSchedule, UniformGravity>;
 
 }  // namespace shaker

@@ -32,6 +32,10 @@ const EdSettings& validated(const EdSettings& s) {
     m << "cell side " << s.cell_side << " must be finite and >= 1 (a disk diameter)";
     reject(m.str());
   }
+  if (!std::isfinite(s.gravity.gx) || !std::isfinite(s.gravity.gy)) {
+    m << "gravity (" << s.gravity.gx << ", " << s.gravity.gy << ") must be finite";
+    reject(m.str());
+  }
   if (s.stall_events == 0) reject("stall_events must be positive");
   ed::CellGrid::check_fits(s.box);
   return s;

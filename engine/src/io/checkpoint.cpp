@@ -92,6 +92,7 @@ void write_ledger(hid_t loc, const Ledger& l) {
   h5::set_attribute(loc, "top_wall_injected", l.top_wall_injected);
   h5::set_attribute(loc, "bottom_wall_impulse", l.bottom_wall_impulse);
   h5::set_attribute(loc, "top_wall_impulse", l.top_wall_impulse);
+  h5::set_attribute(loc, "body_force_work", l.body_force_work);
 }
 
 Ledger read_ledger(hid_t loc) {
@@ -109,6 +110,8 @@ Ledger read_ledger(hid_t loc) {
   l.top_wall_injected = h5::read_double_attribute(loc, "top_wall_injected");
   l.bottom_wall_impulse = h5::read_double_attribute(loc, "bottom_wall_impulse");
   l.top_wall_impulse = h5::read_double_attribute(loc, "top_wall_impulse");
+  // Absent from the checkpoints of older builds, which booked no work of gravity.
+  if (h5::has_attribute(loc, "body_force_work")) l.body_force_work = h5::read_double_attribute(loc, "body_force_work");
   if (const std::string problem = ledger_problem(l); !problem.empty()) throw std::runtime_error(problem);
   return l;
 }
@@ -202,6 +205,7 @@ void write_engine_state(hid_t e, const EdState& s) {
   h5::write_array(e, "counts", std::vector<std::uint64_t>{c.events, c.cell_exits, c.grazes, c.made_elastic,
                                                           c.stale_events, 0, 0, s.events_at_mark});
   h5::set_attribute(e, "stall_mark", s.stall_mark);
+  h5::set_attribute(e, "booked_body_force_work", s.booked_body_force_work);
   h5::Handle l = h5::group(e, "ledger");
   write_ledger(l.get(), s.ledger);
 }
@@ -236,6 +240,9 @@ EdState read_ed_state(hid_t e) {
     s.counts = {c[0], c[1], c[2], c[3], c[4]};
     s.events_at_mark = c[7];
     s.stall_mark = h5::read_double_attribute(e, "stall_mark");
+    // Absent from the checkpoints of older builds, which had no gravity.
+    if (h5::has_attribute(e, "booked_body_force_work"))
+      s.booked_body_force_work = read_finite_attribute(e, "booked_body_force_work");
     h5::Handle l = h5::open_group(e, "ledger");
     s.ledger = read_checked(l.get(), [&] { return read_ledger(l.get()); });
     return s;

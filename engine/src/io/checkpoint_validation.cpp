@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "shaker/ed/cell_grid.hpp"
+#include "shaker/ed/free_flight.hpp"
 #include "shaker/ed/event.hpp"
 #include "shaker/dem/dem_engine.hpp"
 
@@ -365,8 +366,8 @@ std::string ed_fit_problem(const EdState& s, const EdSettings& settings) {
   for (std::uint32_t i = 0; i < n && problem.empty(); ++i)
     placed.for_each_near(i, [&](std::uint32_t j) {
       if (j <= i || !problem.empty()) return;
-      const auto x_now = [&](std::uint32_t k) { return s.x[k] + s.vx[k] * (now - s.t[k]); };
-      const auto y_now = [&](std::uint32_t k) { return s.y[k] + s.vy[k] * (now - s.t[k]); };
+      const auto x_now = [&](std::uint32_t k) { return ed::flown(s.x[k], s.vx[k], settings.gravity.gx, now - s.t[k]); };
+      const auto y_now = [&](std::uint32_t k) { return ed::flown(s.y[k], s.vy[k], settings.gravity.gy, now - s.t[k]); };
       const double r2 = box.separation(x_now(i) - x_now(j), y_now(i) - y_now(j)).squared();
       if (r2 < closest2)
         problem = "disks " + std::to_string(i) + " and " + std::to_string(j) + " overlap (distance " +
@@ -385,7 +386,8 @@ std::string ledger_problem(const Ledger& l) {
                                                    {"bottom_wall_injected", l.bottom_wall_injected},
                                                    {"top_wall_injected", l.top_wall_injected},
                                                    {"bottom_wall_impulse", l.bottom_wall_impulse},
-                                                   {"top_wall_impulse", l.top_wall_impulse}};
+                                                   {"top_wall_impulse", l.top_wall_impulse},
+                                                   {"body_force_work", l.body_force_work}};
   for (const auto& [name, v] : values)
     if (!std::isfinite(v)) return std::string("ledger ") + name + " = " + num(v) + " is not finite";
   if (l.time < 0) return "ledger time = " + num(l.time) + " is negative";

@@ -331,6 +331,7 @@ class DemEngine {
     // those disks after the walls, and of v + dt f of the disks given a force (the
     // velocity their next drift takes).
     double wall_move2 = 0, wall_speed2 = 0, forced_next2 = 0;
+    double body_force_work = 0;  // g . (the tile's displacement in the step), drift and walls
     double drift_seconds = 0, wall_seconds = 0, force_seconds = 0;  // on timed steps
 
     void join(const TileTally& o) {
@@ -343,6 +344,7 @@ class DemEngine {
       wall_move2 = std::max(wall_move2, o.wall_move2);
       wall_speed2 = std::max(wall_speed2, o.wall_speed2);
       forced_next2 = std::max(forced_next2, o.forced_next2);
+      body_force_work += o.body_force_work;
       drift_seconds += o.drift_seconds;
       wall_seconds += o.wall_seconds;
       force_seconds += o.force_seconds;
@@ -395,6 +397,7 @@ class DemEngine {
     ledger_.top_wall_hits += done.top.hits;
     ledger_.top_wall_injected += done.top.injected_energy;
     ledger_.top_wall_impulse += done.top.impulse;
+    ledger_.body_force_work += done.body_force_work;
   }
 
   // The contact forces act on the few disks that touch (under 1% of list entries at the
@@ -420,8 +423,12 @@ class DemEngine {
       gx = kick * body_force_.gx;
       gy = kick * body_force_.gy;
     }
+    double moved_x = 0, moved_y = 0;
     out.fastest2 = drift_block<has_body_force<BodyForce>>(p_.x.data(), p_.y.data(), p_.vx.data(), p_.vy.data(),
-                                                          sweep_.first_disk(t), sweep_.end_disk(t), s_.dt, gx, gy);
+                                                          sweep_.first_disk(t), sweep_.end_disk(t), s_.dt, gx, gy,
+                                                          moved_x, moved_y);
+    if constexpr (has_body_force<BodyForce>)
+      out.body_force_work = body_force_.gx * moved_x + body_force_.gy * moved_y;
     if (!(is_wall<BottomWall> || is_wall<TopWall>)) {
       if (timed) out.drift_seconds = seconds_since(t0);
       return;
@@ -433,7 +440,14 @@ class DemEngine {
       double* before = candidates.y_before.data() + candidates.tile_start[t];
       if (pruned_.enabled())
         for (std::size_t k = 0; k < mine.size(); ++k) before[k] = p_.y[mine[k]] - s_.dt * p_.vy[mine[k]];
+      double wall_moved_y = 0;  // the walls' share of the tile's displacement
+      if constexpr (has_body_force<BodyForce>)
+        for (const std::uint32_t i : mine) wall_moved_y -= p_.y[i];
       wall.apply(p_, mine, step_number, step_time, tally);
+      if constexpr (has_body_force<BodyForce>) {
+        for (const std::uint32_t i : mine) wall_moved_y += p_.y[i];
+        out.body_force_work += body_force_.gy * wall_moved_y;
+      }
       if (pruned_.enabled())
         for (std::size_t k = 0; k < mine.size(); ++k) {
           const std::uint32_t i = mine[k];
@@ -458,20 +472,29 @@ class DemEngine {
   // The hot loop, a plain function of restrict pointers so that it vectorizes. Returns
   // the largest |v|^2 of the block. The maximum is taken over the bit patterns as
   // integers, which order like the values for non-negative doubles: an integer maximum
-  // vectorizes, a floating-point one does not without -ffast-math.
+  // vectorizes, a floating-point one does not without -ffast-math. Under a body force it
+  // also sums the block's displacement (moved_x, moved_y), for the work of the force:
+  // a floating-point sum, which does not vectorize, paid only by the scenes with one.
   template <bool with_body_force>
   static double drift_block(double* __restrict x, double* __restrict y, double* __restrict vx,
                             double* __restrict vy, std::size_t b, std::size_t e, double dt, double kick_gx,
-                            double kick_gy) {
+                            double kick_gy, double& moved_x, double& moved_y) {
     std::int64_t fastest = 0;
+    double sum_vx = 0, sum_vy = 0;
     for (std::size_t i = b; i < e; ++i) {
       if constexpr (with_body_force) {
         vx[i] += kick_gx;
         vy[i] += kick_gy;
+        sum_vx += vx[i];
+        sum_vy += vy[i];
       }
       x[i] += dt * vx[i];
       y[i] += dt * vy[i];
       fastest = std::max(fastest, std::bit_cast<std::int64_t>(vx[i] * vx[i] + vy[i] * vy[i]));
+    }
+    if constexpr (with_body_force) {
+      moved_x = dt * sum_vx;
+      moved_y = dt * sum_vy;
     }
     return std::bit_cast<double>(fastest);
   }

@@ -19,6 +19,13 @@
 // of Luding & McNamara, Granular Matter 1, 113 (1998): a disk-disk collision is elastic if
 // either disk collided (with a disk or a wall) less than tc_time before.
 //
+// Under uniform gravity (FallingEdEngine) every disk flies on a parabola, all with the same
+// acceleration: a pair's relative motion stays straight, so contact prediction is
+// unchanged, and only the flights against walls and cell sides become quadratics
+// (free_flight.hpp). A disk the wall returns too slowly to leave it for more than tc_time
+// is given the speed that lifts it for tc_time: the TC model's cut, at the wall (see
+// hit_wall in ed_engine.cpp).
+//
 // Observables go to the same Ledger as the DEM's, with the same meaning (see ledger()).
 #include <array>
 #include <cstddef>
@@ -26,6 +33,7 @@
 #include <vector>
 
 #include "shaker/ed/cell_grid.hpp"
+#include "shaker/effects/body_force.hpp"
 #include "shaker/ed/ed_settings.hpp"
 #include "shaker/ed/event_schedule.hpp"
 #include "shaker/sim/ledger.hpp"
@@ -63,11 +71,17 @@ struct EdState {
   EdEventCounts counts;
   std::uint64_t events_at_mark = 0;
   double stall_mark = 0;
+  // The work of gravity up to each disk's own time t (the ledger's adds the flights since).
+  double booked_body_force_work = 0;
 };
 
-template <ed::EventSchedule Schedule>
+// BodyForce: NoBodyForce (straight flights; settings.gravity must be zero) or
+// UniformGravity (parabolic flights under settings.gravity).
+template <ed::EventSchedule Schedule, BodyForceField BodyForce = NoBodyForce>
 class BasicEdEngine {
  public:
+  static constexpr bool falls = has_body_force<BodyForce>;
+
   // `initial`: non-overlapping disks (shaker::initial_state), x wrapped into [0, lx)
   // (and y into [0, ly) if periodic). Throws std::invalid_argument on bad settings or
   // overlapping / misplaced disks, naming the value.
@@ -134,6 +148,24 @@ class BasicEdEngine {
   void guard_progress(double now);
   void check_overlaps_of(std::uint32_t i, double now) const;
   void refresh_view();
+  ed::Event next_event_falling(std::uint32_t i);
+  // A flight `dt` after its own time: position and velocity.
+  double x_after(const Flight& f, double dt) const {
+    if constexpr (falls) return ed::flown(f.x, f.vx, s_.gravity.gx, dt);
+    return f.x + f.vx * dt;
+  }
+  double y_after(const Flight& f, double dt) const {
+    if constexpr (falls) return ed::flown(f.y, f.vy, s_.gravity.gy, dt);
+    return f.y + f.vy * dt;
+  }
+  double vx_after(const Flight& f, double dt) const {
+    if constexpr (falls) return f.vx + s_.gravity.gx * dt;
+    return f.vx;
+  }
+  double vy_after(const Flight& f, double dt) const {
+    if constexpr (falls) return f.vy + s_.gravity.gy * dt;
+    return f.vy;
+  }
 
   EdSettings s_;
   std::array<Wall<AnyWallRule>, 2> walls_;  // indexed by WallSide
@@ -150,13 +182,17 @@ class BasicEdEngine {
   EdEventCounts counts_;
   double stall_mark_ = 0;
   std::uint64_t events_at_mark_ = 0;
+  double booked_work_ = 0;  // EdState::booked_body_force_work
 };
 
 using EdEngine = BasicEdEngine<ed::CalendarEventSchedule>;
 // The same engine on the linear-scan schedule: the tests' oracle for the calendar.
 using ReferenceEdEngine = BasicEdEngine<ed::ReferenceEventSchedule>;
+// Under settings.gravity.
+using FallingEdEngine = BasicEdEngine<ed::CalendarEventSchedule, UniformGravity>;
 
 extern template class BasicEdEngine<ed::CalendarEventSchedule>;
 extern template class BasicEdEngine<ed::ReferenceEventSchedule>;
+extern template class BasicEdEngine<ed::CalendarEventSchedule, UniformGravity>;
 
 }  // namespace shaker

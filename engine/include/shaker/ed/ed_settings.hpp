@@ -2,6 +2,7 @@
 // Settings of the event-driven engine (ed_engine.hpp) and their validation.
 #include <cstdint>
 
+#include "shaker/effects/body_force.hpp"
 #include "shaker/state/box.hpp"
 #include "shaker/walls/wall_rule_registry.hpp"
 
@@ -26,6 +27,10 @@ struct EdSettings {
   // the paper's box by default.
   AnyWallRule bottom_rule = ThermalRule{.temperature = 1, .rng = {.seed = 1}};
   AnyWallRule top_rule = SpecularRule{};
+  // Uniform gravity, in any direction (the tilted table). Only the falling engine
+  // (FallingEdEngine) takes one; the flat engine refuses a non-zero gravity, so that a scene
+  // without gravity runs the straight-line flights and pays nothing for it.
+  UniformGravity gravity;
   // Smallest cell side (>= 1 diameter). Wider cells mean fewer cell exits and more
   // disks to predict with at each event. At the paper's geometry (N = 15360, one run on a
   // busy machine) sides 1, 1.5, 2, 3 gave 7.8, 5.8, 4.1, 3.1e5 collisions/s (shaker-bench-ed
@@ -43,7 +48,7 @@ struct EdSettings {
 
 // Throws std::invalid_argument, in one line naming the value, if a setting is out of range
 // (restitution outside (0, 1], negative tc_time, a wall rule's parameter, a box the cells
-// do not fit, ...); returns the settings otherwise.
+// do not fit, a gravity that is not finite, ...); returns the settings otherwise.
 const EdSettings& validated(const EdSettings& s);
 
 }  // namespace shaker

@@ -29,6 +29,9 @@ struct Ledger {
   // Normal momentum the walls gave the disks (incoming plus outgoing normal speed per hit):
   // over a time and the wall's length, the pressure p_yy on the wall.
   double bottom_wall_impulse = 0, top_wall_impulse = 0;
+  // Work of the body force (gravity) on the disks, per unit mass: with the walls' energy
+  // and the dissipated energy it closes the kinetic energy's books.
+  double body_force_work = 0;
 };
 
 }  // namespace shaker
