@@ -53,6 +53,8 @@ add_test(NAME signals_ed_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signals_test.s
 add_test(NAME run_length_cli_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_length_cli_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME resume_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box> dem)
 add_test(NAME resume_ed_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box> ed)
+add_test(NAME resume_ed_gravity_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box> ed-gravity)
 add_test(NAME eos_sweep_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eos_sweep_test.sh $<TARGET_FILE:shaker-eos>)
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   add_test(NAME eos_mpi_test

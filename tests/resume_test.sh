@@ -2,6 +2,8 @@
 # A run stopped mid-way (by --stop-at, which takes the path of a signal) and continued with --resume ends bitwise where the same run
 # uninterrupted ends: same state digest, same time series, same window averages. The stopped
 # run takes its seed from a config file, which a resume may name again or leave out.
+# Usage: resume_test.sh SHAKER_BOX [dem | ed | ed-gravity] (ed-gravity: the event-driven
+# engine under a tilted gravity).
 set -euo pipefail
 box=$1
 engine=${2:-dem}
@@ -9,6 +11,9 @@ dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 if [[ $engine == dem ]]; then
   args=(--engine dem --lx 40 --t-end 600 --t-equil 50 --snapshot-every 100 --quiet)
+elif [[ $engine == ed-gravity ]]; then  # the falling engine: parabolic flights, tilted
+  args=(--engine ed --lx 600 --t-end 300 --t-equil 50 --snapshot-every 100 --rho-every 20 --gravity 0.002 -0.01
+        --quiet)
 else
   args=(--engine ed --lx 600 --t-end 300 --t-equil 50 --snapshot-every 100 --rho-every 20 --quiet)
 fi
