@@ -1,6 +1,7 @@
 #pragma once
 // Energy given by the walls and lost in contacts, as cumulative series and as mean powers
-// over the window; in a steady state the two powers balance.
+// over the window; in a steady state the two powers balance. Under gravity the summary
+// also has the mean power of gravity, the third term of the books.
 #include "shaker/io/run_output.hpp"
 #include "shaker/observe/sample_view.hpp"
 #include "shaker/observe/window.hpp"
@@ -29,6 +30,8 @@ class EnergyBalanceObserver {
         elapsed > 0 ? (s.ledger.pairs.dissipated_energy - window_.start().pairs.dissipated_energy) / elapsed : 0.0;
     summary.add("injected power", in);
     summary.add("dissipated power", lost);
+    const double work = s.ledger.body_force_work - window_.start().body_force_work;
+    if (work != 0) summary.add("gravity power", elapsed > 0 ? work / elapsed : 0.0);
   }
 
  private:
