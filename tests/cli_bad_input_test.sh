@@ -65,7 +65,8 @@ expect_refusal "seed.*not a non-negative integer" "${base[@]}" --n0 0.1 --seed -
 expect_refusal "n: -1 is not a non-negative integer" "${base[@]}" --n -1
 # Physics and machine limits, each naming the flag to change.
 expect_refusal "tc 0.5 lets the fastest expected impacts" "${base[@]}" --n0 0.1 --tc 0.5
-expect_refusal "lx 3.5 is below 4 diameters" --engine ed --n0 0.1 --lx 3.5 --ly 20 --t-end 1 --t-equil 0
+expect_refusal "lx 3.5 is below 4 cells of 1 + 1e-06 diameters" --engine ed --n0 0.1 --lx 3.5 --ly 20 --t-end 1 --t-equil 0
+expect_refusal "lx 4 is below 4 cells of 1 + 1e-06 diameters" --engine ed --n0 0.1 --lx 4 --ly 20 --t-end 1 --t-equil 0
 expect_refusal "t-equil 9.5 leaves no sample" --n0 0.1 --lx 20 --ly 20 --t-end 10 --t-equil 9.5
 expect_refusal "more than the 32-bit disk ids hold" "${base[@]}" --n 5000000000
 expect_refusal "lx 1e+09 --ly 1e+07 needs about" --n 100 --lx 1e9 --ly 1e7 --t-end 1 --t-equil 0
@@ -77,6 +78,11 @@ printf 'lx = 20\n[physics]\nq = 0.1\n' >"$dir/section.toml"
 expect_refusal "unknown section \[physics\]" "${base[@]}" --n0 0.1 --config "$dir/section.toml"
 head -c 256 "$box" >"$dir/binary.toml"
 expect_refusal "is not a text file" "${base[@]}" --n0 0.1 --config "$dir/binary.toml"
+expect_refusal "is not a text file (byte 0 on line 1)" "${base[@]}" --n0 0.1 --config /dev/zero
+printf '\xef\xbb\xbflx = 20\n' >"$dir/bom.toml"
+expect_refusal "starts with a UTF-8 byte-order mark" "${base[@]}" --n0 0.1 --config "$dir/bom.toml"
+yes '# a comment line of the config' | head -c 1100000 >"$dir/huge.toml"
+expect_refusal "is over 1 MiB" "${base[@]}" --n0 0.1 --config "$dir/huge.toml"
 
 # An existing result is never replaced without --overwrite.
 existing="$dir/existing.h5"

@@ -44,6 +44,17 @@ expect_refusal "--t-end 0 must be positive" --t-end 0
 expect_refusal "--preset" --preset fig9
 expect_refusal "--seed" --seed -3
 expect_refusal "--frobnicate" --frobnicate 1
+expect_refusal "--mean 1e+200 is beyond 1e100" --mean 1e200
+expect_refusal "--noise 1e+200 is beyond 1e100" --noise 1e200
+expect_refusal "--perturbation depth 1e+300 is beyond 1e100" --perturbation 1e300 10
+expect_refusal "--length 1e-300 over --points 64 gives waves of k" --length 1e-300
+# Config files as strict as the scenes': devices, control bytes, a byte-order mark.
+expect_refusal "is not a text file" --config /dev/urandom
+expect_refusal "is not a text file (byte 0 on line 1)" --config /dev/zero
+printf 'eps = -0.001\n\0\n' >"$dir/nul.toml"
+expect_refusal "is not a text file (byte 0 on line 2)" --config "$dir/nul.toml"
+printf '\xef\xbb\xbfeps = -0.001\n' >"$dir/bom.toml"
+expect_refusal "starts with a UTF-8 byte-order mark" --config "$dir/bom.toml"
 for flag in --eps --nu --length --dt --t-end --mean --noise --sample-every; do
   expect_refusal "$flag nan is not a finite number" "$flag" nan
   expect_refusal "$flag" "$flag" ''

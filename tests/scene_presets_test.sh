@@ -121,11 +121,15 @@ refuse "--preset: nope not in {fast,paper}" --preset nope
 refuse "--phase-bin 0 must be positive" "${tiny[@]}" --phase-bin 0
 refuse "--phase-threshold -1 must be a positive density" "${tiny[@]}" --phase-threshold -1
 refuse "--gravity nan is not a finite number" "${tiny[@]}" --gravity nan 0
+refuse "--gravity 1e+300 0: its size 1e+300 is beyond 1000" "${tiny[@]}" --gravity 1e300 0
+refuse "--phase-bin 0.5 is narrower than a disk diameter" "${tiny[@]}" --phase-bin 0.5
+refuse "--phase-smooth-x 1e+09 is wider than --lx" "${tiny[@]}" --phase-smooth-x 1e9
+refuse "--phase-threshold 1e+09 must be a positive density below close packing" "${tiny[@]}" --phase-threshold 1e9
 
 # The tilted table runs with the event-driven engine too, its gravity recorded.
 "$bin/shaker-tilted" "${tiny[@]}" --out "$dir/tilted.h5" >/dev/null || fail "event-driven tilted run"
 expect "$dir/tilted.h5" engine '"ed"'
-expect "$dir/tilted.h5" gravity '[0,-0.001]'
+expect "$dir/tilted.h5" gravity '[0, -1e-3]'
 
 # A planted nucleus: n0 stays the density around it, the band holds its share on top, and
 # the flags are recorded.

@@ -31,8 +31,7 @@ int main(int argc, char** argv) {
   return scene_main(
       "shaker-box", "shaker-box: vibrated granular gas in a box (Argentina, Clerc & Soto, PRL 89, 044301)", argc, argv,
       declare, [&](const SceneOptions& o, const std::string& config) {
-        for (const double g : gravity)
-          if (!std::isfinite(g)) throw std::invalid_argument("--gravity " + format_number(g) + " is not a finite number");
+        const std::optional<UniformGravity> g = gravity_of(gravity);
         if (!std::isfinite(snapshot_every) || snapshot_every < 0)
           throw std::invalid_argument("--snapshot-every " + format_number(snapshot_every) +
                                       " must be finite and not negative");
@@ -40,8 +39,6 @@ int main(int argc, char** argv) {
                                    CollisionObserver{},            EnergyBalanceObserver{},
                                    ProfileObserver{o.profile_bin}, DensityFieldObserver{o.rho_bin},
                                    SnapshotObserver{snapshot_every}};
-        std::optional<UniformGravity> g;
-        if (!gravity.empty()) g = UniformGravity{gravity[0], gravity[1]};
         return run_box_scene("shaker-box", o, config, observers, g);
       });
 }

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <fstream>
 
 namespace shaker {
 
@@ -25,6 +26,30 @@ CLI::Validator uint64_validator() {
         return {};
       },
       "UINT64");
+}
+
+CLI::Validator config_file_validator() {
+  return CLI::Validator(
+      [](std::string& path) -> std::string {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) return "cannot read " + path;
+        constexpr std::size_t most = std::size_t(1) << 20;
+        std::size_t line = 1, bytes = 0;
+        char bom[3] = {};
+        if (in.read(bom, 3) && bom[0] == '\xEF' && bom[1] == '\xBB' && bom[2] == '\xBF')
+          return path + " starts with a UTF-8 byte-order mark: save it without one";
+        in.clear();
+        in.seekg(0);
+        for (char c; in.get(c);) {
+          const auto u = static_cast<unsigned char>(c);
+          if (c == '\n') ++line;
+          if (u < 0x20 && c != '\n' && c != '\r' && c != '\t')
+            return path + " is not a text file (byte " + std::to_string(u) + " on line " + std::to_string(line) + ")";
+          if (++bytes > most) return path + " is over 1 MiB: not a file of flags";
+        }
+        return {};
+      },
+      "TEXT FILE");
 }
 
 }  // namespace shaker

@@ -1,6 +1,7 @@
 #pragma once
 // The flags every program that writes a result shares (--out, --overwrite, --resume,
-// --quiet), worded for what it writes, and the check of a 64-bit seed.
+// --quiet), worded for what it writes, and the checks of a 64-bit seed and of a --config
+// file.
 #include <CLI/CLI.hpp>
 
 #include <string>
@@ -15,5 +16,11 @@ CLI::Option* add_output_flags(CLI::App& app, std::string& out, bool& overwrite, 
 // Seeds and counts are unsigned 64-bit: a longer number must not saturate to 2^64 - 1
 // unnoticed, nor a sign wrap round (-1 read as 18446744073709551615).
 CLI::Validator uint64_validator();
+
+// A --config file is a few lines of text: a binary file would otherwise parse into
+// whatever keys its bytes happen to spell, and a device or an endless stream would be read
+// for ever. Refused, naming the file: a control byte (with its line), more than 1 MiB, a
+// UTF-8 byte-order mark (CLI11 would read it as part of the first key).
+CLI::Validator config_file_validator();
 
 }  // namespace shaker

@@ -34,6 +34,17 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw std::invalid_argument(message);
 }
 
+std::optional<UniformGravity> gravity_of(const std::vector<double>& flag) {
+  if (flag.empty()) return std::nullopt;
+  for (const double g : flag) require(std::isfinite(g), "--gravity " + format_number(g) + " is not a finite number");
+  const double size = std::hypot(flag[0], flag[1]);
+  require(size <= max_gravity, "--gravity " + format_number(flag[0]) + " " + format_number(flag[1]) +
+                                   ": its size " + format_number(size) + " is beyond " + format_number(max_gravity) +
+                                   " (m g sigma in T_wall: the gas would be a heap pressed into a layer of " +
+                                   format_number(1 / size) + " diameters)");
+  return UniformGravity{flag[0], flag[1]};
+}
+
 namespace {
 std::string str(double v) { return format_number(v); }
 void require_finite(double v, const char* flag) {
@@ -93,22 +104,6 @@ std::vector<std::string> wall_rule_list() {
   std::vector<std::string> names;
   std::apply([&](auto... rule) { (names.emplace_back(rule.name), ...); }, RegisteredWallRules{});
   return names;
-}
-
-// A config file must be text: a binary file would otherwise parse into whatever keys its
-// bytes happen to spell.
-std::string check_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "cannot read " + path;
-  std::size_t line = 1;
-  for (char c; in.get(c);) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\n') ++line;
-    if (u < 0x20 && c != '\n' && c != '\r' && c != '\t') return path + " is not a text file (byte " +
-                                                                  std::to_string(u) + " on line " +
-                                                                  std::to_string(line) + ")";
-  }
-  return {};
 }
 
 }  // namespace
@@ -189,7 +184,7 @@ void add_box_options(CLI::App& app, BoxOptions& o) {
 
 void add_scene_options(CLI::App& app, SceneOptions& o) {
   app.set_config("--config", "", "read flags from a TOML/INI file (key = value, keys as the long flags)")
-      ->check(CLI::Validator(check_text_file, "TEXT FILE"));
+      ->check(config_file_validator());
   app.allow_config_extras(CLI::config_extras_mode::error);
   add_box_options(app, o);
   add_run_options(app, o);
@@ -217,6 +212,7 @@ void validate(const SceneOptions& o) {
   else
     require(o.lx >= ed::CellGrid::periodic_cells_at_least * ed::CellGrid::margin,
             "--lx " + str(o.lx) + " is below " + std::to_string(ed::CellGrid::periodic_cells_at_least) +
+                " cells of 1 + " + str(ed::CellGrid::margin - 1) +
                 " diameters, the narrowest periodic box the event-driven engine supports");
   if (o.n0) require(*o.n0 > 0, "--n0 " + str(*o.n0) + " must be positive");
   // The flag that sets the number of disks, as the user gave it.

@@ -8,9 +8,11 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "scene_preset.hpp"
 #include "shaker/contact/restitution_calibration.hpp"
+#include "shaker/effects/body_force.hpp"
 #include "shaker/init/initial_state.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/state/box.hpp"
@@ -130,6 +132,14 @@ std::string format_number(double v);
 
 // Throws std::invalid_argument(message) unless ok: the programs' one-line refusals.
 void require(bool ok, const std::string& message);
+
+// The --gravity gx gy of a scene (empty: none), refused unless finite and at most
+// max_gravity in size.
+std::optional<UniformGravity> gravity_of(const std::vector<double>& flag);
+// m g sigma = 1000 T_wall: the gas lies in a layer a thousandth of a diameter thick, a
+// heap pressed far beyond what either engine models (soft contacts overlap, hard ones
+// collapse into TC bursts).
+inline constexpr double max_gravity = 1e3;
 
 // Parses argv into the options registered on `app`. Returns an exit code if the program
 // should stop (help, or a bad flag, reported on one line), or nullopt to go on. With

@@ -93,7 +93,8 @@ void declare(CLI::App& app, Options& o, SceneOptions& files) {
                   ": the van der Waals normal form d_tt u = d_xx (eps u + u^3 - d_xx u + nu d_t u), periodic "
                   "(Argentina, Clerc & Soto, PRL 89, 044301, Eq. 4)");
   app.name(program);
-  app.set_config("--config", "", "read flags from a TOML/INI file (key = value, keys as the long flags)");
+  app.set_config("--config", "", "read flags from a TOML/INI file (key = value, keys as the long flags)")
+      ->check(config_file_validator());
   app.allow_config_extras(CLI::config_extras_mode::error);
   app.add_option("--preset", o.preset,
                  "paper-bubble (Fig. 3: mean 1.4e-2 and a dip: one bubble) or paper-coarsening (Fig. 4: mean 7.4e-3 "
@@ -145,6 +146,15 @@ void validate(const Options& o) {
   require(o.t_end > 0, "--t-end " + str(o.t_end) + " must be positive");
   require(o.t_end / o.dt < 1e13, "--t-end " + str(o.t_end) + " needs more than 1e13 steps of --dt " + str(o.dt));
   require(o.noise >= 0, "--noise " + str(o.noise) + " must not be negative");
+  // u^3 and d_xxxx u must stay finite: |u| below 1e100, and the shortest wave's k^4 below
+  // 1e300.
+  for (const auto& [v, flag] : {std::pair{o.mean, "--mean"}, {o.noise, "--noise"},
+                                {o.perturbation.empty() ? 0.0 : o.perturbation[0], "--perturbation depth"}})
+    require(std::abs(v) <= 1e100, std::string(flag) + " " + str(v) + " is beyond 1e100: u^3 would overflow");
+  const double shortest_wave = 3.141592653589793 * static_cast<double>(o.points) / o.length;
+  require(std::pow(shortest_wave, 4) < 1e300,
+          "--length " + str(o.length) + " over --points " + std::to_string(o.points) + " gives waves of k = " +
+              str(shortest_wave) + ", whose k^4 overflows");
   if (!o.perturbation.empty())
     require(o.perturbation[1] > 0, "--perturbation width " + str(o.perturbation[1]) + " must be positive");
   require(o.sample_every >= o.dt,

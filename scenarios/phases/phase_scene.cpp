@@ -51,8 +51,7 @@ void check(const PhaseFlags& f, const SceneOptions& o) {
   check_phase_flags(f.phases, o.lx);
   require(std::isfinite(f.snapshot_every) && f.snapshot_every >= 0,
           "--snapshot-every " + format_number(f.snapshot_every) + " must be finite and not negative");
-  for (const double g : f.gravity)
-    require(std::isfinite(g), "--gravity " + format_number(g) + " is not a finite number");
+  gravity_of(f.gravity);
   require(f.ensemble.members >= 0, "--ensemble " + std::to_string(f.ensemble.members) + " is negative");
   require(f.ensemble.jobs >= 0, "--jobs " + std::to_string(f.ensemble.jobs) + " is negative");
 }
@@ -95,9 +94,7 @@ int phase_scene_main(const std::string& program, const std::string& description,
                                    CollisionObserver{},            EnergyBalanceObserver{},
                                    ProfileObserver{o.profile_bin}, DensityFieldObserver{o.rho_bin},
                                    SnapshotObserver{f.snapshot_every}, PhaseObserver{phases}};
-        std::optional<UniformGravity> g;
-        if (!f.gravity.empty()) g = UniformGravity{f.gravity[0], f.gravity[1]};
-        return run_box_scene(program, o, config, observers, g);
+        return run_box_scene(program, o, config, observers, gravity_of(f.gravity));
       },
       presets);
 }

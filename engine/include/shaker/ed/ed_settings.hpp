@@ -30,7 +30,7 @@ struct EdSettings {
   // Uniform gravity, in any direction (the tilted table). Only the falling engine
   // (FallingEdEngine) takes one; the flat engine refuses a non-zero gravity, so that a scene
   // without gravity runs the straight-line flights and pays nothing for it.
-  UniformGravity gravity;
+  UniformGravity gravity{};
   // Smallest cell side (>= 1 diameter). Wider cells mean fewer cell exits and more
   // disks to predict with at each event. At the paper's geometry (N = 15360, one run on a
   // busy machine) sides 1, 1.5, 2, 3 gave 7.8, 5.8, 4.1, 3.1e5 collisions/s (shaker-bench-ed
