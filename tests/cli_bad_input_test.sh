@@ -71,6 +71,8 @@ expect_refusal "t-equil 9.5 leaves no sample" --n0 0.1 --lx 20 --ly 20 --t-end 1
 expect_refusal "more than the 32-bit disk ids hold" "${base[@]}" --n 5000000000
 expect_refusal "lx 1e+09 --ly 1e+07 needs about" --n 100 --lx 1e9 --ly 1e7 --t-end 1 --t-equil 0
 expect_refusal "rho-every 1e-05 is shorter than the time step" "${base[@]}" --n0 0.1 --rho-every 1e-5
+expect_refusal "--snapshot-every 3 is not a multiple of --rho-every 5" "${base[@]}" --n0 0.1 --rho-every 5 \
+  --snapshot-every 3
 # Config files: unknown keys and sections, and files that are not text.
 printf 'lx = 20\nfrobnicate = 3\n' >"$dir/unknown.toml"
 expect_refusal "unknown key frobnicate" "${base[@]}" --n0 0.1 --config "$dir/unknown.toml"

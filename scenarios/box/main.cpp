@@ -32,9 +32,7 @@ int main(int argc, char** argv) {
       "shaker-box", "shaker-box: vibrated granular gas in a box (Argentina, Clerc & Soto, PRL 89, 044301)", argc, argv,
       declare, [&](const SceneOptions& o, const std::string& config) {
         const std::optional<UniformGravity> g = gravity_of(gravity);
-        if (!std::isfinite(snapshot_every) || snapshot_every < 0)
-          throw std::invalid_argument("--snapshot-every " + format_number(snapshot_every) +
-                                      " must be finite and not negative");
+        check_snapshot_every(snapshot_every, o.rho_every);
         const std::tuple observers{TemperatureObserver{},          PressureObserver{},
                                    CollisionObserver{},            EnergyBalanceObserver{},
                                    ProfileObserver{o.profile_bin}, DensityFieldObserver{o.rho_bin},

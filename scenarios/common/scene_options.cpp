@@ -45,6 +45,16 @@ std::optional<UniformGravity> gravity_of(const std::vector<double>& flag) {
   return UniformGravity{flag[0], flag[1]};
 }
 
+void check_snapshot_every(double snapshot_every, double rho_every) {
+  require(std::isfinite(snapshot_every) && snapshot_every >= 0,
+          "--snapshot-every " + format_number(snapshot_every) + " must be finite and not negative");
+  if (snapshot_every == 0 || !(rho_every > 0)) return;
+  const double intervals = snapshot_every / rho_every;
+  require(std::round(intervals) >= 1 && std::abs(intervals - std::round(intervals)) <= 1e-9 * intervals,
+          "--snapshot-every " + format_number(snapshot_every) + " is not a multiple of --rho-every " +
+              format_number(rho_every) + ", the samples snapshots are taken at");
+}
+
 namespace {
 std::string str(double v) { return format_number(v); }
 void require_finite(double v, const char* flag) {

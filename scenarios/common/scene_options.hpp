@@ -136,6 +136,11 @@ void require(bool ok, const std::string& message);
 // The --gravity gx gy of a scene (empty: none), refused unless finite and at most
 // max_gravity in size.
 std::optional<UniformGravity> gravity_of(const std::vector<double>& flag);
+// --snapshot-every: finite, not negative, and a whole number of --rho-every intervals
+// (snapshots are taken at the field samples; another interval would silently become the
+// next multiple).
+void check_snapshot_every(double snapshot_every, double rho_every);
+
 // m g sigma = 1000 T_wall: the gas lies in a layer a thousandth of a diameter thick, a
 // heap pressed far beyond what either engine models (soft contacts overlap, hard ones
 // collapse into TC bursts).

@@ -49,8 +49,7 @@ void declare(CLI::App& app, PhaseFlags& f) {
 
 void check(const PhaseFlags& f, const SceneOptions& o) {
   check_phase_flags(f.phases, o.lx);
-  require(std::isfinite(f.snapshot_every) && f.snapshot_every >= 0,
-          "--snapshot-every " + format_number(f.snapshot_every) + " must be finite and not negative");
+  check_snapshot_every(f.snapshot_every, o.rho_every);
   gravity_of(f.gravity);
   require(f.ensemble.members >= 0, "--ensemble " + std::to_string(f.ensemble.members) + " is negative");
   require(f.ensemble.jobs >= 0, "--jobs " + std::to_string(f.ensemble.jobs) + " is negative");
