@@ -408,14 +408,20 @@ void BasicEdEngine<Schedule, BodyForce>::predict_again(std::uint32_t i, std::uin
 // first, or its earliest contact. Sets its exit time.
 template <ed::EventSchedule Schedule, BodyForceField BodyForce>
 void BasicEdEngine<Schedule, BodyForce>::schedule(std::uint32_t i) {
-  if constexpr (falls) {
-    Event next = next_event_falling(i);
-    const Contact& c = contact_[i];
-    const Event contact{c.time, i, c.partner, flight_[i].stamp, c.partner_stamp};
-    if (c.partner != no_disk && earlier(contact, next)) next = contact;
-    schedule_.set(next);
-    return;
-  }
+  Event next;
+  if constexpr (falls)
+    next = next_exit_or_wall_falling(i);
+  else
+    next = next_exit_or_wall_straight(i);
+  const Contact& c = contact_[i];
+  const Event contact{c.time, i, c.partner, flight_[i].stamp, c.partner_stamp};
+  if (c.partner != no_disk && earlier(contact, next)) next = contact;
+  schedule_.set(next);
+}
+
+// The flat engine's cell exit or wall hit, whichever comes first; sets the exit time.
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+ed::Event BasicEdEngine<Schedule, BodyForce>::next_exit_or_wall_straight(std::uint32_t i) {
   Flight& f = flight_[i];
   const int cx = grid_.column_of(i), cy = grid_.row_of(i);
   const bool periodic_y = s_.box.periodic_y;
@@ -436,10 +442,7 @@ void BasicEdEngine<Schedule, BodyForce>::schedule(std::uint32_t i) {
     const Event wall{f.t + arrival, i, k == bottom ? ed::bottom_wall : ed::top_wall, f.stamp, 0};
     if (arrival < never && earlier(wall, next)) next = wall;
   }
-  const Contact& c = contact_[i];
-  const Event contact{c.time, i, c.partner, f.stamp, c.partner_stamp};
-  if (c.partner != no_disk && earlier(contact, next)) next = contact;
-  schedule_.set(next);
+  return next;
 }
 
 // The falling engine's cell exit or wall hit, whichever comes first; sets the exit time.
@@ -447,7 +450,7 @@ void BasicEdEngine<Schedule, BodyForce>::schedule(std::uint32_t i) {
 // not walls, and a wall from the row of cells at it (from any other row the disk leaves
 // its cell first).
 template <ed::EventSchedule Schedule, BodyForceField BodyForce>
-ed::Event BasicEdEngine<Schedule, BodyForce>::next_event_falling(std::uint32_t i) {
+ed::Event BasicEdEngine<Schedule, BodyForce>::next_exit_or_wall_falling(std::uint32_t i) {
   Flight& f = flight_[i];
   const int cx = grid_.column_of(i), cy = grid_.row_of(i);
   const bool periodic_y = s_.box.periodic_y;

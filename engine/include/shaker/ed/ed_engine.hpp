@@ -148,7 +148,9 @@ class BasicEdEngine {
   void guard_progress(double now);
   void check_overlaps_of(std::uint32_t i, double now) const;
   void refresh_view();
-  ed::Event next_event_falling(std::uint32_t i);
+  // The earlier of disk i's cell exit and wall hit (straight or falling); sets its exit time.
+  ed::Event next_exit_or_wall_straight(std::uint32_t i);
+  ed::Event next_exit_or_wall_falling(std::uint32_t i);
   // A flight `dt` after its own time: position and velocity.
   double x_after(const Flight& f, double dt) const {
     if constexpr (falls) return ed::flown(f.x, f.vx, s_.gravity.gx, dt);
