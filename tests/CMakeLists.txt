@@ -97,6 +97,9 @@ endforeach()
 add_test(NAME scene_presets_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scene_presets_test.sh ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME ensemble_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_test.sh ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME phases_reanalysis_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/phases_reanalysis_test.sh ${CMAKE_BINARY_DIR}/bin)
+# The readers of shaker's own files (shaker-phases, shaker-eos --report, an ensemble's
+# members) on damaged and crafted copies: done, or refused in one line.
+add_test(NAME readers_damage_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readers_damage_test.sh ${CMAKE_BINARY_DIR}/bin)
 # tools/paper: the paper's set in --quick mode (stopped, continued, recorded, checked), and
 # the report's CSV and tables against the records of the paper-size runs (docs/paper/).
 add_test(NAME paper_pipeline_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper_pipeline_test.sh ${CMAKE_BINARY_DIR}/bin)

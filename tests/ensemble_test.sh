@@ -50,12 +50,18 @@ PY
 
 source "$here/support/refuse.sh"
 refuse "--resume: an ensemble continues" "${run[@]}" --ensemble 2 --resume
+# A name that fits, whose members' working files would not: refused before any member runs.
+long=$(printf 'e%.0s' $(seq 236)).h5
+if "$program" "${run[@]}" --ensemble 2 --out "$long" >/dev/null 2>err; then fail "ran an ensemble on a 240-byte --out"
+elif [[ $(wc -l <err) -eq 1 ]] && grep -q "names of up to 260 bytes" err && ! ls "$long"* >/dev/null 2>&1; then
+  echo "ok: $(cut -c 1-60 err)...$(cut -c 300- err)"
+else fail "240-byte --out: $(cat err)"; fi
 if "$program" "${run[@]}" --seed 4 --ensemble 3 --out ens.h5 >/dev/null 2>err; then fail "replaced an existing ensemble"; fi
 grep -q "overwrite" err && echo "ok: $(cat err)" || fail "$(cat err)"
 
 # A file in a member's place that is not that member is refused before any member runs:
 # another q, another program's file, not HDF5, another seed, another length of run.
-short=(--engine ed --lx 200 --t-equil 0 --t-end 200 --quiet)
+short=(--engine ed --lx 400 --t-equil 0 --t-end 200 --quiet)
 member_refused() {  # member_refused WHAT PATTERN ENSEMBLE-OUT: the ensemble of 2 on it is refused
   local what=$1 pattern=$2 out=$3
   if "$program" "${short[@]}" --ensemble 2 --q 0.04 --out "$out" >/dev/null 2>err; then

@@ -14,7 +14,7 @@ trap 'rm -rf "$dir"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 ranks=("$mpirun" -np 2)
 sweep=(--engine ed --lx 20 --ly 30 --q 0 0.02 --n0 0.05 0.15 0.25 0.35 --seeds 2 --transient 50
-       --collisions 300 --block 100 --quiet)
+       --collisions 300 --block 100 --pxx-error 0 --quiet)
 "$eos" "${sweep[@]}" --jobs 2 --out "$dir/jobs.h5" >"$dir/jobs.txt"
 "${ranks[@]}" "$eos" "${sweep[@]}" --jobs 1 --out "$dir/ranks.h5" >"$dir/ranks.txt"
 # The report must not depend on which process ran which point, or in what order they came.

@@ -12,7 +12,7 @@ eos=$1
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 sweep=(--engine ed --lx 20 --ly 30 --q 0 --n0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4 --seeds 2 --transient 50
-       --collisions 300 --block 100 --quiet)
+       --collisions 300 --block 100 --pxx-error 0 --quiet)
 "$eos" "${sweep[@]}" --jobs 2 --out "$dir/two.h5" >"$dir/two.txt"
 "$eos" "${sweep[@]}" --jobs 1 --out "$dir/one.h5" >"$dir/one.txt"
 grep -q "^q 0: loop no" "$dir/two.txt" || { echo "FAIL: q = 0 should have no loop"; cat "$dir/two.txt"; exit 1; }
@@ -53,7 +53,10 @@ rc=0
 rc=0
 "$eos" "${sweep[@]}" --out "$dir/resumed.h5" --max-points 3 --resume 2>"$dir/stop.err" || rc=$?
 [[ $rc -eq 130 && -e $dir/resumed.h5.checkpoint ]] || { echo "FAIL: resumed, not stopped again (rc $rc)"; cat "$dir/stop.err"; exit 1; }
-"$eos" "${sweep[@]}" --out "$dir/resumed.h5" --resume >"$dir/resumed.txt"
+# The stop's hint is a command that continues the sweep, lists and all.
+hint=$(sed -n 's/.*continue with: shaker-eos //p' "$dir/stop.err")
+[[ $hint == *--resume* && $hint != *--max-points* ]] || { echo "FAIL: hint: $(cat "$dir/stop.err")"; exit 1; }
+eval "\"\$eos\" $hint" >"$dir/resumed.txt"
 [[ ! -e $dir/resumed.h5.checkpoint ]] || { echo "FAIL: checkpoint left after the sweep completed"; exit 1; }
 if "$eos" "${sweep[@]}" --out "$dir/two.h5" --resume 2>/dev/null; then
   echo "FAIL: resumed a completed sweep"; exit 1
@@ -70,11 +73,36 @@ print("ok: stopped twice and resumed, the same 16 points as the uninterrupted sw
 PY
 passed=$((passed + 1))  # the block above exits non-zero on a failed check
 
+# The precision target: a point measures past --collisions until the standard error of
+# its p_xx over its blocks is within --pxx-error of p_xx, or stops at --max-collisions
+# short of it, flagged and counted.
+"$eos" --engine ed --lx 20 --ly 30 --q 0.02 --n0 0.1 0.2 0.3 --seeds 2 --transient 50 --collisions 300 --block 100 \
+  --pxx-error 0.02 --max-collisions 3000 --jobs 2 --quiet --out "$dir/precise.h5" >"$dir/precise.txt" ||
+  { echo "FAIL: the sweep with a precision target failed"; exit 1; }
+/usr/bin/python3 - "$dir/precise.h5" <<'PY'
+import sys
+import h5py
+import numpy as np
+with h5py.File(sys.argv[1]) as f:
+    p = f["points"]
+    rel = p["pxx_block_error"][:] / p["pxx"][:]
+    reached = p["pxx_error_reached"][:].astype(bool)
+    done = p["collisions_per_disk"][:]
+    assert (done >= 300).all(), done
+    assert ((reached & (rel <= 0.02)) | (~reached & (done >= 3000))).all(), list(zip(rel, reached, done))
+    assert (done > 450).any(), f"no point measured past --collisions: {done}"
+    assert int(f["summary"].attrs["points short of the precision target"]) == (~reached).sum()
+    print(f"ok: precision target 2%: {reached.sum()} of {len(reached)} points reached it "
+          f"(relative errors {rel[reached].min():.3f} to {rel[reached].max():.3f}, "
+          f"{done.min():.0f} to {done.max():.0f} collisions per disk), the rest stopped at the cap")
+PY
+passed=$((passed + 1))  # the block above exits non-zero on a failed check
+
 # The hard case: q = 0.02 at n0 = 0.3 in the paper's Ly = 100 box collapses (the TC model
 # makes most collisions elastic, the simulated time crawls). Before the collapse flag, a
 # point of it ran for hours (ctest's timeout would end such a run).
 "$eos" --engine ed --lx 20 --ly 100 --q 0.02 --n0 0.3 --seeds 2 --transient 500 --collisions 10000 \
-  --block 2000 --jobs 2 --quiet --out "$dir/collapse.h5" >"$dir/collapse.txt" ||
+  --block 2000 --pxx-error 0 --jobs 2 --quiet --out "$dir/collapse.h5" >"$dir/collapse.txt" ||
   { echo "FAIL: the collapsing sweep failed"; exit 1; }
 /usr/bin/python3 - "$dir/collapse.h5" <<'PY'
 import sys
@@ -125,6 +153,8 @@ done
 refuse "--block 1e+300 is longer than a point's measurement" --q 0.01 --n0 0.1 0.2 --block 1e300
 refuse "--block 1e-09 is shorter than the sampling interval" --q 0.01 --n0 0.1 0.2 --block 1e-9
 refuse "--collisions 0 must be finite and positive" --q 0.01 --n0 0.1 0.2 --collisions 0
+refuse "--pxx-error 1 must be a share of p_xx in \[0, 1)" --q 0.01 --n0 0.1 0.2 --pxx-error 1
+refuse "--max-collisions 100 is below --collisions 300" --q 0.01 --n0 0.1 0.2 --collisions 300 --max-collisions 100
 refuse "--seeds 1000000000 makes 2e+09 points" --q 0.01 --n0 0.1 0.2 --seeds 1000000000
 if "$eos" --report "$dir/missing.h5" 2>"$dir/err"; then echo "FAIL: reported a missing file"; exit 1; fi
 [[ $(wc -l <"$dir/err") -eq 1 ]] || { echo "FAIL: --report of a missing file:"; cat "$dir/err"; exit 1; }

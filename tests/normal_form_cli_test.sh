@@ -47,7 +47,11 @@ expect_refusal "--frobnicate" --frobnicate 1
 expect_refusal "--mean 1e+200 is beyond 1e100" --mean 1e200
 expect_refusal "--noise 1e+200 is beyond 1e100" --noise 1e200
 expect_refusal "--perturbation depth 1e+300 is beyond 1e100" --perturbation 1e300 10
-expect_refusal "--length 1e-300 over --points 64 gives waves of k" --length 1e-300
+expect_refusal "--length 1e-300: the shortest wave, k = .* (--length 1e-300 over --points 64) whose k^4 overflows" \
+  --length 1e-300
+expect_refusal "--nu 1e+300 gives the shortest wave, k = .* a damping rate nu k^2 = .* whose square overflows" --nu 1e300
+expect_refusal "--eps 1e+300 gives the shortest wave, k = .* a rate k^2 eps = .* that overflows" --eps 1e300
+expect_refusal "--dt 2: no step down to 2e-30 is stable at --eps 1e+50 .*beyond what the scheme can integrate" --eps 1e50
 # Config files as strict as the scenes': devices, control bytes, a byte-order mark.
 expect_refusal "is not a text file" --config /dev/urandom
 expect_refusal "is not a text file (byte 0 on line 1)" --config /dev/zero

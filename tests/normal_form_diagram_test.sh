@@ -42,4 +42,5 @@ refuse "--mean 1e+06 at --eps -0.001 is stable only with a step of" --eps -1e-3 
 refuse "--dt 1e-05 takes more than 1e9 steps" --eps -1e-3 --mean 0.01 --dt 1e-5
 refuse "--mean nan must be finite" --eps -1e-3 --mean nan
 refuse "is not a non-negative integer" --eps -1e-3 --mean 0.01 --seed -1
+refuse "--nu 1e+300 gives the shortest wave, k = .* whose square overflows" --eps -1e-3 --mean 0.01 --nu 1e300
 echo "$passed passed, 0 failed"

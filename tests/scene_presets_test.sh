@@ -93,6 +93,13 @@ printf 'n0 = 0.06\n' >"$dir/dilute.ini"
 held held-config 25600 153600 --config "$dir/dilute.ini"
 held held-lx 20000 60000 --lx 20000
 held held-n 16000 48000 --n 48000
+# A box the preset's bins of 10 do not tile: they become the nearest widths that do, and
+# shaker-phases reads the run with the run's own settings.
+held held-bins 5000.33333333 15001 --n 15001
+expect "$dir/held-bins.h5" rho-bin 10.0006666667
+expect "$dir/held-bins.h5" phase-bin 10.0006666667
+"$bin/shaker-phases" "$dir/held-bins.h5" --out "$dir/held-bins-phases.h5" --quiet >/dev/null 2>"$dir/err" &&
+  echo "ok: shaker-phases takes the run's own bins" || fail "shaker-phases on the run's own bins: $(cat "$dir/err")"
 
 # A resumed run keeps its preset; a stopped one continues to the same state.
 "$bin/shaker-dense-nucleation" "${tiny[@]}" --out "$dir/c.h5" >"$dir/full.txt" || fail "dense-nucleation run"
@@ -125,6 +132,34 @@ refuse "--gravity 1e+300 0: its size 1e+300 is beyond 1000" "${tiny[@]}" --gravi
 refuse "--phase-bin 0.5 is narrower than a disk diameter" "${tiny[@]}" --phase-bin 0.5
 refuse "--phase-smooth-x 1e+09 is wider than --lx" "${tiny[@]}" --phase-smooth-x 1e9
 refuse "--phase-threshold 1e+09 must be a positive density below close packing" "${tiny[@]}" --phase-threshold 1e9
+# Bins along x given that do not tile the box are refused; a preset's are fitted to it,
+# and the run records the width it used.
+refuse "--phase-bin 8 does not divide --lx 100 into whole bins (12.5); the nearest widths that do: 8.33333 (12 bins) or 7.69231 (13 bins)" \
+  "${tiny[@]}" --lx 100 --phase-bin 8
+"$program" "${tiny[@]}" --lx 100 --out "$dir/fitted.h5" >/dev/null || fail "bubble run in a box of 100"
+expect "$dir/fitted.h5" phase-bin 7.69230769231
+expect "$dir/fitted.h5" rho-bin 4
+refuse "--rho-bin 7 does not divide --lx 1800" "${tiny[@]}" --rho-bin 7
+refuse "--n0 0.26 around --nucleus 1799.95 of --nucleus-density 0 puts no disk in the box" "${tiny[@]}" \
+  --nucleus 1799.95 --nucleus-density 0
+# A run killed before its first checkpoint has nothing to continue: the refusal says so.
+: >"$dir/refused.h5.partial"
+refuse "stopped before its first checkpoint (.*): there is nothing to continue; pass --overwrite" "${tiny[@]}"
+rm -f "$dir/refused.h5.partial"
+
+# Exit statuses: 1 for a value or file refused, 2 only for a command line that does not parse.
+status() {  # status WANT ARGS...
+  local want=$1 rc=0; shift
+  "$program" "$@" >/dev/null 2>"$dir/err" || rc=$?
+  [[ $rc -eq $want ]] && echo "ok: exit $rc: $(cat "$dir/err")" || fail "exit $rc, not $want: $* -> $(cat "$dir/err")"
+}
+status 1 "${tiny[@]}" --phase-bin 0 --out "$dir/s.h5"
+status 1 --out "$dir/box.h5" --resume
+status 1 --out "$dir/none.h5" --resume
+status 2 "${tiny[@]}" --frobnicate --out "$dir/s.h5"
+status 2 "${tiny[@]}" --config --out "$dir/s.h5"
+grep -q "no file named: --out is the next flag" "$dir/err" && echo "ok: --config without its file named" ||
+  fail "--config --out: $(cat "$dir/err")"
 
 # The tilted table runs with the event-driven engine too, its gravity recorded.
 "$bin/shaker-tilted" "${tiny[@]}" --out "$dir/tilted.h5" >/dev/null || fail "event-driven tilted run"
@@ -133,7 +168,7 @@ expect "$dir/tilted.h5" gravity '[0, -1e-3]'
 
 # A planted nucleus: n0 stays the density around it, the band holds its share on top, and
 # the flags are recorded.
-"$bin/shaker-bubble" "${tiny[@]}" --lx 300 --ly 30 --n0 0.2 --nucleus 100 --nucleus-density 0.5 \
+"$bin/shaker-bubble" "${tiny[@]}" --lx 300 --ly 30 --phase-bin 10 --n0 0.2 --nucleus 100 --nucleus-density 0.5 \
   --out "$dir/nucleus.h5" >/dev/null || fail "bubble run with a planted nucleus"
 expect "$dir/nucleus.h5" nucleus 100
 /usr/bin/python3 - "$dir/nucleus.h5" <<'PY' || fail "the planted nucleus's densities"

@@ -75,14 +75,15 @@ def eos_runs(jobs, quick):
     j = ["--jobs", str(jobs)]
     if quick:
         fig5 = ["--engine", "ed", "--lx", "20", "--ly", "100", "--q", "0.0032", "0.007", "--n0", "0.1", "0.15", "0.2",
-                "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100"]
+                "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100", "--pxx-error", "0"]
         lever = ["--engine", "ed", "--lx", "20", "--ly", "100", "--q", "0.02", "--n0", "0.05", "0.1", "0.15",
-                 "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100"]
+                 "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100", "--pxx-error", "0"]
     else:
         fig5 = ["--preset", "paper", "--engine", "ed"]
         n0 = [f"{0.025 * k:g}" for k in range(1, 19)]  # 0.025 to 0.45: both coexisting densities at q = 0.02
         lever = ["--engine", "ed", "--lx", "20", "--ly", "100", "--q", "0.01", "0.02", "--n0", *n0,
-                 "--seeds", "4", "--collisions", "20000", "--transient", "500", "--block", "2000"]
+                 "--seeds", "4", "--collisions", "20000", "--transient", "500", "--block", "2000",
+                 "--pxx-error", "0"]
     return [Run("fig5-ed", "fig5", "ed", "shaker-eos", fig5 + j, cores=jobs, eos=True, particles=0),
             Run("lever-ed", "lever", "ed", "shaker-eos", lever + j, cores=jobs, eos=True, particles=0)]
 

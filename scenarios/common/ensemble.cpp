@@ -200,6 +200,8 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
   bool threads_given = false;
   const std::vector<std::string> shared = shared_args(argc, argv, threads_given);
 
+  // The last member's seed has the most digits, so the longest names.
+  RunFiles::check_name_length(member_path(files.out(), o.seed + std::uint64_t(e.members - 1)), "--out " + o.out);
   std::vector<Member> members(std::size_t(e.members));
   std::vector<std::size_t> todo;
   for (std::size_t k = 0; k < members.size(); ++k) {

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 namespace shaker {
@@ -31,6 +32,9 @@ CLI::Validator uint64_validator() {
 CLI::Validator config_file_validator() {
   return CLI::Validator(
       [](std::string& path) -> std::string {
+        // `--config --out o.h5`: the file's name was left out and the next flag taken for it.
+        if (path.starts_with("--") && !std::filesystem::exists(path))
+          return "no file named: " + path + " is the next flag (give --config FILE)";
         std::ifstream in(path, std::ios::binary);
         if (!in) return "cannot read " + path;
         constexpr std::size_t most = std::size_t(1) << 20;

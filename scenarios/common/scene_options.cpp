@@ -55,6 +55,17 @@ void check_snapshot_every(double snapshot_every, double rho_every) {
               format_number(rho_every) + ", the samples snapshots are taken at");
 }
 
+void require_whole_bins(double width, double length, const std::string& flag, const std::string& length_flag) {
+  if (!(width > 0) || !(length >= width) || !std::isfinite(length / width)) return;
+  const double bins = length / width, whole = std::round(bins);
+  if (std::abs(bins - whole) <= 1e-9 * bins) return;
+  const double fewer = std::floor(bins), more = std::ceil(bins);
+  std::string nearest = format_number(length / more) + " (" + format_number(more) + " bins)";
+  if (fewer >= 1) nearest = format_number(length / fewer) + " (" + format_number(fewer) + " bins) or " + nearest;
+  require(false, flag + " " + format_number(width) + " does not divide " + length_flag + " " + format_number(length) +
+                     " into whole bins (" + format_number(bins) + "); the nearest widths that do: " + nearest);
+}
+
 namespace {
 std::string str(double v) { return format_number(v); }
 void require_finite(double v, const char* flag) {
@@ -226,7 +237,9 @@ void validate(const SceneOptions& o) {
                 " diameters, the narrowest periodic box the event-driven engine supports");
   if (o.n0) require(*o.n0 > 0, "--n0 " + str(*o.n0) + " must be positive");
   // The flag that sets the number of disks, as the user gave it.
-  const std::string count_flag = o.n ? "--n " + std::to_string(*o.n) : "--n0 " + str(o.n0.value_or(o.default_density));
+  std::string count_flag = o.n ? "--n " + std::to_string(*o.n) : "--n0 " + str(o.n0.value_or(o.default_density));
+  if (!o.n && o.nucleus > 0)
+    count_flag += " around --nucleus " + str(o.nucleus) + " of --nucleus-density " + str(o.nucleus_density);
   require(o.particle_count() > 0, count_flag + " puts no disk in the box");
   require(o.particle_count() < std::numeric_limits<std::uint32_t>::max(),
           count_flag + " gives " + std::to_string(o.particle_count()) + " disks, more than the 32-bit disk ids hold");
@@ -259,6 +272,7 @@ void validate(const SceneOptions& o) {
   require(o.rho_every > 0, "--rho-every " + str(o.rho_every) + " must be positive");
   require(o.rho_bin > 0 && o.rho_bin <= o.lx, "--rho-bin " + str(o.rho_bin) + " must be in (0, lx]");
   require(o.lx / o.rho_bin < 1e8, "--rho-bin " + str(o.rho_bin) + " gives more than 1e8 bins across --lx " + str(o.lx));
+  require_whole_bins(o.rho_bin, o.lx, "--rho-bin", "--lx");
   require(o.profile_bin > 0 && o.profile_bin <= o.ly, "--profile-bin " + str(o.profile_bin) + " must be in (0, ly]");
   require(o.ly / o.profile_bin < 1e8,
           "--profile-bin " + str(o.profile_bin) + " gives more than 1e8 bins across --ly " + str(o.ly));
@@ -436,6 +450,48 @@ void hold_count(const CLI::App& first, const ScenePreset& preset,
   defaults.emplace_back("lx", lx);
 }
 
+// A value in effect: the user's (command line or --config), else the defaults', else the
+// flag's own default. NaN where it is not a number.
+double value_in_effect(const CLI::App& first, const std::vector<std::pair<std::string, std::string>>& defaults,
+                       const std::string& key) {
+  const CLI::Option* flag = first.get_option_no_throw("--" + key);
+  if (flag == nullptr) return std::nan("");
+  if (flag->count() > 0) {
+    try {
+      return flag->as<double>();
+    } catch (const CLI::Error&) {
+      return std::nan("");
+    }
+  }
+  const double value = default_value(defaults, key);
+  if (!std::isnan(value)) return value;
+  char* end = nullptr;
+  const std::string text = flag->get_default_str();
+  const double v = std::strtod(text.c_str(), &end);
+  return end != text.c_str() && *end == '\0' ? v : std::nan("");
+}
+
+// Bins along the periodic x that the user did not set (a flag's default, a preset's) and
+// that do not tile the box in effect become the nearest width that does, so that the
+// recorded flags say what the run does. A width the user set is checked as given
+// (require_whole_bins).
+void fit_bins_along_x(const CLI::App& first, std::vector<std::pair<std::string, std::string>>& defaults) {
+  const double lx = value_in_effect(first, defaults, "lx");
+  if (!(lx > 0) || !std::isfinite(lx)) return;
+  for (const char* key : {"rho-bin", "phase-bin"}) {
+    const CLI::Option* flag = first.get_option_no_throw(std::string("--") + key);
+    if (flag == nullptr || flag->count() > 0) continue;
+    const double width = value_in_effect(first, defaults, key);
+    if (!(width > 0) || !(width <= lx)) continue;  // left to validation
+    const double bins = std::round(lx / width);
+    if (std::abs(lx / width - bins) <= 1e-9 * bins) continue;
+    char line[64];
+    std::snprintf(line, sizeof line, "%s=%.12g", key, lx / bins);
+    std::erase_if(defaults, [&](const auto& d) { return d.first == key; });
+    defaults.emplace_back(key, line);
+  }
+}
+
 // The program attribute of a run's file ("" if the file or the attribute is not there, or
 // it cannot be read).
 std::string program_of(const std::string& path) {
@@ -481,6 +537,7 @@ std::optional<int> parse_over(const std::function<void(CLI::App&)>& declare, int
     }
   }
   if (held != nullptr && held->held_count > 0) hold_count(first, *held, defaults);
+  fit_bins_along_x(first, defaults);
   const auto file = std::filesystem::temp_directory_path() / ("shaker-defaults-" + std::to_string(::getpid()) + ".ini");
   {
     std::ofstream f(file);
@@ -523,7 +580,12 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
   if (auto code = parse_into(first, argc, argv)) return code;
   config_text = config_text_of(first);
   if (!o.resume) {
-    if (presets.empty()) return std::nullopt;
+    if (presets.empty()) {
+      // Parsed again only where a bin's default must be fitted to the box.
+      std::vector<std::pair<std::string, std::string>> fitted;
+      fit_bins_along_x(first, fitted);
+      return fitted.empty() ? std::nullopt : parse_over(declare, argc, argv, first, fitted, config_text);
+    }
     const ScenePreset& preset = find_preset(presets, o.preset);
     return parse_over(declare, argc, argv, first, preset_defaults(first, preset), config_text, &preset);
   }
@@ -536,7 +598,7 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
       !writer.empty() && writer != "shaker" && writer != name) {
     std::fprintf(stderr, "%s: error: --resume: %s is a stopped %s run, not a %s one: continue it with %s\n",
                  name.c_str(), o.out.c_str(), writer.c_str(), name.c_str(), writer.c_str());
-    return 2;
+    return 1;
   }
   std::string stored;
   try {
@@ -546,7 +608,7 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
       std::fprintf(stderr, "%s: error: --resume: no checkpoint %s\n", name.c_str(), checkpoint.c_str());
     else
       std::fprintf(stderr, "%s: error: --resume: %s\n", name.c_str(), e.what());
-    return 2;
+    return 1;
   }
   // A flag whose default changed after it was introduced: a stopped run whose flags lack
   // it ran with its first default.
@@ -575,7 +637,7 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
     if (it == was.end() || it->second.second != value.second) {
       std::fprintf(stderr, "%s: error: --resume: --%s %s differs from the checkpointed run's %s\n", name.c_str(),
                    key.c_str(), value.first.c_str(), it == was.end() ? "(unset)" : it->second.first.c_str());
-      return 2;
+      return 1;
     }
   }
   return std::nullopt;

@@ -133,6 +133,11 @@ std::string format_number(double v);
 // Throws std::invalid_argument(message) unless ok: the programs' one-line refusals.
 void require(bool ok, const std::string& message);
 
+// Bins along the periodic x must tile the box: a width that does not divide `length`
+// would silently become lx / round(lx / width). Refuses it, naming the two nearest widths
+// that do.
+void require_whole_bins(double width, double length, const std::string& flag, const std::string& length_flag);
+
 // The --gravity gx gy of a scene (empty: none), refused unless finite and at most
 // max_gravity in size.
 std::optional<UniformGravity> gravity_of(const std::vector<double>& flag);

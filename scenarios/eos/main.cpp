@@ -44,14 +44,14 @@ void apply_preset(const std::string& name, SweepOptions& s, SceneOptions& o, Poi
     s.n0.clear();
     for (double n = 0.05; n <= 0.3501; n += 0.025) s.n0.push_back(n);
     s.seeds = 6;
-    plan.transient_collisions = 500, plan.measured_collisions = 20000, plan.block = 2000;
+    plan.transient_collisions = 500, plan.measured_collisions = 20000, plan.block = 2000, plan.pxx_error = 0;
   } else if (name == "fast") {
     o.ly = 50, o.lx = 20, o.engine = "ed";
     s.q = {0.006, 0.009, 0.0128, 0.018, 0.023, 0.028};
     s.n0.clear();
     for (int k = 1; k <= 16; ++k) s.n0.push_back(0.025 * k);
     s.seeds = 3;
-    plan.transient_collisions = 200, plan.measured_collisions = 4000, plan.block = 500;
+    plan.transient_collisions = 200, plan.measured_collisions = 4000, plan.block = 500, plan.pxx_error = 0;
   } else {
     throw std::invalid_argument("--preset " + name + " is not a preset (fast, paper)");
   }
@@ -65,8 +65,9 @@ std::string describe(const SweepOptions& s, const SceneOptions& o, const PointPl
     << " tc_model=" << o.tc_model_time << " wall=" << o.bottom_wall << " T_wall=" << o.wall_temperature
     << " transient=" << plan.transient_collisions << " collisions=" << plan.measured_collisions
     << " block=" << plan.block << " sample=" << plan.sample_every << " seeds=" << s.first_seed << "+" << s.seeds
-    << (o.contact_model == "plain" ? "" : " contact=" + o.contact_model)  // older sweeps name no model: plain
-    << " q=";
+    << (o.contact_model == "plain" ? "" : " contact=" + o.contact_model);  // older sweeps name no model: plain
+  if (plan.pxx_error > 0) d << " pxx_error=" << plan.pxx_error << " cap=" << plan.collision_cap();  // older: none
+  d << " q=";
   for (double v : s.q) d << v << ",";
   d << " n0=";
   for (double v : s.n0) d << v << ",";
@@ -106,6 +107,15 @@ void check_sweep(const SweepOptions& s, const PointPlan& plan) {
   for (const auto& [v, name] : {std::pair{plan.measured_collisions, "--collisions"}, {plan.block, "--block"}})
     if (!std::isfinite(v) || v <= 0)
       throw std::invalid_argument(std::string(name) + " " + format_number(v) + " must be finite and positive");
+  if (!std::isfinite(plan.pxx_error) || plan.pxx_error < 0 || plan.pxx_error >= 1)
+    throw std::invalid_argument("--pxx-error " + format_number(plan.pxx_error) +
+                                " must be a share of p_xx in [0, 1) (0: measure --collisions only)");
+  if (!std::isfinite(plan.max_collisions) || plan.max_collisions < 0 || plan.max_collisions > 1e12)
+    throw std::invalid_argument("--max-collisions " + format_number(plan.max_collisions) +
+                                " must be in [0, 1e12] (0: 20 x --collisions)");
+  if (plan.pxx_error > 0 && plan.max_collisions > 0 && plan.max_collisions < plan.measured_collisions)
+    throw std::invalid_argument("--max-collisions " + format_number(plan.max_collisions) + " is below --collisions " +
+                                format_number(plan.measured_collisions) + ", the least a point measures");
   if (!std::isfinite(plan.transient_collisions) || plan.transient_collisions < 0)
     throw std::invalid_argument("--transient " + format_number(plan.transient_collisions) +
                                 " must be finite and not negative");
@@ -188,6 +198,32 @@ bool run_share(Ranks& ranks, SweepFile* file, const SceneOptions& o, const Point
   return ran_all && ranks.followers_complete() && finished == todo.size();
 }
 
+// The command that continues a stopped sweep: this one with --resume, less the
+// --max-points that stopped it. A sweep's lists identify it, so the hint repeats them.
+std::string resume_command(int argc, char** argv) {
+  auto quoted = [](const std::string& a) {
+    if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=+,:") ==
+                          std::string::npos)
+      return a;
+    std::string q = "'";
+    for (const char c : a) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  std::string command = "shaker-eos";
+  bool resumed = false;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a.starts_with("--max-points=")) continue;
+    if (a == "--max-points") {
+      ++k;
+      continue;
+    }
+    resumed = resumed || a == "--resume";
+    command += " " + quoted(a);
+  }
+  return resumed ? command : command + " --resume";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -231,7 +267,15 @@ int main(int argc, char** argv) {
   app.add_option("--tc-model-time", o.tc_model_time, "ed: TC model time")->capture_default_str();
   app.add_option("--transient", plan.transient_collisions, "collisions per disk before measuring")
       ->capture_default_str();
-  app.add_option("--collisions", plan.measured_collisions, "collisions per disk measured")->capture_default_str();
+  app.add_option("--collisions", plan.measured_collisions, "collisions per disk measured (at least)")
+      ->capture_default_str();
+  app.add_option("--pxx-error", plan.pxx_error,
+                 "precision target: a point measures past --collisions until the standard error of its p_xx over "
+                 "its blocks is within this share of p_xx (0: none; the presets measure their fixed counts)")
+      ->capture_default_str();
+  app.add_option("--max-collisions", plan.max_collisions,
+                 "the most collisions per disk a point measures to reach --pxx-error (0: 20 x --collisions)")
+      ->capture_default_str();
   app.add_option("--block", plan.block, "time units per block of the within-run error")->capture_default_str();
   app.add_option("--degree", s.loop.degree, "degree of the polynomial fitted to p_xx(n0)")->capture_default_str();
   app.add_option("--significance", s.loop.significance, "standard errors of negative slope that make a loop")
@@ -312,8 +356,8 @@ int main(int argc, char** argv) {
     const bool complete = run_share(*ranks, file ? &*file : nullptr, o, plan, todo, jobs, max_points, quiet);
     if (!ranks->lead()) return complete ? 0 : 130;
     if (!complete) {
-      std::fprintf(stderr, "shaker-eos: stopped with %zu of %zu points; continue with: shaker-eos --out %s --resume "
-                   "(and the same lists)\n", file->results().size(), all.size(), o.out.c_str());
+      std::fprintf(stderr, "shaker-eos: stopped with %zu of %zu points; continue with: %s\n", file->results().size(),
+                   all.size(), resume_command(argc, argv).c_str());
       return 130;
     }
     Summary summary;

@@ -29,17 +29,20 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
   std::map<double, std::map<double, std::vector<double>>> by_q;  // q -> n0 -> p_xx per seed
   // A collapsed point measured the TC model, not inelastic hard disks: it stays out of the
   // fits.
-  std::size_t flagged = 0, collapsed = 0;
+  std::size_t flagged = 0, collapsed = 0, imprecise = 0;
   for (const PointResult& r : results) {
     if (r.collapsed)
       ++collapsed;
     else
       by_q[r.q][r.n0].push_back(r.pxx);
     if (!r.stationary || !r.homogeneous || r.collapsed) ++flagged;
+    if (!r.pxx_error_reached) ++imprecise;
   }
   summary.add("points", static_cast<double>(results.size()));
   summary.add("points flagged", static_cast<double>(flagged));
   summary.add("points collapsed", static_cast<double>(collapsed));
+  // Points that reached their --max-collisions before their p_xx reached --pxx-error.
+  summary.add("points short of the precision target", static_cast<double>(imprecise));
   std::vector<double> qs;
   std::vector<analysis::LoopAnalysis> loops;
   int index = 0;
@@ -70,7 +73,16 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
     std::printf("q %g: loop %s (steepest slope %.4g +- %.2g at n0 = %.4g; bootstrap share with a loop %.2f)\n", q,
                 shape.loop ? "yes" : "no", shape.steepest_slope, shape.steepest_slope_error, shape.steepest_n0,
                 a.loop_share);
+    // No loop, yet a falling slope as steep as `significance` errors below the measured
+    // one is not excluded: the points cannot tell a monotonic curve from a shallow loop.
+    const bool undecided =
+        !shape.loop && shape.steepest_slope - loop.significance * shape.steepest_slope_error < 0;
+    if (undecided)
+      std::printf("  too noisy to decide: a slope down to %.4g is within %g errors; more collisions per point "
+                  "(--pxx-error, --collisions) or --seeds would decide\n",
+                  shape.steepest_slope - loop.significance * shape.steepest_slope_error, loop.significance);
     store("loop", std::int64_t(shape.loop));
+    store("decided", std::int64_t(!undecided));
     store("steepest_slope", shape.steepest_slope);
     store("steepest_slope_error", shape.steepest_slope_error);
     store("steepest_n0", shape.steepest_n0);

@@ -87,9 +87,18 @@ PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan, con
   const Ledger start = e.ledger();
   // At least four blocks: each half of the stationarity check then has an error.
   bool collapsed = false;
-  while ((collisions_since(start) < plan.measured_collisions || blocks.size() < 4) &&
-         e.time() - start.time < time_cap * std::max(1.0, plan.measured_collisions) && blocks.size() < 100000 &&
-         !collapsed) {
+  std::vector<double> block_pxx;
+  const double cap = plan.pxx_error > 0 ? plan.collision_cap() : plan.measured_collisions;
+  const auto precise = [&] {
+    if (!(plan.pxx_error > 0)) return true;
+    const analysis::MeanError m = analysis::mean_error(block_pxx);
+    return m.error <= plan.pxx_error * std::abs(m.mean);
+  };
+  const auto more = [&] {
+    const double done = collisions_since(start);
+    return done < plan.measured_collisions || blocks.size() < 4 || (done < cap && !precise());
+  };
+  while (more() && e.time() - start.time < time_cap * std::max(1.0, cap) && blocks.size() < 100000 && !collapsed) {
     const Ledger block_start = e.ledger();
     Block b;
     b.rho_x.assign(x_bins, 0.0);
@@ -122,8 +131,10 @@ PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan, con
     b.pxx = kinetic / block_samples +
             (e.ledger().pairs.virial_xx_time_integral - block_start.pairs.virial_xx_time_integral) /
                 (elapsed * box.area());
+    block_pxx.push_back(b.pxx);
     blocks.push_back(std::move(b));
   }
+  r.pxx_error_reached = precise();
   const Ledger& end = e.ledger();
   r.measured_time = end.time - start.time;
   r.collisions_per_disk = collisions_since(start);

@@ -5,6 +5,7 @@
 // memory: p_xx (kinetic and collisional), the top wall's pressure p_yy, T, Tx, Ty, the
 // collision rate, the height profiles, the spread over blocks, whether it was stationary,
 // whether it stayed homogeneous along x and, for hard disks, whether it collapsed.
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -21,6 +22,14 @@ struct PointPlan {
   double block = 1000;                   // time units per block (the error within one run; at least 4)
   double sample_every = 1;               // of the kinetic parts and rho(x)
   double x_bin = 2;                      // of rho(x), for the homogeneity check
+  // The precision target: past measured_collisions a point goes on measuring until the
+  // standard error of p_xx over its blocks is within this share of p_xx (0: none), up to
+  // max_collisions per disk (0: 20 x measured_collisions; never below measured_collisions).
+  double pxx_error = 0.01;
+  double max_collisions = 0;
+  double collision_cap() const {
+    return std::max(measured_collisions, max_collisions > 0 ? max_collisions : 20 * measured_collisions);
+  }
 };
 
 struct PointResult {
@@ -48,6 +57,8 @@ struct PointResult {
   // and its figures are the TC model's, not those of inelastic hard disks.
   double share_made_elastic = 0;
   bool collapsed = false;
+  // With a precision target: whether p_xx's block error reached it before the cap.
+  bool pxx_error_reached = true;
   std::vector<double> density_profile, temperature_profile;  // along y, bins of one diameter
   double wall_seconds = 0;
 };

@@ -1,8 +1,10 @@
 #include "sweep.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <stdexcept>
+#include <type_traits>
 
 #include "common/job_pool.hpp"
 #include "common/run_scene.hpp"
@@ -18,11 +20,13 @@ struct Column {
   double (*get)(const PointResult&);
   void (*set)(PointResult&, double);
   bool since_format_2 = false;
+  bool whole = false;  // a count, a seed or a flag: stored as a double, held as an integer
 };
+#define SHAKER_WHOLE(field) !std::is_floating_point_v<decltype(PointResult::field)>
 #define SHAKER_COLUMN(field) \
-  Column { #field, [](const PointResult& r) { return double(r.field); }, [](PointResult& r, double v) { r.field = decltype(r.field)(v); } }
+  Column { #field, [](const PointResult& r) { return double(r.field); }, [](PointResult& r, double v) { r.field = decltype(r.field)(v); }, false, SHAKER_WHOLE(field) }
 #define SHAKER_NEW_COLUMN(field) \
-  Column { #field, [](const PointResult& r) { return double(r.field); }, [](PointResult& r, double v) { r.field = decltype(r.field)(v); }, true }
+  Column { #field, [](const PointResult& r) { return double(r.field); }, [](PointResult& r, double v) { r.field = decltype(r.field)(v); }, true, SHAKER_WHOLE(field) }
 const Column columns[] = {
     SHAKER_COLUMN(n0),          SHAKER_COLUMN(q),
     SHAKER_COLUMN(seed),        SHAKER_COLUMN(disks),
@@ -37,9 +41,11 @@ const Column columns[] = {
     SHAKER_COLUMN(profile_correlation), SHAKER_COLUMN(homogeneous),
     SHAKER_COLUMN(wall_seconds),
     SHAKER_NEW_COLUMN(share_made_elastic), SHAKER_NEW_COLUMN(collapsed),
+    SHAKER_NEW_COLUMN(pxx_error_reached),
 };
 #undef SHAKER_COLUMN
 #undef SHAKER_NEW_COLUMN
+#undef SHAKER_WHOLE
 
 bool held(hid_t file, const Column& c) { return !c.since_format_2 || h5::exists(file, std::string("/points/") + c.name); }
 
@@ -90,7 +96,24 @@ std::vector<PointResult> read_results(hid_t file, std::size_t n) {
   for (const Column& c : columns) {
     if (!held(file, c)) continue;
     const std::vector<double> v = h5::read_doubles(file, std::string("/points/") + c.name, n);
-    for (std::size_t i = 0; i < n; ++i) c.set(results[i], v[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      // A count, seed or flag must be a whole number its field can hold: converting
+      // anything else would be undefined.
+      if (c.whole && !(v[i] >= 0 && v[i] <= 9007199254740992.0 && v[i] == std::floor(v[i])))
+        throw std::invalid_argument(h5::file_name(file) + ": /points/" + c.name + " row " + std::to_string(i) +
+                                    " holds " + format_number(v[i]) + ", not a count: the file is damaged");
+      c.set(results[i], v[i]);
+    }
+  }
+  // What the analysis reads: a state point and finite measurements of it.
+  for (std::size_t i = 0; i < n; ++i) {
+    const PointResult& r = results[i];
+    if (!(r.n0 > 0 && std::isfinite(r.n0)) || !(r.q >= 0 && r.q < 0.5) || !std::isfinite(r.pxx) ||
+        !std::isfinite(r.temperature))
+      throw std::invalid_argument(h5::file_name(file) + ": /points row " + std::to_string(i) + " (n0 " +
+                                  format_number(r.n0) + ", q " + format_number(r.q) + ", p_xx " +
+                                  format_number(r.pxx) + ", T " + format_number(r.temperature) +
+                                  ") is not a measured state point: the file is damaged");
   }
   return results;
 }

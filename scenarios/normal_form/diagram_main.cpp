@@ -18,6 +18,7 @@
 #include "common/output_flags.hpp"
 #include "common/row_run.hpp"
 #include "common/run_scene.hpp"
+#include "finite_rates.hpp"
 #include "shaker/continuum/normal_form_stability.hpp"
 #include "shaker/io/h5_file.hpp"
 
@@ -118,6 +119,8 @@ void validate(const Options& o) {
   require(o.jobs >= 0, "--jobs " + std::to_string(o.jobs) + " must not be negative");
   // A cell whose amplitude needs a far shorter step than --dt would run for hours or for
   // ever: at most 1e9 steps a run (the default grid takes 1.75e5).
+  for (double e : o.eps)
+    require_finite_rates({.eps = e, .nu = o.nu, .length = o.length, .points = o.points, .dt = o.dt});
   for (double e : o.eps)
     for (double m : o.mean) {
       const NormalFormParameters p{.eps = e, .nu = o.nu, .length = o.length, .points = o.points, .dt = o.dt};

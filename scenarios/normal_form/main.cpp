@@ -21,6 +21,7 @@
 #include "common/output_flags.hpp"
 #include "common/run_scene.hpp"
 #include "common/scene_options.hpp"
+#include "finite_rates.hpp"
 #include "shaker/continuum/normal_form.hpp"
 #include "shaker/continuum/normal_form_diagnostics.hpp"
 #include "shaker/continuum/normal_form_initial.hpp"
@@ -151,10 +152,7 @@ void validate(const Options& o) {
   for (const auto& [v, flag] : {std::pair{o.mean, "--mean"}, {o.noise, "--noise"},
                                 {o.perturbation.empty() ? 0.0 : o.perturbation[0], "--perturbation depth"}})
     require(std::abs(v) <= 1e100, std::string(flag) + " " + str(v) + " is beyond 1e100: u^3 would overflow");
-  const double shortest_wave = 3.141592653589793 * static_cast<double>(o.points) / o.length;
-  require(std::pow(shortest_wave, 4) < 1e300,
-          "--length " + str(o.length) + " over --points " + std::to_string(o.points) + " gives waves of k = " +
-              str(shortest_wave) + ", whose k^4 overflows");
+  require_finite_rates(o.parameters());
   if (!o.perturbation.empty())
     require(o.perturbation[1] > 0, "--perturbation width " + str(o.perturbation[1]) + " must be positive");
   require(o.sample_every >= o.dt,
@@ -173,6 +171,11 @@ void check_time_step(const Options& o, const std::vector<double>& u0) {
   const StabilityCheck s = check_stability(p, etd2_propagators(p), amplitude);
   if (s.stable) return;
   const double limit = stable_time_step_limit(p, amplitude);
+  if (limit == 0)
+    throw std::invalid_argument("--dt " + str(o.dt) + ": no step down to " + str(o.dt * 1e-30) +
+                                " is stable at --eps " + str(o.eps) + " --nu " + str(o.nu) + " --points " +
+                                std::to_string(o.points) + " --length " + str(o.length) + " for |u| up to " +
+                                str(amplitude) + ": these values are beyond what the scheme can integrate");
   throw std::invalid_argument("--dt " + str(o.dt) + " is beyond the stability limit " + str(limit) +
                               " of the scheme at --eps " + str(o.eps) + " --nu " + str(o.nu) + " --points " +
                               std::to_string(o.points) + " --length " + str(o.length) + " for |u| up to " +

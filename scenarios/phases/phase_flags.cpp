@@ -29,6 +29,7 @@ void check_phase_flags(const PhaseSettings& p, double lx) {
   // A bin narrower than a disk holds a disk or none: its density is noise, and the rows
   // grow to lx / bin bins per sample.
   require(p.bin_width >= 1, "--phase-bin " + format_number(p.bin_width) + " is narrower than a disk diameter");
+  require_whole_bins(p.bin_width, lx, "--phase-bin", "--lx");
   require(p.smooth_x <= lx,
           "--phase-smooth-x " + format_number(p.smooth_x) + " is wider than --lx " + format_number(lx));
   require(p.min_width <= lx,

@@ -57,6 +57,14 @@ double recorded_number(const std::string& run, const std::string& key, const std
   return v;
 }
 
+// A run's sample times: finite and increasing, or the file is damaged.
+void require_increasing(const std::vector<double>& times, const std::string& name) {
+  for (std::size_t k = 0; k < times.size(); ++k)
+    require(std::isfinite(times[k]) && (k == 0 || times[k] > times[k - 1]),
+            name + " is not a series of increasing times (row " + std::to_string(k) + ": " + format_number(times[k]) +
+                "): the file is damaged");
+}
+
 // The gas's mean x velocity at time t from the run's momentum series (per disk, linear
 // between samples; the run samples it at every field time); 0 for a run without one.
 class MeanFlow {
@@ -65,6 +73,10 @@ class MeanFlow {
     if (!h5::exists(file, "/timeseries/momentum_x") || !h5::exists(file, "/timeseries/time") || !(disks > 0)) return;
     times_ = h5::read_doubles(file, "/timeseries/time");
     momentum_ = h5::read_doubles(file, "/timeseries/momentum_x", times_.size());
+    require_increasing(times_, "/timeseries/time");
+    for (std::size_t k = 0; k < momentum_.size(); ++k)
+      require(std::isfinite(momentum_[k]),
+              "/timeseries/momentum_x holds " + format_number(momentum_[k]) + " at row " + std::to_string(k));
     for (double& p : momentum_) p /= disks;
   }
   double at(double t) const {
@@ -124,6 +136,8 @@ int main(int argc, char** argv) {
     require(h5::exists(f.id(), "/parameters"), run + " holds no /parameters: it is not a run's file");
     const h5::Handle parameters = h5::open_group(f.id(), "/parameters");
     const double lx = h5::read_double_attribute(parameters.get(), "lx");
+    require(std::isfinite(lx) && lx > 0 && lx < 1e15,
+            run + ": its /parameters lx " + format_number(lx) + " is not a box's length: the file is damaged");
     const h5::Handle root = h5::open_group(f.id(), "/");
     const std::map<std::string, std::string> recorded =
         h5::has_attribute(root.get(), "config") ? config_values(h5::read_string_attribute(root.get(), "config"))
@@ -137,6 +151,11 @@ int main(int argc, char** argv) {
 
     const h5::Rows rho = h5::read_double_rows(f.id(), "/rho_xt/rho");
     const std::vector<double> times = h5::read_doubles(f.id(), "/rho_xt/time", rho.rows);
+    require_increasing(times, "/rho_xt/time");
+    for (std::size_t k = 0; k < rho.values.size(); ++k)
+      require(std::isfinite(rho.values[k]) && rho.values[k] >= 0,
+              "/rho_xt/rho holds " + format_number(rho.values[k]) + " at row " + std::to_string(k / rho.width) +
+                  ", bin " + std::to_string(k % rho.width) + ", not a density: the file is damaged");
     const MeanFlow flow(f.id(), h5::has_attribute(parameters.get(), "n")
                                     ? double(h5::read_int_attribute(parameters.get(), "n"))
                                     : 0.0);

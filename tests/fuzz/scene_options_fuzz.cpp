@@ -46,9 +46,9 @@ void remove_work_dir() {
 void declare_into(CLI::App& app, SceneOptions& o) {
   add_scene_options(app, o);
   app.get_option("--out")->transform([](const std::string&) { return out_path; });
-  // --resume passes the checkpointed flags as a second --config in the temporary
-  // directory, which is work_dir; that one is kept.
-  const std::string resume_prefix = (work_dir / "shaker-resume-").string();
+  // The layered defaults (a resumed run's flags, a preset's, fitted bins) come as a second
+  // --config in the temporary directory, which is work_dir; that one is kept.
+  const std::string resume_prefix = (work_dir / "shaker-defaults-").string();
   app.get_config_ptr()->transform([resume_prefix](const std::string& path) {
     return path.rfind(resume_prefix, 0) == 0 ? path : config_path;
   });

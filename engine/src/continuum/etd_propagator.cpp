@@ -70,10 +70,11 @@ StabilityCheck check_stability(const NormalFormParameters& p, const std::vector<
       const double b = p.nu * k * k, c = k * k * (p.eps + g + k * k);
       const double growth = (-b + std::sqrt(std::complex<double>(b * b - 4 * c))).real() / 2;
       const double allowed = std::max(1.0, std::exp(2 * p.dt * growth)) + 1e-9;
-      const double excess = rho / allowed;
+      // Propagators that overflowed (a huge eps or k) are NaN or infinite: the worst case.
+      const double excess = std::isfinite(rho) ? rho / allowed : std::numeric_limits<double>::infinity();
       if (excess > worst_excess) {
         worst_excess = excess;
-        worst = {rho <= allowed, k, rho, allowed};
+        worst = {std::isfinite(rho) && rho <= allowed, k, rho, allowed};
       }
     }
   }

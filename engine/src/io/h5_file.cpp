@@ -1,6 +1,9 @@
 #include "shaker/io/h5_file.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -106,6 +109,20 @@ constexpr H5T_class_t class_of() {
 }
 
 // `count`: the length the dataset must have (checked before allocating); none: any.
+// A damaged or crafted file can declare a dataset far larger than itself (a chunked one
+// whose chunks were never written reads as zeros): refuse one that would not fit in half
+// of this machine's memory, rather than die in the allocation.
+void check_fits_in_memory(const std::string& name, double bytes) {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  const double memory = pages > 0 && page > 0 ? double(pages) * double(page) : 0;
+  if (memory > 0 && bytes > memory / 2) {
+    char text[160];
+    std::snprintf(text, sizeof text, "dataset %s declares %.3g GB, more than half of this machine's memory (%.3g GB)",
+                  name.c_str(), bytes / 1e9, memory / 1e9);
+    throw std::runtime_error(text);
+  }
+}
+
 template <class T>
 std::vector<T> read_1d(hid_t loc, const std::string& name, hid_t mem_type, std::optional<std::size_t> count = {}) {
   Handle set(check_id(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), "open dataset " + name));
@@ -113,6 +130,7 @@ std::vector<T> read_1d(hid_t loc, const std::string& name, hid_t mem_type, std::
   if (count && n != *count)
     throw std::runtime_error("dataset " + name + " has " + std::to_string(n) + " values, expected " +
                              std::to_string(*count));
+  check_fits_in_memory(name, double(n) * sizeof(T));
   std::vector<T> out(n);
   if (n > 0) check(H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + name);
   return out;
@@ -334,6 +352,7 @@ Rows read_double_rows(hid_t loc, const std::string& name) {
     throw std::runtime_error("dataset " + name + " does not hold floating-point numbers");
   if (dims[1] != 0 && dims[0] > std::numeric_limits<std::size_t>::max() / 8 / dims[1])
     throw std::runtime_error("dataset " + name + " claims more values than memory holds");
+  check_fits_in_memory(name, double(dims[0]) * double(dims[1]) * sizeof(double));
   Rows out{std::size_t(dims[0]), std::size_t(dims[1]), {}};
   out.values.resize(out.rows * out.width);
   if (!out.values.empty())

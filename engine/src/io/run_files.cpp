@@ -70,6 +70,7 @@ RunFiles RunFiles::claim(const std::string& requested, bool resume, bool overwri
   if (!fs::is_directory(parent)) refuse(flag + ": " + parent.string() + " is not a directory");
   if (::access(parent.c_str(), W_OK | X_OK) != 0)
     refuse(flag + ": cannot write in " + parent.string() + " (" + errno_text() + ")");
+  check_name_length(out, flag);
 
   // The lock file may be left behind by a killed run; holding its flock is what counts.
   // Another run may unlink it between our open and our flock, so the inode we lock must
@@ -106,6 +107,9 @@ RunFiles RunFiles::claim(const std::string& requested, bool resume, bool overwri
   const bool has_checkpoint = exists_as_regular_file(files.checkpoint(), flag);
   if (!resume) {
     if (has_out && !overwrite) refuse("output " + out + " exists (use --overwrite to replace it)");
+    if (has_partial && !has_checkpoint && !overwrite)
+      refuse(flag + " holds a run that stopped before its first checkpoint (" + files.partial() +
+             "): there is nothing to continue; pass --overwrite to start it anew");
     if ((has_partial || has_checkpoint) && !overwrite)
       refuse(flag + " holds a stopped run (" + (has_partial ? files.partial() : files.checkpoint()) +
              "): continue it with --resume, or pass --overwrite to discard it");
@@ -120,6 +124,17 @@ RunFiles RunFiles::claim(const std::string& requested, bool resume, bool overwri
       refuse("output " + out + " exists (use --overwrite to replace it when the resumed run completes)");
   }
   return files;
+}
+
+void RunFiles::check_name_length(const std::string& out, const std::string& flag_text) {
+  const fs::path path(out);
+  const fs::path parent = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  const long most = ::pathconf(parent.c_str(), _PC_NAME_MAX);
+  const std::string longest = path.filename().string() + ".checkpoint.tmp";
+  if (most > 0 && longest.size() > std::size_t(most))
+    refuse(flag_text + ": the run's files would have names of up to " + std::to_string(longest.size()) + " bytes (" +
+           path.filename().string() + ".checkpoint.tmp), beyond the " + std::to_string(most) +
+           " a file name may have there: choose a shorter name");
 }
 
 std::string RunFiles::resolve(const std::string& out) {

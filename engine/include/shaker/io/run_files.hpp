@@ -21,7 +21,8 @@ class RunFiles {
   // existing result and a stopped run's files unless `overwrite` (then it discards the
   // stopped run's files at once, and replaces the result when it completes); a resumed
   // run needs the stopped run's .partial and .checkpoint, and refuses an existing result
-  // unless `overwrite`. A symbolic link is followed:
+  // unless `overwrite`; a name too long for the run's files (check_name_length). A
+  // symbolic link is followed:
   // the result replaces the file it points to (the link stays) and the run's other files
   // live beside that file.
   static RunFiles claim(const std::string& out, bool resume, bool overwrite);
@@ -35,6 +36,12 @@ class RunFiles {
   std::string partial() const { return out_ + ".partial"; }
   std::string checkpoint() const { return out_ + ".checkpoint"; }
   std::string lock() const { return out_ + ".lock"; }
+
+  // Throws std::invalid_argument (`flag_text`: what to blame) when the longest name of the
+  // run's files on `out` (<out>.checkpoint.tmp, written while a checkpoint is saved) would
+  // exceed what a file name may have in its directory: the run would otherwise fail at
+  // its first checkpoint, with a raw system error.
+  static void check_name_length(const std::string& out, const std::string& flag_text);
 
   // Where the run's files are for --out `out`: a symbolic link resolved, else `out`.
   static std::string resolve(const std::string& out);
