@@ -100,6 +100,8 @@ add_test(NAME phases_reanalysis_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/phases_
 # The readers of shaker's own files (shaker-phases, shaker-eos --report, an ensemble's
 # members) on damaged and crafted copies: done, or refused in one line.
 add_test(NAME readers_damage_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readers_damage_test.sh ${CMAKE_BINARY_DIR}/bin)
+# Every binary's own flags: random command lines from each --help, run with --check.
+add_test(NAME binaries_fuzz_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/binaries_fuzz_test.sh ${CMAKE_BINARY_DIR}/bin)
 # tools/paper: the paper's set in --quick mode (stopped, continued, recorded, checked), and
 # the report's CSV and tables against the records of the paper-size runs (docs/paper/).
 add_test(NAME paper_pipeline_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper_pipeline_test.sh ${CMAKE_BINARY_DIR}/bin)

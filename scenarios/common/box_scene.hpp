@@ -21,6 +21,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "output_flags.hpp"
 #include "run_to_end.hpp"
 #include "scene_options.hpp"
 #include "scene_record.hpp"
@@ -128,6 +129,11 @@ int run_box_scene(const std::string& program, const SceneOptions& o, const std::
                   const std::optional<UniformGravity>& gravity = std::nullopt) {
   // Before any file exists: a signal that comes once the .partial is there is a stop (with
   // a checkpoint), never the default action.
+  if (o.check) {
+    print_checked(program, std::to_string(o.particle_count()) + " disks in " + format_number(o.lx) + " x " +
+                               format_number(o.ly) + ", engine " + o.engine + ", to t = " + format_number(o.t_end));
+    return 0;
+  }
   install_stop_handlers();
   const RunFiles files = RunFiles::claim(o.out, o.resume, o.overwrite);
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();

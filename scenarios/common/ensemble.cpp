@@ -14,10 +14,12 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <thread>
 
+#include "output_flags.hpp"
 #include "run_scene.hpp"
 #include "scene_options.hpp"
 #include "shaker/analysis/mean_error.hpp"
@@ -193,21 +195,26 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
                  char** argv, const EnsembleSettings& e) {
   require(e.members > 0, "--ensemble " + std::to_string(e.members) + " must be positive");
   require(e.jobs >= 0, "--jobs " + std::to_string(e.jobs) + " is negative");
-  install_stop_handlers();
-  const RunFiles files = RunFiles::claim(o.out, false, o.overwrite);
+  // --check claims nothing: the members are checked where they would be.
+  std::optional<RunFiles> claimed;
+  if (!o.check) {
+    install_stop_handlers();
+    claimed.emplace(RunFiles::claim(o.out, false, o.overwrite));
+  }
+  const std::string ensemble_out = claimed ? claimed->out() : RunFiles::resolve(o.out);
   const int cores = tbb::info::default_concurrency();
   const int jobs = std::min(e.members, e.jobs > 0 ? e.jobs : cores);
   bool threads_given = false;
   const std::vector<std::string> shared = shared_args(argc, argv, threads_given);
 
   // The last member's seed has the most digits, so the longest names.
-  RunFiles::check_name_length(member_path(files.out(), o.seed + std::uint64_t(e.members - 1)), "--out " + o.out);
+  RunFiles::check_name_length(member_path(ensemble_out, o.seed + std::uint64_t(e.members - 1)), "--out " + o.out);
   std::vector<Member> members(std::size_t(e.members));
   std::vector<std::size_t> todo;
   for (std::size_t k = 0; k < members.size(); ++k) {
     Member& m = members[k];
     m.seed = o.seed + k;
-    m.out = member_path(files.out(), m.seed);
+    m.out = member_path(ensemble_out, m.seed);
     if (std::filesystem::exists(m.out) && !o.overwrite) {
       check_member(program, config, m.out, m.seed, true);
       m.status = 0;  // completed by an earlier invocation
@@ -216,6 +223,11 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
         check_member(program, config, m.out, m.seed, false);
       todo.push_back(k);
     }
+  }
+  if (o.check) {
+    print_checked(program, "an ensemble of " + std::to_string(e.members) + " seeds from " + std::to_string(o.seed) +
+                               ", " + std::to_string(todo.size()) + " to run");
+    return 0;
   }
   if (!o.quiet)
     std::fprintf(stderr, "%s: ensemble of %d seeds from %llu, %zu to run, %d at a time\n", program.c_str(),
@@ -283,7 +295,7 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
   }
   for (const std::string& name : e.figures) summarize_figure(name, values[name], s);
   s.print(stdout);
-  RunOutput out(files.out(), RunFiles::new_run_id());
+  RunOutput out(ensemble_out, RunFiles::new_run_id());
   {
     h5::Handle root = out.group("/");
     h5::set_attribute(root.get(), "program", program);
@@ -299,7 +311,7 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
     s.write(summary.get());
   }
   out.finish();
-  std::printf("output: %s\n", files.out().c_str());
+  std::printf("output: %s\n", ensemble_out.c_str());
   return 0;
 }
 

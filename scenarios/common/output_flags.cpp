@@ -1,6 +1,7 @@
 #include "common/output_flags.hpp"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -27,6 +28,14 @@ CLI::Validator uint64_validator() {
         return {};
       },
       "UINT64");
+}
+
+CLI::Option* add_check_flag(CLI::App& app, bool& check) {
+  return app.add_flag("--check", check, "check every flag and input as for the work, then exit 0 without working");
+}
+
+void print_checked(const std::string& program, const std::string& what) {
+  std::printf("%s: checked: %s; nothing run (--check)\n", program.c_str(), what.c_str());
 }
 
 CLI::Validator config_file_validator() {

@@ -13,6 +13,14 @@ namespace shaker {
 CLI::Option* add_output_flags(CLI::App& app, std::string& out, bool& overwrite, bool& resume, bool& quiet,
                               const std::string& what);
 
+// --check: every flag, file and setting checked as for the work, then exit 0 with one
+// `<program>: checked: ...` line on stdout instead of working; --out is not claimed (no
+// file or directory is made). What a user runs before a week-long job, and what the
+// binaries' fuzzer (tests/binaries_fuzz_test.sh) drives.
+CLI::Option* add_check_flag(CLI::App& app, bool& check);
+// The line --check prints.
+void print_checked(const std::string& program, const std::string& what);
+
 // Seeds and counts are unsigned 64-bit: a longer number must not saturate to 2^64 - 1
 // unnoticed, nor a sign wrap round (-1 read as 18446744073709551615).
 CLI::Validator uint64_validator();

@@ -167,6 +167,7 @@ void add_run_options(CLI::App& app, RunOptions& o) {
       ->capture_default_str();
   app.add_option("--threads", o.threads, "worker threads (0: all cores)")->capture_default_str();
   add_output_flags(app, o.out, o.overwrite, o.resume, o.quiet, "run");
+  add_check_flag(app, o.check);
   app.add_option("--checkpoint-every", o.checkpoint_every, "wall seconds between checkpoints (0: only when stopped)")
       ->capture_default_str();
   app.add_option("--stop-at", o.stop_at,
@@ -382,7 +383,7 @@ std::map<std::string, std::pair<std::string, std::string>> trajectory_keys(const
   // --out too: the checkpoint was found through it, whatever its spelling (rel.h5,
   // ./rel.h5, its absolute path, a link to it).
   static const std::set<std::string> free = {"t-end", "threads", "quiet", "resume", "checkpoint-every",
-                                             "overwrite", "config", "stop-at", "out"};
+                                             "overwrite", "config", "stop-at", "out", "check"};
   std::map<std::string, std::pair<std::string, std::string>> keys;
   std::istringstream in(config);
   for (std::string line; std::getline(in, line);) {
@@ -404,7 +405,8 @@ std::string config_text_of(const CLI::App& app) {
   std::istringstream in(app.config_to_str(true, false));
   std::string text;
   for (std::string line; std::getline(in, line);)
-    if (line.size() < 3 || line.compare(line.size() - 3, 3, "=\"\"") != 0) text += line + "\n";
+    if ((line.size() < 3 || line.compare(line.size() - 3, 3, "=\"\"") != 0) && !line.starts_with("check="))
+      text += line + "\n";
   return text;
 }
 

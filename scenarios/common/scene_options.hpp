@@ -52,6 +52,7 @@ struct RunOptions {
   bool overwrite = false;
   bool quiet = false;
   bool resume = false;
+  bool check = false;             // --check: validate, then exit without running
   double checkpoint_every = 600;  // wall seconds
   std::optional<double> stop_at;  // stop as a signal would once the simulated time reaches it
   std::string preset;             // a scene's named run (scene_preset.hpp); empty where a scene has none

@@ -242,7 +242,7 @@ int main(int argc, char** argv) {
   SceneOptions o;
   SweepOptions s;
   PointPlan plan;
-  bool overwrite = false, resume = false, quiet = false;
+  bool overwrite = false, resume = false, quiet = false, check = false;
   std::size_t max_points = 0;
   std::string report;
   CLI::App app("shaker-eos: equation of state p_xx(n0) of the vibrated box and its van der Waals loop", "shaker-eos");
@@ -281,6 +281,7 @@ int main(int argc, char** argv) {
   app.add_option("--significance", s.loop.significance, "standard errors of negative slope that make a loop")
       ->capture_default_str();
   add_output_flags(app, o.out, overwrite, resume, quiet, "sweep")->required(false);
+  add_check_flag(app, check);
   app.add_option("--report", report,
                  "analyse the points of a sweep's file (finished, or the .partial of a stopped one) again and print the report, with "
                  "this command's --degree and --significance; the file is not changed")
@@ -324,6 +325,10 @@ int main(int argc, char** argv) {
     for (const SweepPoint& p : all) validate(point_options(o, p));  // every point's box, before any work
   } catch (const std::exception& e) {
     return error(e.what(), 1);
+  }
+  if (check) {
+    if (ranks->lead()) print_checked("shaker-eos", std::to_string(all.size()) + " points");
+    return 0;
   }
 
   install_stop_handlers();  // before any file exists, as in every scene

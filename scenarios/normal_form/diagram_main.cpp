@@ -38,6 +38,7 @@ struct Options {
   std::size_t points = 512;
   StabilityProbe probe;
   int jobs = 0;
+  bool check = false;
   std::string out;
   bool overwrite = false, resume = false, quiet = false;
   std::size_t max_cells = 0;
@@ -158,6 +159,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--jobs", o.jobs, "cells probed at once (0: all cores)")->capture_default_str();
   add_output_flags(app, o.out, o.overwrite, o.resume, o.quiet, "diagram");
+  add_check_flag(app, o.check);
   app.add_option("--max-cells", o.max_cells, "stop, as SIGINT would, after this many cells (0: no limit)")
       ->check(uint64_validator());
   try {
@@ -170,6 +172,10 @@ int main(int argc, char** argv) {
   try {
     default_grid(o);
     validate(o);
+    if (o.check) {
+      print_checked(program, std::to_string(o.eps.size() * o.mean.size()) + " cells");
+      return 0;
+    }
     install_stop_handlers();  // before any file exists, as in every scene
     RowRun run(o.out, o.resume, o.overwrite, describe(o));
     std::vector<Cell> cells = o.resume ? read_cells(run.output()) : std::vector<Cell>{};

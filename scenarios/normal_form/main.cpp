@@ -122,6 +122,7 @@ void declare(CLI::App& app, Options& o, SceneOptions& files) {
   app.add_option("--sample-every", o.sample_every, "interval of the samples (u, j rows, H, bubbles)")
       ->capture_default_str();
   add_output_flags(app, files.out, o.overwrite, files.resume, o.quiet, "run");
+  add_check_flag(app, files.check);
   app.add_option("--checkpoint-every", o.checkpoint_every, "wall seconds between checkpoints (0: only when stopped)")
       ->capture_default_str();
   app.add_option("--stop-at", o.stop_at,
@@ -299,6 +300,13 @@ void load_checkpoint(const RunFiles& files, RunOutput& out, NormalFormSolver& so
 }
 
 int run(const Options& o, const SceneOptions& where, const std::string& config) {
+  if (where.check) {
+    const NormalFormParameters p = o.parameters();
+    check_time_step(o, initial_u(p, o.profile()));
+    print_checked(program, std::to_string(p.points) + " points over " + str(p.length) + ", dt " + str(p.dt) +
+                               ", to t = " + str(o.t_end));
+    return 0;
+  }
   // Before any file exists: a signal that comes once the .partial is there is a stop.
   install_stop_handlers();
   const RunFiles files = RunFiles::claim(where.out, where.resume, o.overwrite);

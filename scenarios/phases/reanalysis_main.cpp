@@ -112,7 +112,7 @@ std::vector<double> in_frame(std::span<const double> row, double shift) {
 
 int main(int argc, char** argv) {
   std::string run, out;
-  bool overwrite = false, resume = false, quiet = false;
+  bool overwrite = false, resume = false, quiet = false, check = false;
   PhaseSettings phases;
   CLI::App app(std::string(program) +
                    ": the phases of a finished run found again from its stored rho(x, t), with the run's --phase-* "
@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
                program);
   app.add_option("run", run, "the run's HDF5 file")->required();
   add_output_flags(app, out, overwrite, resume, quiet, "analysis");
+  add_check_flag(app, check);
   declare_phase_flags(app, phases);
   try {
     app.parse(argc, argv);
@@ -171,6 +172,10 @@ int main(int argc, char** argv) {
     std::error_code same_error;
     require(!std::filesystem::equivalent(run, RunFiles::resolve(out), same_error),
             "--out " + out + " is the run " + run + " being read: choose another --out");
+    if (check) {
+      print_checked(program, std::to_string(rho.rows) + " rows of " + std::to_string(rho.width) + " bins");
+      return 0;
+    }
     RunFiles files = RunFiles::claim(out, false, overwrite);
     if (!quiet)
       std::fprintf(stderr, "%s: %s: %zu rows of %zu bins, t = %g to %g, phases in %zu bins of %g\n", program,
