@@ -155,6 +155,7 @@ refuse "--block 1e-09 is shorter than the sampling interval" --q 0.01 --n0 0.1 0
 refuse "--collisions 0 must be finite and positive" --q 0.01 --n0 0.1 0.2 --collisions 0
 refuse "--pxx-error 1 must be a share of p_xx in \[0, 1)" --q 0.01 --n0 0.1 0.2 --pxx-error 1
 refuse "--max-collisions 100 is below --collisions 300" --q 0.01 --n0 0.1 0.2 --collisions 300 --max-collisions 100
+refuse "--first-seed 9007199254740991 with --seeds 4 passes 2^53" --q 0.01 --n0 0.1 0.2 --first-seed 9007199254740991
 refuse "--seeds 1000000000 makes 2e+09 points" --q 0.01 --n0 0.1 0.2 --seeds 1000000000
 if "$eos" --report "$dir/missing.h5" 2>"$dir/err"; then echo "FAIL: reported a missing file"; exit 1; fi
 [[ $(wc -l <"$dir/err") -eq 1 ]] || { echo "FAIL: --report of a missing file:"; cat "$dir/err"; exit 1; }

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -195,6 +196,9 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
                  char** argv, const EnsembleSettings& e) {
   require(e.members > 0, "--ensemble " + std::to_string(e.members) + " must be positive");
   require(e.jobs >= 0, "--jobs " + std::to_string(e.jobs) + " is negative");
+  require(o.seed <= std::numeric_limits<std::uint64_t>::max() - std::uint64_t(e.members - 1),
+          "--seed " + std::to_string(o.seed) + " with --ensemble " + std::to_string(e.members) +
+              " runs past the last seed, 2^64 - 1");
   // --check claims nothing: the members are checked where they would be.
   std::optional<RunFiles> claimed;
   if (!o.check) {
@@ -286,8 +290,8 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
 
   Summary s;
   s.add("members", double(e.members));
-  std::vector<double> seeds;
-  for (const Member& m : members) seeds.push_back(double(m.seed));
+  std::vector<std::uint64_t> seeds;  // as integers: a float64 holds seeds only up to 2^53
+  for (const Member& m : members) seeds.push_back(m.seed);
   std::map<std::string, std::vector<double>> values;
   for (const Member& m : members) {
     const h5::File f = h5::File::open_read(m.out);

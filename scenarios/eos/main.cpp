@@ -99,6 +99,12 @@ void check_sweep(const SweepOptions& s, const PointPlan& plan) {
   check_distinct(s.q, "--q");
   check_distinct(s.n0, "--n0");
   if (s.seeds < 2) throw std::invalid_argument("--seeds " + std::to_string(s.seeds) + ": errors need at least 2");
+  // The points' columns are float64, in which every whole number up to 2^53 is exact.
+  constexpr std::uint64_t exact = std::uint64_t(1) << 53;
+  if (s.first_seed > exact - std::uint64_t(s.seeds) + 1)
+    throw std::invalid_argument("--first-seed " + std::to_string(s.first_seed) + " with --seeds " +
+                                std::to_string(s.seeds) + " passes 2^53 = 9007199254740992, beyond which a sweep's "
+                                "file cannot hold a seed exactly");
   const double points = double(s.q.size()) * double(s.n0.size()) * double(s.seeds);
   if (points > 1e6)
     throw std::invalid_argument("--seeds " + std::to_string(s.seeds) + " makes " + format_number(points) +
