@@ -43,8 +43,10 @@ EnergyError energy_error(Engine& box, std::uint64_t steps) {
 // whose size is the restitution spread over contact phases (restitution_test: 5e-4 at
 // t_c / dt = 20), so the energy random-walks. The checks: the walk shrinks with dt, and
 // the final change is what a zero-mean walk of the measured steps gives (no drift).
+// `walls`: the box has its two walls (else it is periodic along y as well as x, and no
+// disk may meet a wall).
 template <class MakeBox>
-void check_energy_walk(const char* what, MakeBox make_box, std::uint64_t steps_at_20) {
+void check_energy_walk(const char* what, bool walls, MakeBox make_box, std::uint64_t steps_at_20) {
   auto coarse = make_box(20.0);
   const EnergyError c = energy_error(coarse, steps_at_20);
   auto fine = make_box(40.0);
@@ -55,8 +57,16 @@ void check_energy_walk(const char* what, MakeBox make_box, std::uint64_t steps_a
               what, (unsigned long long)l.pairs.contacts_begun,
               (unsigned long long)(l.bottom_wall_hits + l.top_wall_hits), (unsigned long long)steps_at_20,
               c.final_change, c.rms_increment, f.final_change, f.rms_increment);
+  CHECK(l.pairs.contacts_begun > 0);
   CHECK(l.pairs.dissipated_energy == 0);
-  CHECK(l.bottom_wall_injected + l.top_wall_injected == 0);
+  if (walls) {
+    // Elastic walls are met, and give and take nothing.
+    CHECK(l.bottom_wall_hits > 0);
+    CHECK(l.top_wall_hits > 0);
+    CHECK(l.bottom_wall_injected + l.top_wall_injected == 0);
+  } else {
+    CHECK(l.bottom_wall_hits + l.top_wall_hits == 0);
+  }
   // Stated bound at t_c / dt = 20: rms change per block (1e4 steps) below 5e-4 of E.
   CHECK(c.rms_increment < 5e-4);
   CHECK(c.rms_increment / f.rms_increment > 2.5);
@@ -65,7 +75,7 @@ void check_energy_walk(const char* what, MakeBox make_box, std::uint64_t steps_a
 }  // namespace
 
 TEST_CASE("elastic disks in a periodic box conserve energy over 1e6 steps") {
-  check_energy_walk("periodic, area fraction 0.39", [](double steps_per_contact) {
+  check_energy_walk("periodic, area fraction 0.39", false, [](double steps_per_contact) {
     return SmallScene{.n = 250, .lx = 20, .ly = 25, .restitution = 1, .steps_per_contact = steps_per_contact,
                       .calibrated = false}
         .periodic_box();
@@ -74,7 +84,7 @@ TEST_CASE("elastic disks in a periodic box conserve energy over 1e6 steps") {
 
 // The elastic walls mirror position and velocity exactly and add nothing to the walk.
 TEST_CASE("elastic disks between elastic walls conserve energy over 1e6 steps") {
-  check_energy_walk("elastic walls, area fraction 0.08", [](double steps_per_contact) {
+  check_energy_walk("elastic walls, area fraction 0.08", true, [](double steps_per_contact) {
     return SmallScene{.n = 100, .lx = 20, .ly = 50, .restitution = 1, .steps_per_contact = steps_per_contact,
                       .calibrated = false}
         .elastic_box();

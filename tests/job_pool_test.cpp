@@ -35,14 +35,24 @@ TEST_CASE("a stop after a count of results holds for jobs that take no time") {
 }
 
 TEST_CASE("a job that throws is rethrown and stops the jobs not yet started") {
-  std::size_t handed = 0;
-  CHECK_THROWS_WITH_AS(run_jobs<int>(
-                           10000, 2,
-                           [](std::size_t k) {
-                             if (k == 3) throw std::runtime_error("job 3 failed");
-                             return 0;
-                           },
-                           [&](int&) { ++handed; }, [] { return false; }),
-                       "job 3 failed", std::runtime_error);
-  CHECK(handed < 10000);
+  for (const int jobs : {1, 2}) {
+    CAPTURE(jobs);
+    std::size_t handed = 0;
+    CHECK_THROWS_WITH_AS(run_jobs<int>(
+                             10000, jobs,
+                             [](std::size_t k) {
+                               if (k == 3) throw std::runtime_error("job 3 failed");
+                               return 0;
+                             },
+                             [&](int&) { ++handed; }, [] { return false; }),
+                         "job 3 failed", std::runtime_error);
+    if (jobs == 1) {
+      // One worker takes the jobs in order: the three before the throw, none after it.
+      CHECK(handed == 3);
+    } else {
+      // The other worker may finish what it took before it saw the throw, but a pool that
+      // went on would hand all 9999 other results.
+      CHECK(handed < 9999);
+    }
+  }
 }
