@@ -424,34 +424,6 @@ double default_value(const std::vector<std::pair<std::string, std::string>>& def
   return std::nan("");
 }
 
-// A preset that keeps N (ScenePreset::held_count): the box's width from the density and
-// height in effect, unless --lx is set. A --n given is the count held, at the preset's
-// density (which --n otherwise replaces).
-void hold_count(const CLI::App& first, const ScenePreset& preset,
-                std::vector<std::pair<std::string, std::string>>& defaults) {
-  if (first.get_option("--lx")->count() > 0 ||
-      std::any_of(defaults.begin(), defaults.end(), [](const auto& d) { return d.first == "lx"; }))
-    return;
-  std::vector<std::pair<std::string, std::string>> preset_lines;
-  for (const std::string& line : preset.flags) preset_lines.emplace_back(line.substr(0, line.find('=')), line);
-  auto in_effect = [&](const std::string& key) {
-    const CLI::Option* flag = first.get_option("--" + key);
-    if (flag->count() > 0) return flag->as<double>();
-    double value = default_value(defaults, key);
-    if (std::isnan(value)) value = default_value(preset_lines, key);
-    return std::isnan(value) ? std::strtod(flag->get_default_str().c_str(), nullptr) : value;
-  };
-  const CLI::Option* n = first.get_option("--n");
-  const double configured = default_value(defaults, "n");
-  const double count = n->count() > 0 ? n->as<double>() : std::isnan(configured) ? double(preset.held_count) : configured;
-  const double n0 = in_effect("n0"), ly = in_effect("ly");
-  // Left to validation when the density or height is not a positive number.
-  if (!(n0 > 0) || !(ly > 0) || !std::isfinite(count / (n0 * ly))) return;
-  char lx[40];
-  std::snprintf(lx, sizeof lx, "lx=%.12g", count / (n0 * ly));
-  defaults.emplace_back("lx", lx);
-}
-
 // A value in effect: the user's (command line or --config), else the defaults', else the
 // flag's own default. NaN where it is not a number.
 double value_in_effect(const CLI::App& first, const std::vector<std::pair<std::string, std::string>>& defaults,
@@ -471,6 +443,31 @@ double value_in_effect(const CLI::App& first, const std::vector<std::pair<std::s
   const std::string text = flag->get_default_str();
   const double v = std::strtod(text.c_str(), &end);
   return end != text.c_str() && *end == '\0' ? v : std::nan("");
+}
+
+// A preset that keeps N (ScenePreset::held_count): the box's width from the density and
+// height in effect, unless --lx is set. A --n given is the count held, at the preset's
+// density (which --n otherwise replaces).
+void hold_count(const CLI::App& first, const ScenePreset& preset,
+                std::vector<std::pair<std::string, std::string>>& defaults) {
+  if (first.get_option("--lx")->count() > 0 ||
+      std::any_of(defaults.begin(), defaults.end(), [](const auto& d) { return d.first == "lx"; }))
+    return;
+  // The preset's own lines under the defaults: those a flag of the user's excluded (its
+  // --n0 under a --n) still say the density the count is held at.
+  std::vector<std::pair<std::string, std::string>> layered;
+  for (const std::string& line : preset.flags) layered.emplace_back(line.substr(0, line.find('=')), line);
+  layered.insert(layered.end(), defaults.begin(), defaults.end());
+  auto in_effect = [&](const std::string& key) { return value_in_effect(first, layered, key); };
+  const CLI::Option* n = first.get_option("--n");
+  const double configured = default_value(defaults, "n");
+  const double count = n->count() > 0 ? n->as<double>() : std::isnan(configured) ? double(preset.held_count) : configured;
+  const double n0 = in_effect("n0"), ly = in_effect("ly");
+  // Left to validation when the density or height is not a positive number.
+  if (!(n0 > 0) || !(ly > 0) || !std::isfinite(count / (n0 * ly))) return;
+  char lx[40];
+  std::snprintf(lx, sizeof lx, "lx=%.12g", count / (n0 * ly));
+  defaults.emplace_back("lx", lx);
 }
 
 // Bins along the periodic x that the user did not set (a flag's default, a preset's) and
