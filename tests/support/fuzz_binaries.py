@@ -3,7 +3,7 @@
     fuzz_binaries.py BIN_DIR WORK_DIR SEED COMMANDS [PROGRAM...]
 
 For each program (default: all of them) the flags are read from its --help, and
-COMMANDS command lines are drawn with SEED: one to four of its flags (and sometimes its
+COMMANDS command lines are drawn with SEED (a stream of its own per program): one to four of its flags (and sometimes its
 presets, a --config file of random keys, --resume), each with a value drawn from numbers
 at the edges (0, negative, 1e-300, 1e300, 2^64, NaN, infinities, empty, text) and
 ordinary ones. Each runs with --check, so that an accepted command is checked as for
@@ -74,10 +74,11 @@ def command(rng, bin_dir, program, flags, presets, work, run_file, k):
 def main():
     bin_dir, work, seed, count = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
     programs = sys.argv[5:] or PROGRAMS
-    rng = random.Random(seed)
     run_file = os.path.join(work, "run.h5")
     failures = checks = accepted = 0
     for program in programs:
+        # Each program its own stream: its command lines do not depend on which others run.
+        rng = random.Random(f"{seed}:{program}")
         flags, presets = flags_of(bin_dir, program), presets_of(bin_dir, program)
         if not flags:
             print(f"FAIL: {program}: no flags read from --help")
