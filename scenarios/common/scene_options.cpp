@@ -21,6 +21,7 @@
 #include "shaker/io/checkpoint.hpp"
 #include "shaker/io/h5_file.hpp"
 #include "shaker/io/run_files.hpp"
+#include "shaker/util/physical_memory.hpp"
 
 namespace shaker {
 
@@ -76,11 +77,6 @@ void require_finite(double v, const char* flag) {
 // area (the cell grids), from the engines' measured bytes per disk (bench/README.md).
 constexpr double bytes_per_disk = 600;
 constexpr double bytes_per_unit_area = 16;
-
-double physical_memory_bytes() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && page > 0 ? double(pages) * double(page) : 0;
-}
 }  // namespace
 
 std::size_t BoxOptions::particle_count() const {

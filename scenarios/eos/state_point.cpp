@@ -143,9 +143,9 @@ PointResult measure(Engine& e, const SceneOptions& o, const PointPlan& plan, con
   r.share_made_elastic = share_elastic();
   r.collapsed = collapsed;
 
-  std::vector<double> temperatures, pressures;
-  for (const Block& b : blocks) temperatures.push_back(b.temperature), pressures.push_back(b.pxx);
-  const analysis::MeanError t_all = analysis::mean_error(temperatures), p_all = analysis::mean_error(pressures);
+  std::vector<double> temperatures;
+  for (const Block& b : blocks) temperatures.push_back(b.temperature);
+  const analysis::MeanError t_all = analysis::mean_error(temperatures), p_all = analysis::mean_error(block_pxx);
   r.temperature = t_all.mean, r.temperature_block_error = t_all.error;
   r.pxx = p_all.mean, r.pxx_block_error = p_all.error;
   r.temperature_x = sum_tx / samples, r.temperature_y = sum_ty / samples;

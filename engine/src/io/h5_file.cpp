@@ -1,13 +1,13 @@
 #include "shaker/io/h5_file.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 #include <type_traits>
+
+#include "shaker/util/physical_memory.hpp"
 
 namespace shaker::h5 {
 
@@ -113,8 +113,7 @@ constexpr H5T_class_t class_of() {
 // whose chunks were never written reads as zeros): refuse one that would not fit in half
 // of this machine's memory, rather than die in the allocation.
 void check_fits_in_memory(const std::string& name, double bytes) {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  const double memory = pages > 0 && page > 0 ? double(pages) * double(page) : 0;
+  const double memory = physical_memory_bytes();
   if (memory > 0 && bytes > memory / 2) {
     char text[160];
     std::snprintf(text, sizeof text, "dataset %s declares %.3g GB, more than half of this machine's memory (%.3g GB)",
