@@ -24,7 +24,7 @@ using namespace shaker::bench;
 
 namespace {
 
-using Engine = BoxEngine;
+using Engine = BoxEngine<>;
 
 struct Sample {
   double particle_steps_per_s, steps_per_build, build_ns_per_disk, entries_per_disk, neighbor_share;

@@ -24,8 +24,6 @@ using namespace shaker::bench;
 
 namespace {
 
-using Engine = BoxEngine;
-
 // What one parallel region of `threads` tasks costs beyond its work, when each task works
 // for `work` seconds (a step's length: the sweep is one such region per step): the start
 // of the tasks on the other threads and the join. The median of batches, so that a
@@ -57,10 +55,11 @@ struct Sample {
   double skin_end = 0;  // the skin of the last list (the adapted one with --adapt-skin)
 };
 
+template <class Law>
 Sample measure(const PaperScene& s, const Particles& start, int threads, std::uint64_t steps) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   const std::size_t n = start.size();
-  Engine e(s.settings(n), s.law(), start, s.thermal_bottom(), s.elastic_top());
+  BoxEngine<Law> e(s.settings(n), s.law<Law>(), start, s.thermal_bottom(), s.elastic_top());
   const auto t0 = std::chrono::steady_clock::now();
   e.run(steps);
   Sample r;
@@ -86,10 +85,8 @@ static int run(int argc, char** argv) {
   flags.particle_steps = 2e8;
   flags.takes.contact = true;
   flags.add_to(app);
-  std::string contact_model = "plain";
-  app.add_option("--contact-model", contact_model, "plain or matched (hard-disk matching), as in shaker-box")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"plain", "matched"}));
+  std::string contact_law = std::string(LinearSpringDashpot::name);
+  add_contact_law_option(app, contact_law);
   bool adapt_skin = false;
   app.add_flag("--adapt-skin", adapt_skin, "the skin chosen at each list build, from --skin on, as in shaker-box");
   double prune_shell = -1;
@@ -100,7 +97,7 @@ static int run(int argc, char** argv) {
   if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
   PaperScene base;
   base.tc = flags.tc, base.steps_per_contact = flags.steps_per_contact, base.skin = flags.skin;
-  base.matched = contact_model == "matched";
+  base.contact_law = contact_law;
   base.adapt_skin = adapt_skin;
   base.prune_shell = prune_shell;
   const std::vector<int>& threads = flags.threads;
@@ -109,7 +106,7 @@ static int run(int argc, char** argv) {
 
   print_build_line("shaker-bench-throughput");
   std::printf("# t_c %g, %g steps per contact (dt %g), %s contacts, skin %g%s%s\n", base.tc, base.steps_per_contact,
-              base.dt(), contact_model.c_str(), base.skin, adapt_skin ? " adapted from its first build on" : "",
+              base.dt(), contact_law.c_str(), base.skin, adapt_skin ? " adapted from its first build on" : "",
               prune_shell == 0  ? ", every entry scanned"
               : prune_shell > 0 ? (", entries pruned to a shell of " + std::to_string(prune_shell)).c_str()
                                 : "");
@@ -126,7 +123,10 @@ static int run(int argc, char** argv) {
       const auto steps = std::max<std::uint64_t>(1000, static_cast<std::uint64_t>(particle_steps / n));
       std::map<int, std::vector<Sample>> runs;
       for (int r = 0; r < repeat; ++r)
-        for (const int t : threads) runs[t].push_back(measure(scene, start, t, steps));
+        for (const int t : threads)
+          runs[t].push_back(scene.with_law([&](auto law) {
+            return measure<typename decltype(law)::type>(scene, start, t, steps);
+          }));
       double base_rate = 0;
       for (const int t : threads) {
         const auto& rs = runs[t];
@@ -164,7 +164,7 @@ static int run(int argc, char** argv) {
     }
   write_report(flags.json, "throughput",
                {{"q", base.q}, {"ly", base.ly}, {"tc", base.tc}, {"steps_per_contact", base.steps_per_contact},
-                {"contact_model", contact_model},
+                {"contact_law", contact_law},
                 {"skin", base.skin}, {"adapt_skin", adapt_skin}, {"prune_shell", prune_shell}, {"t_relax", t_relax},
                 {"particle_steps", particle_steps}},
                results);

@@ -1,6 +1,7 @@
 add_library(shaker_engine
   src/state/particles.cpp
   src/contact/restitution_calibration.cpp
+  src/contact/hertz_calibration.cpp
   src/neighbor/cell_binning.cpp
   src/neighbor/cell_list.cpp
   src/neighbor/kd_tree_list.cpp

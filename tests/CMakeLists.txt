@@ -42,6 +42,8 @@ shaker_test(phase_tracker_test)
 shaker_test(phase_observer_test)
 shaker_test(job_pool_test)
 shaker_test(hard_matched_contact_test)
+shaker_test(hertz_contact_test)
+shaker_test(recipes_test)
 target_link_libraries(job_pool_test PRIVATE shaker_scene)
 
 add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)

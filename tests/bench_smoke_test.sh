@@ -16,9 +16,9 @@ common=(--t-relax 20 --repeat 1 --cache "$dir/cache")
   --json "$dir/ed_density.json" >/dev/null
 "$bin/shaker-bench-ed" --n 1536 --collisions 2e4 --t-relax 20 --repeat 1 --json "$dir/ed.json" >/dev/null
 # A setting of the paper-cost table: matched contacts at a long step and a wide skin.
-"$bin/shaker-bench-throughput" --n 1536 --threads 1 --contact-model matched --tc 0.08 --steps-per-contact 5 \
+"$bin/shaker-bench-throughput" --n 1536 --threads 1 --contact-law matched --tc 0.08 --steps-per-contact 5 \
   --skin 1 --particle-steps 1e6 "${common[@]}" --json "$dir/cost-matched-0.08-5.json" >/dev/null
-if "$bin/shaker-bench-throughput" --contact-model soft >"$dir/err" 2>&1; then
+if "$bin/shaker-bench-throughput" --contact-law soft >"$dir/err" 2>&1; then
   echo "FAIL: an unknown contact model was accepted" >&2; exit 1
 fi
 grep -q "soft" "$dir/err" || { echo "FAIL: the error does not name the model: $(cat "$dir/err")" >&2; exit 1; }
@@ -51,7 +51,7 @@ assert len({(r["n"], r["threads"]) for r in json.load(open(os.path.join(d, "thro
 adapted = [r for r in json.load(open(os.path.join(d, "neighbors.json")))["results"] if r["adapted"]]
 assert len(adapted) == 2 and all(r["skin"] > 0 for r in adapted), adapted  # one per builder
 cost = json.load(open(os.path.join(d, "cost-matched-0.08-5.json")))["parameters"]
-assert cost["contact_model"] == "matched" and cost["tc"] == 0.08 and cost["skin"] == 1, cost
+assert cost["contact_law"] == "matched" and cost["tc"] == 0.08 and cost["skin"] == 1, cost
 PY
 /usr/bin/python3 "$src/tools/plot_bench.py" "$dir" >/dev/null
 for section in "The speed targets" "What the paper's runs cost" "DEM throughput" "Cost against density" "Effect costs" \

@@ -269,19 +269,18 @@ void mislist_pair(DemState& s, bool both) {
   out.cutoff = l.cutoff;
   out.offsets.assign(l.offsets.size(), 0);
   std::vector<std::uint8_t> flags;
-  std::vector<double> reach, damping;
+  auto history = s.contact_history;
+  for (auto& [name, column] : history) column.clear();
   for (const Entry& e : entries) {
     ++out.offsets[e.row + 1];
     out.neighbors.push_back(e.partner);
     if (!s.contact_flags.empty()) flags.push_back(s.contact_flags[e.from]);
-    if (!s.contact_reach.empty()) reach.push_back(s.contact_reach[e.from]);
-    if (!s.contact_damping_scale.empty()) damping.push_back(s.contact_damping_scale[e.from]);
+    for (std::size_t c = 0; c < history.size(); ++c) history[c].second.push_back(s.contact_history[c].second[e.from]);
   }
   std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
   s.list = out;
   s.contact_flags = flags;
-  s.contact_reach = reach;
-  s.contact_damping_scale = damping;
+  s.contact_history = history;
 }
 
 }  // namespace
@@ -309,22 +308,31 @@ TEST_CASE("checkpoints of both engines load and continue bit for bit") {
     scene.contact_time = 0.08;  // reaches of a few percent of a diameter
     scene.matched_up_to_speed = 4;
     const DemSettings settings = scene.settings();
+    using MatchedBox = ThermalBoxOf<MatchedSpringDashpot>;
     auto make = [&](DemState state) {
-      return ThermalBox(settings, scene.law(), std::move(state), thermal_bottom(scene.wall_temperature, scene.seed),
-                        elastic_top(scene.ly));
+      return MatchedBox(settings, scene.matched_law(), std::move(state),
+                        thermal_bottom(scene.wall_temperature, scene.seed), elastic_top(scene.ly));
     };
-    ThermalBox straight = scene.thermal_box();
+    MatchedBox straight = scene.thermal_box_of(scene.matched_law());
     std::size_t in_contact = 0;
+    auto column = [](const DemState& s, const std::string& name) -> const std::vector<double>& {
+      for (const auto& [field, values] : s.contact_history)
+        if (field == name) return values;
+      FAIL("no column " << name);
+      throw;
+    };
     for (int k = 0; k < 12; ++k) {
       straight.run(23);
       const DemState saved = straight.state();
-      REQUIRE(saved.contact_reach.size() == saved.list.neighbors.size());
-      in_contact += std::count_if(saved.contact_reach.begin(), saved.contact_reach.end(), [](double r) { return r > 0; });
+      const std::vector<double>& reach = column(saved, "contact_reach");
+      REQUIRE(reach.size() == saved.list.neighbors.size());
+      REQUIRE(column(saved, "contact_damping_scale").size() == saved.list.neighbors.size());
+      in_contact += std::count_if(reach.begin(), reach.end(), [](double r) { return r > 0; });
       const std::string path = temp().file("dem-matched.checkpoint");
       write(path, saved, Observers{});
       DemState s;
       REQUIRE(load_error<DemState>(path, settings, &s) == "");
-      ThermalBox resumed = make(std::move(s)), reference = make(straight.state());
+      MatchedBox resumed = make(std::move(s)), reference = make(straight.state());
       resumed.run(50);
       reference.run(50);
       CHECK(state_digest(resumed.particles(), settings.box, resumed.steps()) ==
@@ -334,8 +342,26 @@ TEST_CASE("checkpoints of both engines load and continue bit for bit") {
     // A state without reaches (saved with the plain law) is refused, not run with every
     // contact forgotten.
     DemState plain = straight.state();
-    plain.contact_reach.clear();
-    CHECK_THROWS_WITH_AS(make(plain), doctest::Contains("lacks the contacts' reaches"), std::invalid_argument);
+    plain.contact_history.clear();
+    CHECK_THROWS_WITH_AS(make(plain), doctest::Contains("lacks contact_reach"), std::invalid_argument);
+    // And a linear law's engine refuses a matched state, rather than forget its contacts.
+    CHECK_THROWS_WITH_AS(ThermalBox(settings, scene.law(), straight.state(),
+                                    thermal_bottom(scene.wall_temperature, scene.seed), elastic_top(scene.ly)),
+                         doctest::Contains("has contact_reach, which the contact law linear does not keep"),
+                         std::invalid_argument);
+    // Values the matched law would never have written, named with the entry.
+    auto refused = [&](const std::string& name, std::size_t m, double value, const std::string& why) {
+      DemState bad = straight.state();
+      for (auto& [field, values] : bad.contact_history)
+        if (field == name) values[m] = value;
+      CAPTURE(name);
+      CHECK_THROWS_WITH_AS(make(bad), doctest::Contains(why.c_str()), std::invalid_argument);
+    };
+    refused("contact_reach", 2, -0.5, "contact_reach[2] = -0.5 is neither -1 (no contact) nor a finite reach >= 0");
+    refused("contact_reach", 1, not_a_number, "contact_reach[1] = nan is neither");
+    refused("contact_reach", 0, 1 + settings.contact_reach, "contact_reach[0] = ");
+    refused("contact_reach", 0, 1 + settings.contact_reach, "is beyond the largest reach");
+    refused("contact_damping_scale", 0, 2, "contact_damping_scale[0] = 2 is outside [0, 1]");
   }
   SUBCASE("DEM with an adapted skin: a resumed run takes the skins the straight one takes") {
     SmallScene scene = Dem::small();
@@ -496,24 +522,13 @@ TEST_CASE("an intact DEM checkpoint holding a bad state is refused, naming the f
   state_case("of the neighbor list", [](DemState& s) { mislist_pair(s, true); });
   state_case("contact_flags has", [](DemState& s) { s.contact_flags.pop_back(); });
   state_case("contact_flags[", [](DemState& s) { s.contact_flags[1] = 2; });
-  state_case("contact_reach has", [](DemState& s) { s.contact_reach.assign(s.list.neighbors.size() + 1, -1.0); });
-  state_case("contact_reach[2] = -0.5 is neither", [](DemState& s) {
-    s.contact_reach.assign(s.list.neighbors.size(), -1.0);
-    s.contact_reach[2] = -0.5;
+  // A contact law's columns hold one value per entry (their values are the law's to judge:
+  // the matched case of "checkpoints of both engines load and continue bit for bit").
+  state_case("contact_reach has", [](DemState& s) {
+    s.contact_history = {{"contact_reach", std::vector<double>(s.list.neighbors.size() + 1, -1.0)}};
   });
-  state_case("contact_reach[1] = nan", [](DemState& s) {
-    s.contact_reach.assign(s.list.neighbors.size(), -1.0);
-    s.contact_reach[1] = not_a_number;
-  });
-  state_case("contact_damping_scale has", [](DemState& s) { s.contact_damping_scale.assign(3, 1.0); });
-  state_case("contact_damping_scale[0] = 2 is outside [0, 1]", [](DemState& s) {
-    s.contact_damping_scale.assign(s.list.neighbors.size(), 1.0);
-    s.contact_damping_scale[0] = 2;
-  });
-  // These settings have no contact reach: a saved reach beyond it is refused.
-  state_case("contact_reach[0] = 0.01 is beyond the largest reach 0", [](DemState& s) {
-    s.contact_reach.assign(s.list.neighbors.size(), -1.0);
-    s.contact_reach[0] = 0.01;
+  state_case("contact_damping_scale has", [](DemState& s) {
+    s.contact_history = {{"contact_damping_scale", std::vector<double>(3, 1.0)}};
   });
   state_case("list_cutoff", [](DemState& s) { s.list.cutoff = not_a_number; });
   state_case("list_cutoff = 1.25", [](DemState& s) { s.list.cutoff = 1.25; });

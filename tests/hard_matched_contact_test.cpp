@@ -1,4 +1,4 @@
-// Hard-disk matching of the soft contact (linear_spring_dashpot.hpp): a binary collision
+// Hard-disk matching of the soft contact (matched_spring_dashpot.hpp): a binary collision
 // of the DEM with matched contacts leaves on the exact hard-disk collision's trajectory,
 // to the precision the scheme allows, where the plain law trails it by about t_c times the
 // approach speed, and takes the hard collision's energy; resting contacts are the plain
@@ -23,9 +23,9 @@ struct ApproachingPair {
   Particles disks;
   double t_touch = 0;
 };
-ApproachingPair approaching_pair(const LinearSpringDashpot& law, double dt, double u, double b, double phase) {
+ApproachingPair approaching_pair(double largest_reach, double dt, double u, double b, double phase) {
   const double x_touch = std::sqrt(1 - b * b);
-  const double x0 = x_touch + 1 + law.reach_limit + (4 + phase) * u * dt;
+  const double x0 = x_touch + 1 + largest_reach + (4 + phase) * u * dt;
   ApproachingPair a;
   a.disks.resize(2);
   a.disks.x = {10, 10 + x0};
@@ -46,21 +46,23 @@ struct Outcome {
 // exact collision of hard disks of diameter 1 and restitution alpha.
 Outcome binary_collision(const SmallScene& scene, double u, double b, double phase) {
   const DemSettings settings = scene.settings(true);
-  const LinearSpringDashpot law = scene.law();
   const double dt = settings.dt;
   // Relative coordinate r = x_2 - x_1, moving at -u along x.
-  const ApproachingPair pair = approaching_pair(law, dt, u, b, phase);
+  const ApproachingPair pair = approaching_pair(settings.contact_reach, dt, u, b, phase);
   const double t_hit = pair.t_touch;
-  PeriodicBox e(settings, law, pair.disks);
   // A contact lasts about t_c and begins at most reach / u before t_hit: at t_end every
   // collision is over, and the comparison is little blurred by the spread of the
   // restitution over contact phases (it grows with the time since the collision).
   const double t_end = t_hit + 2 * scene.contact_time + 4 * dt;
-  e.advance_to(t_end);
-  const double t = e.time();
+  double t = 0;
   std::vector<double> vx, vy;
-  e.synchronized_velocities(vx, vy);
-  const Particles& q = e.particles();
+  const Particles q = scene.with_law([&](auto law) {
+    PeriodicBoxOf<decltype(law)> e(settings, law, pair.disks);
+    e.advance_to(t_end);
+    t = e.time();
+    e.synchronized_velocities(vx, vy);
+    return e.particles();
+  });
   const auto sep = settings.box.separation(q.x[1] - q.x[0], q.y[1] - q.y[0]);
   // Hard collision: the normal component of the relative velocity is reversed and scaled
   // by alpha, the tangential one kept.
@@ -142,8 +144,8 @@ TEST_CASE("a matched binary collision leaves on the hard disks' trajectory") {
 // The energy a collision takes, over impact parameters b uniform in [0, 1) (the flux of a
 // 2D gas) and contact phases, against the hard collision's (1 - alpha^2) of the normal
 // kinetic energy at touching. A matched contact begins where an oblique pair closes in
-// faster, so its dashpot is scaled down to the hard loss (dem_engine.hpp,
-// hard_damping_scale); without the scale it took 3% too much at t_c = 0.16, which cooled
+// faster, so its dashpot is scaled down to the hard loss
+// (MatchedSpringDashpot::damping_scale); without the scale it took 3% too much at t_c = 0.16, which cooled
 // the driven gas by about as much. What is left is the turn of the pair in contact (its
 // centrifugal push shortens the compression), which the plain law shows alone.
 TEST_CASE("a matched collision takes the hard collision's energy, over impact parameters") {
@@ -153,18 +155,19 @@ TEST_CASE("a matched collision takes the hard collision's energy, over impact pa
       SmallScene scene{.restitution = 0.96, .contact_time = tc};
       if (matched) scene.matched_up_to_speed = 8;
       const DemSettings settings = scene.settings(true);
-      const LinearSpringDashpot law = scene.law();
       double loss = 0, hard = 0;
       const int impacts = 40, phases = 8;
       for (int ib = 0; ib < impacts; ++ib) {
         const double b = (ib + 0.5) / impacts, u = 1, dt = settings.dt;
         for (int ip = 0; ip < phases; ++ip) {
           const double phase = (ip + 0.5) / phases;
-          const ApproachingPair pair = approaching_pair(law, dt, u, b, phase);
-          PeriodicBox e(settings, law, pair.disks);
-          e.advance_to(pair.t_touch + 3 * tc);
+          const ApproachingPair pair = approaching_pair(settings.contact_reach, dt, u, b, phase);
           std::vector<double> vx, vy;
-          e.synchronized_velocities(vx, vy);
+          scene.with_law([&](auto law) {
+            PeriodicBoxOf<decltype(law)> e(settings, law, pair.disks);
+            e.advance_to(pair.t_touch + 3 * tc);
+            e.synchronized_velocities(vx, vy);
+          });
           const double w2 = (vx[1] - vx[0]) * (vx[1] - vx[0]) + (vy[1] - vy[0]) * (vy[1] - vy[0]);
           loss += 0.25 * (u * u - w2);  // reduced mass 1/2
           hard += 0.25 * (1 - scene.restitution * scene.restitution) * u * u * (1 - b * b);
@@ -185,15 +188,15 @@ TEST_CASE("a matched collision takes the hard collision's energy, over impact pa
 TEST_CASE("the reach per unit speed of an elastic contact is t_c / 2") {
   for (const double tc : {0.01, 0.16}) {
     const ContactSpec spec{1, tc, 400, 4};
-    const LinearSpringDashpot law = calibrated_law(spec);
+    const MatchedSpringDashpot law = MatchedSpringDashpot::calibrate(spec).law;
     CAPTURE(tc);
     CHECK(law.reach_per_speed == doctest::Approx(tc / 2).epsilon(2e-3));
     CHECK(law.reach_limit == doctest::Approx(4 * law.reach_per_speed));
     CHECK(law.reach(-1) == 0);   // separating: no reach
     CHECK(law.reach(100) == law.reach_limit);
   }
-  // The plain law has none.
-  CHECK_FALSE(calibrated_law({0.96, 0.02, 20}).matches_hard_disks());
+  // The linear law has none.
+  CHECK(calibrated_law({0.96, 0.02, 20}).largest_reach() == 0);
 }
 
 // Disks resting on each other (approach speed zero) are the plain law's: a pair pressed
@@ -206,7 +209,8 @@ TEST_CASE("a resting contact is the plain law's") {
   p.resize(2);
   p.x = {10, 10.99};
   p.y = {10, 10};
-  const PeriodicBox a(plain.settings(true), plain.law(), p), m(matched.settings(true), matched.law(), p);
+  const PeriodicBox a(plain.settings(true), plain.law(), p);
+  const PeriodicBoxOf<MatchedSpringDashpot> m(matched.settings(true), matched.matched_law(), p);
   CHECK(a.particles().fx[0] != 0);
   CHECK(m.particles().fx[0] == a.particles().fx[0]);
   CHECK(m.particles().fx[1] == a.particles().fx[1]);

@@ -54,7 +54,7 @@ SHORT = {"pxx": "p_xx", "mean temperature": "T", "collision rate per particle": 
 
 
 # ---------------------------------------------------------------------------- plans
-def plans(quick, model="plain"):
+def plans(quick, model="linear"):
     """(tall-box settings, scene settings, cost calibration). A setting: engine, tc, spc,
     seeds, t_end, t_equil, the DEM's contact model; the calibration: t_end of its runs per
     part, and rounds."""
@@ -157,7 +157,7 @@ def run_flags(part, st, seed, t_end, t_equil):
     flags = {"engine": st["engine"], **(TALL if part == "tall" else SCENE), "t-end": t_end,
              "t-equil": t_equil, "seed": seed, "threads": 1, "quiet": True, "overwrite": True}
     if st["engine"] == "dem":
-        flags.update({"tc": st["tc"], "steps-per-contact": st["spc"], "contact-model": st.get("model") or "plain"})
+        flags.update({"tc": st["tc"], "steps-per-contact": st["spc"], "contact-law": st.get("model") or "linear"})
     if part == "tall":
         flags.update({"rho-every": t_end, "profile-bin": 2})
     else:
@@ -613,14 +613,15 @@ def main():
     p.add_argument("out", help="output directory")
     p.add_argument("--quick", action="store_true", help="a smoke test of the pipeline (~1 min), not a measurement")
     p.add_argument("--jobs", type=int, default=2, help="runs at a time (each run is serial)")
-    p.add_argument("--contact-model", choices=["plain", "matched"], default="plain",
-                   help="the DEM's contact model (shaker-box --contact-model); the sweep's t_c suit each")
+    p.add_argument("--contact-law", "--contact-model", dest="contact_law", default="linear",
+                   type=lambda v: "linear" if v == "plain" else v, choices=["linear", "matched", "hertz"],
+                   help="the DEM's contact law (shaker-box --contact-law); the sweep's t_c suit each")
     args = p.parse_args()
     start = time.time()
     box = os.path.join(args.bin, "shaker-box")
     run_dir = os.path.join(args.out, "runs-quick" if args.quick else "runs")
     os.makedirs(run_dir, exist_ok=True)
-    tall, scene, calibration = plans(args.quick, args.contact_model)
+    tall, scene, calibration = plans(args.quick, args.contact_law)
     results = run_all(box, run_dir, args.jobs, tall, scene, calibration)
 
     rows = analyse_part(tall, results, "tall")
@@ -696,7 +697,7 @@ def main():
     elapsed = time.time() - start
     cpu_total = sum(v["cpu seconds"] for runs in results.values() for v in runs)
     doc = {"description": __doc__.split("\n")[0], "quick": args.quick, "command": " ".join(sys.argv),
-           "contact_model": args.contact_model,
+           "contact_law": args.contact_law,
            "git_commit": git_commit(os.path.dirname(os.path.abspath(__file__))), "machine": machine(),
            "jobs": args.jobs, "elapsed_wall_s_this_invocation": elapsed, "cpu_seconds_of_runs": cpu_total,
            "reused_runs": sum(bool(v["reused"]) for runs in results.values() for v in runs),

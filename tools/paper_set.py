@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 # The DEM at its cheapest setting within 1% of hard disks in the tall box (bench/README.md):
 # contacts that leave on the hard disks' trajectory, t_c = 0.08, 5 steps per contact.
-DEM_FLAGS = ["--contact-model", "matched", "--tc", "0.08", "--steps-per-contact", "5"]
+DEM_FLAGS = ["--contact-law", "matched", "--tc", "0.08", "--steps-per-contact", "5"]
 
 # The paper's wide box; the dense-nucleation scan keeps N and Ly and lowers n0 (Lx grows).
 PAPER_N = 153600

@@ -19,6 +19,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+
+def contact_law_of(parameters):
+    """The DEM's contact law a report names: contact_law, or an older report's contact_model (plain: linear)."""
+    if "contact_law" in parameters:
+        return parameters["contact_law"]
+    model = parameters.get("contact_model", "plain")
+    return "linear" if model == "plain" else model
+
 def load(d, name):
     path = os.path.join(d, name + ".json")
     if not os.path.exists(path):
@@ -274,7 +282,7 @@ def paper_cost_section(d, ed, md):
         for r in c["results"]:
             hours = r["wall_seconds_per_time_unit"] * 1e5 / 3600
             x_ed = r["wall_seconds_per_time_unit"] / ed_by_n[r["n"]] if r["n"] in ed_by_n else None
-            rows.append([f"DEM {p.get('contact_model', 'plain')}, t_c = {p['tc']:g}, {p['steps_per_contact']:g} steps, "
+            rows.append([f"DEM {contact_law_of(p)}, t_c = {p['tc']:g}, {p['steps_per_contact']:g} steps, "
                          f"skin {p['skin']:g}", r["n"], r["threads"], g(r["wall_seconds_per_time_unit"]), f"{hours:.3g}",
                          "-" if x_ed is None else f"{x_ed:.1f}"])
     for n, s in sorted(ed_by_n.items()):
@@ -342,14 +350,14 @@ def accuracy_section(d, md):
             doc = json.load(fh)
         fk = doc["fits"]["mean temperature"]
         if not fk["chosen"]:
-            md.append(f"| {doc.get('contact_model', 'plain')} | no fit | - | - |")
+            md.append(f"| {contact_law_of(doc)} | no fit | - | - |")
             continue
         c = fk["fits"][fk["chosen"]]["crossing"]
         cost = c.get("cost_relative_to_ed_at_tc")
 
         def tc(v):
             return "> 1" if v is None or v == "inf" or (isinstance(v, float) and not math.isfinite(v)) else f"{v:.3g}"
-        md.append(f"| {doc.get('contact_model', 'plain')} | {tc(c['tc'])} ({tc(c['tc_low'])} to {tc(c['tc_high'])}) | "
+        md.append(f"| {contact_law_of(doc)} | {tc(c['tc'])} ({tc(c['tc_low'])} to {tc(c['tc_high'])}) | "
                   f"{'-' if cost is None else f'{cost:.1f}'} | {tc(c['tc_lower_95'])} |")
     for name, path in dirs:
         md.append(f"\nSee [{name}/]({name}/) (table, JSON and the Pareto plot).\n")

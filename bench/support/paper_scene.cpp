@@ -11,22 +11,26 @@ namespace shaker::bench {
 
 namespace {
 
-using RelaxEngine = DemEngine<LinearSpringDashpot, Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, PairNeeds{}>;
+template <class Law>
+using RelaxEngine = DemEngine<Law, Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, PairNeeds{}>;
 
 Particles relax(PaperScene scene, std::size_t n, double t_relax) {
   scene.skin = PaperScene{}.skin;
   scene.neighbor_method = NeighborMethod::cell_list;
-  RelaxEngine e(scene.settings(n), scene.law(), initial_state({n, 1.0, scene.seed}, scene.box(n)), scene.thermal_bottom(),
-                scene.elastic_top());
-  e.run(static_cast<std::uint64_t>(t_relax / scene.dt()));
-  return e.particles();
+  return scene.with_law([&](auto type) {
+    using Law = typename decltype(type)::type;
+    RelaxEngine<Law> e(scene.settings(n), scene.law<Law>(), initial_state({n, 1.0, scene.seed}, scene.box(n)),
+                       scene.thermal_bottom(), scene.elastic_top());
+    e.run(static_cast<std::uint64_t>(t_relax / scene.dt()));
+    return e.particles();
+  });
 }
 
 // Everything the relaxed state depends on, as a file name.
 std::string cache_name(const PaperScene& s, std::size_t n, double t_relax) {
   std::ostringstream name;
   name << "steady-n" << n << "-n0_" << s.n0 << "-ly_" << s.ly << "-q_" << s.q << "-tc_" << s.tc << "-spc_"
-       << s.steps_per_contact << (s.matched ? "-matched" : "") << "-t_" << t_relax << "-seed_" << s.seed << ".h5";
+       << s.steps_per_contact << (s.contact_law == LinearSpringDashpot::name ? "" : "-" + s.contact_law) << "-t_" << t_relax << "-seed_" << s.seed << ".h5";
   return name.str();
 }
 

@@ -36,12 +36,14 @@ struct PaperScene {
 
   double lx(std::size_t n) const { return n / (n0 * ly); }
   Box box(std::size_t n) const { return {lx(n), ly, false}; }
-  bool matched = false;  // shaker-box's --contact-model matched
+  std::string contact_law = std::string(LinearSpringDashpot::name);  // shaker-box's --contact-law
+  // As shaker-box sets it for a thermal wall at T = 1 from a start no hotter.
   ContactSpec contact() const {
-    ContactSpec c{1 - 2 * q, tc, steps_per_contact};
-    // As shaker-box sets it for a thermal wall at T = 1 from a start no hotter.
-    if (matched) c.matched_up_to_speed = fastest_impact_speed;
-    return c;
+    return {.restitution = 1 - 2 * q,
+            .contact_time = tc,
+            .steps_per_contact = steps_per_contact,
+            .matched_up_to_speed = fastest_impact_speed,
+            .speed_scale = 1};
   }
   double dt() const { return contact().time_step(); }
   DemSettings settings(std::size_t n) const {
@@ -49,12 +51,26 @@ struct PaperScene {
             .dt = dt(),
             .skin = skin,
             .adapt_skin = adapt_skin,
-            .contact_reach = law().reach_limit,
+            .contact_reach = largest_reach(),
             .neighbor_method = neighbor_method,
             .reorder_every = 10,
             .prune_shell = prune_shell};
   }
-  LinearSpringDashpot law() const { return calibrated_law(contact()); }
+  // The scene's law, which must be Law (with_law picks it from contact_law).
+  template <class Law = LinearSpringDashpot>
+  Law law() const {
+    if (contact_law != Law::name)
+      throw std::invalid_argument("the scene's contact law is " + contact_law + ", not " + std::string(Law::name));
+    return Law::calibrate(contact()).law;
+  }
+  double largest_reach() const {
+    return with_contact_law(contact_law, [&](auto law) { return decltype(law)::type::calibrate(contact()).law.largest_reach(); });
+  }
+  // f(std::type_identity<Law>{}) for the scene's contact law.
+  template <class F>
+  decltype(auto) with_law(F&& f) const {
+    return with_contact_law(contact_law, std::forward<F>(f));
+  }
   Wall<ThermalRule> thermal_bottom() const {
     return {.plane = WallPlane::bottom_of(box(0)), .rule = {.temperature = 1, .rng = {.seed = seed}}};
   }
@@ -64,7 +80,8 @@ struct PaperScene {
 // The engine shaker-box runs for this scene: thermal bottom wall, elastic top wall, no
 // body force, every pair tally its observers need (collisions, dissipation, virial).
 inline constexpr PairNeeds box_tallies{true, true, true};
-using BoxEngine = DemEngine<LinearSpringDashpot, Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, box_tallies>;
+template <class Law = LinearSpringDashpot>
+using BoxEngine = DemEngine<Law, Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, box_tallies>;
 
 // The steady state of `scene` with n disks: the relaxed tile repeated along x when n is a
 // multiple of tile_n, otherwise n disks relaxed on their own. The relaxation always uses

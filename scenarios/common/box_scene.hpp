@@ -63,7 +63,11 @@ int start_and_run(const std::string& program, const SceneOptions& o, const std::
     const LoadedCheckpoint checkpoint = read_checkpoint(files.checkpoint());
     out = reopen_stopped_run(files, checkpoint, observers);
     h5::Handle state = h5::group(checkpoint.file.id(), "/engine");
-    engine = saved(state.get());
+    try {
+      engine = saved(state.get());
+    } catch (const std::invalid_argument& e) {  // the engine refuses what its law would not have saved
+      throw std::invalid_argument(files.checkpoint() + ": " + e.what());
+    }
   } else {
     out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
     engine = fresh();
@@ -73,25 +77,24 @@ int start_and_run(const std::string& program, const SceneOptions& o, const std::
   return run_to_end(program, o, config, *engine, observers, *out, files);
 }
 
-template <WallRule BottomRule, BodyForceField BodyForce, class Observers>
+template <AnyContactLaw Law, WallRule BottomRule, BodyForceField BodyForce, class Observers>
 int run_dem_box(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
                 const RunFiles& files, BodyForce body_force) {
-  using Engine = DemEngine<LinearSpringDashpot, Wall<BottomRule>, Wall<SpecularRule>, BodyForce,
-                           pair_needs_of<Observers>>;
+  using Engine = DemEngine<Law, Wall<BottomRule>, Wall<SpecularRule>, BodyForce, pair_needs_of<Observers>>;
   const ContactSpec contact = o.contact();
-  const Calibration calibration = calibrate(contact);
+  const LawCalibration<Law> calibration = Law::calibrate(contact);
   if (calibration.warning) std::fprintf(stderr, "%s: warning: %s\n", program.c_str(), calibration.warning->c_str());
   const DemSettings settings{.box = o.box(),
                              .dt = contact.time_step(),
                              .skin = o.skin,
                              .adapt_skin = o.adapt_skin,
-                             .contact_reach = calibration.law.reach_limit,
+                             .contact_reach = calibration.law.largest_reach(),
                              .neighbor_method = o.neighbor_method(),
                              .reorder_every = o.reorder_every};
   const Wall<BottomRule> bottom{.plane = WallPlane::bottom_of(settings.box),
                                 .rule = BottomRule::from(o.bottom_wall_parameters())};
   const Wall<SpecularRule> top{.plane = WallPlane::top_of(settings.box), .rule = {}};
-  const LinearSpringDashpot law = calibration.law;
+  const Law law = calibration.law;
   return start_and_run<Engine>(
       program, o, config, observers, files,
       [&] {
@@ -101,7 +104,9 @@ int run_dem_box(const std::string& program, const SceneOptions& o, const std::st
       [&](hid_t state) {
         return std::make_unique<Engine>(settings, law, read_dem_state(state, settings), bottom, top, body_force);
       },
-      [&](RunOutput& out, const Engine& e) { record_contact_law(out, e.law(), settings.dt, contact); });
+      [&](RunOutput& out, const Engine&) {
+        record_contact_law(out, Law::name, law.parameters(), calibration.restitution, contact);
+      });
 }
 
 // The flat engine, or the falling one when the scene has gravity.
@@ -139,10 +144,13 @@ int run_box_scene(const std::string& program, const SceneOptions& o, const std::
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   if (o.engine == "ed") return run_ed_box(program, o, config, std::move(observers), files, gravity);
-  return with_wall_rule(o.bottom_wall, [&](auto bottom_rule) {
-    using Rule = typename decltype(bottom_rule)::type;
-    return gravity ? run_dem_box<Rule>(program, o, config, std::move(observers), files, *gravity)
-                   : run_dem_box<Rule>(program, o, config, std::move(observers), files, NoBodyForce{});
+  return with_contact_law(o.contact_law, [&](auto contact_law) {
+    using Law = typename decltype(contact_law)::type;
+    return with_wall_rule(o.bottom_wall, [&](auto bottom_rule) {
+      using Rule = typename decltype(bottom_rule)::type;
+      return gravity ? run_dem_box<Law, Rule>(program, o, config, std::move(observers), files, *gravity)
+                     : run_dem_box<Law, Rule>(program, o, config, std::move(observers), files, NoBodyForce{});
+    });
   });
 }
 

@@ -97,10 +97,12 @@ WallParameters SceneOptions::bottom_wall_parameters() const {
 }
 
 ContactSpec SceneOptions::contact() const {
-  ContactSpec c{1 - 2 * q, tc, steps_per_contact};
-  if (contact_model == "matched")
-    c.matched_up_to_speed = fastest_impact_speed * std::sqrt(std::max(driving_temperature(), initial_temperature));
-  return c;
+  const double speed_scale = std::sqrt(std::max(driving_temperature(), initial_temperature));
+  return {.restitution = 1 - 2 * q,
+          .contact_time = tc,
+          .steps_per_contact = steps_per_contact,
+          .matched_up_to_speed = fastest_impact_speed * speed_scale,
+          .speed_scale = speed_scale};
 }
 
 // Thermal: its temperature. Vibrating: a disk leaves with up to its speed plus 2 A w, and
@@ -125,6 +127,46 @@ std::vector<std::string> wall_rule_list() {
 
 }  // namespace
 
+namespace {
+
+// A stopped run's flags as this build names them. The older builds' flags differ in two
+// ways: a flag whose default changed after it was introduced is absent where the run used
+// its first default (--adapt-skin, first false), and --contact-model (plain or matched) is
+// now --contact-law (linear or matched).
+std::string flags_of_this_build(const std::string& stored, const CLI::App& app) {
+  std::string out;
+  std::istringstream in(stored);
+  for (std::string line; std::getline(in, line);) {
+    if (line.starts_with("contact-model=")) {
+      std::string value = line.substr(line.find('=') + 1);
+      if (value == "plain" || value == "\"plain\"") value = std::string(LinearSpringDashpot::name);
+      line = "contact-law=" + value;
+    }
+    out += line + "\n";
+  }
+  for (const auto& [key, first_default] : {std::pair<std::string, std::string>{"adapt-skin", "false"}})
+    if (app.get_option_no_throw("--" + key) != nullptr && out.find("\n" + key + "=") == std::string::npos &&
+        !out.starts_with(key + "="))
+      out += key + "=" + first_default + "\n";
+  return out;
+}
+
+}  // namespace
+
+void add_contact_law_option(CLI::App& app, std::string& law) {
+  std::string help = "dem: the contact law:";
+  std::vector<std::string> names;
+  std::apply(
+      [&](auto... l) { ((help += " " + std::string(l.name) + " (" + std::string(l.summary) + ");", names.emplace_back(l.name)), ...); },
+      RegisteredContactLaws{});
+  help.back() = '.';
+  help += " --contact-model and plain are the older spellings of --contact-law and linear";
+  app.add_option("--contact-law,--contact-model", law, help)
+      ->transform([](std::string name) { return name == "plain" ? std::string(LinearSpringDashpot::name) : name; })
+      ->check(CLI::IsMember(names))
+      ->capture_default_str();
+}
+
 void add_run_options(CLI::App& app, RunOptions& o) {
   app.add_option("--engine", o.engine, "dem: soft disks (time-stepped, parallel); ed: hard disks (event-driven, serial)")
       ->check(CLI::IsMember({"dem", "ed"}))
@@ -136,11 +178,7 @@ void add_run_options(CLI::App& app, RunOptions& o) {
   app.add_option("--tc", o.tc, "contact time t_c [sigma sqrt(m / T_wall)]")->capture_default_str();
   app.add_option("--steps-per-contact", o.steps_per_contact, "time steps per contact time: dt = t_c / this")
       ->capture_default_str();
-  app.add_option("--contact-model", o.contact_model,
-                 "dem: matched (a contact begins farther out, by an amount set by its approach speed, so that "
-                 "the collision leaves on the hard disks' trajectory) or plain (at touching)")
-      ->check(CLI::IsMember({"matched", "plain"}))
-      ->capture_default_str();
+  add_contact_law_option(app, o.contact_law);
   app.add_option("--t-end", o.t_end, "simulated time to reach")->capture_default_str();
   app.add_option("--t-equil", o.t_equil, "time averages start after this time")->capture_default_str();
   app.add_option("--sample-every", o.sample_every, "interval of time series and profile samples")
@@ -304,7 +342,8 @@ void validate(const SceneOptions& o) {
           "--tc " + str(o.tc) + " lets the fastest expected impacts (relative speed " + str(fastest) +
               ") overlap by " + str(overlap) + " diameters, more than " + str(max_expected_overlap) +
               ": lower --tc to at most " + str(max_expected_overlap * M_PI / fastest));
-  calibrated_law(o.contact());  // refuses an unstable time step
+  // Refuses a time step the law cannot be calibrated at.
+  with_contact_law(o.contact_law, [&](auto law) { return (decltype(law)::type::calibrate(o.contact()), 0); });
 }
 
 namespace {
@@ -605,12 +644,7 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
       std::fprintf(stderr, "%s: error: --resume: %s\n", name.c_str(), e.what());
     return 1;
   }
-  // A flag whose default changed after it was introduced: a stopped run whose flags lack
-  // it ran with its first default.
-  for (const auto& [key, first_default] : {std::pair<std::string, std::string>{"adapt-skin", "false"}})
-    if (first.get_option_no_throw("--" + key) != nullptr && stored.find("\n" + key + "=") == std::string::npos &&
-        !stored.starts_with(key + "="))
-      stored += key + "=" + first_default + "\n";
+  stored = flags_of_this_build(stored, first);
   // The stopped run's flags become the defaults, less its own --stop-at, which is spent
   // (a new one may be given).
   std::vector<std::pair<std::string, std::string>> defaults;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "scene_preset.hpp"
+#include "shaker/contact/contact_law_registry.hpp"
 #include "shaker/contact/restitution_calibration.hpp"
 #include "shaker/effects/body_force.hpp"
 #include "shaker/init/initial_state.hpp"
@@ -33,9 +34,8 @@ struct RunOptions {
   double q = 0.02;
   double tc = 0.02;
   double steps_per_contact = 20;
-  // "matched": contacts begin where the collision leaves on the hard disks' trajectory
-  // (linear_spring_dashpot.hpp); "plain": at touching.
-  std::string contact_model = "plain";
+  // The DEM's contact law, by its registered name (contact/contact_law_registry.hpp).
+  std::string contact_law = "linear";
   // Times.
   double t_end = 2000;
   double t_equil = 500;
@@ -108,6 +108,9 @@ struct SceneOptions : RunOptions, BoxOptions {
 // Registers the shared flags (the run's, then the box's) on `app`, with defaults, units
 // and a --config file option.
 void add_run_options(CLI::App& app, RunOptions& o);
+// --contact-law, from the registered laws; --contact-model and "plain" are its older
+// spellings (of --contact-law and "linear"), which older runs' records and scripts hold.
+void add_contact_law_option(CLI::App& app, std::string& law);
 void add_box_options(CLI::App& app, BoxOptions& o);
 void add_scene_options(CLI::App& app, SceneOptions& o);
 

@@ -26,7 +26,7 @@ void record_scene(RunOutput& out, const std::string& program, const SceneOptions
   h5::set_attribute(p.get(), "restitution", o.contact().restitution);
   h5::set_attribute(p.get(), "tc", o.tc);
   h5::set_attribute(p.get(), "steps_per_contact", o.steps_per_contact);
-  h5::set_attribute(p.get(), "contact_model", o.contact_model);
+  h5::set_attribute(p.get(), "contact_law", o.contact_law);
   h5::set_attribute(p.get(), "dt", o.contact().time_step());
   h5::set_attribute(p.get(), "tc_model_time", o.tc_model_time);
   h5::set_attribute(p.get(), "wall_temperature", o.wall_temperature);
@@ -47,14 +47,11 @@ void record_scene(RunOutput& out, const std::string& program, const SceneOptions
   out.flush();
 }
 
-void record_contact_law(RunOutput& out, const LinearSpringDashpot& law, double dt, const ContactSpec& contact) {
-  const PhaseStatistics e = phase_averaged_restitution(law, dt);
+void record_contact_law(RunOutput& out, std::string_view law, const ContactParameters& parameters,
+                        const PhaseStatistics& e, const ContactSpec& contact) {
   h5::Handle c = out.group("/contact");
-  h5::set_attribute(c.get(), "stiffness", law.stiffness);
-  h5::set_attribute(c.get(), "damping", law.damping);
-  h5::set_attribute(c.get(), "model", std::string(law.matches_hard_disks() ? "matched" : "plain"));
-  h5::set_attribute(c.get(), "reach_per_speed", law.reach_per_speed);
-  h5::set_attribute(c.get(), "reach_limit", law.reach_limit);
+  h5::set_attribute(c.get(), "law", std::string(law));
+  for (const auto& [name, value] : parameters) h5::set_attribute(c.get(), name, value);
   h5::set_attribute(c.get(), "restitution_requested", contact.restitution);
   h5::set_attribute(c.get(), "restitution_scheme_mean", e.mean);
   h5::set_attribute(c.get(), "restitution_scheme_mean_square", e.mean_square);

@@ -65,7 +65,7 @@ std::string describe(const SweepOptions& s, const SceneOptions& o, const PointPl
     << " tc_model=" << o.tc_model_time << " wall=" << o.bottom_wall << " T_wall=" << o.wall_temperature
     << " transient=" << plan.transient_collisions << " collisions=" << plan.measured_collisions
     << " block=" << plan.block << " sample=" << plan.sample_every << " seeds=" << s.first_seed << "+" << s.seeds
-    << (o.contact_model == "plain" ? "" : " contact=" + o.contact_model);  // older sweeps name no model: plain
+    << (o.contact_law == LinearSpringDashpot::name ? "" : " contact=" + o.contact_law);  // older sweeps name none: linear
   if (plan.pxx_error > 0) d << " pxx_error=" << plan.pxx_error << " cap=" << plan.collision_cap();  // older: none
   d << " q=";
   for (double v : s.q) d << v << ",";
@@ -266,10 +266,7 @@ int main(int argc, char** argv) {
   app.add_option("--ly", o.ly, "box height")->capture_default_str();
   app.add_option("--tc", o.tc, "dem: contact time")->capture_default_str();
   app.add_option("--steps-per-contact", o.steps_per_contact, "dem: time steps per contact")->capture_default_str();
-  app.add_option("--contact-model", o.contact_model, "dem: matched (contacts begin where collisions leave on the hard "
-                 "disks' trajectory) or plain (at touching)")
-      ->check(CLI::IsMember({"matched", "plain"}))
-      ->capture_default_str();
+  add_contact_law_option(app, o.contact_law);
   app.add_option("--tc-model-time", o.tc_model_time, "ed: TC model time")->capture_default_str();
   app.add_option("--transient", plan.transient_collisions, "collisions per disk before measuring")
       ->capture_default_str();

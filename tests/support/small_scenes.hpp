@@ -15,6 +15,10 @@ inline constexpr PairNeeds all_tallies{true, true, true};
 using ThermalBox = DemEngine<LinearSpringDashpot, Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, all_tallies>;
 using ElasticBox = DemEngine<LinearSpringDashpot, Wall<SpecularRule>, Wall<SpecularRule>, NoBodyForce, all_tallies>;
 using PeriodicBox = DemEngine<LinearSpringDashpot, NoWall, NoWall, NoBodyForce, all_tallies>;
+template <class Law>
+using PeriodicBoxOf = DemEngine<Law, NoWall, NoWall, NoBodyForce, all_tallies>;
+template <class Law>
+using ThermalBoxOf = DemEngine<Law, Wall<ThermalRule>, Wall<SpecularRule>, NoBodyForce, all_tallies>;
 
 // The walls of a box of height ly.
 inline Wall<SpecularRule> elastic_bottom() { return {.plane = {.position = 0, .normal = 1}, .rule = {}}; }
@@ -38,26 +42,37 @@ struct SmallScene {
   // false: the textbook coefficients, uncalibrated (at restitution 1 a purely conservative
   // spring, whose integrator the energy tests examine).
   bool calibrated = true;
-  double matched_up_to_speed = 0;  // hard-disk matching up to this approach speed; 0: the plain law
+  double matched_up_to_speed = 0;  // hard-disk matching up to this approach speed (matched_law())
 
   ContactSpec contact() const { return {restitution, contact_time, steps_per_contact, matched_up_to_speed}; }
+  bool matched() const { return matched_up_to_speed > 0; }
   DemSettings settings(bool periodic_y = false) const {
     return {.box = {lx, ly, periodic_y},
             .dt = contact().time_step(),
             .skin = skin,
             .adapt_skin = adapt_skin,
-            .contact_reach = law().reach_limit,
+            .contact_reach = matched() ? matched_law().largest_reach() : 0,
             .neighbor_method = neighbor,
             .reorder_every = 10};
   }
   LinearSpringDashpot law() const {
     return calibrated ? calibrated_law(contact()) : continuous_time_law(restitution, contact_time);
   }
+  MatchedSpringDashpot matched_law() const { return MatchedSpringDashpot::calibrate(contact()).law; }
+  // f(law) with the scene's law: the matched one where it asks for matching.
+  template <class F>
+  decltype(auto) with_law(F&& f) const {
+    return matched() ? f(matched_law()) : f(law());
+  }
   Particles initial(bool periodic_y = false) const {
     return initial_state({n, initial_temperature, seed}, Box{lx, ly, periodic_y});
   }
   ThermalBox thermal_box() const {
     return ThermalBox(settings(), law(), initial(), thermal_bottom(wall_temperature, seed), elastic_top(ly));
+  }
+  template <class Law>
+  ThermalBoxOf<Law> thermal_box_of(const Law& law) const {
+    return ThermalBoxOf<Law>(settings(), law, initial(), thermal_bottom(wall_temperature, seed), elastic_top(ly));
   }
   ElasticBox elastic_box() const { return ElasticBox(settings(), law(), initial(), elastic_bottom(), elastic_top(ly)); }
   PeriodicBox periodic_box() const { return PeriodicBox(settings(true), law(), initial(true)); }

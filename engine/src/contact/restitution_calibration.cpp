@@ -84,9 +84,6 @@ void check_spec(const ContactSpec& spec) {
                                 ") outside (0, 1]: --q must be in [0, 0.5)");
   if (!(spec.contact_time > 0 && std::isfinite(spec.contact_time)))
     throw std::invalid_argument("contact time " + format(spec.contact_time) + " (--tc) must be positive and finite");
-  if (!(spec.matched_up_to_speed >= 0 && std::isfinite(spec.matched_up_to_speed)))
-    throw std::invalid_argument("hard-disk matching up to speed " + format(spec.matched_up_to_speed) +
-                                " must be finite and not negative");
   if (!(spec.steps_per_contact > 0))
     throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) +
                                 " (--steps-per-contact) must be positive");
@@ -312,11 +309,6 @@ Calibration calibrate(const ContactSpec& spec) {
     throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) +
                                 " gives an unstable time step for close-packed disks once damped; raise "
                                 "--steps-per-contact");
-
-  if (spec.matched_up_to_speed > 0) {
-    law.reach_per_speed = hard_matched_reach_per_speed(law, dt);
-    law.reach_limit = law.reach_per_speed * spec.matched_up_to_speed;
-  }
   Calibration c;
   c.law = law;
   c.restitution = phase_averaged_restitution(law, dt);
@@ -336,6 +328,23 @@ Calibration calibrate(const ContactSpec& spec) {
 }
 
 LinearSpringDashpot calibrated_law(const ContactSpec& spec) { return calibrate(spec).law; }
+
+LawCalibration<LinearSpringDashpot> LinearSpringDashpot::calibrate(const ContactSpec& spec) {
+  return shaker::calibrate(spec);
+}
+
+// The linear law's calibration, and the reach at which its outgoing trajectory is the hard
+// collision's, up to the fastest approach the spec names.
+LawCalibration<MatchedSpringDashpot> MatchedSpringDashpot::calibrate(const ContactSpec& spec) {
+  if (!(spec.matched_up_to_speed > 0 && std::isfinite(spec.matched_up_to_speed)))
+    throw std::invalid_argument("hard-disk matching up to speed " + format(spec.matched_up_to_speed) +
+                                " must be positive and finite");
+  const Calibration linear = shaker::calibrate(spec);
+  MatchedSpringDashpot law{.spring = linear.law};
+  law.reach_per_speed = hard_matched_reach_per_speed(linear.law, spec.time_step());
+  law.reach_limit = law.reach_per_speed * spec.matched_up_to_speed;
+  return {law, linear.restitution, linear.spread_fraction, linear.warning};
+}
 
 std::optional<std::string> calibration_warning(const ContactSpec& spec) { return calibrate(spec).warning; }
 

@@ -21,6 +21,29 @@ bool read_flag(hid_t loc, const std::string& name) {
   return v != 0;
 }
 
+// The columns of per-contact state a DEM state holds, as its contact_history attribute
+// names them. A state saved by an older build names none: it holds the matched law's
+// columns where it has them.
+std::vector<std::string> contact_history_names(hid_t e) {
+  std::vector<std::string> names;
+  if (!h5::has_attribute(e, "contact_history")) {
+    for (const char* name : {"contact_reach", "contact_damping_scale"})
+      if (h5::exists(e, name)) names.emplace_back(name);
+    return names;
+  }
+  const std::string list = h5::read_string_attribute(e, "contact_history");
+  for (std::size_t begin = 0; begin <= list.size();) {
+    const std::size_t end = std::min(list.find(',', begin), list.size());
+    const std::string name = list.substr(begin, end - begin);
+    if (name.empty() || !h5::exists(e, name) || std::count(names.begin(), names.end(), name))
+      throw std::runtime_error("attribute contact_history = '" + list + "' names '" + name +
+                               "', which is not one dataset of its own");
+    names.push_back(name);
+    begin = end + 1;
+  }
+  return names;
+}
+
 // HDF5 parses only bytes the integrity header vouched for: the file is checked and read
 // into memory in one go, so it cannot change in between.
 h5::File open_sealed(const std::string& path) {
@@ -124,8 +147,12 @@ void write_engine_state(hid_t e, const DemState& s) {
   h5::write_array(e, "list_neighbors", s.list.neighbors);
   h5::set_attribute(e, "list_cutoff", s.list.cutoff);
   h5::write_array(e, "contact_flags", s.contact_flags);
-  if (!s.contact_reach.empty()) h5::write_array(e, "contact_reach", s.contact_reach);
-  if (!s.contact_damping_scale.empty()) h5::write_array(e, "contact_damping_scale", s.contact_damping_scale);
+  std::string names;
+  for (const auto& [name, column] : s.contact_history) {
+    h5::write_array(e, name, column);
+    names += (names.empty() ? "" : ",") + name;
+  }
+  if (!names.empty()) h5::set_attribute(e, "contact_history", names);
   h5::set_attribute(e, "first_step", static_cast<std::int64_t>(s.first_step));
   h5::set_attribute(e, "displacement_bound", s.displacement_bound);
   h5::set_attribute(e, "skin", s.skin);
@@ -147,10 +174,8 @@ DemState read_dem_state(hid_t e) {
     s.list.neighbors = h5::read_uint32s(e, "list_neighbors", h5::length(e, "list_neighbors"));
     s.list.cutoff = h5::read_double_attribute(e, "list_cutoff");
     s.contact_flags = h5::read_uint8s(e, "contact_flags", h5::length(e, "contact_flags"));
-    if (h5::exists(e, "contact_reach"))
-      s.contact_reach = h5::read_doubles(e, "contact_reach", h5::length(e, "contact_reach"));
-    if (h5::exists(e, "contact_damping_scale"))
-      s.contact_damping_scale = h5::read_doubles(e, "contact_damping_scale", h5::length(e, "contact_damping_scale"));
+    for (const std::string& name : contact_history_names(e))
+      s.contact_history.emplace_back(name, h5::read_doubles(e, name, h5::length(e, name)));
     s.first_step = read_flag(e, "first_step");
     s.displacement_bound = h5::read_double_attribute(e, "displacement_bound");
     // Absent from a state saved before the skin could adapt, whose skin stays as it was.

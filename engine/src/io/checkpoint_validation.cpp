@@ -134,17 +134,14 @@ std::string contact_flags_problem(const std::vector<std::uint8_t>& flags, std::s
                            [](std::uint8_t f) { return f > 1 ? " is neither 0 nor 1" : nullptr; });
 }
 
-// With matched contacts: a reach is -1 (no contact) or a finite distance >= 0, a damping
-// scale lies in [0, 1].
-std::string contact_reach_problem(const std::vector<double>& reach, std::size_t entries) {
-  return per_entry_problem("contact_reach", reach, entries, [](double r) {
-    return r == -1 || (r >= 0 && std::isfinite(r)) ? nullptr : " is neither -1 (no contact) nor a finite reach >= 0";
-  });
-}
-
-std::string contact_damping_scale_problem(const std::vector<double>& scale, std::size_t entries) {
-  return per_entry_problem("contact_damping_scale", scale, entries,
-                           [](double v) { return v >= 0 && v <= 1 ? nullptr : " is outside [0, 1]"; });
+// The contact law's columns, one value per list entry (their values are the law's to
+// judge: the engine refuses those it would not have written).
+std::string contact_history_problem(const DemState& s) {
+  for (const auto& [name, column] : s.contact_history)
+    if (column.size() != s.list.neighbors.size())
+      return name + " has " + std::to_string(column.size()) + " values, expected " +
+             std::to_string(s.list.neighbors.size()) + " (one per list entry)";
+  return "";
 }
 
 // The engine keeps displacement_bound >= every disk's distance from where it was at the
@@ -213,13 +210,6 @@ std::string dem_fit_problem(const DemState& s, const DemSettings& settings) {
         if (s.list.cutoff == settings.cutoff()) return "";
         return "list_cutoff = " + num(s.list.cutoff) + ", but the skin " + num(settings.skin) + " and the contact reach " +
                num(settings.contact_reach) + " give " + num(settings.cutoff());
-      },
-      [&]() -> std::string {
-        for (std::size_t m = 0; m < s.contact_reach.size(); ++m)
-          if (s.contact_reach[m] > settings.contact_reach)
-            return entry("contact_reach", m, s.contact_reach[m]) + " is beyond the largest reach " +
-                   num(settings.contact_reach);
-        return "";
       },
       [&]() -> std::string {
         // After every step the bound is at most skin / 2, or the list was rebuilt.
@@ -416,8 +406,7 @@ std::string dem_state_problem(const DemState& s) {
       [&] { return permutation_problem(p.id); },
       [&] { return list_problem(s.list, n); },
       [&] { return contact_flags_problem(s.contact_flags, s.list.neighbors.size()); },
-      [&] { return contact_reach_problem(s.contact_reach, s.list.neighbors.size()); },
-      [&] { return contact_damping_scale_problem(s.contact_damping_scale, s.list.neighbors.size()); },
+      [&] { return contact_history_problem(s); },
       [&] { return displacement_problem(s); },
       [&] { return ledger_problem(s.ledger); },
       [&]() -> std::string {

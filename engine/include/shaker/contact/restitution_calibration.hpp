@@ -49,42 +49,14 @@
 // a coarse step is a legitimate (if noisy) choice. Raising the steps per contact shrinks
 // var(e), as (t_c/dt)^-2 with damping. At alpha = 1 there is no loss to compare with and
 // no warning; the spread is in Calibration::restitution for the caller to show.
-#include <algorithm>
 #include <optional>
 #include <string>
 
+#include "shaker/contact/contact_spec.hpp"
 #include "shaker/contact/linear_spring_dashpot.hpp"
+#include "shaker/contact/matched_spring_dashpot.hpp"
 
 namespace shaker {
-
-struct ContactSpec {
-  double restitution = 0.96;     // alpha = 1 - 2 q
-  double contact_time = 0.01;    // t_c
-  double steps_per_contact = 20; // t_c / dt
-  // Hard-disk matching (linear_spring_dashpot.hpp) up to this approach speed (the reach is
-  // capped there); 0: the plain law, contacts begin at touching.
-  double matched_up_to_speed = 0;
-  double time_step() const { return contact_time / steps_per_contact; }
-};
-
-// The calibration's cost grows linearly with t_c/dt (a contact lasts that many steps);
-// at this bound it takes ~0.1 s, and var(e) is ~1e-11 of the energy loss, far below
-// anything a run can resolve.
-inline constexpr double max_steps_per_contact = 1e5;
-
-// var(e) above this fraction of the energy loss 1 - alpha^2 gives a warning.
-inline constexpr double spread_warning_fraction = 0.01;
-
-// Restitution of the discrete scheme for one head-on binary collision, over the phase at
-// which the contact begins (uniform in [0, 1)).
-struct PhaseStatistics {
-  double mean = 0;         // <e>
-  double mean_square = 0;  // <e^2>; 1 - <e^2> is the mean fraction of energy lost
-  double min = 0;
-  double max = 0;
-  double spread() const { return max - min; }
-  double variance() const { return std::max(0.0, mean_square - mean * mean); }  // >= 0 despite rounding
-};
 
 // Textbook coefficients, before calibration.
 LinearSpringDashpot continuous_time_law(double restitution, double contact_time);
@@ -116,18 +88,11 @@ PhaseStatistics discrete_restitution_over_phases(const LinearSpringDashpot& law,
 // Costs one collision's worth of steps (~t_c/dt) whatever the resolution.
 PhaseStatistics phase_averaged_restitution(const LinearSpringDashpot& law, double dt);
 
-struct Calibration {
-  LinearSpringDashpot law;  // with the reach of hard-disk matching when the spec asks for it
-  PhaseStatistics restitution;  // phase_averaged_restitution of law
-  // var(e) / (1 - alpha^2): the share of the energy loss a mean-restitution calibration
-  // would miss, and how far (as a fraction of 1 - alpha) <e> sits below alpha. 0 at alpha = 1.
-  double spread_fraction = 0;
-  // One line when spread_fraction > spread_warning_fraction.
-  std::optional<std::string> warning;
-};
+using Calibration = LawCalibration<LinearSpringDashpot>;
 
 // Throws std::invalid_argument with a one-line message if the spec is out of range, its
 // time step is unstable for a close-packed cluster, or its restitution is unreachable.
+// The linear law's calibration; spec.matched_up_to_speed is the matched law's, not read here.
 Calibration calibrate(const ContactSpec& spec);
 LinearSpringDashpot calibrated_law(const ContactSpec& spec);  // calibrate(spec).law
 std::optional<std::string> calibration_warning(const ContactSpec& spec);  // calibrate(spec).warning

@@ -1,9 +1,11 @@
 #pragma once
 // Everything a DemEngine needs to continue a trajectory bit for bit: the particles, the
-// neighbor list with its reference positions and contact flags, and the ledger. The
+// neighbor list with its reference positions, the state of its entries, and the ledger. The
 // list is kept rather than rebuilt because rebuild times and reordering decide the order
 // of force sums, and with it the last bits of the trajectory.
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "shaker/neighbor/neighbor_list.hpp"
@@ -17,10 +19,9 @@ struct DemState {
   std::vector<double> x_ref, y_ref;
   NeighborList list;
   std::vector<std::uint8_t> contact_flags;  // empty when the scene counts no collisions
-  // Per list entry, the reach of its contact, -1 when not in contact; empty without
-  // hard-disk matching.
-  std::vector<double> contact_reach;
-  std::vector<double> contact_damping_scale;  // per list entry with hard-disk matching; 1 when not in contact
+  // The contact law's per-contact state, one column per field it declares (contact_law.hpp),
+  // one value per list entry; empty for a law that keeps none.
+  std::vector<std::pair<std::string, std::vector<double>>> contact_history;
   Ledger ledger;
   bool first_step = true;
   double displacement_bound = 0;  // bound on every disk's displacement since the list build

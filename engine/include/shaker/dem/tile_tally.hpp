@@ -1,0 +1,44 @@
+#pragma once
+// What one tile of a step's sweep found (dem_engine.hpp); joined in tile order, so that
+// the step's totals are the same for any number of threads.
+#include <algorithm>
+
+#include "shaker/sim/ledger.hpp"
+#include "shaker/walls/horizontal_wall.hpp"
+
+namespace shaker {
+
+// A cache line of its own: the tile's thread writes it, and a neighbouring tile may be
+// another thread's.
+struct alignas(64) TileTally {
+  double fastest2 = 0;       // the largest |v|^2 after the kick
+  double wall_largest2 = 0;  // the largest squared displacement since the build of a disk near a wall
+  WallTally bottom, top;
+  PairTally pairs;
+  double closest = 1;  // the smallest distance between centres of touching entries (1 if none)
+  // For the pruned entries' bound (pruned_entries.hpp): the largest squared distance a
+  // disk near a wall moved in the step (drift and wall together), the largest |v|^2 of
+  // those disks after the walls, and of v + dt f of the disks given a force (the
+  // velocity their next drift takes).
+  double wall_move2 = 0, wall_speed2 = 0, forced_next2 = 0;
+  double body_force_work = 0;  // g . (the tile's displacement in the step), drift and walls
+  double drift_seconds = 0, wall_seconds = 0, force_seconds = 0;  // on timed steps
+
+  void join(const TileTally& o) {
+    fastest2 = std::max(fastest2, o.fastest2);
+    wall_largest2 = std::max(wall_largest2, o.wall_largest2);
+    bottom += o.bottom;
+    top += o.top;
+    pairs += o.pairs;
+    closest = std::min(closest, o.closest);
+    wall_move2 = std::max(wall_move2, o.wall_move2);
+    wall_speed2 = std::max(wall_speed2, o.wall_speed2);
+    forced_next2 = std::max(forced_next2, o.forced_next2);
+    body_force_work += o.body_force_work;
+    drift_seconds += o.drift_seconds;
+    wall_seconds += o.wall_seconds;
+    force_seconds += o.force_seconds;
+  }
+};
+
+}  // namespace shaker
