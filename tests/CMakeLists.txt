@@ -80,6 +80,14 @@ add_test(NAME crosscheck_validation_test
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/crosscheck.py ${CMAKE_BINARY_DIR}/bin
                  ${CMAKE_BINARY_DIR}/validation/crosscheck.h5)
 set_tests_properties(crosscheck_validation_test PROPERTIES LABELS validation)
+# The same for the Hertzian law (docs/contact-laws.md).
+add_test(NAME crosscheck_hertz_quick_test
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/crosscheck.py ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_BINARY_DIR}/validation/crosscheck-hertz-quick.h5 --quick --contact-law hertz)
+add_test(NAME crosscheck_hertz_validation_test
+         COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/crosscheck.py ${CMAKE_BINARY_DIR}/bin
+                 ${CMAKE_BINARY_DIR}/validation/crosscheck-hertz.h5 --contact-law hertz)
+set_tests_properties(crosscheck_hertz_validation_test PROPERTIES LABELS validation)
 # The benchmark pipeline at toy sizes (the figures come from tools/bench).
 add_test(NAME bench_smoke_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke_test.sh ${CMAKE_BINARY_DIR}/bin
                                        ${CMAKE_SOURCE_DIR})

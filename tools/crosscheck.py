@@ -11,7 +11,7 @@ the DEM differs from ED by more than 3 combined standard errors (plus `--allowan
 profile's mean squared deviation in units of its error exceeds twice what equal profiles
 give.
 
-Usage: /usr/bin/python3 tools/crosscheck.py BUILD_BIN_DIR OUT.h5 [--quick]
+Usage: /usr/bin/python3 tools/crosscheck.py BUILD_BIN_DIR OUT.h5 [--quick] [--contact-law LAW]
 """
 import argparse
 import concurrent.futures
@@ -25,14 +25,17 @@ import numpy as np
 from shaker_runs import PROFILES, SCALARS, mean_and_error, profile_mean_z2, run_box
 
 
-def tall_box_flags(engine, q, tc, seed, lx, t_end, t_equil):
+def tall_box_flags(engine, q, tc, seed, lx, t_end, t_equil, contact_law):
     """shaker-box flags of one run in the tall narrow box (Ly = 100, n0 = 0.15), serial."""
-    return {"engine": engine, "lx": lx, "ly": 100, "n0": 0.15, "q": q, "tc": tc, "t-end": t_end,
-            "t-equil": t_equil, "seed": seed, "threads": 1, "quiet": True, "rho-every": t_end, "profile-bin": 2}
+    flags = {"engine": engine, "lx": lx, "ly": 100, "n0": 0.15, "q": q, "tc": tc, "t-end": t_end,
+             "t-equil": t_equil, "seed": seed, "threads": 1, "quiet": True, "rho-every": t_end, "profile-bin": 2}
+    if engine == "dem":
+        flags["contact-law"] = contact_law
+    return flags
 
 
 def run(box, out, engine, q, tc, seed, args):
-    return run_box(box, out, tall_box_flags(engine, q, tc, seed, args.lx, args.t_end, args.t_equil))
+    return run_box(box, out, tall_box_flags(engine, q, tc, seed, args.lx, args.t_end, args.t_equil, args.contact_law))
 
 
 def main():
@@ -41,6 +44,7 @@ def main():
     p.add_argument("out")
     p.add_argument("--quick", action="store_true", help="fewer seeds and shorter runs (a smoke test)")
     p.add_argument("--allowance", type=float, default=0.005, help="relative allowance added to 3 sigma")
+    p.add_argument("--contact-law", default="linear", help="the DEM's contact law (shaker-box --contact-law)")
     args = p.parse_args()
     args.lx = 20
     args.t_end, args.t_equil = (2500, 500) if args.quick else (6000, 1000)
@@ -60,6 +64,7 @@ def main():
             concurrent.futures.ThreadPoolExecutor(max_workers=os.cpu_count()) as pool:
         h5.attrs["lx"], h5.attrs["ly"], h5.attrs["n0"] = args.lx, 100, 0.15
         h5.attrs["t_end"], h5.attrs["t_equil"] = args.t_end, args.t_equil
+        h5.attrs["contact_law"] = args.contact_law
         jobs = {}
         for q in qs:
             for seed in range(1, seeds_ed + 1):
@@ -73,7 +78,8 @@ def main():
         for q in qs:
             ed = [results[(q, "ed", 0, s)] for s in range(1, seeds_ed + 1)]
             g = h5.create_group(f"q={q}")
-            print(f"\nq = {q}: ED {seeds_ed} seeds, DEM seeds per t_c {seeds_dem}, window {args.t_end - args.t_equil}")
+            print(f"\nq = {q}: ED {seeds_ed} seeds, DEM ({args.contact_law}) seeds per t_c {seeds_dem}, "
+                  f"window {args.t_end - args.t_equil}")
             print(f"{'quantity':28s} {'t_c':>7s} {'ED':>10s} {'DEM':>10s} {'diff %':>8s} {'err %':>7s} "
                   f"{'cost DEM/ED':>11s}")
             ed_cost = np.mean([r["wall seconds per time unit"] for r in ed])

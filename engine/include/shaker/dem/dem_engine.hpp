@@ -220,28 +220,7 @@ class DemEngine {
   }
 
   // Elastic energy stored in the current contacts.
-  double potential_energy() const {
-    const auto* history = entries_.history();
-    return reduce_blocks(
-        p_.size(), 0.0,
-        [&](std::size_t b, std::size_t e, double acc) {
-          for (std::size_t i = b; i < e; ++i)
-            for (std::uint32_t m = list_.offsets[i]; m < list_.offsets[i + 1]; ++m) {
-              const std::uint32_t j = list_.neighbors[m];
-              if (!(i < j)) continue;
-              const double r2 = squared_distance(p_, s_.box, i, j);
-              if constexpr (Entries::has_history) {
-                if (!law_.in_contact(history[m])) continue;
-                const double contact = 1 + law_.end_reach(history[m]);
-                if (r2 < contact * contact) acc += law_.potential_energy(std::sqrt(r2), history[m]);
-              } else if (r2 < 1) {
-                acc += law_.potential_energy(std::sqrt(r2), NoHistory{});
-              }
-            }
-          return acc;
-        },
-        [](double a, double b) { return a + b; });
-  }
+  double potential_energy() const { return stored_energy(p_, s_.box, list_, law_, entries_.history()); }
 
   // Bytes held by the engine's arrays (capacities), for the benchmarks' memory per disk.
   std::size_t memory_bytes() const {
@@ -304,23 +283,12 @@ class DemEngine {
         [&](std::size_t t) { pairs_.tile(t, context, timed); }, timed);
   }
 
-  TileTally sweep_totals() const {
-    TileTally total;
-    for (const TileTally& t : tiles_) total.join(t);
-    return total;
-  }
+  TileTally sweep_totals() const { return joined(tiles_); }
 
   // Books the sampled phase split (thread-seconds: the chunks' busy time, and the time
   // they waited for each other).
   void account_sweep(Clock::time_point start, bool timed) {
-    if (!timed) return;
-    const double wall = seconds_since(start);
-    double drift = 0, walls = 0, forces = 0;
-    for (const TileTally& t : tiles_) drift += t.drift_seconds, walls += t.wall_seconds, forces += t.force_seconds;
-    times_.integrate += timed_every * drift;
-    times_.walls += timed_every * walls;
-    times_.forces += timed_every * forces;
-    times_.idle += timed_every * std::max(0.0, chunks_now_ * wall - drift - walls - forces);
+    if (timed) book_sweep(times_, tiles_, chunks_now_, seconds_since(start), timed_every);
   }
 
   void add_wall_tallies(const TileTally& done) {
@@ -438,28 +406,9 @@ class DemEngine {
   }
 
   // The forces of every tile on the current list, outside a sweep (after a build).
-  struct ForcePass {
-    PairTally pairs;
-    double closest = 1;
-    double forced_next2 = 0;
-  };
   ForcePass compute_forces() {
-    const std::size_t tiles = sweep_.tiles();
-    tiles_.assign(tiles, TileTally{});
-    const typename Pairs::Context context = pair_context();
-    for_each_block(
-        tiles,
-        [&](std::size_t b, std::size_t e) {
-          for (std::size_t t = b; t < e; ++t) pairs_.tile(t, context, false);
-        },
-        1, chunks() > 1 ? 2 : tiles + 1);
-    ForcePass pass;
-    for (const TileTally& t : tiles_) {
-      pass.pairs += t.pairs;
-      pass.closest = std::min(pass.closest, t.closest);
-      pass.forced_next2 = std::max(pass.forced_next2, t.forced_next2);
-    }
-    return pass;
+    tiles_.assign(sweep_.tiles(), TileTally{});
+    return pairs_.all_tiles(pair_context(), chunks() > 1);
   }
 
   // The entries of the full list (each pair in both rows), which the builder's counts are

@@ -33,6 +33,39 @@
 
 namespace shaker {
 
+// The elastic energy stored in the contacts of `list` (history: the law's per-entry state,
+// nullptr for a law that keeps none).
+template <AnyContactLaw Law>
+double stored_energy(const Particles& p, const Box& box, const NeighborList& list, const Law& law,
+                     const typename Law::History* history) {
+  return reduce_blocks(
+      p.size(), 0.0,
+      [&](std::size_t b, std::size_t e, double acc) {
+        for (std::size_t i = b; i < e; ++i)
+          for (std::uint32_t m = list.offsets[i]; m < list.offsets[i + 1]; ++m) {
+            const std::uint32_t j = list.neighbors[m];
+            if (!(i < j)) continue;
+            const double r2 = squared_distance(p, box, i, j);
+            if constexpr (keeps_history<Law>) {
+              if (!law.in_contact(history[m])) continue;
+              const double contact = 1 + law.end_reach(history[m]);
+              if (r2 < contact * contact) acc += law.potential_energy(std::sqrt(r2), history[m]);
+            } else if (r2 < 1) {
+              acc += law.potential_energy(std::sqrt(r2), NoHistory{});
+            }
+          }
+        return acc;
+      },
+      [](double a, double b) { return a + b; });
+}
+
+// What a pass over every tile found (PairPass::all_tiles).
+struct ForcePass {
+  PairTally pairs;
+  double closest = 1;
+  double forced_next2 = 0;
+};
+
 template <AnyContactLaw Law, PairNeeds needs, BodyForceField BodyForce>
 class PairPass {
  public:
@@ -132,6 +165,25 @@ class PairPass {
       }
     }
     if (timed) out.force_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
+  // Every tile's pass, outside a sweep (after a list build): in parallel over pairs of
+  // tiles with `parallel`, in tile order, and joined in tile order.
+  ForcePass all_tiles(const Context& c, bool parallel) {
+    const std::size_t tiles = c.sweep.tiles();
+    for_each_block(
+        tiles,
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t t = b; t < e; ++t) tile(t, c, false);
+        },
+        1, parallel ? 2 : tiles + 1);
+    ForcePass pass;
+    for (const TileTally& t : c.tiles) {
+      pass.pairs += t.pairs;
+      pass.closest = std::min(pass.closest, t.closest);
+      pass.forced_next2 = std::max(pass.forced_next2, t.forced_next2);
+    }
+    return pass;
   }
 
   std::size_t bytes() const {

@@ -2,8 +2,11 @@
 // What one tile of a step's sweep found (dem_engine.hpp); joined in tile order, so that
 // the step's totals are the same for any number of threads.
 #include <algorithm>
+#include <cstdint>
+#include <vector>
 
 #include "shaker/sim/ledger.hpp"
+#include "shaker/sim/phase_timer.hpp"
 #include "shaker/walls/horizontal_wall.hpp"
 
 namespace shaker {
@@ -40,5 +43,24 @@ struct alignas(64) TileTally {
     force_seconds += o.force_seconds;
   }
 };
+
+inline TileTally joined(const std::vector<TileTally>& tiles) {
+  TileTally total;
+  for (const TileTally& t : tiles) total.join(t);
+  return total;
+}
+
+// Books a sampled sweep's phase split, scaled up by `every` (the steps per sampled one):
+// the tiles' busy thread-seconds, and the time `chunks` threads over `wall` seconds spent
+// waiting for each other.
+inline void book_sweep(PhaseTimes& times, const std::vector<TileTally>& tiles, std::size_t chunks, double wall,
+                       std::uint64_t every) {
+  double drift = 0, walls = 0, forces = 0;
+  for (const TileTally& t : tiles) drift += t.drift_seconds, walls += t.wall_seconds, forces += t.force_seconds;
+  times.integrate += every * drift;
+  times.walls += every * walls;
+  times.forces += every * forces;
+  times.idle += every * std::max(0.0, chunks * wall - drift - walls - forces);
+}
 
 }  // namespace shaker
