@@ -18,6 +18,7 @@ add_library(shaker_engine
   src/continuum/normal_form_initial.cpp
   src/continuum/normal_form_stability.cpp
   src/io/checkpoint.cpp
+  src/io/checkpoint_formats.cpp
   src/io/checkpoint_integrity.cpp
   src/io/checkpoint_validation.cpp
   src/ed/cell_grid.cpp

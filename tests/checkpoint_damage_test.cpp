@@ -283,6 +283,42 @@ void mislist_pair(DemState& s, bool both) {
   s.contact_history = history;
 }
 
+// The state with every pair of one tile in both rows, its entries' state copied to the
+// second entry: the list as a format 1 checkpoint held it.
+DemState with_pairs_in_both_rows(DemState s) {
+  const NeighborList& l = s.list;
+  struct Entry {
+    std::uint32_t row, partner, from;
+  };
+  std::vector<Entry> entries;
+  for (std::uint32_t i = 0; i + 1 < l.offsets.size(); ++i)
+    for (std::uint32_t m = l.offsets[i]; m < l.offsets[i + 1]; ++m) {
+      const std::uint32_t j = l.neighbors[m];
+      entries.push_back({i, j, m});
+      if (j > i && in_one_tile(i, j, TileSweep::disks_per_tile)) entries.push_back({j, i, m});
+    }
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& a, const Entry& b) { return a.row != b.row ? a.row < b.row : a.partner < b.partner; });
+  NeighborList out;
+  out.cutoff = l.cutoff;
+  out.offsets.assign(l.offsets.size(), 0);
+  std::vector<std::uint8_t> flags;
+  auto history = s.contact_history;
+  for (auto& [name, column] : history) column.clear();
+  for (const Entry& e : entries) {
+    ++out.offsets[e.row + 1];
+    out.neighbors.push_back(e.partner);
+    if (!s.contact_flags.empty()) flags.push_back(s.contact_flags[e.from]);
+    for (std::size_t c = 0; c < history.size(); ++c) history[c].second.push_back(s.contact_history[c].second[e.from]);
+  }
+  std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
+  REQUIRE(out.neighbors.size() > l.neighbors.size());
+  s.list = out;
+  s.contact_flags = flags;
+  s.contact_history = history;
+  return s;
+}
+
 }  // namespace
 
 TEST_CASE("checkpoints of both engines load and continue bit for bit") {
@@ -339,6 +375,29 @@ TEST_CASE("checkpoints of both engines load and continue bit for bit") {
             state_digest(reference.particles(), settings.box, reference.steps()));
     }
     CHECK(in_contact > 0);  // the checkpoints caught contacts with their reach
+    // As a format 1 checkpoint held it (io/checkpoint_formats.hpp): every pair in both rows,
+    // the columns named by no attribute, no state format. It is brought to the engine's
+    // form when read, and continues bit for bit.
+    {
+      DemState old = with_pairs_in_both_rows(straight.state());
+      const std::string path = temp().file("dem-format-1.checkpoint");
+      write(path, old, Observers{}, [](hid_t file) {
+        h5::Handle e = h5::open_group(file, "/engine");
+        H5Adelete(e.get(), "state_format");
+        H5Adelete(e.get(), "contact_history");
+      });
+      DemState s;
+      REQUIRE(load_error<DemState>(path, settings, &s) == "");
+      CHECK(s.list.neighbors.size() == straight.state().list.neighbors.size());
+      MatchedBox resumed = make(std::move(s)), reference = make(straight.state());
+      resumed.run(50);
+      reference.run(50);
+      CHECK(state_digest(resumed.particles(), settings.box, resumed.steps()) ==
+            state_digest(reference.particles(), settings.box, reference.steps()));
+      // The engine itself takes its own form only.
+      CHECK_THROWS_WITH_AS(make(with_pairs_in_both_rows(straight.state())), doctest::Contains("in both rows"),
+                           std::invalid_argument);
+    }
     // A state without reaches (saved with the plain law) is refused, not run with every
     // contact forgotten.
     DemState plain = straight.state();

@@ -139,7 +139,8 @@ std::string flags_of_this_build(const std::string& stored, const CLI::App& app) 
   for (std::string line; std::getline(in, line);) {
     if (line.starts_with("contact-model=")) {
       std::string value = line.substr(line.find('=') + 1);
-      if (value == "plain" || value == "\"plain\"") value = std::string(LinearSpringDashpot::name);
+      if (value == "plain") value = std::string(LinearSpringDashpot::name);
+      if (value == "\"plain\"") value = "\"" + std::string(LinearSpringDashpot::name) + "\"";
       line = "contact-law=" + value;
     }
     out += line + "\n";

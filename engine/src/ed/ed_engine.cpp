@@ -135,7 +135,7 @@ BasicEdEngine<Schedule, BodyForce>::BasicEdEngine(const EdSettings& settings, Ed
     if (grid_.cell_of(i) != saved.cell[i]) grid_.move(i, saved.cell[i]);
   refresh_view();
   if (saved.pair_time.empty()) {
-    // Saved by an older build: every disk's contacts predicted again, from now.
+    // A format 1 state (io/checkpoint_formats.hpp): every disk's contacts predicted again, from now.
     for (std::uint32_t i = 0; i < n; ++i) stream(i, ledger_.time);
     contact_.assign(n, Contact{});
     schedule_all();

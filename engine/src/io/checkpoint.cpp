@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "shaker/io/checkpoint_formats.hpp"
 #include "shaker/io/checkpoint_integrity.hpp"
 #include "shaker/io/checkpoint_validation.hpp"
 
@@ -22,15 +23,11 @@ bool read_flag(hid_t loc, const std::string& name) {
 }
 
 // The columns of per-contact state a DEM state holds, as its contact_history attribute
-// names them. A state saved by an older build names none: it holds the matched law's
-// columns where it has them.
-std::vector<std::string> contact_history_names(hid_t e) {
+// names them (format 1 names none: checkpoint_formats.hpp).
+std::vector<std::string> contact_history_names(hid_t e, std::int64_t format) {
+  if (format == 1) return format_1_contact_history(e);
   std::vector<std::string> names;
-  if (!h5::has_attribute(e, "contact_history")) {
-    for (const char* name : {"contact_reach", "contact_damping_scale"})
-      if (h5::exists(e, name)) names.emplace_back(name);
-    return names;
-  }
+  if (!h5::has_attribute(e, "contact_history")) return names;
   const std::string list = h5::read_string_attribute(e, "contact_history");
   for (std::size_t begin = 0; begin <= list.size();) {
     const std::size_t end = std::min(list.find(',', begin), list.size());
@@ -133,7 +130,8 @@ Ledger read_ledger(hid_t loc) {
   l.top_wall_injected = h5::read_double_attribute(loc, "top_wall_injected");
   l.bottom_wall_impulse = h5::read_double_attribute(loc, "bottom_wall_impulse");
   l.top_wall_impulse = h5::read_double_attribute(loc, "top_wall_impulse");
-  // Absent from the checkpoints of older builds, which booked no work of gravity.
+  // Absent from format 1 (checkpoint_formats.hpp), in the engine's ledger and in the
+  // observers' windows alike.
   if (h5::has_attribute(loc, "body_force_work")) l.body_force_work = h5::read_double_attribute(loc, "body_force_work");
   if (const std::string problem = ledger_problem(l); !problem.empty()) throw std::runtime_error(problem);
   return l;
@@ -147,6 +145,7 @@ void write_engine_state(hid_t e, const DemState& s) {
   h5::write_array(e, "list_neighbors", s.list.neighbors);
   h5::set_attribute(e, "list_cutoff", s.list.cutoff);
   h5::write_array(e, "contact_flags", s.contact_flags);
+  h5::set_attribute(e, "state_format", engine_state_format);
   std::string names;
   for (const auto& [name, column] : s.contact_history) {
     h5::write_array(e, name, column);
@@ -164,7 +163,9 @@ void write_engine_state(hid_t e, const DemState& s) {
 }
 
 DemState read_dem_state(hid_t e) {
+  std::int64_t format = 0;
   DemState s = read_checked(e, [&] {
+    format = engine_state_format_of(e);
     DemState s;
     s.particles = read_particles(e);
     const std::size_t n = s.particles.size();
@@ -174,21 +175,23 @@ DemState read_dem_state(hid_t e) {
     s.list.neighbors = h5::read_uint32s(e, "list_neighbors", h5::length(e, "list_neighbors"));
     s.list.cutoff = h5::read_double_attribute(e, "list_cutoff");
     s.contact_flags = h5::read_uint8s(e, "contact_flags", h5::length(e, "contact_flags"));
-    for (const std::string& name : contact_history_names(e))
+    for (const std::string& name : contact_history_names(e, format))
       s.contact_history.emplace_back(name, h5::read_doubles(e, name, h5::length(e, name)));
     s.first_step = read_flag(e, "first_step");
     s.displacement_bound = h5::read_double_attribute(e, "displacement_bound");
-    // Absent from a state saved before the skin could adapt, whose skin stays as it was.
-    if (h5::has_attribute(e, "skin")) s.skin = read_finite_attribute(e, "skin");
-    if (h5::has_attribute(e, "last_build_step")) s.last_build_step = read_count_attribute(e, "last_build_step");
+    // Format 1 may lack the adapted skin's fields (checkpoint_formats.hpp).
+    const auto present = [&](const char* name) { return format >= 2 || h5::has_attribute(e, name); };
+    if (present("skin")) s.skin = read_finite_attribute(e, "skin");
+    if (present("last_build_step")) s.last_build_step = read_count_attribute(e, "last_build_step");
     for (auto [name, count] : {std::pair{"entries_within_base", &s.entries_within_base},
                                {"entries_within_mid", &s.entries_within_mid}})
-      if (h5::has_attribute(e, name)) *count = read_count_attribute(e, name);
+      if (present(name)) *count = read_count_attribute(e, name);
     h5::Handle l = h5::open_group(e, "ledger");
     s.ledger = read_checked(l.get(), [&] { return read_ledger(l.get()); });
     return s;
   });
   if (const std::string problem = dem_state_problem(s); !problem.empty()) throw damaged_checkpoint(e, problem);
+  if (format == 1) dem_state_from_format_1(s);
   return s;
 }
 
@@ -231,12 +234,14 @@ void write_engine_state(hid_t e, const EdState& s) {
                                                           c.stale_events, 0, 0, s.events_at_mark});
   h5::set_attribute(e, "stall_mark", s.stall_mark);
   h5::set_attribute(e, "booked_body_force_work", s.booked_body_force_work);
+  h5::set_attribute(e, "state_format", engine_state_format);
   h5::Handle l = h5::group(e, "ledger");
   write_ledger(l.get(), s.ledger);
 }
 
 EdState read_ed_state(hid_t e) {
   EdState s = read_checked(e, [&] {
+    const std::int64_t format = engine_state_format_of(e);
     EdState s;
     const std::size_t n = h5::length(e, "x");
     for (const auto& [name, v] : {std::pair{"x", &s.x}, {"y", &s.y}, {"vx", &s.vx}, {"vy", &s.vy}, {"t", &s.t},
@@ -255,8 +260,8 @@ EdState read_ed_state(hid_t e) {
     s.queue.reserve(events);
     for (std::size_t k = 0; k < events; ++k)
       s.queue.push_back({time[k], i[k], partner[k], stamp_i[k], stamp_partner[k]});
-    // Absent from the checkpoints of older builds (EdState).
-    if (h5::exists(e, "pair_time")) {
+    // Format 1 may lack the predicted contacts and gravity's booked work (checkpoint_formats.hpp).
+    if (format >= 2 || h5::exists(e, "pair_time")) {
       s.pair_time = h5::read_doubles(e, "pair_time", n);
       s.pair_partner = h5::read_uint32s(e, "pair_partner", n);
       s.pair_stamp = h5::read_uint32s(e, "pair_stamp", n);
@@ -265,8 +270,7 @@ EdState read_ed_state(hid_t e) {
     s.counts = {c[0], c[1], c[2], c[3], c[4]};
     s.events_at_mark = c[7];
     s.stall_mark = h5::read_double_attribute(e, "stall_mark");
-    // Absent from the checkpoints of older builds, which had no gravity.
-    if (h5::has_attribute(e, "booked_body_force_work"))
+    if (format >= 2 || h5::has_attribute(e, "booked_body_force_work"))
       s.booked_body_force_work = read_finite_attribute(e, "booked_body_force_work");
     h5::Handle l = h5::open_group(e, "ledger");
     s.ledger = read_checked(l.get(), [&] { return read_ledger(l.get()); });

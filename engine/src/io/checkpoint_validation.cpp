@@ -180,7 +180,7 @@ std::string rebuilt_list_problem(const DemState& s, const DemSettings& settings)
   NeighborList rebuilt;
   build_neighbor_list(settings.neighbor_method, at_build, settings.box, settings.cutoff(), rebuilt, nullptr,
                       TileSweep::disks_per_tile);
-  // In the engine's form (a state from an older build lists every pair twice).
+  // In the engine's form (a format 1 state lists every pair twice: checkpoint_formats.hpp).
   NeighborList saved = s.list;
   list_once_within_tiles(saved, TileSweep::disks_per_tile);
   for (std::size_t i = 0; i < s.particles.size(); ++i) {
@@ -262,7 +262,7 @@ std::string queue_problem(const EdState& s) {
 // Each disk's earliest contact: none, or another disk at a time from the engine's on.
 std::string contacts_problem(const EdState& s) {
   const std::size_t n = s.x.size();
-  if (s.pair_time.empty()) return "";  // an older build's state (EdState)
+  if (s.pair_time.empty()) return "";  // a format 1 state (checkpoint_formats.hpp)
   if (const std::string problem = length_problem(
           {{"pair_time", s.pair_time.size()}, {"pair_partner", s.pair_partner.size()}, {"pair_stamp", s.pair_stamp.size()}},
           n);

@@ -93,11 +93,12 @@ class DemEngine {
     if (list_.rows() != p_.size() || x_ref_.size() != p_.size() || y_ref_.size() != p_.size())
       throw std::invalid_argument("saved engine state is inconsistent");
     entries_.load(saved, list_.neighbors.size(), law_);
-    // A state saves its list as the engine holds it; one saved with every pair twice (an
-    // older build) is brought to the same form, its entries' state with it.
-    std::vector<std::uint32_t> kept_from;
-    note_full_entries(list_once_within_tiles(list_, TileSweep::disks_per_tile, &kept_from));
-    entries_.keep(kept_from);
+    // A state holds its list as the engine holds it (a checkpoint of an older format is
+    // brought to that form when read: io/checkpoint_formats.hpp); this marks it so.
+    const std::size_t saved_entries = list_.neighbors.size();
+    note_full_entries(list_once_within_tiles(list_, TileSweep::disks_per_tile));
+    if (list_.neighbors.size() != saved_entries)
+      throw std::invalid_argument("saved neighbor list holds pairs of one tile in both rows, not in the engine's form");
     select_from_list();
     // A function of the positions at the build, which the state holds: counted again.
     if (s_.adapt_skin) pair_density_ = pair_density(x_ref_, y_ref_, s_.box, list_.cutoff);

@@ -66,17 +66,6 @@ class EntryState {
     }
   }
 
-  // A saved list brought to the engine's form (list_once_within_tiles): entry m takes the
-  // state of the saved entry kept_from[m].
-  void keep(const std::vector<std::uint32_t>& kept_from) {
-    auto keep_in = [&](auto& values) {
-      for (std::size_t m = 0; m < kept_from.size(); ++m) values[m] = values[kept_from[m]];
-      values.resize(kept_from.size());
-    };
-    if constexpr (with_flags) keep_in(flags_);
-    if constexpr (has_history) keep_in(history_);
-  }
-
   // The state as a checkpoint holds it, and back (refusing what the law would not have
   // written: missing columns, another law's, values it calls wrong).
   void save(DemState& s, const Law& law) const {
