@@ -168,18 +168,22 @@ void add_contact_law_option(CLI::App& app, std::string& law) {
       ->capture_default_str();
 }
 
-void add_run_options(CLI::App& app, RunOptions& o) {
+void add_engine_options(CLI::App& app, RunOptions& o) {
   app.add_option("--engine", o.engine, "dem: soft disks (time-stepped, parallel); ed: hard disks (event-driven, serial)")
       ->check(CLI::IsMember({"dem", "ed"}))
       ->capture_default_str();
   app.add_option("--tc-model-time", o.tc_model_time,
                  "ed: a collision within this time of a disk's previous one is elastic (TC model, Luding & McNamara 1998)")
       ->capture_default_str();
-  app.add_option("--q", o.q, "dissipation: restitution alpha = 1 - 2 q, q in [0, 0.5)")->capture_default_str();
-  app.add_option("--tc", o.tc, "contact time t_c [sigma sqrt(m / T_wall)]")->capture_default_str();
-  app.add_option("--steps-per-contact", o.steps_per_contact, "time steps per contact time: dt = t_c / this")
+  app.add_option("--tc", o.tc, "dem: contact time t_c [sigma sqrt(m / T_wall)]")->capture_default_str();
+  app.add_option("--steps-per-contact", o.steps_per_contact, "dem: time steps per contact time: dt = t_c / this")
       ->capture_default_str();
   add_contact_law_option(app, o.contact_law);
+}
+
+void add_run_options(CLI::App& app, RunOptions& o) {
+  add_engine_options(app, o);
+  app.add_option("--q", o.q, "dissipation: restitution alpha = 1 - 2 q, q in [0, 0.5)")->capture_default_str();
   app.add_option("--t-end", o.t_end, "simulated time to reach")->capture_default_str();
   app.add_option("--t-equil", o.t_equil, "time averages start after this time")->capture_default_str();
   app.add_option("--sample-every", o.sample_every, "interval of time series and profile samples")

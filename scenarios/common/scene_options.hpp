@@ -108,6 +108,9 @@ struct SceneOptions : RunOptions, BoxOptions {
 // Registers the shared flags (the run's, then the box's) on `app`, with defaults, units
 // and a --config file option.
 void add_run_options(CLI::App& app, RunOptions& o);
+// The engine and its numerics: --engine, --tc-model-time, --tc, --steps-per-contact,
+// --contact-law (part of add_run_options; shaker-eos takes these alone).
+void add_engine_options(CLI::App& app, RunOptions& o);
 // --contact-law, from the registered laws; --contact-model and "plain" are its older
 // spellings (of --contact-law and "linear"), which older runs' records and scripts hold.
 void add_contact_law_option(CLI::App& app, std::string& law);

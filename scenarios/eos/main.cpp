@@ -261,13 +261,9 @@ int main(int argc, char** argv) {
   app.add_option("--jobs", s.jobs, "points run at once by each process, each serial (0: all its cores)")
       ->capture_default_str();
   app.add_option("--preset", s.preset, "fast (Ly = 50, event-driven, minutes) or paper (Ly = 100, the paper's q)");
-  app.add_option("--engine", o.engine, "dem or ed")->check(CLI::IsMember({"dem", "ed"}))->capture_default_str();
+  add_engine_options(app, o);
   app.add_option("--lx", o.lx, "box width (narrow: no phase separation)")->capture_default_str();
   app.add_option("--ly", o.ly, "box height")->capture_default_str();
-  app.add_option("--tc", o.tc, "dem: contact time")->capture_default_str();
-  app.add_option("--steps-per-contact", o.steps_per_contact, "dem: time steps per contact")->capture_default_str();
-  add_contact_law_option(app, o.contact_law);
-  app.add_option("--tc-model-time", o.tc_model_time, "ed: TC model time")->capture_default_str();
   app.add_option("--transient", plan.transient_collisions, "collisions per disk before measuring")
       ->capture_default_str();
   app.add_option("--collisions", plan.measured_collisions, "collisions per disk measured (at least)")

@@ -5,17 +5,11 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "common/box_effects.hpp"
 #include "common/box_scene.hpp"
 #include "common/ensemble.hpp"
 #include "phase_flags.hpp"
-#include "shaker/observe/collisions.hpp"
-#include "shaker/observe/density_field.hpp"
-#include "shaker/observe/energy_balance.hpp"
 #include "shaker/observe/phase_observer.hpp"
-#include "shaker/observe/pressure.hpp"
-#include "shaker/observe/profiles.hpp"
-#include "shaker/observe/snapshots.hpp"
-#include "shaker/observe/temperature.hpp"
 
 namespace shaker {
 
@@ -23,8 +17,7 @@ namespace {
 
 struct PhaseFlags {
   PhaseSettings phases;
-  std::vector<double> gravity;  // empty: none
-  double snapshot_every = 0;
+  BoxEffects effects;
   EnsembleSettings ensemble{.figures = {"nucleation time", "bubbles", "dense regions", "bubble density",
                                         "dense density", "bubble edge speed", "front speed",
                                         "size oscillation period", "size oscillation damping time"}};
@@ -32,9 +25,7 @@ struct PhaseFlags {
 
 void declare(CLI::App& app, PhaseFlags& f) {
   declare_phase_flags(app, f.phases);
-  app.add_option("--gravity", f.gravity, "uniform gravity gx gy (default: none)")->expected(2);
-  app.add_option("--snapshot-every", f.snapshot_every, "interval of particle snapshots (0: none)")
-      ->capture_default_str();
+  f.effects.declare(app);
   app.add_option("--ensemble", f.ensemble.members,
                  "run this many seeds (--seed, --seed + 1, ...), each to <out stem>-seed<S>.h5, and write the "
                  "distribution of their figures to --out; the same command again continues a stopped ensemble")
@@ -49,8 +40,7 @@ void declare(CLI::App& app, PhaseFlags& f) {
 
 void check(const PhaseFlags& f, const SceneOptions& o) {
   check_phase_flags(f.phases, o.lx);
-  check_snapshot_every(f.snapshot_every, o.rho_every);
-  gravity_of(f.gravity);
+  f.effects.checked(o);
   require(f.ensemble.members >= 0, "--ensemble " + std::to_string(f.ensemble.members) + " is negative");
   require(f.ensemble.jobs >= 0, "--jobs " + std::to_string(f.ensemble.jobs) + " is negative");
 }
@@ -89,11 +79,8 @@ int phase_scene_main(const std::string& program, const std::string& description,
         check(f, o);
         if (f.ensemble.members != 0) return run_ensemble(program, o, config, argc, argv, f.ensemble);
         const PhaseSettings& phases = f.phases;
-        const std::tuple observers{TemperatureObserver{},          PressureObserver{},
-                                   CollisionObserver{},            EnergyBalanceObserver{},
-                                   ProfileObserver{o.profile_bin}, DensityFieldObserver{o.rho_bin},
-                                   SnapshotObserver{f.snapshot_every}, PhaseObserver{phases}};
-        return run_box_scene(program, o, config, observers, gravity_of(f.gravity));
+        return run_box_scene(program, o, config, box_observers(o, f.effects, PhaseObserver{phases}),
+                             f.effects.checked(o));
       },
       presets);
 }
