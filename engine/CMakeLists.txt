@@ -24,6 +24,7 @@ add_library(shaker_engine
   src/ed/cell_grid.cpp
   src/ed/ed_settings.cpp
   src/ed/ed_engine.cpp
+  src/ed/ed_engine_state.cpp
   src/analysis/curve_fit.cpp
   src/analysis/equation_of_state.cpp
   src/analysis/bubble_dynamics.cpp
