@@ -24,6 +24,7 @@
 #include "output_flags.hpp"
 #include "run_to_end.hpp"
 #include "scene_options.hpp"
+#include "dem_box.hpp"
 #include "scene_record.hpp"
 #include "shaker/dem/dem_engine.hpp"
 #include "shaker/ed/ed_engine.hpp"
@@ -77,35 +78,26 @@ int start_and_run(const std::string& program, const SceneOptions& o, const std::
   return run_to_end(program, o, config, *engine, observers, *out, files);
 }
 
-template <AnyContactLaw Law, WallRule BottomRule, BodyForceField BodyForce, class Observers>
+template <class Box, BodyForceField BodyForce, class Observers>
 int run_dem_box(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
-                const RunFiles& files, BodyForce body_force) {
-  using Engine = DemEngine<Law, Wall<BottomRule>, Wall<SpecularRule>, BodyForce, pair_needs_of<Observers>>;
-  const ContactSpec contact = o.contact();
-  const LawCalibration<Law> calibration = Law::calibrate(contact);
-  if (calibration.warning) std::fprintf(stderr, "%s: warning: %s\n", program.c_str(), calibration.warning->c_str());
-  const DemSettings settings{.box = o.box(),
-                             .dt = contact.time_step(),
-                             .skin = o.skin,
-                             .adapt_skin = o.adapt_skin,
-                             .contact_reach = calibration.law.largest_reach(),
-                             .neighbor_method = o.neighbor_method(),
-                             .reorder_every = o.reorder_every};
-  const Wall<BottomRule> bottom{.plane = WallPlane::bottom_of(settings.box),
-                                .rule = BottomRule::from(o.bottom_wall_parameters())};
-  const Wall<SpecularRule> top{.plane = WallPlane::top_of(settings.box), .rule = {}};
-  const Law law = calibration.law;
+                const RunFiles& files, const Box& box, BodyForce body_force) {
+  constexpr PairNeeds needs = pair_needs_of<Observers>;
+  using Engine = typename Box::template Engine<needs, BodyForce>;
+  using Law = typename Box::ContactLawType;
+  if (box.calibration.warning)
+    std::fprintf(stderr, "%s: warning: %s\n", program.c_str(), box.calibration.warning->c_str());
   return start_and_run<Engine>(
       program, o, config, observers, files,
       [&] {
-        return std::make_unique<Engine>(settings, law, initial_state(o.initial_state_spec(), o.box()), bottom, top,
-                                        body_force);
+        return std::make_unique<Engine>(box.template engine<needs>(initial_state(o.initial_state_spec(), o.box()),
+                                                                   body_force));
       },
       [&](hid_t state) {
-        return std::make_unique<Engine>(settings, law, read_dem_state(state, settings), bottom, top, body_force);
+        return std::make_unique<Engine>(box.template engine<needs>(read_dem_state(state, box.settings), body_force));
       },
       [&](RunOutput& out, const Engine&) {
-        record_contact_law(out, Law::name, law.parameters(), calibration.restitution, contact);
+        record_contact_law(out, Law::name, box.calibration.law.parameters(), box.calibration.restitution,
+                           box.contact);
       });
 }
 
@@ -144,13 +136,9 @@ int run_box_scene(const std::string& program, const SceneOptions& o, const std::
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   if (o.engine == "ed") return run_ed_box(program, o, config, std::move(observers), files, gravity);
-  return with_contact_law(o.contact_law, [&](auto contact_law) {
-    using Law = typename decltype(contact_law)::type;
-    return with_wall_rule(o.bottom_wall, [&](auto bottom_rule) {
-      using Rule = typename decltype(bottom_rule)::type;
-      return gravity ? run_dem_box<Law, Rule>(program, o, config, std::move(observers), files, *gravity)
-                     : run_dem_box<Law, Rule>(program, o, config, std::move(observers), files, NoBodyForce{});
-    });
+  return with_dem_box(o, [&](const auto& box) {
+    return gravity ? run_dem_box(program, o, config, std::move(observers), files, box, *gravity)
+                   : run_dem_box(program, o, config, std::move(observers), files, box, NoBodyForce{});
   });
 }
 

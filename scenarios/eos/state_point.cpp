@@ -11,7 +11,7 @@
 #include "shaker/dem/dem_engine.hpp"
 #include "shaker/ed/ed_engine.hpp"
 #include "shaker/init/initial_state.hpp"
-#include "shaker/contact/contact_law_registry.hpp"
+#include "common/dem_box.hpp"
 #include "shaker/walls/wall_rule_registry.hpp"
 
 namespace shaker::eos {
@@ -191,26 +191,9 @@ PointResult run_state_point(const SceneOptions& o, const PointPlan& plan, const 
                initial);
     return measure(e, o, plan, abandon);
   }
-  const ContactSpec contact = o.contact();
-  return with_contact_law(o.contact_law, [&](auto contact_law) {
-    using Law = typename decltype(contact_law)::type;
-    const Law law = Law::calibrate(contact).law;
-    const DemSettings settings{.box = o.box(),
-                               .dt = contact.time_step(),
-                               .skin = o.skin,
-                               .adapt_skin = o.adapt_skin,
-                               .contact_reach = law.largest_reach(),
-                               .neighbor_method = o.neighbor_method(),
-                               .reorder_every = o.reorder_every};
-    return with_wall_rule(o.bottom_wall, [&](auto type) {
-      using Rule = typename decltype(type)::type;
-      constexpr PairNeeds needs{.contacts = true, .virial = true};
-      DemEngine<Law, Wall<Rule>, Wall<SpecularRule>, NoBodyForce, needs> e(
-          settings, law, initial,
-          {.plane = WallPlane::bottom_of(settings.box), .rule = Rule::from(o.bottom_wall_parameters())},
-          {.plane = WallPlane::top_of(settings.box), .rule = {}});
-      return measure(e, o, plan, abandon);
-    });
+  return with_dem_box(o, [&](const auto& box) {
+    auto e = box.template engine<PairNeeds{.contacts = true, .virial = true}>(initial);
+    return measure(e, o, plan, abandon);
   });
 }
 
