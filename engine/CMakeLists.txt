@@ -1,5 +1,6 @@
 add_library(shaker_engine
   src/state/particles.cpp
+  src/contact/contact_spec.cpp
   src/contact/restitution_calibration.cpp
   src/contact/hertz_calibration.cpp
   src/neighbor/cell_binning.cpp

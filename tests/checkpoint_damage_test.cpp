@@ -245,26 +245,17 @@ void check_checksum_catches_damage(const std::string& pristine, const Settings& 
 // The list's first pair, mislisted: with `both`, gone from both rows; else in one row
 // where it must be in another (a pair of one tile in its upper disk's row instead of its
 // lower's, or a pair across tiles in one of its two rows). The entries' values go along.
-void mislist_pair(DemState& s, bool both) {
+// One list entry of a rewritten list: its row, its partner and the entry of the old list
+// whose values (contact flag, the law's columns) it takes.
+struct Entry {
+  std::uint32_t row, partner, from;
+};
+
+// s's list replaced by `entries` (sorted here), the entries' values with them.
+void relist(DemState& s, std::vector<Entry> entries) {
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& a, const Entry& b) { return a.row != b.row ? a.row < b.row : a.partner < b.partner; });
   const NeighborList& l = s.list;
-  struct Entry {
-    std::uint32_t row, partner, from;
-  };
-  std::vector<Entry> entries;
-  for (std::uint32_t r = 0; r + 1 < l.offsets.size(); ++r)
-    for (std::uint32_t m = l.offsets[r]; m < l.offsets[r + 1]; ++m) entries.push_back({r, l.neighbors[m], m});
-  REQUIRE(!entries.empty());
-  const std::uint32_t i = std::min(entries[0].row, entries[0].partner), j = std::max(entries[0].row, entries[0].partner);
-  const std::uint32_t moved_from = entries[0].from;
-  std::erase_if(entries, [&](const Entry& e) {
-    const bool of_pair = std::min(e.row, e.partner) == i && std::max(e.row, e.partner) == j;
-    return of_pair && (both || e.row == i);
-  });
-  const bool listed_in_j = std::any_of(entries.begin(), entries.end(), [&](const Entry& e) { return e.row == j && e.partner == i; });
-  if (!both && !listed_in_j) entries.push_back({j, i, moved_from});
-  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
-    return a.row != b.row ? a.row < b.row : a.partner < b.partner;
-  });
   NeighborList out;
   out.cutoff = l.cutoff;
   out.offsets.assign(l.offsets.size(), 0);
@@ -283,13 +274,27 @@ void mislist_pair(DemState& s, bool both) {
   s.contact_history = history;
 }
 
+void mislist_pair(DemState& s, bool both) {
+  const NeighborList& l = s.list;
+  std::vector<Entry> entries;
+  for (std::uint32_t r = 0; r + 1 < l.offsets.size(); ++r)
+    for (std::uint32_t m = l.offsets[r]; m < l.offsets[r + 1]; ++m) entries.push_back({r, l.neighbors[m], m});
+  REQUIRE(!entries.empty());
+  const std::uint32_t i = std::min(entries[0].row, entries[0].partner), j = std::max(entries[0].row, entries[0].partner);
+  const std::uint32_t moved_from = entries[0].from;
+  std::erase_if(entries, [&](const Entry& e) {
+    const bool of_pair = std::min(e.row, e.partner) == i && std::max(e.row, e.partner) == j;
+    return of_pair && (both || e.row == i);
+  });
+  const bool listed_in_j = std::any_of(entries.begin(), entries.end(), [&](const Entry& e) { return e.row == j && e.partner == i; });
+  if (!both && !listed_in_j) entries.push_back({j, i, moved_from});
+  relist(s, entries);
+}
+
 // The state with every pair of one tile in both rows, its entries' state copied to the
 // second entry: the list as a format 1 checkpoint held it.
 DemState with_pairs_in_both_rows(DemState s) {
   const NeighborList& l = s.list;
-  struct Entry {
-    std::uint32_t row, partner, from;
-  };
   std::vector<Entry> entries;
   for (std::uint32_t i = 0; i + 1 < l.offsets.size(); ++i)
     for (std::uint32_t m = l.offsets[i]; m < l.offsets[i + 1]; ++m) {
@@ -297,25 +302,9 @@ DemState with_pairs_in_both_rows(DemState s) {
       entries.push_back({i, j, m});
       if (j > i && in_one_tile(i, j, TileSweep::disks_per_tile)) entries.push_back({j, i, m});
     }
-  std::sort(entries.begin(), entries.end(),
-            [](const Entry& a, const Entry& b) { return a.row != b.row ? a.row < b.row : a.partner < b.partner; });
-  NeighborList out;
-  out.cutoff = l.cutoff;
-  out.offsets.assign(l.offsets.size(), 0);
-  std::vector<std::uint8_t> flags;
-  auto history = s.contact_history;
-  for (auto& [name, column] : history) column.clear();
-  for (const Entry& e : entries) {
-    ++out.offsets[e.row + 1];
-    out.neighbors.push_back(e.partner);
-    if (!s.contact_flags.empty()) flags.push_back(s.contact_flags[e.from]);
-    for (std::size_t c = 0; c < history.size(); ++c) history[c].second.push_back(s.contact_history[c].second[e.from]);
-  }
-  std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
-  REQUIRE(out.neighbors.size() > l.neighbors.size());
-  s.list = out;
-  s.contact_flags = flags;
-  s.contact_history = history;
+  const std::size_t before = l.neighbors.size();
+  relist(s, entries);
+  REQUIRE(s.list.neighbors.size() > before);
   return s;
 }
 

@@ -137,23 +137,10 @@ struct Scheme {
 }
 
 void check_spec(const ContactSpec& spec) {
-  const double q = (1 - spec.restitution) / 2;
-  if (!(spec.restitution > 0 && spec.restitution <= 1))
-    throw std::invalid_argument("restitution " + format(spec.restitution) + " (--q " + format(q) +
-                                ") outside (0, 1]: --q must be in [0, 0.5)");
-  if (!(spec.contact_time > 0 && std::isfinite(spec.contact_time)))
-    throw std::invalid_argument("contact time " + format(spec.contact_time) + " (--tc) must be positive and finite");
+  check_common_spec(spec);
   if (!(spec.speed_scale > 0 && std::isfinite(spec.speed_scale)))
     throw std::invalid_argument("speed scale " + format(spec.speed_scale) +
                                 " (the thermal speed at which the Hertz contact lasts --tc) must be positive and finite");
-  if (!(spec.steps_per_contact > 0))
-    throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) +
-                                " (--steps-per-contact) must be positive");
-  if (!(spec.steps_per_contact <= max_steps_per_contact))
-    throw std::invalid_argument("--steps-per-contact " + format(spec.steps_per_contact) + " is above " +
-                                format(max_steps_per_contact) +
-                                ", the most the Hertz calibration resolves in under a second (the phase spread "
-                                "is negligible long before); lower --steps-per-contact");
   // The elastic collision at the fastest impacts would bring the centres together (r = 0,
   // no line of centres): the law means nothing there.
   const double deepest = deepest_overlap(hertz_stiffness(spec.contact_time, spec.speed_scale),

@@ -78,20 +78,7 @@ double fewest_steps_per_contact() {
 }
 
 void check_spec(const ContactSpec& spec) {
-  const double q = (1 - spec.restitution) / 2;
-  if (!(spec.restitution > 0 && spec.restitution <= 1))
-    throw std::invalid_argument("restitution " + format(spec.restitution) + " (--q " + format(q) +
-                                ") outside (0, 1]: --q must be in [0, 0.5)");
-  if (!(spec.contact_time > 0 && std::isfinite(spec.contact_time)))
-    throw std::invalid_argument("contact time " + format(spec.contact_time) + " (--tc) must be positive and finite");
-  if (!(spec.steps_per_contact > 0))
-    throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) +
-                                " (--steps-per-contact) must be positive");
-  if (!(spec.steps_per_contact <= max_steps_per_contact))
-    throw std::invalid_argument("--steps-per-contact " + format(spec.steps_per_contact) + " is above " +
-                                format(max_steps_per_contact) +
-                                ", the most the calibration resolves in well under a second (the phase spread "
-                                "is negligible long before); lower --steps-per-contact");
+  check_common_spec(spec);
   if (!(spec.steps_per_contact > stable_steps_per_contact))
     throw std::invalid_argument("steps per contact " + format(spec.steps_per_contact) +
                                 " gives an unstable time step for close-packed disks at any restitution "

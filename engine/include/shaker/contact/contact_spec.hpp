@@ -40,6 +40,12 @@ struct PhaseStatistics {
   double variance() const { return std::max(0.0, mean_square - mean * mean); }  // >= 0 despite rounding
 };
 
+// The checks every law's calibration makes first: a restitution in (0, 1] (--q), a
+// positive finite contact time (--tc), a positive number of steps per contact no larger
+// than max_steps_per_contact (--steps-per-contact). Throws std::invalid_argument, one line
+// naming the flag. (contact_spec.cpp)
+void check_common_spec(const ContactSpec& spec);
+
 template <class Law>
 struct LawCalibration {
   Law law;
