@@ -45,6 +45,10 @@ shaker_test(hard_matched_contact_test)
 shaker_test(hertz_contact_test)
 shaker_test(recipes_test)
 target_link_libraries(job_pool_test PRIVATE shaker_scene)
+# ARCHITECTURE.md's scene recipe, followed to a minimal scene.
+add_executable(recipe_scene recipe_scene.cpp)
+target_link_libraries(recipe_scene PRIVATE shaker_scene)
+add_test(NAME recipe_scene_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recipe_scene_test.sh $<TARGET_FILE:recipe_scene>)
 
 add_test(NAME cli_bad_input_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh $<TARGET_FILE:shaker-box>)
 add_test(NAME output_layout_test
