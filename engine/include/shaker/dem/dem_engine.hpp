@@ -120,7 +120,7 @@ class DemEngine {
                .last_build_step = last_build_step_,
                .entries_within_base = entries_within_base_,
                .entries_within_mid = entries_within_mid_};
-    entries_.save(s, law_);
+    entries_.save(s);
     return s;
   }
 

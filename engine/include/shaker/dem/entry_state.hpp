@@ -68,7 +68,7 @@ class EntryState {
 
   // The state as a checkpoint holds it, and back (refusing what the law would not have
   // written: missing columns, another law's, values it calls wrong).
-  void save(DemState& s, const Law& law) const {
+  void save(DemState& s) const {
     if constexpr (with_flags) s.contact_flags = flags_;
     s.contact_history.clear();
     if constexpr (has_history)
@@ -77,7 +77,6 @@ class EntryState {
         for (std::size_t m = 0; m < column.size(); ++m) column[m] = history_[m].*field.member;
         s.contact_history.push_back({field.name, std::move(column)});
       }
-    (void)law;
   }
   void load(DemState& s, std::size_t entries, const Law& law) {
     if constexpr (with_flags) {
