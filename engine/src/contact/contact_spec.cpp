@@ -6,13 +6,15 @@
 
 namespace shaker {
 
-namespace {
-std::string format(double v) {
+std::string format_significant(double v, int digits) {
   std::ostringstream s;
-  s.precision(6);
+  s.precision(digits);
   s << v;
   return s.str();
 }
+
+namespace {
+std::string format(double v) { return format_significant(v); }
 }  // namespace
 
 void check_common_spec(const ContactSpec& spec) {

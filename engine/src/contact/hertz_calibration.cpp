@@ -30,12 +30,7 @@ constexpr double close_packed_factor = 3.0;
 // a real gain from round-off.
 constexpr double elastic_round_off = 1e-12;
 
-std::string format(double v, int digits = 6) {
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
+std::string format(double v, int digits = 6) { return format_significant(v, digits); }
 
 // v > 0 rounded up (or down) to `digits` significant digits, so that a limit quoted in a
 // message can be used as given.

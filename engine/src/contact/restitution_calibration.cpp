@@ -22,12 +22,7 @@ const double stable_steps_per_contact = M_PI * std::sqrt(close_packed_factor) / 
 // gain is far smaller (calibration_corners_test).
 constexpr double elastic_round_off = 1e-12;
 
-std::string format(double v, int digits = 6) {
-  std::ostringstream s;
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
+std::string format(double v, int digits = 6) { return format_significant(v, digits); }
 
 // v > 0 rounded up to `digits` significant digits, so that a lower limit quoted in a
 // message can be used as given.

@@ -31,13 +31,7 @@
 
 namespace shaker {
 
-namespace {
-
 using namespace ed_engine_detail;
-using ed::Event;
-using ed::never;
-
-}  // namespace
 
 template <ed::EventSchedule Schedule, BodyForceField BodyForce>
 void BasicEdEngine<Schedule, BodyForce>::schedule_all() {

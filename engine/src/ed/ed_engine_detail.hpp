@@ -11,6 +11,9 @@
 
 namespace shaker::ed_engine_detail {
 
+using ed::Event;
+using ed::never;
+
 inline constexpr std::uint32_t no_disk = ed::CellGrid::none;
 // Overlap the checking build and the initial-state check tolerate (round-off of contact).
 inline constexpr double overlap_tolerance = 1e-9;

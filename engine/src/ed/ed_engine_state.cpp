@@ -11,13 +11,7 @@
 
 namespace shaker {
 
-namespace {
-
 using namespace ed_engine_detail;
-using ed::Event;
-using ed::never;
-
-}  // namespace
 
 template <ed::EventSchedule Schedule, BodyForceField BodyForce>
 BasicEdEngine<Schedule, BodyForce>::BasicEdEngine(const EdSettings& settings, Particles initial)

@@ -40,6 +40,9 @@ struct PhaseStatistics {
   double variance() const { return std::max(0.0, mean_square - mean * mean); }  // >= 0 despite rounding
 };
 
+// v with `digits` significant digits, for the calibrations' messages. (contact_spec.cpp)
+std::string format_significant(double v, int digits = 6);
+
 // The checks every law's calibration makes first: a restitution in (0, 1] (--q), a
 // positive finite contact time (--tc), a positive number of steps per contact no larger
 // than max_steps_per_contact (--steps-per-contact). Throws std::invalid_argument, one line
