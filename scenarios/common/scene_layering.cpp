@@ -1,14 +1,10 @@
-// The layering of a scene's flags: its preset's values under the user's, a --config file,
-// and a stopped run's flags under a --resume (the layered defaults reach CLI11 as the one
-// config file it reads, written to the temporary directory and removed once parsed); and
-// the check that a resumed run keeps its trajectory's flags.
-#include <unistd.h>
-
+// The layering of a scene's flags: its preset's values under the user's (command line and
+// --config), and a stopped run's flags under a --resume; and the check that a resumed run
+// keeps its trajectory's flags.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -52,9 +48,12 @@ std::string flags_of_this_build(const std::string& stored, const CLI::App& app) 
 
 namespace {
 
-std::optional<int> parse_into(CLI::App& app, int argc, const char* const* argv) {
+// Runs one of CLI11's parses of `app` (the command line, or a config text) and says its
+// refusal in one line: nullopt, or the exit code.
+template <class Parse>
+std::optional<int> parse_into(CLI::App& app, Parse&& parse) {
   try {
-    app.parse(argc, argv);
+    parse();
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -244,51 +243,26 @@ std::string program_of(const std::string& path) {
   }
 }
 
-// Parses argv again over `defaults` (key, config line; in order): a --config of the
-// user's is folded in over them (CLI11 reads one config file) and the command line goes
-// over both. `config_text` receives the flags in effect.
-std::optional<int> parse_over(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
-                              const CLI::App& first, std::vector<std::pair<std::string, std::string>> defaults,
-                              std::string& config_text, const ScenePreset* held = nullptr) {
-  auto set_default = [&](const std::string& key, const std::string& line) {
-    for (auto& d : defaults)
-      if (d.first == key) return void(d.second = line);
-    defaults.emplace_back(key, line);
-  };
-  std::vector<std::string> args;
-  std::string user_config;
-  for (int k = 0; k < argc; ++k) {
-    const std::string a = argv[k];
-    if (a == "--config" && k + 1 < argc) {
-      user_config = argv[++k];
-    } else if (a.starts_with("--config=")) {
-      user_config = a.substr(std::string("--config=").size());
-    } else {
-      args.push_back(a);
-    }
-  }
-  if (!user_config.empty()) {
-    for (const CLI::ConfigItem& item : first.get_config_formatter_base()->from_file(user_config)) {
-      std::string value;
-      for (const std::string& v : item.inputs) value += (value.empty() ? "" : ",") + ("\"" + v + "\"");
-      set_default(item.name, item.name + "=" + (item.inputs.size() == 1 ? value : "[" + value + "]"));
-    }
-  }
+// Parses the flags again, as one config text: `defaults` (key, config line; in order)
+// under the flags the user gave, on the command line or in a --config file (as the first
+// parse layered those two). `config_text` receives the flags in effect.
+std::optional<int> parse_over(const std::function<void(CLI::App&)>& declare, const CLI::App& first,
+                              std::vector<std::pair<std::string, std::string>> defaults, std::string& config_text,
+                              const ScenePreset* held = nullptr) {
   if (held != nullptr && held->held_count > 0) hold_count(first, *held, defaults);
   fit_bins_along_x(first, defaults);
-  const auto file = std::filesystem::temp_directory_path() / ("shaker-defaults-" + std::to_string(::getpid()) + ".ini");
-  {
-    std::ofstream f(file);
-    for (const auto& d : defaults) f << d.second << "\n";
+  std::string layered;
+  for (const auto& [key, line] : defaults) {
+    const CLI::Option* flag = first.get_option_no_throw("--" + key);
+    if (flag == nullptr || flag->count() == 0) layered += line + "\n";
   }
-  args.insert(args.end(), {"--config", file.string()});
-  std::vector<const char*> cargs;
-  for (const auto& a : args) cargs.push_back(a.c_str());
+  // Written as CLI11 reads a config: only the flags given (--config and --help are not
+  // configurable and stay out).
+  layered += first.config_to_str(false, false);
   CLI::App second;
   declare(second);
-  auto code = parse_into(second, static_cast<int>(cargs.size()), cargs.data());
-  std::filesystem::remove(file);
-  if (code) return code;
+  std::istringstream in(layered);
+  if (auto code = parse_into(second, [&] { second.parse_from_stream(in); })) return code;
   config_text = config_text_of(second);
   return std::nullopt;
 }
@@ -315,17 +289,17 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
                                        const std::vector<ScenePreset>& presets) {
   CLI::App first;
   declare(first);
-  if (auto code = parse_into(first, argc, argv)) return code;
+  if (auto code = parse_into(first, [&] { first.parse(argc, argv); })) return code;
   config_text = config_text_of(first);
   if (!o.resume) {
     if (presets.empty()) {
       // Parsed again only where a bin's default must be fitted to the box.
       std::vector<std::pair<std::string, std::string>> fitted;
       fit_bins_along_x(first, fitted);
-      return fitted.empty() ? std::nullopt : parse_over(declare, argc, argv, first, fitted, config_text);
+      return fitted.empty() ? std::nullopt : parse_over(declare, first, fitted, config_text);
     }
     const ScenePreset& preset = find_preset(presets, o.preset);
-    return parse_over(declare, argc, argv, first, preset_defaults(first, preset), config_text, &preset);
+    return parse_over(declare, first, preset_defaults(first, preset), config_text, &preset);
   }
 
   // Parse again on top of the checkpointed run's flags (its preset's among them).
@@ -358,7 +332,7 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
       if (const auto eq = line.find('='); eq != std::string::npos && !line.starts_with("stop-at="))
         defaults.emplace_back(line.substr(0, eq), line);
   }
-  if (auto code = parse_over(declare, argc, argv, first, defaults, config_text)) return code;
+  if (auto code = parse_over(declare, first, defaults, config_text)) return code;
   const auto was = trajectory_keys(stored), now = trajectory_keys(config_text);
   for (const auto& [key, value] : now) {
     const auto it = was.find(key);

@@ -9,9 +9,8 @@
 // from validate (what shaker-box reports on one line); anything else escaping, and every
 // sanitizer finding, is a crash.
 //
-// The parser touches the filesystem through --config, --out (the checkpoint --resume
-// looks for) and --resume's temporary file. All three are kept inside a private temporary
-// directory: every --config value is read from the input's own config text, every --out
+// The parser touches the filesystem through --config and --out (the checkpoint --resume
+// looks for). Both are kept inside a private temporary directory: every --config value is read from the input's own config text, every --out
 // names a run in that directory whose checkpoint exists, so that --resume gets past
 // finding its checkpoint and its comparison of flags is fuzzed too.
 #include <unistd.h>
@@ -46,12 +45,7 @@ void remove_work_dir() {
 void declare_into(CLI::App& app, SceneOptions& o) {
   add_scene_options(app, o);
   app.get_option("--out")->transform([](const std::string&) { return out_path; });
-  // The layered defaults (a resumed run's flags, a preset's, fitted bins) come as a second
-  // --config in the temporary directory, which is work_dir; that one is kept.
-  const std::string resume_prefix = (work_dir / "shaker-defaults-").string();
-  app.get_config_ptr()->transform([resume_prefix](const std::string& path) {
-    return path.rfind(resume_prefix, 0) == 0 ? path : config_path;
-  });
+  app.get_config_ptr()->transform([](const std::string&) { return config_path; });
 }
 
 // validate() ends by calibrating the contact law (engine dem): a numerical search whose
@@ -111,8 +105,6 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   }
   work_dir = pattern;
   std::atexit(remove_work_dir);
-  // parse_scene_options writes --resume's temporary file here.
-  ::setenv("TMPDIR", work_dir.c_str(), 1);
   config_path = (work_dir / "input.ini").string();
   out_path = (work_dir / "run.h5").string();
 
