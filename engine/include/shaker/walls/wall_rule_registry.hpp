@@ -3,15 +3,13 @@
 // takes the rule's type as a template argument (with_wall_rule picks it from a name); the
 // event-driven engine holds any of them (AnyWallRule). Scenes list the names in --help
 // and refuse others from this list.
-#include <functional>
-#include <optional>
-#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <tuple>
-#include <type_traits>
+#include <utility>
 #include <variant>
 
+#include "shaker/util/named_types.hpp"
 #include "shaker/walls/wall_rules.hpp"
 
 namespace shaker {
@@ -26,28 +24,18 @@ struct VariantOf<std::tuple<Rules...>> {
 };
 using AnyWallRule = VariantOf<RegisteredWallRules>::type;
 
-// "elastic, thermal, vibrating": for help texts and messages.
-inline std::string wall_rule_names() {
-  std::string names;
-  std::apply([&](auto... rule) { ((names += (names.empty() ? "" : ", ") + std::string(rule.name)), ...); },
-             RegisteredWallRules{});
-  return names;
-}
+using WallRuleNames = NamedTypes<RegisteredWallRules>;
 
-inline bool is_wall_rule_name(std::string_view name) {
-  return std::apply([&](auto... rule) { return ((name == rule.name) || ...); }, RegisteredWallRules{});
-}
+// "elastic, thermal, vibrating": for help texts and messages.
+inline std::string wall_rule_names() { return WallRuleNames::names(); }
+
+inline bool is_wall_rule_name(std::string_view name) { return WallRuleNames::has(name); }
 
 // f(std::type_identity<Rule>{}) for the rule called `name` (f is instantiated for every
 // registered rule); throws std::invalid_argument for a name that is not registered.
 template <class F>
 auto with_wall_rule(std::string_view name, F&& f) {
-  std::optional<std::invoke_result_t<F, std::type_identity<SpecularRule>>> out;
-  std::apply([&](auto... rule) { ((name == rule.name ? void(out.emplace(f(std::type_identity<decltype(rule)>{}))) : void()), ...); },
-             RegisteredWallRules{});
-  if (!out)
-    throw std::invalid_argument("unknown wall rule '" + std::string(name) + "' (known: " + wall_rule_names() + ")");
-  return std::move(*out);
+  return WallRuleNames::with(name, "wall rule", std::forward<F>(f));
 }
 
 // The rule called `name` with the scene's parameters, checked.
