@@ -21,8 +21,6 @@
 namespace shaker {
 
 namespace {
-constexpr double reduced_mass = 0.5;
-constexpr double close_packed_factor = 3.0;
 
 // <e^2> within this of 1 counts as elastic at alpha = 1: the undamped scheme's gain falls
 // steeply with t_c/dt (2.6e-6 at 20 steps, 3.5e-9 at 100, 2.3e-13 at 1000, so no damping
@@ -43,7 +41,7 @@ double tolerance(double restitution) { return restitution == 1 ? elastic_round_o
 
 // Elastic deepest overlap at impact speed v: (1/2) mu v^2 = (2/5) k d^{5/2}.
 double deepest_overlap(double stiffness, double impact_speed) {
-  return std::pow(5 * reduced_mass * impact_speed * impact_speed / (4 * stiffness), 0.4);
+  return std::pow(5 * pair_reduced_mass * impact_speed * impact_speed / (4 * stiffness), 0.4);
 }
 
 // The step map of a close-packed cluster at the deepest overlap d of a collision at
@@ -53,7 +51,7 @@ double deepest_overlap(double stiffness, double impact_speed) {
 // stable for X <= 4 and Y <= 2 - X / 2 (Jury's conditions, as for the linear law).
 double close_packed_x(double stiffness, double dt, double speed_scale) {
   const double d = deepest_overlap(stiffness, hertz_fastest_impact * speed_scale);
-  return close_packed_factor * 1.5 * stiffness * std::sqrt(d) * dt * dt / reduced_mass;
+  return close_packed_factor * 1.5 * stiffness * std::sqrt(d) * dt * dt / pair_reduced_mass;
 }
 
 // Largest gamma the cluster's step map allows; negative where even the undamped map is
@@ -61,7 +59,7 @@ double close_packed_x(double stiffness, double dt, double speed_scale) {
 double stable_damping_limit(double stiffness, double dt, double speed_scale) {
   const double d = deepest_overlap(stiffness, hertz_fastest_impact * speed_scale);
   const double x = close_packed_x(stiffness, dt, speed_scale);
-  return (2 - x / 2) * reduced_mass / (close_packed_factor * dt * std::sqrt(std::sqrt(d)));
+  return (2 - x / 2) * pair_reduced_mass / (close_packed_factor * dt * std::sqrt(std::sqrt(d)));
 }
 
 // The dashpot in units of the elastic collision at speed_scale: beta = gamma v / (k d^{5/4}),
@@ -166,7 +164,7 @@ double hertz_contact_time(double stiffness, double impact_speed) {
 double hertz_stiffness(double contact_time, double speed_scale) {
   // t_c = C d / v with d = (5 mu v^2 / (4 k))^{2/5}: d = t_c v / C, k = 5 mu v^2 / (4 d^{5/2}).
   const double d = contact_time * speed_scale / hertz_collision_duration;
-  return 5 * reduced_mass * speed_scale * speed_scale / (4 * d * d * std::sqrt(d));
+  return 5 * pair_reduced_mass * speed_scale * speed_scale / (4 * d * d * std::sqrt(d));
 }
 
 int hertz_phase_count(double steps_per_contact) {

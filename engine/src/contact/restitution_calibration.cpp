@@ -10,8 +10,6 @@
 namespace shaker {
 
 namespace {
-constexpr double reduced_mass = 0.5;
-constexpr double close_packed_factor = 3.0;
 
 // Below this many steps per contact even alpha = 1 (the softest spring, k = mu (pi/t_c)^2)
 // is unstable for close-packed disks: 3 k dt^2 / mu = 3 (pi dt/t_c)^2 must stay below 4.
@@ -36,8 +34,8 @@ double round_up(double v, int digits) {
 // Jury's conditions give |1 - Y| <= 1 and X + 2 Y <= 4, so Y <= 2 - X / 2 (the first is
 // then implied). Negative when even the undamped map is unstable (X > 4).
 double stable_damping_limit(double stiffness, double dt) {
-  const double x = close_packed_factor * stiffness * dt * dt / reduced_mass;
-  return (2 - x / 2) * reduced_mass / (close_packed_factor * dt);
+  const double x = close_packed_factor * stiffness * dt * dt / pair_reduced_mass;
+  return (2 - x / 2) * pair_reduced_mass / (close_packed_factor * dt);
 }
 
 double mean_square_at(double stiffness, double damping, double dt) {
@@ -102,7 +100,7 @@ void check_spec(const ContactSpec& spec) {
 LinearSpringDashpot continuous_time_law(double restitution, double contact_time) {
   const double omega = M_PI / contact_time;
   const double beta = -std::log(restitution) / contact_time;
-  return {reduced_mass * (omega * omega + beta * beta), 2 * reduced_mass * beta};
+  return {pair_reduced_mass * (omega * omega + beta * beta), 2 * pair_reduced_mass * beta};
 }
 
 DiscreteCollision discrete_collision(const LinearSpringDashpot& law, double dt, double phase, double impact_speed) {
@@ -115,7 +113,7 @@ DiscreteCollision discrete_collision(const LinearSpringDashpot& law, double dt, 
   double f = 0;
   bool touched = false;
   for (long step = 1; step < 100000000L; ++step) {
-    w += dt * f / reduced_mass;
+    w += dt * f / pair_reduced_mass;
     gap += dt * w;
     if (gap < 0) {
       touched = true;
@@ -140,7 +138,7 @@ double discrete_restitution(const LinearSpringDashpot& law, double dt, double ph
 double hard_matched_reach_per_speed(const LinearSpringDashpot& law, double dt) {
   // Each collision costs ~t_c/dt steps; the reach varies little with the phase at many
   // steps per contact, so fewer samples do there.
-  const double steps = M_PI / (std::sqrt(law.stiffness / reduced_mass) * dt);
+  const double steps = M_PI / (std::sqrt(law.stiffness / pair_reduced_mass) * dt);
   const int phases = static_cast<int>(std::clamp(4e6 / std::max(steps, 1.0), 64.0, 1024.0));
   double sum = 0;
   for (int p = 0; p < phases; ++p) {
@@ -205,7 +203,7 @@ PhaseStatistics phase_averaged_restitution(const LinearSpringDashpot& law, doubl
   };
   // A contact lasts ~t_c/dt steps, and never much more: past the clamp no phase is
   // followed, and before it the stable step map brings the disks apart within a period.
-  const double most_steps = 100 * M_PI / (std::sqrt(k / reduced_mass) * dt) + 1000;
+  const double most_steps = 100 * M_PI / (std::sqrt(k / pair_reduced_mass) * dt) + 1000;
   for (long j = 1; lo < hi; ++j) {
     if (!(j <= most_steps))
       throw std::runtime_error("binary collision did not end within " + format(most_steps) +
@@ -222,8 +220,8 @@ PhaseStatistics phase_averaged_restitution(const LinearSpringDashpot& law, doubl
     leave(chi, hi);
     lo = clo;
     hi = chi;
-    uw += dt * fu / reduced_mass;
-    dw += dt * fd / reduced_mass;
+    uw += dt * fu / pair_reduced_mass;
+    dw += dt * fd / pair_reduced_mass;
     ug += dt * uw;
     dg += dt * dw;
   }
@@ -232,8 +230,8 @@ PhaseStatistics phase_averaged_restitution(const LinearSpringDashpot& law, doubl
 
 double step_map_spectral_radius(const LinearSpringDashpot& law, double dt, double cluster_factor) {
   // State (gap_n, w_{n-1/2}); a_n = -(K gap_n + G w_{n-1/2}).
-  const double K = cluster_factor * law.stiffness / reduced_mass;
-  const double G = cluster_factor * law.damping / reduced_mass;
+  const double K = cluster_factor * law.stiffness / pair_reduced_mass;
+  const double G = cluster_factor * law.damping / pair_reduced_mass;
   Eigen::Matrix2d m;
   m << 1 - dt * dt * K, dt * (1 - dt * G),
        -dt * K,         1 - dt * G;

@@ -8,6 +8,14 @@
 
 namespace shaker {
 
+// The mechanics every law's calibration shares. Two unit-mass disks in contact move along
+// their line of centres as one body of reduced mass 1/2.
+inline constexpr double pair_reduced_mass = 0.5;
+// A disk among six touching neighbours (close packing): the packing's stiffest normal mode
+// is this many times one contact's stiffness, so the explicit step's stability and the
+// damping's stable limit are set there, not by a lone pair.
+inline constexpr double close_packed_factor = 3.0;
+
 struct ContactSpec {
   double restitution = 0.96;     // alpha = 1 - 2 q
   double contact_time = 0.01;    // t_c (a law whose contacts last longer at slower impacts: at speed_scale)

@@ -31,7 +31,6 @@ struct HeadOnCollision {
 
 template <class Law>
 HeadOnCollision head_on_collision(const Law& law, double dt, double phase, double impact_speed) {
-  constexpr double reduced_mass = 0.5;
   // A contact ends: its force is >= 0, so w only grows while it lasts, and once w > 0 the
   // gap opens by at least dt w a step. The bound is for a law that breaks that.
   constexpr long most_steps = 100000000L;
@@ -40,7 +39,7 @@ HeadOnCollision head_on_collision(const Law& law, double dt, double phase, doubl
   double f = 0;
   long inside = 0;
   for (long step = 1; step < most_steps; ++step) {
-    w += dt * f / reduced_mass;
+    w += dt * f / pair_reduced_mass;
     gap += dt * w;
     if (gap < 0) {
       ++inside;
