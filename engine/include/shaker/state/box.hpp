@@ -21,8 +21,10 @@ struct Box {
   double area() const { return lx * ly; }
 
   // The minimum image of the raw difference (dx, dy) = r_i - r_j. Inline and branch-free
-  // in the hot loops (the compiler turns both selects into blends).
-  Separation separation(double dx, double dy) const {
+  // in the hot loops (the compiler turns both selects into blends); forced inline, as a
+  // call in the pair scan costs more than its body and keeps the loop from vectorizing, and
+  // GCC's inliner gives up on it inside the step's larger functions.
+  [[gnu::always_inline]] Separation separation(double dx, double dy) const {
     return {minimum_image(dx, lx), periodic_y ? minimum_image(dy, ly) : dy};
   }
   // Into the box along the periodic axes; y is kept as it is between walls.
@@ -31,7 +33,7 @@ struct Box {
 
   // Minimum-image separation along a periodic axis of length l, for |d| < 3 l / 2: between
   // list builds positions stray at most skin / 2 outside the box, and l >= 3 (1 + skin).
-  static double minimum_image(double d, double l) {
+  [[gnu::always_inline]] static double minimum_image(double d, double l) {
     const double half = 0.5 * l;
     return d > half ? d - l : (d < -half ? d + l : d);
   }
