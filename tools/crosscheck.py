@@ -54,7 +54,10 @@ def main():
     # Long contact times make the soft-disk error stand out of the statistical error, so
     # that its order can be measured; short ones show the convergence.
     tcs = [0.02, 0.01] if args.quick else [0.08, 0.04, 0.02, 0.01, 0.005]
-    seeds_dem = {tc: 4 for tc in tcs} if args.quick else {0.08: 16, 0.04: 16, 0.02: 8, 0.01: 6, 0.005: 6}
+    # The smallest t_c, the one the test asserts, gets as many seeds as ED: from 6 seeds the
+    # error bar is itself uncertain (Student's t with 5 degrees of freedom), and a block of
+    # 6 seeds sat 2.4 of its error bars low where all 24 agreed within 0.4.
+    seeds_dem = {tc: 4 for tc in tcs} if args.quick else {0.08: 16, 0.04: 16, 0.02: 8, 0.01: 6, 0.005: seeds_ed}
     qs = [0.02] if args.quick else [0.02, 0.005]
     box = os.path.join(args.bin, "shaker-box")
 
