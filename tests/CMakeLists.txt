@@ -110,6 +110,7 @@ foreach(engine ed dem)
 endforeach()
 add_test(NAME scene_presets_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scene_presets_test.sh ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME ensemble_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_test.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME ensemble_member_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_member_test.sh ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME phases_reanalysis_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/phases_reanalysis_test.sh ${CMAKE_BINARY_DIR}/bin)
 # The readers of shaker's own files (shaker-phases, shaker-eos --report, an ensemble's
 # members) on damaged and crafted copies: done, or refused in one line.

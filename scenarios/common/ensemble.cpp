@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -40,8 +42,8 @@ std::string member_path(const std::string& out, std::uint64_t seed) {
 namespace {
 
 // The flags the ensemble sets for each member, taken off this process's command line.
-const std::set<std::string> member_valued = {"--out", "--seed", "--ensemble", "--jobs"};
-const std::set<std::string> member_bare = {"--overwrite", "--quiet"};
+const std::set<std::string> member_valued = {"--out", "--seed", "--ensemble", "--jobs", "--member"};
+const std::set<std::string> member_bare = {"--overwrite", "--quiet", "--merge"};
 
 std::vector<std::string> shared_args(int argc, char** argv, bool& threads_given) {
   std::vector<std::string> args;
@@ -165,7 +167,7 @@ void check_member(const std::string& program, const std::string& config, const s
   if (!mine.count("seed") || mine.at("seed").second != canonical_value(member_seed))
     throw std::invalid_argument(what + " has --seed " + (mine.count("seed") ? mine.at("seed").first : "(unset)") +
                                 ", not " + member_seed + ": move it away, or give --overwrite");
-  for (const char* key : {"seed", "ensemble", "out", "jobs"}) mine.erase(key), wanted.erase(key);
+  for (const char* key : {"seed", "ensemble", "out", "jobs", "member", "merge"}) mine.erase(key), wanted.erase(key);
   if (completed) {
     auto t_end = [](const std::string& text) {
       for (std::size_t at = 0; at < text.size();) {
@@ -190,6 +192,72 @@ void check_member(const std::string& program, const std::string& config, const s
                                   ", which the ensemble does not set: move it away, or give --overwrite");
 }
 
+// The member's command line, as the ensemble runs it: this process's flags with the
+// member's seed and output, continuing it where it stopped.
+std::vector<std::string> member_args(const std::vector<std::string>& shared, const SceneOptions& o,
+                                     const std::string& out, std::uint64_t seed) {
+  std::vector<std::string> args = shared;
+  args.insert(args.end(), {"--ensemble", "0", "--seed", std::to_string(seed), "--out", out});
+  if (o.overwrite)
+    args.push_back("--overwrite");
+  else if (std::filesystem::exists(out + ".checkpoint") && std::filesystem::exists(out + ".partial"))
+    args.push_back("--resume");
+  return args;
+}
+
+// The index --member names: a whole number from 0, or "slurm": the job array's task index.
+std::size_t member_index(const std::string& spec, int members) {
+  std::string text = spec, what = "--member " + spec;
+  if (spec == "slurm") {
+    const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
+    require(id != nullptr && *id != '\0', "--member slurm: SLURM_ARRAY_TASK_ID is not set (not a Slurm array task)");
+    text = id;
+    what = "--member slurm: SLURM_ARRAY_TASK_ID " + text;
+  }
+  const bool digits = !text.empty() && text.size() <= 18 &&
+                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  require(digits, what + " is not a member's index (a whole number from 0, or slurm)");
+  const unsigned long long k = std::stoull(text);
+  require(k < static_cast<unsigned long long>(members),
+          what + " is past the ensemble's last member, " + std::to_string(members - 1) + " (--ensemble " +
+              std::to_string(members) + " numbers them from 0)");
+  return static_cast<std::size_t>(k);
+}
+
+// --member: this process becomes the member's run, so that the scheduler's signals (a
+// time limit's SIGTERM) reach the run itself, which stops with a checkpoint.
+int run_member(const std::string& program, const SceneOptions& o, const std::string& config, int argc, char** argv,
+               const EnsembleSettings& e) {
+  const std::size_t k = member_index(e.member, e.members);
+  const std::uint64_t seed = o.seed + k;
+  const std::string out = member_path(RunFiles::resolve(o.out), seed);
+  RunFiles::check_name_length(out, "--out " + o.out);
+  const bool completed = !o.overwrite && std::filesystem::exists(out);
+  const bool stopped = !o.overwrite && !completed && std::filesystem::exists(out + ".checkpoint");
+  if (completed || stopped) check_member(program, config, out, seed, completed);
+  const std::string which = "member " + std::to_string(k) + " of " + std::to_string(e.members) + " (seed " +
+                            std::to_string(seed) + ")";
+  if (o.check) {
+    print_checked(program, which + " to " + out + (completed ? ", completed" : stopped ? ", to continue" : ""));
+    return 0;
+  }
+  if (completed) {  // a task run again (a requeue) finds its work done
+    if (!o.quiet) std::fprintf(stderr, "%s: %s completed before: %s\n", program.c_str(), which.c_str(), out.c_str());
+    return 0;
+  }
+  bool threads_given = false;
+  std::vector<std::string> args = member_args(shared_args(argc, argv, threads_given), o, out, seed);
+  if (o.quiet) args.push_back("--quiet");
+  std::vector<char*> cargs;
+  std::string name = program;
+  cargs.push_back(name.data());
+  for (std::string& a : args) cargs.push_back(a.data());
+  cargs.push_back(nullptr);
+  std::fflush(nullptr);
+  ::execv("/proc/self/exe", cargs.data());
+  throw std::runtime_error("cannot start " + which + ": " + std::string(std::strerror(errno)));
+}
+
 }  // namespace
 
 int run_ensemble(const std::string& program, const SceneOptions& o, const std::string& config, int argc,
@@ -199,6 +267,8 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
   require(o.seed <= std::numeric_limits<std::uint64_t>::max() - std::uint64_t(e.members - 1),
           "--seed " + std::to_string(o.seed) + " with --ensemble " + std::to_string(e.members) +
               " runs past the last seed, 2^64 - 1");
+  require(e.member.empty() || !e.merge, "--member runs one member and --merge none: give one of them");
+  if (!e.member.empty()) return run_member(program, o, config, argc, argv, e);
   // --check claims nothing: the members are checked where they would be.
   std::optional<RunFiles> claimed;
   if (!o.check) {
@@ -228,6 +298,16 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
       todo.push_back(k);
     }
   }
+  if (e.merge && !todo.empty()) {
+    const Member& m = members[todo.front()];
+    const bool stopped = std::filesystem::exists(m.out + ".checkpoint");
+    const std::string index = std::to_string(todo.front());
+    throw std::invalid_argument("--merge: " + std::to_string(todo.size()) + " of " + std::to_string(e.members) +
+                                (todo.size() == 1 ? " members has" : " members have") +
+                                " not completed; the first, member " + index + " (seed " + std::to_string(m.seed) +
+                                "): " + m.out + (stopped ? " stopped at its checkpoint" : " is missing") +
+                                " (run it with --member " + index + ")");
+  }
   if (o.check) {
     print_checked(program, "an ensemble of " + std::to_string(e.members) + " seeds from " + std::to_string(o.seed) +
                                ", " + std::to_string(todo.size()) + " to run");
@@ -247,11 +327,8 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
     }
     while (!passed_stop && running < std::size_t(jobs) && next < todo.size()) {
       Member& m = members[todo[next++]];
-      std::vector<std::string> args = shared;
-      args.insert(args.end(), {"--ensemble", "0", "--seed", std::to_string(m.seed), "--out", m.out, "--quiet"});
-      const bool stopped = std::filesystem::exists(m.out + ".checkpoint") && std::filesystem::exists(m.out + ".partial");
-      if (o.overwrite) args.push_back("--overwrite");
-      else if (stopped) args.push_back("--resume");
+      std::vector<std::string> args = member_args(shared, o, m.out, m.seed);
+      args.push_back("--quiet");
       if (!threads_given) args.insert(args.end(), {"--threads", std::to_string(std::max(1, cores / jobs))});
       m.pid = spawn(program, args);
       by_pid[m.pid] = std::size_t(&m - members.data());

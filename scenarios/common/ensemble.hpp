@@ -8,6 +8,10 @@
 // Running the same command again continues a stopped ensemble: members that completed are
 // read, stopped ones resumed, missing ones started. A stop (SIGINT, SIGTERM) is passed on
 // to the running members once, so each leaves a checkpoint.
+//
+// On a cluster the members run as the tasks of a job array: `--member I` runs member I
+// alone, as the ensemble would run it (the same command line, so the same bits), and
+// `--merge` then writes the ensemble's file from the completed members, running none.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -21,6 +25,10 @@ struct EnsembleSettings {
   int jobs = 0;     // members at a time (0: the cores)
   // The summary figures whose distribution over the members is reported.
   std::vector<std::string> figures;
+  // One member run alone: its index from 0, or "slurm" for $SLURM_ARRAY_TASK_ID (empty:
+  // the whole ensemble).
+  std::string member;
+  bool merge = false;  // the ensemble's file from its completed members, running none
 };
 
 // The output of the member with `seed`: "runs/b.h5" -> "runs/b-seed7.h5".
@@ -28,7 +36,8 @@ std::string member_path(const std::string& out, std::uint64_t seed);
 
 // Runs the ensemble of `o` (o.seed is the first member's seed, o.out the ensemble's file)
 // with the command line `argv` of this process, and returns the exit status: 0 when every
-// member completed, 130 when stopped, 1 when a member failed.
+// member completed, 130 when stopped, 1 when a member failed. With e.member, this process
+// becomes that member's run (exec) and does not return unless it refuses.
 int run_ensemble(const std::string& program, const SceneOptions& o, const std::string& config, int argc,
                  char** argv, const EnsembleSettings& e);
 

@@ -20,7 +20,9 @@ struct PhaseFlags {
   BoxEffects effects;
   EnsembleSettings ensemble{.figures = {"nucleation time", "bubbles", "dense regions", "bubble density",
                                         "dense density", "bubble edge speed", "front speed",
-                                        "size oscillation period", "size oscillation damping time"}};
+                                        "size oscillation period", "size oscillation damping time"},
+                             .member = {},
+                             .merge = false};
 };
 
 void declare(CLI::App& app, PhaseFlags& f) {
@@ -31,10 +33,18 @@ void declare(CLI::App& app, PhaseFlags& f) {
                  "distribution of their figures to --out; the same command again continues a stopped ensemble")
       ->capture_default_str();
   app.add_option("--jobs", f.ensemble.jobs, "ensemble members at a time (0: the cores)")->capture_default_str();
+  app.add_option("--member", f.ensemble.member,
+                 "run member I (0 to --ensemble - 1) of the ensemble alone, as the ensemble would (seed --seed + I, "
+                 "its own file), or `slurm`: I from SLURM_ARRAY_TASK_ID; for the tasks of a job array");
+  app.add_flag("--merge", f.ensemble.merge,
+               "write the ensemble's file from its completed members (run with --member), running none");
   app.parse_complete_callback([&app, &f] {
     if (f.ensemble.members != 0 && app.get_option("--resume")->count() > 0)
       throw CLI::ValidationError("--resume: an ensemble continues its stopped members when the same command runs "
                                  "again, without --resume");
+    if (f.ensemble.members == 0 && (app.get_option("--member")->count() > 0 || f.ensemble.merge))
+      throw CLI::ValidationError(std::string(f.ensemble.merge ? "--merge" : "--member") +
+                                 " needs --ensemble K, the ensemble's number of members");
   });
 }
 
