@@ -28,9 +28,10 @@ find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 find_library(XXHASH_LIBRARY xxhash REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
-# Optional: shaker-eos runs its points over MPI ranks when an MPI is found (Debian:
-# libopenmpi-dev openmpi-bin). The sanitizer builds turn it off.
-option(SHAKER_MPI "Build shaker-eos over MPI when an MPI is found" ON)
+# Optional: shaker-eos runs its points, and a phase scene its ensemble's members, over
+# MPI ranks when an MPI is found (Debian: libopenmpi-dev openmpi-bin). The sanitizer
+# builds turn it off.
+option(SHAKER_MPI "Build shaker-eos and the phase scenes' ensembles over MPI when an MPI is found" ON)
 if(SHAKER_MPI)
   find_package(MPI COMPONENTS CXX)
 endif()

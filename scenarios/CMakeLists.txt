@@ -1,7 +1,16 @@
-add_library(shaker_scene STATIC common/scene_options.cpp common/scene_validation.cpp common/scene_layering.cpp common/scene_preset.cpp common/ensemble.cpp common/progress.cpp common/scene_record.cpp
+add_library(shaker_scene STATIC common/scene_options.cpp common/scene_validation.cpp common/scene_layering.cpp common/scene_preset.cpp common/progress.cpp common/scene_record.cpp
             common/row_run.cpp common/output_flags.cpp)
 target_include_directories(shaker_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shaker_scene PUBLIC shaker_engine CLI11::CLI11)
+
+# The processes of a sweep or an ensemble: MPI ranks where an MPI is found, else one.
+if(MPI_CXX_FOUND)
+  add_library(shaker_ranks STATIC common/ranks_mpi.cpp)
+  target_link_libraries(shaker_ranks PUBLIC MPI::MPI_CXX)
+else()
+  add_library(shaker_ranks STATIC common/ranks_single.cpp)
+endif()
+target_include_directories(shaker_ranks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(box)
 add_subdirectory(eos)

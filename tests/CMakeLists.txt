@@ -111,6 +111,10 @@ endforeach()
 add_test(NAME scene_presets_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scene_presets_test.sh ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME ensemble_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_test.sh ${CMAKE_BINARY_DIR}/bin)
 add_test(NAME ensemble_member_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_member_test.sh ${CMAKE_BINARY_DIR}/bin)
+if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  add_test(NAME ensemble_mpi_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_mpi_test.sh $<TARGET_FILE:shaker-bubble> ${MPIEXEC_EXECUTABLE})
+endif()
 add_test(NAME phases_reanalysis_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/phases_reanalysis_test.sh ${CMAKE_BINARY_DIR}/bin)
 # The readers of shaker's own files (shaker-phases, shaker-eos --report, an ensemble's
 # members) on damaged and crafted copies: done, or refused in one line.

@@ -14,7 +14,7 @@
 #include "common/output_flags.hpp"
 #include "common/run_scene.hpp"
 #include "common/scene_options.hpp"
-#include "ranks.hpp"
+#include "common/ranks.hpp"
 #include "report.hpp"
 #include "sweep.hpp"
 #include "sweep_file.hpp"

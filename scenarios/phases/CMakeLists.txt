@@ -1,5 +1,5 @@
-add_library(shaker_phase_scene STATIC phase_scene.cpp phase_flags.cpp)
-target_link_libraries(shaker_phase_scene PUBLIC shaker_scene)
+add_library(shaker_phase_scene STATIC phase_scene.cpp phase_flags.cpp ensemble.cpp)
+target_link_libraries(shaker_phase_scene PUBLIC shaker_scene shaker_ranks)
 
 foreach(scene bubble coarsening dense_nucleation tilted)
   string(REPLACE "_" "-" program "shaker-${scene}")

@@ -7,7 +7,7 @@
 
 #include "common/box_effects.hpp"
 #include "common/box_scene.hpp"
-#include "common/ensemble.hpp"
+#include "ensemble.hpp"
 #include "phase_flags.hpp"
 #include "shaker/observe/phase_observer.hpp"
 
@@ -82,6 +82,7 @@ ScenePreset paper_count_preset(const std::string& description, double maxwell_de
 
 int phase_scene_main(const std::string& program, const std::string& description,
                      const std::vector<ScenePreset>& presets, int argc, char** argv) {
+  hold_back_follower_refusals(argc, argv);
   PhaseFlags f;
   return scene_main(
       program, description, argc, argv, [&](CLI::App& app) { declare(app, f); },

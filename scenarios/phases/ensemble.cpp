@@ -15,16 +15,19 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <optional>
 #include <set>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 
-#include "output_flags.hpp"
-#include "run_scene.hpp"
-#include "scene_options.hpp"
+#include "common/output_flags.hpp"
+#include "common/ranks.hpp"
+#include "common/run_scene.hpp"
+#include "common/scene_options.hpp"
 #include "shaker/analysis/mean_error.hpp"
 #include "shaker/io/checkpoint.hpp"
 #include "shaker/io/run_files.hpp"
@@ -69,6 +72,25 @@ struct Member {
   int status = -1;  // exit status once finished
 };
 
+// A launched follower's own stderr while its refusals are held back
+// (hold_back_follower_refusals), until the lead has accepted the command.
+int follower_stderr = -1;
+
+// The launcher's variables, which a member must not take for its own: it is a process
+// of its own, not a rank.
+std::vector<char*> member_environment() {
+  std::vector<char*> env;
+  for (char** v = environ; *v != nullptr; ++v) {
+    const std::string_view name(*v);
+    if (name.starts_with("OMPI_") || name.starts_with("PMIX_") || name.starts_with("PMI_") ||
+        name.starts_with("SLURM_PROCID="))
+      continue;
+    env.push_back(*v);
+  }
+  env.push_back(nullptr);
+  return env;
+}
+
 pid_t spawn(const std::string& program, const std::vector<std::string>& args) {
   std::vector<char*> cargs;
   std::string name = program;
@@ -86,8 +108,9 @@ pid_t spawn(const std::string& program, const std::vector<std::string>& args) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  std::vector<char*> env = member_environment();
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, &attr, cargs.data(), environ);
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, &attr, cargs.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
   if (rc != 0) throw std::runtime_error("cannot start a member run: " + std::string(std::strerror(rc)));
@@ -258,33 +281,17 @@ int run_member(const std::string& program, const SceneOptions& o, const std::str
   throw std::runtime_error("cannot start " + which + ": " + std::string(std::strerror(errno)));
 }
 
-}  // namespace
-
-int run_ensemble(const std::string& program, const SceneOptions& o, const std::string& config, int argc,
-                 char** argv, const EnsembleSettings& e) {
-  require(e.members > 0, "--ensemble " + std::to_string(e.members) + " must be positive");
-  require(e.jobs >= 0, "--jobs " + std::to_string(e.jobs) + " is negative");
-  require(o.seed <= std::numeric_limits<std::uint64_t>::max() - std::uint64_t(e.members - 1),
-          "--seed " + std::to_string(o.seed) + " with --ensemble " + std::to_string(e.members) +
-              " runs past the last seed, 2^64 - 1");
-  require(e.member.empty() || !e.merge, "--member runs one member and --merge none: give one of them");
-  if (!e.member.empty()) return run_member(program, o, config, argc, argv, e);
-  // --check claims nothing: the members are checked where they would be.
-  std::optional<RunFiles> claimed;
-  if (!o.check) {
-    install_stop_handlers();
-    claimed.emplace(RunFiles::claim(o.out, false, o.overwrite));
-  }
-  const std::string ensemble_out = claimed ? claimed->out() : RunFiles::resolve(o.out);
-  const int cores = tbb::info::default_concurrency();
-  const int jobs = std::min(e.members, e.jobs > 0 ? e.jobs : cores);
-  bool threads_given = false;
-  const std::vector<std::string> shared = shared_args(argc, argv, threads_given);
-
+// What is left to run of the ensemble of `o`: every member, completed before or not,
+// with its file checked as this ensemble's; `todo` the ones to run. Throws
+// std::invalid_argument for a member's file that belongs to another run, and under
+// --merge while one has not completed.
+void plan_members(const std::string& program, const SceneOptions& o, const std::string& config,
+                  const EnsembleSettings& e, const std::string& ensemble_out, std::vector<Member>& members,
+                  std::vector<std::size_t>& todo) {
   // The last member's seed has the most digits, so the longest names.
   RunFiles::check_name_length(member_path(ensemble_out, o.seed + std::uint64_t(e.members - 1)), "--out " + o.out);
-  std::vector<Member> members(std::size_t(e.members));
-  std::vector<std::size_t> todo;
+  members.assign(std::size_t(e.members), Member{});
+  todo.clear();
   for (std::size_t k = 0; k < members.size(); ++k) {
     Member& m = members[k];
     m.seed = o.seed + k;
@@ -308,25 +315,24 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
                                 "): " + m.out + (stopped ? " stopped at its checkpoint" : " is missing") +
                                 " (run it with --member " + index + ")");
   }
-  if (o.check) {
-    print_checked(program, "an ensemble of " + std::to_string(e.members) + " seeds from " + std::to_string(o.seed) +
-                               ", " + std::to_string(todo.size()) + " to run");
-    return 0;
-  }
-  if (!o.quiet)
-    std::fprintf(stderr, "%s: ensemble of %d seeds from %llu, %zu to run, %d at a time\n", program.c_str(),
-                 e.members, static_cast<unsigned long long>(o.seed), todo.size(), jobs);
+}
 
+// Runs the members `share` names, `jobs` at a time, as child processes, until they have
+// all ended; once `stop()` is true the running ones are asked to stop (SIGINT, once) and
+// no more start. Each member's exit status lands in its `status`.
+void run_members(const std::string& program, const SceneOptions& o, std::vector<Member>& members,
+                 const std::vector<std::size_t>& share, int jobs, const std::vector<std::string>& shared,
+                 bool threads_given, int cores, const std::function<bool()>& stop) {
   std::size_t next = 0, running = 0, finished = 0;
   bool passed_stop = false;
   std::map<pid_t, std::size_t> by_pid;
-  while ((next < todo.size() && !passed_stop) || running > 0) {
-    if (stop_requested() && !passed_stop) {
+  while ((next < share.size() && !passed_stop) || running > 0) {
+    if (!passed_stop && stop()) {
       for (const auto& [pid, k] : by_pid) ::kill(pid, SIGINT);
       passed_stop = true;
     }
-    while (!passed_stop && running < std::size_t(jobs) && next < todo.size()) {
-      Member& m = members[todo[next++]];
+    while (!passed_stop && running < std::size_t(jobs) && next < share.size()) {
+      Member& m = members[share[next++]];
       std::vector<std::string> args = member_args(shared, o, m.out, m.seed);
       args.push_back("--quiet");
       if (!threads_given) args.insert(args.end(), {"--threads", std::to_string(std::max(1, cores / jobs))});
@@ -348,23 +354,13 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
     m.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     if (!o.quiet)
       std::fprintf(stderr, "%s: seed %llu %s (%zu of %zu)\n", program.c_str(), static_cast<unsigned long long>(m.seed),
-                   m.status == 0 ? "completed" : m.status == 130 ? "stopped" : "failed", finished, todo.size());
+                   m.status == 0 ? "completed" : m.status == 130 ? "stopped" : "failed", finished, share.size());
   }
+}
 
-  int completed = 0, failed = 0, stopped = 0, waiting = 0;
-  for (const Member& m : members) {
-    if (m.status == 0) ++completed;
-    else if (m.status == 130) ++stopped;
-    else if (m.status < 0) ++waiting;
-    else ++failed;
-  }
-  if (completed < e.members) {
-    std::fprintf(stderr, "%s: %d of %d members completed, %d stopped, %d not started, %d failed; %s\n",
-                 program.c_str(), completed, e.members, stopped, waiting, failed,
-                 failed > 0 ? "see each member's error above" : "run the same command again to continue");
-    return failed > 0 ? 1 : 130;
-  }
-
+// The ensemble's file, from its completed members' files.
+void write_ensemble(const std::string& program, const SceneOptions& o, const std::string& config,
+                    const EnsembleSettings& e, const std::vector<Member>& members, const std::string& ensemble_out) {
   Summary s;
   s.add("members", double(e.members));
   std::vector<std::uint64_t> seeds;  // as integers: a float64 holds seeds only up to 2^53
@@ -393,6 +389,153 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
   }
   out.finish();
   std::printf("output: %s\n", ensemble_out.c_str());
+}
+
+}  // namespace
+
+void hold_back_follower_refusals(int argc, char** argv) {
+  if (!Ranks::launched_follower()) return;
+  bool ensemble = false;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a.starts_with("--ensemble=")) ensemble = a != "--ensemble=0";
+    if (a == "--ensemble" && k + 1 < argc) ensemble = std::string(argv[k + 1]) != "0";
+  }
+  if (!ensemble) return;
+  follower_stderr = ::dup(STDERR_FILENO);
+  const int null = ::open("/dev/null", O_WRONLY);
+  if (follower_stderr < 0 || null < 0) return;
+  ::dup2(null, STDERR_FILENO);
+  ::close(null);
+}
+
+int run_ensemble(const std::string& program, const SceneOptions& o, const std::string& config, int argc,
+                 char** argv, const EnsembleSettings& e) {
+  require(e.members > 0, "--ensemble " + std::to_string(e.members) + " must be positive");
+  require(e.jobs >= 0, "--jobs " + std::to_string(e.jobs) + " is negative");
+  require(o.seed <= std::numeric_limits<std::uint64_t>::max() - std::uint64_t(e.members - 1),
+          "--seed " + std::to_string(o.seed) + " with --ensemble " + std::to_string(e.members) +
+              " runs past the last seed, 2^64 - 1");
+  require(e.member.empty() || !e.merge, "--member runs one member and --merge none: give one of them");
+  if (!e.member.empty()) return run_member(program, o, config, argc, argv, e);
+  int rank_argc = argc;
+  char** rank_argv = argv;
+  Ranks ranks(rank_argc, rank_argv);
+  require(ranks.size() == 1 || !e.merge, "--merge runs no member: run it as one process, not under mpirun");
+
+  // The lead claims the ensemble's file (--check claims nothing) and checks the members;
+  // every rank hears the outcome, then runs its share of what is left.
+  std::optional<RunFiles> claimed;
+  std::vector<Member> members;
+  std::vector<std::size_t> todo;
+  const std::string ensemble_out = RunFiles::resolve(o.out);
+  std::string setup_error;
+  if (ranks.lead()) {
+    try {
+      if (!o.check) {
+        install_stop_handlers();
+        claimed.emplace(RunFiles::claim(o.out, false, o.overwrite));
+      }
+      plan_members(program, o, config, e, claimed ? claimed->out() : ensemble_out, members, todo);
+    } catch (const std::invalid_argument& error) {
+      setup_error = error.what();
+    }
+  }
+  setup_error = ranks.share_error(setup_error);
+  if (!setup_error.empty()) {
+    if (ranks.lead()) throw std::invalid_argument(setup_error);
+    return 1;
+  }
+  if (!ranks.lead()) {  // the lead has checked the members' files: a follower only names them
+    // The command is accepted: from here on what a follower says is its own.
+    if (follower_stderr >= 0) {
+      ::dup2(follower_stderr, STDERR_FILENO);
+      ::close(follower_stderr);
+      follower_stderr = -1;
+    }
+    install_stop_handlers();
+    members.assign(std::size_t(e.members), Member{});
+    for (std::size_t k = 0; k < members.size(); ++k)
+      members[k] = {.seed = o.seed + k, .out = member_path(ensemble_out, o.seed + k), .pid = -1, .status = -1};
+  }
+  {
+    std::vector<std::int64_t> list(todo.begin(), todo.end());
+    list = ranks.share_list(list);
+    todo.assign(list.begin(), list.end());
+  }
+  if (o.check) {
+    if (ranks.lead())
+      print_checked(program, "an ensemble of " + std::to_string(e.members) + " seeds from " +
+                                 std::to_string(o.seed) + ", " + std::to_string(todo.size()) + " to run");
+    return 0;
+  }
+  std::vector<std::size_t> share;  // this rank's: every size()-th member left, from its rank on
+  for (std::size_t k = std::size_t(ranks.rank()); k < todo.size(); k += std::size_t(ranks.size()))
+    share.push_back(todo[k]);
+  const int cores = tbb::info::default_concurrency();
+  const int jobs = std::max(1, std::min(int(share.size()), e.jobs > 0 ? e.jobs : cores));
+  bool threads_given = false;
+  const std::vector<std::string> shared = shared_args(argc, argv, threads_given);
+  if (!o.quiet && ranks.lead())
+    std::fprintf(stderr, "%s: ensemble of %d seeds from %llu, %zu to run, %d at a time%s\n", program.c_str(),
+                 e.members, static_cast<unsigned long long>(o.seed), todo.size(), jobs,
+                 ranks.size() > 1 ? (" on each of " + std::to_string(ranks.size()) + " ranks").c_str() : "");
+
+  try {
+    run_members(program, o, members, share, jobs, shared, threads_given, cores,
+                [&] { return stop_requested() || (!ranks.lead() && ranks.stop_received()); });
+  } catch (const std::exception& error) {
+    // Every rank ends through the lead, which waits for each follower's ending.
+    if (!ranks.lead()) {
+      ranks.send_ending(Ranks::Ending::failed, error.what());
+      return 1;
+    }
+    ranks.wait_for_followers([](const std::vector<double>&) {}, [] { return true; });
+    throw;
+  }
+  int completed = 0, failed = 0, stopped = 0;
+  std::string first_failure;
+  for (const std::size_t k : share) {
+    const int status = members[k].status;
+    if (status == 0) ++completed;
+    else if (status == 130) ++stopped;
+    else if (status > 0) {
+      ++failed;
+      if (first_failure.empty())
+        first_failure = "seed " + std::to_string(members[k].seed) + " failed (exit status " + std::to_string(status) +
+                        ")";
+    }
+  }
+  if (!ranks.lead()) {
+    ranks.send_ending(failed > 0                            ? Ranks::Ending::failed
+                      : completed == int(share.size()) ? Ranks::Ending::complete
+                                                            : Ranks::Ending::stopped,
+                      first_failure);
+    return failed > 0 ? 1 : completed == int(share.size()) ? 0 : 130;
+  }
+  ranks.wait_for_followers([](const std::vector<double>&) {}, [] { return stop_requested(); });
+
+  // Counted again from the files: the followers' members are known by theirs.
+  completed = 0, stopped = 0;
+  for (Member& m : members) {
+    if (std::filesystem::exists(m.out)) {
+      ++completed;
+      m.status = 0;
+    } else if (std::filesystem::exists(m.out + ".checkpoint")) {
+      ++stopped;
+    }
+  }
+  if (!ranks.follower_failure().empty()) ++failed;
+  if (completed < e.members) {
+    const int waiting = e.members - completed - stopped - failed;
+    std::fprintf(stderr, "%s: %d of %d members completed, %d stopped, %d not started, %d failed; %s\n",
+                 program.c_str(), completed, e.members, stopped, std::max(0, waiting), failed,
+                 failed == 0                          ? "run the same command again to continue"
+                 : ranks.follower_failure().empty() ? "see each member's error above"
+                                                      : ranks.follower_failure().c_str());
+    return failed > 0 ? 1 : 130;
+  }
+  write_ensemble(program, o, config, e, members, claimed->out());
   return 0;
 }
 

@@ -1,8 +1,9 @@
 // Ranks without MPI: one rank, the lead, and no followers.
 #include "ranks.hpp"
 
-namespace shaker::eos {
+namespace shaker {
 
+bool Ranks::launched_follower() { return false; }
 Ranks::Ranks(int&, char**&) {}
 Ranks::~Ranks() = default;
 std::string Ranks::share_error(const std::string& error) { return error; }
@@ -15,4 +16,4 @@ void Ranks::stop_followers() {}
 void Ranks::wait_for_followers(const std::function<void(const std::vector<double>&)>&,
                                const std::function<bool()>&) {}
 
-}  // namespace shaker::eos
+}  // namespace shaker

@@ -9,7 +9,7 @@
 
 #include "ranks.hpp"
 
-namespace shaker::eos {
+namespace shaker {
 
 namespace {
 
@@ -22,11 +22,20 @@ bool started_by_launcher() {
   return false;
 }
 
+// The rank the launcher gave this process (0 when not launched, or not said).
+int launcher_rank() {
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK", "SLURM_PROCID"})
+    if (const char* value = std::getenv(name)) return std::atoi(value);
+  return 0;
+}
+
 void check(int code, const char* what) {
   if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
 }
 
 }  // namespace
+
+bool Ranks::launched_follower() { return started_by_launcher() && launcher_rank() > 0; }
 
 Ranks::Ranks(int& argc, char**& argv) {
   if (!started_by_launcher()) return;
@@ -135,4 +144,4 @@ void Ranks::wait_for_followers(const std::function<void(const std::vector<double
   stop_followers();  // the release each follower waits for after its ending
 }
 
-}  // namespace shaker::eos
+}  // namespace shaker

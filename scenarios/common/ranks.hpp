@@ -1,8 +1,10 @@
 #pragma once
-// The processes of one sweep. Started by an MPI launcher (mpirun -np K, srun), every rank
-// runs its share of the points and rank 0, the lead, alone owns the sweep's files: the
-// others, the followers, send it each result as it finishes, and stop when it says so.
-// Started any other way, or built without MPI, there is one rank and nothing is sent.
+// The processes of one sweep (shaker-eos) or one ensemble (a phase scene's --ensemble).
+// Started by an MPI launcher (mpirun -np K, srun), every rank runs its share of the
+// points or members and rank 0, the lead, alone owns the result's files: the others, the
+// followers, send it each result as it finishes (a sweep's points; an ensemble's members
+// are files), and stop when it says so. Started any other way, or built without MPI,
+// there is one rank and nothing is sent.
 //
 // Only the thread that constructed Ranks may call it (MPI_THREAD_FUNNELED): run_points
 // hands results and asks whether to stop on that thread.
@@ -11,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace shaker::eos {
+namespace shaker {
 
 class Ranks {
  public:
@@ -19,6 +21,11 @@ class Ranks {
   ~Ranks();
   Ranks(const Ranks&) = delete;
   Ranks& operator=(const Ranks&) = delete;
+
+  // Whether this process is a follower of an MPI launch, known before MPI starts (from
+  // the launcher's variables; false in a build without MPI, where every process is alone):
+  // a command's refusal, the same on every rank, is then the lead's to say.
+  static bool launched_follower();
 
   int rank() const { return rank_; }
   int size() const { return size_; }
@@ -59,4 +66,4 @@ class Ranks {
   std::string follower_failure_;
 };
 
-}  // namespace shaker::eos
+}  // namespace shaker
