@@ -9,6 +9,7 @@
 set -u
 bin=$(cd "$1" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
+source "$here/support/ensemble_files.sh"
 tools=$(cd "$here/../tools" && pwd)
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
@@ -18,18 +19,6 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 cd "$dir"
 program="$bin/shaker-bubble"
 run=(--engine ed --lx 400 --t-equil 0 --t-end 2000 --quiet --seed 11 --ensemble 3)
-digest() { h5dump -a "/summary/state digest" "$1" | sed -n 's/.*(0): "\(.*\)"/\1/p'; }
-# The ensemble files' members and summary, as text: equal texts are equal files' contents.
-ensemble_text() {
-  /usr/bin/python3 - "$1" <<'PY'
-import sys, h5py
-with h5py.File(sys.argv[1]) as f:
-    for name, d in sorted(f["/members"].items()):
-        print(name, d[:].tobytes().hex())
-    for key, value in sorted(f["/summary"].attrs.items()):
-        print(key, value)
-PY
-}
 
 "$program" "${run[@]}" --jobs 2 --out local.h5 >local.txt 2>local.err || fail "local ensemble: $(cat local.err)"
 

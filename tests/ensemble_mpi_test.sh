@@ -6,6 +6,7 @@
 set -u
 program=$1
 mpirun=$2
+source "$(cd "$(dirname "$0")" && pwd)/support/ensemble_files.sh"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 failures=0 passed=0
@@ -17,17 +18,6 @@ cd "$dir"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 ranks=("$mpirun" -np 2)
 run=(--engine ed --lx 400 --t-equil 0 --t-end 2000 --quiet --seed 21 --ensemble 3 --jobs 1)
-digest() { h5dump -a "/summary/state digest" "$1" | sed -n 's/.*(0): "\(.*\)"/\1/p'; }
-ensemble_text() {
-  /usr/bin/python3 - "$1" <<'PY'
-import sys, h5py
-with h5py.File(sys.argv[1]) as f:
-    for name, d in sorted(f["/members"].items()):
-        print(name, d[:].tobytes().hex())
-    for key, value in sorted(f["/summary"].attrs.items()):
-        print(key, value)
-PY
-}
 
 "$program" "${run[@]}" --out local.h5 >local.txt 2>local.err || fail "local ensemble: $(cat local.err)"
 "${ranks[@]}" "$program" "${run[@]}" --out ranks.h5 >ranks.txt 2>ranks.err || fail "under mpirun: $(cat ranks.err)"

@@ -6,6 +6,7 @@
 set -u
 bin=$(cd "$1" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
+source "$here/support/ensemble_files.sh"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 failures=0
@@ -13,7 +14,6 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 cd "$dir"
 program="$bin/shaker-bubble"
 run=(--engine ed --lx 400 --t-equil 0 --t-end 5000 --quiet)
-digest() { h5dump -a "/summary/state digest" "$1" | sed -n 's/.*(0): "\(.*\)"/\1/p'; }
 
 for s in 4 5 6; do "$program" "${run[@]}" --seed $s --out single-$s.h5 >/dev/null || fail "single run seed $s"; done
 
