@@ -16,7 +16,7 @@ trap 'rm -rf "$dir"' EXIT
 failures=0 passed=0
 ok() { echo "ok: $*"; passed=$((passed + 1)); }
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-cd "$dir"
+cd "$dir" || exit 1
 program="$bin/shaker-bubble"
 run=(--engine ed --lx 400 --t-equil 0 --t-end 2000 --quiet --seed 11 --ensemble 3)
 

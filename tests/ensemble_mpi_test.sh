@@ -12,7 +12,7 @@ trap 'rm -rf "$dir"' EXIT
 failures=0 passed=0
 ok() { echo "ok: $*"; passed=$((passed + 1)); }
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-cd "$dir"
+cd "$dir" || exit 1
 # Open MPI refuses root unless told, and counts slots by cores: two ranks must fit on any
 # machine this runs on.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
