@@ -4,6 +4,7 @@
 # the HDF5 part); a missing checkpoint is reported as missing. The pristine copy resumes.
 set -euo pipefail
 box=$1
+source "$(dirname "$0")/support/wait_for_files.sh"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 out=$dir/run.h5
@@ -14,11 +15,7 @@ ckpt=$out.checkpoint
 "$box" --engine dem --lx 20 --ly 30 --t-end 1e6 --t-equil 0 --sample-every 0.05 --checkpoint-every 1e-9 \
   --seed 3 --quiet --out "$out" 2>"$dir/run.err" &
 pid=$!
-for _ in $(seq 600); do
-  [[ -e $ckpt ]] && break
-  kill -0 "$pid" 2>/dev/null || break
-  sleep 0.05
-done
+wait_for_files "$pid" "$ckpt" || true  # an early end fails the check below
 kill -TERM "$pid" 2>/dev/null || true
 rc=0
 wait "$pid" || rc=$?

@@ -10,6 +10,7 @@ set -u
 bin=$(cd "$1" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/support/ensemble_files.sh"
+source "$here/support/wait_for_files.sh"
 tools=$(cd "$here/../tools" && pwd)
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
@@ -38,7 +39,7 @@ fi
 # Member 1 is stopped by SIGTERM once it has its output, then continued by the same task.
 SLURM_ARRAY_TASK_ID=1 "$program" "${run[@]/2000/8000}" --member slurm --out long.h5 >stop.txt 2>stop.err &
 pid=$!
-for _ in $(seq 400); do [[ -e long-seed12.h5.partial ]] && break; sleep 0.05; done
+wait_for_files $pid long-seed12.h5.partial
 kill -TERM $pid
 wait $pid
 rc=$?

@@ -6,7 +6,9 @@
 set -u
 program=$1
 mpirun=$2
-source "$(cd "$(dirname "$0")" && pwd)/support/ensemble_files.sh"
+here=$(cd "$(dirname "$0")" && pwd)
+source "$here/support/ensemble_files.sh"
+source "$here/support/wait_for_files.sh"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 failures=0 passed=0
@@ -34,7 +36,7 @@ diff <(grep -v '^output:' ranks.txt) <(grep -v '^output:' local.txt) >/dev/null 
 rc=0
 "$program" "${run[@]}" --out mixed.h5 >/dev/null 2>mixed.err &
 pid=$!
-for _ in $(seq 400); do [[ -e mixed-seed21.h5 ]] && break; sleep 0.05; done
+wait_for_files $pid mixed-seed21.h5
 kill -INT $pid
 wait $pid || rc=$?
 [[ $rc -eq 130 && -e mixed-seed21.h5 && ! -e mixed.h5 ]] && ok "stopped without mpirun with member 0 done" ||

@@ -7,6 +7,7 @@ set -u
 bin=$(cd "$1" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/support/ensemble_files.sh"
+source "$here/support/wait_for_files.sh"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 failures=0
@@ -21,7 +22,7 @@ for s in 4 5 6; do "$program" "${run[@]}" --seed $s --out single-$s.h5 >/dev/nul
 pid=$!
 # Stop once both running members have their output (their stop handlers come before it),
 # whatever the machine's speed: a member runs for seconds, the wait polls every 0.05 s.
-for _ in $(seq 400); do [[ -e ens-seed4.h5.partial && -e ens-seed5.h5.partial ]] && break; sleep 0.05; done
+wait_for_files $pid ens-seed4.h5.partial ens-seed5.h5.partial
 kill -INT $pid
 wait $pid
 rc=$?

@@ -9,6 +9,7 @@ set -euo pipefail
 passed=0  # the checks made; each failure exits at once
 ok() { echo "ok: $*"; passed=$((passed + 1)); }
 eos=$1
+source "$(dirname "$0")/support/wait_for_files.sh"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 sweep=(--engine ed --lx 20 --ly 30 --q 0 --n0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4 --seeds 2 --transient 50
@@ -123,7 +124,7 @@ passed=$((passed + 1))  # the block above exits non-zero on a failed check
   --out "$dir/long.h5" 2>"$dir/long.err" &
 pid=$!
 # Once the sweep has its output its points are in flight.
-for _ in $(seq 600); do [[ -e $dir/long.h5.partial ]] && break; sleep 0.05; done
+wait_for_files $pid "$dir/long.h5.partial" || true  # an early end fails the checks below
 kill -INT $pid
 rc=0
 wait $pid || rc=$?

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Sourced by the ensemble tests. digest FILE: a run's state digest. ensemble_text FILE: an
 # ensemble file's /members datasets (as bytes) and /summary, as text, so that equal texts
 # are equal contents.
