@@ -91,13 +91,17 @@ std::vector<char*> member_environment() {
   return env;
 }
 
-pid_t spawn(const std::string& program, const std::vector<std::string>& args) {
-  std::vector<char*> cargs;
-  std::string name = program;
-  cargs.push_back(name.data());
-  std::vector<std::string> copy = args;
-  for (std::string& a : copy) cargs.push_back(a.data());
-  cargs.push_back(nullptr);
+// The argv of an exec of this program: `name`, then `args`, pointing into both (which
+// must outlive it).
+std::vector<char*> exec_argv(std::string& name, std::vector<std::string>& args) {
+  std::vector<char*> argv{name.data()};
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  return argv;
+}
+
+pid_t spawn(std::string program, std::vector<std::string> args) {
+  std::vector<char*> cargs = exec_argv(program, args);
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
   // A process group of its own: a terminal's ^C reaches this process only, which passes
@@ -271,11 +275,8 @@ int run_member(const std::string& program, const SceneOptions& o, const std::str
   bool threads_given = false;
   std::vector<std::string> args = member_args(shared_args(argc, argv, threads_given), o, out, seed);
   if (o.quiet) args.push_back("--quiet");
-  std::vector<char*> cargs;
   std::string name = program;
-  cargs.push_back(name.data());
-  for (std::string& a : args) cargs.push_back(a.data());
-  cargs.push_back(nullptr);
+  std::vector<char*> cargs = exec_argv(name, args);
   std::fflush(nullptr);
   ::execv("/proc/self/exe", cargs.data());
   throw std::runtime_error("cannot start " + which + ": " + std::string(std::strerror(errno)));
@@ -425,7 +426,7 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
 
   // The lead claims the ensemble's file (--check claims nothing) and checks the members;
   // every rank hears the outcome, then runs its share of what is left.
-  std::optional<RunFiles> claimed;
+  std::optional<RunFiles> claimed;  // the lead's lock on the ensemble's files while it runs
   std::vector<Member> members;
   std::vector<std::size_t> todo;
   const std::string ensemble_out = RunFiles::resolve(o.out);
@@ -436,7 +437,7 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
         install_stop_handlers();
         claimed.emplace(RunFiles::claim(o.out, false, o.overwrite));
       }
-      plan_members(program, o, config, e, claimed ? claimed->out() : ensemble_out, members, todo);
+      plan_members(program, o, config, e, ensemble_out, members, todo);
     } catch (const std::invalid_argument& error) {
       setup_error = error.what();
     }
@@ -535,7 +536,7 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
                                                       : ranks.follower_failure().c_str());
     return failed > 0 ? 1 : 130;
   }
-  write_ensemble(program, o, config, e, members, claimed->out());
+  write_ensemble(program, o, config, e, members, ensemble_out);
   return 0;
 }
 

@@ -10,9 +10,10 @@
 // sanitizer finding, is a crash.
 //
 // The parser touches the filesystem through --config and --out (the checkpoint --resume
-// looks for). Both are kept inside a private temporary directory: every --config value is read from the input's own config text, every --out
-// names a run in that directory whose checkpoint exists, so that --resume gets past
-// finding its checkpoint and its comparison of flags is fuzzed too.
+// looks for). Both are kept inside a private temporary directory: every --config value
+// is read from the input's own config text, every --out names a run in that directory
+// whose checkpoint exists, so that --resume gets past finding its checkpoint and its
+// comparison of flags is fuzzed too.
 #include <unistd.h>
 
 #include <cstdint>
