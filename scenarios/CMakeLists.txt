@@ -1,5 +1,5 @@
 add_library(shaker_scene STATIC common/scene_options.cpp common/scene_validation.cpp common/scene_layering.cpp common/scene_preset.cpp common/progress.cpp common/scene_record.cpp
-            common/row_run.cpp common/output_flags.cpp)
+            common/row_run.cpp common/output_flags.cpp common/array_task.cpp)
 target_include_directories(shaker_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shaker_scene PUBLIC shaker_engine CLI11::CLI11)
 

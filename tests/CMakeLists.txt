@@ -62,6 +62,7 @@ add_test(NAME resume_ed_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh 
 add_test(NAME resume_ed_gravity_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_test.sh $<TARGET_FILE:shaker-box> ed-gravity)
 add_test(NAME eos_sweep_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eos_sweep_test.sh $<TARGET_FILE:shaker-eos>)
+add_test(NAME eos_parts_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eos_parts_test.sh $<TARGET_FILE:shaker-eos>)
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   add_test(NAME eos_mpi_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eos_mpi_test.sh $<TARGET_FILE:shaker-eos> ${MPIEXEC_EXECUTABLE})

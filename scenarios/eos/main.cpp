@@ -9,13 +9,18 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <sstream>
 
+#include "common/array_task.hpp"
 #include "common/output_flags.hpp"
 #include "common/run_scene.hpp"
 #include "common/scene_options.hpp"
 #include "common/ranks.hpp"
+#include "parts.hpp"
 #include "report.hpp"
+#include "shaker/io/run_files.hpp"
 #include "sweep.hpp"
 #include "sweep_file.hpp"
 
@@ -204,9 +209,10 @@ bool run_share(Ranks& ranks, SweepFile* file, const SceneOptions& o, const Point
   return ran_all && ranks.followers_complete() && finished == todo.size();
 }
 
-// The command that continues a stopped sweep: this one with --resume, less the
-// --max-points that stopped it. A sweep's lists identify it, so the hint repeats them.
-std::string resume_command(int argc, char** argv) {
+// The command that continues a stopped sweep: this one with --resume (a part's run
+// continues by itself), less the --max-points that stopped it. A sweep's lists identify
+// it, so the hint repeats them.
+std::string resume_command(int argc, char** argv, bool part) {
   auto quoted = [](const std::string& a) {
     if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=+,:") ==
                           std::string::npos)
@@ -227,7 +233,59 @@ std::string resume_command(int argc, char** argv) {
     resumed = resumed || a == "--resume";
     command += " " + quoted(a);
   }
-  return resumed ? command : command + " --resume";
+  return resumed || part ? command : command + " --resume";
+}
+
+// A sweep's file once every point is in: the analysis written and printed, the file
+// moved onto --out.
+void finish_sweep(SweepFile& file, const analysis::LoopSettings& loop) {
+  Summary summary;
+  report_analysis(file.results(), loop, &file.output(), summary);
+  {
+    h5::Handle g = file.output().group("/summary");
+    summary.write(g.get());
+  }
+  summary.print(stdout);
+  file.finish();
+  std::printf("output: %s\n", file.path().c_str());
+}
+
+// --merge: the sweep's file from its parts' files, in the sweep's order of points.
+int merge_sweep(const std::string& out, bool overwrite, const std::string& identity, long long parts,
+                const std::vector<SweepPoint>& all, const std::function<double(const SweepPoint&)>& box_density,
+                const analysis::LoopSettings& loop) {
+  try {
+    const std::vector<PointResult> results = merge_parts(out, identity, std::size_t(parts), all, box_density);
+    SweepFile file(out, false, overwrite, identity);
+    file.add_all(results);
+    finish_sweep(file, loop);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "shaker-eos: error: %s\n", e.what());
+    return 1;
+  }
+}
+
+// What --check found: the sweep's size and, split into parts, where they stand.
+std::string check_text(const std::vector<SweepPoint>& all, const std::string& identity, const std::string& out,
+                       long long parts, const std::optional<SweepPart>& part, bool merge,
+                       const std::function<double(const SweepPoint&)>& box_density) {
+  if (part)
+    return part->name() + ": " + std::to_string(part->points(all).size()) + " points to " + part->path +
+           (part->completed() ? ", completed" : part->stopped() ? ", to continue" : "");
+  if (merge) {
+    merge_parts(out, identity, std::size_t(parts), all, box_density);
+    return std::to_string(parts) + " parts completed, " + std::to_string(all.size()) + " points to merge";
+  }
+  if (parts == 0) return std::to_string(all.size()) + " points";
+  int completed = 0, stopped = 0;
+  for (std::size_t i = 0; i < std::size_t(parts); ++i) {
+    const SweepPart p(i, std::size_t(parts), out, identity);
+    if (p.completed()) ++completed;
+    else if (p.stopped()) ++stopped;
+  }
+  return std::to_string(all.size()) + " points in " + std::to_string(parts) + " parts, " + std::to_string(completed) +
+         " completed, " + std::to_string(stopped) + " to continue";
 }
 
 }  // namespace
@@ -248,8 +306,10 @@ int main(int argc, char** argv) {
   SceneOptions o;
   SweepOptions s;
   PointPlan plan;
-  bool overwrite = false, resume = false, quiet = false, check = false;
+  bool overwrite = false, resume = false, quiet = false, check = false, merge = false;
   std::size_t max_points = 0;
+  long long parts = 0;
+  std::string part_spec;
   std::string report;
   CLI::App app("shaker-eos: equation of state p_xx(n0) of the vibrated box and its van der Waals loop", "shaker-eos");
   app.add_option("--n0", s.n0, "densities N / (Lx Ly)");
@@ -288,6 +348,16 @@ int main(int argc, char** argv) {
   app.add_option("--max-points", max_points,
                  "stop, as SIGINT would, once this many points have run (0: no limit); continue with --resume")
       ->check(uint64_validator());
+  app.add_option("--parts", parts,
+                 "split the sweep into this many parts, for a batch job array: each part every K-th point, run "
+                 "alone with --part and gathered with --merge");
+  app.add_option("--part", part_spec,
+                 "run one part of --parts alone, into <out stem>-part<I>of<K>.h5: its index from 0, or slurm for "
+                 "$SLURM_ARRAY_TASK_ID; run again, it continues (or ends at once when its part completed)")
+      ->needs("--parts");
+  app.add_flag("--merge", merge, "write the sweep's file from its --parts completed parts, running no point")
+      ->needs("--parts")
+      ->excludes("--part");
   try {
     app.parse(argc, argv);
     if (!s.preset.empty()) {
@@ -314,6 +384,8 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<SweepPoint> all;
+  std::string identity;
+  std::optional<SweepPart> part;
   try {
     if (o.out.empty()) throw std::invalid_argument("give --out (or --report FILE)");
     if (s.n0.empty() || s.q.empty()) throw std::invalid_argument("give --n0 and --q lists, or a --preset");
@@ -322,12 +394,46 @@ int main(int argc, char** argv) {
     o.t_end = 10, o.t_equil = 0, o.sample_every = plan.sample_every, o.rho_every = 10;
     all = sweep_points(s.q, s.n0, s.first_seed, s.seeds);
     for (const SweepPoint& p : all) validate(point_options(o, p));  // every point's box, before any work
+    identity = describe(s, o, plan);
+    if (app.count("--parts")) {
+      check_parts(parts, all.size());
+      if (!part_spec.empty()) {
+        part.emplace(array_task_index("--part", part_spec, std::size_t(parts), "the sweep's last part", "--parts"),
+                     std::size_t(parts), o.out, identity);
+        RunFiles::check_name_length(part->path, "--out " + o.out);
+      } else if (!merge && !check) {
+        throw std::invalid_argument("--parts " + std::to_string(parts) +
+                                    " needs --part I (one part's run) or --merge (the parts into the sweep's file)");
+      }
+    }
   } catch (const std::exception& e) {
     return error(e.what(), 1);
   }
+  auto box_density = [&](const SweepPoint& p) { return point_options(o, p).density(); };
   if (check) {
-    if (ranks->lead()) print_checked("shaker-eos", std::to_string(all.size()) + " points");
-    return 0;
+    if (!ranks->lead()) return 0;
+    try {
+      print_checked("shaker-eos", check_text(all, identity, o.out, parts, part, merge, box_density));
+      return 0;
+    } catch (const std::exception& e) {
+      return error(e.what(), 1);
+    }
+  }
+  if (merge) return ranks->lead() ? merge_sweep(o.out, overwrite, identity, parts, all, box_density, s.loop) : 0;
+  if (part) {
+    try {
+      if (part->completed() && !overwrite) {  // a task run again (a requeue) finds its work done
+        if (!quiet && ranks->lead())
+          std::fprintf(stderr, "shaker-eos: %s completed before: %s\n", part->name().c_str(), part->path.c_str());
+        return 0;
+      }
+    } catch (const std::exception& e) {
+      return error(e.what(), 1);
+    }
+    resume = resume || (part->stopped() && !overwrite);
+    all = part->points(all);
+    o.out = part->path;
+    identity = part->identity;
   }
 
   install_stop_handlers();  // before any file exists, as in every scene
@@ -335,13 +441,12 @@ int main(int argc, char** argv) {
   // outcome, then runs its share.
   std::optional<SweepFile> file;
   std::vector<std::int64_t> todo_index;
-  const std::string identity = describe(s, o, plan);
   std::string setup_error;
   if (ranks->lead()) {
     try {
       file.emplace(o.out, resume, overwrite, identity);
       for (std::size_t k = 0; k < all.size(); ++k)
-        if (!file->has(all[k], point_options(o, all[k]).density())) todo_index.push_back(std::int64_t(k));
+        if (!file->has(all[k], box_density(all[k]))) todo_index.push_back(std::int64_t(k));
     } catch (const std::exception& e) {
       setup_error = e.what();
       file.reset();
@@ -355,24 +460,22 @@ int main(int argc, char** argv) {
     for (const std::int64_t k : todo_index) todo.push_back(all[std::size_t(k)]);
     const int jobs = s.jobs > 0 ? s.jobs : tbb::info::default_concurrency();
     if (!quiet && ranks->lead())
-      std::fprintf(stderr, "shaker-eos: %zu points (%zu to run) on %d rank%s of %d jobs\n", all.size(), todo.size(),
-                   ranks->size(), ranks->size() == 1 ? "" : "s", jobs);
+      std::fprintf(stderr, "shaker-eos: %s%zu points (%zu to run) on %d rank%s of %d jobs\n",
+                   part ? (part->name() + ": ").c_str() : "", all.size(), todo.size(), ranks->size(),
+                   ranks->size() == 1 ? "" : "s", jobs);
     const bool complete = run_share(*ranks, file ? &*file : nullptr, o, plan, todo, jobs, max_points, quiet);
     if (!ranks->lead()) return complete ? 0 : 130;
     if (!complete) {
       std::fprintf(stderr, "shaker-eos: stopped with %zu of %zu points; continue with: %s\n", file->results().size(),
-                   all.size(), resume_command(argc, argv).c_str());
+                   all.size(), resume_command(argc, argv, part.has_value()).c_str());
       return 130;
     }
-    Summary summary;
-    report_analysis(file->results(), s.loop, &file->output(), summary);
-    {
-      h5::Handle g = file->output().group("/summary");
-      summary.write(g.get());
+    if (part) {  // a part's points are not a sweep's to analyse: --merge does, with all of them
+      file->finish();
+      std::printf("%s completed: %zu points\noutput: %s\n", part->name().c_str(), all.size(), file->path().c_str());
+      return 0;
     }
-    summary.print(stdout);
-    file->finish();
-    std::printf("output: %s\n", file->path().c_str());
+    finish_sweep(*file, s.loop);
     return 0;
   } catch (const std::exception& e) {
     return error(e.what(), 1);

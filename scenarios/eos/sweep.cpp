@@ -105,6 +105,18 @@ std::vector<PointResult> read_results(hid_t file, std::size_t n) {
       c.set(results[i], v[i]);
     }
   }
+  // The height profiles, each point's row (a merge of parts copies them into its file).
+  for (auto [name, field] : {std::pair{"/points/density_profile", &PointResult::density_profile},
+                             std::pair{"/points/temperature_profile", &PointResult::temperature_profile}}) {
+    if (!h5::exists(file, name)) continue;
+    const h5::Rows rows = h5::read_double_rows(file, name);
+    if (rows.rows < n)
+      throw std::invalid_argument(h5::file_name(file) + ": " + name + " has " + std::to_string(rows.rows) +
+                                  " rows for " + std::to_string(n) + " points: the file is damaged");
+    for (std::size_t i = 0; i < n; ++i)
+      results[i].*field = std::vector<double>(rows.values.begin() + std::ptrdiff_t(i * rows.width),
+                                              rows.values.begin() + std::ptrdiff_t((i + 1) * rows.width));
+  }
   // What the analysis reads: a state point and finite measurements of it.
   for (std::size_t i = 0; i < n; ++i) {
     const PointResult& r = results[i];

@@ -22,4 +22,10 @@ void SweepFile::add(const PointResult& r) {
   results_.push_back(r);
 }
 
+void SweepFile::add_all(const std::vector<PointResult>& rs) {
+  for (const PointResult& r : rs) append_result(run_.output(), r);
+  run_.commit();
+  results_.insert(results_.end(), rs.begin(), rs.end());
+}
+
 }  // namespace shaker::eos

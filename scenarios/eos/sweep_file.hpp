@@ -21,6 +21,8 @@ class SweepFile {
   // Whether a result for `p` (whose box holds density `n0`) is already here.
   bool has(const SweepPoint& p, double n0) const;
   void add(const PointResult& r);
+  // Every result of `rs`, committed once (a merge's).
+  void add_all(const std::vector<PointResult>& rs);
 
   RunOutput& output() { return run_.output(); }
   void finish() { run_.finish(); }

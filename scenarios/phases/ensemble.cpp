@@ -24,6 +24,7 @@
 #include <string_view>
 #include <thread>
 
+#include "common/array_task.hpp"
 #include "common/output_flags.hpp"
 #include "common/ranks.hpp"
 #include "common/run_scene.hpp"
@@ -38,8 +39,7 @@ extern char** environ;
 namespace shaker {
 
 std::string member_path(const std::string& out, std::uint64_t seed) {
-  const std::string tag = "-seed" + std::to_string(seed);
-  return out.ends_with(".h5") ? out.substr(0, out.size() - 3) + tag + ".h5" : out + tag;
+  return tagged_path(out, "seed" + std::to_string(seed));
 }
 
 namespace {
@@ -232,30 +232,12 @@ std::vector<std::string> member_args(const std::vector<std::string>& shared, con
   return args;
 }
 
-// The index --member names: a whole number from 0, or "slurm": the job array's task index.
-std::size_t member_index(const std::string& spec, int members) {
-  std::string text = spec, what = "--member " + spec;
-  if (spec == "slurm") {
-    const char* id = std::getenv("SLURM_ARRAY_TASK_ID");
-    require(id != nullptr && *id != '\0', "--member slurm: SLURM_ARRAY_TASK_ID is not set (not a Slurm array task)");
-    text = id;
-    what = "--member slurm: SLURM_ARRAY_TASK_ID " + text;
-  }
-  const bool digits = !text.empty() && text.size() <= 18 &&
-                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
-  require(digits, what + " is not a member's index (a whole number from 0, or slurm)");
-  const unsigned long long k = std::stoull(text);
-  require(k < static_cast<unsigned long long>(members),
-          what + " is past the ensemble's last member, " + std::to_string(members - 1) + " (--ensemble " +
-              std::to_string(members) + " numbers them from 0)");
-  return static_cast<std::size_t>(k);
-}
-
 // --member: this process becomes the member's run, so that the scheduler's signals (a
 // time limit's SIGTERM) reach the run itself, which stops with a checkpoint.
 int run_member(const std::string& program, const SceneOptions& o, const std::string& config, int argc, char** argv,
                const EnsembleSettings& e) {
-  const std::size_t k = member_index(e.member, e.members);
+  const std::size_t k =
+      array_task_index("--member", e.member, std::size_t(e.members), "the ensemble's last member", "--ensemble");
   const std::uint64_t seed = o.seed + k;
   const std::string out = member_path(RunFiles::resolve(o.out), seed);
   RunFiles::check_name_length(out, "--out " + o.out);
