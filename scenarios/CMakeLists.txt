@@ -11,6 +11,7 @@ else()
   add_library(shaker_ranks STATIC common/ranks_single.cpp)
 endif()
 target_include_directories(shaker_ranks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(shaker_ranks PUBLIC TBB::tbb)
 
 add_subdirectory(box)
 add_subdirectory(eos)

@@ -19,7 +19,7 @@ cd "$dir" || exit 1
 # machine this runs on.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 ranks=("$mpirun" -np 2)
-run=(--engine ed --lx 400 --t-equil 0 --t-end 2000 --quiet --seed 21 --ensemble 3 --jobs 1)
+run=(--engine ed --lx 400 --t-equil 0 --t-end 2000 --quiet --seed 21 --ensemble 3 --jobs 2)
 
 "$program" "${run[@]}" --out local.h5 >local.txt 2>local.err || fail "local ensemble: $(cat local.err)"
 "${ranks[@]}" "$program" "${run[@]}" --out ranks.h5 >ranks.txt 2>ranks.err || fail "under mpirun: $(cat ranks.err)"

@@ -2,6 +2,7 @@
 # shaker-eos over 2 MPI ranks on this machine: the same points, bit for bit, and the same
 # report as one process with --jobs 2; a sweep stopped under mpirun continues with
 # --resume under mpirun; a refused sweep is said once, by the lead, and nothing is written.
+# --jobs is shared over the ranks, and left out each rank takes its share of the cores.
 set -euo pipefail
 passed=0  # the checks made; each failure exits at once
 ok() { echo "ok: $*"; passed=$((passed + 1)); }
@@ -16,18 +17,18 @@ ranks=("$mpirun" -np 2)
 sweep=(--engine ed --lx 20 --ly 30 --q 0 0.02 --n0 0.05 0.15 0.25 0.35 --seeds 2 --transient 50
        --collisions 300 --block 100 --pxx-error 0 --quiet)
 "$eos" "${sweep[@]}" --jobs 2 --out "$dir/jobs.h5" >"$dir/jobs.txt"
-"${ranks[@]}" "$eos" "${sweep[@]}" --jobs 1 --out "$dir/ranks.h5" >"$dir/ranks.txt"
+"${ranks[@]}" "$eos" "${sweep[@]}" --jobs 2 --out "$dir/ranks.h5" >"$dir/ranks.txt"
 # The report must not depend on which process ran which point, or in what order they came.
 diff <(grep -v '^output:' "$dir/jobs.txt") <(grep -v '^output:' "$dir/ranks.txt") ||
   { echo "FAIL: the reports differ"; exit 1; }
 ok "the same report from 2 ranks as from 2 jobs ($(grep -c . "$dir/ranks.txt") lines)"
 
 rc=0
-"${ranks[@]}" "$eos" "${sweep[@]}" --jobs 1 --max-points 5 --out "$dir/resumed.h5" 2>"$dir/stop.err" || rc=$?
+"${ranks[@]}" "$eos" "${sweep[@]}" --jobs 2 --max-points 5 --out "$dir/resumed.h5" 2>"$dir/stop.err" || rc=$?
 [[ $rc -ne 0 && -e $dir/resumed.h5.checkpoint && ! -e $dir/resumed.h5 ]] ||
   { echo "FAIL: not stopped (rc $rc)"; cat "$dir/stop.err"; exit 1; }
 grep -q "stopped with" "$dir/stop.err" || { echo "FAIL: no stop message"; cat "$dir/stop.err"; exit 1; }
-"${ranks[@]}" "$eos" "${sweep[@]}" --jobs 1 --out "$dir/resumed.h5" --resume >"$dir/resumed.txt"
+"${ranks[@]}" "$eos" "${sweep[@]}" --jobs 2 --out "$dir/resumed.h5" --resume >"$dir/resumed.txt"
 ok "stopped under mpirun, $(grep -o 'stopped with [0-9]* of [0-9]*' "$dir/stop.err"), resumed"
 
 /usr/bin/python3 - "$dir/jobs.h5" "$dir/ranks.h5" "$dir/resumed.h5" <<'PY'
@@ -56,10 +57,27 @@ PY
 passed=$((passed + 1))  # the block above exits non-zero on a failed check
 
 # A sweep the lead refuses (its result exists) is refused on every rank, said once.
-if "${ranks[@]}" "$eos" "${sweep[@]}" --jobs 1 --out "$dir/ranks.h5" 2>"$dir/err" >/dev/null; then
+if "${ranks[@]}" "$eos" "${sweep[@]}" --jobs 2 --out "$dir/ranks.h5" 2>"$dir/err" >/dev/null; then
   echo "FAIL: overwrote a result"; exit 1
 fi
 [[ $(grep -c "shaker-eos: error:" "$dir/err") -eq 1 ]] && grep -q "ranks.h5 exists" "$dir/err" ||
   { echo "FAIL: the refusal should be said once:"; cat "$dir/err"; exit 1; }
+ok "$(grep "shaker-eos: error:" "$dir/err")"
+# Unbound ranks on one machine split its cores (rank 0 the larger half).
+talkative=()
+for a in "${sweep[@]}"; do [[ $a == --quiet ]] || talkative+=("$a"); done
+OMPI_MCA_hwloc_base_binding_policy=none "${ranks[@]}" "$eos" "${talkative[@]}" --max-points 1 \
+  --out "$dir/cores.h5" 2>"$dir/cores.err" >/dev/null || true
+want=$((($(nproc) + 1) / 2))
+grep -q "16 points (16 to run), $want at a time on rank 0 of 2" "$dir/cores.err" ||
+  { echo "FAIL: unbound ranks should split the $(nproc) cores:"; cat "$dir/cores.err"; exit 1; }
+ok "2 unbound ranks on $(nproc) cores: $want at a time on rank 0"
+
+# --jobs is shared over the ranks: fewer jobs than ranks would leave a rank nothing to run.
+if "${ranks[@]}" "$eos" "${sweep[@]}" --jobs 1 --out "$dir/few.h5" 2>"$dir/err" >/dev/null; then
+  echo "FAIL: --jobs 1 over 2 ranks accepted"; exit 1
+fi
+[[ $(grep -c "shaker-eos: error:" "$dir/err") -eq 1 ]] && grep -q "\-\-jobs 1 is fewer than the 2 ranks" "$dir/err" &&
+  [[ ! -e $dir/few.h5 && ! -e $dir/few.h5.partial ]] || { echo "FAIL: --jobs 1 over 2 ranks:"; cat "$dir/err"; exit 1; }
 ok "$(grep "shaker-eos: error:" "$dir/err")"
 echo "$passed passed, 0 failed"

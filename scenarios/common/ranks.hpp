@@ -10,6 +10,7 @@
 // hands results and asks whether to stop on that thread.
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,22 @@ class Ranks {
   int rank() const { return rank_; }
   int size() const { return size_; }
   bool lead() const { return rank_ == 0; }
+
+  // The cores this rank may use at once, what `--jobs` left out means: those of its CPU
+  // set (a launcher's binding, a scheduler's allocation), shared with the ranks of its
+  // node that have the same set, so that ranks left unbound on one machine split its
+  // cores rather than each take them all. Alone: every core of its CPU set.
+  int cores() const { return cores_; }
+  // This rank's share of `total` workers over all the ranks (a --jobs given): total /
+  // size, one more on the first total % size ranks. Throws std::invalid_argument naming
+  // `flag` when total < size: a rank would run nothing.
+  int share_of(int total, const std::string& flag) const {
+    if (total < size_)
+      throw std::invalid_argument(flag + " " + std::to_string(total) + " is fewer than the " + std::to_string(size_) +
+                                  " ranks it is shared over: give each rank at least one, or leave " + flag +
+                                  " out for the cores of each rank");
+    return total / size_ + (rank_ < total % size_ ? 1 : 0);
+  }
 
   // The lead's word to every rank, returned on every rank: its error ("" to go on).
   std::string share_error(const std::string& error);
@@ -59,7 +76,7 @@ class Ranks {
   const std::string& follower_failure() const { return follower_failure_; }
 
  private:
-  int rank_ = 0, size_ = 1;
+  int rank_ = 0, size_ = 1, cores_ = 1;
   bool initialised_ = false, stop_sent_ = false, stop_seen_ = false;
   int followers_running_ = 0;
   bool followers_complete_ = true;

@@ -1,11 +1,16 @@
 // Ranks over MPI. MPI is started only under a launcher: a plain `shaker-eos` never touches
 // the MPI runtime, nor pays its start-up.
 #include <mpi.h>
+#include <sched.h>
+#include <tbb/info.h>
+
+#include <algorithm>
 
 #include <chrono>
 #include <cstdlib>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "ranks.hpp"
 
@@ -33,11 +38,35 @@ void check(int code, const char* what) {
   if (code != MPI_SUCCESS) throw std::runtime_error(std::string("MPI: ") + what + " failed");
 }
 
+// This rank's share of the cores it may use (its CPU set): split with the ranks of its
+// node whose CPU set is the same, in the order of their ranks.
+int node_share_of_cores(int rank) {
+  const int usable = tbb::info::default_concurrency();
+  cpu_set_t mine;
+  CPU_ZERO(&mine);
+  if (sched_getaffinity(0, sizeof mine, &mine) != 0) return usable;
+  MPI_Comm node;
+  check(MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank, MPI_INFO_NULL, &node), "MPI_Comm_split_type");
+  int local = 0, local_size = 1;
+  MPI_Comm_rank(node, &local);
+  MPI_Comm_size(node, &local_size);
+  std::vector<cpu_set_t> sets(static_cast<std::size_t>(local_size));
+  check(MPI_Allgather(&mine, sizeof mine, MPI_BYTE, sets.data(), sizeof mine, MPI_BYTE, node), "gathering CPU sets");
+  MPI_Comm_free(&node);
+  int sharing = 0, before = 0;
+  for (int k = 0; k < local_size; ++k)
+    if (CPU_EQUAL(&sets[std::size_t(k)], &mine)) {
+      ++sharing;
+      if (k < local) ++before;
+    }
+  return std::max(1, usable / sharing + (before < usable % sharing ? 1 : 0));
+}
+
 }  // namespace
 
 bool Ranks::launched_follower() { return started_by_launcher() && launcher_rank() > 0; }
 
-Ranks::Ranks(int& argc, char**& argv) {
+Ranks::Ranks(int& argc, char**& argv) : cores_(tbb::info::default_concurrency()) {
   if (!started_by_launcher()) return;
   int provided = 0;
   check(MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
@@ -46,6 +75,7 @@ Ranks::Ranks(int& argc, char**& argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
   followers_running_ = lead() ? size_ - 1 : 0;
+  cores_ = node_share_of_cores(rank_);
 }
 
 Ranks::~Ranks() {

@@ -1,10 +1,12 @@
 // Ranks without MPI: one rank, the lead, and no followers.
+#include <tbb/info.h>
+
 #include "ranks.hpp"
 
 namespace shaker {
 
 bool Ranks::launched_follower() { return false; }
-Ranks::Ranks(int&, char**&) {}
+Ranks::Ranks(int&, char**&) : cores_(tbb::info::default_concurrency()) {}
 Ranks::~Ranks() = default;
 std::string Ranks::share_error(const std::string& error) { return error; }
 std::vector<std::int64_t> Ranks::share_list(std::vector<std::int64_t> list) { return list; }

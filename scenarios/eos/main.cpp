@@ -3,7 +3,6 @@
 // p_xx(n0) has a loop, its spinodals, Maxwell point and coexisting densities with
 // bootstrap errors over the seeds; over q, the critical point.
 #include <CLI/CLI.hpp>
-#include <tbb/info.h>
 
 #include <algorithm>
 #include <cmath>
@@ -149,7 +148,9 @@ int main(int argc, char** argv) {
   app.add_option("--first-seed", s.first_seed, "seed of the first run of each point")
       ->check(uint64_validator())
       ->capture_default_str();
-  app.add_option("--jobs", s.jobs, "points run at once by each process, each serial (0: all its cores)")
+  app.add_option("--jobs", s.jobs,
+                 "points run at once, each serial, shared over the ranks of an MPI launch (0: the cores, each "
+                 "rank its share of its node's)")
       ->capture_default_str();
   app.add_option("--preset", s.preset, "fast (Ly = 50, event-driven, minutes) or paper (Ly = 100, the paper's q)");
   add_engine_options(app, o);
@@ -216,6 +217,7 @@ int main(int argc, char** argv) {
   }
   std::vector<SweepPoint> all;
   std::string identity;
+  int jobs = 1;
   std::optional<SweepPart> part;
   try {
     if (o.out.empty()) throw std::invalid_argument("give --out (or --report FILE)");
@@ -226,6 +228,8 @@ int main(int argc, char** argv) {
     all = sweep_points(s.q, s.n0, s.first_seed, s.seeds);
     for (const SweepPoint& p : all) validate(point_options(o, p));  // every point's box, before any work
     identity = describe(s, o, plan);
+    // Points at once on this rank: its share of --jobs, or of its node's cores.
+    jobs = s.jobs > 0 ? ranks->share_of(s.jobs, "--jobs") : ranks->cores();
     if (app.count("--parts")) {
       check_parts(parts, all.size());
       if (!part_spec.empty()) {
@@ -289,11 +293,10 @@ int main(int argc, char** argv) {
     todo_index = ranks->share_list(todo_index);
     std::vector<SweepPoint> todo;
     for (const std::int64_t k : todo_index) todo.push_back(all[std::size_t(k)]);
-    const int jobs = s.jobs > 0 ? s.jobs : tbb::info::default_concurrency();
     if (!quiet && ranks->lead())
-      std::fprintf(stderr, "shaker-eos: %s%zu points (%zu to run) on %d rank%s of %d jobs\n",
-                   part ? (part->name() + ": ").c_str() : "", all.size(), todo.size(), ranks->size(),
-                   ranks->size() == 1 ? "" : "s", jobs);
+      std::fprintf(stderr, "shaker-eos: %s%zu points (%zu to run), %d at a time%s\n",
+                   part ? (part->name() + ": ").c_str() : "", all.size(), todo.size(), jobs,
+                   ranks->size() > 1 ? (" on rank 0 of " + std::to_string(ranks->size())).c_str() : "");
     const bool complete = run_share(*ranks, file ? &*file : nullptr, o, plan, todo, jobs, max_points, quiet);
     if (!ranks->lead()) return complete ? 0 : 130;
     if (!complete) {

@@ -405,6 +405,9 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
   char** rank_argv = argv;
   Ranks ranks(rank_argc, rank_argv);
   require(ranks.size() == 1 || !e.merge, "--merge runs no member: run it as one process, not under mpirun");
+  // Members at once on this rank: its share of --jobs, or of its node's cores.
+  const int cores = ranks.cores();
+  const int rank_jobs = e.jobs > 0 ? ranks.share_of(e.jobs, "--jobs") : cores;
 
   // The lead claims the ensemble's file (--check claims nothing) and checks the members;
   // every rank hears the outcome, then runs its share of what is left.
@@ -455,14 +458,13 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
   std::vector<std::size_t> share;  // this rank's: every size()-th member left, from its rank on
   for (std::size_t k = std::size_t(ranks.rank()); k < todo.size(); k += std::size_t(ranks.size()))
     share.push_back(todo[k]);
-  const int cores = tbb::info::default_concurrency();
-  const int jobs = std::max(1, std::min(int(share.size()), e.jobs > 0 ? e.jobs : cores));
+  const int jobs = std::max(1, std::min(int(share.size()), rank_jobs));
   bool threads_given = false;
   const std::vector<std::string> shared = shared_args(argc, argv, threads_given);
   if (!o.quiet && ranks.lead())
     std::fprintf(stderr, "%s: ensemble of %d seeds from %llu, %zu to run, %d at a time%s\n", program.c_str(),
                  e.members, static_cast<unsigned long long>(o.seed), todo.size(), jobs,
-                 ranks.size() > 1 ? (" on each of " + std::to_string(ranks.size()) + " ranks").c_str() : "");
+                 ranks.size() > 1 ? (" on rank 0 of " + std::to_string(ranks.size())).c_str() : "");
 
   try {
     run_members(program, o, members, share, jobs, shared, threads_given, cores,

@@ -32,7 +32,9 @@ void declare(CLI::App& app, PhaseFlags& f) {
                  "run this many seeds (--seed, --seed + 1, ...), each to <out stem>-seed<S>.h5, and write the "
                  "distribution of their figures to --out; the same command again continues a stopped ensemble")
       ->capture_default_str();
-  app.add_option("--jobs", f.ensemble.jobs, "ensemble members at a time (0: the cores)")->capture_default_str();
+  app.add_option("--jobs", f.ensemble.jobs,
+                 "ensemble members at a time, shared over the ranks of an MPI launch (0: the cores, each rank its "
+                 "share of its node's)")->capture_default_str();
   app.add_option("--member", f.ensemble.member,
                  "run member I (0 to --ensemble - 1) of the ensemble alone, as the ensemble would (seed --seed + I, "
                  "its own file), or `slurm`: I from SLURM_ARRAY_TASK_ID; for the tasks of a job array");
