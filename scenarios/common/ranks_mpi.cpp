@@ -20,16 +20,18 @@ namespace {
 
 enum Tag : int { result_tag = 1, ending_tag = 2, stop_tag = 3 };
 
-// The variables Open MPI, MPICH's Hydra, PMIx and Slurm set in the processes they start.
+// The variables Open MPI, MPICH's Hydra and PMIx (srun --mpi=pmix) set in the processes
+// they start. Not Slurm's SLURM_PROCID: a batch script has it too (0), and a job array's
+// task or merge that runs there is one process, which must not start MPI.
 bool started_by_launcher() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "SLURM_PROCID"})
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})
     if (std::getenv(name)) return true;
   return false;
 }
 
 // The rank the launcher gave this process (0 when not launched, or not said).
 int launcher_rank() {
-  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK", "SLURM_PROCID"})
+  for (const char* name : {"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"})
     if (const char* value = std::getenv(name)) return std::atoi(value);
   return 0;
 }
