@@ -52,6 +52,7 @@ namespace {
 // refusal in one line: nullopt, or the exit code.
 template <class Parse>
 std::optional<int> parse_into(CLI::App& app, Parse&& parse) {
+  const std::string& name = app.get_name();
   try {
     parse();
   } catch (const CLI::CallForHelp& e) {
@@ -63,26 +64,19 @@ std::optional<int> parse_into(CLI::App& app, Parse&& parse) {
     const std::string what = e.what(), prefix = "INI was not able to parse ";
     std::string key = what.starts_with(prefix) ? what.substr(prefix.size()) : std::string();
     if (key.ends_with(".++") || key.ends_with(".--"))  // CLI11's marks of a section's start and end
-      std::fprintf(stderr, "%s: error: --config: unknown section [%s] (the flags take no sections)\n",
-                   app.get_name().c_str(), key.substr(0, key.size() - 3).c_str());
-    else if (!key.empty())
-      std::fprintf(stderr, "%s: error: --config: unknown key %s (keys are the long flags, without --)\n",
-                   app.get_name().c_str(), key.c_str());
-    else
-      std::fprintf(stderr, "%s: error: --config: %s\n", app.get_name().c_str(), what.c_str());
-    return 2;
+      throw FlagsRefused(name, "--config: unknown section [" + key.substr(0, key.size() - 3) +
+                                   "] (the flags take no sections)", 2);
+    if (!key.empty())
+      throw FlagsRefused(name, "--config: unknown key " + key + " (keys are the long flags, without --)", 2);
+    throw FlagsRefused(name, "--config: " + what, 2);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "%s: error: %s\n", app.get_name().c_str(), e.what());
-    return 2;
+    throw FlagsRefused(name, e.what(), 2);
   }
   // CLI11 reads an empty value as 0 (`--q ''` would run an elastic gas).
   for (const CLI::Option* option : app.get_options()) {
     for (const std::string& value : option->results())
-      if (value.find_first_not_of(" \t") == std::string::npos && option->get_type_size() != 0) {
-        std::fprintf(stderr, "%s: error: %s has an empty value\n", app.get_name().c_str(),
-                     option->get_name().c_str());
-        return 2;
-      }
+      if (value.find_first_not_of(" \t") == std::string::npos && option->get_type_size() != 0)
+        throw FlagsRefused(name, option->get_name() + " has an empty value", 2);
   }
   return std::nullopt;
 }
@@ -287,6 +281,17 @@ std::vector<std::pair<std::string, std::string>> preset_defaults(const CLI::App&
 std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
                                        const SceneOptions& o, std::string& config_text,
                                        const std::vector<ScenePreset>& presets) {
+  try {
+    return read_scene_options(declare, argc, argv, o, config_text, presets);
+  } catch (const FlagsRefused& e) {
+    std::fprintf(stderr, "%s: error: %s\n", e.program.c_str(), e.what());
+    return e.status;
+  }
+}
+
+std::optional<int> read_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
+                                      const SceneOptions& o, std::string& config_text,
+                                      const std::vector<ScenePreset>& presets) {
   CLI::App first;
   declare(first);
   if (auto code = parse_into(first, [&] { first.parse(argc, argv); })) return code;
@@ -308,19 +313,15 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
   // Another program's stopped run: its flags would read as unknown keys of this one's.
   if (const std::string writer = program_of(RunFiles::resolve(o.out) + ".partial");
       !writer.empty() && writer != "shaker" && writer != name) {
-    std::fprintf(stderr, "%s: error: --resume: %s is a stopped %s run, not a %s one: continue it with %s\n",
-                 name.c_str(), o.out.c_str(), writer.c_str(), name.c_str(), writer.c_str());
-    return 1;
+    throw FlagsRefused(name, "--resume: " + o.out + " is a stopped " + writer + " run, not a " + name +
+                                 " one: continue it with " + writer, 1);
   }
   std::string stored;
   try {
     stored = read_checkpoint_config(checkpoint);
   } catch (const std::exception& e) {
-    if (!std::filesystem::exists(checkpoint))
-      std::fprintf(stderr, "%s: error: --resume: no checkpoint %s\n", name.c_str(), checkpoint.c_str());
-    else
-      std::fprintf(stderr, "%s: error: --resume: %s\n", name.c_str(), e.what());
-    return 1;
+    throw FlagsRefused(name, std::filesystem::exists(checkpoint) ? "--resume: " + std::string(e.what())
+                                                                 : "--resume: no checkpoint " + checkpoint, 1);
   }
   stored = flags_of_this_build(stored, first);
   // The stopped run's flags become the defaults, less its own --stop-at, which is spent
@@ -342,9 +343,8 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
           flag != nullptr && canonical_value(flag->get_default_str()) == value.second)
         continue;
     if (it == was.end() || it->second.second != value.second) {
-      std::fprintf(stderr, "%s: error: --resume: --%s %s differs from the checkpointed run's %s\n", name.c_str(),
-                   key.c_str(), value.first.c_str(), it == was.end() ? "(unset)" : it->second.first.c_str());
-      return 1;
+      throw FlagsRefused(name, "--resume: --" + key + " " + value.first + " differs from the checkpointed run's " +
+                                   (it == was.end() ? std::string("(unset)") : it->second.first), 1);
     }
   }
   return std::nullopt;

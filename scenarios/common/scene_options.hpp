@@ -7,7 +7,9 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scene_preset.hpp"
@@ -167,6 +169,22 @@ inline constexpr double max_gravity = 1e3;
 std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
                                        const SceneOptions& o, std::string& config_text,
                                        const std::vector<ScenePreset>& presets = {});
+
+// A command line refused while it was read: what is wrong (one line, without the
+// program's name) and the exit status that says it (2: the flags cannot be read, 1: a
+// resumed run's flags do not fit its checkpoint).
+struct FlagsRefused : std::invalid_argument {
+  FlagsRefused(std::string program_, const std::string& what, int status_)
+      : std::invalid_argument(what), program(std::move(program_)), status(status_) {}
+  std::string program;
+  int status;
+};
+
+// parse_scene_options for a caller that says the refusal itself (the Python module):
+// throws FlagsRefused instead of printing it; --help still prints and returns 0.
+std::optional<int> read_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
+                                      const SceneOptions& o, std::string& config_text,
+                                      const std::vector<ScenePreset>& presets = {});
 
 // The key=value lines of a config text that set the trajectory (all but --t-end,
 // --threads, --quiet, --resume, --checkpoint-every, --overwrite, --config, --stop-at,
