@@ -36,11 +36,28 @@ if(SHAKER_MPI)
   find_package(MPI COMPONENTS CXX)
 endif()
 
+# Optional: the Python package (build/python/shaker) where Debian's pybind11 is installed
+# (pybind11-dev python3-pybind11, as tools/bootstrap does), built for /usr/bin/python3.
+option(SHAKER_PYTHON "Build the Python package when pybind11 is found" ON)
+if(SHAKER_PYTHON)
+  if(EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(NOT pybind11_FOUND)
+    message(STATUS "shaker: pybind11 not found (pybind11-dev, python3-pybind11): the Python package is not built")
+  endif()
+endif()
+
 include(cmake/version.cmake)
 
 add_subdirectory(engine)
 add_subdirectory(scenarios)
 add_subdirectory(bench)
+if(pybind11_FOUND)
+  add_subdirectory(python)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

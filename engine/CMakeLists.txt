@@ -1,4 +1,4 @@
-add_library(shaker_engine
+set(SHAKER_ENGINE_SOURCES
   src/state/particles.cpp
   src/contact/contact_spec.cpp
   src/contact/restitution_calibration.cpp
@@ -33,7 +33,6 @@ add_library(shaker_engine
   src/analysis/phase_tracker.cpp
   src/observe/phase_observer.cpp
   ${SHAKER_BUILD_INFO})
-add_dependencies(shaker_engine shaker_build_info)
 # Eigen's AVX-512 paths trip a false positive in GCC 12 (clang has no such warning, and
 # warns about the unknown option).
 set_source_files_properties(src/contact/restitution_calibration.cpp src/analysis/curve_fit.cpp PROPERTIES
@@ -41,9 +40,24 @@ set_source_files_properties(src/contact/restitution_calibration.cpp src/analysis
 # The same for Eigen's matrix exponential in the normal form's propagator.
 set_source_files_properties(src/continuum/etd_propagator.cpp PROPERTIES
                             COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
-target_include_directories(shaker_engine PUBLIC include ${NANOFLANN_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR}
-  PRIVATE ${HDF5_INCLUDE_DIRS})
-target_include_directories(shaker_engine SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(shaker_engine PUBLIC TBB::tbb Eigen3::Eigen ${HDF5_C_LIBRARIES} ${XXHASH_LIBRARY}
-  PRIVATE PkgConfig::FFTW3)
-target_compile_definitions(shaker_engine PUBLIC ${HDF5_DEFINITIONS})
+
+# The engine's library: shaker_engine for the executables, and where the Python package
+# is built a position-independent copy for its module (the executables' own code stays as
+# it is benchmarked: -fPIC would let the ED engine's functions be interposed, and so not
+# inlined).
+function(shaker_engine_library name)
+  add_library(${name} STATIC ${SHAKER_ENGINE_SOURCES})
+  add_dependencies(${name} shaker_build_info)
+  target_include_directories(${name} PUBLIC include ${NANOFLANN_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR}
+    PRIVATE ${HDF5_INCLUDE_DIRS})
+  target_include_directories(${name} SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+  target_link_libraries(${name} PUBLIC TBB::tbb Eigen3::Eigen ${HDF5_C_LIBRARIES} ${XXHASH_LIBRARY}
+    PRIVATE PkgConfig::FFTW3)
+  target_compile_definitions(${name} PUBLIC ${HDF5_DEFINITIONS})
+endfunction()
+
+shaker_engine_library(shaker_engine)
+if(pybind11_FOUND)
+  shaker_engine_library(shaker_engine_pic)
+  set_target_properties(shaker_engine_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()

@@ -1,7 +1,16 @@
-add_library(shaker_scene STATIC common/scene_options.cpp common/scene_validation.cpp common/scene_layering.cpp common/scene_preset.cpp common/progress.cpp common/scene_record.cpp
-            common/row_run.cpp common/output_flags.cpp common/array_task.cpp)
+set(SHAKER_SCENE_SOURCES common/scene_options.cpp common/scene_validation.cpp common/scene_layering.cpp
+    common/scene_preset.cpp common/progress.cpp common/scene_record.cpp common/row_run.cpp common/output_flags.cpp
+    common/array_task.cpp)
+add_library(shaker_scene STATIC ${SHAKER_SCENE_SOURCES})
 target_include_directories(shaker_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shaker_scene PUBLIC shaker_engine CLI11::CLI11)
+# The position-independent copy for the Python module (engine/CMakeLists.txt says why).
+if(pybind11_FOUND)
+  add_library(shaker_scene_pic STATIC ${SHAKER_SCENE_SOURCES})
+  target_include_directories(shaker_scene_pic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(shaker_scene_pic PUBLIC shaker_engine_pic CLI11::CLI11)
+  set_target_properties(shaker_scene_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # The processes of a sweep or an ensemble: MPI ranks where an MPI is found, else one.
 if(MPI_CXX_FOUND)

@@ -131,3 +131,13 @@ add_test(NAME paper_report_test COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/too
 add_test(NAME scenes_validation_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenes_validation_test.sh ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/validation)
 set_tests_properties(scenes_validation_test PROPERTIES LABELS validation)
+# The Python package's pytest suite (python/tests), on the module this build made; where
+# pybind11 is missing the module is not built, and the suite says so and is skipped.
+if(TARGET _shaker)
+  add_test(NAME python_test COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_test PROPERTIES ENVIRONMENT SHAKER_BUILD=${CMAKE_BINARY_DIR})
+else()
+  add_test(NAME python_test
+           COMMAND sh -c "echo 'the Python package was not built (no pybind11-dev, python3-pybind11): skipped'; exit 77")
+  set_tests_properties(python_test PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -53,11 +53,11 @@ std::unique_ptr<RunOutput> reopen_stopped_run(const RunFiles& files, const Loade
 }
 
 // The engine of a fresh run (from `fresh()`) or of a stopped one (from `saved(state)`), and
-// the run's output.
-template <class Engine, class Observers, class Fresh, class Saved>
-int start_and_run(const std::string& program, const SceneOptions& o, const std::string& config,
+// the run's output, handed to `use(engine, output)`.
+template <class Engine, class Observers, class Fresh, class Saved, class Use>
+auto start_engine(const std::string& program, const SceneOptions& o, const std::string& config,
                   Observers& observers, const RunFiles& files, Fresh&& fresh, Saved&& saved,
-                  const std::function<void(RunOutput&, const Engine&)>& record) {
+                  const std::function<void(RunOutput&, const Engine&)>& record, Use&& use) {
   std::unique_ptr<RunOutput> out;
   std::unique_ptr<Engine> engine;
   if (o.resume) {
@@ -75,18 +75,18 @@ int start_and_run(const std::string& program, const SceneOptions& o, const std::
   }
   record_scene(*out, program, o, config);
   if (record) record(*out, *engine);
-  return run_to_end(program, o, config, *engine, observers, *out, files);
+  return use(std::move(engine), std::move(out));
 }
 
-template <class Box, BodyForceField BodyForce, class Observers>
-int run_dem_box(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
-                const RunFiles& files, const Box& box, BodyForce body_force) {
+template <class Box, BodyForceField BodyForce, class Observers, class Use>
+auto start_dem_engine(const std::string& program, const SceneOptions& o, const std::string& config,
+                      Observers& observers, const RunFiles& files, const Box& box, BodyForce body_force, Use&& use) {
   constexpr PairNeeds needs = pair_needs_of<Observers>;
   using Engine = typename Box::template Engine<needs, BodyForce>;
   using Law = typename Box::ContactLawType;
   if (box.calibration.warning)
     std::fprintf(stderr, "%s: warning: %s\n", program.c_str(), box.calibration.warning->c_str());
-  return start_and_run<Engine>(
+  return start_engine<Engine>(
       program, o, config, observers, files,
       [&] {
         return std::make_unique<Engine>(box.template engine<needs>(initial_state(o.initial_state_spec(), o.box()),
@@ -98,29 +98,46 @@ int run_dem_box(const std::string& program, const SceneOptions& o, const std::st
       [&](RunOutput& out, const Engine&) {
         record_contact_law(out, Law::name, box.calibration.law.parameters(), box.calibration.restitution,
                            box.contact);
-      });
+      },
+      use);
 }
 
 // The flat engine, or the falling one when the scene has gravity.
-template <class Observers>
-int run_ed_box(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
-               const RunFiles& files, const std::optional<UniformGravity>& gravity) {
+template <class Observers, class Use>
+auto start_ed_engine(const std::string& program, const SceneOptions& o, const std::string& config,
+                     Observers& observers, const RunFiles& files, const std::optional<UniformGravity>& gravity,
+                     Use&& use) {
   const EdSettings settings{.box = o.box(),
                             .restitution = o.contact().restitution,
                             .tc_time = o.tc_model_time,
                             .bottom_rule = make_wall_rule(o.bottom_wall, o.bottom_wall_parameters()),
                             .gravity = gravity.value_or(UniformGravity{})};
-  auto run = [&]<class Engine>(std::type_identity<Engine>) {
-    return start_and_run<Engine>(
+  auto start = [&]<class Engine>(std::type_identity<Engine>) {
+    return start_engine<Engine>(
         program, o, config, observers, files,
         [&] { return std::make_unique<Engine>(settings, initial_state(o.initial_state_spec(), o.box())); },
-        [&](hid_t state) { return std::make_unique<Engine>(settings, read_ed_state(state, settings)); }, {});
+        [&](hid_t state) { return std::make_unique<Engine>(settings, read_ed_state(state, settings)); }, {}, use);
   };
-  return gravity ? run(std::type_identity<FallingEdEngine>{}) : run(std::type_identity<EdEngine>{});
+  return gravity ? start(std::type_identity<FallingEdEngine>{}) : start(std::type_identity<EdEngine>{});
 }
 
-// The box of `o` with `observers`: either engine, the bottom wall `o.bottom_wall`, and
-// gravity when given. Claims the output and limits the threads first.
+// use(engine, output) with the engine of `o` (either engine, the bottom wall
+// `o.bottom_wall`, and gravity when given), fresh or continuing the stopped run on the
+// claimed `files`, and the run's output; `observers` are loaded from a stopped run's
+// checkpoint. `use` is instantiated for every engine the flags can choose.
+template <class Observers, class Use>
+auto start_box_engine(const std::string& program, const SceneOptions& o, const std::string& config,
+                      Observers& observers, const RunFiles& files, const std::optional<UniformGravity>& gravity,
+                      Use&& use) {
+  if (o.engine == "ed") return start_ed_engine(program, o, config, observers, files, gravity, use);
+  return with_dem_box(o, [&](const auto& box) {
+    return gravity ? start_dem_engine(program, o, config, observers, files, box, *gravity, use)
+                   : start_dem_engine(program, o, config, observers, files, box, NoBodyForce{}, use);
+  });
+}
+
+// The box of `o` with `observers`, run to its end. Claims the output and limits the
+// threads first.
 template <class Observers>
 int run_box_scene(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
                   const std::optional<UniformGravity>& gravity = std::nullopt) {
@@ -135,10 +152,8 @@ int run_box_scene(const std::string& program, const SceneOptions& o, const std::
   const RunFiles files = RunFiles::claim(o.out, o.resume, o.overwrite);
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  if (o.engine == "ed") return run_ed_box(program, o, config, std::move(observers), files, gravity);
-  return with_dem_box(o, [&](const auto& box) {
-    return gravity ? run_dem_box(program, o, config, std::move(observers), files, box, *gravity)
-                   : run_dem_box(program, o, config, std::move(observers), files, box, NoBodyForce{});
+  return start_box_engine(program, o, config, observers, files, gravity, [&](auto engine, auto out) {
+    return run_to_end(program, o, config, *engine, observers, *out, files);
   });
 }
 

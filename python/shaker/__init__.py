@@ -1,0 +1,19 @@
+"""shaker: vibrated granular gases (soft-disk DEM and event-driven hard disks) from Python.
+
+A ``Simulation`` is a run of ``shaker-box``, made from the same parameters (as keywords or
+as the command's flags), advanced in memory with the engine's threads, sampled and
+checkpointed as the command does: the same parameters and seed give the same state
+digest from Python as from the command. ``shaker.open`` reads any file shaker wrote.
+
+    import shaker
+    sim = shaker.Simulation(engine="ed", lx=200, ly=20, n0=0.1, q=0.02, t_end=100, seed=3)
+    sim.run()
+    print(sim.summary()["state digest"], sim.summary()["mean temperature"])
+
+docs/python.md has the whole interface.
+"""
+from ._shaker import BoxRun as _BoxRun  # noqa: F401  (the compiled core)
+from .files import RunFile, open
+from .simulation import Simulation, flags_of
+
+__all__ = ["Simulation", "RunFile", "open", "flags_of"]

@@ -1,0 +1,70 @@
+"""Reading the files shaker writes: runs, ensembles, sweeps and normal-form runs."""
+from __future__ import annotations
+
+import os
+
+import h5py
+import numpy as np
+
+
+
+class RunFile:
+    """A file shaker wrote, read into arrays and dicts.
+
+    ``summary``: the summary the program printed (the same dict as
+    ``Simulation.summary()``); ``attributes``: the root's (program, config, version,
+    git commit, run id); ``datasets``: the paths of its arrays; ``file[path]`` reads one
+    as a numpy array (``file["timeseries/temperature"]``), ``series(name)`` one of
+    ``/timeseries``. Units are the model's (docs/output.md)."""
+
+    def __init__(self, path: str | os.PathLike) -> None:
+        self.path = os.fspath(path)
+        if not os.path.isfile(self.path):
+            raise ValueError(f"{self.path} is not a file")
+        try:
+            self._file = h5py.File(self.path, "r")
+        except OSError:
+            raise ValueError(f"{self.path} is not an HDF5 file") from None
+        if "run_id" not in self._file.attrs:
+            self._file.close()
+            raise ValueError(f"{self.path} is not a file shaker wrote (its root has no run_id)")
+        self.attributes = {k: _value(v) for k, v in self._file.attrs.items()}
+        self.summary = ({k: _value(v) for k, v in self._file["summary"].attrs.items()}
+                        if "summary" in self._file else {})
+        self.datasets = []
+        self._file.visititems(lambda name, obj: self.datasets.append(name) if isinstance(obj, h5py.Dataset) else None)
+
+    @property
+    def program(self) -> str | None:
+        return self.attributes.get("program")
+
+    def __getitem__(self, path: str) -> np.ndarray:
+        return self._file[path][()]
+
+    def series(self, name: str) -> np.ndarray:
+        return self[f"timeseries/{name}"]
+
+    def close(self) -> None:
+        self._file.close()
+
+    def __enter__(self) -> "RunFile":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __repr__(self) -> str:
+        return f"<shaker.RunFile {self.program or 'sweep'}: {self.path}, {len(self.datasets)} datasets>"
+
+
+def _value(v):
+    if isinstance(v, bytes):
+        return v.decode()
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+def open(path: str | os.PathLike) -> RunFile:  # noqa: A001  (shaker.open, as h5py.File or numpy.load)
+    """Reads a file shaker wrote; ValueError, in one line, for any other."""
+    return RunFile(path)

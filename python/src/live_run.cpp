@@ -1,0 +1,154 @@
+#include "live_run.hpp"
+
+#include <signal.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+
+#include "common/box_effects.hpp"
+#include "common/box_scene.hpp"
+
+namespace shaker::python {
+
+namespace {
+
+// The process's handlers of the stop signals while a run advances: the scene's (a stop
+// with a checkpoint), then Python's again.
+class StopHandlers {
+ public:
+  StopHandlers() {
+    for (std::size_t k = 0; k < signals.size(); ++k) sigaction(signals[k], nullptr, &saved_[k]);
+    stop_signals.store(0);
+    install_stop_handlers();
+  }
+  ~StopHandlers() {
+    for (std::size_t k = 0; k < signals.size(); ++k) sigaction(signals[k], &saved_[k], nullptr);
+  }
+  // Whether a signal came; the count is cleared for the next advance.
+  bool signalled() { return stop_signals.exchange(0) > 0; }
+
+ private:
+  static constexpr std::array<int, 3> signals{SIGINT, SIGTERM, SIGXFSZ};
+  std::array<struct sigaction, 3> saved_{};
+};
+
+template <class Engine, class Observers>
+class BoxRunOf final : public LiveRun {
+ public:
+  BoxRunOf(const SceneOptions& o, const std::string& config, RunFiles files, Observers observers,
+           std::unique_ptr<Engine> engine, std::unique_ptr<RunOutput> out)
+      : files_(std::move(files)),
+        observers_(std::move(observers)),
+        engine_(std::move(engine)),
+        out_(std::move(out)),
+        started_(o.resume) {
+    options_ = o;
+    config_ = config;
+    output_ = files_.out();
+  }
+
+  void advance_to(double t) override {
+    if (completed_) throw std::invalid_argument("the run has completed at t = " + format_number(engine_->time()));
+    if (!std::isfinite(t) || t > options_.t_end)
+      throw std::invalid_argument("t " + format_number(t) + " is past the run's --t-end " +
+                                  format_number(options_.t_end));
+    if (t <= engine_->time()) return;
+    SceneOptions o = options_;
+    const bool to_end = t >= options_.t_end;
+    if (!to_end) o.stop_at = t;
+    const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    StopHandlers handlers;
+    last_ = run_scene(o, config_, *engine_, observers_, *out_, started_);
+    started_ = true;
+    const bool signalled = handlers.signalled();
+    if (last_.end == RunEnd::failed) throw std::runtime_error(last_.error);
+    if (last_.end == RunEnd::completed) {
+      completed_ = true;
+      std::filesystem::remove(files_.checkpoint());
+    } else if (signalled) {
+      throw RunInterrupted();
+    }
+  }
+
+  double time() const override { return engine_->time(); }
+  std::uint64_t steps() const override { return engine_->ledger().steps; }
+  std::uint64_t events() const override {
+    if constexpr (is_time_stepped<Engine>)
+      return 0;
+    else
+      return engine_->events();
+  }
+  std::uint64_t collisions() const override { return engine_->ledger().pairs.contacts_begun; }
+  std::uint64_t wall_hits() const override {
+    return engine_->ledger().bottom_wall_hits + engine_->ledger().top_wall_hits;
+  }
+  std::size_t size() const override { return engine_->particles().size(); }
+
+  void state(std::vector<double>& x, std::vector<double>& y, std::vector<double>& vx,
+             std::vector<double>& vy) const override {
+    std::vector<double> sync_vx, sync_vy;
+    engine_->synchronized_velocities(sync_vx, sync_vy);
+    const Particles& p = engine_->particles();
+    for (auto* a : {&x, &y, &vx, &vy}) a->assign(p.size(), 0.0);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const std::size_t k = p.id[i];
+      x[k] = p.x[i], y[k] = p.y[i], vx[k] = sync_vx[i], vy[k] = sync_vy[i];
+    }
+  }
+
+  Summary summary() override {
+    if (!last_.summary.entries.empty()) return last_.summary;
+    // Not advanced yet: the summary of the run as it starts.
+    std::vector<double> vx, vy;
+    engine_->synchronized_velocities(vx, vy);
+    const SampleView v{engine_->particles(), vx, vy, engine_->settings().box, engine_->ledger(), false};
+    return summarize_run(*engine_, observers_, v, 0, 0, 0);
+  }
+  const std::vector<std::string>& warnings() const override { return last_.warnings; }
+
+ private:
+  RunFiles files_;
+  Observers observers_;
+  std::unique_ptr<Engine> engine_;
+  std::unique_ptr<RunOutput> out_;
+  bool started_;
+  RunResult last_;
+};
+
+}  // namespace
+
+std::unique_ptr<LiveRun> start_box_run(const std::vector<std::string>& flags) {
+  const std::string program = "shaker-box";
+  SceneOptions o;
+  BoxEffects effects;
+  auto declare = [&](CLI::App& app) {
+    app.name(program);
+    add_scene_options(app, o);
+    effects.declare(app);
+  };
+  std::vector<std::string> args{program};
+  args.insert(args.end(), flags.begin(), flags.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::string config;
+  if (read_scene_options(declare, static_cast<int>(args.size()), argv.data(), o, config)) return nullptr;
+  validate(o);
+  const std::optional<UniformGravity> gravity = effects.checked(o);
+  if (o.check) throw std::invalid_argument("--check: a Simulation checks its flags when it is made; leave it out");
+  RunFiles files = RunFiles::claim(o.out, o.resume, o.overwrite);
+  auto observers = box_observers(o, effects);
+  return start_box_engine(program, o, config, observers, files, gravity,
+                          [&](auto engine, auto out) -> std::unique_ptr<LiveRun> {
+                            using Engine = typename decltype(engine)::element_type;
+                            return std::make_unique<BoxRunOf<Engine, decltype(observers)>>(
+                                o, config, std::move(files), std::move(observers), std::move(engine), std::move(out));
+                          });
+}
+
+}  // namespace shaker::python

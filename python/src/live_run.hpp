@@ -1,0 +1,64 @@
+#pragma once
+// A run of shaker-box held in memory and advanced on demand (the Python module's
+// Simulation): the scene's own flags, engine, observers, sampling, checkpoints and output,
+// so that a run advanced in any steps ends in the state, summary and file of the same
+// command run at once.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/run_scene.hpp"
+#include "shaker/io/run_output.hpp"
+
+namespace shaker::python {
+
+// The run stopped by a signal (SIGINT, SIGTERM) during advance_to: it keeps its
+// checkpoint, and may be advanced again.
+struct RunInterrupted : std::runtime_error {
+  RunInterrupted() : std::runtime_error("the run was stopped by a signal; it can be advanced again") {}
+};
+
+class LiveRun {
+ public:
+  virtual ~LiveRun() = default;
+  // Runs on to time `t`, sampling on the run's grids and checkpointing as the command
+  // does. Before --t-end it stops at t with a checkpoint (as --stop-at t); at --t-end the
+  // run completes and its output is moved onto --out. Throws std::invalid_argument for a
+  // time past --t-end or a completed run, RunInterrupted at a signal, std::runtime_error
+  // when the run fails (its message the command's).
+  virtual void advance_to(double t) = 0;
+
+  virtual double time() const = 0;
+  virtual std::uint64_t steps() const = 0;       // time steps (0 for the event-driven engine)
+  virtual std::uint64_t events() const = 0;      // events (0 for the time-stepped engine)
+  virtual std::uint64_t collisions() const = 0;  // pair contacts begun
+  virtual std::uint64_t wall_hits() const = 0;   // both walls
+  virtual std::size_t size() const = 0;
+  // The disks' positions and velocities now, by disk id (velocities synchronised to the
+  // positions' time).
+  virtual void state(std::vector<double>& x, std::vector<double>& y, std::vector<double>& vx,
+                     std::vector<double>& vy) const = 0;
+  // The summary the command prints, of the run as it is now.
+  virtual Summary summary() = 0;
+  // The last advance's warnings (the command's `warning:` lines).
+  virtual const std::vector<std::string>& warnings() const = 0;
+
+  const SceneOptions& options() const { return options_; }
+  const std::string& config() const { return config_; }
+  bool completed() const { return completed_; }
+  const std::string& output() const { return output_; }
+
+ protected:
+  SceneOptions options_;
+  std::string config_, output_;
+  bool completed_ = false;
+};
+
+// The run shaker-box's `flags` (its command line less the program) describe, started or,
+// with --resume, continued from its checkpoint; the output claimed on --out. Throws
+// FlagsRefused or std::invalid_argument with the command's one-line message. --help
+// prints the help and returns nullptr.
+std::unique_ptr<LiveRun> start_box_run(const std::vector<std::string>& flags);
+
+}  // namespace shaker::python

@@ -1,0 +1,90 @@
+// shaker._shaker: the compiled part of the Python package. A Simulation is a run of
+// shaker-box made from its flags, advanced with the GIL released; the package around it
+// (python/shaker) gives it its Python shape.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <stdexcept>
+
+#include "live_run.hpp"
+
+namespace py = pybind11;
+using shaker::python::LiveRun;
+
+namespace {
+
+py::dict summary_dict(const shaker::Summary& s) {
+  py::dict d;
+  for (const auto& e : s.entries) {
+    if (e.is_text)
+      d[py::str(e.name)] = py::str(e.text);
+    else
+      d[py::str(e.name)] = py::float_(e.number);
+  }
+  return d;
+}
+
+py::array_t<double> array_of(std::vector<double>&& v) {
+  auto* owned = new std::vector<double>(std::move(v));
+  py::capsule free_it(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  return py::array_t<double>({owned->size()}, {sizeof(double)}, owned->data(), free_it);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_shaker, m) {
+  m.doc() = "The compiled core of shaker: a run of shaker-box held in memory";
+  // Refusals are the command's one-line messages, as ValueError; a run's failure is
+  // RuntimeError; a signal during a run is KeyboardInterrupt, the run kept to continue.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const shaker::python::RunInterrupted& e) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  py::class_<LiveRun>(m, "BoxRun", "A run of shaker-box, advanced on demand")
+      .def_static(
+          "start",
+          [](const std::vector<std::string>& flags) {
+            std::unique_ptr<LiveRun> run;
+            {
+              py::gil_scoped_release release;
+              run = shaker::python::start_box_run(flags);
+            }
+            if (!run) throw std::invalid_argument("--help: the flags were printed; no run was made");
+            return run;
+          },
+          py::arg("flags"), "Starts (or with --resume continues) the run shaker-box's flags describe")
+      .def(
+          "advance_to",
+          [](LiveRun& run, double t) {
+            py::gil_scoped_release release;
+            run.advance_to(t);
+          },
+          py::arg("t"), "Runs on to time t, sampling as the command does; at --t-end the run completes")
+      .def_property_readonly("time", &LiveRun::time)
+      .def_property_readonly("t_end", [](const LiveRun& r) { return r.options().t_end; })
+      .def_property_readonly("steps", &LiveRun::steps)
+      .def_property_readonly("events", &LiveRun::events)
+      .def_property_readonly("collisions", &LiveRun::collisions)
+      .def_property_readonly("wall_hits", &LiveRun::wall_hits)
+      .def_property_readonly("size", &LiveRun::size)
+      .def_property_readonly("engine", [](const LiveRun& r) { return r.options().engine; })
+      .def_property_readonly("completed", &LiveRun::completed)
+      .def_property_readonly("output", &LiveRun::output)
+      .def_property_readonly("config", &LiveRun::config)
+      .def_property_readonly("warnings", &LiveRun::warnings)
+      .def("summary", [](LiveRun& r) { return summary_dict(r.summary()); })
+      .def("state", [](const LiveRun& r) {
+        std::vector<double> x, y, vx, vy;
+        r.state(x, y, vx, vy);
+        return py::make_tuple(array_of(std::move(x)), array_of(std::move(y)), array_of(std::move(vx)),
+                              array_of(std::move(vy)));
+      });
+}
