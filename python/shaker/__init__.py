@@ -14,6 +14,7 @@ docs/python.md has the whole interface.
 """
 from ._shaker import BoxRun as _BoxRun  # noqa: F401  (the compiled core)
 from .files import RunFile, open
-from .simulation import Simulation, flags_of
+from . import scenes
+from .simulation import SCENES, Simulation, flags_of
 
-__all__ = ["Simulation", "RunFile", "open", "flags_of"]
+__all__ = ["Simulation", "SCENES", "RunFile", "open", "flags_of", "scenes"]

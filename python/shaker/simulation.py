@@ -8,6 +8,7 @@ from typing import Iterable, Mapping, Sequence
 import numpy as np
 
 from ._shaker import BoxRun
+from .files import open as open_file
 
 
 def flags_of(parameters: Mapping[str, object]) -> list[str]:
@@ -40,33 +41,42 @@ def _text(value: object) -> str:
     return repr(float(value)) if isinstance(value, float) else str(value)
 
 
+SCENES = ("box", "bubble", "coarsening", "dense-nucleation", "tilted")
+
+
 class Simulation:
-    """A run of ``shaker-box``: the vibrated box, either engine, any bottom wall rule.
+    """A run of a box scene: ``shaker-box`` (``scene="box"``, the default) or a phase scene
+    (``"bubble"``, ``"coarsening"``, ``"dense-nucleation"``, ``"tilted"``, with their presets
+    and phase observer): the vibrated box, either engine, any bottom wall rule.
 
     Parameters are the command's flags as keywords (``lx``, ``ly``, ``n0`` or ``n``,
     ``q``, ``engine`` = ``"dem"`` or ``"ed"``, ``contact_law``, ``bottom_wall``, ``gravity``,
-    ``seed``, ``t_end``, ``out``, ...; ``shaker-box --help`` lists them all, the dashes
-    written as underscores). ``out`` (the run's HDF5 file) defaults to ``run.h5`` in a new
-    temporary directory. A bad value raises ValueError with the command's one-line message.
-    The run is quiet (no progress line) unless ``quiet=False`` is given.
+    ``seed``, ``t_end``, ``preset``, ``out``, ...; ``shaker-box --help`` lists them all, the
+    dashes written as underscores). ``out`` (the run's HDF5 file) defaults to ``run.h5`` in
+    a new temporary directory. A bad value raises ValueError with the command's one-line
+    message. The run is quiet (no progress line) unless ``quiet=False`` is given.
     """
 
-    def __init__(self, **parameters: object) -> None:
-        self._start(flags_of({"quiet": True, **parameters}))
+    def __init__(self, scene: str = "box", **parameters: object) -> None:
+        self._start(scene, flags_of({"quiet": True, **parameters}))
 
     @classmethod
-    def from_flags(cls, flags: Sequence[str]) -> "Simulation":
-        """The run ``shaker-box FLAGS...`` would make, from its command line (without the
-        program's name); with ``--resume``, the stopped run on ``--out``, continued."""
+    def from_flags(cls, flags: Sequence[str], scene: str = "box") -> "Simulation":
+        """The run the scene's command (``shaker-box FLAGS...``, ``shaker-bubble FLAGS...``)
+        would make, from its command line without the program's name; with ``--resume``,
+        the stopped run on ``--out``, continued."""
         sim = cls.__new__(cls)
-        sim._start(list(flags))
+        sim._start(scene, list(flags))
         return sim
 
-    def _start(self, flags: list[str]) -> None:
+    def _start(self, scene: str, flags: list[str]) -> None:
+        if scene not in SCENES:
+            raise ValueError(f"scene {scene!r} is not one of {', '.join(SCENES)}")
         if not any(f == "--out" or f.startswith("--out=") for f in flags):
             flags = flags + ["--out", os.path.join(tempfile.mkdtemp(prefix="shaker-"), "run.h5")]
+        self.scene = scene
         self.flags = list(flags)
-        self._run = BoxRun.start(self.flags)
+        self._run = BoxRun.start(scene, self.flags)
 
     # Running
     def advance_to(self, t: float) -> None:
@@ -144,6 +154,32 @@ class Simulation:
         ``"mean temperature"``, ...), of the run as it is now; numbers as floats."""
         return self._run.summary()
 
+    def series(self, name: str | None = None):
+        """What the run has sampled so far: ``/timeseries/<name>`` as an array
+        (``"time"``, ``"temperature"``, ``"collisions"``, ...; docs/output.md), or without
+        a name every series as a dict. Read from the run's output, so a completed run's
+        come from its file."""
+        if name is None:
+            return {n: self.series(n) for n in self._names()}
+        return self._read(f"/timeseries/{name}")
+
+    def rho_xt(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The density field so far: its row times, bin centres and rho(x, t) (rows x bins),
+        every ``rho_every`` in bins of ``rho_bin``."""
+        return self._read("/rho_xt/time"), self._read("/rho_xt/x"), self._read("/rho_xt/rho", rows=True)
+
+    def _names(self) -> list[str]:
+        if self.completed:
+            with open_file(self.output) as f:
+                return sorted(d.split("/", 1)[1] for d in f.datasets if d.startswith("timeseries/"))
+        return sorted(self._run.series_names())
+
+    def _read(self, path: str, rows: bool = False) -> np.ndarray:
+        if self.completed:
+            with open_file(self.output) as f:
+                return f[path.lstrip("/")]
+        return self._run.rows(path) if rows else self._run.dataset(path)
+
     def state(self) -> dict[str, np.ndarray]:
         """The disks now, by disk id: ``x``, ``y`` (positions, in disk diameters) and
         ``vx``, ``vy`` (velocities at the positions' time, in units of the wall's thermal
@@ -164,5 +200,5 @@ class Simulation:
         return np.column_stack([s["vx"], s["vy"]])
 
     def __repr__(self) -> str:
-        return (f"<shaker.Simulation {self.engine}, {self.n} disks, t = {self.time:g} of {self.t_end:g}"
+        return (f"<shaker.Simulation {self.scene}, {self.engine}, {self.n} disks, t = {self.time:g} of {self.t_end:g}"
                 f"{', completed' if self.completed else ''}: {self.output}>")

@@ -11,6 +11,7 @@
 
 #include "common/box_effects.hpp"
 #include "common/box_scene.hpp"
+#include "phases/phase_scene.hpp"
 
 namespace shaker::python {
 
@@ -107,11 +108,32 @@ class BoxRunOf final : public LiveRun {
     std::vector<double> vx, vy;
     engine_->synchronized_velocities(vx, vy);
     const SampleView v{engine_->particles(), vx, vy, engine_->settings().box, engine_->ledger(), false};
-    return summarize_run(*engine_, observers_, v, 0, 0, 0);
+    return summarize_run(*engine_, observers_, v, 0, 0, 0, 0);
   }
   const std::vector<std::string>& warnings() const override { return last_.warnings; }
 
+  std::vector<std::string> series_names() override {
+    std::vector<std::string> names;
+    for (const auto& [path, rows] : out_->row_counts())
+      if (path.starts_with("/timeseries/")) names.push_back(path.substr(12));
+    return names;
+  }
+  std::vector<double> dataset(const std::string& path) override {
+    return h5::read_doubles(readable(path), path);
+  }
+  h5::Rows rows(const std::string& path) override { return h5::read_double_rows(readable(path), path); }
+
+
  private:
+  // The output, flushed, where it holds `path`.
+  hid_t readable(const std::string& path) {
+    if (!completed_) out_->flush();
+    if (completed_ || !h5::exists(out_->file(), path))
+      throw std::invalid_argument(path + (completed_ ? ": the run has completed; read its file with shaker.open"
+                                                     : " is not in the run's output (yet)"));
+    return out_->file();
+  }
+
   RunFiles files_;
   Observers observers_;
   std::unique_ptr<Engine> engine_;
@@ -122,33 +144,63 @@ class BoxRunOf final : public LiveRun {
 
 }  // namespace
 
-std::unique_ptr<LiveRun> start_box_run(const std::vector<std::string>& flags) {
-  const std::string program = "shaker-box";
-  SceneOptions o;
-  BoxEffects effects;
-  auto declare = [&](CLI::App& app) {
-    app.name(program);
-    add_scene_options(app, o);
-    effects.declare(app);
-  };
-  std::vector<std::string> args{program};
-  args.insert(args.end(), flags.begin(), flags.end());
+namespace {
+
+// argv of the scene's command line: its program, then `flags`.
+struct CommandLine {
+  CommandLine(const std::string& program, const std::vector<std::string>& flags) : args{program} {
+    args.insert(args.end(), flags.begin(), flags.end());
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+  }
+  int argc() const { return static_cast<int>(args.size()); }
+  std::vector<std::string> args;
   std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::string config;
-  if (read_scene_options(declare, static_cast<int>(args.size()), argv.data(), o, config)) return nullptr;
-  validate(o);
-  const std::optional<UniformGravity> gravity = effects.checked(o);
+};
+
+// The run of `o` with `observers`, its output claimed, its engine started or continued.
+template <class Observers>
+std::unique_ptr<LiveRun> start_live(const std::string& program, const SceneOptions& o, const std::string& config,
+                                    Observers observers, const std::optional<UniformGravity>& gravity) {
   if (o.check) throw std::invalid_argument("--check: a Simulation checks its flags when it is made; leave it out");
   RunFiles files = RunFiles::claim(o.out, o.resume, o.overwrite);
-  auto observers = box_observers(o, effects);
   return start_box_engine(program, o, config, observers, files, gravity,
                           [&](auto engine, auto out) -> std::unique_ptr<LiveRun> {
                             using Engine = typename decltype(engine)::element_type;
-                            return std::make_unique<BoxRunOf<Engine, decltype(observers)>>(
+                            return std::make_unique<BoxRunOf<Engine, Observers>>(
                                 o, config, std::move(files), std::move(observers), std::move(engine), std::move(out));
                           });
+}
+
+}  // namespace
+
+std::unique_ptr<LiveRun> start_run(const std::string& scene, const std::vector<std::string>& flags) {
+  SceneOptions o;
+  std::string config;
+  if (scene == "box") {
+    BoxEffects effects;
+    const std::string program = "shaker-box";
+    CommandLine line(program, flags);
+    const auto declare = scene_declaration(program, program, o, [&](CLI::App& app) { effects.declare(app); }, {});
+    if (read_scene_options(declare, line.argc(), line.argv.data(), o, config)) return nullptr;
+    validate(o);
+    const std::optional<UniformGravity> gravity = effects.checked(o);
+    return start_live(program, o, config, box_observers(o, effects), gravity);
+  }
+  const PhaseScene& phase = phase_scene(scene);
+  PhaseFlags f;
+  CommandLine line(phase.program, flags);
+  const auto declare = scene_declaration(phase.program, phase.description, o,
+                                         [&](CLI::App& app) { declare_phase_scene_flags(app, f); }, phase.presets);
+  if (read_scene_options(declare, line.argc(), line.argv.data(), o, config, phase.presets)) return nullptr;
+  validate(o);
+  check_phase_scene(f, o);
+  if (f.ensemble.members != 0)
+    throw std::invalid_argument("--ensemble " + std::to_string(f.ensemble.members) +
+                                ": an ensemble runs its members as processes; run it with " + phase.program +
+                                " (or a loop of Simulations over seeds)");
+  return start_live(phase.program, o, config, box_observers(o, f.effects, PhaseObserver{f.phases}),
+                    f.effects.checked(o));
 }
 
 }  // namespace shaker::python

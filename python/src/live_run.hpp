@@ -1,14 +1,15 @@
 #pragma once
-// A run of shaker-box held in memory and advanced on demand (the Python module's
-// Simulation): the scene's own flags, engine, observers, sampling, checkpoints and output,
-// so that a run advanced in any steps ends in the state, summary and file of the same
-// command run at once.
+// A run of a box scene (shaker-box or a phase scene) held in memory and advanced on demand
+// (the Python module's Simulation): the scene's own flags, engine, observers, sampling,
+// checkpoints and output, so that a run advanced in any steps ends in the state, summary
+// and file of the same command run at once.
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "common/run_scene.hpp"
+#include "shaker/io/h5_file.hpp"
 #include "shaker/io/run_output.hpp"
 
 namespace shaker::python {
@@ -44,6 +45,14 @@ class LiveRun {
   // The last advance's warnings (the command's `warning:` lines).
   virtual const std::vector<std::string>& warnings() const = 0;
 
+  // What the run has written so far (docs/output.md), read back from its output: the
+  // names of /timeseries, one 1D dataset ("/timeseries/temperature", "/rho_xt/time") and
+  // one 2D dataset ("/rho_xt/rho", row after row). Throws std::invalid_argument for a
+  // path the run has not written.
+  virtual std::vector<std::string> series_names() = 0;
+  virtual std::vector<double> dataset(const std::string& path) = 0;
+  virtual h5::Rows rows(const std::string& path) = 0;
+
   const SceneOptions& options() const { return options_; }
   const std::string& config() const { return config_; }
   bool completed() const { return completed_; }
@@ -55,10 +64,11 @@ class LiveRun {
   bool completed_ = false;
 };
 
-// The run shaker-box's `flags` (its command line less the program) describe, started or,
-// with --resume, continued from its checkpoint; the output claimed on --out. Throws
-// FlagsRefused or std::invalid_argument with the command's one-line message. --help
-// prints the help and returns nullptr.
-std::unique_ptr<LiveRun> start_box_run(const std::vector<std::string>& flags);
+// The run of `scene` ("box": shaker-box; "bubble", "coarsening", "dense-nucleation",
+// "tilted": the phase scenes, with their presets and phase observer) that `flags` (the
+// command line less the program) describe, started or, with --resume, continued from its
+// checkpoint; the output claimed on --out. Throws FlagsRefused or std::invalid_argument
+// with the command's one-line message. --help prints the help and returns nullptr.
+std::unique_ptr<LiveRun> start_run(const std::string& scene, const std::vector<std::string>& flags);
 
 }  // namespace shaker::python

@@ -48,19 +48,21 @@ PYBIND11_MODULE(_shaker, m) {
     }
   });
 
-  py::class_<LiveRun>(m, "BoxRun", "A run of shaker-box, advanced on demand")
+  py::class_<LiveRun>(m, "BoxRun", "A run of a box scene, advanced on demand")
       .def_static(
           "start",
-          [](const std::vector<std::string>& flags) {
+          [](const std::string& scene, const std::vector<std::string>& flags) {
             std::unique_ptr<LiveRun> run;
             {
               py::gil_scoped_release release;
-              run = shaker::python::start_box_run(flags);
+              run = shaker::python::start_run(scene, flags);
             }
             if (!run) throw std::invalid_argument("--help: the flags were printed; no run was made");
             return run;
           },
-          py::arg("flags"), "Starts (or with --resume continues) the run shaker-box's flags describe")
+          py::arg("scene"), py::arg("flags"),
+          "Starts (or with --resume continues) the run of the scene (box, bubble, coarsening, dense-nucleation, "
+          "tilted) that its command's flags describe")
       .def(
           "advance_to",
           [](LiveRun& run, double t) {
@@ -81,6 +83,13 @@ PYBIND11_MODULE(_shaker, m) {
       .def_property_readonly("config", &LiveRun::config)
       .def_property_readonly("warnings", &LiveRun::warnings)
       .def("summary", [](LiveRun& r) { return summary_dict(r.summary()); })
+      .def("series_names", &LiveRun::series_names)
+      .def("dataset", [](LiveRun& r, const std::string& path) { return array_of(r.dataset(path)); })
+      .def("rows",
+           [](LiveRun& r, const std::string& path) {
+             shaker::h5::Rows rows = r.rows(path);
+             return array_of(std::move(rows.values)).reshape({rows.rows, rows.width});
+           })
       .def("state", [](const LiveRun& r) {
         std::vector<double> x, y, vx, vy;
         r.state(x, y, vx, vy);

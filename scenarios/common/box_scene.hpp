@@ -160,24 +160,32 @@ int run_box_scene(const std::string& program, const SceneOptions& o, const std::
 // Parses the shared flags and the scene's own (`declare`), and --preset where the scene
 // has presets (the first is the default), validates the shared ones and runs `body`; any
 // error is one `program: error: ...` line and exit status 1.
+// What a scene declares on each of its parses: its name and description, the shared flags
+// into `o`, --preset where it has presets (the first the default, set on `o` here) and its
+// own flags.
+inline std::function<void(CLI::App&)> scene_declaration(const std::string& program, const std::string& description,
+                                                        SceneOptions& o,
+                                                        const std::function<void(CLI::App&)>& declare_own,
+                                                        const std::vector<ScenePreset>& presets) {
+  if (!presets.empty()) o.preset = presets.front().name;
+  std::vector<std::string> names;
+  for (const ScenePreset& p : presets) names.push_back(p.name);
+  return [=, &o](CLI::App& app) {
+    app.description(description);
+    app.name(program);
+    add_scene_options(app, o);
+    if (!presets.empty())
+      app.add_option("--preset", o.preset, describe_presets(presets))->check(CLI::IsMember(names))->capture_default_str();
+    declare_own(app);
+  };
+}
+
 inline int scene_main(const std::string& program, const std::string& description, int argc, char** argv,
                       const std::function<void(CLI::App&)>& declare_own,
                       const std::function<int(const SceneOptions&, const std::string&)>& body,
                       const std::vector<ScenePreset>& presets = {}) {
   SceneOptions o;
-  if (!presets.empty()) o.preset = presets.front().name;
-  std::vector<std::string> preset_names;
-  for (const ScenePreset& p : presets) preset_names.push_back(p.name);
-  auto declare = [&](CLI::App& app) {
-    app.description(description);
-    app.name(program);
-    add_scene_options(app, o);
-    if (!presets.empty())
-      app.add_option("--preset", o.preset, describe_presets(presets))
-          ->check(CLI::IsMember(preset_names))
-          ->capture_default_str();
-    declare_own(app);
-  };
+  const auto declare = scene_declaration(program, description, o, declare_own, presets);
   std::string config;
   if (auto code = parse_scene_options(declare, argc, argv, o, config, presets)) return *code;
   try {

@@ -147,10 +147,12 @@ bool advance_in_slices(Engine& engine, double t, double& slice, F&& between_slic
   }
 }
 
-// The summary lines every engine reports, from the state it is in now.
+// The summary lines every engine reports, from the state it is in now. `wall`, `work`,
+// `collisions` and `advanced` (simulated time) are this invocation's: a resumed run's
+// rates are of what it ran, not of the run's whole time over this part's wall seconds.
 template <class Engine, class... Obs>
 Summary summarize_run(const Engine& engine, std::tuple<Obs...>& observers, const SampleView& v, double wall,
-                      double work, std::uint64_t collisions) {
+                      double work, std::uint64_t collisions, double advanced) {
   const auto& l = engine.ledger();
   Summary s;
   s.add("simulated time", engine.time());
@@ -158,7 +160,7 @@ Summary summarize_run(const Engine& engine, std::tuple<Obs...>& observers, const
   std::apply([&](auto&... obs) { (obs.summarize(v, s), ...); }, observers);
   s.add("wall seconds", wall);
   s.add("collisions/s", collisions / wall);
-  s.add("wall seconds per time unit", wall / (engine.time() > 0 ? engine.time() : 1));
+  s.add("wall seconds per time unit", wall / (advanced > 0 ? advanced : 1));
   if constexpr (is_time_stepped<Engine>) {
     s.add("neighbor builds", static_cast<double>(l.neighbor_builds));
     s.add("neighbor skin", engine.settings().skin);  // the last list's: the adapted one, or --skin held fixed
@@ -235,7 +237,7 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
   RunResult result;
   if (resumed) result.checkpoint_time = engine.time();
   Progress progress(o.t_end, is_time_stepped<Engine> ? "particle-steps" : "events", o.quiet);
-  const double start_work = work_done(engine);
+  const double start_work = work_done(engine), start_time = engine.time();
   const auto start_collisions = engine.ledger().pairs.contacts_begun;
   const auto checkpoint = [&] {
     save_checkpoint(config, engine, observers, out, run_id);
@@ -293,7 +295,7 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
 
   const SampleView v = view();
   result.summary = summarize_run(engine, observers, v, progress.elapsed(), work_done(engine) - start_work,
-                                 engine.ledger().pairs.contacts_begun - start_collisions);
+                                 engine.ledger().pairs.contacts_begun - start_collisions, engine.time() - start_time);
   if constexpr (!is_time_stepped<Engine>) {
     const double share = double(engine.collisions_made_elastic()) /
                          double(std::max<std::uint64_t>(1, engine.ledger().pairs.contacts_begun));

@@ -4,13 +4,17 @@
 // gravity. A scene is then its presets (each splitting the phases at the Maxwell density
 // of its box's equation of state, docs/scenes.md) and one call:
 //
-//   int main(int argc, char** argv) {
-//     return phase_scene_main("shaker-x", "what it shows", presets, argc, argv);
-//   }
+//   int main(int argc, char** argv) { return phase_scene_main(phase_scene("x"), argc, argv); }
+#include <CLI/CLI.hpp>
+
 #include <string>
 #include <vector>
 
+#include "common/box_effects.hpp"
+#include "common/scene_options.hpp"
 #include "common/scene_preset.hpp"
+#include "ensemble.hpp"
+#include "shaker/observe/phase_observer.hpp"
 
 namespace shaker {
 
@@ -30,7 +34,34 @@ ScenePreset paper_preset(const std::string& description, double maxwell_density,
 ScenePreset paper_count_preset(const std::string& description, double maxwell_density, std::size_t count,
                                std::vector<std::string> flags);
 
-int phase_scene_main(const std::string& program, const std::string& description,
-                     const std::vector<ScenePreset>& presets, int argc, char** argv);
+// A phase scene: its program, its description (--help's first line) and its presets, the
+// first the default.
+struct PhaseScene {
+  std::string program, description;
+  std::vector<ScenePreset> presets;
+};
+// The scene `name` names: bubble, coarsening, dense-nucleation or tilted (phase_scenes.cpp);
+// throws std::invalid_argument for another name.
+const PhaseScene& phase_scene(const std::string& name);
+
+// What the phase scenes take beside the shared flags: the phase observer's settings, the
+// box's effects (gravity, snapshots) and an ensemble's.
+struct PhaseFlags {
+  PhaseSettings phases;
+  BoxEffects effects;
+  EnsembleSettings ensemble{.figures = {"nucleation time", "bubbles", "dense regions", "bubble density",
+                                        "dense density", "bubble edge speed", "front speed",
+                                        "size oscillation period", "size oscillation damping time"},
+                             .member = {},
+                             .merge = false};
+};
+// Declares them on `app`, with the checks CLI11 makes as it parses (--ensemble against
+// --resume, --member and --merge).
+void declare_phase_scene_flags(CLI::App& app, PhaseFlags& f);
+// Throws std::invalid_argument naming the flag where the flags cannot run in the box of `o`.
+void check_phase_scene(const PhaseFlags& f, const SceneOptions& o);
+
+// The scene's command: its flags, then one run or an ensemble.
+int phase_scene_main(const PhaseScene& scene, int argc, char** argv);
 
 }  // namespace shaker

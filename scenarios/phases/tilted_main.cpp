@@ -10,17 +10,4 @@
 
 using namespace shaker;
 
-int main(int argc, char** argv) {
-  const std::vector<ScenePreset> presets = {
-      fast_preset("the fast coarsening box tilted towards its thermal wall: gravity 1e-3 along -y, m g Ly = 0.03 "
-                  "T_wall",
-                  {"n0=0.15", "lx=2000", "gravity=[0,-1e-3]", "t-end=4000"}),
-      paper_preset("the paper's Fig. 4 box tilted towards its thermal wall: gravity 3e-4 along -y, m g Ly = 0.03 "
-                   "T_wall",
-                   0.0963, {"n0=0.15", "q=0.01", "gravity=[0,-3e-4]"}),
-  };
-  return phase_scene_main("shaker-tilted",
-                          "shaker-tilted: the phase separation of a vibrated granular gas on an inclined table "
-                          "(gravity along -y, towards the thermal wall, or along x)",
-                          presets, argc, argv);
-}
+int main(int argc, char** argv) { return phase_scene_main(phase_scene("tilted"), argc, argv); }

@@ -1,0 +1,31 @@
+"""The examples run, at their --quick sizes, and print what they say."""
+import os
+import pathlib
+import subprocess
+import sys
+
+from conftest import BUILD
+
+EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples"
+
+
+def run_example(name, *args, cwd):
+    env = {**os.environ, "PYTHONPATH": str(BUILD / "python")}
+    done = subprocess.run([sys.executable, str(EXAMPLES / name), "--quick", *args], capture_output=True, text=True,
+                          env=env, cwd=cwd)
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+def test_density_movie(tmp_path):
+    out = run_example("density_movie.py", "--out", str(tmp_path / "rho.png"), cwd=tmp_path)
+    assert "bubbles:" in out and (tmp_path / "rho.png").stat().st_size > 1000
+
+
+def test_q_loop(tmp_path):
+    lines = run_example("q_loop.py", cwd=tmp_path).splitlines()
+    rows = [line.split() for line in lines[1:]]
+    assert [float(r[0]) for r in rows] == [0.0, 0.01, 0.02, 0.04]
+    temperatures = [float(r[1]) for r in rows]
+    # More dissipation, a colder gas above the same thermal wall.
+    assert temperatures == sorted(temperatures, reverse=True), temperatures
