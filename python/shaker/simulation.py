@@ -2,7 +2,9 @@
 from __future__ import annotations
 
 import os
+import sys
 import tempfile
+import time
 from typing import Iterable, Mapping, Sequence
 
 import numpy as np
@@ -79,17 +81,26 @@ class Simulation:
         self._run = BoxRun.start(scene, self.flags)
 
     # Running
-    def advance_to(self, t: float) -> None:
+    def advance_to(self, t: float, progress=None) -> None:
         """Runs on to time ``t``, sampling on the run's grids; before ``t_end`` it stops at
         ``t`` with a checkpoint (the run can be continued from there, in this process or
         with ``shaker-box --out OUT --resume``), at ``t_end`` it completes and writes its
         file. The GIL is released while it runs. Ctrl-C stops it at the next slice with a
-        checkpoint and raises KeyboardInterrupt; the simulation can then be advanced again."""
-        self._run.advance_to(float(t))
+        checkpoint and raises KeyboardInterrupt; the simulation can then be advanced again.
 
-    def run(self, t: float | None = None) -> dict:
+        ``progress``: a callable, called with the run's time after the samples on the way
+        (at most ten times a wall second), or True for a progress line on sys.stderr
+        (which a notebook shows). An exception it raises stops the run, with its
+        checkpoint, and is raised from here."""
+        if progress is True:
+            progress = _ProgressLine(self, float(t))
+        self._run.advance_to(float(t), progress)
+        if isinstance(progress, _ProgressLine):
+            progress.close()
+
+    def run(self, t: float | None = None, progress=None) -> dict:
         """Runs to ``t`` (default: ``t_end``) and returns the summary."""
-        self.advance_to(self.t_end if t is None else t)
+        self.advance_to(self.t_end if t is None else t, progress)
         return self.summary()
 
     def run_in_steps(self, times: Iterable[float]):
@@ -202,3 +213,23 @@ class Simulation:
     def __repr__(self) -> str:
         return (f"<shaker.Simulation {self.scene}, {self.engine}, {self.n} disks, t = {self.time:g} of {self.t_end:g}"
                 f"{', completed' if self.completed else ''}: {self.output}>")
+
+
+class _ProgressLine:
+    """The progress of an advance on sys.stderr, redrawn in place: time, share, ETA."""
+
+    def __init__(self, sim: Simulation, target: float) -> None:
+        self.start, self.target = sim.time, target
+        self.began = time.monotonic()
+
+    def __call__(self, now: float) -> None:
+        share = (now - self.start) / max(self.target - self.start, 1e-300)
+        elapsed = time.monotonic() - self.began
+        eta = elapsed * (1 - share) / share if share > 0 else float("nan")
+        bar = "#" * int(30 * share)
+        sys.stderr.write(f"\r[{bar:<30}] t = {now:.6g} / {self.target:.6g} ({100 * share:.1f}%)  ETA {eta:.0f} s ")
+        sys.stderr.flush()
+
+    def close(self) -> None:
+        sys.stderr.write("\n")
+        sys.stderr.flush()

@@ -52,7 +52,7 @@ class BoxRunOf final : public LiveRun {
     output_ = files_.out();
   }
 
-  void advance_to(double t) override {
+  void advance_to(double t, const std::function<void(double)>& after_sample) override {
     if (completed_) throw std::invalid_argument("the run has completed at t = " + format_number(engine_->time()));
     if (!std::isfinite(t) || t > options_.t_end)
       throw std::invalid_argument("t " + format_number(t) + " is past the run's --t-end " +
@@ -64,7 +64,7 @@ class BoxRunOf final : public LiveRun {
     const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     StopHandlers handlers;
-    last_ = run_scene(o, config_, *engine_, observers_, *out_, started_);
+    last_ = run_scene(o, config_, *engine_, observers_, *out_, started_, after_sample);
     started_ = true;
     const bool signalled = handlers.signalled();
     if (last_.end == RunEnd::failed) throw std::runtime_error(last_.error);

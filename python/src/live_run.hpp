@@ -4,6 +4,7 @@
 // checkpoints and output, so that a run advanced in any steps ends in the state, summary
 // and file of the same command run at once.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,8 +28,9 @@ class LiveRun {
   // does. Before --t-end it stops at t with a checkpoint (as --stop-at t); at --t-end the
   // run completes and its output is moved onto --out. Throws std::invalid_argument for a
   // time past --t-end or a completed run, RunInterrupted at a signal, std::runtime_error
-  // when the run fails (its message the command's).
-  virtual void advance_to(double t) = 0;
+  // when the run fails (its message the command's). `after_sample(time)`, when given, is
+  // called after each sample on the way (a progress display).
+  virtual void advance_to(double t, const std::function<void(double)>& after_sample = {}) = 0;
 
   virtual double time() const = 0;
   virtual std::uint64_t steps() const = 0;       // time steps (0 for the event-driven engine)

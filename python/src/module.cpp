@@ -5,7 +5,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "live_run.hpp"
@@ -65,11 +68,38 @@ PYBIND11_MODULE(_shaker, m) {
           "tilted) that its command's flags describe")
       .def(
           "advance_to",
-          [](LiveRun& run, double t) {
-            py::gil_scoped_release release;
-            run.advance_to(t);
+          [](LiveRun& run, double t, py::object progress) {
+            // progress(time) after the samples on the way, at most every 0.1 s of wall time,
+            // with the GIL; an exception it raises stops the run (with its checkpoint) and
+            // is raised from here.
+            std::optional<py::error_already_set> failure;
+            std::function<void(double)> after_sample;
+            if (!progress.is_none()) {
+              auto last = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+              after_sample = [&](double now) {
+                const auto clock = std::chrono::steady_clock::now();
+                if (failure || clock - last < std::chrono::milliseconds(100)) return;
+                last = clock;
+                py::gil_scoped_acquire gil;
+                try {
+                  progress(now);
+                } catch (py::error_already_set& e) {
+                  failure.emplace(std::move(e));
+                  shaker::stop_signals.fetch_add(1);
+                }
+              };
+            }
+            try {
+              py::gil_scoped_release release;
+              run.advance_to(t, after_sample);
+            } catch (const shaker::python::RunInterrupted&) {
+              if (failure) throw std::move(*failure);
+              throw;
+            }
+            if (failure) throw std::move(*failure);
           },
-          py::arg("t"), "Runs on to time t, sampling as the command does; at --t-end the run completes")
+          py::arg("t"), py::arg("progress") = py::none(),
+          "Runs on to time t, sampling as the command does; at --t-end the run completes")
       .def_property_readonly("time", &LiveRun::time)
       .def_property_readonly("t_end", [](const LiveRun& r) { return r.options().t_end; })
       .def_property_readonly("steps", &LiveRun::steps)

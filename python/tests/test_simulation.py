@@ -158,3 +158,25 @@ def test_sigint_stops_the_run_which_continues(tmp_path):
     sim.advance_to(target)
     cli = cli_summary(shaker.flags_of({**params, "out": tmp_path / "cli.h5", "stop_at": target}), expect=130)
     assert sim.summary()["state digest"] == cli["state digest"]
+
+
+def test_progress_is_called_and_stops_the_run_when_it_raises(tmp_path):
+    params = dict(engine="ed", lx=200, ly=30, n0=0.15, q=0.02, t_end=5e4, t_equil=100, seed=6)
+    sim = shaker.Simulation(**params, out=tmp_path / "p.h5")
+    seen = []
+
+    def progress(now):
+        seen.append(now)
+        if len(seen) == 3:
+            raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough"):
+        sim.advance_to(5e4, progress=progress)
+    assert len(seen) == 3 and seen == sorted(seen) and 0 < seen[0]
+    assert seen[-1] <= sim.time < 5e4 and not sim.completed
+    assert os.path.exists(str(tmp_path / "p.h5") + ".checkpoint")
+    # It goes on, to the command's bits at a stop the command makes too.
+    target = sim.time + 3.5
+    sim.advance_to(target, progress=lambda now: None)
+    cli = cli_summary(shaker.flags_of({**params, "out": tmp_path / "cli.h5", "stop_at": target}), expect=130)
+    assert sim.summary()["state digest"] == cli["state digest"]

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <string>
 #include <tuple>
@@ -192,11 +193,12 @@ inline constexpr double max_share_made_elastic = 1e-3;
 // seconds and when stopped (a signal, or o.stop_at). A completed run's output is finished
 // (renamed into place); a stopped one keeps its .partial and checkpoint; a failed one
 // (an engine error, a failed write) keeps the newest checkpoint written before the
-// failure. The summary is computed however the run ended.
+// failure. The summary is computed however the run ended. `after_sample(t)`, when given, is
+// called after every sample but the last (a caller's own progress display).
 template <RunnableEngine Engine, Observer... Obs>
   requires(TimeSteppedEngine<Engine> || EventDrivenEngine<Engine>)
 RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& engine, std::tuple<Obs...>& observers,
-                    RunOutput& out, bool resumed) {
+                    RunOutput& out, bool resumed, const std::function<void(double)>& after_sample = {}) {
   // Samples fall on the grids k * sample_every and k * rho_every, at the first step at or
   // after each grid time.
   const double tol = 1e-9 * std::max(1.0, o.t_end);
@@ -283,6 +285,7 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
       out.flush_if_due();
       progress.update(engine.time(), work_done(engine) - start_work,
                       engine.ledger().pairs.contacts_begun - start_collisions);
+      if (after_sample) after_sample(engine.time());
       checkpoint_if_due();
     }
     progress.done();
