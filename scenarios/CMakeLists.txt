@@ -13,6 +13,8 @@ if(pybind11_FOUND)
 endif()
 
 # The processes of a sweep or an ensemble: MPI ranks where an MPI is found, else one.
+# The Python module's copy is position-independent and always single-process: a Python
+# program that wants ranks runs the command under mpirun.
 if(MPI_CXX_FOUND)
   add_library(shaker_ranks STATIC common/ranks_mpi.cpp)
   target_link_libraries(shaker_ranks PUBLIC MPI::MPI_CXX)
@@ -21,6 +23,12 @@ else()
 endif()
 target_include_directories(shaker_ranks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shaker_ranks PUBLIC TBB::tbb)
+if(pybind11_FOUND)
+  add_library(shaker_ranks_pic STATIC common/ranks_single.cpp)
+  target_include_directories(shaker_ranks_pic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(shaker_ranks_pic PUBLIC TBB::tbb)
+  set_target_properties(shaker_ranks_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 add_subdirectory(box)
 add_subdirectory(eos)

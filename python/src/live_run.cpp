@@ -1,6 +1,8 @@
 #include "live_run.hpp"
 
-#include <signal.h>
+#include "command_line.hpp"
+#include "stop_handlers.hpp"
+
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
@@ -16,26 +18,6 @@
 namespace shaker::python {
 
 namespace {
-
-// The process's handlers of the stop signals while a run advances: the scene's (a stop
-// with a checkpoint), then Python's again.
-class StopHandlers {
- public:
-  StopHandlers() {
-    for (std::size_t k = 0; k < signals.size(); ++k) sigaction(signals[k], nullptr, &saved_[k]);
-    stop_signals.store(0);
-    install_stop_handlers();
-  }
-  ~StopHandlers() {
-    for (std::size_t k = 0; k < signals.size(); ++k) sigaction(signals[k], &saved_[k], nullptr);
-  }
-  // Whether a signal came; the count is cleared for the next advance.
-  bool signalled() { return stop_signals.exchange(0) > 0; }
-
- private:
-  static constexpr std::array<int, 3> signals{SIGINT, SIGTERM, SIGXFSZ};
-  std::array<struct sigaction, 3> saved_{};
-};
 
 template <class Engine, class Observers>
 class BoxRunOf final : public LiveRun {
@@ -145,18 +127,6 @@ class BoxRunOf final : public LiveRun {
 }  // namespace
 
 namespace {
-
-// argv of the scene's command line: its program, then `flags`.
-struct CommandLine {
-  CommandLine(const std::string& program, const std::vector<std::string>& flags) : args{program} {
-    args.insert(args.end(), flags.begin(), flags.end());
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-  }
-  int argc() const { return static_cast<int>(args.size()); }
-  std::vector<std::string> args;
-  std::vector<char*> argv;
-};
 
 // The run of `o` with `observers`, its output claimed, its engine started or continued.
 template <class Observers>

@@ -18,7 +18,8 @@ namespace shaker::python {
 // The run stopped by a signal (SIGINT, SIGTERM) during advance_to: it keeps its
 // checkpoint, and may be advanced again.
 struct RunInterrupted : std::runtime_error {
-  RunInterrupted() : std::runtime_error("the run was stopped by a signal; it can be advanced again") {}
+  explicit RunInterrupted(const std::string& what = "the run was stopped by a signal; it can be advanced again")
+      : std::runtime_error(what) {}
 };
 
 class LiveRun {

@@ -11,7 +11,10 @@
 #include <optional>
 #include <stdexcept>
 
+#include "command_line.hpp"
+#include "eos/command.hpp"
 #include "live_run.hpp"
+#include "stop_handlers.hpp"
 
 namespace py = pybind11;
 using shaker::python::LiveRun;
@@ -50,6 +53,24 @@ PYBIND11_MODULE(_shaker, m) {
       PyErr_SetString(PyExc_ValueError, e.what());
     }
   });
+
+  m.def(
+      "eos_command",
+      [](const std::vector<std::string>& flags) {
+        shaker::python::CommandLine line("shaker-eos", flags);
+        std::string refusal;
+        int status = 0;
+        {
+          py::gil_scoped_release release;
+          shaker::python::StopHandlers handlers;
+          status = shaker::eos::eos_command(line.argc(), line.argv.data(),
+                                            [&](const std::string& what) { refusal = what; });
+        }
+        if (status == 130)
+          throw shaker::python::RunInterrupted("the sweep was stopped with its checkpoint; continue it with resume=True");
+        if (status != 0) throw std::invalid_argument(refusal.empty() ? "shaker-eos failed" : refusal);
+      },
+      py::arg("flags"), "Runs shaker-eos with these flags in this process; ValueError with its message if it refuses");
 
   py::class_<LiveRun>(m, "BoxRun", "A run of a box scene, advanced on demand")
       .def_static(

@@ -29,3 +29,8 @@ def test_q_loop(tmp_path):
     temperatures = [float(r[1]) for r in rows]
     # More dissipation, a colder gas above the same thermal wall.
     assert temperatures == sorted(temperatures, reverse=True), temperatures
+
+
+def test_eos_loop(tmp_path):
+    out = run_example("eos_loop.py", "--out", str(tmp_path / "eos.png"), cwd=tmp_path)
+    assert "q 0:" in out and "critical point:" in out and (tmp_path / "eos.png").stat().st_size > 1000
