@@ -3,7 +3,7 @@
 # PYTHONPATH=build/python.
 pybind11_add_module(_shaker NO_EXTRAS src/module.cpp src/live_run.cpp)
 target_include_directories(_shaker PRIVATE src)
-target_link_libraries(_shaker PRIVATE shaker_phase_flags_pic shaker_eos_pic)
+target_link_libraries(_shaker PRIVATE shaker_phase_flags_pic shaker_eos_pic shaker_normal_form_pic)
 set(SHAKER_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/shaker)
 set_target_properties(_shaker PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${SHAKER_PYTHON_DIR})
 file(GLOB SHAKER_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaker/*.py ${CMAKE_CURRENT_SOURCE_DIR}/shaker/*.pyi

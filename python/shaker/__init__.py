@@ -14,7 +14,7 @@ docs/python.md has the whole interface.
 """
 from ._shaker import BoxRun as _BoxRun  # noqa: F401  (the compiled core)
 from .files import RunFile, open
-from . import eos, scenes
+from . import eos, normal_form, scenes
 from .simulation import SCENES, Simulation, flags_of
 
-__all__ = ["Simulation", "SCENES", "RunFile", "open", "flags_of", "scenes", "eos"]
+__all__ = ["Simulation", "SCENES", "RunFile", "open", "flags_of", "scenes", "eos", "normal_form"]

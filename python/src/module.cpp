@@ -13,6 +13,7 @@
 
 #include "command_line.hpp"
 #include "eos/command.hpp"
+#include "normal_form/command.hpp"
 #include "live_run.hpp"
 #include "stop_handlers.hpp"
 
@@ -54,23 +55,33 @@ PYBIND11_MODULE(_shaker, m) {
     }
   });
 
-  m.def(
-      "eos_command",
-      [](const std::vector<std::string>& flags) {
-        shaker::python::CommandLine line("shaker-eos", flags);
-        std::string refusal;
-        int status = 0;
-        {
-          py::gil_scoped_release release;
-          shaker::python::StopHandlers handlers;
-          status = shaker::eos::eos_command(line.argc(), line.argv.data(),
-                                            [&](const std::string& what) { refusal = what; });
-        }
-        if (status == 130)
-          throw shaker::python::RunInterrupted("the sweep was stopped with its checkpoint; continue it with resume=True");
-        if (status != 0) throw std::invalid_argument(refusal.empty() ? "shaker-eos failed" : refusal);
-      },
-      py::arg("flags"), "Runs shaker-eos with these flags in this process; ValueError with its message if it refuses");
+  // A command run in this process: its refusal a ValueError, its stop a KeyboardInterrupt
+  // (its checkpoint kept), with the GIL released and the scenes' stop handlers meanwhile.
+  const auto command = [&m](const char* name, const char* program, auto run) {
+    m.def(
+        name,
+        [program, run](const std::vector<std::string>& flags) {
+          shaker::python::CommandLine line(program, flags);
+          std::string refusal;
+          int status = 0;
+          {
+            py::gil_scoped_release release;
+            shaker::python::StopHandlers handlers;
+            status = run(line.argc(), line.argv.data(), [&](const std::string& what) { refusal = what; });
+          }
+          if (status == 130)
+            throw shaker::python::RunInterrupted(std::string(program) +
+                                                 " was stopped with its checkpoint; continue it with resume=True");
+          if (status != 0) throw std::invalid_argument(refusal.empty() ? std::string(program) + " failed" : refusal);
+        },
+        py::arg("flags"), "Runs the command with these flags in this process; ValueError with its message if it refuses");
+  };
+  command("eos_command", "shaker-eos", [](int argc, char** argv, const auto& say) {
+    return shaker::eos::eos_command(argc, argv, say);
+  });
+  command("normal_form_command", "shaker-normal-form", [](int argc, char** argv, const auto& say) {
+    return shaker::continuum::normal_form_command(argc, argv, say);
+  });
 
   py::class_<LiveRun>(m, "BoxRun", "A run of a box scene, advanced on demand")
       .def_static(

@@ -1,4 +1,12 @@
+add_library(shaker_normal_form STATIC command.cpp)
+target_link_libraries(shaker_normal_form PUBLIC shaker_scene)
 add_executable(shaker-normal-form main.cpp)
-target_link_libraries(shaker-normal-form PRIVATE shaker_scene)
+target_link_libraries(shaker-normal-form PRIVATE shaker_normal_form)
 add_executable(shaker-normal-form-diagram diagram_main.cpp)
 target_link_libraries(shaker-normal-form-diagram PRIVATE shaker_scene)
+# The position-independent copy for the Python module (shaker.normal_form.solve).
+if(pybind11_FOUND)
+  add_library(shaker_normal_form_pic STATIC command.cpp)
+  target_link_libraries(shaker_normal_form_pic PUBLIC shaker_scene_pic)
+  set_target_properties(shaker_normal_form_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
