@@ -34,3 +34,10 @@ def test_q_loop(tmp_path):
 def test_eos_loop(tmp_path):
     out = run_example("eos_loop.py", "--out", str(tmp_path / "eos.png"), cwd=tmp_path)
     assert "q 0:" in out and "critical point:" in out and (tmp_path / "eos.png").stat().st_size > 1000
+
+
+def test_nucleation_times(tmp_path):
+    lines = run_example("nucleation_times.py", cwd=tmp_path).splitlines()
+    assert [line.split()[0] for line in lines[1:]] == ["0.040", "0.050", "0.060"]
+    # Each row is a time or the scene's own "none (...)": never an error or an empty cell.
+    assert all(len(line.split()) >= 4 for line in lines[1:])
