@@ -4,6 +4,8 @@ import pathlib
 import subprocess
 import sys
 
+import pytest
+
 from conftest import BUILD
 
 EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples"
@@ -17,8 +19,9 @@ def run_example(name, *args, cwd):
     return done.stdout
 
 
-def test_density_movie(tmp_path):
-    out = run_example("density_movie.py", "--out", str(tmp_path / "rho.png"), cwd=tmp_path)
+@pytest.mark.parametrize("scene", ["coarsening", "bubble"])
+def test_density_movie(scene, tmp_path):
+    out = run_example("density_movie.py", "--scene", scene, "--out", str(tmp_path / "rho.png"), cwd=tmp_path)
     assert "bubbles:" in out and (tmp_path / "rho.png").stat().st_size > 1000
 
 
