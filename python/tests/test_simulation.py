@@ -46,7 +46,8 @@ def test_digest_and_summary_are_the_command_s(engine, tmp_path):
     # The file is the command's too: shaker.open reads the same summary back.
     with shaker.open(sim.output) as f:
         assert f.program == "shaker-box" and f.summary["state digest"] == cli["state digest"]
-        assert f.series("temperature").shape == f["time"].shape if "time" in f.datasets else True
+        assert f.series("temperature").shape == f.series("time").shape == sim.series("time").shape
+        assert f.series("time")[-1] == summary["simulated time"]
 
 
 @pytest.mark.parametrize("engine", ["ed", "dem"])
