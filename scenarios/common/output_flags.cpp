@@ -65,4 +65,10 @@ CLI::Validator config_file_validator() {
       "TEXT FILE");
 }
 
+std::function<void(const std::string&)> refusal_sink(const std::string& program,
+                                                     const std::function<void(const std::string&)>& say_error) {
+  if (say_error) return say_error;
+  return [program](const std::string& what) { std::fprintf(stderr, "%s: error: %s\n", program.c_str(), what.c_str()); };
+}
+
 }  // namespace shaker

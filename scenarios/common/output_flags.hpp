@@ -4,6 +4,7 @@
 // file.
 #include <CLI/CLI.hpp>
 
+#include <functional>
 #include <string>
 
 namespace shaker {
@@ -20,6 +21,12 @@ CLI::Option* add_output_flags(CLI::App& app, std::string& out, bool& overwrite, 
 CLI::Option* add_check_flag(CLI::App& app, bool& check);
 // The line --check prints.
 void print_checked(const std::string& program, const std::string& what);
+
+// Where a command callable in process (shaker-eos, shaker-normal-form) says what is wrong:
+// to `say_error` when its caller takes the line itself (the Python module), else to stderr
+// as "<program>: error: <line>".
+std::function<void(const std::string&)> refusal_sink(const std::string& program,
+                                                     const std::function<void(const std::string&)>& say_error);
 
 // Seeds and counts are unsigned 64-bit: a longer number must not saturate to 2^64 - 1
 // unnoticed, nor a sign wrap round (-1 read as 18446744073709551615).

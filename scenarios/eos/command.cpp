@@ -111,12 +111,7 @@ std::string check_text(const std::vector<SweepPoint>& all, const std::string& id
 }  // namespace
 
 int eos_command(int argc, char** argv, const std::function<void(const std::string&)>& say_error) {
-  auto say = [&](const std::string& what) {
-    if (say_error)
-      say_error(what);
-    else
-      std::fprintf(stderr, "shaker-eos: error: %s\n", what.c_str());
-  };
+  const auto say = refusal_sink("shaker-eos", say_error);
   std::optional<Ranks> ranks;
   try {
     ranks.emplace(argc, argv);

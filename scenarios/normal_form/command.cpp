@@ -462,12 +462,7 @@ int run(const Options& o, const SceneOptions& where, const std::string& config, 
 }  // namespace
 
 int normal_form_command(int argc, char** argv, const std::function<void(const std::string&)>& say_error) {
-  const Say say = [&](const std::string& what) {
-    if (say_error)
-      say_error(what);
-    else
-      std::fprintf(stderr, "%s: error: %s\n", program, what.c_str());
-  };
+  const Say say = refusal_sink(program, say_error);
   Options o;
   SceneOptions where;  // --out and --resume
   std::string config;
