@@ -56,6 +56,10 @@ class LiveRun {
   virtual std::vector<double> dataset(const std::string& path) = 0;
   virtual h5::Rows rows(const std::string& path) = 0;
 
+  // Set (by the Python module, with the GIL held) while advance_to runs with the GIL
+  // released: the run is then neither read nor advanced from another thread.
+  bool busy = false;
+
   const SceneOptions& options() const { return options_; }
   const std::string& config() const { return config_; }
   bool completed() const { return completed_; }

@@ -39,6 +39,22 @@ py::array_t<double> array_of(std::vector<double>&& v) {
   return py::array_t<double>({owned->size()}, {sizeof(double)}, owned->data(), free_it);
 }
 
+// A run another thread is advancing (its GIL released) is neither read nor advanced.
+LiveRun& idle(LiveRun& run) {
+  if (run.busy)
+    throw std::runtime_error("the simulation is advancing in another thread: wait for its advance_to to return");
+  return run;
+}
+
+// Marks a run busy for one advance_to, from before the GIL is released to after it is
+// taken back.
+struct Advancing {
+  explicit Advancing(LiveRun& r) : run(idle(r)) { run.busy = true; }
+  ~Advancing() { run.busy = false; }
+  Advancing(const Advancing&) = delete;
+  LiveRun& run;
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_shaker, m) {
@@ -121,6 +137,7 @@ PYBIND11_MODULE(_shaker, m) {
                 }
               };
             }
+            const Advancing advancing(run);
             try {
               py::gil_scoped_release release;
               run.advance_to(t, after_sample);
@@ -132,29 +149,29 @@ PYBIND11_MODULE(_shaker, m) {
           },
           py::arg("t"), py::arg("progress") = py::none(),
           "Runs on to time t, sampling as the command does; at --t-end the run completes")
-      .def_property_readonly("time", &LiveRun::time)
-      .def_property_readonly("t_end", [](const LiveRun& r) { return r.options().t_end; })
-      .def_property_readonly("steps", &LiveRun::steps)
-      .def_property_readonly("events", &LiveRun::events)
-      .def_property_readonly("collisions", &LiveRun::collisions)
-      .def_property_readonly("wall_hits", &LiveRun::wall_hits)
-      .def_property_readonly("size", &LiveRun::size)
-      .def_property_readonly("engine", [](const LiveRun& r) { return r.options().engine; })
-      .def_property_readonly("completed", &LiveRun::completed)
-      .def_property_readonly("output", &LiveRun::output)
-      .def_property_readonly("config", &LiveRun::config)
-      .def_property_readonly("warnings", &LiveRun::warnings)
-      .def("summary", [](LiveRun& r) { return summary_dict(r.summary()); })
-      .def("series_names", &LiveRun::series_names)
-      .def("dataset", [](LiveRun& r, const std::string& path) { return array_of(r.dataset(path)); })
+      .def_property_readonly("time", [](LiveRun& r) { return idle(r).time(); })
+      .def_property_readonly("t_end", [](LiveRun& r) { return idle(r).options().t_end; })
+      .def_property_readonly("steps", [](LiveRun& r) { return idle(r).steps(); })
+      .def_property_readonly("events", [](LiveRun& r) { return idle(r).events(); })
+      .def_property_readonly("collisions", [](LiveRun& r) { return idle(r).collisions(); })
+      .def_property_readonly("wall_hits", [](LiveRun& r) { return idle(r).wall_hits(); })
+      .def_property_readonly("size", [](LiveRun& r) { return idle(r).size(); })
+      .def_property_readonly("engine", [](LiveRun& r) { return idle(r).options().engine; })
+      .def_property_readonly("completed", [](LiveRun& r) { return idle(r).completed(); })
+      .def_property_readonly("output", [](LiveRun& r) { return idle(r).output(); })
+      .def_property_readonly("config", [](LiveRun& r) { return idle(r).config(); })
+      .def_property_readonly("warnings", [](LiveRun& r) { return idle(r).warnings(); })
+      .def("summary", [](LiveRun& r) { return summary_dict(idle(r).summary()); })
+      .def("series_names", [](LiveRun& r) { return idle(r).series_names(); })
+      .def("dataset", [](LiveRun& r, const std::string& path) { return array_of(idle(r).dataset(path)); })
       .def("rows",
            [](LiveRun& r, const std::string& path) {
-             shaker::h5::Rows rows = r.rows(path);
+             shaker::h5::Rows rows = idle(r).rows(path);
              return array_of(std::move(rows.values)).reshape({rows.rows, rows.width});
            })
-      .def("state", [](const LiveRun& r) {
+      .def("state", [](LiveRun& r) {
         std::vector<double> x, y, vx, vy;
-        r.state(x, y, vx, vy);
+        idle(r).state(x, y, vx, vy);
         return py::make_tuple(array_of(std::move(x)), array_of(std::move(y)), array_of(std::move(vx)),
                               array_of(std::move(vy)));
       });

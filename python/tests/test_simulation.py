@@ -181,3 +181,18 @@ def test_progress_is_called_and_stops_the_run_when_it_raises(tmp_path):
     sim.advance_to(target, progress=lambda now: None)
     cli = cli_summary(shaker.flags_of({**params, "out": tmp_path / "cli.h5", "stop_at": target}), expect=130)
     assert sim.summary()["state digest"] == cli["state digest"]
+
+
+def test_a_run_advancing_is_not_read_meanwhile(tmp_path):
+    """While advance_to runs (the GIL released), the simulation is neither read nor
+    advanced from elsewhere: the progress callback, called in the middle of it, is told so."""
+    sim = shaker.Simulation(engine="ed", lx=200, ly=30, n0=0.15, t_end=5e4, t_equil=100, seed=8,
+                            out=tmp_path / "busy.h5")
+
+    def read_meanwhile(now):
+        return sim.time
+
+    with pytest.raises(RuntimeError, match="advancing in another thread"):
+        sim.advance_to(1e4, progress=read_meanwhile)
+    assert 0 < sim.time < 1e4  # stopped, with its checkpoint, and readable again
+    sim.advance_to(sim.time + 1)
