@@ -1,8 +1,5 @@
 #include "live_run.hpp"
 
-#include "command_line.hpp"
-#include "stop_handlers.hpp"
-
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
@@ -11,9 +8,11 @@
 #include <filesystem>
 #include <optional>
 
+#include "command_line.hpp"
 #include "common/box_effects.hpp"
 #include "common/box_scene.hpp"
 #include "phases/phase_scene.hpp"
+#include "stop_handlers.hpp"
 
 namespace shaker::python {
 
@@ -36,7 +35,8 @@ class BoxRunOf final : public LiveRun {
 
   void advance_to(double t, const std::function<void(double)>& after_sample) override {
     if (completed_) throw std::invalid_argument("the run has completed at t = " + format_number(engine_->time()));
-    if (!std::isfinite(t) || t > options_.t_end)
+    if (!std::isfinite(t)) throw std::invalid_argument("t " + format_number(t) + " is not a finite time");
+    if (t > options_.t_end)
       throw std::invalid_argument("t " + format_number(t) + " is past the run's --t-end " +
                                   format_number(options_.t_end));
     if (t <= engine_->time()) return;

@@ -129,6 +129,8 @@ def test_advancing_past_the_end_or_after_it(tmp_path):
     sim = shaker.Simulation(**SMALL["ed"], out=tmp_path / "e.h5")
     with pytest.raises(ValueError, match="past the run's --t-end"):
         sim.advance_to(1e9)
+    with pytest.raises(ValueError, match="t nan is not a finite time"):
+        sim.advance_to(float("nan"))
     sim.run()
     with pytest.raises(ValueError, match="completed"):
         sim.advance_to(sim.t_end)
