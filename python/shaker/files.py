@@ -36,15 +36,18 @@ class RunFile:
 
     @property
     def program(self) -> str | None:
+        """The program that wrote the file (None for a sweep's, which records none)."""
         return self.attributes.get("program")
 
     def __getitem__(self, path: str) -> np.ndarray:
         return self._file[path][()]
 
     def series(self, name: str) -> np.ndarray:
+        """``/timeseries/<name>`` as an array."""
         return self[f"timeseries/{name}"]
 
     def close(self) -> None:
+        """Closes the file (a ``with`` block does it)."""
         self._file.close()
 
     def __enter__(self) -> "RunFile":

@@ -113,10 +113,12 @@ class Simulation:
     # What the engine counts
     @property
     def time(self) -> float:
+        """The run's simulated time now."""
         return self._run.time
 
     @property
     def t_end(self) -> float:
+        """The time at which the run completes (``t_end``)."""
         return self._run.t_end
 
     @property
@@ -136,6 +138,7 @@ class Simulation:
 
     @property
     def wall_hits(self) -> int:
+        """Collisions with the walls, both of them."""
         return self._run.wall_hits
 
     @property
@@ -145,10 +148,12 @@ class Simulation:
 
     @property
     def engine(self) -> str:
+        """``"dem"`` (soft disks, time-stepped) or ``"ed"`` (hard disks, event-driven)."""
         return self._run.engine
 
     @property
     def completed(self) -> bool:
+        """Whether the run has reached ``t_end`` and written its file."""
         return self._run.completed
 
     @property
@@ -158,6 +163,7 @@ class Simulation:
 
     @property
     def warnings(self) -> list[str]:
+        """The last advance's warnings (the command's ``warning:`` lines)."""
         return list(self._run.warnings)
 
     def summary(self) -> dict:
@@ -231,5 +237,6 @@ class _ProgressLine:
         sys.stderr.flush()
 
     def close(self) -> None:
+        """Ends the line."""
         sys.stderr.write("\n")
         sys.stderr.flush()
