@@ -57,19 +57,9 @@ def read(path: str | os.PathLike) -> Sweep:
         if "points/n0" not in f.datasets:
             raise ValueError(f"{f.path} holds no sweep's points")
         points = {d.split("/", 1)[1]: f[d] for d in f.datasets if d.startswith("points/")}
-        analysis = []
-        if "analysis" in f._file:
-            for name in sorted(f._file["analysis"], key=lambda n: int(n[1:])):
-                analysis.append({k: _plain(v) for k, v in f._file["analysis"][name].attrs.items()})
+        analysis = [f.attributes_of(f"analysis/{name}")
+                    for name in sorted(f.groups("analysis"), key=lambda n: int(n[1:]))]
         return Sweep(points=points, analysis=analysis, summary=dict(f.summary), output=f.path)
-
-
-def _plain(value):
-    if isinstance(value, bytes):
-        return value.decode()
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
 
 
 __all__ = ["Sweep", "sweep", "read"]

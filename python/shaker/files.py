@@ -28,9 +28,8 @@ class RunFile:
         if "run_id" not in self._file.attrs:
             self._file.close()
             raise ValueError(f"{self.path} is not a file shaker wrote (its root has no run_id)")
-        self.attributes = {k: _value(v) for k, v in self._file.attrs.items()}
-        self.summary = ({k: _value(v) for k, v in self._file["summary"].attrs.items()}
-                        if "summary" in self._file else {})
+        self.attributes = self.attributes_of("/")
+        self.summary = self.attributes_of("summary") if "summary" in self._file else {}
         self.datasets = []
         self._file.visititems(lambda name, obj: self.datasets.append(name) if isinstance(obj, h5py.Dataset) else None)
 
@@ -41,6 +40,22 @@ class RunFile:
 
     def __getitem__(self, path: str) -> np.ndarray:
         return self._file[path][()]
+
+    def attributes_of(self, path: str) -> dict:
+        """The attributes of the group or dataset at ``path``, as Python values (text as
+        str, numbers as float or int)."""
+        return {k: _value(v) for k, v in self._file[path].attrs.items()}
+
+    def groups(self, path: str) -> list[str]:
+        """The names of the groups in the group at ``path`` (none where there is no such
+        group)."""
+        if path not in self._file:
+            return []
+        return [k for k, v in self._file[path].items() if isinstance(v, h5py.Group)]
+
+    def ndim(self, path: str) -> int:
+        """The number of dimensions of the dataset at ``path``."""
+        return self._file[path].ndim
 
     def series(self, name: str) -> np.ndarray:
         """``/timeseries/<name>`` as an array."""

@@ -46,8 +46,7 @@ def read(path: str | os.PathLike) -> NormalFormRun:
         if f.attributes.get("engine") != "normal-form":
             raise ValueError(f"{f.path} is not a normal-form run (its engine is {f.attributes.get('engine')!r})")
         series = {d.split("/", 1)[1]: f[d] for d in f.datasets if d.startswith("timeseries/")}
-        parameters = {k: (v.decode() if isinstance(v, bytes) else v.item() if isinstance(v, np.generic) else v)
-                      for k, v in f._file["parameters"].attrs.items()}
+        parameters = f.attributes_of("parameters")
         return NormalFormRun(time=f["u_xt/time"], x=f["u_xt/x"], u=f["u_xt/u"], j=f["u_xt/j"], series=series,
                              parameters=parameters, summary=dict(f.summary), output=f.path)
 

@@ -29,7 +29,7 @@ def run(scene: str, **parameters: object) -> SceneRun:
     summary = sim.run()
     with open_file(sim.output) as f:
         phases = {d.split("/", 1)[1]: f[d] for d in f.datasets
-                  if d.startswith("phases/") and f._file[d].ndim == 1}
+                  if d.startswith("phases/") and f.ndim(d) == 1}
     return SceneRun(summary=summary, series=sim.series(), rho_xt=sim.rho_xt(), phases=phases, output=sim.output)
 
 

@@ -177,13 +177,14 @@ class Simulation:
         a name every series as a dict. Read from the run's output, so a completed run's
         come from its file."""
         if name is None:
-            return {n: self.series(n) for n in self._names()}
-        return self._read(f"/timeseries/{name}")
+            names = self._names()
+            return dict(zip(names, self._read([f"/timeseries/{n}" for n in names])))
+        return self._read([f"/timeseries/{name}"])[0]
 
     def rho_xt(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The density field so far: its row times, bin centres and rho(x, t) (rows x bins),
         every ``rho_every`` in bins of ``rho_bin``."""
-        return self._read("/rho_xt/time"), self._read("/rho_xt/x"), self._read("/rho_xt/rho", rows=True)
+        return tuple(self._read(["/rho_xt/time", "/rho_xt/x", "/rho_xt/rho"], rows={"/rho_xt/rho"}))
 
     def _names(self) -> list[str]:
         if self.completed:
@@ -191,11 +192,13 @@ class Simulation:
                 return sorted(d.split("/", 1)[1] for d in f.datasets if d.startswith("timeseries/"))
         return sorted(self._run.series_names())
 
-    def _read(self, path: str, rows: bool = False) -> np.ndarray:
+    def _read(self, paths: list[str], rows: set[str] = frozenset()) -> list[np.ndarray]:
+        """The datasets at ``paths`` (those in ``rows`` 2D), from the run's output, or from
+        its file (opened once) when it has completed."""
         if self.completed:
             with open_file(self.output) as f:
-                return f[path.lstrip("/")]
-        return self._run.rows(path) if rows else self._run.dataset(path)
+                return [f[p.lstrip("/")] for p in paths]
+        return [self._run.rows(p) if p in rows else self._run.dataset(p) for p in paths]
 
     def state(self) -> dict[str, np.ndarray]:
         """The disks now, by disk id: ``x``, ``y`` (positions, in disk diameters) and
