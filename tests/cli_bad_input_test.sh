@@ -37,6 +37,7 @@ expect_refusal "ly 1 leaves the disks no room" --n 5 --lx 20 --ly 1 --t-end 1 --
 expect_refusal "ly 1.001 leaves a gap of 0.001" --n 5 --lx 20 --ly 1.001 --t-end 1 --t-equil 0
 expect_refusal "tc -1"          "${base[@]}" --n0 0.1 --tc -1
 expect_refusal "t-end 0"        --n0 0.1 --lx 20 --ly 20 --t-end 0
+expect_refusal "no-adapt-skin is out of range" "${base[@]}" --no-adapt-skin=18446744073709551616
 expect_refusal "n0 -0.2"        "${base[@]}" --n0 -0.2
 expect_refusal "bottom-wall: wobbly not in {elastic,thermal,vibrating}" "${base[@]}" --n0 0.1 --bottom-wall wobbly
 expect_refusal "vibration-speed -1 must not be negative" "${base[@]}" --n0 0.1 --bottom-wall vibrating --vibration-speed -1
