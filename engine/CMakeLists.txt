@@ -8,6 +8,7 @@ set(SHAKER_ENGINE_SOURCES
   src/neighbor/kd_tree_list.cpp
   src/neighbor/once_within_tiles.cpp
   src/init/initial_state.cpp
+  src/init/state_file.cpp
   src/io/h5_file.cpp
   src/io/run_output.cpp
   src/io/run_files.cpp

@@ -16,8 +16,8 @@ equation of state and ``shaker.normal_form.solve`` the paper's Eq. 4, in this pr
 docs/python.md has the whole interface.
 """
 from ._shaker import BoxRun as _BoxRun  # noqa: F401  (the compiled core)
-from .files import RunFile, open
+from .files import RunFile, open, write_state
 from . import eos, normal_form, scenes
 from .simulation import SCENES, Simulation, flags_of
 
-__all__ = ["Simulation", "SCENES", "RunFile", "open", "flags_of", "scenes", "eos", "normal_form"]
+__all__ = ["Simulation", "SCENES", "RunFile", "open", "write_state", "flags_of", "scenes", "eos", "normal_form"]

@@ -83,6 +83,34 @@ def _value(v):
     return v
 
 
+def write_state(path: str | os.PathLike, state) -> str:
+    """Writes the disks of ``state`` to a new HDF5 file ``path``, for a run to start from
+    (``Simulation(initial_state=path)``, or ``--initial-state path`` on any scene's
+    command): ``state`` is a dict of ``x``, ``y`` (positions, in diameters), ``vx``, ``vy``
+    (velocities, in the wall's thermal speed) and optionally ``id`` (each disk's id, 0 to
+    N - 1; the arrays' order otherwise), as ``Simulation.state()`` returns; or a
+    Simulation, whose state now is written. Refuses an existing file. Returns the path."""
+    if hasattr(state, "state") and callable(state.state):
+        state = state.state()
+    try:
+        columns = {k: np.ascontiguousarray(state[k], dtype=np.float64) for k in ("x", "y", "vx", "vy")}
+    except KeyError as missing:
+        raise ValueError(f"a state needs x, y, vx and vy; {missing} is missing") from None
+    lengths = {k: v.shape for k, v in columns.items()}
+    if any(len(s) != 1 for s in lengths.values()) or len(set(lengths.values())) != 1:
+        raise ValueError(f"a state's x, y, vx and vy must be 1D arrays of one length, not of shapes {lengths}")
+    path = os.fspath(path)
+    with h5py.File(path, "x") as f:
+        for k, v in columns.items():
+            f[k] = v
+        if "id" in state:
+            ids = np.asarray(state["id"])
+            if ids.shape != columns["x"].shape or (ids.size and (ids.min() < 0 or ids.max() >= ids.size)):
+                raise ValueError("a state's id must hold each disk's id, 0 to N - 1, one per disk")
+            f["id"] = ids.astype(np.uint32)
+    return path
+
+
 def open(path: str | os.PathLike) -> RunFile:  # noqa: A001  (shaker.open, as h5py.File or numpy.load)
     """Reads a file shaker wrote; ValueError, in one line, for any other."""
     return RunFile(path)

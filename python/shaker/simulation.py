@@ -10,7 +10,7 @@ from typing import Iterable, Mapping, Sequence
 import numpy as np
 
 from ._shaker import BoxRun
-from .files import open as open_file
+from .files import open as open_file, write_state
 
 
 def flags_of(parameters: Mapping[str, object]) -> list[str]:
@@ -57,10 +57,18 @@ class Simulation:
     dashes written as underscores). ``out`` (the run's HDF5 file) defaults to ``run.h5`` in
     a new temporary directory. A bad value raises ValueError with the command's one-line
     message. The run is quiet (no progress line) unless ``quiet=False`` is given.
+
+    ``initial_state``: the disks to start from instead of those drawn from ``seed``: a
+    dict of ``x``, ``y``, ``vx``, ``vy`` (and ``id``) arrays, as ``state()`` returns;
+    another Simulation (its disks now); or the path of a file that holds them (written by
+    ``shaker.write_state``, or a run's file with particle snapshots: its last). N is then
+    the state's; the box (``lx``, ``ly``) must hold it. The same as ``--initial-state``.
     """
 
-    def __init__(self, scene: str = "box", **parameters: object) -> None:
-        self._start(scene, flags_of({"quiet": True, **parameters}))
+    def __init__(self, scene: str = "box", initial_state=None, **parameters: object) -> None:
+        if initial_state is not None and not isinstance(initial_state, (str, os.PathLike)):
+            initial_state = write_state(os.path.join(tempfile.mkdtemp(prefix="shaker-"), "state.h5"), initial_state)
+        self._start(scene, flags_of({"quiet": True, "initial_state": initial_state, **parameters}))
 
     @classmethod
     def from_flags(cls, flags: Sequence[str], scene: str = "box") -> "Simulation":

@@ -70,8 +70,9 @@ auto start_engine(const std::string& program, const SceneOptions& o, const std::
       throw std::invalid_argument(files.checkpoint() + ": " + e.what());
     }
   } else {
-    out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
+    // The engine first: a start it refuses (a bad --initial-state) leaves no output begun.
     engine = fresh();
+    out = std::make_unique<RunOutput>(files.out(), RunFiles::new_run_id());
   }
   record_scene(*out, program, o, config);
   if (record) record(*out, *engine);
@@ -89,8 +90,7 @@ auto start_dem_engine(const std::string& program, const SceneOptions& o, const s
   return start_engine<Engine>(
       program, o, config, observers, files,
       [&] {
-        return std::make_unique<Engine>(box.template engine<needs>(initial_state(o.initial_state_spec(), o.box()),
-                                                                   body_force));
+        return std::make_unique<Engine>(box.template engine<needs>(o.initial_particles(), body_force));
       },
       [&](hid_t state) {
         return std::make_unique<Engine>(box.template engine<needs>(read_dem_state(state, box.settings), body_force));
@@ -115,7 +115,7 @@ auto start_ed_engine(const std::string& program, const SceneOptions& o, const st
   auto start = [&]<class Engine>(std::type_identity<Engine>) {
     return start_engine<Engine>(
         program, o, config, observers, files,
-        [&] { return std::make_unique<Engine>(settings, initial_state(o.initial_state_spec(), o.box())); },
+        [&] { return std::make_unique<Engine>(settings, o.initial_particles()); },
         [&](hid_t state) { return std::make_unique<Engine>(settings, read_ed_state(state, settings)); }, {}, use);
   };
   return gravity ? start(std::type_identity<FallingEdEngine>{}) : start(std::type_identity<EdEngine>{});
@@ -144,6 +144,7 @@ int run_box_scene(const std::string& program, const SceneOptions& o, const std::
   // Before any file exists: a signal that comes once the .partial is there is a stop (with
   // a checkpoint), never the default action.
   if (o.check) {
+    if (!o.initial_state_file.empty()) (void)o.initial_particles();  // its disks checked too
     print_checked(program, std::to_string(o.particle_count()) + " disks in " + format_number(o.lx) + " x " +
                                format_number(o.ly) + ", engine " + o.engine + ", to t = " + format_number(o.t_end));
     return 0;

@@ -15,6 +15,7 @@
 #include "scene_options.hpp"
 #include "shaker/io/checkpoint.hpp"
 #include "shaker/io/h5_file.hpp"
+#include "shaker/init/state_file.hpp"
 #include "shaker/io/run_files.hpp"
 
 namespace shaker {
@@ -71,6 +72,13 @@ std::optional<int> parse_into(CLI::App& app, Parse&& parse) {
     throw FlagsRefused(name, "--config: " + what, 2);
   } catch (const CLI::ParseError& e) {
     throw FlagsRefused(name, e.what(), 2);
+  } catch (const std::out_of_range&) {
+    // CLI11 reads the value of a negated switch (--no-adapt-skin=N) with std::stoll and
+    // lets its range error through.
+    std::string switches;
+    for (const CLI::Option* option : app.get_options())
+      for (const std::string& negated : option->get_fnames()) switches += (switches.empty() ? "--" : ", --") + negated;
+    throw FlagsRefused(name, "a value given to " + switches + " is out of range: a switch takes true or false", 2);
   }
   // CLI11 reads an empty value as 0 (`--q ''` would run an elastic gas).
   for (const CLI::Option* option : app.get_options()) {
@@ -279,7 +287,7 @@ std::vector<std::pair<std::string, std::string>> preset_defaults(const CLI::App&
 }  // namespace
 
 std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
-                                       const SceneOptions& o, std::string& config_text,
+                                       SceneOptions& o, std::string& config_text,
                                        const std::vector<ScenePreset>& presets) {
   try {
     return read_scene_options(declare, argc, argv, o, config_text, presets);
@@ -289,13 +297,12 @@ std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& dec
   }
 }
 
-std::optional<int> read_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
-                                      const SceneOptions& o, std::string& config_text,
-                                      const std::vector<ScenePreset>& presets) {
-  CLI::App first;
-  declare(first);
-  if (auto code = parse_into(first, [&] { first.parse(argc, argv); })) return code;
-  config_text = config_text_of(first);
+namespace {
+
+// The flags of the command line `first` layered over a preset's or a stopped run's.
+std::optional<int> layer_under_command_line(const std::function<void(CLI::App&)>& declare, const CLI::App& first,
+                                            const SceneOptions& o, std::string& config_text,
+                                            const std::vector<ScenePreset>& presets) {
   if (!o.resume) {
     if (presets.empty()) {
       // Parsed again only where a bin's default must be fitted to the box.
@@ -347,6 +354,47 @@ std::optional<int> read_scene_options(const std::function<void(CLI::App&)>& decl
                                    (it == was.end() ? std::string("(unset)") : it->second.first), 1);
     }
   }
+  return std::nullopt;
+}
+
+// The number of disks --initial-state starts the run with: the file's, or a continued
+// run's own (its checkpoint's: the file may be gone). The flags that would set the disks
+// otherwise are refused beside it; --n, if given, must be the file's count.
+std::size_t initial_state_count(const CLI::App& first, const SceneOptions& o) {
+  const std::string name = first.get_name(), file = o.initial_state_file;
+  if (o.resume) {
+    const std::string checkpoint = checkpoint_path_for(RunFiles::resolve(o.out));
+    const LoadedCheckpoint saved = read_checkpoint(checkpoint);
+    const h5::Handle engine = h5::open_group(saved.file.id(), "/engine");
+    return h5::length(engine.get(), "x");
+  }
+  for (const char* flag : {"--n0", "--nucleus", "--nucleus-density", "--initial-temperature"})
+    if (first.count(flag) > 0)
+      throw FlagsRefused(name, std::string(flag) + " cannot be given with --initial-state " + file +
+                                   ": the file's disks are the start", 2);
+  std::size_t count = 0;
+  try {
+    count = state_file_count(file);
+  } catch (const std::invalid_argument& e) {
+    throw FlagsRefused(name, "--initial-state " + std::string(e.what()), 2);
+  }
+  if (o.n && *o.n != count)
+    throw FlagsRefused(name, "--n " + std::to_string(*o.n) + " is not the " + std::to_string(count) +
+                                 " disks of --initial-state " + file, 2);
+  return count;
+}
+
+}  // namespace
+
+std::optional<int> read_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
+                                      SceneOptions& o, std::string& config_text,
+                                      const std::vector<ScenePreset>& presets) {
+  CLI::App first;
+  declare(first);
+  if (auto code = parse_into(first, [&] { first.parse(argc, argv); })) return code;
+  config_text = config_text_of(first);
+  if (auto code = layer_under_command_line(declare, first, o, config_text, presets)) return code;
+  if (!o.initial_state_file.empty()) o.initial_state_count = initial_state_count(first, o);
   return std::nullopt;
 }
 

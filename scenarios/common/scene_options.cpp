@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/output_flags.hpp"
+#include "shaker/init/state_file.hpp"
 
 namespace shaker {
 
@@ -26,6 +27,7 @@ void require(bool ok, const std::string& message) {
 
 
 std::size_t BoxOptions::particle_count() const {
+  if (initial_state_count) return *initial_state_count;
   if (n) return *n;
   // n0 is the density of the gas around a planted nucleus, which holds its share on top.
   const double planted = std::clamp(nucleus, 0.0, lx) * (1 - nucleus_density);
@@ -40,6 +42,27 @@ WallParameters SceneOptions::bottom_wall_parameters() const {
           .vibration_speed = vibration_speed,
           .vibration_frequency = vibration_frequency,
           .seed = seed};
+}
+
+double SceneOptions::fastest_expected_impact() const {
+  return fastest_impact_speed * std::sqrt(std::max(driving_temperature(), initial_temperature));
+}
+
+Particles SceneOptions::initial_particles() const {
+  if (initial_state_file.empty()) return initial_state(initial_state_spec(), box());
+  Particles p = read_state_file(initial_state_file);
+  // A box narrower than the state's would fold its disks onto each other.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (std::isfinite(p.x[i]) && !(p.x[i] >= -1 && p.x[i] <= lx + 1))
+      throw std::invalid_argument("--initial-state " + initial_state_file + ": disk " + std::to_string(i) + " at x = " +
+                                  format_number(p.x[i]) + " is outside the box's [0, " + format_number(lx) +
+                                  "): the state is of another box (--lx)");
+  // A soft-disk state holds the overlaps of its contacts; deeper ones would start with
+  // more energy stored than the fastest impact brings.
+  const double max_overlap = engine == "dem" ? fastest_expected_impact() * tc / M_PI : 0;
+  if (const std::string problem = starting_state_problem(p, box(), max_overlap); !problem.empty())
+    throw std::invalid_argument("--initial-state " + initial_state_file + ": " + problem);
+  return p;
 }
 
 ContactSpec SceneOptions::contact() const {
@@ -157,6 +180,9 @@ void add_box_options(CLI::App& app, BoxOptions& o) {
   app.add_option("--nucleus-density", o.nucleus_density,
                  "the planted band's density, as a share of the rest's, in [0, 1)")
       ->capture_default_str();
+  app.add_option("--initial-state", o.initial_state_file,
+                 "start from the disks in this HDF5 file (x, y, vx, vy and id at its root, or a run's last "
+                 "snapshot) instead of drawing them from --seed; N is theirs");
   app.add_option("--rho-every", o.rho_every, "interval of rho(x, t) rows")->capture_default_str();
   app.add_option("--rho-bin", o.rho_bin, "bin width of rho(x, t) [sigma]")->capture_default_str();
   app.add_option("--profile-bin", o.profile_bin, "bin height of the y profiles [sigma]")->capture_default_str();

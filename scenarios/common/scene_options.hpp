@@ -81,6 +81,11 @@ struct BoxOptions {
   // disks are shared out.
   double nucleus = 0;
   double nucleus_density = 0.3;
+  // --initial-state: the starting disks read from this file (init/state_file.hpp) instead
+  // of drawn from the seed; their count, set once the flags are read (from the file, or
+  // from a continued run's checkpoint), is then the run's N.
+  std::string initial_state_file;
+  std::optional<std::size_t> initial_state_count;
   // Fields across the box.
   double rho_every = 10;
   double rho_bin = 4;
@@ -101,10 +106,17 @@ struct SceneOptions : RunOptions, BoxOptions {
   WallParameters bottom_wall_parameters() const;
   // The contact law's spec; hard-disk matching covers the fastest expected impacts.
   ContactSpec contact() const;
-  // The fresh start's disks.
+  // The fresh start's disks, when drawn from the seed.
   InitialStateSpec initial_state_spec() const {
     return {particle_count(), initial_temperature, seed, {nucleus, nucleus_density}};
   }
+  // The fresh start's disks: drawn from the seed, or read from --initial-state and checked
+  // (in the box, no overlap deeper than the contact law's at the fastest expected impact;
+  // none for the hard disks). Throws std::invalid_argument naming the file and the disk.
+  Particles initial_particles() const;
+  // The relative normal speed of the fastest impacts this run expects (fastest_impact_speed
+  // thermal speeds of the hotter of the wall's drive and the initial gas).
+  double fastest_expected_impact() const;
 };
 
 // Registers the shared flags (the run's, then the box's) on `app`, with defaults, units
@@ -167,7 +179,7 @@ inline constexpr double max_gravity = 1e3;
 // differ from them; a flag the checkpointed run did not have must be at its default. Otherwise, where the scene has `presets`, the flags of the preset
 // o.preset names are the defaults. `config_text` receives the flags in effect.
 std::optional<int> parse_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
-                                       const SceneOptions& o, std::string& config_text,
+                                       SceneOptions& o, std::string& config_text,
                                        const std::vector<ScenePreset>& presets = {});
 
 // A command line refused while it was read: what is wrong (one line, without the
@@ -183,7 +195,7 @@ struct FlagsRefused : std::invalid_argument {
 // parse_scene_options for a caller that says the refusal itself (the Python module):
 // throws FlagsRefused instead of printing it; --help still prints and returns 0.
 std::optional<int> read_scene_options(const std::function<void(CLI::App&)>& declare, int argc, char** argv,
-                                      const SceneOptions& o, std::string& config_text,
+                                      SceneOptions& o, std::string& config_text,
                                       const std::vector<ScenePreset>& presets = {});
 
 // The key=value lines of a config text that set the trajectory (all but --t-end,

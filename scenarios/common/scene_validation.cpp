@@ -84,7 +84,9 @@ void validate(const SceneOptions& o) {
   if (o.n0) require(*o.n0 > 0, "--n0 " + str(*o.n0) + " must be positive");
   // The flag that sets the number of disks, as the user gave it.
   std::string count_flag = o.n ? "--n " + std::to_string(*o.n) : "--n0 " + str(o.n0.value_or(o.default_density));
-  if (!o.n && o.nucleus > 0)
+  if (!o.initial_state_file.empty())
+    count_flag = "--initial-state " + o.initial_state_file;
+  else if (!o.n && o.nucleus > 0)
     count_flag += " around --nucleus " + str(o.nucleus) + " of --nucleus-density " + str(o.nucleus_density);
   require(o.particle_count() > 0, count_flag + " puts no disk in the box");
   require(o.particle_count() < std::numeric_limits<std::uint32_t>::max(),
@@ -141,7 +143,7 @@ void validate(const SceneOptions& o) {
   require(o.t_end / dt < 9e15, "--t-end " + str(o.t_end) + " needs more than 9e15 steps of " + str(dt));
   require(o.sample_every >= dt, "--sample-every " + str(o.sample_every) + " is shorter than the time step " + str(dt));
   require(o.rho_every >= dt, "--rho-every " + str(o.rho_every) + " is shorter than the time step " + str(dt));
-  const double fastest = fastest_impact_speed * std::sqrt(std::max(o.driving_temperature(), o.initial_temperature));
+  const double fastest = o.fastest_expected_impact();
   // A wall reflects a disk where a hard disk would be; if the gap between a disk and the
   // two walls is shorter than a step of a fast disk, the reflection lands past the other
   // wall.
