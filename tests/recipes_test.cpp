@@ -3,6 +3,7 @@
 // newcomer would write them, plugged into the engine without touching it.
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <string_view>
@@ -54,6 +55,7 @@ static_assert(WallRule<DampedRule>);
 struct SampleCounter {
   static constexpr PairNeeds pair_needs{};
   static constexpr const char* name = "sample_counter";
+  static constexpr std::array<const char*, 0> outputs{};
   int samples = 0;
   void sample(const SampleView&, RunOutput&) { ++samples; }
   void summarize(const SampleView&, Summary& summary) const { summary.add("samples", samples); }

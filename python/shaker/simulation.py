@@ -58,6 +58,14 @@ class Simulation:
     a new temporary directory. A bad value raises ValueError with the command's one-line
     message. The run is quiet (no progress line) unless ``quiet=False`` is given.
 
+    ``observers``: the names of the observers to read (``"temperature"``, ``"pressure"``,
+    ``"collisions"``, ``"energy_balance"``, ``"profiles"``, ``"density_field"``,
+    ``"snapshots"``, and the phase scenes' ``"phases"``). The run gets the fewest of the
+    compiled observer sets that hold them: the scene's own (every one, as the command; the
+    default), or, when none of pressure, collisions and energy_balance is asked for, the
+    set without them, whose time-stepped engine then accumulates no pair tallies in its
+    force loop (its summary lacks their lines; the trajectory and digest are the same).
+
     ``initial_state``: the disks to start from instead of those drawn from ``seed``: a
     dict of ``x``, ``y``, ``vx``, ``vy`` (and ``id``) arrays, as ``state()`` returns;
     another Simulation (its disks now); or the path of a file that holds them (written by
@@ -65,28 +73,32 @@ class Simulation:
     the state's; the box (``lx``, ``ly``) must hold it. The same as ``--initial-state``.
     """
 
-    def __init__(self, scene: str = "box", initial_state=None, **parameters: object) -> None:
+    def __init__(self, scene: str = "box", initial_state=None, observers: Iterable[str] | None = None,
+                 **parameters: object) -> None:
         if initial_state is not None and not isinstance(initial_state, (str, os.PathLike)):
             initial_state = write_state(os.path.join(tempfile.mkdtemp(prefix="shaker-"), "state.h5"), initial_state)
-        self._start(scene, flags_of({"quiet": True, "initial_state": initial_state, **parameters}))
+        self._start(scene, flags_of({"quiet": True, "initial_state": initial_state, **parameters}), observers)
 
     @classmethod
-    def from_flags(cls, flags: Sequence[str], scene: str = "box") -> "Simulation":
+    def from_flags(cls, flags: Sequence[str], scene: str = "box",
+                   observers: Iterable[str] | None = None) -> "Simulation":
         """The run the scene's command (``shaker-box FLAGS...``, ``shaker-bubble FLAGS...``)
         would make, from its command line without the program's name; with ``--resume``,
         the stopped run on ``--out``, continued."""
         sim = cls.__new__(cls)
-        sim._start(scene, list(flags))
+        sim._start(scene, list(flags), observers)
         return sim
 
-    def _start(self, scene: str, flags: list[str]) -> None:
+    def _start(self, scene: str, flags: list[str], observers: Iterable[str] | None) -> None:
         if scene not in SCENES:
             raise ValueError(f"scene {scene!r} is not one of {', '.join(SCENES)}")
+        if isinstance(observers, str):
+            observers = [observers]
         if not any(f == "--out" or f.startswith("--out=") for f in flags):
             flags = flags + ["--out", os.path.join(tempfile.mkdtemp(prefix="shaker-"), "run.h5")]
         self.scene = scene
         self.flags = list(flags)
-        self._run = BoxRun.start(scene, self.flags)
+        self._run = BoxRun.start(scene, self.flags, list(observers or []))
 
     # Running
     def advance_to(self, t: float, progress=None) -> None:
@@ -173,6 +185,39 @@ class Simulation:
     def warnings(self) -> list[str]:
         """The last advance's warnings (the command's ``warning:`` lines)."""
         return list(self._run.warnings)
+
+    @property
+    def observers(self) -> list[str]:
+        """The names of the run's observers, in the scene's order."""
+        return [name for name, _ in self._run.observers()]
+
+    def observe(self, name: str) -> dict[str, np.ndarray]:
+        """What the observer ``name`` has written so far, as arrays keyed by dataset: its
+        time series with their ``time`` (``observe("temperature")["temperature_x"]``), or
+        its group's datasets by their path in the group (``observe("density_field")``:
+        ``time``, ``x``, ``rho``; ``observe("phases")``: ``time``, ``bubbles``, ...;
+        ``observe("snapshots")``: ``000000/x``, ...). Units as in docs/output.md. An observer
+        that writes at the end only (``profiles``) has nothing before the run completes."""
+        outputs = dict(self._run.observers())
+        if name not in outputs:
+            raise ValueError(f"observer {name!r} is not one of this run's: {', '.join(outputs)}")
+        paths = self._paths()
+        wanted: list[str] = []
+        for out in outputs[name]:
+            if out.startswith("/timeseries/"):
+                wanted += [p for p in ("/timeseries/time", out) if p in paths and p not in wanted]
+            else:
+                wanted += [p for p in paths if p.startswith(out + "/")]
+        arrays = self._read(wanted, rows={p for p in wanted if paths.get(p) == 2})
+        return {(p.rsplit("/", 1)[1] if p.startswith("/timeseries/") else p.split("/", 2)[2]): a
+                for p, a in zip(wanted, arrays)}
+
+    def _paths(self) -> dict[str, int]:
+        """Every dataset the run has written so far: path -> number of dimensions."""
+        if self.completed:
+            with open_file(self.output) as f:
+                return {"/" + d: f.ndim(d) for d in f.datasets}
+        return dict(self._run.datasets())
 
     def summary(self) -> dict:
         """The summary the command prints, keyed exactly as printed (``"state digest"``,

@@ -3,6 +3,7 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -94,11 +95,28 @@ class BoxRunOf final : public LiveRun {
   }
   const std::vector<std::string>& warnings() const override { return last_.warnings; }
 
+  std::vector<ObserverOutputs> observers() const override {
+    return std::apply(
+        [](const auto&... obs) {
+          const auto one = [](const auto& ob) {
+            using Obs = std::decay_t<decltype(ob)>;
+            return ObserverOutputs{Obs::name, std::vector<std::string>(Obs::outputs.begin(), Obs::outputs.end())};
+          };
+          return std::vector<ObserverOutputs>{one(obs)...};
+        },
+        observers_);
+  }
+
   std::vector<std::string> series_names() override {
     std::vector<std::string> names;
     for (const auto& [path, rows] : out_->row_counts())
       if (path.starts_with("/timeseries/")) names.push_back(path.substr(12));
     return names;
+  }
+  std::vector<std::pair<std::string, int>> datasets() override {
+    if (completed_) throw std::invalid_argument("the run has completed; read its file with shaker.open");
+    out_->flush();
+    return h5::datasets(out_->file());
   }
   std::vector<double> dataset(const std::string& path) override {
     return h5::read_doubles(readable(path), path);
@@ -128,6 +146,43 @@ class BoxRunOf final : public LiveRun {
 
 namespace {
 
+// The names of a tuple of observers.
+template <class Observers>
+std::vector<std::string> names_of(const Observers& observers) {
+  return std::apply([](const auto&... obs) { return std::vector<std::string>{std::decay_t<decltype(obs)>::name...}; },
+                    observers);
+}
+
+bool holds_all(const std::vector<std::string>& set, const std::vector<std::string>& names) {
+  return std::ranges::all_of(names, [&](const std::string& n) { return std::ranges::find(set, n) != set.end(); });
+}
+
+// Whether the fewer observers (`lean`) serve: they hold every name asked for, or, for a
+// continued run asked for none, its checkpoint saved no other.
+bool lean_serves(const SceneOptions& o, const std::vector<std::string>& full, const std::vector<std::string>& lean,
+                 const std::vector<std::string>& asked) {
+  const auto listed = [](const std::vector<std::string>& names) {
+    std::string text;
+    for (const std::string& n : names) text += (text.empty() ? "" : ", ") + n;
+    return text;
+  };
+  for (const std::string& name : asked)
+    if (!holds_all(full, {name}))
+      throw std::invalid_argument("observers: " + name + " is not one of this scene's: " + listed(full));
+  std::optional<bool> saved_lean;
+  if (o.resume) {
+    const LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(RunFiles::resolve(o.out)));
+    saved_lean = true;
+    for (const std::string& name : full)
+      if (!holds_all(lean, {name}) && h5::exists(saved.file.id(), "/observers/" + name)) saved_lean = false;
+  }
+  if (asked.empty()) return saved_lean.value_or(false);
+  const bool lean_holds = holds_all(lean, asked);
+  if (saved_lean && *saved_lean && !lean_holds)
+    throw std::invalid_argument("observers: the stopped run was made with " + listed(lean) + " only");
+  return saved_lean.value_or(lean_holds);
+}
+
 // The run of `o` with `observers`, its output claimed, its engine started or continued.
 template <class Observers>
 std::unique_ptr<LiveRun> start_live(const std::string& program, const SceneOptions& o, const std::string& config,
@@ -144,7 +199,8 @@ std::unique_ptr<LiveRun> start_live(const std::string& program, const SceneOptio
 
 }  // namespace
 
-std::unique_ptr<LiveRun> start_run(const std::string& scene, const std::vector<std::string>& flags) {
+std::unique_ptr<LiveRun> start_run(const std::string& scene, const std::vector<std::string>& flags,
+                                   const std::vector<std::string>& observers) {
   SceneOptions o;
   std::string config;
   if (scene == "box") {
@@ -155,6 +211,9 @@ std::unique_ptr<LiveRun> start_run(const std::string& scene, const std::vector<s
     if (read_scene_options(declare, line.argc(), line.argv.data(), o, config)) return nullptr;
     validate(o);
     const std::optional<UniformGravity> gravity = effects.checked(o);
+    if (lean_serves(o, names_of(box_observers(o, effects)), names_of(box_observers_without_pair_tallies(o, effects)),
+                    observers))
+      return start_live(program, o, config, box_observers_without_pair_tallies(o, effects), gravity);
     return start_live(program, o, config, box_observers(o, effects), gravity);
   }
   const PhaseScene& phase = phase_scene(scene);
@@ -169,8 +228,12 @@ std::unique_ptr<LiveRun> start_run(const std::string& scene, const std::vector<s
     throw std::invalid_argument("--ensemble " + std::to_string(f.ensemble.members) +
                                 ": an ensemble runs its members as processes; run it with " + phase.program +
                                 " (or a loop of Simulations over seeds)");
-  return start_live(phase.program, o, config, box_observers(o, f.effects, PhaseObserver{f.phases}),
-                    f.effects.checked(o));
+  const std::optional<UniformGravity> gravity = f.effects.checked(o);
+  if (lean_serves(o, names_of(box_observers(o, f.effects, PhaseObserver{f.phases})),
+                  names_of(box_observers_without_pair_tallies(o, f.effects, PhaseObserver{f.phases})), observers))
+    return start_live(phase.program, o, config,
+                      box_observers_without_pair_tallies(o, f.effects, PhaseObserver{f.phases}), gravity);
+  return start_live(phase.program, o, config, box_observers(o, f.effects, PhaseObserver{f.phases}), gravity);
 }
 
 }  // namespace shaker::python

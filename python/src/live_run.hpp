@@ -47,12 +47,21 @@ class LiveRun {
   virtual Summary summary() = 0;
   // The last advance's warnings (the command's `warning:` lines).
   virtual const std::vector<std::string>& warnings() const = 0;
+  // The run's observers, in the scene's order: each one's name and the paths of the
+  // datasets and groups of the run's file it writes.
+  struct ObserverOutputs {
+    std::string name;
+    std::vector<std::string> outputs;
+  };
+  virtual std::vector<ObserverOutputs> observers() const = 0;
 
   // What the run has written so far (docs/output.md), read back from its output: the
   // names of /timeseries, one 1D dataset ("/timeseries/temperature", "/rho_xt/time") and
   // one 2D dataset ("/rho_xt/rho", row after row). Throws std::invalid_argument for a
   // path the run has not written.
   virtual std::vector<std::string> series_names() = 0;
+  // Every dataset written so far, by path, with its number of dimensions.
+  virtual std::vector<std::pair<std::string, int>> datasets() = 0;
   virtual std::vector<double> dataset(const std::string& path) = 0;
   virtual h5::Rows rows(const std::string& path) = 0;
 
@@ -76,6 +85,14 @@ class LiveRun {
 // command line less the program) describe, started or, with --resume, continued from its
 // checkpoint; the output claimed on --out. Throws FlagsRefused or std::invalid_argument
 // with the command's one-line message. --help prints the help and returns nullptr.
-std::unique_ptr<LiveRun> start_run(const std::string& scene, const std::vector<std::string>& flags);
+//
+// `observers`, by name, are those the caller reads; the run gets the fewest of the
+// compiled sets that hold them: the scene's own (every observer, as the command), or,
+// when none of them reads pair tallies, the set without those observers, whose engine
+// accumulates no tallies in its force loop (box_observers_without_pair_tallies). Empty:
+// the scene's own, or a continued run's (its checkpoint's). Throws std::invalid_argument
+// for a name the scene does not have, and for a continued run that lacks one.
+std::unique_ptr<LiveRun> start_run(const std::string& scene, const std::vector<std::string>& flags,
+                                   const std::vector<std::string>& observers = {});
 
 }  // namespace shaker::python

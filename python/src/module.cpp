@@ -102,18 +102,18 @@ PYBIND11_MODULE(_shaker, m) {
   py::class_<LiveRun>(m, "BoxRun", "A run of a box scene, advanced on demand")
       .def_static(
           "start",
-          [](const std::string& scene, const std::vector<std::string>& flags) {
+          [](const std::string& scene, const std::vector<std::string>& flags, const std::vector<std::string>& observers) {
             std::unique_ptr<LiveRun> run;
             {
               py::gil_scoped_release release;
-              run = shaker::python::start_run(scene, flags);
+              run = shaker::python::start_run(scene, flags, observers);
             }
             if (!run) throw std::invalid_argument("--help: the flags were printed; no run was made");
             return run;
           },
-          py::arg("scene"), py::arg("flags"),
+          py::arg("scene"), py::arg("flags"), py::arg("observers") = std::vector<std::string>{},
           "Starts (or with --resume continues) the run of the scene (box, bubble, coarsening, dense-nucleation, "
-          "tilted) that its command's flags describe")
+          "tilted) that its command's flags describe, with the fewest compiled observers that hold `observers`")
       .def(
           "advance_to",
           [](LiveRun& run, double t, py::object progress) {
@@ -161,8 +161,16 @@ PYBIND11_MODULE(_shaker, m) {
       .def_property_readonly("output", [](LiveRun& r) { return idle(r).output(); })
       .def_property_readonly("config", [](LiveRun& r) { return idle(r).config(); })
       .def_property_readonly("warnings", [](LiveRun& r) { return idle(r).warnings(); })
+      .def("observers",
+           [](LiveRun& r) {
+             std::vector<std::pair<std::string, std::vector<std::string>>> named;
+             for (auto& [name, outputs] : idle(r).observers()) named.emplace_back(name, outputs);
+             return named;
+           },
+           "The run's observers: (name, the paths it writes) in the scene's order")
       .def("summary", [](LiveRun& r) { return summary_dict(idle(r).summary()); })
       .def("series_names", [](LiveRun& r) { return idle(r).series_names(); })
+      .def("datasets", [](LiveRun& r) { return idle(r).datasets(); }, "(path, dimensions) of every dataset so far")
       .def("dataset", [](LiveRun& r, const std::string& path) { return array_of(idle(r).dataset(path)); })
       .def("rows",
            [](LiveRun& r, const std::string& path) {

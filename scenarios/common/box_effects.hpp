@@ -45,4 +45,14 @@ auto box_observers(const SceneOptions& o, const BoxEffects& effects, Extra... ex
                     SnapshotObserver{effects.snapshot_every}, std::move(extra)...};
 }
 
+// The same less the observers that read pair tallies (pressure: the virial; collisions:
+// the contacts begun; energy balance: the energy lost in contacts), which the time-stepped
+// engine otherwise accumulates in every step's force loop: what the others cost is paid
+// at the samples only. The run's trajectory is the same.
+template <class... Extra>
+auto box_observers_without_pair_tallies(const SceneOptions& o, const BoxEffects& effects, Extra... extra) {
+  return std::tuple{TemperatureObserver{}, ProfileObserver{o.profile_bin}, DensityFieldObserver{o.rho_bin},
+                    SnapshotObserver{effects.snapshot_every}, std::move(extra)...};
+}
+
 }  // namespace shaker

@@ -109,7 +109,13 @@ template <class... Obs>
 void load_observers(hid_t checkpoint, std::tuple<Obs...>& observers, RunOutput& out) {
   std::apply([&](auto&... obs) {
     auto one = [&](auto& ob) {
-      h5::Handle g = h5::open_group(checkpoint, std::string("/observers/") + std::decay_t<decltype(ob)>::name);
+      const std::string group = std::string("/observers/") + std::decay_t<decltype(ob)>::name;
+      // A run made with fewer observers (a Python Simulation's observers=) saved none.
+      if (!h5::exists(checkpoint, "/observers") || !h5::exists(checkpoint, group))
+        throw std::invalid_argument(std::string("the checkpoint holds no state of the observer ") +
+                                    std::decay_t<decltype(ob)>::name +
+                                    ": its run was made with fewer observers; continue it as it was made");
+      h5::Handle g = h5::open_group(checkpoint, group);
       ob.load(g.get(), out);
     };
     (one(obs), ...);

@@ -379,6 +379,20 @@ std::vector<std::uint64_t> read_uint64s(hid_t loc, const std::string& name, std:
   return read_1d<std::uint64_t>(loc, name, H5T_NATIVE_UINT64, count);
 }
 bool exists(hid_t loc, const std::string& name) { return H5Lexists(loc, name.c_str(), H5P_DEFAULT) > 0; }
+std::vector<std::pair<std::string, int>> datasets(hid_t loc) {
+  std::vector<std::pair<std::string, int>> found;
+  const auto visit = [](hid_t object, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+    if (info->type != H5O_TYPE_DATASET) return 0;
+    Handle set(H5Dopen2(object, name, H5P_DEFAULT));
+    Handle space(H5Dget_space(set.get()));
+    static_cast<std::vector<std::pair<std::string, int>>*>(data)->emplace_back(
+        std::string("/") + name, H5Sget_simple_extent_ndims(space.get()));
+    return 0;
+  };
+  check(H5Ovisit2(loc, H5_INDEX_NAME, H5_ITER_INC, visit, &found, H5O_INFO_BASIC), "list the datasets");
+  return found;
+}
+
 bool has_attribute(hid_t loc, const std::string& name) { return H5Aexists(loc, name.c_str()) > 0; }
 void remove(hid_t loc, const std::string& name) { check(H5Ldelete(loc, name.c_str(), H5P_DEFAULT), "delete " + name); }
 

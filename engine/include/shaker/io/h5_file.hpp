@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace shaker::h5 {
@@ -102,6 +103,8 @@ struct Rows {
 };
 Rows read_double_rows(hid_t loc, const std::string& name);
 bool exists(hid_t loc, const std::string& name);  // a link (group or dataset)
+// Every dataset under `loc`, by its absolute path, with its number of dimensions.
+std::vector<std::pair<std::string, int>> datasets(hid_t loc);
 bool has_attribute(hid_t loc, const std::string& name);
 void remove(hid_t loc, const std::string& name);
 

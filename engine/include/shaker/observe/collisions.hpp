@@ -1,6 +1,8 @@
 #pragma once
 // Disk-disk collisions (contacts begun) and the collision rate per particle,
 // 2 N_coll / (N t): each collision counted for both partners. Wall hits apart.
+#include <array>
+
 #include "shaker/io/run_output.hpp"
 #include "shaker/observe/sample_view.hpp"
 #include "shaker/observe/window.hpp"
@@ -12,6 +14,7 @@ class CollisionObserver {
  public:
   static constexpr PairNeeds pair_needs{.contacts = true};
   static constexpr const char* name = "collisions";
+  static constexpr std::array<const char*, 2> outputs{"/timeseries/collisions", "/timeseries/bottom_wall_hits"};
 
   void sample(const SampleView& s, RunOutput& out) {
     window_.open_if_due(s.ledger, s.in_window);

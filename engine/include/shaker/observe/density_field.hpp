@@ -1,6 +1,7 @@
 #pragma once
 // The vertically averaged density rho(x, t) = (1/Ly) integral n(x, y, t) dy in bins along
 // x, one row per sample, appended to /rho_xt/rho (chunked, compressed, extendable).
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -15,6 +16,7 @@ class DensityFieldObserver {
   static constexpr PairNeeds pair_needs{};
   static constexpr bool field_cadence = true;  // sampled at the field interval
   static constexpr const char* name = "density_field";
+  static constexpr std::array<const char*, 1> outputs{"/rho_xt"};
 
   explicit DensityFieldObserver(double bin_width = 4) : bin_width_(bin_width) {}
 

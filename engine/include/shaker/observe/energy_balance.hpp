@@ -2,6 +2,8 @@
 // Energy given by the walls and lost in contacts, as cumulative series and as mean powers
 // over the window; in a steady state the two powers balance. Under gravity the summary
 // also has the mean power of gravity, the third term of the books.
+#include <array>
+
 #include "shaker/io/run_output.hpp"
 #include "shaker/observe/sample_view.hpp"
 #include "shaker/observe/window.hpp"
@@ -13,6 +15,7 @@ class EnergyBalanceObserver {
  public:
   static constexpr PairNeeds pair_needs{.dissipation = true};
   static constexpr const char* name = "energy_balance";
+  static constexpr std::array<const char*, 2> outputs{"/timeseries/injected_energy", "/timeseries/dissipated_energy"};
 
   void sample(const SampleView& s, RunOutput& out) {
     window_.open_if_due(s.ledger, s.in_window);

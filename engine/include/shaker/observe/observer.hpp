@@ -18,6 +18,9 @@ template <class O>
 concept Observer = requires(O o, const O& co, const SampleView& v, RunOutput& out, Summary& summary, hid_t group) {
   { O::pair_needs } -> std::convertible_to<PairNeeds>;  // the pair tallies it reads from the ledger
   { O::name } -> std::convertible_to<std::string_view>;  // its checkpoint group
+  // The datasets and groups of the run's file it writes (docs/output.md), by path.
+  { O::outputs.size() } -> std::convertible_to<std::size_t>;
+  { O::outputs[0] } -> std::convertible_to<std::string_view>;
   o.sample(v, out);                                      // at each sampling time
   co.summarize(v, summary);                              // the summary lines, however the run ended
   co.save(group);                                        // its accumulators, into a checkpoint

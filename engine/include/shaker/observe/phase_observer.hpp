@@ -21,6 +21,7 @@
 // densification fronts run away from its centre) and, after they have met, `size
 // oscillation period` and `size oscillation damping time` (analysis/bubble_dynamics.hpp;
 // nan where the run shows none).
+#include <array>
 #include <deque>
 #include <optional>
 #include <span>
@@ -49,6 +50,7 @@ class PhaseObserver {
   static constexpr PairNeeds pair_needs{};
   static constexpr bool field_cadence = true;
   static constexpr const char* name = "phases";
+  static constexpr std::array<const char*, 1> outputs{"/phases"};
 
   explicit PhaseObserver(const PhaseSettings& s = {});
 

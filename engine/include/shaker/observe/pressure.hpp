@@ -3,6 +3,8 @@
 // kinetic part sampled, the collisional virial integrated over every step of the window.
 // And, as an independent check, the pressure on the top wall: the normal momentum it gave
 // the disks over the window, per time and length (p_yy at y = Ly).
+#include <array>
+
 #include "shaker/io/run_output.hpp"
 #include "shaker/observe/sample_view.hpp"
 #include "shaker/observe/window.hpp"
@@ -15,6 +17,7 @@ class PressureObserver {
  public:
   static constexpr PairNeeds pair_needs{.virial = true};
   static constexpr const char* name = "pressure";
+  static constexpr std::array<const char*, 1> outputs{"/timeseries/pxx_kinetic"};
 
   void sample(const SampleView& s, RunOutput& out) {
     window_.open_if_due(s.ledger, s.in_window);

@@ -1,6 +1,7 @@
 #pragma once
 // Vertical profiles over the window: number density n(y), and Tx(y), Ty(y) with each
 // bin's own mean velocity subtracted.
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,7 @@ class ProfileObserver {
  public:
   static constexpr PairNeeds pair_needs{};
   static constexpr const char* name = "profiles";
+  static constexpr std::array<const char*, 1> outputs{"/profiles"};
 
   explicit ProfileObserver(double bin_width = 1) : bin_width_(bin_width) {}
 

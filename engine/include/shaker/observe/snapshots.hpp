@@ -1,6 +1,7 @@
 #pragma once
 // Optional particle snapshots (positions, velocities at the sample time, ids) under
 // /snapshots/NNNNNN, with the time as an attribute; XDMF-free so h5py reads them directly.
+#include <array>
 #include <cstdio>
 #include <vector>
 
@@ -16,6 +17,7 @@ class SnapshotObserver {
   static constexpr PairNeeds pair_needs{};
   static constexpr bool field_cadence = true;
   static constexpr const char* name = "snapshots";
+  static constexpr std::array<const char*, 1> outputs{"/snapshots"};
 
   // interval 0: no snapshots.
   explicit SnapshotObserver(double interval = 0) : interval_(interval) {}

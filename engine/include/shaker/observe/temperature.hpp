@@ -3,6 +3,7 @@
 // components Tx = <vx^2>, Ty = <vy^2> (the box has no mean flow along y and P_x is
 // conserved, so the lab frame is the frame of the system up to the centre-of-mass drift,
 // which is subtracted).
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,7 @@ class TemperatureObserver {
  public:
   static constexpr PairNeeds pair_needs{};
   static constexpr const char* name = "temperature";
+  static constexpr std::array<const char*, 4> outputs{"/timeseries/temperature", "/timeseries/temperature_x", "/timeseries/temperature_y", "/timeseries/momentum_x"};
 
   void sample(const SampleView& s, RunOutput& out) {
     struct Sums { double vx = 0, vy = 0, vx2 = 0, vy2 = 0; };
