@@ -109,14 +109,16 @@ class Simulation:
         checkpoint and raises KeyboardInterrupt; the simulation can then be advanced again.
 
         ``progress``: a callable, called with the run's time after the samples on the way
-        (at most ten times a wall second), or True for a progress line on sys.stderr
-        (which a notebook shows). An exception it raises stops the run, with its
-        checkpoint, and is raised from here."""
-        if progress is True:
-            progress = _ProgressLine(self, float(t))
-        self._run.advance_to(float(t), progress)
-        if isinstance(progress, _ProgressLine):
-            progress.close()
+        (at most ten times a wall second), or True for a progress bar of the simulated time
+        (tqdm's, a widget in Jupyter, where tqdm is installed; else a line on
+        sys.stderr). An exception it raises stops the run, with its checkpoint, and is
+        raised from here."""
+        bar = _progress_bar(self, float(t)) if progress is True else None
+        try:
+            self._run.advance_to(float(t), bar or progress)
+        finally:
+            if bar is not None:
+                bar.close(self.time)
 
     def run(self, t: float | None = None, progress=None) -> dict:
         """Runs to ``t`` (default: ``t_end``) and returns the summary."""
@@ -277,6 +279,31 @@ class Simulation:
                 f"{', completed' if self.completed else ''}: {self.output}>")
 
 
+def _progress_bar(sim: Simulation, target: float):
+    """A progress display of an advance to ``target``: tqdm's where it is installed."""
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return _ProgressLine(sim, target)
+    return _TqdmBar(tqdm, sim, target)
+
+
+class _TqdmBar:
+    """The advance's simulated time on a tqdm bar (tqdm.auto: a widget in a notebook)."""
+
+    def __init__(self, tqdm, sim: Simulation, target: float) -> None:
+        self.start = sim.time
+        self.bar = tqdm(total=target - self.start, unit="t", unit_scale=True, desc=f"{sim.scene} to t = {target:g}")
+
+    def __call__(self, now: float) -> None:
+        self.bar.update(now - self.start - self.bar.n)
+
+    def close(self, now: float) -> None:
+        """Ends the bar where the run stands."""
+        self(now)
+        self.bar.close()
+
+
 class _ProgressLine:
     """The progress of an advance on sys.stderr, redrawn in place: time, share, ETA."""
 
@@ -292,7 +319,8 @@ class _ProgressLine:
         sys.stderr.write(f"\r[{bar:<30}] t = {now:.6g} / {self.target:.6g} ({100 * share:.1f}%)  ETA {eta:.0f} s ")
         sys.stderr.flush()
 
-    def close(self) -> None:
-        """Ends the line."""
+    def close(self, now: float) -> None:
+        """Ends the line where the run stands."""
+        self(now)
         sys.stderr.write("\n")
         sys.stderr.flush()

@@ -163,6 +163,14 @@ def test_sigint_stops_the_run_which_continues(tmp_path):
     assert sim.summary()["state digest"] == cli["state digest"]
 
 
+def test_progress_true_draws_a_bar(tmp_path, capsys):
+    sim = shaker.Simulation(**SMALL["ed"], out=tmp_path / "bar.h5")
+    sim.advance_to(20, progress=True)
+    err = capsys.readouterr().err
+    assert "to t = 20" in err and "100%" in err, err
+    assert sim.time == 20
+
+
 def test_progress_is_called_and_stops_the_run_when_it_raises(tmp_path):
     params = dict(engine="ed", lx=200, ly=30, n0=0.15, q=0.02, t_end=5e4, t_equil=100, seed=6)
     sim = shaker.Simulation(**params, out=tmp_path / "p.h5")
