@@ -3,6 +3,7 @@ state digest and the same summary keys; a run advanced in steps, or stopped by S
 and advanced again, ends in the same state; bad input is a ValueError with the command's
 message; the state arrays have the documented shapes and lie in the box."""
 import math
+import re
 import os
 import signal
 import subprocess
@@ -206,3 +207,30 @@ def test_a_run_advancing_is_not_read_meanwhile(tmp_path):
         sim.advance_to(1e4, progress=read_meanwhile)
     assert 0 < sim.time < 1e4  # stopped, with its checkpoint, and readable again
     sim.advance_to(sim.time + 1)
+
+
+def numeric_flags(program):
+    """The flags of PROGRAM's --help that take one number (FLOAT, INT or UINT)."""
+    import re
+    text = subprocess.run([str(BUILD / "bin" / program), "--help"], capture_output=True, text=True).stdout
+    return sorted(set(re.findall(r"^\s+(--[a-z0-9-]+) (?:FLOAT|INT|UINT)\b(?! x)", text, re.M)))
+
+
+@pytest.mark.parametrize("scene, program", [("box", "shaker-box"), ("bubble", "shaker-bubble")])
+def test_every_numeric_parameter_refuses_nan_and_empty_as_the_command(scene, program, tmp_path):
+    flags = numeric_flags(program)
+    assert "--lx" in flags and "--q" in flags and len(flags) > 20
+    base = ["--engine", "ed", "--lx", "40", "--ly", "20", "--t-end", "10", "--t-equil", "2"]
+    for flag in flags:
+        line = base
+        if flag in base:
+            i = base.index(flag)
+            line = base[:i] + base[i + 2:]
+        for value in ("nan", ""):
+            with pytest.raises(ValueError, match=re.escape(flag)) as error:
+                shaker.Simulation.from_flags(line + [flag, value, "--out", str(tmp_path / "bad.h5")], scene=scene)
+            assert "\n" not in str(error.value), flag
+            done = subprocess.run([str(BUILD / "bin" / program), *line, flag, value, "--out", str(tmp_path / "cli.h5")],
+                                  capture_output=True, text=True)
+            assert done.returncode != 0 and done.stderr.strip().endswith(str(error.value)), (flag, value, done.stderr)
+    assert not list(tmp_path.iterdir())
