@@ -44,3 +44,15 @@ def test_nucleation_times(tmp_path):
     assert [line.split()[0] for line in lines[1:]] == ["0.040", "0.050", "0.060"]
     # Each row is a time or the scene's own "none (...)": never an error or an empty cell.
     assert all(len(line.split()) >= 4 for line in lines[1:])
+
+
+def test_heat_pulse(tmp_path):
+    out = run_example("heat_pulse.py", "--out", str(tmp_path / "heat.png"), cwd=tmp_path)
+    said = {k: v.split()[0] for k, v in (line.split(": ", 1) for line in out.splitlines())}
+    pulse_ratio = float(out.split("at the pulse: ")[1].split("(")[1].split()[0])
+    late_ratio = float(out.split("late temperature: ")[1].split("(")[1].split()[0])
+    # The state started from is the steady run's, its velocities scaled: three times its temperature, exactly.
+    assert abs(pulse_ratio - 3) < 1e-3, out
+    # The wall brings the gas back to its steady temperature (within the small box's fluctuations).
+    assert abs(late_ratio - 1) < 0.15, out
+    assert 1 < float(said["relaxation time"]) < 100 and (tmp_path / "heat.png").stat().st_size > 1000
