@@ -115,17 +115,9 @@ TEST_CASE("a file without a state, or with a broken one, is refused naming the f
     f.close();
   }
   CHECK(mentions(refusal(dir.file("short.h5")), "vx"));
-  {
-    h5::File f = h5::File::create(dir.file("ids.h5"));
-    Particles p = three_disks();
-    p.id = {0, 2, 2};
-    h5::write_array(f.id(), "x", p.x);
-    h5::write_array(f.id(), "y", p.y);
-    h5::write_array(f.id(), "vx", p.vx);
-    h5::write_array(f.id(), "vy", p.vy);
-    h5::write_array(f.id(), "id", p.id);
-    f.close();
-  }
+  Particles repeated = three_disks();
+  repeated.id = {0, 2, 2};
+  write_state_file(dir.file("ids.h5"), repeated);
   CHECK(mentions(refusal(dir.file("ids.h5")), "id[2] = 2 repeats id[1]"));
 }
 
