@@ -157,10 +157,11 @@ bool holds_all(const std::vector<std::string>& set, const std::vector<std::strin
   return std::ranges::all_of(names, [&](const std::string& n) { return std::ranges::find(set, n) != set.end(); });
 }
 
-// Whether the fewer observers (`lean`) serve: they hold every name asked for, or, for a
-// continued run asked for none, its checkpoint saved no other.
-bool lean_serves(const SceneOptions& o, const std::vector<std::string>& full, const std::vector<std::string>& lean,
-                 const std::vector<std::string>& asked) {
+// Whether the set without the pair-tally observers (`lean`) runs rather than the scene's
+// own (`full`): for a fresh run, when names are asked for and it holds them all; for a
+// continued one, when its checkpoint saved no other observer (a run keeps its set).
+bool runs_lean(const SceneOptions& o, const std::vector<std::string>& full, const std::vector<std::string>& lean,
+               const std::vector<std::string>& asked) {
   const auto listed = [](const std::vector<std::string>& names) {
     std::string text;
     for (const std::string& n : names) text += (text.empty() ? "" : ", ") + n;
@@ -169,18 +170,14 @@ bool lean_serves(const SceneOptions& o, const std::vector<std::string>& full, co
   for (const std::string& name : asked)
     if (!holds_all(full, {name}))
       throw std::invalid_argument("observers: " + name + " is not one of this scene's: " + listed(full));
-  std::optional<bool> saved_lean;
-  if (o.resume) {
-    const LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(RunFiles::resolve(o.out)));
-    saved_lean = true;
-    for (const std::string& name : full)
-      if (!holds_all(lean, {name}) && h5::exists(saved.file.id(), "/observers/" + name)) saved_lean = false;
-  }
-  if (asked.empty()) return saved_lean.value_or(false);
-  const bool lean_holds = holds_all(lean, asked);
-  if (saved_lean && *saved_lean && !lean_holds)
+  if (!o.resume) return !asked.empty() && holds_all(lean, asked);
+  const LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(RunFiles::resolve(o.out)));
+  const bool saved_lean = std::ranges::none_of(full, [&](const std::string& name) {
+    return !holds_all(lean, {name}) && h5::exists(saved.file.id(), "/observers/" + name);
+  });
+  if (saved_lean && !holds_all(lean, asked))
     throw std::invalid_argument("observers: the stopped run was made with " + listed(lean) + " only");
-  return saved_lean.value_or(lean_holds);
+  return saved_lean;
 }
 
 // The run of `o` with `observers`, its output claimed, its engine started or continued.
@@ -197,6 +194,16 @@ std::unique_ptr<LiveRun> start_live(const std::string& program, const SceneOptio
                           });
 }
 
+// The run with the `full` or the `lean` observers, as runs_lean chooses for `asked`.
+template <class Full, class Lean>
+std::unique_ptr<LiveRun> start_observed(const std::string& program, const SceneOptions& o, const std::string& config,
+                                        Full full, Lean lean, const std::optional<UniformGravity>& gravity,
+                                        const std::vector<std::string>& asked) {
+  if (runs_lean(o, names_of(full), names_of(lean), asked))
+    return start_live(program, o, config, std::move(lean), gravity);
+  return start_live(program, o, config, std::move(full), gravity);
+}
+
 }  // namespace
 
 std::unique_ptr<LiveRun> start_run(const std::string& scene, const std::vector<std::string>& flags,
@@ -210,11 +217,8 @@ std::unique_ptr<LiveRun> start_run(const std::string& scene, const std::vector<s
     const auto declare = scene_declaration(program, program, o, [&](CLI::App& app) { effects.declare(app); }, {});
     if (read_scene_options(declare, line.argc(), line.argv.data(), o, config)) return nullptr;
     validate(o);
-    const std::optional<UniformGravity> gravity = effects.checked(o);
-    if (lean_serves(o, names_of(box_observers(o, effects)), names_of(box_observers_without_pair_tallies(o, effects)),
-                    observers))
-      return start_live(program, o, config, box_observers_without_pair_tallies(o, effects), gravity);
-    return start_live(program, o, config, box_observers(o, effects), gravity);
+    return start_observed(program, o, config, box_observers(o, effects), box_observers_without_pair_tallies(o, effects),
+                          effects.checked(o), observers);
   }
   const PhaseScene& phase = phase_scene(scene);
   PhaseFlags f;
@@ -228,12 +232,9 @@ std::unique_ptr<LiveRun> start_run(const std::string& scene, const std::vector<s
     throw std::invalid_argument("--ensemble " + std::to_string(f.ensemble.members) +
                                 ": an ensemble runs its members as processes; run it with " + phase.program +
                                 " (or a loop of Simulations over seeds)");
-  const std::optional<UniformGravity> gravity = f.effects.checked(o);
-  if (lean_serves(o, names_of(box_observers(o, f.effects, PhaseObserver{f.phases})),
-                  names_of(box_observers_without_pair_tallies(o, f.effects, PhaseObserver{f.phases})), observers))
-    return start_live(phase.program, o, config,
-                      box_observers_without_pair_tallies(o, f.effects, PhaseObserver{f.phases}), gravity);
-  return start_live(phase.program, o, config, box_observers(o, f.effects, PhaseObserver{f.phases}), gravity);
+  return start_observed(phase.program, o, config, box_observers(o, f.effects, PhaseObserver{f.phases}),
+                        box_observers_without_pair_tallies(o, f.effects, PhaseObserver{f.phases}), f.effects.checked(o),
+                        observers);
 }
 
 }  // namespace shaker::python
