@@ -1,7 +1,6 @@
 #include "shaker/init/state_file.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -11,17 +10,13 @@
 #include <vector>
 
 #include "shaker/io/h5_file.hpp"
+#include "shaker/util/number_text.hpp"
 
 namespace shaker {
 
 namespace {
 
-// The shortest text that reads back as v.
-std::string num(double v) {
-  char text[32];
-  const auto end = std::to_chars(text, text + sizeof text, v).ptr;
-  return std::string(text, end);
-}
+std::string num(double v) { return shortest_text(v); }
 
 h5::File open_state(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw std::invalid_argument(path + " is not a file");

@@ -1,7 +1,6 @@
 #include "shaker/io/checkpoint_validation.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -10,6 +9,7 @@
 #include "shaker/ed/free_flight.hpp"
 #include "shaker/ed/event.hpp"
 #include "shaker/dem/dem_engine.hpp"
+#include "shaker/util/number_text.hpp"
 
 namespace shaker {
 
@@ -20,12 +20,7 @@ namespace {
 // anything that changes which disks can meet.
 constexpr double position_tolerance = 1e-6;
 
-// The shortest text that reads back as `v`.
-std::string num(double v) {
-  char text[32];
-  const auto end = std::to_chars(text, text + sizeof text, v).ptr;
-  return std::string(text, end);
-}
+std::string num(double v) { return shortest_text(v); }
 
 template <class T>
 std::string entry(const char* name, std::size_t i, T value) {
