@@ -2,6 +2,7 @@
 // 3 x 3 block of cells around each particle.
 #include <algorithm>
 
+#include "candidate_scan.hpp"
 #include "shaker/neighbor/cell_binning.hpp"
 #include "shaker/neighbor/cell_grid.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
@@ -82,7 +83,8 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   };
 
   // Appends to `row` every candidate closer than the cutoff, without branches on the
-  // outcome: each candidate is written, and kept by the count; with once_within, not the
+  // outcome: each candidate is written, and kept by the count (candidate_scan.hpp, eight
+  // at a time where the compiler targets AVX-512); with once_within, not the
   // disks of i's block below i (their row holds the pair). `Counted`: also counts the
   // pairs within the radii of `counts`, in both rows whatever once_within, and the entries
   // of pairs in one block, into `tally`: from the distances of the row's kept entries, kept
@@ -101,9 +103,9 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     for (int r = 0; r < count; ++r) candidates += ranges[r].end - ranges[r].begin;
     std::size_t kept = row.size();
     const std::size_t row_start = kept;
-    row.resize(kept + candidates);
+    row.resize(kept + candidates + detail::CandidateScan::slack);
     std::uint32_t* __restrict into = row.data();
-    if constexpr (Counted) dist2.resize(candidates);
+    if constexpr (Counted) dist2.resize(candidates + detail::CandidateScan::slack);
     double* __restrict row_dist2 = dist2.data();  // of candidate `kept` at kept - row_start
     const double* __restrict cx = xs.data();
     const double* __restrict cy = ys.data();
@@ -113,14 +115,14 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     // Disks of [lo, self) are listed in their own rows, and [lo, hi) is i's block.
     const auto lo = static_cast<std::uint32_t>(once_within ? i - i % once_within : i);
     const auto hi = static_cast<std::uint32_t>(once_within ? std::min(n, lo + once_within) : i);
+    const detail::CandidateScan scan{cx, cy, id, rc2, self, lo};
     auto take = [&](std::uint32_t k, double d2) {
       const std::uint32_t j = id[k];
       into[kept] = j;
       if constexpr (Counted) row_dist2[kept - row_start] = d2;
-      const bool near = (d2 < rc2) & (j != self);
-      kept += near & !((j >= lo) & (j < self));
+      kept += (d2 < rc2) & (j - lo > self - lo);  // j outside [lo, self]
     };
-    if (count == 3 && shift_x && !box.periodic_y) {
+    if (count == 3 && shift_x && !box.periodic_y && !detail::CandidateScan::vectorized) {
       // The three columns of a box with walls in y as one loop: each range's short loop
       // ends in a branch the predictor mostly misses, one loop ends in one. The range of
       // the t-th candidate is the number of range ends at or below t.
@@ -134,20 +136,17 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
         const double dx = qx[r] - cx[k], dy = yi - cy[k];
         take(k, dx * dx + dy * dy);
       }
+    } else if (shift_x && (shift_y || !box.periodic_y)) {
+      for (int r = 0; r < count; ++r)
+        kept = scan.template scan<Counted>(ranges[r].begin, ranges[r].end, xi - ranges[r].sx, yi - ranges[r].sy, into,
+                                           row_dist2, row_start, kept);
     } else {
       for (int r = 0; r < count; ++r) {
         const Range& g = ranges[r];
         const double qx = xi - g.sx, qy = yi - g.sy;
-        if (shift_x && (shift_y || !box.periodic_y)) {
-          for (std::uint32_t k = g.begin; k < g.end; ++k) {
-            const double dx = qx - cx[k], dy = qy - cy[k];
-            take(k, dx * dx + dy * dy);
-          }
-        } else {
-          for (std::uint32_t k = g.begin; k < g.end; ++k) {
-            const auto [dx, dy] = box.separation(qx - cx[k], qy - cy[k]);
-            take(k, dx * dx + dy * dy);
-          }
+        for (std::uint32_t k = g.begin; k < g.end; ++k) {
+          const auto [dx, dy] = box.separation(qx - cx[k], qy - cy[k]);
+          take(k, dx * dx + dy * dy);
         }
       }
     }
