@@ -8,15 +8,17 @@ namespace shaker {
 
 class Progress {
  public:
-  // `work_name`: what update()'s work counts, shown as a rate (e.g. "particle-steps").
-  Progress(double t_end, const char* work_name, bool quiet);
+  // A run from simulated time t_start (a resumed run's checkpoint) to t_end; `work_name`:
+  // what update()'s work, counted since t_start, is (e.g. "particle-steps"), shown as a
+  // rate. The ETA is from the pace since t_start: this process's.
+  Progress(double t_start, double t_end, const char* work_name, bool quiet);
   void update(double t, double work, std::uint64_t collisions);
   void done();
   double elapsed() const;
 
  private:
   using Clock = std::chrono::steady_clock;
-  double t_end_;
+  double t_start_, t_end_;
   const char* work_name_;
   bool quiet_, terminal_;
   Clock::time_point start_, last_;

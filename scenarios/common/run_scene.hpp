@@ -244,8 +244,8 @@ RunResult run_scene(const SceneOptions& o, const std::string& config, Engine& en
 
   RunResult result;
   if (resumed) result.checkpoint_time = engine.time();
-  Progress progress(o.t_end, is_time_stepped<Engine> ? "particle-steps" : "events", o.quiet);
   const double start_work = work_done(engine), start_time = engine.time();
+  Progress progress(start_time, o.t_end, is_time_stepped<Engine> ? "particle-steps" : "events", o.quiet);
   const auto start_collisions = engine.ledger().pairs.contacts_begun;
   const auto checkpoint = [&] {
     save_checkpoint(config, engine, observers, out, run_id);
