@@ -31,9 +31,9 @@ struct CandidateScan {
   double cutoff2;
   std::uint32_t self, lo;
 
+  static constexpr bool vectorized = SHAKER_VECTOR_CANDIDATE_SCAN;
   // Entries past the last kept one that scan() may write over (the vector stores write
   // whole lanes): the row and distance buffers need this much room beyond the candidates.
-  static constexpr bool vectorized = SHAKER_VECTOR_CANDIDATE_SCAN;
   static constexpr std::size_t slack = vectorized ? 8 : 0;
 
   // Appends the kept candidates of sorted positions [begin, end) to into[kept...] and,
