@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <filesystem>
 #include <numeric>
 #include <stdexcept>
 #include <vector>
 
 #include "shaker/io/h5_file.hpp"
+#include "shaker/io/snapshot_groups.hpp"
 #include "shaker/util/number_text.hpp"
 
 namespace shaker {
@@ -31,17 +31,11 @@ h5::File open_state(const std::string& path) {
 // snapshots.
 std::string state_group(const h5::File& file, const std::string& path) {
   if (h5::exists(file.id(), "x")) return "/";
-  std::string last;
-  for (std::size_t k = 0;; ++k) {
-    char name[32];
-    std::snprintf(name, sizeof name, "/snapshots/%06zu", k);
-    if (!h5::exists(file.id(), "/snapshots") || !h5::exists(file.id(), name)) break;
-    last = name;
-  }
-  if (last.empty())
+  const std::size_t snapshots = snapshots_from(file.id(), 0);
+  if (snapshots == 0)
     throw std::invalid_argument(path + " holds no state: neither datasets x, y, vx, vy at its root nor a particle "
                                        "snapshot (/snapshots, written with --snapshot-every)");
-  return last;
+  return snapshot_path(snapshots - 1);
 }
 
 std::string where(const std::string& path, const std::string& group) {

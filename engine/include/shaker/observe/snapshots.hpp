@@ -2,11 +2,11 @@
 // Optional particle snapshots (positions, velocities at the sample time, ids) under
 // /snapshots/NNNNNN, with the time as an attribute; XDMF-free so h5py reads them directly.
 #include <array>
-#include <cstdio>
 #include <vector>
 
 #include "shaker/io/checkpoint.hpp"
 #include "shaker/io/run_output.hpp"
+#include "shaker/io/snapshot_groups.hpp"
 #include "shaker/observe/sample_view.hpp"
 #include "shaker/sim/pair_needs.hpp"
 
@@ -25,9 +25,7 @@ class SnapshotObserver {
   void sample(const SampleView& s, RunOutput& out) {
     if (interval_ <= 0 || s.ledger.time + 1e-9 < next_) return;
     next_ = s.ledger.time + interval_;
-    char name[32];
-    std::snprintf(name, sizeof name, "/snapshots/%06zu", count_++);
-    h5::Handle g = out.group(name);
+    h5::Handle g = out.group(snapshot_path(count_++));
     h5::set_attribute(g.get(), "time", s.ledger.time);
     std::vector<double> x(s.particles.size());
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = s.box.wrap_x(s.particles.x[i]);
@@ -50,12 +48,8 @@ class SnapshotObserver {
       next_ = read_finite_attribute(g, "next");
       count_ = read_count_attribute(g, "count");
     });
-    for (std::size_t k = count_;; ++k) {
-      char name[32];
-      std::snprintf(name, sizeof name, "/snapshots/%06zu", k);
-      if (!h5::exists(out.file(), "/snapshots") || !h5::exists(out.file(), name)) break;
-      h5::remove(out.file(), name);
-    }
+    const std::size_t after = snapshots_from(out.file(), count_);
+    for (std::size_t k = count_; k < count_ + after; ++k) h5::remove(out.file(), snapshot_path(k));
   }
 
  private:
