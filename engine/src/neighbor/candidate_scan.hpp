@@ -36,15 +36,25 @@ struct CandidateScan {
   // whole lanes): the row and distance buffers need this much room beyond the candidates.
   static constexpr std::size_t slack = vectorized ? 8 : 0;
 
+  // Writes candidate k, at squared distance d2, at into[kept] (and d2 at
+  // dist2[kept - dist2_origin] with Counted); returns kept, one more if it is kept.
+  template <bool Counted>
+  std::size_t take(std::uint32_t k, double d2, std::uint32_t* __restrict into, double* __restrict dist2,
+                   std::size_t dist2_origin, std::size_t kept) const {
+    const std::uint32_t j = id[k];
+    into[kept] = j;
+    if constexpr (Counted) dist2[kept - dist2_origin] = d2;
+    return kept + ((d2 < cutoff2) & (j - lo > self - lo));  // j outside [lo, self]: one unsigned compare
+  }
+
   // Appends the kept candidates of sorted positions [begin, end) to into[kept...] and,
   // with Counted, their squared distances to dist2[kept - dist2_origin...]; returns the
   // new kept.
   template <bool Counted>
   std::size_t scan(std::uint32_t begin, std::uint32_t end, double qx, double qy, std::uint32_t* __restrict into,
                    double* __restrict dist2, std::size_t dist2_origin, std::size_t kept) const {
-    // j is kept if it lies outside [lo, self]: one unsigned compare.
-    const std::uint32_t span = self - lo;
 #if SHAKER_VECTOR_CANDIDATE_SCAN
+    const std::uint32_t span = self - lo;  // j is kept if j - lo > span, as in take()
     const __m512d vqx = _mm512_set1_pd(qx), vqy = _mm512_set1_pd(qy), vcut2 = _mm512_set1_pd(cutoff2);
     const __m256i vlo = _mm256_set1_epi32(static_cast<int>(lo)), vspan = _mm256_set1_epi32(static_cast<int>(span));
     for (std::uint32_t k = begin; k < end; k += 8) {
@@ -63,11 +73,7 @@ struct CandidateScan {
 #else
     for (std::uint32_t k = begin; k < end; ++k) {
       const double dx = qx - xs[k], dy = qy - ys[k];
-      const double d2 = dx * dx + dy * dy;
-      const std::uint32_t j = id[k];
-      into[kept] = j;
-      if constexpr (Counted) dist2[kept - dist2_origin] = d2;
-      kept += (d2 < cutoff2) & (j - lo > span);
+      kept = take<Counted>(k, dx * dx + dy * dy, into, dist2, dist2_origin, kept);
     }
 #endif
     return kept;

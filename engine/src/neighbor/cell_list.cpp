@@ -117,10 +117,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     const auto hi = static_cast<std::uint32_t>(once_within ? std::min(n, lo + once_within) : i);
     const detail::CandidateScan scan{cx, cy, id, rc2, self, lo};
     auto take = [&](std::uint32_t k, double d2) {
-      const std::uint32_t j = id[k];
-      into[kept] = j;
-      if constexpr (Counted) row_dist2[kept - row_start] = d2;
-      kept += (d2 < rc2) & (j - lo > self - lo);  // j outside [lo, self]
+      kept = scan.template take<Counted>(k, d2, into, row_dist2, row_start, kept);
     };
     if (count == 3 && shift_x && !box.periodic_y && !detail::CandidateScan::vectorized) {
       // The three columns of a box with walls in y as one loop: each range's short loop
