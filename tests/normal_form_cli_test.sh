@@ -3,6 +3,8 @@
 # tiny run writes its datasets; the same seed gives the same state digest; an existing
 # result is kept without --overwrite.
 set -u
+here=$(cd "$(dirname "$0")" && pwd)
+source "$here/support/wait_for_files.sh"
 nf=$1
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
@@ -133,7 +135,7 @@ PY
 "$nf" --out "$dir/sig.h5" --length 1200 --points 256 --t-end 4e8 --sample-every 1000 --quiet >/dev/null 2>"$dir/stderr" &
 pid=$!
 # The stop handlers are in place before the .partial file exists.
-for _ in $(seq 600); do [[ -e $dir/sig.h5.partial ]] && break; sleep 0.05; done
+wait_for_files $pid "$dir/sig.h5.partial" || fail "SIGINT: the run ended before it wrote sig.h5.partial"
 kill -INT $pid
 wait $pid
 rc=$?

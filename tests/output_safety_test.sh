@@ -4,6 +4,8 @@
 # replaces nor splices a stopped one; a failing write keeps every earlier result and
 # checkpoint and still prints the summary. Runs stop by --stop-at, never by timing.
 set -u
+here=$(cd "$(dirname "$0")" && pwd)
+source "$here/support/wait_for_files.sh"
 box=$1
 dir=$(mktemp -d)
 trap '[[ -n ${holder:-} ]] && kill "$holder" 2>/dev/null; rm -rf "$dir"' EXIT
@@ -64,7 +66,7 @@ refused "symbolic link to a missing file" --out "$dir/dangling.h5"
 # Two runs on one --out: the second is refused while the first holds the files.
 "$box" "${small[@]}" --t-end 1e9 --out "$dir/shared.h5" >/dev/null 2>&1 &
 holder=$!
-for _ in $(seq 600); do [[ -e $dir/shared.h5.partial ]] && break; sleep 0.1; done
+wait_for_files $holder "$dir/shared.h5.partial" || fail "the first run ended before it wrote shared.h5.partial"
 refused "being written by another run (pid $holder)" --out "$dir/shared.h5" --overwrite
 [[ -e $dir/shared.h5.partial ]] || fail "the second run removed the first one's .partial"
 kill -TERM "$holder"; wait "$holder"

@@ -4,6 +4,8 @@
 # keeping the last checkpoint. Nothing here waits a fixed time: the runs are endless
 # (t_end 1e9) and are polled.
 set -u
+here=$(cd "$(dirname "$0")" && pwd)
+source "$here/support/wait_for_files.sh"
 box=$1
 engine=${2:-dem}
 dir=$(mktemp -d)
@@ -21,12 +23,11 @@ wait_for_exit() {
   if kill -0 "$1" 2>/dev/null; then kill -9 "$1"; wait "$1"; rc=124; return; fi
   wait "$1"; rc=$?
 }
-started() { for _ in $(seq 600); do [[ -e $1 ]] && return 0; sleep 0.1; done; return 1; }
 
 # One SIGTERM: the next sample is 1e5 time units away, yet the run stops promptly.
 "$box" "${args[@]}" --t-end 1e9 --out "$dir/one.h5" >/dev/null 2>"$dir/one.err" &
 pid=$!
-started "$dir/one.h5.partial" || fail "the run did not start"
+wait_for_files "$pid" "$dir/one.h5.partial" || fail "the run did not start"
 kill -TERM "$pid"
 wait_for_exit "$pid" 60
 if [[ $rc -eq 130 && -e $dir/one.h5.checkpoint ]]; then ok "SIGTERM -> $(cat "$dir/one.err")"; else fail "SIGTERM -> rc $rc"; fi
@@ -48,7 +49,7 @@ fi
 # are handled one after the other when it continues: the second ends it at once.
 "$box" "${args[@]}" --t-end 1e9 --out "$dir/two.h5" --checkpoint-every 1e-9 >/dev/null 2>"$dir/two.err" &
 pid=$!
-started "$dir/two.h5.checkpoint" || fail "the run wrote no checkpoint"
+wait_for_files "$pid" "$dir/two.h5.checkpoint" || fail "the run wrote no checkpoint"
 kill -STOP "$pid"; kill -INT "$pid"; kill -TERM "$pid"; kill -CONT "$pid"
 wait_for_exit "$pid" 60
 if [[ $rc -eq 130 ]] && grep -q "stopped at once by a second signal" "$dir/two.err" && [[ -e $dir/two.h5.checkpoint ]]; then
