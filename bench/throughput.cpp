@@ -50,6 +50,7 @@ double region_overhead_seconds(int threads, double work) {
 struct Sample {
   double wall = 0, particle_steps_per_s = 0, collisions_per_s = 0, bytes_per_disk = 0;
   double region_seconds = 0;  // a parallel region's cost beyond its work (one per step)
+  double regions_per_step = 0;  // parallel regions started (forks and joins), list builds included
   PhaseTimes phases;
   std::uint64_t builds = 0;
   double skin_end = 0;  // the skin of the last list (the adapted one with --adapt-skin)
@@ -60,9 +61,11 @@ Sample measure(const PaperScene& s, const Particles& start, int threads, std::ui
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   const std::size_t n = start.size();
   BoxEngine<Law> e(s.settings(n), s.law<Law>(), start, s.thermal_bottom(), s.elastic_top());
+  const std::uint64_t regions_before = parallel_regions_started();
   const auto t0 = std::chrono::steady_clock::now();
   e.run(steps);
   Sample r;
+  r.regions_per_step = double(parallel_regions_started() - regions_before) / double(steps);
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.particle_steps_per_s = double(steps) * n / r.wall;
   r.collisions_per_s = e.ledger().pairs.contacts_begun / r.wall;
@@ -110,9 +113,9 @@ static int run(int argc, char** argv) {
               prune_shell == 0  ? ", every entry scanned"
               : prune_shell > 0 ? (", entries pruned to a shell of " + std::to_string(prune_shell)).c_str()
                                 : "");
-  std::printf("%8s %6s %7s %12s %11s %9s %6s %7s %7s %7s %7s %7s %8s %10s %10s\n", "N", "n0", "threads", "p-steps/s",
-              "coll/s", "s/t-unit", "eff", "integ%", "walls%", "neigh%", "force%", "idle%", "region%", "steps/bld",
-              "bytes/disk");
+  std::printf("%8s %6s %7s %12s %11s %9s %6s %7s %7s %7s %7s %7s %8s %8s %10s %10s\n", "N", "n0", "threads",
+              "p-steps/s", "coll/s", "s/t-unit", "eff", "integ%", "walls%", "neigh%", "force%", "idle%", "region%",
+              "regions", "steps/bld", "bytes/disk");
   nlohmann::json results = nlohmann::json::array();
   for (const double n0 : flags.n0)
     for (const std::size_t n : flags.n) {
@@ -143,10 +146,13 @@ static int run(int argc, char** argv) {
         // The sweep's region against the wall time of a step.
         const double region = median_of(rs, [](const Sample& s) { return s.region_seconds; });
         const double region_share = region * p / n;
-        std::printf("%8zu %6.3g %7d %12.4g %11.4g %9.3g %6.3f %7.1f %7.1f %7.1f %7.1f %7.1f %8.1f %10.1f %10.0f\n", n,
-                    n0, t, p, c, per_time_unit, eff, share(&PhaseTimes::integrate), share(&PhaseTimes::walls),
+        // Regions per step: the same in every repeat (the sweep's is one region whatever the
+        // timing), so the first run's.
+        const double regions = rs.front().regions_per_step;
+        std::printf("%8zu %6.3g %7d %12.4g %11.4g %9.3g %6.3f %7.1f %7.1f %7.1f %7.1f %7.1f %8.1f %8.2f %10.1f %10.0f\n",
+                    n, n0, t, p, c, per_time_unit, eff, share(&PhaseTimes::integrate), share(&PhaseTimes::walls),
                     share(&PhaseTimes::neighbors), share(&PhaseTimes::forces), share(&PhaseTimes::idle),
-                    100 * region_share, steps_per_build, bytes);
+                    100 * region_share, regions, steps_per_build, bytes);
         const double skin_end = median_of(rs, [](const Sample& s) { return s.skin_end; });
         if (adapt_skin) std::printf("# N = %zu, %d threads: adapted skin %.3f at the end\n", n, t, skin_end);
         results.push_back({{"n", n}, {"n0", n0}, {"threads", t}, {"particle_steps_per_s", p},
@@ -157,6 +163,7 @@ static int run(int argc, char** argv) {
                            {"forces_share", share(&PhaseTimes::forces) / 100},
                            {"idle_share", share(&PhaseTimes::idle) / 100},
                            {"parallel_region_seconds", region}, {"parallel_region_share", region_share},
+                           {"parallel_regions_per_step", regions},
                            {"steps_per_build", steps_per_build}, {"bytes_per_disk", bytes}, {"steps", steps},
                            {"skin_end", skin_end},
                            {"repeats", repeat}});

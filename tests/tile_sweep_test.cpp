@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "shaker/dem/tile_sweep.hpp"
+#include "shaker/util/parallel.hpp"
 
 using namespace shaker;
 
@@ -103,6 +104,47 @@ TEST_CASE("every tile drifts once and gets its forces once, after the tiles its 
       INFO(c.what << ", " << chunks << " chunks");
       CHECK(wrong_count == 0);
       CHECK(too_early == 0);
+    }
+  }
+}
+
+TEST_CASE("a sweep is one parallel region, however late a chunk drifts") {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 4);
+  const NeighborList list = random_list(40 * TileSweep::disks_per_tile, 300, 6, 0, 11);
+  TileSweep sweep;
+  sweep.plan(list);
+  // The tiles of one chunk drift slowly (work, not a clock), so the other chunks end first
+  // and leave their edge tiles that reach it to whichever chunk drifts last.
+  for (std::size_t chunks : {2, 3, 4}) {
+    for (std::size_t slow_chunk = 0; slow_chunk < chunks; ++slow_chunk) {
+      INFO(chunks << " chunks, chunk " << slow_chunk << " slow");
+      sweep.edge_tiles(chunks);  // sets the chunks' bounds
+      const std::size_t slow_begin = sweep.chunk_begin(slow_chunk), slow_end = sweep.chunk_begin(slow_chunk + 1);
+      std::vector<std::atomic<int>> drifted(sweep.tiles());
+      std::vector<std::atomic<int>> forces(sweep.tiles());
+      std::atomic<int> early{0};
+      volatile double sink = 0;
+      const std::uint64_t regions_before = parallel_regions_started();
+      sweep.run(
+          chunks,
+          [&](std::size_t t) {
+            if (t >= slow_begin && t < slow_end) {
+              double x = 1;
+              for (int k = 0; k < 200000; ++k) x = x * 1.0000001 + 1e-9;
+              sink = sink + x;
+            }
+            drifted[t].store(1, std::memory_order_release);
+          },
+          [&](std::size_t t) {
+            forces[t].fetch_add(1, std::memory_order_relaxed);
+            for (const std::uint32_t u : sweep.reached(t))
+              if (!drifted[u].load(std::memory_order_acquire)) early.fetch_add(1, std::memory_order_relaxed);
+          });
+      CHECK(parallel_regions_started() - regions_before == 1);
+      int wrong = 0;
+      for (std::size_t t = 0; t < sweep.tiles(); ++t) wrong += drifted[t].load() != 1 || forces[t].load() != 1;
+      CHECK(wrong == 0);
+      CHECK(early.load() == 0);
     }
   }
 }

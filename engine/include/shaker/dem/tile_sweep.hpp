@@ -12,8 +12,10 @@
 // which costs more than the work at the paper's sizes. The tiles whose rows reach into
 // another chunk (at the chunk boundaries and across the periodic seam) get their forces
 // at the end of their chunk once the tiles they reach have drifted: at once if they have,
-// after a short wait if their chunk is running, else once every chunk has drifted (the
-// region, for_each_task, ends with its last chunk: no thread sleeps in its join). The
+// after a short wait if their chunk is running, else from the last chunk to drift, which
+// finds every tile drifted (each such tile claimed once, through an atomic). A step is
+// one parallel region (for_each_task, which ends with its last chunk: no thread sleeps in
+// its join); on two cores far apart every fork and join costs microseconds. The
 // chunks start equal; on the steps the caller times, each boundary moves by up to one
 // tile towards the split that would let the chunks end together (cores do not run alike,
 // and the work per tile varies with the density).
@@ -77,7 +79,11 @@ class TileSweep {
     if (bounds_.empty() || bounds_.back() != t_count) chunks_ = 0;  // a new size: the chunks start equal
     if (drifted_size_ != t_count) {
       drifted_in_ = std::make_unique<std::atomic<std::uint32_t>[]>(t_count);
-      for (std::size_t t = 0; t < t_count; ++t) drifted_in_[t].store(0, std::memory_order_relaxed);
+      claimed_in_ = std::make_unique<std::atomic<std::uint32_t>[]>(t_count);
+      for (std::size_t t = 0; t < t_count; ++t) {
+        drifted_in_[t].store(0, std::memory_order_relaxed);
+        claimed_in_[t].store(0, std::memory_order_relaxed);
+      }
       drifted_size_ = t_count;
       sweep_id_ = 0;
     }
@@ -99,7 +105,13 @@ class TileSweep {
     chunks = chunks_;
     if (!ordered_) order();
     timed = timed && chunks > 1;
-    if (++sweep_id_ == 0) sweep_id_ = 1;  // 0 marks "never drifted"
+    if (++sweep_id_ == 0) {  // 0 marks "never drifted": after 2^32 sweeps every mark starts again
+      for (std::size_t t = 0; t < tiles(); ++t) {
+        drifted_in_[t].store(0, std::memory_order_relaxed);
+        claimed_in_[t].store(0, std::memory_order_relaxed);
+      }
+      sweep_id_ = 1;
+    }
     const std::uint32_t id = sweep_id_;
     // Chunks started, and those of them that have drifted all their tiles.
     std::atomic<std::size_t> started{0}, drifted{0};
@@ -112,46 +124,38 @@ class TileSweep {
         drifted_in_[t].store(id, std::memory_order_release);
         for (; next < local_begin_[c + 1] && last_reached(local_[next]) <= t; ++next) forces(local_[next]);
       }
-      drifted.fetch_add(1, std::memory_order_acq_rel);
-      std::vector<std::uint32_t>& waiting = waiting_[c];
-      waiting.clear();
+      // The last chunk to drift finds every tile drifted: it gives the forces to every edge
+      // tile not yet claimed, its own first, so that no tile is left to a second region.
+      if (drifted.fetch_add(1, std::memory_order_acq_rel) + 1 == chunks) {
+        for (std::uint32_t k = edge_begin_[c]; k < edge_begin_[c + 1]; ++k) forces_once(edge_[k], id, forces);
+        for (const std::uint32_t u : edge_) forces_once(u, id, forces);
+        if (timed) busy_[c] = seconds_since(t0);
+        return;
+      }
+      // Another chunk is still drifting. The edge tiles that reach only drifted ones are
+      // done here; for the rest, wait for the chunks already started, as their data is in
+      // this core's cache (a chunk not started may be waiting for this very thread, and
+      // the last chunk to drift takes whatever is left). The wait is left out of the
+      // chunk's busy time, which measures its speed.
+      std::size_t unready = 0;
       for (std::uint32_t k = edge_begin_[c]; k < edge_begin_[c + 1]; ++k) {
         const std::uint32_t u = edge_[k];
         if (ready(u, id))
-          forces(u);
+          forces_once(u, id, forces);
         else
-          waiting.push_back(u);
+          ++unready;
       }
-      // The tiles still waiting reach a chunk that is still drifting; if it has started it
-      // will soon be done, so wait for it rather than leave them to after the region (a
-      // chunk not started may be waiting for this very thread). The wait counts chunks, so
-      // one started later that drifts first can end it early; ready() decides each tile.
-      // It is left out of the chunk's busy time, which measures its speed.
       double waited = 0;
-      if (!waiting.empty()) {
+      if (unready > 0) {
         const auto w0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
         const std::size_t running = started.load(std::memory_order_acquire);
-        if (spin_until([&] { return drifted.load(std::memory_order_acquire) >= running; })) {
-          std::size_t kept = 0;
-          for (const std::uint32_t u : waiting)
-            if (ready(u, id))
-              forces(u);
-            else
-              waiting[kept++] = u;
-          waiting.resize(kept);
-        }
-        if (timed) waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        if (spin_until([&] { return drifted.load(std::memory_order_acquire) >= running; }))
+          for (std::uint32_t k = edge_begin_[c]; k < edge_begin_[c + 1]; ++k)
+            if (ready(edge_[k], id)) forces_once(edge_[k], id, forces);
+        if (timed) waited = seconds_since(w0);
       }
-      if (timed) busy_[c] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() - waited;
+      if (timed) busy_[c] = seconds_since(t0) - waited;
     });
-    left_.clear();
-    for (const auto& w : waiting_) left_.insert(left_.end(), w.begin(), w.end());
-    for_each_block(
-        left_.size(),
-        [&](std::size_t b, std::size_t e) {
-          for (std::size_t k = b; k < e; ++k) forces(left_[k]);
-        },
-        1, 2);
     if (timed) rebalance(busy_);
   }
 
@@ -195,6 +199,16 @@ class TileSweep {
  private:
   std::uint32_t last_reached(std::size_t t) const { return reached_[t].back(); }
 
+  static double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  // forces(u) unless another chunk has claimed edge tile u in this sweep.
+  template <class Forces>
+  void forces_once(std::uint32_t u, std::uint32_t id, const Forces& forces) {
+    if (claimed_in_[u].exchange(id, std::memory_order_acq_rel) != id) forces(u);
+  }
+
   bool ready(std::uint32_t u, std::uint32_t id) const {
     return std::all_of(reached_[u].begin(), reached_[u].end(),
                        [&](std::uint32_t t) { return drifted_in_[t].load(std::memory_order_acquire) == id; });
@@ -233,7 +247,6 @@ class TileSweep {
       local_begin_.push_back(static_cast<std::uint32_t>(local_.size()));
       edge_begin_.push_back(static_cast<std::uint32_t>(edge_.size()));
     }
-    waiting_.resize(chunks_);
   }
 
   std::size_t n_ = 0;
@@ -243,10 +256,9 @@ class TileSweep {
   std::vector<double> busy_, speed_;   // per chunk: seconds of the last timed run, tiles per second
   bool ordered_ = false;               // local_ and edge_ are for the current bounds and plan
   std::vector<std::uint32_t> local_begin_, local_, edge_begin_, edge_;
-  std::vector<std::vector<std::uint32_t>> waiting_;  // per chunk: its edge tiles not ready at its end
-  std::vector<std::uint32_t> left_;                  // all of them, for after the chunks
-  // The sweep each tile last drifted in, read by the other chunks' edge tiles.
-  std::unique_ptr<std::atomic<std::uint32_t>[]> drifted_in_;
+  // The sweep each tile last drifted in, read by the other chunks' edge tiles, and the
+  // sweep in which each edge tile was last claimed for its forces.
+  std::unique_ptr<std::atomic<std::uint32_t>[]> drifted_in_, claimed_in_;
   std::size_t drifted_size_ = 0;
   std::uint32_t sweep_id_ = 0;
 };

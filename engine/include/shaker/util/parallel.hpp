@@ -33,6 +33,12 @@ inline constexpr std::size_t default_grain = 1024;
 inline constexpr std::size_t serial_below = 8192;
 
 namespace detail {
+// Parallel regions started in this process, for the benchmarks' count of synchronisations
+// per step (each region is a fork and a join). One relaxed increment on the calling
+// thread per region, against the region's microseconds.
+inline std::atomic<std::uint64_t> regions_started{0};
+inline void count_region() { regions_started.fetch_add(1, std::memory_order_relaxed); }
+
 // The simple partitioner hands out blocks as threads come free; the static one gives each
 // thread the same contiguous share at every call.
 template <class BlockBody, class Partitioner = tbb::simple_partitioner>
@@ -41,6 +47,7 @@ void for_blocks(std::size_t blocks, bool serial, const BlockBody& body, Partitio
     for (std::size_t k = 0; k < blocks; ++k) body(k);
     return;
   }
+  count_region();
   tsan::LoopEdges edges;
   edges.before_loop();
   tbb::parallel_for(
@@ -63,6 +70,11 @@ void for_each_block(std::size_t n, const Body& body, std::size_t grain = default
   if (n == 0) return;
   const std::size_t blocks = (n + grain - 1) / grain;
   detail::for_blocks(blocks, n < serial_limit, [&](std::size_t k) { body(k * grain, std::min(n, (k + 1) * grain)); });
+}
+
+// The parallel regions this process has started (loops run serially are not counted).
+inline std::uint64_t parallel_regions_started() {
+  return detail::regions_started.load(std::memory_order_relaxed);
 }
 
 // The threads a parallel loop started here may use.
@@ -140,6 +152,7 @@ template <class T, class Body, class Join>
 T reduce_any_split(std::size_t n, T identity, const Body& body, const Join& join,
                    std::size_t serial_limit = serial_below) {
   if (n < serial_limit) return body(0, n, identity);
+  detail::count_region();
   tsan::LoopEdges edges;
   edges.before_loop();
   const T total = tbb::parallel_reduce(
