@@ -5,7 +5,9 @@
 // a direction of its own, see unsynchronized()), and where the events go: the share
 // of cell exits, the entries that came due with their partner moved on (and were
 // predicted again) per event, the share of collisions the TC model made elastic. Serial;
-// medians over --repeat.
+// medians over --repeat. `--schedule calendar heap` runs the engine on each future event
+// list in turn within every repeat (the textbook indexed binary heap beside the calendar,
+// the same trajectory) and prints the ratio of their collision rates.
 //
 // The relaxation is 2000 time units, not the DEM benchmarks' 600: at t = 600 the tile is
 // still changing, and as each measurement spans the time of a fixed number of collisions,
@@ -14,9 +16,12 @@
 // after a relaxation of 200); after 2000, 2.8-2.9 over either.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "shaker/ed/ed_engine.hpp"
@@ -63,6 +68,10 @@ static int run(int argc, char** argv) {
   app.add_option("--collisions", collisions_target, "collisions per measurement")->capture_default_str();
   app.add_option("--cell-side", cell_sides, "smallest cell sides to measure (diameters, >= 1)")
       ->capture_default_str();
+  std::vector<std::string> schedules{"calendar"};
+  app.add_option("--schedule", schedules, "future event lists to measure, in turn: calendar (the engine's), heap")
+      ->check(CLI::IsMember({"calendar", "heap"}))
+      ->capture_default_str();
   if (const auto status = parse_bench_flags(app, flags, argc, argv)) return *status;
   for (const double side : cell_sides)
     if (!(side >= 1 && std::isfinite(side))) {
@@ -73,8 +82,8 @@ static int run(int argc, char** argv) {
   const double t_relax = flags.t_relax;
 
   print_build_line("shaker-bench-ed (serial)");
-  std::printf("%8s %6s %5s %12s %12s %9s %8s %11s %7s %8s %10s\n", "N", "n0", "cell", "coll/s", "events/s", "s/t-unit",
-              "ev/coll", "bytes/disk", "exits%", "stale/ev", "TC-elastic");
+  std::printf("%8s %6s %5s %9s %12s %12s %9s %8s %11s %7s %8s %10s\n", "N", "n0", "cell", "schedule", "coll/s",
+              "events/s", "s/t-unit", "ev/coll", "bytes/disk", "exits%", "stale/ev", "TC-elastic");
   nlohmann::json results = nlohmann::json::array();
   for (const double n0 : flags.n0) {
     PaperScene scene = base;
@@ -91,10 +100,13 @@ static int run(int argc, char** argv) {
     const double rate = 2.0 * relax.ledger().pairs.contacts_begun / (tile_n * t_relax);
     for (const std::size_t n : flags.n) {
       for (const double cell_side : cell_sides) {
-        std::vector<double> cps, eps, tus, bytes, exits, stale, elastic;
-        for (int r = 0; r < repeat; ++r) {
-          EdEngine e(settings_for(n, cell_side),
-                     unsynchronized(tiled(relax.particles(), scene.lx(tile_n), n / tile_n)));
+        struct Figures {
+          std::vector<double> cps, eps, tus, bytes, exits, stale, elastic;
+        };
+        std::map<std::string, Figures> by_schedule;
+        // One measurement of an engine type: every schedule from the same start, over the same span.
+        auto measure = [&]<class Engine>(Figures& f) {
+          Engine e(settings_for(n, cell_side), unsynchronized(tiled(relax.particles(), scene.lx(tile_n), n / tile_n)));
           const double t_run = 2 * collisions_target / (rate * n);
           e.advance_to(1);  // queue warm
           const auto c0 = e.ledger().pairs.contacts_begun;
@@ -105,22 +117,46 @@ static int run(int argc, char** argv) {
           const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           const EdEventCounts& k = e.event_counts();
           const double collisions = double(e.ledger().pairs.contacts_begun - c0), events = double(e.events() - e0);
-          cps.push_back(collisions / wall);
-          eps.push_back(events / wall);
-          exits.push_back(double(k.cell_exits - k0.cell_exits) / events);
-          stale.push_back(double(k.stale_events - k0.stale_events) / events);
-          elastic.push_back(double(k.made_elastic - k0.made_elastic) / collisions);
-          tus.push_back(wall / t_run);
-          bytes.push_back(double(e.memory_bytes()) / n);
+          f.cps.push_back(collisions / wall);
+          f.eps.push_back(events / wall);
+          f.exits.push_back(double(k.cell_exits - k0.cell_exits) / events);
+          f.stale.push_back(double(k.stale_events - k0.stale_events) / events);
+          f.elastic.push_back(double(k.made_elastic - k0.made_elastic) / collisions);
+          f.tus.push_back(wall / t_run);
+          f.bytes.push_back(double(e.memory_bytes()) / n);
+        };
+        for (int r = 0; r < repeat; ++r)
+          for (const std::string& schedule : schedules) {
+            if (schedule == "heap")
+              measure.template operator()<HeapEdEngine>(by_schedule[schedule]);
+            else
+              measure.template operator()<EdEngine>(by_schedule[schedule]);
+          }
+        // The calendar against the heap per repeat (the two ran back to back), then the median.
+        double calendar_over_heap = 0;
+        if (by_schedule.count("calendar") && by_schedule.count("heap")) {
+          std::vector<double> ratio;
+          const Figures &cal = by_schedule["calendar"], &heap = by_schedule["heap"];
+          for (std::size_t r = 0; r < cal.cps.size(); ++r) ratio.push_back(cal.cps[r] / heap.cps[r]);
+          calendar_over_heap = median(ratio);
         }
-        const double c = median(cps), ev = median(eps);
-        std::printf("%8zu %6.3g %5.3g %12.4g %12.4g %9.3g %8.2f %11.1f %7.1f %8.2f %10.2g\n", n, n0, cell_side, c, ev,
-                    median(tus), ev / c, median(bytes), 100 * median(exits), median(stale), median(elastic));
-        results.push_back({{"n", n}, {"n0", n0}, {"cell_side", cell_side}, {"collisions_per_s", c}, {"events_per_s", ev},
-                           {"wall_seconds_per_time_unit", median(tus)}, {"bytes_per_disk", median(bytes)},
-                           {"cell_exit_share", median(exits)},
-                           {"stale_pops_per_event", median(stale)}, {"made_elastic_share", median(elastic)},
-                           {"repeats", repeat}});
+        for (const std::string& schedule : schedules) {
+          const Figures& f = by_schedule[schedule];
+          const double c = median(f.cps), ev = median(f.eps);
+          std::printf("%8zu %6.3g %5.3g %9s %12.4g %12.4g %9.3g %8.2f %11.1f %7.1f %8.2f %10.2g\n", n, n0, cell_side,
+                      schedule.c_str(), c, ev, median(f.tus), ev / c, median(f.bytes), 100 * median(f.exits),
+                      median(f.stale), median(f.elastic));
+          nlohmann::json row{{"n", n}, {"n0", n0}, {"cell_side", cell_side}, {"schedule", schedule},
+                             {"collisions_per_s", c}, {"events_per_s", ev},
+                             {"wall_seconds_per_time_unit", median(f.tus)}, {"bytes_per_disk", median(f.bytes)},
+                             {"cell_exit_share", median(f.exits)}, {"stale_pops_per_event", median(f.stale)},
+                             {"made_elastic_share", median(f.elastic)}, {"repeats", repeat}};
+          if (schedule == "calendar" && calendar_over_heap > 0) row["calendar_over_heap"] = calendar_over_heap;
+          results.push_back(row);
+        }
+        if (calendar_over_heap > 0)
+          std::printf("# N = %zu, n0 = %g: the calendar's collisions per second over the heap's: %.3f (median of %d)\n",
+                      n, n0, calendar_over_heap, repeat);
       }
     }
   }

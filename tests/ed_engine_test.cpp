@@ -413,7 +413,7 @@ TEST_CASE("a saved state continues the same trajectory; one of an older build, t
   CHECK(l.pairs.contacts_begun > run.ledger().pairs.contacts_begun * 9 / 10);
 }
 
-TEST_CASE("the calendar gives bitwise the trajectory of the linear-scan reference schedule") {
+TEST_CASE("the calendar and the indexed heap give bitwise the trajectory of the linear-scan reference schedule") {
   for (const bool periodic : {false, true}) {
     EdScene scene;
     scene.n = 120;
@@ -424,14 +424,19 @@ TEST_CASE("the calendar gives bitwise the trajectory of the linear-scan referenc
     INFO(std::string(periodic ? "periodic" : "walls") << ", seed " << scene.seed);
     EdEngine fast(scene.settings(), scene.initial());
     ReferenceEdEngine oracle(scene.settings(), scene.initial());
+    HeapEdEngine heap(scene.settings(), scene.initial());
     fast.advance_to(150);
     oracle.advance_to(150);
+    heap.advance_to(150);
     std::printf("ED calendar vs reference schedule (%s): %llu collisions, %llu events\n", periodic ? "periodic" : "walls",
                 (unsigned long long)fast.ledger().pairs.contacts_begun, (unsigned long long)fast.events());
     CHECK(fast.ledger().pairs.contacts_begun > 2000);
     CHECK(fast.events() == oracle.events());
     CHECK(same_state(fast.particles(), oracle.particles()));
     CHECK(same_ledger(fast.ledger(), oracle.ledger()));
+    CHECK(heap.events() == oracle.events());
+    CHECK(same_state(heap.particles(), oracle.particles()));
+    CHECK(same_ledger(heap.ledger(), oracle.ledger()));
   }
 }
 

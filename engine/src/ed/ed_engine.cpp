@@ -409,6 +409,7 @@ void BasicEdEngine<Schedule, BodyForce>::refresh_view() {
 // The members defined here (those of construction and saved states: ed_engine_state.cpp).
 template class BasicEdEngine<ed::CalendarEventSchedule>;
 template class BasicEdEngine<ed::ReferenceEventSchedule>;
+template class BasicEdEngine<ed::IndexedHeapEventSchedule>;
 template class BasicEdEngine<ed::CalendarEventSchedule, UniformGravity>;
 
 }  // namespace shaker

@@ -169,6 +169,7 @@ std::size_t BasicEdEngine<Schedule, BodyForce>::memory_bytes() const {
   template std::size_t BasicEdEngine<Schedule, BodyForce>::memory_bytes() const;
 SHAKER_ED_ENGINE_STATE_MEMBERS(ed::CalendarEventSchedule, NoBodyForce)
 SHAKER_ED_ENGINE_STATE_MEMBERS(ed::ReferenceEventSchedule, NoBodyForce)
+SHAKER_ED_ENGINE_STATE_MEMBERS(ed::IndexedHeapEventSchedule, NoBodyForce)
 SHAKER_ED_ENGINE_STATE_MEMBERS(ed::CalendarEventSchedule, UniformGravity)
 #undef SHAKER_ED_ENGINE_STATE_MEMBERS
 

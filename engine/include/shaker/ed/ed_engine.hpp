@@ -36,6 +36,7 @@
 #include "shaker/effects/body_force.hpp"
 #include "shaker/ed/ed_settings.hpp"
 #include "shaker/ed/event_schedule.hpp"
+#include "shaker/ed/heap_event_schedule.hpp"
 #include "shaker/sim/ledger.hpp"
 #include "shaker/state/particles.hpp"
 #include "shaker/walls/horizontal_wall.hpp"
@@ -190,11 +191,14 @@ class BasicEdEngine {
 using EdEngine = BasicEdEngine<ed::CalendarEventSchedule>;
 // The same engine on the linear-scan schedule: the tests' oracle for the calendar.
 using ReferenceEdEngine = BasicEdEngine<ed::ReferenceEventSchedule>;
+// The same engine on the textbook indexed binary heap: the benchmarks' baseline for the calendar.
+using HeapEdEngine = BasicEdEngine<ed::IndexedHeapEventSchedule>;
 // Under settings.gravity.
 using FallingEdEngine = BasicEdEngine<ed::CalendarEventSchedule, UniformGravity>;
 
 extern template class BasicEdEngine<ed::CalendarEventSchedule>;
 extern template class BasicEdEngine<ed::ReferenceEventSchedule>;
+extern template class BasicEdEngine<ed::IndexedHeapEventSchedule>;
 extern template class BasicEdEngine<ed::CalendarEventSchedule, UniformGravity>;
 
 }  // namespace shaker
