@@ -2,7 +2,7 @@
 """Plots and tabulates one benchmark-suite run (the directory tools/bench writes).
 
 Reads the JSON reports there (throughput, density, ed, ed_density, effects, neighbors,
-peer, lammps_like, cost-*, and accuracy/ if present), writes scaling.png, density.png,
+peer, lammps_like, cost-*, scenes, and accuracy/ if present), writes scaling.png, density.png,
 effects.png, neighbors.png, peer.png and report.md beside them. Missing reports are
 skipped.
 
@@ -123,8 +123,8 @@ def density_section(dem, ed, d, md):
 
 def ed_section(rep, md):
     md.append("## Event-driven reference (serial), paper's scene\n")
-    md.append(table(["N", "n0", "collisions/s", "events/s", "wall s per time unit", "bytes/disk"],
-                    [[r["n"], r["n0"], g(r["collisions_per_s"]), g(r["events_per_s"]),
+    md.append(table(["N", "n0", "schedule", "collisions/s", "events/s", "wall s per time unit", "bytes/disk"],
+                    [[r["n"], r["n0"], r.get("schedule", "calendar"), g(r["collisions_per_s"]), g(r["events_per_s"]),
                       g(r["wall_seconds_per_time_unit"]), f"{r['bytes_per_disk']:.0f}"] for r in rep["results"]]))
 
 
@@ -229,6 +229,11 @@ def ratio_of_threads(rep, n):
     return threads[-1], by[(n, threads[-1])] / by[(n, 1)]
 
 
+def calendar_rows(ed):
+    """The event-driven rows of the engine's own schedule (shaker-bench-ed --schedule adds the heap's)."""
+    return [r for r in ed["results"] if r.get("schedule", "calendar") == "calendar"]
+
+
 def targets_section(reports, md):
     """The speed targets' rows, each a ratio measured within this run."""
     rows = []
@@ -257,9 +262,25 @@ def targets_section(reports, md):
                              ">= 10" if r["threads"] == 1 else ">= 8"])
     ed = reports["ed"]
     if ed:
-        for r in ed["results"]:
+        for r in calendar_rows(ed):
             rows.append([f"event-driven engine, N = {r['n']}, n0 = {r['n0']:g}: collisions/s", g(r["collisions_per_s"]),
                          "2.5x the engine of commit 4638987, a ratio measured beside that build (bench/README.md)"])
+            if "calendar_over_heap" in r:
+                rows.append([f"event-driven engine against itself on an indexed binary heap, N = {r['n']}: "
+                             "collisions/s", f"{r['calendar_over_heap']:.2f}", ">= 1.5"])
+    sc = reports["scenes"]
+    if sc:
+        r = sc["results"]
+        p = sc["parameters"]
+        rows.append([f"paper's Fig. 3 box (N = 153600), event-driven, 1 core, t = 0-{p['ed_span']:g}: wall s per time unit",
+                     g(r["paper_box_ed_seconds_per_time_unit"]), "keep (0.035 quiet, 1500 time units)"])
+        for k in ("1", "2"):
+            rows.append([f"the same box, DEM at its 1% setting, {k} thread(s), t = 0-{p['dem_span']:g}: wall s per "
+                         "time unit; per core against the event-driven engine",
+                         f"{g(r['paper_box_dem_1pct_seconds_per_time_unit'][k])}; "
+                         f"{r['paper_box_dem_1pct_per_core_over_ed'][k]:.2f}x", "<= 2x, moonshot 1x"])
+        rows.append([f"shaker-box N = 15360 from a fresh start: 2 threads / 1, {p['rounds']} pair(s)",
+                     ", ".join(f"{x:.2f}" for x in r["box_15360_two_threads_over_one"]), ">= 1.7"])
     if not rows:
         return
     md.append("## The speed targets (bench/README.md)\n")
@@ -275,7 +296,7 @@ def paper_cost_section(d, ed, md):
                 costs.append(json.load(fh))
     if not costs:
         return
-    ed_by_n = {r["n"]: r["wall_seconds_per_time_unit"] for r in ed["results"]} if ed else {}
+    ed_by_n = {r["n"]: r["wall_seconds_per_time_unit"] for r in calendar_rows(ed)} if ed else {}
     rows = []
     for c in costs:
         p = c["parameters"]
@@ -297,8 +318,9 @@ def main():
         sys.exit(__doc__)
     d = sys.argv[1]
     reports = {name: load(d, name) for name in
-               ("throughput", "density", "ed", "ed_density", "effects", "neighbors", "lammps_like") + PEER_RUNS}
-    first = next((r for r in reports.values() if r), None)
+               ("throughput", "density", "ed", "ed_density", "effects", "neighbors", "lammps_like") + PEER_RUNS
+               + ("scenes",)}
+    first = next((r for r in reports.values() if r and r.get("machine")), None)
     if first is None:
         sys.exit(f"plot_bench: no benchmark reports in {d}")
     m = first["machine"]
