@@ -23,6 +23,10 @@ T_END = 100000.0
 # (lower spinodal 0.043, Maxwell density 0.074 at Ly = 100, docs/scenes.md) and beyond.
 DENSE_N0 = [0.02, 0.03, 0.04, 0.05, 0.06, 0.08, 0.10]
 QUICK_DENSE_N0 = [0.03, 0.06]
+# The DEM's dense-nucleation run: inside the band where the event-driven engine nucleated
+# dense regions early (n0 = 0.06: at t = 2800, docs/paper.md), so that a DEM run stopped
+# long before t = 1e5 still holds nucleation and regions to compare.
+DEM_DENSE_N0 = 0.06
 
 # Core-seconds per simulated time unit over a whole run to t = 1e5 on the 2-core Zen 5
 # EPYC, for the ETA of runs not yet started (a running run's own rate replaces it): the
@@ -99,7 +103,7 @@ def paper_set(jobs, quick=False, ed_seeds=2, dem_seeds=1):
     runs += [dense_run(n0, "ed", 1, 1, t_end) for n0 in (QUICK_DENSE_N0 if quick else DENSE_N0)]
     for seed in range(1, dem_seeds + 1):
         runs += [scene_run(fig, prog, "dem", seed, dem_cores, t_end) for fig, prog in scenes]
-        runs.append(dense_run(0.03, "dem", seed, dem_cores, t_end))
+        runs.append(dense_run(DEM_DENSE_N0, "dem", seed, dem_cores, t_end))
     runs += eos_runs(jobs, quick)
     for r in runs:
         if r.figure == "dense":
