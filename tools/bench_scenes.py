@@ -1,4 +1,4 @@
-"""tools/bench_scenes.py BIN OUT.json [--quick]: the speed targets that are figures of the
+"""tools/bench_scenes.py BIN OUT.json [--quick] [--rounds K]: the speed targets that are figures of the
 programs a user runs (bench/README.md, "The speed targets"), in one JSON report:
 
 - the paper's Fig. 3 box (`shaker-bubble --preset paper`, N = 153600) from its start:
@@ -9,8 +9,10 @@ programs a user runs (bench/README.md, "The speed targets"), in one JSON report:
 
 Each figure is the program's own "wall seconds per time unit" (its summary). The sides of
 every ratio alternate within a round, so that a slow stretch of a shared machine falls on
-both; one-thread runs are pinned to one core. --quick: short spans, one round (minutes).
+both; one-thread runs are pinned to one core. --rounds: rounds of every run (default 3);
+--quick: short spans, one round (seconds).
 """
+import argparse
 import json
 import os
 import subprocess
@@ -33,10 +35,16 @@ def wall_per_time_unit(cmd, threads):
 
 
 def main(argv):
-    if len(argv) not in (3, 4) or (len(argv) == 4 and argv[3] != "--quick"):
-        sys.exit(__doc__)
-    bin_dir, out, quick = argv[1], argv[2], len(argv) == 4
-    rounds = 1 if quick else 3
+    p = argparse.ArgumentParser(prog="tools/bench_scenes.py", description=__doc__.split("\n\n")[0])
+    p.add_argument("bin", help="the executables' folder (build/bin)")
+    p.add_argument("out", help="the JSON report to write")
+    p.add_argument("--quick", action="store_true", help="short spans, one round")
+    p.add_argument("--rounds", type=int, help="rounds of every run (default 3, 1 with --quick)")
+    a = p.parse_args(argv[1:])
+    if a.rounds is not None and a.rounds < 1:
+        p.error(f"--rounds {a.rounds} must be at least 1")
+    bin_dir, out, quick = a.bin, a.out, a.quick
+    rounds = a.rounds or (1 if quick else 3)
     ed_span, dem_span, box_span = (20, 10, (40, 20)) if quick else (1500, 300, (300, 200))
     bubble = [os.path.join(bin_dir, "shaker-bubble"), "--preset", "paper"]
     box = [os.path.join(bin_dir, "shaker-box"), "--n", "15360", "--lx", "1024", "--ly", "100",
