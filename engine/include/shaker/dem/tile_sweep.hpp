@@ -14,9 +14,10 @@
 // at the end of their chunk once the tiles they reach have drifted. Each chunk drifts first
 // the tiles that other chunks' edge tiles reach, so that these are ready by then: at once
 // if they are, after a short wait if their chunk is running, else from the last chunk to
-// drift, which finds every tile drifted (each such tile claimed once, through an atomic).
-// A step is one parallel region (for_each_task, which ends with its last chunk: no thread
-// sleeps in its join); on two cores far apart every fork and join costs microseconds. The
+// drift, which
+// finds every tile drifted (each such tile claimed once, through an atomic). A step is
+// one parallel region (for_each_task, which ends with its last chunk: no thread sleeps in
+// its join); on two cores far apart every fork and join costs microseconds. The
 // chunks start equal; on the steps the caller times, each boundary moves by up to one
 // tile towards the split that would let the chunks end together (cores do not run alike,
 // and the work per tile varies with the density).
@@ -200,10 +201,6 @@ class TileSweep {
 
  private:
   std::uint32_t last_reached(std::size_t t) const { return reached_[t].back(); }
-  // Whether tile t's rows reach only tiles of chunk c.
-  bool within_chunk(std::size_t t, std::size_t c) const {
-    return reached_[t].front() >= chunk_begin(c) && last_reached(t) < chunk_begin(c + 1);
-  }
 
   static double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -250,7 +247,7 @@ class TileSweep {
     edge_begin_.assign(1, 0);
     for (std::size_t c = 0; c < chunks_; ++c) {
       for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
-        if (within_chunk(t, c)) continue;
+        if (reached_[t].front() >= chunk_begin(c) && last_reached(t) < chunk_begin(c + 1)) continue;
         edge_.push_back(static_cast<std::uint32_t>(t));
         for (const std::uint32_t r : reached_[t])
           if (chunk_of[r] != c) wanted[r] = 1;
@@ -272,7 +269,7 @@ class TileSweep {
     for (std::size_t c = 0; c < chunks_; ++c) {
       const std::size_t first = local_.size();
       for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
-        if (!within_chunk(t, c)) continue;
+        if (!(reached_[t].front() >= chunk_begin(c) && last_reached(t) < chunk_begin(c + 1))) continue;
         local_.push_back(static_cast<std::uint32_t>(t));
         for (const std::uint32_t r : reached_[t]) ready_at_[t] = std::max(ready_at_[t], place[r]);
       }
