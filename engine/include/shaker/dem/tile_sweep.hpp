@@ -11,10 +11,8 @@
 // force pass on another would move every cache line between the cores at each step,
 // which costs more than the work at the paper's sizes. The tiles whose rows reach into
 // another chunk (at the chunk boundaries and across the periodic seam) get their forces
-// at the end of their chunk once the tiles they reach have drifted. Each chunk drifts first
-// the tiles that other chunks' edge tiles reach, so that these are ready by then: at once
-// if they are, after a short wait if their chunk is running, else from the last chunk to
-// drift, which
+// at the end of their chunk once the tiles they reach have drifted: at once if they have,
+// after a short wait if their chunk is running, else from the last chunk to drift, which
 // finds every tile drifted (each such tile claimed once, through an atomic). A step is
 // one parallel region (for_each_task, which ends with its last chunk: no thread sleeps in
 // its join); on two cores far apart every fork and join costs microseconds. The
@@ -121,11 +119,10 @@ class TileSweep {
       const auto t0 = timed ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
       started.fetch_add(1, std::memory_order_acq_rel);
       std::uint32_t next = local_begin_[c];
-      for (std::size_t k = chunk_begin(c); k < chunk_begin(c + 1); ++k) {
-        const std::uint32_t t = drift_order_[k];
+      for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
         drift(t);
         drifted_in_[t].store(id, std::memory_order_release);
-        for (; next < local_begin_[c + 1] && ready_at_[local_[next]] <= k; ++next) forces(local_[next]);
+        for (; next < local_begin_[c + 1] && last_reached(local_[next]) <= t; ++next) forces(local_[next]);
       }
       // The last chunk to drift finds every tile drifted: it gives the forces to every edge
       // tile not yet claimed, its own first, so that no tile is left to a second region.
@@ -229,53 +226,26 @@ class TileSweep {
     ordered_ = false;
   }
 
-  // Per chunk: its edge tiles (whose rows reach other chunks); the order it drifts its
-  // tiles in, first those that other chunks' edge tiles reach (so that those are ready by
-  // the time their own chunks end: drifted in index order, the tiles at both ends of a
-  // chunk would wait for the other chunks' last drifts), then the rest in index order;
-  // and its other tiles (local), by the place in that order of the last tile they need.
+  // Per chunk, its tiles whose rows stay within it, by the last tile they need, and those
+  // whose rows reach other chunks (its edge tiles).
   void order() {
     ordered_ = true;
-    const std::size_t t_count = tiles();
-    std::vector<std::uint32_t> chunk_of(t_count);
-    for (std::size_t c = 0; c < chunks_; ++c)
-      std::fill(chunk_of.begin() + chunk_begin(c), chunk_of.begin() + chunk_begin(c + 1), static_cast<std::uint32_t>(c));
-    std::vector<char> wanted(t_count, 0);  // reached by an edge tile of another chunk
     local_.clear();
     edge_.clear();
     local_begin_.assign(1, 0);
     edge_begin_.assign(1, 0);
     for (std::size_t c = 0; c < chunks_; ++c) {
-      for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
-        if (reached_[t].front() >= chunk_begin(c) && last_reached(t) < chunk_begin(c + 1)) continue;
-        edge_.push_back(static_cast<std::uint32_t>(t));
-        for (const std::uint32_t r : reached_[t])
-          if (chunk_of[r] != c) wanted[r] = 1;
-      }
-      edge_begin_.push_back(static_cast<std::uint32_t>(edge_.size()));
-    }
-    drift_order_.resize(t_count);
-    ready_at_.assign(t_count, 0);
-    std::vector<std::uint32_t> place(t_count);  // in drift_order_
-    for (std::size_t c = 0; c < chunks_; ++c) {
-      std::size_t k = chunk_begin(c);
-      for (const bool first : {true, false})
-        for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t)
-          if (bool(wanted[t]) == first) {
-            place[t] = static_cast<std::uint32_t>(k);
-            drift_order_[k++] = static_cast<std::uint32_t>(t);
-          }
-    }
-    for (std::size_t c = 0; c < chunks_; ++c) {
       const std::size_t first = local_.size();
       for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
-        if (!(reached_[t].front() >= chunk_begin(c) && last_reached(t) < chunk_begin(c + 1))) continue;
-        local_.push_back(static_cast<std::uint32_t>(t));
-        for (const std::uint32_t r : reached_[t]) ready_at_[t] = std::max(ready_at_[t], place[r]);
+        if (reached_[t].front() >= chunk_begin(c) && last_reached(t) < chunk_begin(c + 1))
+          local_.push_back(static_cast<std::uint32_t>(t));
+        else
+          edge_.push_back(static_cast<std::uint32_t>(t));
       }
       std::stable_sort(local_.begin() + first, local_.end(),
-                       [&](std::uint32_t a, std::uint32_t b) { return ready_at_[a] < ready_at_[b]; });
+                       [&](std::uint32_t a, std::uint32_t b) { return last_reached(a) < last_reached(b); });
       local_begin_.push_back(static_cast<std::uint32_t>(local_.size()));
+      edge_begin_.push_back(static_cast<std::uint32_t>(edge_.size()));
     }
   }
 
@@ -286,8 +256,6 @@ class TileSweep {
   std::vector<double> busy_, speed_;   // per chunk: seconds of the last timed run, tiles per second
   bool ordered_ = false;               // local_ and edge_ are for the current bounds and plan
   std::vector<std::uint32_t> local_begin_, local_, edge_begin_, edge_;
-  std::vector<std::uint32_t> drift_order_;  // chunk c drifts drift_order_[chunk_begin(c) .. chunk_begin(c + 1))
-  std::vector<std::uint32_t> ready_at_;     // local tile: the place in drift_order_ after which its forces can run
   // The sweep each tile last drifted in, read by the other chunks' edge tiles, and the
   // sweep in which each edge tile was last claimed for its forces.
   std::unique_ptr<std::atomic<std::uint32_t>[]> drifted_in_, claimed_in_;
