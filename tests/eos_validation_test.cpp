@@ -66,6 +66,7 @@
 #include <vector>
 
 #include "shaker/ed/ed_engine.hpp"
+#include "shaker/sim/phase_timer.hpp"
 #include "support/small_scenes.hpp"
 #include "support/statistics.hpp"
 #include "support/validation_table.hpp"
@@ -215,10 +216,6 @@ std::string seed_list(const std::vector<std::uint64_t>& seeds) {
     s += std::to_string(x);
   }
   return s;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 }  // namespace

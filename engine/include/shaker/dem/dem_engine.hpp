@@ -264,7 +264,6 @@ class DemEngine {
   // around every tile of every step), and scaled up.
   static constexpr std::uint64_t timed_every = 16;
   using Clock = std::chrono::steady_clock;
-  static double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
   std::size_t chunks() const { return sweep_.chunks_for(available_threads()); }
 

@@ -27,6 +27,7 @@
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/neighbor/pruned_entries.hpp"
 #include "shaker/sim/pair_needs.hpp"
+#include "shaker/sim/phase_timer.hpp"
 #include "shaker/state/box.hpp"
 #include "shaker/state/particles.hpp"
 #include "shaker/util/parallel.hpp"
@@ -164,7 +165,7 @@ class PairPass {
         out.forced_next2 = std::max(out.forced_next2, vx * vx + vy * vy);
       }
     }
-    if (timed) out.force_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (timed) out.force_seconds = seconds_since(t0);
   }
 
   // Every tile's pass, outside a sweep (after a list build): in parallel over pairs of

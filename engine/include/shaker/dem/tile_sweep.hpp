@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "shaker/neighbor/neighbor_list.hpp"
+#include "shaker/sim/phase_timer.hpp"
 #include "shaker/util/parallel.hpp"
 
 namespace shaker {
@@ -80,11 +81,8 @@ class TileSweep {
     if (drifted_size_ != t_count) {
       drifted_in_ = std::make_unique<std::atomic<std::uint32_t>[]>(t_count);
       claimed_in_ = std::make_unique<std::atomic<std::uint32_t>[]>(t_count);
-      for (std::size_t t = 0; t < t_count; ++t) {
-        drifted_in_[t].store(0, std::memory_order_relaxed);
-        claimed_in_[t].store(0, std::memory_order_relaxed);
-      }
       drifted_size_ = t_count;
+      clear_marks();
       sweep_id_ = 0;
     }
     ordered_ = false;
@@ -106,10 +104,7 @@ class TileSweep {
     if (!ordered_) order();
     timed = timed && chunks > 1;
     if (++sweep_id_ == 0) {  // 0 marks "never drifted": after 2^32 sweeps every mark starts again
-      for (std::size_t t = 0; t < tiles(); ++t) {
-        drifted_in_[t].store(0, std::memory_order_relaxed);
-        claimed_in_[t].store(0, std::memory_order_relaxed);
-      }
+      clear_marks();
       sweep_id_ = 1;
     }
     const std::uint32_t id = sweep_id_;
@@ -199,8 +194,12 @@ class TileSweep {
  private:
   std::uint32_t last_reached(std::size_t t) const { return reached_[t].back(); }
 
-  static double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Every tile's drift and claim marks to "never".
+  void clear_marks() {
+    for (std::size_t t = 0; t < drifted_size_; ++t) {
+      drifted_in_[t].store(0, std::memory_order_relaxed);
+      claimed_in_[t].store(0, std::memory_order_relaxed);
+    }
   }
 
   // forces(u) unless another chunk has claimed edge tile u in this sweep.

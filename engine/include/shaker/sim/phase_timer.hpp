@@ -4,6 +4,11 @@
 
 namespace shaker {
 
+// Wall seconds from t0 to now, on the clock the phase timings use.
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // The DEM's step phases in thread-seconds: inside a sweep the threads' busy time per
 // phase (sampled) and the time they waited for each other (idle); outside it (list
 // builds, exact displacement checks), the wall time times the threads.
@@ -19,7 +24,7 @@ class ScopedTimer {
   explicit ScopedTimer(double& slot, double threads = 1)
       : slot_(slot), threads_(threads), start_(std::chrono::steady_clock::now()) {}
   ~ScopedTimer() {
-    slot_ += threads_ * std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    slot_ += threads_ * seconds_since(start_);
   }
   ScopedTimer(const ScopedTimer&) = delete;
   ScopedTimer& operator=(const ScopedTimer&) = delete;
