@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# Signals: a SIGTERM stops a run within a bounded wall time even when its next sample is
-# far away, with a checkpoint that continues bitwise; a second signal ends it at once,
+# Signals: a SIGTERM stops a run before its next sample even when that is far away, with a checkpoint that continues bitwise; a second signal ends it at once,
 # keeping the last checkpoint. Nothing here waits a fixed time: the runs are endless
 # (t_end 1e9) and are polled.
 set -u
@@ -15,12 +14,10 @@ fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 ok() { echo "ok: $*"; passed=$((passed + 1)); }
 args=(--engine "$engine" --lx 40 --ly 40 --n0 0.1 --t-equil 0 --sample-every 1e5 --rho-every 1e5 --seed 4 --quiet)
 
-# wait_for_exit PID SECONDS: sets rc to the exit status, or to 124 (after a SIGKILL) if the
-# process still runs after SECONDS.
+# wait_for_exit PID: sets rc to the exit status. No wall-clock bound: a run that ignored
+# the signal would go on to its next sample, 1e5 time units away, and the stop time checked
+# below says whether it stopped before it (ctest's timeout ends such a run).
 wait_for_exit() {
-  local deadline=$((SECONDS + $2))
-  while kill -0 "$1" 2>/dev/null && ((SECONDS < deadline)); do sleep 0.1; done
-  if kill -0 "$1" 2>/dev/null; then kill -9 "$1"; wait "$1"; rc=124; return; fi
   wait "$1"; rc=$?
 }
 
@@ -29,9 +26,14 @@ wait_for_exit() {
 pid=$!
 wait_for_files "$pid" "$dir/one.h5.partial" || fail "the run did not start"
 kill -TERM "$pid"
-wait_for_exit "$pid" 60
+wait_for_exit "$pid"
 if [[ $rc -eq 130 && -e $dir/one.h5.checkpoint ]]; then ok "SIGTERM -> $(cat "$dir/one.err")"; else fail "SIGTERM -> rc $rc"; fi
 stopped_at=$(sed -n 's/.*stopped at t = \([0-9.e+-]*\);.*/\1/p' "$dir/one.err")
+if /usr/bin/python3 -c "import sys; sys.exit(0 if 0 < float('${stopped_at:-0}') < 1e5 else 1)"; then
+  ok "stopped at t = $stopped_at, before the next sample (t = 1e5)"
+else
+  fail "stopped at t = '${stopped_at}', not before the next sample (t = 1e5)"
+fi
 
 # The checkpoint, taken between samples, continues exactly: resumed to a t_end just past
 # the stop, the run equals one that never stopped.
@@ -51,7 +53,7 @@ fi
 pid=$!
 wait_for_files "$pid" "$dir/two.h5.checkpoint" || fail "the run wrote no checkpoint"
 kill -STOP "$pid"; kill -INT "$pid"; kill -TERM "$pid"; kill -CONT "$pid"
-wait_for_exit "$pid" 60
+wait_for_exit "$pid"
 if [[ $rc -eq 130 ]] && grep -q "stopped at once by a second signal" "$dir/two.err" && [[ -e $dir/two.h5.checkpoint ]]; then
   ok "two signals -> $(tail -1 "$dir/two.err"), checkpoint kept"
 else
