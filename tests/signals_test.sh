@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Signals: a SIGTERM stops a run before its next sample even when that is far away, with a checkpoint that continues bitwise; a second signal ends it at once,
-# keeping the last checkpoint. Nothing here waits a fixed time: the runs are endless
-# (t_end 1e9) and are polled.
+# Signals: a SIGTERM stops a run before its next sample even when that is far away, with
+# a checkpoint that continues bitwise; a second signal ends it at once, keeping the last
+# checkpoint. Nothing here waits a fixed time: the runs are endless (t_end 1e9) and are
+# polled.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/support/wait_for_files.sh"
