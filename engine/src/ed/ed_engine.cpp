@@ -237,24 +237,41 @@ void BasicEdEngine<Schedule, BodyForce>::schedule(std::uint32_t i) {
     next = next_exit_or_wall_falling(i);
   else
     next = next_exit_or_wall_straight(i);
-  const Contact& c = contact_[i];
+  const Contact& c = flight_[i].contact;
   const Event contact{c.time, i, c.partner, flight_[i].stamp, c.partner_stamp};
   if (c.partner != no_disk && earlier(contact, next)) next = contact;
   schedule_.set(next);
 }
 
-// The flat engine's cell exit or wall hit, whichever comes first; sets the exit time.
+// Disk i's exit from its cell: through any side on a parabola, which can turn back (the y
+// sides that are not walls); straight, through the side it flies towards, where that is
+// not a wall.
 template <ed::EventSchedule Schedule, BodyForceField BodyForce>
-ed::Event BasicEdEngine<Schedule, BodyForce>::next_exit_or_wall_straight(std::uint32_t i) {
-  Flight& f = flight_[i];
+ed::CellExit BasicEdEngine<Schedule, BodyForce>::cell_exit_of(std::uint32_t i) const {
+  const Flight& f = flight_[i];
   const int cx = grid_.column_of(i), cy = grid_.row_of(i);
   const bool periodic_y = s_.box.periodic_y;
+  if constexpr (falls) {
+    return ed::accelerated_cell_exit(f.x, f.y, f.vx, f.vy, s_.gravity.gx, s_.gravity.gy, grid_.x_lo(cx),
+                                     grid_.x_hi(cx), grid_.y_lo(cy), grid_.y_hi(cy), periodic_y || cy > 0,
+                                     periodic_y || cy + 1 < grid_.ny());
+  } else {
+    const bool y_exit_allowed = periodic_y || (f.vy < 0 ? cy > 0 : cy + 1 < grid_.ny());
+    return ed::cell_exit(f.x, f.y, f.vx, f.vy, grid_.x_lo(cx), grid_.x_hi(cx), grid_.y_lo(cy), grid_.y_hi(cy),
+                         y_exit_allowed);
+  }
+}
+
+// The flat engine's cell exit or wall hit, whichever comes first.
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+ed::Event BasicEdEngine<Schedule, BodyForce>::next_exit_or_wall_straight(std::uint32_t i) const {
+  const Flight& f = flight_[i];
+  const int cy = grid_.row_of(i);
+  const bool periodic_y = s_.box.periodic_y;
   const bool y_exit_allowed = periodic_y || (f.vy < 0 ? cy > 0 : cy + 1 < grid_.ny());
-  const ed::CellExit exit = ed::cell_exit(f.x, f.y, f.vx, f.vy, grid_.x_lo(cx), grid_.x_hi(cx), grid_.y_lo(cy),
-                                          grid_.y_hi(cy), y_exit_allowed);
-  f.exit_time = f.t + exit.time;
+  const ed::CellExit exit = cell_exit_of(i);
   Event next{.time = never, .i = i, .partner = ed::cell_exit_x, .stamp_i = f.stamp};
-  if (exit.time < never) next = {f.exit_time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, f.stamp, 0};
+  if (exit.time < never) next = {f.t + exit.time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, f.stamp, 0};
   if (!y_exit_allowed && f.vy != 0) {
     // The wall the disk flies towards, from the row of cells at it: from any other row the
     // disk leaves its cell first (a row's side is a diameter or more from the wall, its
@@ -269,22 +286,18 @@ ed::Event BasicEdEngine<Schedule, BodyForce>::next_exit_or_wall_straight(std::ui
   return next;
 }
 
-// The falling engine's cell exit or wall hit, whichever comes first; sets the exit time.
-// A parabola can turn back, so every side is looked at: the x sides, the y sides that are
-// not walls, and a wall from the row of cells at it (from any other row the disk leaves
-// its cell first).
+// The falling engine's cell exit or wall hit, whichever comes first. A parabola can turn
+// back, so every side is looked at: the x sides, the y sides that are not walls, and a
+// wall from the row of cells at it (from any other row the disk leaves its cell first).
 template <ed::EventSchedule Schedule, BodyForceField BodyForce>
-ed::Event BasicEdEngine<Schedule, BodyForce>::next_exit_or_wall_falling(std::uint32_t i) {
-  Flight& f = flight_[i];
-  const int cx = grid_.column_of(i), cy = grid_.row_of(i);
+ed::Event BasicEdEngine<Schedule, BodyForce>::next_exit_or_wall_falling(std::uint32_t i) const {
+  const Flight& f = flight_[i];
+  const int cy = grid_.row_of(i);
   const bool periodic_y = s_.box.periodic_y;
-  const double gx = s_.gravity.gx, gy = s_.gravity.gy;
-  const ed::CellExit exit =
-      ed::accelerated_cell_exit(f.x, f.y, f.vx, f.vy, gx, gy, grid_.x_lo(cx), grid_.x_hi(cx), grid_.y_lo(cy),
-                                grid_.y_hi(cy), periodic_y || cy > 0, periodic_y || cy + 1 < grid_.ny());
-  f.exit_time = f.t + exit.time;
+  const double gy = s_.gravity.gy;
+  const ed::CellExit exit = cell_exit_of(i);
   Event next{.time = never, .i = i, .partner = ed::cell_exit_x, .stamp_i = f.stamp};
-  if (exit.time < never) next = {f.exit_time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, f.stamp, 0};
+  if (exit.time < never) next = {f.t + exit.time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, f.stamp, 0};
   if (periodic_y) return next;
   for (const std::size_t k : {bottom, top}) {
     if (k == bottom ? cy != 0 : cy + 1 != grid_.ny()) continue;
@@ -301,7 +314,7 @@ ed::Event BasicEdEngine<Schedule, BodyForce>::next_exit_or_wall_falling(std::uin
 // current time.
 template <ed::EventSchedule Schedule, BodyForceField BodyForce>
 void BasicEdEngine<Schedule, BodyForce>::predict_contacts(std::uint32_t i, std::uint32_t skip_partner) {
-  contact_[i] = Contact{};
+  flight_[i].contact = Contact{};
   grid_.for_each_near(i, [&](std::uint32_t j) {
     if (j != i && j != skip_partner) consider_contact(i, j);
   });
@@ -325,7 +338,7 @@ void BasicEdEngine<Schedule, BodyForce>::consider_contact(std::uint32_t i, std::
   const auto [dx, dy] = s_.box.separation(a.x - x_after(b, since), a.y - y_after(b, since));
   const double dt = ed::contact_time(dx, dy, a.vx - vx_after(b, since), a.vy - vy_after(b, since));
   if (dt == never) return;
-  Contact& best = contact_[i];
+  Contact& best = flight_[i].contact;
   const double t = now + dt;
   if (t < best.time || (t == best.time && j < best.partner)) best = {t, j, b.stamp};
 }
@@ -333,7 +346,7 @@ void BasicEdEngine<Schedule, BodyForce>::consider_contact(std::uint32_t i, std::
 // Whether i's earliest contact still stands: none, or its partner unchanged since.
 template <ed::EventSchedule Schedule, BodyForceField BodyForce>
 bool BasicEdEngine<Schedule, BodyForce>::contact_current(std::uint32_t i) const {
-  const Contact& c = contact_[i];
+  const Contact& c = flight_[i].contact;
   return c.partner == no_disk || flight_[c.partner].stamp == c.partner_stamp;
 }
 

@@ -42,11 +42,10 @@ BasicEdEngine<Schedule, BodyForce>::BasicEdEngine(const EdSettings& settings, Pa
     }
     view_.x[i] = x;
     view_.y[i] = y;
-    flight_[i] = {x, y, vx, vy, 0.0, never, 0};
+    flight_[i] = {x, y, vx, vy, 0.0, 0, Contact{}};
   }
   view_.fx.assign(n, 0.0);
   view_.fy.assign(n, 0.0);
-  contact_.assign(n, Contact{});
   last_collision_.assign(n, -never);
   for (auto& hits : wall_hits_) hits.assign(n, 0);
   grid_.assign(view_.x, view_.y);
@@ -72,7 +71,7 @@ BasicEdEngine<Schedule, BodyForce>::BasicEdEngine(const EdSettings& settings, Ed
     if (size != n) throw std::invalid_argument("saved event-driven state is inconsistent");
   flight_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    flight_[i] = {saved.x[i], saved.y[i], saved.vx[i], saved.vy[i], saved.t[i], saved.exit_time[i], saved.stamp[i]};
+    flight_[i] = {saved.x[i], saved.y[i], saved.vx[i], saved.vy[i], saved.t[i], saved.stamp[i], Contact{}};
   last_collision_ = std::move(saved.last_collision);
   wall_hits_[bottom] = std::move(saved.bottom_hits);
   wall_hits_[top] = std::move(saved.top_hits);
@@ -87,14 +86,12 @@ BasicEdEngine<Schedule, BodyForce>::BasicEdEngine(const EdSettings& settings, Ed
   if (saved.pair_time.empty()) {
     // A format 1 state (io/checkpoint_formats.hpp): every disk's contacts predicted again, from now.
     for (std::uint32_t i = 0; i < n; ++i) stream(i, ledger_.time);
-    contact_.assign(n, Contact{});
     schedule_all();
     return;
   }
   if (saved.pair_time.size() != n || saved.pair_partner.size() != n || saved.pair_stamp.size() != n)
     throw std::invalid_argument("saved event-driven state is inconsistent");
-  contact_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) contact_[i] = {saved.pair_time[i], saved.pair_partner[i], saved.pair_stamp[i]};
+  for (std::size_t i = 0; i < n; ++i) flight_[i].contact = {saved.pair_time[i], saved.pair_partner[i], saved.pair_stamp[i]};
   // Each disk's next event: its entry predicted from its current flight.
   schedule_.reset(n);
   for (const Event& e : saved.queue)
@@ -113,11 +110,12 @@ EdState BasicEdEngine<Schedule, BodyForce>::state() const {
   s.pair_stamp.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     const Flight& f = flight_[i];
-    s.x[i] = f.x, s.y[i] = f.y, s.vx[i] = f.vx, s.vy[i] = f.vy, s.t[i] = f.t, s.exit_time[i] = f.exit_time;
+    s.x[i] = f.x, s.y[i] = f.y, s.vx[i] = f.vx, s.vy[i] = f.vy, s.t[i] = f.t;
+    s.exit_time[i] = f.t + cell_exit_of(i).time;  // as schedule() found it from this flight
     s.stamp[i] = f.stamp;
-    s.pair_time[i] = contact_[i].time;
-    s.pair_partner[i] = contact_[i].partner;
-    s.pair_stamp[i] = contact_[i].partner_stamp;
+    s.pair_time[i] = f.contact.time;
+    s.pair_partner[i] = f.contact.partner;
+    s.pair_stamp[i] = f.contact.partner_stamp;
     s.cell[i] = grid_.cell_of(i);
   }
   s.id = view_.id;
@@ -154,7 +152,7 @@ void BasicEdEngine<Schedule, BodyForce>::check_initial_state() const {
 template <ed::EventSchedule Schedule, BodyForceField BodyForce>
 std::size_t BasicEdEngine<Schedule, BodyForce>::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  return bytes(flight_) + bytes(contact_) + bytes(last_collision_) + bytes(wall_hits_[bottom]) +
+  return bytes(flight_) + bytes(last_collision_) + bytes(wall_hits_[bottom]) +
          bytes(wall_hits_[top]) + grid_.memory_bytes() +
          schedule_.memory_bytes() + bytes(view_.x) + bytes(view_.y) + bytes(view_.vx) + bytes(view_.vy) +
          bytes(view_.fx) + bytes(view_.fy) + bytes(view_.id);

@@ -115,20 +115,23 @@ class BasicEdEngine {
   std::size_t memory_bytes() const;
 
  private:
-  // A disk's motion since its last event: position at its own time t, velocity; and the
-  // count of the events that changed its velocity. One cache line: a pair prediction
-  // reads the partner's whole.
-  struct alignas(64) Flight {
-    double x, y, vx, vy, t;
-    double exit_time;     // of its pending cell exit: no event of this disk is later
-    std::uint32_t stamp;  // collisions and wall hits of this disk
-  };
   // A disk's earliest contact among those it predicted, whatever its cell exits.
   struct Contact {
     double time = ed::never;
     std::uint32_t partner = ed::CellGrid::none;
     std::uint32_t partner_stamp = 0;  // the partner's counter when predicted
   };
+  // A disk's motion since its last event: position at its own time t, velocity; the count
+  // of the events that changed its velocity; and its earliest predicted contact. One cache
+  // line: every event of the disk reads and writes both, and a pair prediction reads the
+  // partner's motion. (Its cell exit time, which a saved state holds, is computed when
+  // saved: the line has no room for it.)
+  struct alignas(64) Flight {
+    double x, y, vx, vy, t;
+    std::uint32_t stamp;  // collisions and wall hits of this disk
+    Contact contact;
+  };
+  static_assert(sizeof(Flight) == 64);
 
   void check_initial_state() const;
   void schedule_all();
@@ -149,9 +152,11 @@ class BasicEdEngine {
   void guard_progress(double now);
   void check_overlaps_of(std::uint32_t i, double now) const;
   void refresh_view();
-  // The earlier of disk i's cell exit and wall hit (straight or falling); sets its exit time.
-  ed::Event next_exit_or_wall_straight(std::uint32_t i);
-  ed::Event next_exit_or_wall_falling(std::uint32_t i);
+  // The earlier of disk i's cell exit and wall hit (straight or falling).
+  ed::Event next_exit_or_wall_straight(std::uint32_t i) const;
+  ed::Event next_exit_or_wall_falling(std::uint32_t i) const;
+  // Disk i's cell exit from its flight and cell (time after the disk's own, and axis).
+  ed::CellExit cell_exit_of(std::uint32_t i) const;
   // A flight `dt` after its own time: position and velocity.
   double x_after(const Flight& f, double dt) const {
     if constexpr (falls) return ed::flown(f.x, f.vx, s_.gravity.gx, dt);
@@ -173,7 +178,6 @@ class BasicEdEngine {
   EdSettings s_;
   std::array<Wall<AnyWallRule>, 2> walls_;  // indexed by WallSide
   std::vector<Flight> flight_;
-  std::vector<Contact> contact_;            // per disk
   std::vector<double> last_collision_;      // for the TC model
   // Per wall and disk: hits so far, the counter of the rule's draws (a pure function of
   // (seed, id, hit number), whatever else happens in the run).
