@@ -50,7 +50,7 @@ class CalendarEventSchedule {
   }
   void set(const Event& e) {
     const std::uint32_t i = e.i;
-    if (slots_[i].window >= 0) unlink(i);
+    if (window_of(slots_[i].event.time) >= 0) unlink(i);
     slots_[i].event = e;
     if (const std::int64_t w = window_of(e.time); w >= 0) {
       link(i, w);
@@ -74,19 +74,22 @@ class CalendarEventSchedule {
  private:
   static constexpr std::uint32_t none = 0xFFFFFFFFu;
   static constexpr std::size_t crowded = 64;  // entries in one window
-  // A disk's entry and its place in its bucket's list, together: the scan of a bucket
-  // reads both.
-  struct Slot {
+  // A disk's entry and its place in its bucket's list, together in half a cache line: the
+  // scan of a bucket reads both. An entry's window is a function of its time (the width
+  // changes only when every entry is put in its bucket again), so it is not kept.
+  struct alignas(32) Slot {
     Event event;
     std::uint32_t next = none, prev = none;
-    std::int64_t window = -1;  // -1: in no bucket
   };
-  // -1 for an entry kept out of the buckets: never, or before the first search, or so far
-  // off (a disk all but at rest) that its window would overflow; the direct search of
-  // find_least() finds those.
+  static_assert(sizeof(Slot) == 32);
+  // The window of an entry at time t; -1 for one kept out of the buckets: never, or before
+  // the first search, or so far off (a disk all but at rest) that its window would
+  // overflow; the direct search of find_least() finds those. A product rather than a
+  // quotient, as it is taken for every entry a search scans: any function of t that does
+  // not decrease as t grows keeps the least entry in the first window that holds any.
   std::int64_t window_of(double t) const {
     if (width_ == 0) return -1;
-    const double w = t / width_;
+    const double w = t * per_width_;
     return w < 0x1p60 ? static_cast<std::int64_t>(w) : -1;
   }
   std::uint32_t& head(std::int64_t window) { return heads_[static_cast<std::size_t>(window) & mask_]; }
@@ -95,7 +98,6 @@ class CalendarEventSchedule {
     Slot& slot = slots_[i];
     slot.next = h;
     slot.prev = none;
-    slot.window = window;
     if (h != none) slots_[h].prev = i;
     h = i;
   }
@@ -104,10 +106,9 @@ class CalendarEventSchedule {
     if (slot.prev != none)
       slots_[slot.prev].next = slot.next;
     else
-      head(slot.window) = slot.next;
+      head(window_of(slot.event.time)) = slot.next;
     if (slot.next != none) slots_[slot.next].prev = slot.prev;
     slot.next = slot.prev = none;
-    slot.window = -1;
   }
   void find_least() {
     // Measured every n pops, and sooner when the windows have come out far too narrow (many
@@ -119,7 +120,7 @@ class CalendarEventSchedule {
       std::size_t in_window = 0;
       double latest = 0;
       for (std::uint32_t j = head(window_); j != none; j = slots_[j].next)
-        if (slots_[j].window == window_) {
+        if (window_of(slots_[j].event.time) == window_) {
           ++in_window;
           latest = std::max(latest, slots_[j].event.time);
           if (best == none || earlier(slots_[j].event, slots_[best].event)) best = j;
@@ -148,7 +149,7 @@ class CalendarEventSchedule {
     for (std::uint32_t j = 1; j < slots_.size(); ++j)
       if (earlier(slots_[j].event, slots_[best].event)) best = j;
     least_ = best;
-    if (slots_[best].window >= 0) window_ = slots_[best].window;
+    if (const std::int64_t w = window_of(slots_[best].event.time); w >= 0) window_ = w;
     if (slots_[best].event.time < never) last_time_ = slots_[best].event.time;
   }
   // The width that puts about three pops in a window: from the time the pops since the
@@ -179,11 +180,11 @@ class CalendarEventSchedule {
   }
   void rebucket(double width) {
     width_ = width;
+    per_width_ = 1 / width;
     std::fill(heads_.begin(), heads_.end(), none);
     std::int64_t lowest = -1;
     for (std::uint32_t i = 0; i < slots_.size(); ++i) {
       slots_[i].next = slots_[i].prev = none;
-      slots_[i].window = -1;
       if (const std::int64_t w = window_of(slots_[i].event.time); w >= 0) {
         link(i, w);
         if (lowest < 0 || w < lowest) lowest = w;
@@ -195,6 +196,7 @@ class CalendarEventSchedule {
   std::vector<std::uint32_t> heads_;
   std::size_t mask_ = 0;
   double width_ = 0;
+  double per_width_ = 0;  // 1 / width_
   std::int64_t window_ = 0;  // no entry is in an earlier window
   std::uint32_t least_ = none;
   std::size_t pops_ = 0;
