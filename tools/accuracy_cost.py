@@ -70,8 +70,13 @@ def plans(quick, model="linear"):
         # Matched contacts leave the first order in t_c behind, so the sweep reaches to the
         # largest t_c the overlap check allows (0.39 at the thermal wall), and the steps per
         # contact are swept at a long t_c, where they would save the most.
+        # Between 0.16 and 0.32 the curve bends (the temperature's difference is +0.5% at
+        # 0.16, +2.0% at 0.32): points there place its 1% crossing, which a line fitted
+        # below 0.16 cannot.
         tall = [s("ed", None, None, 96, 31000, 1000),
-                s("dem", 0.32, 20, 8, 21000, 1000), s("dem", 0.16, 20, 16, 31000, 1000),
+                s("dem", 0.32, 20, 8, 21000, 1000), s("dem", 0.28, 20, 12, 31000, 1000),
+                s("dem", 0.24, 20, 12, 31000, 1000), s("dem", 0.20, 20, 12, 31000, 1000),
+                s("dem", 0.16, 20, 16, 31000, 1000),
                 s("dem", 0.08, 20, 16, 31000, 1000), s("dem", 0.04, 20, 12, 31000, 1000),
                 s("dem", 0.02, 20, 8, 31000, 1000),
                 s("dem", 0.08, 5, 12, 31000, 1000), s("dem", 0.08, 10, 12, 31000, 1000),
