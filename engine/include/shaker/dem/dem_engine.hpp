@@ -311,10 +311,16 @@ class DemEngine {
   // step since); only when the bound passes skin / 2 are the displacements computed, and
   // the list is rebuilt at the first step where one exceeds skin / 2, as with a check at
   // every step. The walls then resolve the tile's disks near them.
+  //
+  // The calling thread read the tile's tally at the last step's join, so with several
+  // threads its cache lines are shared with that core: they are fetched for writing as
+  // the drift starts, and the tally is built on the stack and written when the drift is
+  // done, so that the drift's stores do not wait behind the fetch (with the cores far
+  // apart ~0.09 us a tile of another thread than the caller's: bench/README.md, Threads).
   void drift_tile(std::size_t t, double kick, std::uint64_t step_number, double step_time, bool timed) {
     const Clock::time_point t0 = timed ? Clock::now() : Clock::time_point{};
-    TileTally& out = tiles_[t];
-    out = TileTally{};
+    fetch_for_writing(tiles_[t]);
+    TileTally out;
     for (const std::uint32_t i : pairs_.forced(t)) {
       p_.vx[i] += kick * p_.fx[i];
       p_.vy[i] += kick * p_.fy[i];
@@ -340,6 +346,7 @@ class DemEngine {
         out.wall_seconds = seconds_since(t1);
       }
     }
+    tiles_[t] = out;
   }
 
   void rebuild() {

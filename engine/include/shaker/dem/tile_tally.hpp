@@ -2,6 +2,7 @@
 // What one tile of a step's sweep found (dem_engine.hpp); joined in tile order, so that
 // the step's totals are the same for any number of threads.
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -43,6 +44,12 @@ struct alignas(64) TileTally {
     force_seconds += o.force_seconds;
   }
 };
+
+// Asks for a tally's cache lines in a state to be written (a hint: no effect on results).
+inline void fetch_for_writing(const TileTally& tally) {
+  const char* line = reinterpret_cast<const char*>(&tally);
+  for (std::size_t b = 0; b < sizeof(TileTally); b += 64) __builtin_prefetch(line + b, 1, 3);
+}
 
 inline TileTally joined(const std::vector<TileTally>& tiles) {
   TileTally total;
