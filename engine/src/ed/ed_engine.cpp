@@ -256,23 +256,27 @@ ed::CellExit BasicEdEngine<Schedule, BodyForce>::cell_exit_of(std::uint32_t i) c
                                      grid_.x_hi(cx), grid_.y_lo(cy), grid_.y_hi(cy), periodic_y || cy > 0,
                                      periodic_y || cy + 1 < grid_.ny());
   } else {
-    const bool y_exit_allowed = periodic_y || (f.vy < 0 ? cy > 0 : cy + 1 < grid_.ny());
     return ed::cell_exit(f.x, f.y, f.vx, f.vy, grid_.x_lo(cx), grid_.x_hi(cx), grid_.y_lo(cy), grid_.y_hi(cy),
-                         y_exit_allowed);
+                         straight_y_exit_allowed(i));
   }
+}
+
+// Whether a straight flight leaves its cell through the y side it flies towards: always in
+// a box periodic in y, else unless that side is a wall.
+template <ed::EventSchedule Schedule, BodyForceField BodyForce>
+bool BasicEdEngine<Schedule, BodyForce>::straight_y_exit_allowed(std::uint32_t i) const {
+  const int cy = grid_.row_of(i);
+  return s_.box.periodic_y || (flight_[i].vy < 0 ? cy > 0 : cy + 1 < grid_.ny());
 }
 
 // The flat engine's cell exit or wall hit, whichever comes first.
 template <ed::EventSchedule Schedule, BodyForceField BodyForce>
 ed::Event BasicEdEngine<Schedule, BodyForce>::next_exit_or_wall_straight(std::uint32_t i) const {
   const Flight& f = flight_[i];
-  const int cy = grid_.row_of(i);
-  const bool periodic_y = s_.box.periodic_y;
-  const bool y_exit_allowed = periodic_y || (f.vy < 0 ? cy > 0 : cy + 1 < grid_.ny());
   const ed::CellExit exit = cell_exit_of(i);
   Event next{.time = never, .i = i, .partner = ed::cell_exit_x, .stamp_i = f.stamp};
   if (exit.time < never) next = {f.t + exit.time, i, exit.axis == 0 ? ed::cell_exit_x : ed::cell_exit_y, f.stamp, 0};
-  if (!y_exit_allowed && f.vy != 0) {
+  if (!straight_y_exit_allowed(i) && f.vy != 0) {
     // The wall the disk flies towards, from the row of cells at it: from any other row the
     // disk leaves its cell first (a row's side is a diameter or more from the wall, its
     // contact plane half of one). The distance to its contact plane as normal (y - c),

@@ -157,6 +157,7 @@ class BasicEdEngine {
   ed::Event next_exit_or_wall_falling(std::uint32_t i) const;
   // Disk i's cell exit from its flight and cell (time after the disk's own, and axis).
   ed::CellExit cell_exit_of(std::uint32_t i) const;
+  bool straight_y_exit_allowed(std::uint32_t i) const;
   // A flight `dt` after its own time: position and velocity.
   double x_after(const Flight& f, double dt) const {
     if constexpr (falls) return ed::flown(f.x, f.vx, s_.gravity.gx, dt);
