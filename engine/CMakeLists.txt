@@ -62,3 +62,10 @@ if(pybind11_FOUND)
   shaker_engine_library(shaker_engine_pic)
   set_target_properties(shaker_engine_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
+
+# One system over MPI ranks (dem/tile_ranks.hpp): the engine's collective operations over
+# MPI, where an MPI is found.
+if(MPI_CXX_FOUND)
+  add_library(shaker_mpi STATIC src/dem/mpi_transport.cpp)
+  target_link_libraries(shaker_mpi PUBLIC shaker_engine MPI::MPI_CXX)
+endif()

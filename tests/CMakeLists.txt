@@ -66,6 +66,13 @@ add_test(NAME resume_ed_gravity_test
 add_test(NAME eos_sweep_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eos_sweep_test.sh $<TARGET_FILE:shaker-eos>)
 add_test(NAME eos_parts_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eos_parts_test.sh $<TARGET_FILE:shaker-eos>)
 if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+  # One system over ranks: the same bits for 1-4 ranks and 1-2 threads.
+  add_executable(dem_ranks_check dem_ranks_check.cpp)
+  target_link_libraries(dem_ranks_check PRIVATE shaker_mpi)
+  target_include_directories(dem_ranks_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  set_target_properties(dem_ranks_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME dem_ranks_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_ranks_test.sh $<TARGET_FILE:dem_ranks_check> ${MPIEXEC_EXECUTABLE})
   add_test(NAME eos_mpi_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eos_mpi_test.sh $<TARGET_FILE:shaker-eos> ${MPIEXEC_EXECUTABLE})
 endif()

@@ -17,7 +17,7 @@ std::vector<std::uint32_t> cell_order(const Particles& p, const Box& box, double
 }
 
 void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out, EntryCounts* counts,
-                     std::size_t once_within) {
+                     std::size_t once_within, RowRange range) {
   const CellGrid grid(box, cutoff);
   const CellBinning cells = bin_by_cell(p, grid);
   const std::size_t n = p.size();
@@ -170,13 +170,15 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
   // (particles are kept in cell order), which an insertion sort finishes in about one pass.
   out.cutoff = cutoff;
   out.once_within = once_within;
-  out.offsets.resize(n + 1);
-  out.offsets[0] = 0;
+  const std::size_t row_begin = std::min(range.begin, n), row_end = std::max(row_begin, std::min(range.end, n));
+  const std::size_t filled = row_end - row_begin;
+  out.offsets.assign(n + 1, 0);
   const std::size_t grain = default_grain;
-  std::vector<scratch_vector<std::uint32_t>> block_rows((n + grain - 1) / grain);
+  std::vector<scratch_vector<std::uint32_t>> block_rows((filled + grain - 1) / grain);
   std::vector<Tally> block_tally(block_rows.size());
-  for_each_block(n, [&](std::size_t b, std::size_t e) {
-    scratch_vector<std::uint32_t>& rows = block_rows[b / grain];
+  for_each_block(filled, [&](std::size_t kb, std::size_t ke) {
+    const std::size_t b = row_begin + kb, e = row_begin + ke;
+    scratch_vector<std::uint32_t>& rows = block_rows[kb / grain];
     scratch_vector<double> dist2;
     Tally tally;  // written to block_tally once: neighbouring blocks' tallies share a cache line
     rows.reserve(16 * (e - b));
@@ -194,18 +196,20 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
       }
       out.offsets[i + 1] = static_cast<std::uint32_t>(rows.size() - first);
     }
-    block_tally[b / grain] = tally;
+    block_tally[kb / grain] = tally;
   }, grain);
   std::vector<std::uint32_t> block_start(block_rows.size() + 1, 0);
   for (std::size_t k = 0; k < block_rows.size(); ++k)
     block_start[k + 1] = block_start[k] + static_cast<std::uint32_t>(block_rows[k].size());
   out.neighbors.resize(block_start.back());
-  for_each_block(n, [&](std::size_t b, std::size_t e) {
-    const auto& rows = block_rows[b / grain];
-    std::uint32_t offset = block_start[b / grain];
+  for_each_block(filled, [&](std::size_t kb, std::size_t ke) {
+    const auto& rows = block_rows[kb / grain];
+    std::uint32_t offset = block_start[kb / grain];
     std::copy(rows.begin(), rows.end(), out.neighbors.begin() + offset);
-    for (std::size_t i = b; i < e; ++i) out.offsets[i + 1] = offset += out.offsets[i + 1];
+    for (std::size_t i = row_begin + kb; i < row_begin + ke; ++i) out.offsets[i + 1] = offset += out.offsets[i + 1];
   }, grain);
+  // The rows after the range are empty: they end where the range's last one does.
+  std::fill(out.offsets.begin() + row_end + 1, out.offsets.end(), block_start.back());
   if (counts) {
     counts->within_inner = counts->within_middle = counts->listed_once = 0;
     for (const Tally& t : block_tally)

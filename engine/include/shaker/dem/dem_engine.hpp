@@ -28,10 +28,14 @@
 // The parts: drift.hpp (the streams over all disks), wall_candidates.hpp (the disks near
 // each wall and the walls' part of the drift), pair_pass.hpp (a tile's contact forces),
 // entry_state.hpp (the state of the list's entries, carried across builds), tile_sweep.hpp
-// (the order of the step's work over threads), step_watchdog.hpp (the step's own checks).
+// (the order of the step's work over threads), step_watchdog.hpp (the step's own checks),
+// tile_ranks.hpp (one system divided over processes: each steps a run of the tiles).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -43,6 +47,7 @@
 #include "shaker/dem/entry_state.hpp"
 #include "shaker/dem/pair_pass.hpp"
 #include "shaker/dem/step_watchdog.hpp"
+#include "shaker/dem/tile_ranks.hpp"
 #include "shaker/dem/tile_sweep.hpp"
 #include "shaker/dem/tile_tally.hpp"
 #include "shaker/dem/wall_candidates.hpp"
@@ -74,6 +79,7 @@ class DemEngine {
       : s_(settings), law_(law), p_(std::move(initial)), bottom_(bottom), top_(top), body_force_(body_force),
         pruned_(settings.prune_shell) {
     check_settings();
+    divide_over_ranks();
     rebuild();
     ledger_.pairs += compute_forces().pairs;
   }
@@ -90,13 +96,16 @@ class DemEngine {
     // An adapted skin is the saved list's.
     if (s_.adapt_skin) s_.skin = saved_list_skin(saved.skin, list_.cutoff, s_.contact_reach);
     check_settings();
+    divide_over_ranks();
     if (list_.rows() != p_.size() || x_ref_.size() != p_.size() || y_ref_.size() != p_.size())
       throw std::invalid_argument("saved engine state is inconsistent");
     entries_.load(saved, list_.neighbors.size(), law_);
     // A state holds its list as the engine holds it (a checkpoint of an older format is
     // brought to that form when read: io/checkpoint_formats.hpp); this marks it so.
     const std::size_t saved_entries = list_.neighbors.size();
-    note_full_entries(list_once_within_tiles(list_, TileSweep::disks_per_tile));
+    const std::size_t once = list_once_within_tiles(list_, TileSweep::disks_per_tile);
+    listed_entries_ = list_.neighbors.size();
+    full_entries_ = listed_entries_ + once;
     if (list_.neighbors.size() != saved_entries)
       throw std::invalid_argument("saved neighbor list holds pairs of one tile in both rows, not in the engine's form");
     select_from_list();
@@ -106,7 +115,17 @@ class DemEngine {
       if (p_.fx[i] != 0 || p_.fy[i] != 0) pairs_.note_forced(sweep_.tile_of(i), i);
   }
 
+  // The saved state of the whole system. Divided over ranks, a rank holds only its own
+  // disks' rows and their state: there gathered_state() gives it.
   DemState state() const {
+    if (ranks_) throw std::logic_error("the state of a run divided over ranks is gathered: gathered_state()");
+    return state_of_own_rows();
+  }
+
+ private:
+  // The state, with the list and its entries' state as this process holds them: every
+  // row alone, its own rows divided over ranks.
+  DemState state_of_own_rows() const {
     DemState s{.particles = p_,
                .x_ref = x_ref_,
                .y_ref = y_ref_,
@@ -123,6 +142,8 @@ class DemEngine {
     entries_.save(s);
     return s;
   }
+
+ public:
 
   // Advances by `n` steps.
   void run(std::uint64_t n) {
@@ -173,6 +194,8 @@ class DemEngine {
       {
         ScopedTimer t(times_.integrate, chunks_now_);
         displacement_bound_ = largest_displacement(p_.x, p_.y, x_ref_, y_ref_);
+        // A rank's disks of other ranks are where they were at the build, or ghosts.
+        if (ranks_) ranks_->transport().max(std::span(&displacement_bound_, 1));
       }
       if (displacement_bound_ > s_.skin)
         throw std::runtime_error("a disk moved farther than the skin (" + std::to_string(s_.skin) +
@@ -201,6 +224,52 @@ class DemEngine {
     ledger_.pairs += done.pairs;
     if (1 - done.closest > s_.overlap_limit) throw_overlap(p_, s_.box, list_, s_.overlap_limit, ledger_.steps, time());
   }
+
+  // Divided over ranks, each rank holds its own disks and its ghosts as they are now, and
+  // the others as they were at the last build: this gives every rank every disk's
+  // position, velocity and force, so that particles() and synchronized_velocities() are
+  // the whole system's until the next step. Collective; alone it does nothing.
+  void gather_particles() {
+    if (!ranks_) return;
+    for (auto* a : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.fx, &p_.fy}) ranks_->all_gather(*a, sweep_);
+  }
+  // Divided over ranks: the whole system's state, on rank 0, as one process would save it
+  // (a state saved under any number of ranks continues under any other, or alone); the
+  // other ranks get theirs, not to be saved. Collective. Alone: state().
+  DemState gathered_state() {
+    if (!ranks_) return state();
+    gather_particles();
+    DemState own = state_of_own_rows();
+    const std::size_t first = sweep_.first_disk(sweep_.first_stepped());
+    const std::size_t end = std::max(first, std::min(p_.size(), sweep_.first_disk(sweep_.end_stepped())));
+    // Rank by rank, in rank order: each rank's rows' lengths, its entries, and their state.
+    std::vector<std::uint32_t> lengths(end - first);
+    for (std::size_t i = first; i < end; ++i) lengths[i - first] = list_.offsets[i + 1] - list_.offsets[i];
+    auto gathered = [&](const auto& mine) {
+      using T = typename std::decay_t<decltype(mine)>::value_type;
+      const std::vector<std::byte> all = ranks_->transport().gather_bytes(std::as_bytes(std::span(mine)));
+      std::vector<T> out(all.size() / sizeof(T));
+      std::memcpy(static_cast<void*>(out.data()), all.data(), all.size());
+      return out;
+    };
+    const std::vector<std::uint32_t> all_lengths = gathered(lengths);
+    // A state read back holds every row until the first build: this rank's entries are a
+    // slice of its arrays.
+    const std::uint32_t m0 = list_.offsets[first], m1 = list_.offsets[end];
+    auto own_slice = [&](const auto& v) { return v.empty() ? v : std::decay_t<decltype(v)>(v.begin() + m0, v.begin() + m1); };
+    own.contact_flags = gathered(own_slice(own.contact_flags));
+    for (auto& [name, column] : own.contact_history) column = gathered(own_slice(column));
+    own.list.neighbors = gathered(own_slice(list_.neighbors));
+    if (ranks_->lead()) {
+      own.list.offsets.assign(p_.size() + 1, 0);
+      for (std::size_t i = 0; i < all_lengths.size(); ++i) own.list.offsets[i + 1] = own.list.offsets[i] + all_lengths[i];
+    }
+    return own;
+  }
+
+  // The ranks the system is divided over (size 1 alone), and this process's place in them.
+  int ranks() const { return ranks_ ? ranks_->size() : 1; }
+  int rank() const { return ranks_ ? ranks_->rank() : 0; }
 
   // v(t) = v(t - dt/2) + dt/2 f(t)/m (+ g dt/2): the velocities at the current time.
   void synchronized_velocities(std::vector<double>& vx, std::vector<double>& vy) const {
@@ -244,7 +313,7 @@ class DemEngine {
             .entries_outer_shell = static_cast<double>(full_entries_ - entries_within_mid_) / n,
             .pair_density = pair_density_,
             .prune_shell = s_.prune_shell,
-            .scanned_share = full_entries_ > 0 ? static_cast<double>(list_.neighbors.size()) / full_entries_ : 1,
+            .scanned_share = full_entries_ > 0 ? static_cast<double>(listed_entries_) / full_entries_ : 1,
             .walls_inner = static_cast<double>(walls_.count_inner()) / n,
             .walls_outer = static_cast<double>(walls_.count() - walls_.count_inner()) / n};
   }
@@ -278,12 +347,44 @@ class DemEngine {
     if (tiles_.size() != sweep_.tiles()) tiles_.resize(sweep_.tiles());
     chunks_now_ = chunks();
     const typename Pairs::Context context = pair_context();
+    const auto forces = [&](std::size_t t) { pairs_.tile(t, context, timed); };
     sweep_.run(
-        chunks_now_, [&](std::size_t t) { drift_tile(t, kick, step_number, step_time, timed); },
-        [&](std::size_t t) { pairs_.tile(t, context, timed); }, timed);
+        chunks_now_, [&](std::size_t t) { drift_tile(t, kick, step_number, step_time, timed); }, forces, timed);
+    if (ranks_) {
+      // The tiles whose rows reach another rank's take their forces once its ghosts are here.
+      ranks_->share_ghosts(p_, tiles_, sweep_);
+      sweep_.run_deferred(chunks_now_ > 1, forces);
+    }
   }
 
-  TileTally sweep_totals() const { return joined(tiles_); }
+  TileTally sweep_totals() { return ranks_ ? joined_over_ranks() : joined(tiles_); }
+
+  // The tiles' tallies joined as one process joins them: the sums by rank 0 alone, which
+  // receives every tile's and joins them in tile order (the other ranks' sums are their
+  // own tiles': the ledger's sums are whole on rank 0), and the largest and smallest
+  // values, on which the step decides, over every rank (exact, in any order).
+  TileTally joined_over_ranks() {
+    const std::size_t first = sweep_.first_stepped(), count = sweep_.stepped();
+    const std::vector<std::byte> all =
+        ranks_->transport().gather_bytes(std::as_bytes(std::span(tiles_.data() + first, count)));
+    TileTally total;
+    if (ranks_->lead()) {
+      std::memcpy(static_cast<void*>(tiles_.data()), all.data(), all.size());
+      total = joined(tiles_);
+    } else {
+      for (std::size_t t = first; t < first + count; ++t) total.join(tiles_[t]);
+    }
+    double largest[] = {total.fastest2,     total.wall_largest2, total.wall_move2,
+                        total.wall_speed2,  total.forced_next2,  -total.closest};
+    ranks_->transport().max(largest);
+    total.fastest2 = largest[0];
+    total.wall_largest2 = largest[1];
+    total.wall_move2 = largest[2];
+    total.wall_speed2 = largest[3];
+    total.forced_next2 = largest[4];
+    total.closest = -largest[5];
+    return total;
+  }
 
   // Books the sampled phase split (thread-seconds: the chunks' busy time, and the time
   // they waited for each other).
@@ -358,6 +459,9 @@ class DemEngine {
     ++ledger_.neighbor_builds;
     displacement_bound_ = 0;
     const std::size_t n = p_.size();
+    // Divided over ranks, each rank's disks to every rank: the build sees them all.
+    if (ranks_)
+      for (auto* a : {&p_.x, &p_.y, &p_.vx, &p_.vy}) ranks_->all_gather(*a, sweep_);
     for_each_block(n, [&](std::size_t b, std::size_t e) {
       for (std::size_t i = b; i < e; ++i) {
         p_.x[i] = s_.box.wrap_x(p_.x[i]);
@@ -366,19 +470,35 @@ class DemEngine {
     });
     const double cutoff = s_.cutoff();
     std::vector<std::uint32_t> new_to_old;
-    if (s_.reorder_every > 0 && (ledger_.neighbor_builds - 1) % s_.reorder_every == 0) {
+    const bool reorder = s_.reorder_every > 0 && (ledger_.neighbor_builds - 1) % s_.reorder_every == 0;
+    if (reorder) {
       new_to_old = cell_order(p_, s_.box, cutoff);
       p_.permute(new_to_old);
     }
     entries_.set_aside(list_);
+    // A reorder moves disks between ranks, and their entries' state with them.
+    std::vector<std::uint32_t> old_row_of;
+    if (ranks_ && reorder) {
+      old_row_of = pairs_.row_of();
+      entries_.share_held(ranks_->transport(), law_, old_row_of);
+    }
     EntryCounts counts{.inner = base, .middle = base + 0.5 * s_.skin};
+    const std::size_t tiles = (n + TileSweep::disks_per_tile - 1) / TileSweep::disks_per_tile;
+    const RowRange rows = ranks_ ? RowRange{.begin = ranks_->own_first(tiles) * TileSweep::disks_per_tile,
+                                            .end = ranks_->own_end(tiles) * TileSweep::disks_per_tile}
+                                 : RowRange{};
     build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_, s_.adapt_skin ? &counts : nullptr,
-                        TileSweep::disks_per_tile);
-    note_full_entries(counts.listed_once);
-    entries_within_base_ = counts.within_inner;
-    entries_within_mid_ = counts.within_middle;
-    pair_density_ = counts.pair_density;
-    entries_.carry_to(list_, pairs_.row_of(), new_to_old, law_);  // row_of still names the old list's rows
+                        TileSweep::disks_per_tile, rows);
+    listed_entries_ = list_.neighbors.size();
+    std::uint64_t count[] = {listed_entries_, counts.listed_once, counts.within_inner, counts.within_middle};
+    if (ranks_) ranks_->transport().sum(count);
+    listed_entries_ = count[0];
+    full_entries_ = count[0] + count[1];
+    entries_within_base_ = count[2];
+    entries_within_mid_ = count[3];
+    pair_density_ = counts.pair_density;  // of every disk, binned by every rank
+    // row_of still names the old list's rows.
+    entries_.carry_to(list_, ranks_ && reorder ? old_row_of : pairs_.row_of(), new_to_old, law_);
 
     x_ref_.resize(n);
     y_ref_.resize(n);
@@ -394,7 +514,13 @@ class DemEngine {
   // What the sweep visits, from the list and the positions at the last build: the tiles'
   // reach, the row of each entry, and the disks near each wall.
   void select_from_list() {
-    sweep_.plan(list_);
+    if (ranks_) {
+      const std::size_t tiles = (p_.size() + TileSweep::disks_per_tile - 1) / TileSweep::disks_per_tile;
+      sweep_.plan(list_, ranks_->own_first(tiles), ranks_->own_end(tiles));
+      ranks_->plan(sweep_, x_ref_, s_.box, list_.cutoff);
+    } else {
+      sweep_.plan(list_);
+    }
     pairs_.plan(list_, sweep_, p_.size());
     pruned_.invalidate(sweep_.tiles());
     walls_.select(sweep_, x_ref_, y_ref_, bottom_, top_, s_.skin);
@@ -415,12 +541,19 @@ class DemEngine {
   // The forces of every tile on the current list, outside a sweep (after a build).
   ForcePass compute_forces() {
     tiles_.assign(sweep_.tiles(), TileTally{});
-    return pairs_.all_tiles(pair_context(), chunks() > 1);
+    const ForcePass pass = pairs_.all_tiles(pair_context(), chunks() > 1);
+    if (!ranks_) return pass;
+    const TileTally total = joined_over_ranks();
+    return {.pairs = total.pairs, .closest = total.closest, .forced_next2 = total.forced_next2};
   }
 
-  // The entries of the full list (each pair in both rows), which the builder's counts are
-  // of (once_within_tiles.hpp).
-  void note_full_entries(std::size_t once) { full_entries_ = list_.neighbors.size() + once; }
+  // With settings.ranks of more than one rank, this process steps its share of the tiles.
+  void divide_over_ranks() {
+    if (!s_.ranks || s_.ranks->size() < 2) return;
+    if (s_.neighbor_method != NeighborMethod::cell_list)
+      throw std::invalid_argument("a run divided over ranks lists its rows with the cell list, not the k-d tree");
+    ranks_.emplace(*s_.ranks);
+  }
 
   using Walls = WallCandidates<BottomWall, TopWall>;
 
@@ -440,7 +573,10 @@ class DemEngine {
   // disk when it was built: what an adapted skin weighs (counted only with adapt_skin).
   std::uint64_t entries_within_base_ = 0, entries_within_mid_ = 0;
   double pair_density_ = 0;  // of the disks at the build (neighbor/pair_density.hpp), with adapt_skin
-  std::uint64_t full_entries_ = 0;
+  // The list's entries, and those of the full list (each pair in both rows), which the
+  // builder's counts are of (once_within_tiles.hpp): over every rank's rows.
+  std::uint64_t listed_entries_ = 0, full_entries_ = 0;
+  std::optional<TileRanks> ranks_;  // divided over ranks: this rank's share
 
   NeighborList list_;
   std::vector<double> x_ref_, y_ref_;

@@ -3,6 +3,7 @@
 // and the watchdog's overlap limit. The contact law is the engine's (a template argument).
 #include <algorithm>
 
+#include "shaker/dem/rank_transport.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/state/box.hpp"
 
@@ -28,6 +29,9 @@ struct DemSettings {
   // The watchdog stops the run when two disks overlap by more than this (diameters): past
   // it a third disk can be pushed into the pair, and disks can pass through each other.
   double overlap_limit = 0.5;
+  // The ranks one system is divided over (tile_ranks.hpp), or none: this process steps
+  // every disk. Not owned; it outlives the engine.
+  RankTransport* ranks = nullptr;
 
   // The neighbor list's cutoff: every pair that can be in contact before the next build.
   double cutoff() const { return 1 + contact_reach + skin; }

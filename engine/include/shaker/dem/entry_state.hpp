@@ -20,6 +20,7 @@
 
 #include "shaker/contact/contact_law.hpp"
 #include "shaker/dem/dem_state.hpp"
+#include "shaker/dem/rank_transport.hpp"
 #include "shaker/neighbor/neighbor_list.hpp"
 #include "shaker/neighbor/once_within_tiles.hpp"
 #include "shaker/util/parallel.hpp"
@@ -63,6 +64,49 @@ class EntryState {
       map_entries(list, old_row_of, new_to_old, law);
       if constexpr (with_flags) carry_over(flags_, old_flags_, std::uint8_t{0}, list);
       if constexpr (has_history) carry_over(history_, old_history_, History{}, list);
+    }
+  }
+
+  // Where one system is divided over ranks (tile_ranks.hpp) and a reorder moves disks
+  // from one rank's rows to another's: after set_aside, the old entries that hold state,
+  // of every rank's rows, made one old list on every rank whose rows hold those entries
+  // only (all that carry_to reads of it). `old_row_of` names the old entries' rows, and
+  // is made that list's.
+  void share_held(RankTransport& ranks, const Law& law, std::vector<std::uint32_t>& old_row_of) {
+    if constexpr (carries) {
+      static_assert(std::is_trivially_copyable_v<History>, "a contact's History travels between ranks as bytes");
+      constexpr std::size_t history_bytes = has_history ? sizeof(History) : 0;
+      constexpr std::size_t record = 2 * sizeof(std::uint32_t) + 1 + history_bytes;
+      std::vector<std::byte> mine;
+      for (std::uint32_t m = 0; m < old_list_.neighbors.size(); ++m) {
+        if (!holds_state(m, law)) continue;
+        const std::size_t at = mine.size();
+        mine.resize(at + record);
+        std::byte* out = mine.data() + at;
+        std::memcpy(out, &old_row_of[m], sizeof(std::uint32_t));
+        std::memcpy(out + 4, &old_list_.neighbors[m], sizeof(std::uint32_t));
+        std::uint8_t flag = 0;
+        if constexpr (with_flags) flag = flags_[m];
+        std::memcpy(out + 8, &flag, 1);
+        if constexpr (has_history) std::memcpy(out + 9, &history_[m], history_bytes);
+      }
+      const std::vector<std::byte> all = ranks.all_gather_bytes(mine);
+      // Rank by rank, each in its rows' order: ascending rows, as a list's entries are.
+      const std::size_t held = all.size() / record, rows = old_list_.rows();
+      old_list_.neighbors.resize(held);
+      old_row_of.resize(held);
+      if constexpr (with_flags) flags_.resize(held);
+      if constexpr (has_history) history_.resize(held);
+      std::fill(old_list_.offsets.begin(), old_list_.offsets.end(), 0);
+      for (std::size_t k = 0; k < held; ++k) {
+        const std::byte* in = all.data() + k * record;
+        std::memcpy(&old_row_of[k], in, sizeof(std::uint32_t));
+        std::memcpy(&old_list_.neighbors[k], in + 4, sizeof(std::uint32_t));
+        if constexpr (with_flags) std::memcpy(&flags_[k], in + 8, 1);
+        if constexpr (has_history) std::memcpy(&history_[k], in + 9, history_bytes);
+        ++old_list_.offsets[old_row_of[k] + 1];
+      }
+      for (std::size_t i = 0; i < rows; ++i) old_list_.offsets[i + 1] += old_list_.offsets[i];
     }
   }
 

@@ -168,14 +168,14 @@ class PairPass {
     if (timed) out.force_seconds = seconds_since(t0);
   }
 
-  // Every tile's pass, outside a sweep (after a list build): in parallel over pairs of
-  // tiles with `parallel`, in tile order, and joined in tile order.
+  // Every stepped tile's pass, outside a sweep (after a list build): in parallel over
+  // pairs of tiles with `parallel`, in tile order, and joined in tile order.
   ForcePass all_tiles(const Context& c, bool parallel) {
-    const std::size_t tiles = c.sweep.tiles();
+    const std::size_t first = c.sweep.first_stepped(), tiles = c.sweep.stepped();
     for_each_block(
         tiles,
         [&](std::size_t b, std::size_t e) {
-          for (std::size_t t = b; t < e; ++t) tile(t, c, false);
+          for (std::size_t t = first + b; t < first + e; ++t) tile(t, c, false);
         },
         1, parallel ? 2 : tiles + 1);
     ForcePass pass;

@@ -22,6 +22,11 @@
 //
 // What a tile computes depends on the tile alone, and results are joined in tile order,
 // so the trajectory is the same for any number of chunks.
+//
+// A process that steps only a run of the tiles (one rank of several: tile_ranks.hpp)
+// plans with that run: its tiles whose rows reach a tile outside it (a ghost, drifted by
+// another rank) are left out of run(), and take their forces in run_deferred() once the
+// ghosts have arrived.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -47,16 +52,23 @@ class TileSweep {
   static constexpr std::size_t tiles_per_chunk = 8;
 
   std::size_t tiles() const { return reached_.size(); }
+  // The tiles this process steps: [first_stepped(), end_stepped()), all of them alone.
+  std::size_t first_stepped() const { return first_; }
+  std::size_t end_stepped() const { return end_; }
+  std::size_t stepped() const { return end_ - first_; }
   std::size_t first_disk(std::size_t tile) const { return tile * disks_per_tile; }
   std::size_t end_disk(std::size_t tile) const { return std::min(n_, (tile + 1) * disks_per_tile); }
   std::size_t tile_of(std::size_t disk) const { return disk / disks_per_tile; }
   // The tiles tile t's rows reach (itself included), ascending.
   const std::vector<std::uint32_t>& reached(std::size_t t) const { return reached_[t]; }
 
-  // After each list build: the tiles each tile's rows reach (itself included).
-  void plan(const NeighborList& list) {
+  // After each list build: the tiles each tile's rows reach (itself included), and the
+  // tiles this process steps, [first, end) (past the last tile: to the last).
+  void plan(const NeighborList& list, std::size_t first = 0, std::size_t end = SIZE_MAX) {
     n_ = list.rows();
     const std::size_t t_count = (n_ + disks_per_tile - 1) / disks_per_tile;
+    end = std::min(end, t_count);
+    first = std::min(first, end);
     reached_.resize(t_count);
     for_each_block(
         t_count,
@@ -77,7 +89,9 @@ class TileSweep {
           }
         },
         1, 64);
-    if (bounds_.empty() || bounds_.back() != t_count) chunks_ = 0;  // a new size: the chunks start equal
+    if (first != first_ || end != end_) chunks_ = 0;  // a new size: the chunks start equal
+    first_ = first;
+    end_ = end;
     if (drifted_size_ != t_count) {
       drifted_in_ = std::make_unique<std::atomic<std::uint32_t>[]>(t_count);
       claimed_in_ = std::make_unique<std::atomic<std::uint32_t>[]>(t_count);
@@ -90,7 +104,7 @@ class TileSweep {
 
   // The number of chunks for up to `threads` threads.
   std::size_t chunks_for(std::size_t threads) const {
-    return std::clamp<std::size_t>(tiles() / tiles_per_chunk, 1, std::max<std::size_t>(threads, 1));
+    return std::clamp<std::size_t>(stepped() / tiles_per_chunk, 1, std::max<std::size_t>(threads, 1));
   }
 
   // drift(t) once for every tile, and forces(u) once for every tile, after drift(t) for
@@ -98,7 +112,7 @@ class TileSweep {
   // `timed`: the chunks' busy times are measured and the chunks rebalanced.
   template <class Drift, class Forces>
   void run(std::size_t chunks, const Drift& drift, const Forces& forces, bool timed = false) {
-    if (tiles() == 0) return;
+    if (stepped() == 0) return;
     use_chunks(chunks);
     chunks = chunks_;
     if (!ordered_) order();
@@ -154,6 +168,20 @@ class TileSweep {
     if (timed) rebalance(busy_);
   }
 
+  // forces(u) for the stepped tiles whose rows reach tiles outside them, left out of
+  // run(): in parallel with `parallel`.
+  template <class Forces>
+  void run_deferred(bool parallel, const Forces& forces) {
+    if (stepped() == 0) return;
+    if (!ordered_) order();
+    for_each_block(
+        deferred_.size(),
+        [&](std::size_t b, std::size_t e) {
+          for (std::size_t k = b; k < e; ++k) forces(deferred_[k]);
+        },
+        1, parallel ? 1 : deferred_.size() + 1);
+  }
+
   // Moves each boundary between chunks by at most one tile towards the split at which
   // chunks running at the speeds seen (tiles per busy second, smoothed over calls) would
   // end together.
@@ -169,7 +197,7 @@ class TileSweep {
     double target = 0;
     bool moved = false;
     for (std::size_t c = 1; c < chunks; ++c) {
-      target += tiles() * speed_[c - 1] / total_speed;
+      target += stepped() * speed_[c - 1] / total_speed;
       std::uint32_t& boundary = bounds_[c];
       if (target > boundary + 1.0 && boundary + 1 < bounds_[c + 1]) {
         ++boundary;
@@ -215,28 +243,33 @@ class TileSweep {
 
   // Equal chunks when the count changes.
   void use_chunks(std::size_t chunks) {
-    chunks = std::clamp<std::size_t>(chunks, 1, tiles());
+    chunks = std::clamp<std::size_t>(chunks, 1, std::max<std::size_t>(stepped(), 1));
     if (chunks == chunks_) return;
     chunks_ = chunks;
     bounds_.resize(chunks + 1);
-    for (std::size_t c = 0; c <= chunks; ++c) bounds_[c] = static_cast<std::uint32_t>(c * tiles() / chunks);
+    for (std::size_t c = 0; c <= chunks; ++c)
+      bounds_[c] = static_cast<std::uint32_t>(first_ + c * stepped() / chunks);
     busy_.assign(chunks, 0);
     speed_.assign(chunks, 0);
     ordered_ = false;
   }
 
   // Per chunk, its tiles whose rows stay within it, by the last tile they need, and those
-  // whose rows reach other chunks (its edge tiles).
+  // whose rows reach other chunks (its edge tiles); apart, those that reach tiles this
+  // process does not step.
   void order() {
     ordered_ = true;
     local_.clear();
     edge_.clear();
+    deferred_.clear();
     local_begin_.assign(1, 0);
     edge_begin_.assign(1, 0);
     for (std::size_t c = 0; c < chunks_; ++c) {
       const std::size_t first = local_.size();
       for (std::size_t t = chunk_begin(c); t < chunk_begin(c + 1); ++t) {
-        if (reached_[t].front() >= chunk_begin(c) && last_reached(t) < chunk_begin(c + 1))
+        if (reached_[t].front() < first_ || last_reached(t) >= end_)
+          deferred_.push_back(static_cast<std::uint32_t>(t));
+        else if (reached_[t].front() >= chunk_begin(c) && last_reached(t) < chunk_begin(c + 1))
           local_.push_back(static_cast<std::uint32_t>(t));
         else
           edge_.push_back(static_cast<std::uint32_t>(t));
@@ -254,7 +287,8 @@ class TileSweep {
   std::vector<std::uint32_t> bounds_;  // chunk c: tiles [bounds_[c], bounds_[c + 1])
   std::vector<double> busy_, speed_;   // per chunk: seconds of the last timed run, tiles per second
   bool ordered_ = false;               // local_ and edge_ are for the current bounds and plan
-  std::vector<std::uint32_t> local_begin_, local_, edge_begin_, edge_;
+  std::vector<std::uint32_t> local_begin_, local_, edge_begin_, edge_, deferred_;
+  std::size_t first_ = 0, end_ = 0;  // the tiles stepped here
   // The sweep each tile last drifted in, read by the other chunks' edge tiles, and the
   // sweep in which each edge tile was last claimed for its forces.
   std::unique_ptr<std::atomic<std::uint32_t>[]> drifted_in_, claimed_in_;
