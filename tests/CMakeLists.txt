@@ -73,6 +73,9 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   set_target_properties(dem_ranks_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   add_test(NAME dem_ranks_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/dem_ranks_test.sh $<TARGET_FILE:dem_ranks_check> ${MPIEXEC_EXECUTABLE})
+  add_test(NAME divided_run_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/divided_run_test.sh $<TARGET_FILE:shaker-box> $<TARGET_FILE:shaker-bubble>
+                   ${MPIEXEC_EXECUTABLE})
   add_test(NAME eos_mpi_test
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eos_mpi_test.sh $<TARGET_FILE:shaker-eos> ${MPIEXEC_EXECUTABLE})
 endif()

@@ -22,6 +22,8 @@
 #include <vector>
 
 #include "output_flags.hpp"
+#include "divided_run.hpp"
+#include "ranks.hpp"
 #include "run_to_end.hpp"
 #include "scene_options.hpp"
 #include "dem_box.hpp"
@@ -79,9 +81,11 @@ auto start_engine(const std::string& program, const SceneOptions& o, const std::
   return use(std::move(engine), std::move(out));
 }
 
+// `starting()`, where given, is called just before the engine is made (the files checked).
 template <class Box, BodyForceField BodyForce, class Observers, class Use>
 auto start_dem_engine(const std::string& program, const SceneOptions& o, const std::string& config,
-                      Observers& observers, const RunFiles& files, const Box& box, BodyForce body_force, Use&& use) {
+                      Observers& observers, const RunFiles& files, const Box& box, BodyForce body_force, Use&& use,
+                      const std::function<void()>& starting = {}) {
   constexpr PairNeeds needs = pair_needs_of<Observers>;
   using Engine = typename Box::template Engine<needs, BodyForce>;
   using Law = typename Box::ContactLawType;
@@ -90,10 +94,14 @@ auto start_dem_engine(const std::string& program, const SceneOptions& o, const s
   return start_engine<Engine>(
       program, o, config, observers, files,
       [&] {
-        return std::make_unique<Engine>(box.template engine<needs>(o.initial_particles(), body_force));
+        Particles initial = o.initial_particles();
+        if (starting) starting();
+        return std::make_unique<Engine>(box.template engine<needs>(std::move(initial), body_force));
       },
       [&](hid_t state) {
-        return std::make_unique<Engine>(box.template engine<needs>(read_dem_state(state, box.settings), body_force));
+        DemState saved = read_dem_state(state, box.settings);
+        if (starting) starting();
+        return std::make_unique<Engine>(box.template engine<needs>(std::move(saved), body_force));
       },
       [&](RunOutput& out, const Engine&) {
         record_contact_law(out, Law::name, box.calibration.law.parameters(), box.calibration.restitution,
@@ -136,8 +144,84 @@ auto start_box_engine(const std::string& program, const SceneOptions& o, const s
   });
 }
 
+// The soft-disk box of `o` divided over the ranks of an MPI launch (divided_run.hpp): the
+// lead claims the files and runs the scene; every rank steps its share of the disks.
+// Each rank's threads are its share of its node's cores where --threads is left out.
+template <class Observers>
+int run_divided_box_scene(const std::string& program, const SceneOptions& o, const std::string& config,
+                          Observers& observers, const std::optional<UniformGravity>& gravity, Ranks& ranks) {
+  if (o.engine == "ed")
+    throw std::invalid_argument(
+        "--engine ed steps one system in one process: under mpirun, run an ensemble of it (--ensemble K), or run "
+        "it without mpirun");
+  std::optional<RunFiles> files;
+  std::string error;
+  if (ranks.lead()) {
+    try {
+      files.emplace(RunFiles::claim(o.out, o.resume, o.overwrite));
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  // Every rank hears whether the lead may go on; only the lead says why not.
+  error = ranks.share_error(error);
+  if (!error.empty()) {
+    if (ranks.lead()) throw std::invalid_argument(error);
+    return 1;
+  }
+  const int threads = o.threads > 0 ? o.threads : ranks.cores();
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  return with_dem_box(
+      o,
+      [&](const auto& box) {
+        auto run = [&](auto body_force) {
+          if (ranks.lead()) {
+            RankLead<typename std::decay_t<decltype(box)>::template Engine<pair_needs_of<Observers>,
+                                                                           decltype(body_force)>>
+                lead(ranks);
+            return start_dem_engine(
+                program, o, config, observers, *files, box, body_force,
+                [&](auto engine, auto out) {
+                  lead.attach(*engine);
+                  {
+                    h5::Handle parameters = out->group("/parameters");
+                    h5::set_attribute(parameters.get(), "ranks", static_cast<std::int64_t>(ranks.size()));
+                  }
+                  const int code = run_to_end(program, o, config, lead, observers, *out, *files);
+                  lead.finish(code);
+                  return code;
+                },
+                [&] { lead.starting(); });
+          }
+          // The followers make their engines when the lead makes its own (the fresh start's
+          // first list build is collective), or not at all if it fails before.
+          if (!ranks.share_error("").empty()) return 1;
+          constexpr PairNeeds needs = pair_needs_of<Observers>;
+          // A follower reads the stopped run's state itself (the lead has checked the files).
+          // What stops a follower that the lead has not seen stop ends the whole job.
+          try {
+            auto make = [&] {
+              if (!o.resume) return box.template engine<needs>(o.initial_particles(), body_force);
+              const LoadedCheckpoint saved = read_checkpoint(checkpoint_path_for(RunFiles::resolve(o.out)));
+              h5::Handle state = h5::group(saved.file.id(), "/engine");
+              return box.template engine<needs>(read_dem_state(state.get(), box.settings), body_force);
+            };
+            auto engine = make();
+            return follow_lead(engine, ranks);
+          } catch (const std::exception& e) {
+            Ranks::restore_follower_output();
+            std::fprintf(stderr, "%s: error: rank %d: %s\n", program.c_str(), ranks.rank(), e.what());
+            ranks.abort(1);
+          }
+        };
+        return gravity ? run(*gravity) : run(NoBodyForce{});
+      },
+      ranks.transport());
+}
+
 // The box of `o` with `observers`, run to its end. Claims the output and limits the
-// threads first.
+// threads first. Under an MPI launcher the soft-disk engine's system is divided over the
+// ranks (run_divided_box_scene).
 template <class Observers>
 int run_box_scene(const std::string& program, const SceneOptions& o, const std::string& config, Observers observers,
                   const std::optional<UniformGravity>& gravity = std::nullopt) {
@@ -150,6 +234,13 @@ int run_box_scene(const std::string& program, const SceneOptions& o, const std::
     return 0;
   }
   install_stop_handlers();
+  std::optional<Ranks> ranks;
+  if (Ranks::launched()) {
+    int argc = 0;
+    char** argv = nullptr;
+    ranks.emplace(argc, argv);
+    if (ranks->size() > 1) return run_divided_box_scene(program, o, config, observers, gravity, *ranks);
+  }
   const RunFiles files = RunFiles::claim(o.out, o.resume, o.overwrite);
   const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
@@ -185,6 +276,7 @@ inline int scene_main(const std::string& program, const std::string& description
                       const std::function<void(CLI::App&)>& declare_own,
                       const std::function<int(const SceneOptions&, const std::string&)>& body,
                       const std::vector<ScenePreset>& presets = {}) {
+  Ranks::hold_back_follower_output();
   SceneOptions o;
   const auto declare = scene_declaration(program, description, o, declare_own, presets);
   std::string config;

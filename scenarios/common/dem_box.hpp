@@ -25,7 +25,8 @@ struct DemBox {
   Wall<BottomRule> bottom;
   Wall<SpecularRule> top;
 
-  static DemBox from(const SceneOptions& o) {
+  // `ranks`: the ranks one system is divided over (nullptr: this process steps it all).
+  static DemBox from(const SceneOptions& o, RankTransport* ranks = nullptr) {
     DemBox b{.contact = o.contact(), .calibration = {}, .settings = {}, .bottom = {}, .top = {}};
     b.calibration = Law::calibrate(b.contact);
     b.settings = {.box = o.box(),
@@ -34,7 +35,8 @@ struct DemBox {
                   .adapt_skin = o.adapt_skin,
                   .contact_reach = b.calibration.law.largest_reach(),
                   .neighbor_method = o.neighbor_method(),
-                  .reorder_every = o.reorder_every};
+                  .reorder_every = o.reorder_every,
+                  .ranks = ranks};
     b.bottom = {.plane = WallPlane::bottom_of(b.settings.box), .rule = BottomRule::from(o.bottom_wall_parameters())};
     b.top = {.plane = WallPlane::top_of(b.settings.box), .rule = {}};
     return b;
@@ -48,12 +50,12 @@ struct DemBox {
 };
 
 // f(box) with the DemBox of the contact law and bottom wall rule the flags name (f is
-// instantiated for every registered pair).
+// instantiated for every registered pair), divided over `ranks` where given.
 template <class F>
-auto with_dem_box(const SceneOptions& o, F&& f) {
+auto with_dem_box(const SceneOptions& o, F&& f, RankTransport* ranks = nullptr) {
   return with_contact_law(o.contact_law, [&](auto law) {
     return with_wall_rule(o.bottom_wall, [&](auto rule) {
-      return f(DemBox<typename decltype(law)::type, typename decltype(rule)::type>::from(o));
+      return f(DemBox<typename decltype(law)::type, typename decltype(rule)::type>::from(o, ranks));
     });
   });
 }

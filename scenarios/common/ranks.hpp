@@ -1,20 +1,24 @@
 #pragma once
-// The processes of one sweep (shaker-eos) or one ensemble (a phase scene's --ensemble).
-// Started by an MPI launcher (mpirun -np K, srun), every rank runs its share of the
-// points or members and rank 0, the lead, alone owns the result's files: the others, the
-// followers, send it each result as it finishes (a sweep's points; an ensemble's members
-// are files), and stop when it says so. Started any other way, or built without MPI,
-// there is one rank and nothing is sent.
+// The processes of one sweep (shaker-eos), one ensemble (a phase scene's --ensemble), or
+// one system divided over them (a soft-disk run under mpirun: divided_run.hpp). Started
+// by an MPI launcher (mpirun -np K, srun), every rank runs its share of the points, the
+// members or the disks, and rank 0, the lead, alone owns the result's files: the others,
+// the followers, send it each result as it finishes (a sweep's points; an ensemble's
+// members are files), and stop when it says so. Started any other way, or built without
+// MPI, there is one rank and nothing is sent.
 //
 // Only the thread that constructed Ranks may call it (MPI_THREAD_FUNNELED): run_points
 // hands results and asks whether to stop on that thread.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace shaker {
+
+class RankTransport;
 
 class Ranks {
  public:
@@ -27,6 +31,13 @@ class Ranks {
   // the launcher's variables; false in a build without MPI, where every process is alone):
   // a command's refusal, the same on every rank, is then the lead's to say.
   static bool launched_follower();
+  // Whether this process was started by an MPI launcher (false in a build without MPI).
+  static bool launched();
+  // Every rank parses and checks the same command, so a launched follower holds back
+  // what it would say on stderr (the lead says it once): called first in a scene's main.
+  // Where a follower's messages are its own again (an ensemble's member), it restores them.
+  static void hold_back_follower_output();
+  static void restore_follower_output();
 
   int rank() const { return rank_; }
   int size() const { return size_; }
@@ -70,6 +81,13 @@ class Ranks {
   // is true, then releases them.
   void wait_for_followers(const std::function<void(const std::vector<double>&)>& result,
                           const std::function<bool()>& halt = [] { return false; });
+  // The engine's collective operations over these ranks (dem/rank_transport.hpp), for
+  // one system divided over them; nullptr with one rank.
+  RankTransport* transport();
+  // Ends every rank of the launch with `code`: for a rank that cannot go on where the
+  // others would wait for it.
+  [[noreturn]] void abort(int code);
+
   int followers_running() const { return followers_running_; }
   bool followers_complete() const { return followers_complete_; }
   // The first follower failure, as "rank K: message" ("" if none).
@@ -81,6 +99,7 @@ class Ranks {
   int followers_running_ = 0;
   bool followers_complete_ = true;
   std::string follower_failure_;
+  std::unique_ptr<RankTransport> transport_;
 };
 
 }  // namespace shaker

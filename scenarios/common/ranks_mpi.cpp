@@ -1,18 +1,22 @@
 // Ranks over MPI. MPI is started only under a launcher: a plain `shaker-eos` never touches
 // the MPI runtime, nor pays its start-up.
 #include <mpi.h>
+#include <fcntl.h>
 #include <sched.h>
+#include <unistd.h>
 #include <tbb/info.h>
 
 #include <algorithm>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
 #include "ranks.hpp"
+#include "shaker/dem/mpi_transport.hpp"
 
 namespace shaker {
 
@@ -67,6 +71,26 @@ int node_share_of_cores(int rank) {
 }  // namespace
 
 bool Ranks::launched_follower() { return started_by_launcher() && launcher_rank() > 0; }
+bool Ranks::launched() { return started_by_launcher(); }
+
+namespace {
+int follower_stderr = -1;  // a follower's own stderr while it is held back
+}  // namespace
+
+void Ranks::hold_back_follower_output() {
+  if (!launched_follower() || follower_stderr >= 0) return;
+  follower_stderr = ::dup(STDERR_FILENO);
+  const int null = ::open("/dev/null", O_WRONLY);
+  if (follower_stderr >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+  if (null >= 0) ::close(null);
+}
+
+void Ranks::restore_follower_output() {
+  if (follower_stderr < 0) return;
+  ::dup2(follower_stderr, STDERR_FILENO);
+  ::close(follower_stderr);
+  follower_stderr = -1;
+}
 
 Ranks::Ranks(int& argc, char**& argv) : cores_(tbb::info::default_concurrency()) {
   if (!started_by_launcher()) return;
@@ -81,7 +105,20 @@ Ranks::Ranks(int& argc, char**& argv) : cores_(tbb::info::default_concurrency())
 }
 
 Ranks::~Ranks() {
+  transport_.reset();
   if (initialised_) MPI_Finalize();
+}
+
+void Ranks::abort(int code) {
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);  // MPI_Abort does not return; if it did, nothing here may go on
+}
+
+RankTransport* Ranks::transport() {
+  if (size_ == 1) return nullptr;
+  if (!transport_) transport_ = std::make_unique<MpiTransport>(MPI_COMM_WORLD);
+  return transport_.get();
 }
 
 std::string Ranks::share_error(const std::string& error) {

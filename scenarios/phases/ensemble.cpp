@@ -72,10 +72,6 @@ struct Member {
   int status = -1;  // exit status once finished
 };
 
-// A launched follower's own stderr while its refusals are held back
-// (hold_back_follower_refusals), until the lead has accepted the command.
-int follower_stderr = -1;
-
 // The launcher's variables, which a member must not take for its own: it is a process
 // of its own, not a rank.
 std::vector<char*> member_environment() {
@@ -376,22 +372,6 @@ void write_ensemble(const std::string& program, const SceneOptions& o, const std
 
 }  // namespace
 
-void hold_back_follower_refusals(int argc, char** argv) {
-  if (!Ranks::launched_follower()) return;
-  bool ensemble = false;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    if (a.starts_with("--ensemble=")) ensemble = a != "--ensemble=0";
-    if (a == "--ensemble" && k + 1 < argc) ensemble = std::string(argv[k + 1]) != "0";
-  }
-  if (!ensemble) return;
-  follower_stderr = ::dup(STDERR_FILENO);
-  const int null = ::open("/dev/null", O_WRONLY);
-  if (follower_stderr < 0 || null < 0) return;
-  ::dup2(null, STDERR_FILENO);
-  ::close(null);
-}
-
 int run_ensemble(const std::string& program, const SceneOptions& o, const std::string& config, int argc,
                  char** argv, const EnsembleSettings& e) {
   require(e.members > 0, "--ensemble " + std::to_string(e.members) + " must be positive");
@@ -434,11 +414,7 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
   }
   if (!ranks.lead()) {  // the lead has checked the members' files: a follower only names them
     // The command is accepted: from here on what a follower says is its own.
-    if (follower_stderr >= 0) {
-      ::dup2(follower_stderr, STDERR_FILENO);
-      ::close(follower_stderr);
-      follower_stderr = -1;
-    }
+    Ranks::restore_follower_output();
     install_stop_handlers();
     members.assign(std::size_t(e.members), Member{});
     for (std::size_t k = 0; k < members.size(); ++k)

@@ -36,9 +36,6 @@ std::string member_path(const std::string& out, std::uint64_t seed);
 
 // Under an MPI launcher (mpirun -np R), the ranks share the members: rank r runs every
 // R-th member left, from the r-th on, and rank 0 alone writes the ensemble's file.
-// Every rank parses and checks the same command, so a follower holds its refusals back
-// (the lead says them once): call this first in main.
-void hold_back_follower_refusals(int argc, char** argv);
 
 // Runs the ensemble of `o` (o.seed is the first member's seed, o.out the ensemble's file)
 // with the command line `argv` of this process, and returns the exit status: 0 when every

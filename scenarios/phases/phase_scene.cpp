@@ -9,7 +9,6 @@ namespace shaker {
 
 int phase_scene_main(const PhaseScene& scene, int argc, char** argv) {
   const std::string& program = scene.program;
-  hold_back_follower_refusals(argc, argv);
   PhaseFlags f;
   return scene_main(
       program, scene.description, argc, argv, [&](CLI::App& app) { declare_phase_scene_flags(app, f); },
