@@ -3,11 +3,12 @@
 // so that runs under different rank and thread counts compare as strings
 // (dem_ranks_test.sh). Alone (one rank) the engine steps every disk itself: the reference.
 //
-//   dem_ranks_check LAW N LX LY STEPS THREADS [save AT FILE | resume FILE]
+//   dem_ranks_check LAW N LX LY STEPS THREADS [save AT FILE | resume FILE | traffic]
 //     LAW: plain (the linear spring-dashpot, fixed skin) or matched (hard-disk matching,
 //     whose contacts keep a history across list builds and reorders, and the adapted skin)
 //     save AT FILE: the state at step AT saved to FILE (gathered by rank 0), then on
 //     resume FILE: continued from FILE, saved under any number of ranks
+//     traffic: also, on stderr, what each rank exchanged at the last step
 #include <mpi.h>
 #include <tbb/global_control.h>
 
@@ -15,6 +16,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "shaker/dem/mpi_transport.hpp"
 #include "shaker/io/checkpoint.hpp"
@@ -45,10 +47,12 @@ std::string describe(Engine& e) {
 }
 
 int run(int argc, char** argv, RankTransport& ranks) {
-  const std::string usage = "usage: dem_ranks_check plain|matched N LX LY STEPS THREADS [save AT FILE | resume FILE]";
-  if (argc != 7 && argc != 9 && argc != 10) throw std::invalid_argument(usage);
+  const std::string usage =
+      "usage: dem_ranks_check plain|matched N LX LY STEPS THREADS [save AT FILE | resume FILE | traffic]";
+  if (argc < 7 || argc > 10) throw std::invalid_argument(usage);
   const std::string mode = argc > 7 ? argv[7] : "";
-  if (!((argc == 10 && mode == "save") || (argc == 9 && mode == "resume") || argc == 7))
+  if (!((argc == 10 && mode == "save") || (argc == 9 && mode == "resume") || (argc == 8 && mode == "traffic") ||
+        argc == 7))
     throw std::invalid_argument(usage);
   const std::string law = argv[1];
   if (law != "plain" && law != "matched") throw std::invalid_argument("LAW " + law + ": plain or matched");
@@ -81,6 +85,15 @@ int run(int argc, char** argv, RankTransport& ranks) {
     }
     e.run(steps - e.steps());
     line = describe(e);
+    if (mode == "traffic") {
+      const auto t = e.ghost_traffic();
+      const unsigned long long mine[] = {t.peers, t.tiles_received, t.bytes_sent};
+      std::vector<unsigned long long> all(3 * ranks.size());
+      MPI_Gather(mine, 3, MPI_UNSIGNED_LONG_LONG, all.data(), 3, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+      for (int r = 0; ranks.rank() == 0 && r < ranks.size(); ++r)
+        std::fprintf(stderr, "rank %d: %llu peers, %llu ghost tiles, %llu bytes sent a step\n", r, all[3 * r],
+                     all[3 * r + 1], all[3 * r + 2]);
+    }
   });
   if (ranks.rank() == 0) std::printf("%s\n", line.c_str());
   return 0;

@@ -267,6 +267,15 @@ class DemEngine {
     return own;
   }
 
+  // Divided over ranks: what this rank exchanges at each step (the benchmarks' figures).
+  struct GhostTraffic {
+    std::size_t peers = 0, tiles_received = 0, bytes_sent = 0;
+  };
+  GhostTraffic ghost_traffic() const {
+    if (!ranks_) return {};
+    return {.peers = ranks_->peers(), .tiles_received = ranks_->ghost_tiles(), .bytes_sent = ranks_->ghost_bytes_sent(sweep_)};
+  }
+
   // The ranks the system is divided over (size 1 alone), and this process's place in them.
   int ranks() const { return ranks_ ? ranks_->size() : 1; }
   int rank() const { return ranks_ ? ranks_->rank() : 0; }
