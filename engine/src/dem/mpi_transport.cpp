@@ -29,14 +29,22 @@ MpiTransport::MpiTransport(MPI_Comm comm) : comm_(comm) {
 }
 
 void MpiTransport::all_gather_blocks(std::span<double> values, std::span<const std::size_t> begin) {
+  all_gather_blocks(values.data(), MPI_DOUBLE, begin);
+}
+
+void MpiTransport::all_gather_blocks(std::span<std::uint32_t> values, std::span<const std::size_t> begin) {
+  all_gather_blocks(values.data(), MPI_UINT32_T, begin);
+}
+
+void MpiTransport::all_gather_blocks(void* values, MPI_Datatype type, std::span<const std::size_t> begin) {
   counts_.resize(size_);
   displacements_.resize(size_);
   for (int r = 0; r < size_; ++r) {
     counts_[r] = as_count(begin[r + 1] - begin[r], "a rank's block");
     displacements_[r] = as_count(begin[r], "a block's offset");
   }
-  check(MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, values.data(), counts_.data(), displacements_.data(),
-                       MPI_DOUBLE, comm_),
+  check(MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, values, counts_.data(), displacements_.data(), type,
+                       comm_),
         "MPI_Allgatherv");
 }
 

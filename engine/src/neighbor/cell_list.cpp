@@ -17,14 +17,29 @@ std::vector<std::uint32_t> cell_order(const Particles& p, const Box& box, double
 }
 
 void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out, EntryCounts* counts,
-                     std::size_t once_within, RowRange range) {
+                     std::size_t once_within, ListPart range) {
   const CellGrid grid(box, cutoff);
-  const CellBinning cells = bin_by_cell(p, grid);
   const std::size_t n = p.size();
+  // The candidates, binned by cell: every disk, or those the part sees.
+  CellBinning cells;
+  if (range.seen.empty()) {
+    cells = bin_by_cell(p, grid);
+  } else {
+    Particles seen;
+    seen.x.resize(range.seen.size());
+    seen.y.resize(range.seen.size());
+    for (std::size_t k = 0; k < range.seen.size(); ++k) {
+      seen.x[k] = p.x[range.seen[k]];
+      seen.y[k] = p.y[range.seen[k]];
+    }
+    cells = bin_by_cell(seen, grid);
+    for (std::uint32_t& i : cells.sorted) i = range.seen[i];
+  }
+  const std::size_t binned = cells.sorted.size();
   const double rc2 = cutoff * cutoff;
   // The candidates' coordinates in cell order, so that the search streams them.
-  scratch_vector<double> xs(n), ys(n);
-  for_each_block(n, [&](std::size_t b, std::size_t e) {
+  scratch_vector<double> xs(binned), ys(binned);
+  for_each_block(binned, [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
       xs[k] = p.x[cells.sorted[k]];
       ys[k] = p.y[cells.sorted[k]];
@@ -214,7 +229,7 @@ void build_cell_list(const Particles& p, const Box& box, double cutoff, Neighbor
     counts->within_inner = counts->within_middle = counts->listed_once = 0;
     for (const Tally& t : block_tally)
       counts->within_inner += t.inner, counts->within_middle += t.middle, counts->listed_once += t.once;
-    counts->pair_density = pair_density_of_cells(grid, box, cells.start);
+    if (range.seen.empty()) counts->pair_density = pair_density_of_cells(grid, box, cells.start);
   }
 }
 

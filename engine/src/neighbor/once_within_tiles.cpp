@@ -32,9 +32,9 @@ RowRuns runs_of(const NeighborList& list, std::size_t i, std::size_t tile) {
 }  // namespace
 
 void build_neighbor_list(NeighborMethod method, const Particles& p, const Box& box, double cutoff,
-                         NeighborList& out, EntryCounts* counts, std::size_t once_within, RowRange rows) {
-  if (method == NeighborMethod::cell_list) return build_cell_list(p, box, cutoff, out, counts, once_within, rows);
-  if (rows.begin > 0 || rows.end < p.size())
+                         NeighborList& out, EntryCounts* counts, std::size_t once_within, ListPart part) {
+  if (method == NeighborMethod::cell_list) return build_cell_list(p, box, cutoff, out, counts, once_within, part);
+  if (part.begin > 0 || part.end < p.size() || !part.seen.empty())
     throw std::invalid_argument("the k-d tree neighbor list lists every disk's row: use the cell list where a run is divided over ranks");
   build_kd_tree_list(p, box, cutoff, out, counts);
   if (once_within == 0) return;

@@ -193,9 +193,13 @@ class DemEngine {
     if (displacement_bound_ > half_skin) {
       {
         ScopedTimer t(times_.integrate, chunks_now_);
-        displacement_bound_ = largest_displacement(p_.x, p_.y, x_ref_, y_ref_);
-        // A rank's disks of other ranks are where they were at the build, or ghosts.
-        if (ranks_) ranks_->transport().max(std::span(&displacement_bound_, 1));
+        if (ranks_) {  // each rank its own disks'
+          displacement_bound_ = largest_displacement(p_.x, p_.y, x_ref_, y_ref_, ranks_->own_first_disk(p_.size()),
+                                                     ranks_->own_end_disk(p_.size()));
+          ranks_->transport().max(std::span(&displacement_bound_, 1));
+        } else {
+          displacement_bound_ = largest_displacement(p_.x, p_.y, x_ref_, y_ref_);
+        }
       }
       if (displacement_bound_ > s_.skin)
         throw std::runtime_error("a disk moved farther than the skin (" + std::to_string(s_.skin) +
@@ -231,7 +235,7 @@ class DemEngine {
   // the whole system's until the next step. Collective; alone it does nothing.
   void gather_particles() {
     if (!ranks_) return;
-    for (auto* a : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.fx, &p_.fy}) ranks_->all_gather(*a, sweep_);
+    for (auto* a : {&p_.x, &p_.y, &p_.vx, &p_.vy, &p_.fx, &p_.fy}) ranks_->all_gather(*a);
   }
   // Divided over ranks: the whole system's state, on rank 0, as one process would save it
   // (a state saved under any number of ranks continues under any other, or alone); the
@@ -239,6 +243,7 @@ class DemEngine {
   DemState gathered_state() {
     if (!ranks_) return state();
     gather_particles();
+    for (auto* a : {&x_ref_, &y_ref_}) ranks_->all_gather(*a);
     DemState own = state_of_own_rows();
     const std::size_t first = sweep_.first_disk(sweep_.first_stepped());
     const std::size_t end = std::max(first, std::min(p_.size(), sweep_.first_disk(sweep_.end_stepped())));
@@ -273,7 +278,9 @@ class DemEngine {
   };
   GhostTraffic ghost_traffic() const {
     if (!ranks_) return {};
-    return {.peers = ranks_->peers(), .tiles_received = ranks_->ghost_tiles(), .bytes_sent = ranks_->ghost_bytes_sent(sweep_)};
+    return {.peers = ranks_->peers(),
+            .tiles_received = ranks_->ghost_tiles(),
+            .bytes_sent = ranks_->ghost_bytes_sent(p_.size())};
   }
 
   // The ranks the system is divided over (size 1 alone), and this process's place in them.
@@ -323,8 +330,8 @@ class DemEngine {
             .pair_density = pair_density_,
             .prune_shell = s_.prune_shell,
             .scanned_share = full_entries_ > 0 ? static_cast<double>(listed_entries_) / full_entries_ : 1,
-            .walls_inner = static_cast<double>(walls_.count_inner()) / n,
-            .walls_outer = static_cast<double>(walls_.count() - walls_.count_inner()) / n};
+            .walls_inner = static_cast<double>(walls_near_inner_) / n,
+            .walls_outer = static_cast<double>(walls_near_ - walls_near_inner_) / n};
   }
 
   const Particles& particles() const { return p_; }
@@ -361,7 +368,7 @@ class DemEngine {
         chunks_now_, [&](std::size_t t) { drift_tile(t, kick, step_number, step_time, timed); }, forces, timed);
     if (ranks_) {
       // The tiles whose rows reach another rank's take their forces once its ghosts are here.
-      ranks_->share_ghosts(p_, tiles_, sweep_);
+      ranks_->share_ghosts(p_, tiles_);
       sweep_.run_deferred(chunks_now_ > 1, forces);
     }
   }
@@ -468,18 +475,21 @@ class DemEngine {
     ++ledger_.neighbor_builds;
     displacement_bound_ = 0;
     const std::size_t n = p_.size();
-    // Divided over ranks, each rank's disks to every rank: the build sees them all.
-    if (ranks_)
-      for (auto* a : {&p_.x, &p_.y, &p_.vx, &p_.vy}) ranks_->all_gather(*a, sweep_);
-    for_each_block(n, [&](std::size_t b, std::size_t e) {
-      for (std::size_t i = b; i < e; ++i) {
+    const bool reorder = s_.reorder_every > 0 && (ledger_.neighbor_builds - 1) % s_.reorder_every == 0;
+    // Divided over ranks, a reorder sorts every disk: each rank's to every rank. Else a
+    // rank wraps its own, and its ghosts come wrapped from their owners.
+    if (ranks_ && reorder)
+      for (auto* a : {&p_.x, &p_.y, &p_.vx, &p_.vy}) ranks_->all_gather(*a);
+    const std::size_t wrap_first = ranks_ && !reorder ? ranks_->own_first_disk(n) : 0;
+    const std::size_t wrap_end = ranks_ && !reorder ? ranks_->own_end_disk(n) : n;
+    for_each_block(wrap_end - wrap_first, [&](std::size_t b, std::size_t e) {
+      for (std::size_t i = wrap_first + b; i < wrap_first + e; ++i) {
         p_.x[i] = s_.box.wrap_x(p_.x[i]);
         p_.y[i] = s_.box.wrap_y(p_.y[i]);
       }
     });
     const double cutoff = s_.cutoff();
     std::vector<std::uint32_t> new_to_old;
-    const bool reorder = s_.reorder_every > 0 && (ledger_.neighbor_builds - 1) % s_.reorder_every == 0;
     if (reorder) {
       new_to_old = cell_order(p_, s_.box, cutoff);
       p_.permute(new_to_old);
@@ -492,12 +502,21 @@ class DemEngine {
       entries_.share_held(ranks_->transport(), law_, old_row_of);
     }
     EntryCounts counts{.inner = base, .middle = base + 0.5 * s_.skin};
-    const std::size_t tiles = (n + TileSweep::disks_per_tile - 1) / TileSweep::disks_per_tile;
-    const RowRange rows = ranks_ ? RowRange{.begin = ranks_->own_first(tiles) * TileSweep::disks_per_tile,
-                                            .end = ranks_->own_end(tiles) * TileSweep::disks_per_tile}
-                                 : RowRange{};
+    // Divided over ranks: the ghosts of this build, with their present positions, and the
+    // disks a rank's rows are listed from (its own and its ghosts).
+    ListPart part;
+    std::vector<std::uint32_t> seen;
+    if (ranks_) {
+      ranks_->share_extents(p_.x, s_.box);
+      ranks_->plan(s_.box, cutoff);
+      if (!reorder) ranks_->share_ghosts(p_);
+      for (const std::uint32_t t : ranks_->present_tiles())
+        for (std::size_t i = TileRanks::first_disk(t); i < TileRanks::end_disk(t, n); ++i)
+          seen.push_back(static_cast<std::uint32_t>(i));
+      part = {.begin = ranks_->own_first_disk(n), .end = ranks_->own_end_disk(n), .seen = seen};
+    }
     build_neighbor_list(s_.neighbor_method, p_, s_.box, cutoff, list_, s_.adapt_skin ? &counts : nullptr,
-                        TileSweep::disks_per_tile, rows);
+                        TileSweep::disks_per_tile, part);
     listed_entries_ = list_.neighbors.size();
     std::uint64_t count[] = {listed_entries_, counts.listed_once, counts.within_inner, counts.within_middle};
     if (ranks_) ranks_->transport().sum(count);
@@ -505,34 +524,48 @@ class DemEngine {
     full_entries_ = count[0] + count[1];
     entries_within_base_ = count[2];
     entries_within_mid_ = count[3];
-    pair_density_ = counts.pair_density;  // of every disk, binned by every rank
+    pair_density_ = counts.pair_density;
+    if (ranks_ && s_.adapt_skin) pair_density_ = ranks_->pair_density(p_, s_.box, cutoff);
     // row_of still names the old list's rows.
     entries_.carry_to(list_, ranks_ && reorder ? old_row_of : pairs_.row_of(), new_to_old, law_);
 
     x_ref_.resize(n);
     y_ref_.resize(n);
-    for_each_block(n, [&](std::size_t b, std::size_t e) {
+    auto at_build = [&](std::size_t b, std::size_t e) {
       std::copy(p_.x.begin() + b, p_.x.begin() + e, x_ref_.begin() + b);
       std::copy(p_.y.begin() + b, p_.y.begin() + e, y_ref_.begin() + b);
       std::fill(p_.fx.begin() + b, p_.fx.begin() + e, 0.0);
       std::fill(p_.fy.begin() + b, p_.fy.begin() + e, 0.0);
-    });
-    select_from_list();
+    };
+    if (ranks_)  // the disks this rank holds as they are: its own and its ghosts
+      for (const std::uint32_t t : ranks_->present_tiles()) at_build(TileRanks::first_disk(t), TileRanks::end_disk(t, n));
+    else
+      for_each_block(n, at_build);
+    select_from_list(false);
   }
 
   // What the sweep visits, from the list and the positions at the last build: the tiles'
   // reach, the row of each entry, and the disks near each wall.
-  void select_from_list() {
+  // `plan_ranks`: the ghosts too, from a list the ranks did not just build (a saved one,
+  // whose positions at the build every rank holds).
+  void select_from_list(bool plan_ranks = true) {
     if (ranks_) {
-      const std::size_t tiles = (p_.size() + TileSweep::disks_per_tile - 1) / TileSweep::disks_per_tile;
+      const std::size_t tiles = TileRanks::tiles_of(p_.size());
       sweep_.plan(list_, ranks_->own_first(tiles), ranks_->own_end(tiles));
-      ranks_->plan(sweep_, x_ref_, s_.box, list_.cutoff);
+      if (plan_ranks) {
+        ranks_->measure_extents(x_ref_, s_.box);
+        ranks_->plan(s_.box, list_.cutoff);
+      }
     } else {
       sweep_.plan(list_);
     }
     pairs_.plan(list_, sweep_, p_.size());
     pruned_.invalidate(sweep_.tiles());
     walls_.select(sweep_, x_ref_, y_ref_, bottom_, top_, s_.skin);
+    std::uint64_t near[] = {walls_.count(), walls_.count_inner()};
+    if (ranks_) ranks_->transport().sum(near);  // each rank selected its own tiles'
+    walls_near_ = near[0];
+    walls_near_inner_ = near[1];
   }
 
   void check_settings() const {
@@ -585,6 +618,7 @@ class DemEngine {
   // The list's entries, and those of the full list (each pair in both rows), which the
   // builder's counts are of (once_within_tiles.hpp): over every rank's rows.
   std::uint64_t listed_entries_ = 0, full_entries_ = 0;
+  std::uint64_t walls_near_ = 0, walls_near_inner_ = 0;  // the wall candidates, and those within skin / 2
   std::optional<TileRanks> ranks_;  // divided over ranks: this rank's share
 
   NeighborList list_;

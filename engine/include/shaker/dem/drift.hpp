@@ -42,12 +42,17 @@ double drift_block(double* __restrict x, double* __restrict y, double* __restric
   return std::bit_cast<double>(fastest);
 }
 
-// The largest distance of a disk from its position at the last list build (x_ref, y_ref).
+// The largest distance of a disk of [first, end) (past the last: to the last) from its
+// position at the last list build (x_ref, y_ref).
 inline double largest_displacement(const std::vector<double>& x_now, const std::vector<double>& y_now,
-                                   const std::vector<double>& x_ref, const std::vector<double>& y_ref) {
+                                   const std::vector<double>& x_ref, const std::vector<double>& y_ref,
+                                   std::size_t first = 0, std::size_t end = SIZE_MAX) {
+  end = std::min(end, x_now.size());
+  first = std::min(first, end);
   const double d2 = reduce_any_split(
-      x_now.size(), 0.0,
-      [&](std::size_t b, std::size_t e, double acc) {
+      end - first, 0.0,
+      [&](std::size_t kb, std::size_t ke, double acc) {
+        const std::size_t b = first + kb, e = first + ke;
         const double* __restrict x = x_now.data();
         const double* __restrict y = y_now.data();
         const double* __restrict xr = x_ref.data();

@@ -15,6 +15,7 @@ class MpiTransport final : public RankTransport {
   int rank() const override { return rank_; }
   int size() const override { return size_; }
   void all_gather_blocks(std::span<double> values, std::span<const std::size_t> begin) override;
+  void all_gather_blocks(std::span<std::uint32_t> values, std::span<const std::size_t> begin) override;
   std::vector<std::byte> all_gather_bytes(std::span<const std::byte> mine) override;
   std::vector<std::byte> gather_bytes(std::span<const std::byte> mine) override;
   void max(std::span<double> values) override;
@@ -28,6 +29,8 @@ class MpiTransport final : public RankTransport {
   int rank_ = 0, size_ = 1;
   std::vector<int> counts_, displacements_;  // scratch of the gathers
   std::vector<MPI_Request> requests_;        // of the exchange
+
+  void all_gather_blocks(void* values, MPI_Datatype type, std::span<const std::size_t> begin);
 };
 
 }  // namespace shaker

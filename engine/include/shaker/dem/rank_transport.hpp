@@ -23,6 +23,7 @@ class RankTransport {
   // values[begin[r] .. begin[r + 1]) of rank r to every rank, in place (begin: size() + 1
   // ascending offsets, the same on every rank).
   virtual void all_gather_blocks(std::span<double> values, std::span<const std::size_t> begin) = 0;
+  virtual void all_gather_blocks(std::span<std::uint32_t> values, std::span<const std::size_t> begin) = 0;
   // Every rank's bytes to every rank, concatenated in rank order.
   virtual std::vector<std::byte> all_gather_bytes(std::span<const std::byte> mine) = 0;
   // The same, to rank 0 only (the others get nothing).

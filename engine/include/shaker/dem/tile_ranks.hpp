@@ -14,18 +14,25 @@
 // the build): after each drift it sends the ghosts its neighbours need and receives
 // theirs, and its tiles whose rows reach a ghost take their forces then.
 //
-// At each build every rank receives every disk's position and velocity, so that the build
-// (the reorder, the wall candidates, the adapted skin's counts) sees the whole state as
-// one process does; each rank then lists only its own disks' rows. That costs 32 bytes a
-// disk per build and every rank holds every disk's arrays: the cost model of
-// docs/cluster.md counts it.
+// A build sees a rank's own disks and its ghosts only: each rank measures its tiles'
+// extents, every rank receives all of them (24 bytes a tile), plans the ghosts, and
+// receives theirs before it lists its own disks' rows. The adapted skin's pair density,
+// a function of every disk, comes from every disk's cell (4 bytes a disk). The reorder
+// by cell (every few builds), which moves disks between ranks, gives every rank every
+// disk's position and velocity (32 bytes a disk) and sorts them all as one process does.
+// Every rank holds every disk's arrays: the cost model of docs/cluster.md counts it.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
+#include <numeric>
+#include <span>
 #include <vector>
 
 #include "shaker/dem/rank_transport.hpp"
+#include "shaker/neighbor/cell_grid.hpp"
+#include "shaker/neighbor/pair_density.hpp"
 #include "shaker/dem/tile_sweep.hpp"
 #include "shaker/dem/tile_tally.hpp"
 #include "shaker/state/box.hpp"
@@ -47,23 +54,47 @@ class TileRanks {
   std::size_t own_first(std::size_t tiles) const { return first_tile(rank(), tiles); }
   std::size_t own_end(std::size_t tiles) const { return first_tile(rank() + 1, tiles); }
 
+  // The tiles of n disks, and tile t's disks [first_disk(t), end_disk(t, n)).
+  static std::size_t tiles_of(std::size_t n) { return (n + TileSweep::disks_per_tile - 1) / TileSweep::disks_per_tile; }
+  static std::size_t first_disk(std::size_t t) { return t * TileSweep::disks_per_tile; }
+  static std::size_t end_disk(std::size_t t, std::size_t n) { return std::min(n, first_disk(t + 1)); }
+  // This rank's disks of n.
+  std::size_t own_first_disk(std::size_t n) const { return std::min(n, first_disk(own_first(tiles_of(n)))); }
+  std::size_t own_end_disk(std::size_t n) const { return std::min(n, first_disk(own_end(tiles_of(n)))); }
+
   // Every rank's disks of `values` (one array over every disk) to every rank.
-  void all_gather(std::vector<double>& values, const TileSweep& sweep) {
-    const std::size_t tiles = sweep.tiles();
+  template <class T>
+  void all_gather(std::vector<T>& values) {
+    const std::size_t n = values.size(), tiles = tiles_of(n);
     block_begin_.resize(size() + 1);
-    for (int r = 0; r <= size(); ++r)
-      block_begin_[r] = std::min(values.size(), sweep.first_disk(first_tile(r, tiles)));
-    t_.all_gather_blocks(values, block_begin_);
+    for (int r = 0; r <= size(); ++r) block_begin_[r] = std::min(n, first_disk(first_tile(r, tiles)));
+    t_.all_gather_blocks(std::span<T>(values), block_begin_);
   }
 
-  // The ghosts of the list just built (or of a saved one): the tiles of the other ranks
-  // within `reach` along x of one of this rank's tiles, at the positions of the build
-  // (x_ref), and this rank's tiles each other rank needs. Every rank computes both from
-  // the same positions, so what one sends is what the other expects.
-  void plan(const TileSweep& sweep, const std::vector<double>& x_ref, const Box& box, double reach) {
-    const std::size_t tiles = sweep.tiles();
+  // The tiles' extents along x at the positions x of a build: this rank's measured and
+  // sent to every rank (`share_extents`), or every tile's measured here from positions
+  // every rank holds alike (`measure_extents`: a saved state's). Either way every rank
+  // has the same extents, to the bit, for plan().
+  void share_extents(const std::vector<double>& x, const Box& box) {
+    const std::size_t n = x.size(), tiles = tiles_of(n), first = own_first(tiles), end = own_end(tiles);
+    std::vector<Extent> mine(end - first);
+    for (std::size_t t = first; t < end; ++t) mine[t - first] = extent(t, x, box);
+    const std::vector<std::byte> all = t_.all_gather_bytes(std::as_bytes(std::span(mine)));
     extents_.resize(tiles);
-    for (std::size_t t = 0; t < tiles; ++t) extents_[t] = extent(sweep, t, x_ref, box);
+    std::memcpy(static_cast<void*>(extents_.data()), all.data(), std::min(all.size(), tiles * sizeof(Extent)));
+  }
+  void measure_extents(const std::vector<double>& x, const Box& box) {
+    const std::size_t tiles = tiles_of(x.size());
+    extents_.resize(tiles);
+    for (std::size_t t = 0; t < tiles; ++t) extents_[t] = extent(t, x, box);
+  }
+
+  // The ghosts of a build, from the extents: the tiles of the other ranks within `reach`
+  // along x of one of this rank's tiles, and this rank's tiles each other rank needs.
+  // Every rank computes both from the same extents, so what one sends is what the other
+  // expects.
+  void plan(const Box& box, double reach) {
+    const std::size_t tiles = extents_.size();
     std::vector<std::vector<std::uint32_t>> send(size()), receive(size());
     const std::size_t first = own_first(tiles), end = own_end(tiles);
     std::vector<std::uint8_t> sent(end - first);
@@ -91,21 +122,39 @@ class TileRanks {
         send_tiles_.push_back(std::move(send[q]));
         receive_tiles_.push_back(std::move(receive[q]));
       }
+    // The disks a build of this rank's rows sees: its own and its ghosts', ascending.
+    present_.clear();
+    std::vector<std::uint32_t> tiles_seen;
+    for (const auto& r : receive_tiles_) tiles_seen.insert(tiles_seen.end(), r.begin(), r.end());
+    for (std::size_t t = first; t < end; ++t) tiles_seen.push_back(static_cast<std::uint32_t>(t));
+    std::sort(tiles_seen.begin(), tiles_seen.end());
+    for (const std::uint32_t t : tiles_seen) present_.push_back(static_cast<std::uint32_t>(t));
+  }
+
+  // The tiles a build of this rank's rows sees (its own and its ghosts), ascending.
+  const std::vector<std::uint32_t>& present_tiles() const { return present_; }
+
+  // The positions and velocities of the ghosts just planned, from their owners: what a
+  // build sees of them.
+  void share_ghosts(Particles& p) { exchange(p, nullptr); }
+
+  // The pair density of every disk (neighbor/pair_density.hpp) at a build: each rank
+  // sends its disks' cells on the grid of `cell_size`, and every rank sums them.
+  double pair_density(const Particles& p, const Box& box, double cell_size) {
+    const CellGrid grid(box, cell_size);
+    const std::size_t n = p.size(), first = own_first_disk(n), end = own_end_disk(n);
+    std::vector<std::uint32_t> cell(n);
+    for (std::size_t i = first; i < end; ++i) cell[i] = static_cast<std::uint32_t>(grid.cell(p.x[i], p.y[i]));
+    all_gather(cell);
+    std::vector<std::uint32_t> start(grid.cells() + 1, 0);
+    for (const std::uint32_t c : cell) ++start[c + 1];
+    std::partial_sum(start.begin(), start.end(), start.begin());
+    return pair_density_of_cells(grid, box, start);
   }
 
   // After a drift: the ghosts' positions and velocities, and what their walls moved them
   // (the pruned entries' bound reads it), from the ranks that own them.
-  void share_ghosts(Particles& p, std::vector<TileTally>& tallies, const TileSweep& sweep) {
-    if (peers_.empty()) return;
-    send_.resize(peers_.size());
-    receive_.resize(peers_.size());
-    for (std::size_t k = 0; k < peers_.size(); ++k) {
-      pack(send_[k], send_tiles_[k], p, tallies, sweep);
-      receive_[k].resize(packed_size(receive_tiles_[k], sweep));
-    }
-    t_.exchange(peers_, send_, receive_);
-    for (std::size_t k = 0; k < peers_.size(); ++k) unpack(receive_[k], receive_tiles_[k], p, tallies, sweep);
-  }
+  void share_ghosts(Particles& p, std::vector<TileTally>& tallies) { exchange(p, &tallies); }
 
   // The tiles this rank receives at each step, and the bytes it sends (for the benchmarks).
   std::size_t ghost_tiles() const {
@@ -113,9 +162,9 @@ class TileRanks {
     for (const auto& r : receive_tiles_) n += r.size();
     return n;
   }
-  std::size_t ghost_bytes_sent(const TileSweep& sweep) const {
+  std::size_t ghost_bytes_sent(std::size_t n_disks) const {
     std::size_t n = 0;
-    for (const auto& s : send_tiles_) n += packed_size(s, sweep) * sizeof(double);
+    for (const auto& s : send_tiles_) n += packed_size(s, n_disks, true) * sizeof(double);
     return n;
   }
   std::size_t peers() const { return peers_.size(); }
@@ -128,8 +177,8 @@ class TileRanks {
 
   // Tile t's disks' extent along x, measured from its first disk's position with the
   // nearest image, so that a tile across the periodic seam is one interval.
-  static Extent extent(const TileSweep& sweep, std::size_t t, const std::vector<double>& x, const Box& box) {
-    const std::size_t b = sweep.first_disk(t), e = sweep.end_disk(t);
+  static Extent extent(std::size_t t, const std::vector<double>& x, const Box& box) {
+    const std::size_t b = first_disk(t), e = end_disk(t, x.size());
     if (b >= e) return {};
     const double x0 = x[b];
     double lo = 0, hi = 0;
@@ -156,32 +205,47 @@ class TileRanks {
     return false;
   }
 
-  static std::size_t packed_size(const std::vector<std::uint32_t>& tiles, const TileSweep& sweep) {
-    std::size_t n = 0;
-    for (const std::uint32_t t : tiles) n += 4 * (sweep.end_disk(t) - sweep.first_disk(t)) + 1;
-    return n;
+  // The ghosts' x, y, vx, vy (and with `tallies`, their tiles' wall_move2) from their
+  // owners, to every peer at once.
+  void exchange(Particles& p, std::vector<TileTally>* tallies) {
+    if (peers_.empty()) return;
+    send_.resize(peers_.size());
+    receive_.resize(peers_.size());
+    const std::size_t n = p.size();
+    for (std::size_t k = 0; k < peers_.size(); ++k) {
+      pack(send_[k], send_tiles_[k], p, tallies);
+      receive_[k].resize(packed_size(receive_tiles_[k], n, tallies != nullptr));
+    }
+    t_.exchange(peers_, send_, receive_);
+    for (std::size_t k = 0; k < peers_.size(); ++k) unpack(receive_[k], receive_tiles_[k], p, tallies);
+  }
+
+  static std::size_t packed_size(const std::vector<std::uint32_t>& tiles, std::size_t n, bool with_tallies) {
+    std::size_t size = 0;
+    for (const std::uint32_t t : tiles) size += 4 * (end_disk(t, n) - first_disk(t)) + (with_tallies ? 1 : 0);
+    return size;
   }
 
   static void pack(std::vector<double>& out, const std::vector<std::uint32_t>& tiles, const Particles& p,
-                   const std::vector<TileTally>& tallies, const TileSweep& sweep) {
+                   const std::vector<TileTally>* tallies) {
     out.clear();
     for (const std::uint32_t t : tiles) {
-      const std::size_t b = sweep.first_disk(t), e = sweep.end_disk(t);
+      const std::size_t b = first_disk(t), e = end_disk(t, p.size());
       for (const auto* a : {&p.x, &p.y, &p.vx, &p.vy}) out.insert(out.end(), a->begin() + b, a->begin() + e);
-      out.push_back(tallies[t].wall_move2);
+      if (tallies) out.push_back((*tallies)[t].wall_move2);
     }
   }
 
   static void unpack(const std::vector<double>& in, const std::vector<std::uint32_t>& tiles, Particles& p,
-                     std::vector<TileTally>& tallies, const TileSweep& sweep) {
+                     std::vector<TileTally>* tallies) {
     std::size_t k = 0;
     for (const std::uint32_t t : tiles) {
-      const std::size_t b = sweep.first_disk(t), e = sweep.end_disk(t);
+      const std::size_t b = first_disk(t), e = end_disk(t, p.size());
       for (auto* a : {&p.x, &p.y, &p.vx, &p.vy}) {
         std::copy(in.begin() + k, in.begin() + k + (e - b), a->begin() + b);
         k += e - b;
       }
-      tallies[t].wall_move2 = in[k++];
+      if (tallies) (*tallies)[t].wall_move2 = in[k++];
     }
   }
 
@@ -190,6 +254,7 @@ class TileRanks {
   std::vector<Extent> extents_;
   std::vector<int> peers_;
   std::vector<std::vector<std::uint32_t>> send_tiles_, receive_tiles_;  // per peer, ascending
+  std::vector<std::uint32_t> present_;
   std::vector<std::vector<double>> send_, receive_;
 };
 

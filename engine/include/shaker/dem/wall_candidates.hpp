@@ -47,14 +47,15 @@ class WallCandidates {
   void select(const TileSweep& sweep, const std::vector<double>& x_ref, const std::vector<double>& y_ref,
               const BottomWall& bottom_wall, const TopWall& top_wall, double skin) {
     if constexpr (any) {
-      const std::size_t tiles = sweep.tiles();
+      // The tiles this process steps (all of them alone): a rank's own (tile_ranks.hpp).
+      const std::size_t tiles = sweep.tiles(), first = sweep.first_stepped(), stepped = sweep.stepped();
       auto near = [&](const auto& wall, std::size_t i) { return wall.plane.gap(y_ref[i]) < skin; };
       if constexpr (bottom) bottom_.tile_start.assign(tiles + 1, 0);
       if constexpr (top) top_.tile_start.assign(tiles + 1, 0);
       for_each_block(
-          tiles,
+          stepped,
           [&](std::size_t b, std::size_t e) {
-            for (std::size_t t = b; t < e; ++t) {
+            for (std::size_t t = first + b; t < first + e; ++t) {
               std::uint32_t near_bottom = 0, near_top = 0;
               for (std::size_t i = sweep.first_disk(t); i < sweep.end_disk(t); ++i) {
                 if constexpr (bottom) near_bottom += near(bottom_wall, i);
@@ -80,9 +81,9 @@ class WallCandidates {
         out.y_ref[k++] = y_ref[i];
       };
       for_each_block(
-          tiles,
+          stepped,
           [&](std::size_t b, std::size_t e) {
-            for (std::size_t t = b; t < e; ++t) {
+            for (std::size_t t = first + b; t < first + e; ++t) {
               std::uint32_t k_bottom = bottom ? bottom_.tile_start[t] : 0;
               std::uint32_t k_top = top ? top_.tile_start[t] : 0;
               for (std::size_t i = sweep.first_disk(t); i < sweep.end_disk(t); ++i) {
@@ -144,7 +145,8 @@ class WallCandidates {
     if constexpr (top) resolve_one(top_wall, top_, out.top);
   }
 
-  // At the build, within the skin and within half of it (adapt_skin's weights).
+  // At the build, within the skin and within half of it (adapt_skin's weights), of the
+  // stepped tiles.
   std::uint64_t count() const { return count_; }
   std::uint64_t count_inner() const { return count_inner_; }
   std::size_t bytes() const {

@@ -6,6 +6,7 @@
 // one thread handles both disks (once_within, neighbor/once_within_tiles.hpp).
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "shaker/state/box.hpp"
@@ -48,25 +49,29 @@ struct EntryCounts {
   std::uint64_t listed_once = 0;  // entries of pairs listed once (once_within)
 };
 
-// The rows a build fills: [begin, end) (past the last disk: to the last). Where one
-// system is divided over ranks (dem/tile_ranks.hpp), each lists its own disks' rows; the
-// others stay empty, and `counts` counts the rows filled.
-struct RowRange {
+// The part of the list a build fills: the rows [begin, end) (past the last disk: to the
+// last), from the disks `seen` (ascending indices; empty: every disk). Where one system is
+// divided over ranks (dem/tile_ranks.hpp), each lists its own disks' rows from its own
+// disks and its ghosts, which hold every disk within the cutoff of its own; the other
+// rows stay empty, `counts` counts the rows filled, and its pair density is left to the
+// caller (it is a function of every disk).
+struct ListPart {
   std::size_t begin = 0, end = SIZE_MAX;
+  std::span<const std::uint32_t> seen = {};
 };
 
 // Builds `out` for the current positions. x (and y if periodic) must lie in the box. With
 // `counts`, also counts its entries within the two radii there. `once_within` > 0: a pair
 // in one block of that many consecutive disks is listed in the lower disk's row only.
 void build_cell_list(const Particles& p, const Box& box, double cutoff, NeighborList& out,
-                     EntryCounts* counts = nullptr, std::size_t once_within = 0, RowRange rows = {});
+                     EntryCounts* counts = nullptr, std::size_t once_within = 0, ListPart part = {});
 void build_kd_tree_list(const Particles& p, const Box& box, double cutoff, NeighborList& out,
                         EntryCounts* counts = nullptr);
 
 // The k-d tree builder lists every row: a range short of them all is refused.
 void build_neighbor_list(NeighborMethod method, const Particles& p, const Box& box, double cutoff,
                          NeighborList& out, EntryCounts* counts = nullptr, std::size_t once_within = 0,
-                         RowRange rows = {});
+                         ListPart part = {});
 
 // Permutation new_to_old that orders particles by cell (column by column along x), stable
 // within a cell, so that particles close in space are close in memory.
