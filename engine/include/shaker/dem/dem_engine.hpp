@@ -33,7 +33,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -244,32 +243,9 @@ class DemEngine {
     if (!ranks_) return state();
     gather_particles();
     for (auto* a : {&x_ref_, &y_ref_}) ranks_->all_gather(*a);
-    DemState own = state_of_own_rows();
-    const std::size_t first = sweep_.first_disk(sweep_.first_stepped());
-    const std::size_t end = std::max(first, std::min(p_.size(), sweep_.first_disk(sweep_.end_stepped())));
-    // Rank by rank, in rank order: each rank's rows' lengths, its entries, and their state.
-    std::vector<std::uint32_t> lengths(end - first);
-    for (std::size_t i = first; i < end; ++i) lengths[i - first] = list_.offsets[i + 1] - list_.offsets[i];
-    auto gathered = [&](const auto& mine) {
-      using T = typename std::decay_t<decltype(mine)>::value_type;
-      const std::vector<std::byte> all = ranks_->transport().gather_bytes(std::as_bytes(std::span(mine)));
-      std::vector<T> out(all.size() / sizeof(T));
-      std::memcpy(static_cast<void*>(out.data()), all.data(), all.size());
-      return out;
-    };
-    const std::vector<std::uint32_t> all_lengths = gathered(lengths);
-    // A state read back holds every row until the first build: this rank's entries are a
-    // slice of its arrays.
-    const std::uint32_t m0 = list_.offsets[first], m1 = list_.offsets[end];
-    auto own_slice = [&](const auto& v) { return v.empty() ? v : std::decay_t<decltype(v)>(v.begin() + m0, v.begin() + m1); };
-    own.contact_flags = gathered(own_slice(own.contact_flags));
-    for (auto& [name, column] : own.contact_history) column = gathered(own_slice(column));
-    own.list.neighbors = gathered(own_slice(list_.neighbors));
-    if (ranks_->lead()) {
-      own.list.offsets.assign(p_.size() + 1, 0);
-      for (std::size_t i = 0; i < all_lengths.size(); ++i) own.list.offsets[i + 1] = own.list.offsets[i] + all_lengths[i];
-    }
-    return own;
+    DemState whole = state_of_own_rows();
+    ranks_->gather_rows(whole);
+    return whole;
   }
 
   // Divided over ranks: what this rank exchanges at each step (the benchmarks' figures).
@@ -373,34 +349,7 @@ class DemEngine {
     }
   }
 
-  TileTally sweep_totals() { return ranks_ ? joined_over_ranks() : joined(tiles_); }
-
-  // The tiles' tallies joined as one process joins them: the sums by rank 0 alone, which
-  // receives every tile's and joins them in tile order (the other ranks' sums are their
-  // own tiles': the ledger's sums are whole on rank 0), and the largest and smallest
-  // values, on which the step decides, over every rank (exact, in any order).
-  TileTally joined_over_ranks() {
-    const std::size_t first = sweep_.first_stepped(), count = sweep_.stepped();
-    const std::vector<std::byte> all =
-        ranks_->transport().gather_bytes(std::as_bytes(std::span(tiles_.data() + first, count)));
-    TileTally total;
-    if (ranks_->lead()) {
-      std::memcpy(static_cast<void*>(tiles_.data()), all.data(), all.size());
-      total = joined(tiles_);
-    } else {
-      for (std::size_t t = first; t < first + count; ++t) total.join(tiles_[t]);
-    }
-    double largest[] = {total.fastest2,     total.wall_largest2, total.wall_move2,
-                        total.wall_speed2,  total.forced_next2,  -total.closest};
-    ranks_->transport().max(largest);
-    total.fastest2 = largest[0];
-    total.wall_largest2 = largest[1];
-    total.wall_move2 = largest[2];
-    total.wall_speed2 = largest[3];
-    total.forced_next2 = largest[4];
-    total.closest = -largest[5];
-    return total;
-  }
+  TileTally sweep_totals() { return ranks_ ? ranks_->joined(tiles_) : joined(tiles_); }
 
   // Books the sampled phase split (thread-seconds: the chunks' busy time, and the time
   // they waited for each other).
@@ -585,7 +534,7 @@ class DemEngine {
     tiles_.assign(sweep_.tiles(), TileTally{});
     const ForcePass pass = pairs_.all_tiles(pair_context(), chunks() > 1);
     if (!ranks_) return pass;
-    const TileTally total = joined_over_ranks();
+    const TileTally total = ranks_->joined(tiles_);
     return {.pairs = total.pairs, .closest = total.closest, .forced_next2 = total.forced_next2};
   }
 

@@ -30,6 +30,7 @@
 #include <span>
 #include <vector>
 
+#include "shaker/dem/dem_state.hpp"
 #include "shaker/dem/rank_transport.hpp"
 #include "shaker/neighbor/cell_grid.hpp"
 #include "shaker/neighbor/pair_density.hpp"
@@ -129,6 +130,61 @@ class TileRanks {
     for (std::size_t t = first; t < end; ++t) tiles_seen.push_back(static_cast<std::uint32_t>(t));
     std::sort(tiles_seen.begin(), tiles_seen.end());
     for (const std::uint32_t t : tiles_seen) present_.push_back(static_cast<std::uint32_t>(t));
+  }
+
+  // The tiles' tallies of a step (or a force pass) joined as one process joins them: the
+  // sums by rank 0 alone, which receives every tile's and joins them in tile order (the
+  // other ranks' sums are their own tiles': the ledger's sums are whole on rank 0), and
+  // the largest and smallest values, on which the step decides, over every rank (exact,
+  // in any order).
+  TileTally joined(std::vector<TileTally>& tiles) {
+    const std::size_t count = tiles.size(), first = own_first(count), end = own_end(count);
+    const std::vector<std::byte> all = t_.gather_bytes(std::as_bytes(std::span(tiles.data() + first, end - first)));
+    TileTally total;
+    if (lead()) {
+      std::memcpy(static_cast<void*>(tiles.data()), all.data(), all.size());
+      total = shaker::joined(tiles);
+    } else {
+      for (std::size_t t = first; t < end; ++t) total.join(tiles[t]);
+    }
+    double largest[] = {total.fastest2,    total.wall_largest2, total.wall_move2,
+                        total.wall_speed2, total.forced_next2,  -total.closest};
+    t_.max(largest);
+    total.fastest2 = largest[0];
+    total.wall_largest2 = largest[1];
+    total.wall_move2 = largest[2];
+    total.wall_speed2 = largest[3];
+    total.forced_next2 = largest[4];
+    total.closest = -largest[5];
+    return total;
+  }
+
+  // A state of this rank's rows (the list, its entries' flags and history) made the whole
+  // system's on rank 0, rows rank by rank in rank order, as one process holds them (the
+  // other ranks' is not to be saved). A state read back holds every row until the first
+  // build, so this rank's entries are taken as a slice of its arrays.
+  void gather_rows(DemState& s) {
+    const std::size_t n = s.list.rows(), first = own_first_disk(n), end = own_end_disk(n);
+    std::vector<std::uint32_t> lengths(end - first);
+    for (std::size_t i = first; i < end; ++i) lengths[i - first] = s.list.offsets[i + 1] - s.list.offsets[i];
+    const std::uint32_t m0 = s.list.offsets[first], m1 = s.list.offsets[end];
+    auto gathered = [&](const auto& v) {
+      using T = typename std::decay_t<decltype(v)>::value_type;
+      const std::span<const T> mine = v.empty() ? std::span<const T>() : std::span<const T>(v.data() + m0, m1 - m0);
+      const std::vector<std::byte> all = t_.gather_bytes(std::as_bytes(mine));
+      std::decay_t<decltype(v)> out(all.size() / sizeof(T));
+      std::memcpy(static_cast<void*>(out.data()), all.data(), all.size());
+      return out;
+    };
+    s.contact_flags = gathered(s.contact_flags);
+    for (auto& [name, column] : s.contact_history) column = gathered(column);
+    s.list.neighbors = gathered(s.list.neighbors);
+    const std::vector<std::byte> all = t_.gather_bytes(std::as_bytes(std::span(lengths)));
+    if (!lead()) return;
+    std::vector<std::uint32_t> all_lengths(all.size() / sizeof(std::uint32_t));
+    std::memcpy(all_lengths.data(), all.data(), all.size());
+    s.list.offsets.assign(n + 1, 0);
+    for (std::size_t i = 0; i < all_lengths.size(); ++i) s.list.offsets[i + 1] = s.list.offsets[i] + all_lengths[i];
   }
 
   // The tiles a build of this rank's rows sees (its own and its ghosts), ascending.
