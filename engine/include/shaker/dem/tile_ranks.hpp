@@ -32,10 +32,10 @@
 
 #include "shaker/dem/dem_state.hpp"
 #include "shaker/dem/rank_transport.hpp"
-#include "shaker/neighbor/cell_grid.hpp"
-#include "shaker/neighbor/pair_density.hpp"
 #include "shaker/dem/tile_sweep.hpp"
 #include "shaker/dem/tile_tally.hpp"
+#include "shaker/neighbor/cell_grid.hpp"
+#include "shaker/neighbor/pair_density.hpp"
 #include "shaker/state/box.hpp"
 #include "shaker/state/particles.hpp"
 
