@@ -3,12 +3,13 @@ set(SHAKER_SCENE_SOURCES common/scene_options.cpp common/scene_validation.cpp co
     common/array_task.cpp)
 add_library(shaker_scene STATIC ${SHAKER_SCENE_SOURCES})
 target_include_directories(shaker_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(shaker_scene PUBLIC shaker_engine CLI11::CLI11)
+# A scene runs under an MPI launcher as one system divided over the ranks (ranks.hpp).
+target_link_libraries(shaker_scene PUBLIC shaker_engine shaker_ranks CLI11::CLI11)
 # The position-independent copy for the Python module (engine/CMakeLists.txt says why).
 if(pybind11_FOUND)
   add_library(shaker_scene_pic STATIC ${SHAKER_SCENE_SOURCES})
   target_include_directories(shaker_scene_pic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(shaker_scene_pic PUBLIC shaker_engine_pic CLI11::CLI11)
+  target_link_libraries(shaker_scene_pic PUBLIC shaker_engine_pic shaker_ranks_pic CLI11::CLI11)
   set_target_properties(shaker_scene_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 

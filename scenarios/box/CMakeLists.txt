@@ -1,2 +1,2 @@
 add_executable(shaker-box main.cpp)
-target_link_libraries(shaker-box PRIVATE shaker_scene shaker_ranks)
+target_link_libraries(shaker-box PRIVATE shaker_scene)
