@@ -30,7 +30,8 @@ kill -TERM "$pid"
 wait_for_exit "$pid"
 if [[ $rc -eq 130 && -e $dir/one.h5.checkpoint ]]; then ok "SIGTERM -> $(cat "$dir/one.err")"; else fail "SIGTERM -> rc $rc"; fi
 stopped_at=$(sed -n 's/.*stopped at t = \([0-9.e+-]*\);.*/\1/p' "$dir/one.err")
-if /usr/bin/python3 -c "import sys; sys.exit(0 if 0 < float('${stopped_at:-0}') < 1e5 else 1)"; then
+# At t = 0 where the signal came before the first slice (a loaded machine): as prompt.
+if /usr/bin/python3 -c "import sys; sys.exit(0 if 0 <= float('${stopped_at:--1}') < 1e5 else 1)"; then
   ok "stopped at t = $stopped_at, before the next sample (t = 1e5)"
 else
   fail "stopped at t = '${stopped_at}', not before the next sample (t = 1e5)"

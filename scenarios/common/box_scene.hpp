@@ -167,7 +167,7 @@ int run_divided_box_scene(const std::string& program, const SceneOptions& o, con
   error = ranks.share_error(error);
   if (!error.empty()) {
     if (ranks.lead()) throw std::invalid_argument(error);
-    return 1;
+    return 0;  // the lead says why, and ends with the status (scene_main)
   }
   const int threads = o.threads > 0 ? o.threads : ranks.cores();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
@@ -195,7 +195,7 @@ int run_divided_box_scene(const std::string& program, const SceneOptions& o, con
           }
           // The followers make their engines when the lead makes its own (the fresh start's
           // first list build is collective), or not at all if it fails before.
-          if (!ranks.share_error("").empty()) return 1;
+          if (!ranks.share_error("").empty()) return 0;  // the lead failed, and says why
           constexpr PairNeeds needs = pair_needs_of<Observers>;
           // A follower reads the stopped run's state itself (the lead has checked the files).
           // What stops a follower that the lead has not seen stop ends the whole job.
@@ -280,13 +280,17 @@ inline int scene_main(const std::string& program, const std::string& description
   SceneOptions o;
   const auto declare = scene_declaration(program, description, o, declare_own, presets);
   std::string config;
-  if (auto code = parse_scene_options(declare, argc, argv, o, config, presets)) return *code;
+  // Under an MPI launcher every rank refuses the same command, and the lead says why and
+  // ends with the status: a follower ends with 0, since a follower that ended first with a
+  // failure would have the launcher end the lead before it has said why.
+  const int refused = Ranks::launched_follower() ? 0 : 1;
+  if (auto code = parse_scene_options(declare, argc, argv, o, config, presets)) return *code == 0 ? 0 : refused * *code;
   try {
     validate(o);
     return body(o, config);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: error: %s\n", program.c_str(), e.what());
-    return 1;
+    return refused;
   }
 }
 

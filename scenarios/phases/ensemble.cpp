@@ -410,7 +410,7 @@ int run_ensemble(const std::string& program, const SceneOptions& o, const std::s
   setup_error = ranks.share_error(setup_error);
   if (!setup_error.empty()) {
     if (ranks.lead()) throw std::invalid_argument(setup_error);
-    return 1;
+    return 0;  // the lead says why, and ends with the status (scene_main)
   }
   if (!ranks.lead()) {  // the lead has checked the members' files: a follower only names them
     // The command is accepted: from here on what a follower says is its own.
