@@ -188,7 +188,7 @@ int run_divided_box_scene(const std::string& program, const SceneOptions& o, con
                     h5::set_attribute(parameters.get(), "ranks", static_cast<std::int64_t>(ranks.size()));
                   }
                   const int code = run_to_end(program, o, config, lead, observers, *out, *files);
-                  lead.finish(code);
+                  lead.finish();
                   return code;
                 },
                 [&] { lead.starting(); });

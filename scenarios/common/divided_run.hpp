@@ -34,7 +34,7 @@ class RankLead {
     if (!started_)
       ranks_->share_error("the lead did not start");  // the followers make no engine
     else
-      finish(1);
+      finish();
   }
 
   // Just before the lead makes its engine: the followers make theirs.
@@ -69,11 +69,13 @@ class RankLead {
   std::uint64_t steps() const { return e_->steps(); }
   const auto& phase_times() const { return e_->phase_times(); }
 
-  // The run is over: the followers return `code`, the lead's exit status.
-  void finish(int code) {
+  // The run is over: the followers end (with 0: the lead ends with the run's status,
+  // once its files are closed, and a follower that ended first with a failure would have
+  // the launcher end the lead before).
+  void finish() {
     if (finished_) return;
     finished_ = true;
-    tell(RankCommand::finish, code);
+    tell(RankCommand::finish);
   }
 
  private:
@@ -94,8 +96,8 @@ class RankLead {
   bool finished_ = false;
 };
 
-// A follower's part of the run: what the lead tells, until it says the run is over.
-// Returns the lead's exit status. An engine error is every rank's (the step's decisions
+// A follower's part of the run: what the lead tells, until it says the run is over;
+// then 0 (the lead gives the run's status). An engine error is every rank's (the step's decisions
 // are taken from values reduced over the ranks), so the lead has it too and reports it:
 // the follower goes on doing what it is told.
 template <class Engine>
@@ -116,7 +118,7 @@ int follow_lead(Engine& engine, Ranks& ranks) {
         (void)engine.gathered_state();
         break;
       case RankCommand::finish:
-        return static_cast<int>(told.at(1));
+        return 0;
     }
   }
 }
