@@ -259,10 +259,6 @@ class DemEngine {
             .bytes_sent = ranks_->ghost_bytes_sent(p_.size())};
   }
 
-  // The ranks the system is divided over (size 1 alone), and this process's place in them.
-  int ranks() const { return ranks_ ? ranks_->size() : 1; }
-  int rank() const { return ranks_ ? ranks_->rank() : 0; }
-
   // v(t) = v(t - dt/2) + dt/2 f(t)/m (+ g dt/2): the velocities at the current time.
   void synchronized_velocities(std::vector<double>& vx, std::vector<double>& vy) const {
     const std::size_t n = p_.size();

@@ -123,13 +123,11 @@ class TileRanks {
         send_tiles_.push_back(std::move(send[q]));
         receive_tiles_.push_back(std::move(receive[q]));
       }
-    // The disks a build of this rank's rows sees: its own and its ghosts', ascending.
+    // The tiles a build of this rank's rows sees: its own and its ghosts, ascending.
     present_.clear();
-    std::vector<std::uint32_t> tiles_seen;
-    for (const auto& r : receive_tiles_) tiles_seen.insert(tiles_seen.end(), r.begin(), r.end());
-    for (std::size_t t = first; t < end; ++t) tiles_seen.push_back(static_cast<std::uint32_t>(t));
-    std::sort(tiles_seen.begin(), tiles_seen.end());
-    for (const std::uint32_t t : tiles_seen) present_.push_back(static_cast<std::uint32_t>(t));
+    for (const auto& r : receive_tiles_) present_.insert(present_.end(), r.begin(), r.end());
+    for (std::size_t t = first; t < end; ++t) present_.push_back(static_cast<std::uint32_t>(t));
+    std::sort(present_.begin(), present_.end());
   }
 
   // The tiles' tallies of a step (or a force pass) joined as one process joins them: the
