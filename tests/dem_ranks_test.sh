@@ -9,11 +9,8 @@
 set -u
 check=$1
 mpirun=$2
-failures=0 passed=0
-ok() { echo "ok: $*"; passed=$((passed + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-# Open MPI refuses root unless told, and counts slots by cores.
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+source "$(dirname "$0")/support/checks.sh"
+source "$(dirname "$0")/support/open_mpi.sh"
 
 compare() {
   local name=$1
@@ -33,9 +30,6 @@ compare() {
     done
   done
 }
-
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
 
 compare "plain law, walls, 24000 disks" plain 24000 800 100 2500
 compare "matched law, adapted skin, 12000 dense disks" matched 12000 240 100 3000
@@ -58,5 +52,4 @@ done
 # What 3 ranks saved is what one process saved, dataset for dataset.
 h5diff "$dir/saved3.h5" "$dir/saved1.h5" >"$dir/h5diff.txt" 2>&1 && ok "the state saved under 3 ranks is the one saved alone" ||
   fail "the states saved under 3 ranks and alone differ: $(head -5 "$dir/h5diff.txt")"
-echo "$passed passed, $failures failed"
-[ "$failures" -eq 0 ]
+finish

@@ -8,13 +8,9 @@ set -u
 box=$1
 bubble=$2
 mpirun=$3
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-failures=0 passed=0
-ok() { echo "ok: $*"; passed=$((passed + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/support/checks.sh"
+source "$(dirname "$0")/support/open_mpi.sh"
 cd "$dir" || exit 1
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 # What a run measured, less what depends on the machine (times, rates) and the output's name.
 measured() { grep -v -E "seconds|/s|^output" "$1"; }
 
@@ -71,5 +67,4 @@ refused() {
 }
 refused "the event-driven engine under 2 ranks" "--engine ed" "${run[@]}" --engine ed
 refused "a negative disk count" "-5" --n -5
-echo "$passed passed, $failures failed"
-[ "$failures" -eq 0 ]
+finish

@@ -12,11 +12,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 source "$here/support/ensemble_files.sh"
 source "$here/support/wait_for_files.sh"
 tools=$(cd "$here/../tools" && pwd)
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-failures=0 passed=0
-ok() { echo "ok: $*"; passed=$((passed + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$here/support/checks.sh"
 cd "$dir" || exit 1
 program="$bin/shaker-bubble"
 run=(--engine ed --lx 400 --t-equil 0 --t-end 2000 --quiet --seed 11 --ensemble 3)
@@ -102,5 +98,4 @@ refuse "give one of them" "${run[@]}" --member 0 --merge
 "$program" --engine ed --lx 400 --t-equil 0 --t-end 2000 --quiet --seed 11 --q 0.04 --out refused-seed11.h5 >/dev/null 2>&1
 refuse "has --q 0.04, not the ensemble's" "${run[@]}" --member 0
 
-[[ $failures -eq 0 ]] || { echo "$failures failures, $passed passed"; exit 1; }
-echo "ensemble members: $passed checks passed"
+finish

@@ -9,15 +9,9 @@ mpirun=$2
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/support/ensemble_files.sh"
 source "$here/support/wait_for_files.sh"
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-failures=0 passed=0
-ok() { echo "ok: $*"; passed=$((passed + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$here/support/checks.sh"
+source "$here/support/open_mpi.sh"
 cd "$dir" || exit 1
-# Open MPI refuses root unless told, and counts slots by cores: two ranks must fit on any
-# machine this runs on.
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 ranks=("$mpirun" -np 2)
 run=(--engine ed --lx 400 --t-equil 0 --t-end 2000 --quiet --seed 21 --ensemble 3 --jobs 2)
 
@@ -57,5 +51,4 @@ wait $pid || rc=$?
 [[ $(grep -c "error" merge.err) -eq 1 ]] && grep -q "not under mpirun" merge.err &&
   ok "$(grep error merge.err)" || fail "--merge under mpirun: $(cat merge.err)"
 
-[[ $failures -eq 0 ]] || { echo "$failures failures, $passed passed"; exit 1; }
-echo "ensemble over MPI: $passed checks passed"
+finish

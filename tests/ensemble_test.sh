@@ -8,10 +8,7 @@ bin=$(cd "$1" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/support/ensemble_files.sh"
 source "$here/support/wait_for_files.sh"
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$here/support/checks.sh"
 cd "$dir"
 program="$bin/shaker-bubble"
 run=(--engine ed --lx 400 --t-equil 0 --t-end 5000 --quiet)
@@ -26,16 +23,16 @@ wait_for_files $pid ens-seed4.h5.partial ens-seed5.h5.partial
 kill -INT $pid
 wait $pid
 rc=$?
-[[ $rc -eq 130 ]] && echo "ok: stopped ensemble exits 130" || fail "stopped ensemble exited $rc: $(cat first.err)"
-grep -q "run the same command again to continue" first.err && echo "ok: $(tail -1 first.err)" || fail "$(cat first.err)"
+[[ $rc -eq 130 ]] && ok "stopped ensemble exits 130" || fail "stopped ensemble exited $rc: $(cat first.err)"
+grep -q "run the same command again to continue" first.err && ok "$(tail -1 first.err)" || fail "$(cat first.err)"
 [[ ! -e ens.h5 ]] || fail "a stopped ensemble wrote its result"
 
 "$program" "${run[@]}" --seed 4 --ensemble 3 --jobs 2 --out ens.h5 >second.txt 2>second.err || fail "continue: $(cat second.err)"
 for s in 4 5 6; do
-  [[ $(digest ens-seed$s.h5) == "$(digest single-$s.h5)" ]] && echo "ok: member seed $s is the single run" ||
+  [[ $(digest ens-seed$s.h5) == "$(digest single-$s.h5)" ]] && ok "member seed $s is the single run" ||
     fail "member seed $s differs from the single run"
 done
-grep -q "^members: 3$" second.txt && echo "ok: members: 3" || fail "no 'members: 3' in $(cat second.txt)"
+grep -q "^members: 3$" second.txt && ok "members: 3" || fail "no 'members: 3' in $(cat second.txt)"
 /usr/bin/python3 - <<'PY' || fail "ensemble file"
 import h5py, numpy as np
 with h5py.File("ens.h5") as f:
@@ -55,10 +52,10 @@ refuse "--resume: an ensemble continues" "${run[@]}" --ensemble 2 --resume
 long=$(printf 'e%.0s' $(seq 236)).h5
 if "$program" "${run[@]}" --ensemble 2 --out "$long" >/dev/null 2>err; then fail "ran an ensemble on a 240-byte --out"
 elif [[ $(wc -l <err) -eq 1 ]] && grep -q "names of up to 260 bytes" err && ! ls "$long"* >/dev/null 2>&1; then
-  echo "ok: $(cut -c 1-60 err)...$(cut -c 300- err)"
+  ok "$(cut -c 1-60 err)...$(cut -c 300- err)"
 else fail "240-byte --out: $(cat err)"; fi
 if "$program" "${run[@]}" --seed 4 --ensemble 3 --out ens.h5 >/dev/null 2>err; then fail "replaced an existing ensemble"; fi
-grep -q "overwrite" err && echo "ok: $(cat err)" || fail "$(cat err)"
+grep -q "overwrite" err && ok "$(cat err)" || fail "$(cat err)"
 
 # A file in a member's place that is not that member is refused before any member runs:
 # another q, another program's file, not HDF5, another seed, another length of run.
@@ -68,7 +65,7 @@ member_refused() {  # member_refused WHAT PATTERN ENSEMBLE-OUT: the ensemble of 
   if "$program" "${short[@]}" --ensemble 2 --q 0.04 --out "$out" >/dev/null 2>err; then
     fail "$what: accepted"
   elif [[ $(wc -l <err) -eq 1 ]] && grep -q -- "$pattern" err && [[ ! -e ${out%.h5}-seed2.h5.partial && ! -e $out ]]; then
-    echo "ok: $what: $(cat err)"
+    ok "$what: $(cat err)"
   else
     fail "$what: $(cat err)"
   fi
@@ -87,7 +84,6 @@ member_refused "a member of another --t-end" "ran to another --t-end" X.h5
 # The member it would have run is accepted, and counted.
 "$program" "${short[@]}" --q 0.04 --seed 1 --out Y-seed1.h5 >/dev/null || fail "Y-seed1"
 "$program" "${short[@]}" --ensemble 2 --q 0.04 --out Y.h5 >y.txt 2>y.err && grep -q "^members: 2$" y.txt &&
-  echo "ok: the matching member kept, the ensemble completed" || fail "matching member: $(cat y.err)"
+  ok "the matching member kept, the ensemble completed" || fail "matching member: $(cat y.err)"
 
-[[ $failures -eq 0 ]] || { echo "$failures failures"; exit 1; }
-echo "ensemble: all checks passed"
+finish

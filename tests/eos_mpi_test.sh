@@ -4,15 +4,10 @@
 # --resume under mpirun; a refused sweep is said once, by the lead, and nothing is written.
 # --jobs is shared over the ranks, and left out each rank takes its share of the cores.
 set -euo pipefail
-passed=0  # the checks made; each failure exits at once
-ok() { echo "ok: $*"; passed=$((passed + 1)); }
 eos=$1
 mpirun=$2
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-# Open MPI refuses root unless told, and counts slots by cores: two ranks must fit on any
-# machine this runs on.
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+source "$(dirname "$0")/support/checks.sh"  # each failure here exits at once
+source "$(dirname "$0")/support/open_mpi.sh"
 ranks=("$mpirun" -np 2)
 sweep=(--engine ed --lx 20 --ly 30 --q 0 0.02 --n0 0.05 0.15 0.25 0.35 --seeds 2 --transient 50
        --collisions 300 --block 100 --pxx-error 0 --quiet)
@@ -80,4 +75,4 @@ fi
 [[ $(grep -c "shaker-eos: error:" "$dir/err") -eq 1 ]] && grep -q "\-\-jobs 1 is fewer than the 2 ranks" "$dir/err" &&
   [[ ! -e $dir/few.h5 && ! -e $dir/few.h5.partial ]] || { echo "FAIL: --jobs 1 over 2 ranks:"; cat "$dir/err"; exit 1; }
 ok "$(grep "shaker-eos: error:" "$dir/err")"
-echo "$passed passed, 0 failed"
+finish

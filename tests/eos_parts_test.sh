@@ -10,11 +10,7 @@ set -u
 eos=$1
 here=$(cd "$(dirname "$0")" && pwd)
 tools=$(cd "$here/../tools" && pwd)
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-failures=0 passed=0
-ok() { echo "ok: $*"; passed=$((passed + 1)); }
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$here/support/checks.sh"
 cd "$dir" || exit 1
 sweep=(--engine ed --lx 20 --ly 30 --q 0 0.02 --n0 0.05 0.15 0.25 --seeds 2 --transient 50 --collisions 300
        --block 100 --pxx-error 0 --quiet --jobs 1)
@@ -108,5 +104,4 @@ refuse "--parts 3 needs --part I" "${sweep[@]}" --parts 3
 refuse "--part requires --parts" "${sweep[@]}" --part 0
 refuse "excludes" "${sweep[@]}" --parts 3 --part 0 --merge
 
-[[ $failures -eq 0 ]] || { echo "$failures failures, $passed passed"; exit 1; }
-echo "eos parts: $passed checks passed"
+finish

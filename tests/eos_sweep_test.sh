@@ -6,12 +6,9 @@
 # a signal stops a sweep within seconds even in the middle of a long point, and bad
 # sweeps are refused in one line.
 set -euo pipefail
-passed=0  # the checks made; each failure exits at once
-ok() { echo "ok: $*"; passed=$((passed + 1)); }
 eos=$1
 source "$(dirname "$0")/support/wait_for_files.sh"
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
+source "$(dirname "$0")/support/checks.sh"  # each failure here exits at once
 sweep=(--engine ed --lx 20 --ly 30 --q 0 --n0 0.05 0.1 0.15 0.2 0.25 0.3 0.35 0.4 --seeds 2 --transient 50
        --collisions 300 --block 100 --pxx-error 0 --quiet)
 "$eos" "${sweep[@]}" --jobs 2 --out "$dir/two.h5" >"$dir/two.txt"
@@ -161,4 +158,4 @@ refuse "--seeds 1000000000 makes 2e+09 points" --q 0.01 --n0 0.1 0.2 --seeds 100
 if "$eos" --report "$dir/missing.h5" 2>"$dir/err"; then echo "FAIL: reported a missing file"; exit 1; fi
 [[ $(wc -l <"$dir/err") -eq 1 ]] || { echo "FAIL: --report of a missing file:"; cat "$dir/err"; exit 1; }
 ok "$(cat "$dir/err")"
-echo "$passed passed, 0 failed"
+finish

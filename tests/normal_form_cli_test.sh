@@ -6,10 +6,7 @@ set -u
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/support/wait_for_files.sh"
 nf=$1
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$here/support/checks.sh"
 
 tiny=(--length 600 --points 64 --dt 2 --t-end 400 --sample-every 100 --quiet)
 # expect_refusal PATTERN ARGS...: ARGS over the tiny run's flags (a flag in ARGS replaces
@@ -29,7 +26,7 @@ expect_refusal() {
      [[ -e $out || -e $out.partial || -e $out.failed ]]; then
     fail "$* -> rc $rc, $lines stderr lines: $(cat "$dir/stderr")"
   else
-    echo "ok: $* -> $(cat "$dir/stderr")"
+    ok "$* -> $(cat "$dir/stderr")"
   fi
 }
 expect_refusal "--dt 5000 is beyond the stability limit" --dt 5000 --sample-every 5000 --t-end 1e4
@@ -144,5 +141,4 @@ stopped_at=$(sed -n 's/.*stopped at t = \([0-9.e+]*\);.*/\1/p' "$dir/stderr")
 "$nf" --out "$dir/sig.h5" --resume --t-end "$(/usr/bin/python3 -c "print(float('${stopped_at:-0}') + 2000)")" >"$dir/sig" 2>&1 || fail "--resume after SIGINT: $(cat "$dir/sig")"
 [[ -e $dir/sig.h5 && ! -e $dir/sig.h5.checkpoint ]] || fail "after SIGINT and --resume: no result"
 
-echo "failures: $failures"
-exit $((failures > 0))
+finish

@@ -4,11 +4,8 @@
 # mean-field lines say; the file holds every cell; a diagram stopped after one cell
 # continues with --resume to the same cells; bad grids are refused in one line.
 set -euo pipefail
-passed=0  # the checks made; each failure exits at once
-ok() { echo "ok: $*"; passed=$((passed + 1)); }
 diagram=$1
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
+source "$(dirname "$0")/support/checks.sh"  # each failure here exits at once
 grid=(--eps -6.6e-4 --mean 0.006 0.0185 0.031 --quiet)
 "$diagram" "${grid[@]}" --out "$dir/full.h5" >"$dir/full.txt"
 grep -q "^as the lines predict: 3$" "$dir/full.txt" || { echo "FAIL: three cells as the lines predict"; cat "$dir/full.txt"; exit 1; }
@@ -43,4 +40,4 @@ refuse "--dt 1e-05 takes more than 1e9 steps" --eps -1e-3 --mean 0.01 --dt 1e-5
 refuse "--mean nan must be finite" --eps -1e-3 --mean nan
 refuse "is not a non-negative integer" --eps -1e-3 --mean 0.01 --seed -1
 refuse "--nu 1e+300 gives the shortest wave, k = .* whose square overflows" --eps -1e-3 --mean 0.01 --nu 1e300
-echo "$passed passed, 0 failed"
+finish

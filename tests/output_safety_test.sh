@@ -7,11 +7,8 @@ set -u
 here=$(cd "$(dirname "$0")" && pwd)
 source "$here/support/wait_for_files.sh"
 box=$1
-dir=$(mktemp -d)
+source "$here/support/checks.sh"
 trap '[[ -n ${holder:-} ]] && kill "$holder" 2>/dev/null; rm -rf "$dir"' EXIT
-failures=0 passed=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-ok() { echo "ok: $*"; passed=$((passed + 1)); }
 small=(--lx 20 --ly 20 --n0 0.1 --t-equil 0 --quiet)  # t_end as each case needs
 
 # refused PATTERN ARGS...: one stderr line matching PATTERN, exit status 1 or 2.
@@ -122,5 +119,4 @@ else
   [[ -e $dir/full.h5.failed ]] && ok "no checkpoint yet: the output so far is kept as .failed" || fail "nothing kept"
 fi
 
-echo "$passed passed, $failures failed"
-[[ $failures -eq 0 ]]
+finish

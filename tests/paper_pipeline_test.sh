@@ -7,11 +7,7 @@
 set -u
 bin=$1
 tools=$(cd "$(dirname "$0")/../tools" && pwd)
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-passed=0 failed=0
-ok() { echo "ok: $*"; passed=$((passed + 1)); }
-fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+source "$(dirname "$0")/support/checks.sh"
 paper() { /usr/bin/python3 "$tools/paper.py" --quick --dir "$dir/runs" --report "$dir/report" --bin "$bin" "$@"; }
 
 # The set, stopped at t = 50: every scene run ends stopped there, with a checkpoint.
@@ -62,5 +58,4 @@ paper --check >/dev/null 2>&1 || fail "--record did not make the CSV again"
 sed -i 's/| fig3-ed-seed1 | completed |/| fig3-ed-seed1 | done |/' "$dir/report/paper.md"
 if paper --check >"$dir/check.txt" 2>&1; then fail "--check passed an altered table"; else ok "altered table refused"; fi
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish

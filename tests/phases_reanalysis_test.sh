@@ -5,10 +5,7 @@
 # non-zero exit, and an existing result is kept.
 set -u
 bin=$1
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/support/checks.sh"
 figures="nucleation time|bubbles|dense regions|bubble density|dense density|bubble edge speed|front speed|size oscillation period|size oscillation damping time"
 
 # A short coarsening run (event-driven, 4500 disks): several bubbles within t = 1500.
@@ -62,7 +59,7 @@ refuse() {  # refuse WHAT PATTERN ARGS...
   local err; err=$("$bin/shaker-phases" "$@" 2>&1 >/dev/null)
   local rc=$?
   if [[ $rc -ne 0 && $(printf '%s\n' "$err" | wc -l) -eq 1 && $err =~ $pattern ]]; then
-    echo "ok: $what: $err"
+    ok "$what: $err"
   else
     fail "$what: exit $rc, message '$err'"
   fi
@@ -82,10 +79,9 @@ ln -s run.h5 "$dir/link.h5"
 refuse "the input as --out" "is the run .* being read" "$dir/run.h5" --out "$dir/run.h5" --overwrite
 refuse "the input through ./" "is the run .* being read" "$dir/run.h5" --out "$dir/./run.h5" --overwrite
 refuse "the input through a link" "is the run .* being read" "$dir/run.h5" --out "$dir/link.h5" --overwrite
-[[ $(sha256sum "$dir/run.h5") == "$kept" ]] && echo "ok: the run read is unchanged" || fail "the input was replaced"
+[[ $(sha256sum "$dir/run.h5") == "$kept" ]] && ok "the run read is unchanged" || fail "the input was replaced"
 for suffix in partial checkpoint lock failed; do
   refuse "a run's .$suffix" "names a run's .$suffix file" "$dir/run.h5" --out "$dir/live.h5.$suffix" --overwrite
 done
 
-[[ $failures -eq 0 ]] && echo "phases_reanalysis_test: all passed" || echo "phases_reanalysis_test: $failures failed"
-exit $((failures > 0))
+finish

@@ -4,9 +4,7 @@
 # Before, a t_end far from a multiple of dt (or below half a step) never finished.
 set -u
 box=$1
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-failures=0 passed=0
+source "$(dirname "$0")/support/checks.sh"
 check() {  # check ENGINE TC STEPS_PER_CONTACT T_END [flags...] (t_equil 0 unless given)
   local engine=$1 tc=$2 spc=$3 t_end=$4; shift 4
   local equil=(--t-equil 0); [[ " $* " == *" --t-equil "* ]] && equil=()
@@ -19,10 +17,9 @@ import sys
 t, t_end, dt, engine = float(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3]) / float(sys.argv[4]), sys.argv[5]
 ok = t == t_end if engine == 'ed' else t_end - 1e-6 * dt <= t < t_end + dt * (1 + 1e-9)
 sys.exit(0 if ok else 1)" "$t" "$t_end" "$tc" "$spc" "$engine"; then
-    echo "ok: $engine t_c $tc / $spc, --t-end $t_end $* -> simulated time $t"; passed=$((passed + 1))
+    ok "$engine t_c $tc / $spc, --t-end $t_end $* -> simulated time $t"
   else
-    echo "FAIL: $engine t_c $tc / $spc, --t-end $t_end $* -> rc $rc, simulated time '$t': $(cat "$dir/stderr")"
-    failures=$((failures + 1))
+    fail "$engine t_c $tc / $spc, --t-end $t_end $* -> rc $rc, simulated time '$t': $(cat "$dir/stderr")"
   fi
 }
 for t_end in 2 1.0004 3.3333 1e-7 0.0007 0.0123; do
@@ -32,5 +29,4 @@ for t_end in 2 1.0004 3.3333 1e-7 0.0007 0.0123; do
 done
 check dem 0.03 20 2 --sample-every 0.0016 --rho-every 0.0031
 check dem 0.02 20 5 --sample-every 0.37 --rho-every 1.1 --t-equil 1.2
-echo "$passed passed, $failures failed"
-[[ $failures -eq 0 ]]
+finish

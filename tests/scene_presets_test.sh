@@ -6,10 +6,7 @@
 # tools/plot.py and tools/export_xyz.py read it. A planted nucleus keeps n0 around it.
 set -u
 bin=$1
-dir=$(mktemp -d)
-trap 'rm -rf "$dir"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "$0")/support/checks.sh"
 # config_value FILE KEY: the value the run recorded for KEY.
 config_value() {
   /usr/bin/python3 - "$1" "$2" <<'PY'
@@ -22,7 +19,7 @@ PY
 }
 expect() {  # expect FILE KEY VALUE
   local got; got=$(config_value "$1" "$2")
-  [[ $got == "$3" ]] && echo "ok: $2 = $got" || fail "$(basename "$1"): $2 is $got, expected $3"
+  [[ $got == "$3" ]] && ok "$2 = $got" || fail "$(basename "$1"): $2 is $got, expected $3"
 }
 tiny=(--engine ed --t-end 20 --t-equil 0 --rho-every 5 --quiet)
 
@@ -57,7 +54,7 @@ PY
 # The pictures and the viewer export of a scene's run.
 tools=$(cd "$(dirname "$0")/../tools" && pwd)
 /usr/bin/python3 "$tools/plot.py" "$dir/a.h5" "$dir/a.png" >/dev/null && [[ -s $dir/a.png ]] &&
-  echo "ok: tools/plot.py drew the run" || fail "tools/plot.py"
+  ok "tools/plot.py drew the run" || fail "tools/plot.py"
 /usr/bin/python3 "$tools/export_xyz.py" "$dir/a.h5" "$dir/a.xyz" >/dev/null || fail "tools/export_xyz.py"
 /usr/bin/python3 - "$dir/a.h5" "$dir/a.xyz" <<'PY' || fail "extended XYZ"
 import sys, h5py
@@ -83,7 +80,7 @@ held() {  # held NAME LX N FLAGS...: the run with FLAGS has Lx = LX and N disks
   "$bin/shaker-dense-nucleation" --engine ed --t-end 2 --t-equil 0 --rho-every 1 --quiet --preset paper "$@" \
     --out "$dir/$name.h5" >/dev/null || { fail "dense-nucleation paper run $*"; return; }
   expect "$dir/$name.h5" lx "$lx"
-  [[ $(count_value "$dir/$name.h5") == "$n" ]] && echo "ok: $name has $n disks" ||
+  [[ $(count_value "$dir/$name.h5") == "$n" ]] && ok "$name has $n disks" ||
     fail "$name: $(count_value "$dir/$name.h5") disks, expected $n"
 }
 held held-preset 51200 153600
@@ -99,7 +96,7 @@ held held-bins 5000.33333333 15001 --n 15001
 expect "$dir/held-bins.h5" rho-bin 10.0006666667
 expect "$dir/held-bins.h5" phase-bin 10.0006666667
 "$bin/shaker-phases" "$dir/held-bins.h5" --out "$dir/held-bins-phases.h5" --quiet >/dev/null 2>"$dir/err" &&
-  echo "ok: shaker-phases takes the run's own bins" || fail "shaker-phases on the run's own bins: $(cat "$dir/err")"
+  ok "shaker-phases takes the run's own bins" || fail "shaker-phases on the run's own bins: $(cat "$dir/err")"
 
 # A resumed run keeps its preset; a stopped one continues to the same state.
 "$bin/shaker-dense-nucleation" "${tiny[@]}" --out "$dir/c.h5" >"$dir/full.txt" || fail "dense-nucleation run"
@@ -107,10 +104,10 @@ expect "$dir/held-bins.h5" phase-bin 10.0006666667
 [[ -e $dir/d.h5.partial ]] || fail "no .partial after --stop-at"
 program="$bin/shaker-dense-nucleation"
 if "$program" --out "$dir/d.h5" --resume --preset paper 2>"$dir/err"; then fail "resumed under another preset"; fi
-grep -q -- '--preset "paper" differs' "$dir/err" && echo "ok: $(cat "$dir/err")" || fail "$(cat "$dir/err")"
+grep -q -- '--preset "paper" differs' "$dir/err" && ok "$(cat "$dir/err")" || fail "$(cat "$dir/err")"
 "$program" --out "$dir/d.h5" --resume >"$dir/resumed.txt" || fail "resume"
 [[ $(grep "state digest" "$dir/full.txt") == $(grep "state digest" "$dir/resumed.txt") ]] &&
-  echo "ok: stopped and resumed, same state digest" || fail "resumed run differs from the straight one"
+  ok "stopped and resumed, same state digest" || fail "resumed run differs from the straight one"
 
 # Another program's stopped run is named as such, not read as unknown flags.
 "$bin/shaker-box" --lx 40 --ly 20 --n0 0.1 --t-end 50 --t-equil 0 --stop-at 5 --quiet --out "$dir/box.h5" \
@@ -118,7 +115,7 @@ grep -q -- '--preset "paper" differs' "$dir/err" && echo "ok: $(cat "$dir/err")"
 for other in shaker-bubble shaker-normal-form; do
   if "$bin/$other" --out "$dir/box.h5" --resume 2>"$dir/err" >/dev/null; then fail "$other resumed a shaker-box run"
   elif [[ $(wc -l <"$dir/err") -eq 1 ]] && grep -q "is a stopped shaker-box run, not a $other one" "$dir/err"; then
-    echo "ok: $(cat "$dir/err")"
+    ok "$(cat "$dir/err")"
   else fail "$other on a shaker-box run: $(cat "$dir/err")"; fi
 done
 
@@ -151,14 +148,14 @@ rm -f "$dir/refused.h5.partial"
 status() {  # status WANT ARGS...
   local want=$1 rc=0; shift
   "$program" "$@" >/dev/null 2>"$dir/err" || rc=$?
-  [[ $rc -eq $want ]] && echo "ok: exit $rc: $(cat "$dir/err")" || fail "exit $rc, not $want: $* -> $(cat "$dir/err")"
+  [[ $rc -eq $want ]] && ok "exit $rc: $(cat "$dir/err")" || fail "exit $rc, not $want: $* -> $(cat "$dir/err")"
 }
 status 1 "${tiny[@]}" --phase-bin 0 --out "$dir/s.h5"
 status 1 --out "$dir/box.h5" --resume
 status 1 --out "$dir/none.h5" --resume
 status 2 "${tiny[@]}" --frobnicate --out "$dir/s.h5"
 status 2 "${tiny[@]}" --config --out "$dir/s.h5"
-grep -q "no file named: --out is the next flag" "$dir/err" && echo "ok: --config without its file named" ||
+grep -q "no file named: --out is the next flag" "$dir/err" && ok "--config without its file named" ||
   fail "--config --out: $(cat "$dir/err")"
 
 # The tilted table runs with the event-driven engine too, its gravity recorded.
@@ -183,5 +180,4 @@ with h5py.File(sys.argv[1]) as f:
     sys.exit(0 if ok else 1)
 PY
 
-[[ $failures -eq 0 ]] || { echo "$failures failures"; exit 1; }
-echo "scene presets: all checks passed"
+finish
