@@ -41,13 +41,14 @@ def parse(argv):
     p.add_argument("--only", help="comma-separated figures (fig3, fig4, dense, fig5, lever) or run ids (--list)")
     p.add_argument("--ed-seeds", type=int, default=2, help="event-driven seeds of Figs. 3 and 4 (default 2)")
     p.add_argument("--dem-seeds", type=int, default=1, help="DEM seeds of Figs. 3, 4 and dense nucleation (default 1)")
+    p.add_argument("--dense-seeds", type=int, default=1, help="event-driven seeds of each density of the dense scan (default 1)")
     p.add_argument("--stop-at", type=float, help="stop every scene run at this simulated time")
     p.add_argument("--list", action="store_true", help="list the runs and their state")
     p.add_argument("--record", action="store_true", help="records, CSV, tables and pictures only; run nothing")
     p.add_argument("--check", action="store_true", help="check results.csv and the tables against the records")
     p.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"), help="the executables (default build/bin)")
     a = p.parse_args(argv)
-    for name in ("jobs", "ed_seeds", "dem_seeds"):
+    for name in ("jobs", "ed_seeds", "dem_seeds", "dense_seeds"):
         if getattr(a, name) < (1 if name == "jobs" else 0):
             p.error(f"--{name.replace('_', '-')} {getattr(a, name)} must be at least {1 if name == 'jobs' else 0}")
     if a.stop_at is not None and not (a.stop_at > 0 and a.stop_at < float("inf")):
@@ -64,7 +65,7 @@ def parse(argv):
 
 
 def the_set(a, every=False):
-    runs = paper_set.paper_set(a.jobs, a.quick, a.ed_seeds, a.dem_seeds)
+    runs = paper_set.paper_set(a.jobs, a.quick, a.ed_seeds, a.dem_seeds, a.dense_seeds)
     return [r for r in runs if every or a.only is None or r.figure in a.only or r.id in a.only]
 
 

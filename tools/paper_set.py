@@ -20,8 +20,9 @@ PAPER_LY = 100
 T_END = 100000.0
 
 # The n0 of the dense-nucleation scan at q = 0.02: the dilute side of the equation of state
-# (lower spinodal 0.043, Maxwell density 0.074 at Ly = 100, docs/scenes.md) and beyond.
-DENSE_N0 = [0.02, 0.03, 0.04, 0.05, 0.06, 0.08, 0.10]
+# (lower spinodal 0.043, Maxwell density 0.074 at Ly = 100, docs/scenes.md) and beyond;
+# 0.035 between the densest that did not nucleate within t = 1e5 and the thinnest that did.
+DENSE_N0 = [0.02, 0.03, 0.035, 0.04, 0.05, 0.06, 0.08, 0.10]
 QUICK_DENSE_N0 = [0.03, 0.06]
 # The DEM's dense-nucleation run: inside the band where the event-driven engine nucleated
 # dense regions early (n0 = 0.06: at t = 2800, docs/paper.md), so that a DEM run stopped
@@ -92,7 +93,7 @@ def eos_runs(jobs, quick):
             Run("lever-ed", "lever", "ed", "shaker-eos", lever + j, cores=jobs, eos=True, particles=0)]
 
 
-def paper_set(jobs, quick=False, ed_seeds=2, dem_seeds=1):
+def paper_set(jobs, quick=False, ed_seeds=2, dem_seeds=1, dense_seeds=1):
     """Every run of the set, in the order worth running."""
     t_end = 100.0 if quick else T_END
     dem_cores = max(1, min(jobs, 2))
@@ -100,7 +101,8 @@ def paper_set(jobs, quick=False, ed_seeds=2, dem_seeds=1):
     runs = []
     for seed in range(1, ed_seeds + 1):
         runs += [scene_run(fig, prog, "ed", seed, 1, t_end) for fig, prog in scenes]
-    runs += [dense_run(n0, "ed", 1, 1, t_end) for n0 in (QUICK_DENSE_N0 if quick else DENSE_N0)]
+    for seed in range(1, dense_seeds + 1):
+        runs += [dense_run(n0, "ed", seed, 1, t_end) for n0 in (QUICK_DENSE_N0 if quick else DENSE_N0)]
     for seed in range(1, dem_seeds + 1):
         runs += [scene_run(fig, prog, "dem", seed, dem_cores, t_end) for fig, prog in scenes]
         runs.append(dense_run(DEM_DENSE_N0, "dem", seed, dem_cores, t_end))
