@@ -147,11 +147,13 @@ def results_rows(records):
         for q in ("critical q", "critical n0"):
             v, e = number(r["summary"].get(q))
             rows.append(["fig5", "ed", seeds, q, fmt(v), fmt(e)])
-    if "lever-ed" in records:
-        r = records["lever-ed"]
+    for engine in ("ed", "dem"):
+        r = records.get(f"lever-{engine}")
+        if r is None:
+            continue
         for q, c in coexistence(r).items():
             for side, (v, e) in zip(("low", "high"), c):
-                rows.append(["lever", "ed", seeds_of(r), f"coexistence {side} at q = {q:g}", fmt(v), fmt(e)])
+                rows.append(["lever", engine, seeds_of(r), f"coexistence {side} at q = {q:g}", fmt(v), fmt(e)])
     return rows
 
 

@@ -89,8 +89,15 @@ def eos_runs(jobs, quick):
         lever = ["--engine", "ed", "--lx", "20", "--ly", "100", "--q", "0.01", "0.02", "--n0", *n0,
                  "--seeds", "4", "--collisions", "20000", "--transient", "500", "--block", "2000",
                  "--pxx-error", "0"]
+    # The DEM's own equation of state at Fig. 4's q, at its 1% setting: where its loop puts
+    # the spinodals says whether n0 = 0.15 is as unstable for it as for the hard disks.
+    lever_dem = ["--engine", "dem", *DEM_FLAGS, *lever[2:]]
+    if not quick:
+        k = lever_dem.index("--q")
+        lever_dem[k + 1:k + 3] = ["0.01"]
     return [Run("fig5-ed", "fig5", "ed", "shaker-eos", fig5 + j, cores=jobs, eos=True, particles=0),
-            Run("lever-ed", "lever", "ed", "shaker-eos", lever + j, cores=jobs, eos=True, particles=0)]
+            Run("lever-ed", "lever", "ed", "shaker-eos", lever + j, cores=jobs, eos=True, particles=0),
+            Run("lever-dem", "lever", "dem", "shaker-eos", lever_dem + j, cores=jobs, eos=True, particles=0)]
 
 
 def paper_set(jobs, quick=False, ed_seeds=2, dem_seeds=1, dense_seeds=1):
