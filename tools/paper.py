@@ -124,6 +124,8 @@ def record(a, runs):
             subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "plot.py"), h5, picture], env=env,
                            stdout=subprocess.DEVNULL, check=False)
         elif run.eos and end == "completed":
+            lines.append("# from the run's file (tools/paper)")
+            lines += paper_report.derive_sweep(f["out"])
             subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "tools", "plot.py"), f["out"],
                             os.path.join(fig_dir, run.id + ".png")], stdout=subprocess.DEVNULL, check=False)
         with open(os.path.join(runs_dir, run.id + ".txt"), "w") as out:

@@ -305,3 +305,29 @@ def overlaps(a0, a1, b0, b1, lx):
     def pieces(lo, hi):
         return [(lo, hi)] if lo <= hi else [(lo, lx), (0, hi)]
     return any(x0 <= y1 and y0 <= x1 for x0, x1 in pieces(a0, a1) for y0, y1 in pieces(b0, b1))
+
+
+def derive_sweep(h5_path):
+    """The record's lines read from a finished shaker-eos file: each state point's p_xx,
+    the mean over its seeds and the standard error of that mean, so that a report can
+    quote the points a loop was fitted to. Collapsed points are left out and counted."""
+    import h5py
+    import numpy as np
+
+    os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
+    with h5py.File(h5_path, "r") as f:
+        if "/points/pxx" not in f:
+            return []
+        p = {k: f["/points/" + k][()] for k in ("q", "n0", "pxx", "collapsed")}
+    lines = []
+    for q, n0 in sorted({(float(a), float(b)) for a, b in zip(p["q"], p["n0"])}):
+        at = (p["q"] == q) & (p["n0"] == n0)
+        kept = p["pxx"][at & (p["collapsed"] == 0)]
+        left = int(np.count_nonzero(at)) - kept.size
+        if kept.size == 0:
+            lines.append(f"pxx at q {q:g}, n0 {n0:g}: none ({left} collapsed)")
+            continue
+        error = kept.std(ddof=1) / math.sqrt(kept.size) if kept.size > 1 else math.nan
+        lines.append(f"pxx at q {q:g}, n0 {n0:g}: {kept.mean():.6g} +- {error:.2g} over {kept.size} seeds"
+                     + (f" ({left} collapsed)" if left else ""))
+    return lines
