@@ -76,25 +76,26 @@ def dense_run(n0, engine, seed, cores, t_end):
 def eos_runs(jobs, quick):
     """Fig. 5a-b: the narrow-box sweep of the paper's preset (the critical point), and the
     same box at the wide runs' q = 0.01 and 0.02 for the lever rule (their coexistence
-    densities beside the wide boxes' phases)."""
+    densities beside the wide boxes' phases), with both engines."""
     j = ["--jobs", str(jobs)]
+    box = ["--lx", "20", "--ly", "100"]
     if quick:
-        fig5 = ["--engine", "ed", "--lx", "20", "--ly", "100", "--q", "0.0032", "0.007", "--n0", "0.1", "0.15", "0.2",
+        fig5 = ["--engine", "ed", *box, "--q", "0.0032", "0.007", "--n0", "0.1", "0.15", "0.2",
                 "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100", "--pxx-error", "0"]
-        lever = ["--engine", "ed", "--lx", "20", "--ly", "100", "--q", "0.02", "--n0", "0.05", "0.1", "0.15",
-                 "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100", "--pxx-error", "0"]
+        lever_q, lever_dem_q = ["0.02"], ["0.02"]
+        points = ["--n0", "0.05", "0.1", "0.15",
+                  "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100", "--pxx-error", "0"]
     else:
         fig5 = ["--preset", "paper", "--engine", "ed"]
+        # The DEM's own equation of state at Fig. 4's q alone, at its 1% setting: where its
+        # loop puts the spinodals says whether n0 = 0.15 is as unstable for it as for the
+        # hard disks.
+        lever_q, lever_dem_q = ["0.01", "0.02"], ["0.01"]
         n0 = [f"{0.025 * k:g}" for k in range(1, 19)]  # 0.025 to 0.45: both coexisting densities at q = 0.02
-        lever = ["--engine", "ed", "--lx", "20", "--ly", "100", "--q", "0.01", "0.02", "--n0", *n0,
-                 "--seeds", "4", "--collisions", "20000", "--transient", "500", "--block", "2000",
-                 "--pxx-error", "0"]
-    # The DEM's own equation of state at Fig. 4's q, at its 1% setting: where its loop puts
-    # the spinodals says whether n0 = 0.15 is as unstable for it as for the hard disks.
-    lever_dem = ["--engine", "dem", *DEM_FLAGS, *lever[2:]]
-    if not quick:
-        k = lever_dem.index("--q")
-        lever_dem[k + 1:k + 3] = ["0.01"]
+        points = ["--n0", *n0, "--seeds", "4", "--collisions", "20000", "--transient", "500", "--block", "2000",
+                  "--pxx-error", "0"]
+    lever = ["--engine", "ed", *box, "--q", *lever_q, *points]
+    lever_dem = ["--engine", "dem", *DEM_FLAGS, *box, "--q", *lever_dem_q, *points]
     return [Run("fig5-ed", "fig5", "ed", "shaker-eos", fig5 + j, cores=jobs, eos=True, particles=0),
             Run("lever-ed", "lever", "ed", "shaker-eos", lever + j, cores=jobs, eos=True, particles=0),
             Run("lever-dem", "lever", "dem", "shaker-eos", lever_dem + j, cores=jobs, eos=True, particles=0)]
