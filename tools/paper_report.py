@@ -310,7 +310,8 @@ def overlaps(a0, a1, b0, b1, lx):
 def derive_sweep(h5_path):
     """The record's lines read from a finished shaker-eos file: each state point's p_xx,
     the mean over its seeds and the standard error of that mean, so that a report can
-    quote the points a loop was fitted to. Collapsed points are left out and counted."""
+    quote the points a loop was fitted to. Collapsed points are left out and counted, as
+    the analysis leaves them out (which also drops an n0 left with fewer than two seeds)."""
     import h5py
     import numpy as np
 

@@ -283,14 +283,14 @@ inline int scene_main(const std::string& program, const std::string& description
   // Under an MPI launcher every rank refuses the same command, and the lead says why and
   // ends with the status: a follower ends with 0, since a follower that ended first with a
   // failure would have the launcher end the lead before it has said why.
-  const int refused = Ranks::launched_follower() ? 0 : 1;
-  if (auto code = parse_scene_options(declare, argc, argv, o, config, presets)) return *code == 0 ? 0 : refused * *code;
+  const bool follower = Ranks::launched_follower();
+  if (auto code = parse_scene_options(declare, argc, argv, o, config, presets)) return follower ? 0 : *code;
   try {
     validate(o);
     return body(o, config);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: error: %s\n", program.c_str(), e.what());
-    return refused;
+    return follower ? 0 : 1;
   }
 }
 
