@@ -12,6 +12,7 @@ set(SHAKER_ENGINE_SOURCES
   src/io/h5_file.cpp
   src/io/run_output.cpp
   src/io/run_files.cpp
+  src/io/durable_files.cpp
   src/util/digest.cpp
   src/continuum/spectral_fft.cpp
   src/continuum/etd_propagator.cpp

@@ -111,8 +111,8 @@ assert p['t_end'] == 1000 and p['mean'] == 0.014 and p['perturbation_depth'] == 
 " "$dir/preset.h5" || fail "preset parameters"
 fi
 
-# Stop and resume: --stop-at, then --resume, is bit for bit the uninterrupted run (state
-# digest and every dataset); a changed trajectory flag is refused; SIGINT stops with a
+# Stop and resume: --stop-at, then --resume (from a damaged .partial), is bit for bit the
+# uninterrupted run (state digest and every dataset); a changed trajectory flag is refused; SIGINT stops with a
 # checkpoint that resumes the same way.
 run=(--length 1200 --points 256 --t-end 4e4 --sample-every 1000 --mean 0.003 --perturbation 0.03 60 --quiet)
 "$nf" --out "$dir/full.h5" "${run[@]}" >"$dir/full" 2>&1 || fail "uninterrupted run"
@@ -120,6 +120,9 @@ run=(--length 1200 --points 256 --t-end 4e4 --sample-every 1000 --mean 0.003 --p
 [[ $? -eq 130 && -e $dir/part.h5.checkpoint && -e $dir/part.h5.partial ]] || fail "--stop-at: $(cat "$dir/stderr")"
 "$nf" --out "$dir/part.h5" --resume --mean 0.004 >/dev/null 2>"$dir/stderr"
 [[ $? -ne 0 ]] && grep -q -- "--mean 0.004 differs" "$dir/stderr" || fail "changed flag on --resume: $(cat "$dir/stderr")"
+# A .partial cut in half, as a kill in the middle of a write can leave it: the resume
+# starts from the copy kept with the checkpoint.
+truncate -s $(( $(stat -c %s "$dir/part.h5.partial") / 2 )) "$dir/part.h5.partial"
 "$nf" --out "$dir/part.h5" --resume >"$dir/resumed" 2>&1 || fail "--resume: $(cat "$dir/resumed")"
 [[ $(grep '^state digest' "$dir/full") == $(grep '^state digest' "$dir/resumed") ]] || fail "resumed run, another digest"
 /usr/bin/python3 - "$dir/full.h5" "$dir/part.h5" <<'PY' || fail "resumed datasets differ"

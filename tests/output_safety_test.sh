@@ -78,12 +78,11 @@ else
 fi
 refused "holds a stopped run" --out "$dir/stopped.h5"
 # The same flags on the same --out, so only the run identity tells the two runs apart.
-cp "$dir/stopped.h5.checkpoint" "$dir/saved.checkpoint"
-cp "$dir/stopped.h5.partial" "$dir/saved.partial"
+for f in checkpoint checkpoint.output partial; do cp "$dir/stopped.h5.$f" "$dir/saved.$f"; done
 "$box" "${small[@]}" --t-end 4 --out "$dir/stopped.h5" --stop-at 2 --overwrite >/dev/null 2>&1
 cp "$dir/saved.checkpoint" "$dir/stopped.h5.checkpoint"
 refused "belong to different runs" --out "$dir/stopped.h5" --resume
-cp "$dir/saved.partial" "$dir/stopped.h5.partial"
+for f in checkpoint.output partial; do cp "$dir/saved.$f" "$dir/stopped.h5.$f"; done
 refused "is not after the stopped run's time" --out "$dir/stopped.h5" --resume --t-end 1
 if "$box" --out "$dir/stopped.h5" --resume --lx 20.0 --quiet >/dev/null 2>"$dir/stderr"; then
   ok "--resume accepts --lx 20.0 for the stopped run's 20"
@@ -92,8 +91,9 @@ else
 fi
 "$box" "${small[@]}" --t-end 4 --out "$dir/over.h5" --stop-at 2 >/dev/null 2>&1
 "$box" "${small[@]}" --t-end 1 --out "$dir/over.h5" --overwrite >/dev/null 2>&1
-if [[ -e $dir/over.h5 && ! -e $dir/over.h5.checkpoint && ! -e $dir/over.h5.partial ]]; then
-  ok "--overwrite over a stopped run discards its .partial and .checkpoint"
+if [[ -e $dir/over.h5 && ! -e $dir/over.h5.checkpoint && ! -e $dir/over.h5.checkpoint.output &&
+      ! -e $dir/over.h5.partial ]]; then
+  ok "--overwrite over a stopped run discards its .partial, .checkpoint and .checkpoint.output"
 else
   fail "a stopped run's files survived --overwrite"
 fi
@@ -113,7 +113,8 @@ else
   fail "failed write -> rc $rc, result $(head -c 20 "$dir/full.h5"): $(cat "$dir/stderr")"
 fi
 if grep -q "checkpoint at t = " "$dir/stderr"; then
-  [[ -e $dir/full.h5.checkpoint && -e $dir/full.h5.partial ]] && ok "the last checkpoint and its .partial are kept" ||
+  [[ -e $dir/full.h5.checkpoint && -e $dir/full.h5.checkpoint.output && -e $dir/full.h5.partial ]] &&
+    ok "the last checkpoint, its copy of the output and the .partial are kept" ||
     fail "the message names a checkpoint that is not there"
 else
   [[ -e $dir/full.h5.failed ]] && ok "no checkpoint yet: the output so far is kept as .failed" || fail "nothing kept"

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# A run stopped mid-way (by --stop-at, which takes the path of a signal) and continued with --resume ends bitwise where the same run
-# uninterrupted ends: same state digest, same time series, same window averages. The stopped
-# run takes its seed from a config file, which a resume may name again or leave out.
+# A run stopped mid-way (by --stop-at, which takes the path of a signal) and continued with
+# --resume ends bitwise where the same run uninterrupted ends: same state digest, same time
+# series, same window averages, even when its .partial was damaged after the checkpoint.
+# The stopped run takes its seed from a config file, which a resume may name again or
+# leave out.
 # Usage: resume_test.sh SHAKER_BOX [dem | ed | ed-gravity] (ed-gravity: the event-driven
 # engine under a tilted gravity).
 set -euo pipefail
@@ -47,9 +49,16 @@ rc=0
 "$box" --out "$dir/./stopped.h5" --resume --config "$dir/run.toml" --quiet --stop-at 199.9999 >/dev/null 2>"$dir/stop2.err" || rc=$?
 [[ $rc -eq 130 ]] || { echo "FAIL: the second stop did not happen (rc $rc)"; cat "$dir/stop2.err"; exit 1; }
 echo "ok: stopped again -> $(cat "$dir/stop2.err")"
+# A run killed in the middle of a write can leave .partial unreadable (HDF5 rewrites the
+# file in place): here it is cut to half its length, which HDF5 cannot open. The resume
+# starts from the copy kept with the checkpoint, and must end where the straight run does.
+[[ -e $dir/stopped.h5.checkpoint.output ]] || { echo "FAIL: no copy of the output beside the checkpoint"; exit 1; }
+truncate -s $(( $(stat -c %s "$dir/stopped.h5.partial") / 2 )) "$dir/stopped.h5.partial"
 (cd "$dir" && "$box" --out stopped.h5 --resume --quiet --threads 1) >"$dir/resumed.txt"
-echo "ok: resumed ($engine)"
-[[ ! -e $dir/stopped.h5.checkpoint && ! -e $dir/stopped.h5.partial ]] || { echo "FAIL: leftovers after resume"; exit 1; }
+echo "ok: resumed ($engine), from a .partial cut in half"
+for leftover in "$dir"/stopped.h5.*; do
+  [[ ! -e $leftover ]] || { echo "FAIL: $leftover left after the resumed run completed"; exit 1; }
+done
 
 /usr/bin/python3 - "$dir/straight.h5" "$dir/stopped.h5" <<'PY'
 import sys
@@ -101,9 +110,11 @@ text = f"shaker checkpoint\nformat {fmt}\nbytes {len(data)}\nxxh64 {xxh64(body, 
 data[:header] = text + bytes(header - len(text))
 open(path, "wb").write(data)
 PY
+  # Checkpoints written before they kept a copy of the output continue from .partial.
+  rm "$dir/legacy.h5.checkpoint.output"
   "$box" --out "$dir/legacy.h5" --resume --quiet >"$dir/legacy.txt"
   want=$(grep '^state digest' "$dir/fixed.txt"); got=$(grep '^state digest' "$dir/legacy.txt")
   [[ -n $want && $want == "$got" ]] || { echo "FAIL: the legacy run resumed to '$got', the fixed-skin run ends at '$want'"; exit 1; }
-  echo "ok: a checkpoint without the adapt-skin flag continued with its fixed skin ($got)"
+  echo "ok: a checkpoint without the adapt-skin flag (nor a copy of the output) continued from .partial with its fixed skin ($got)"
 fi
 echo "passed"

@@ -36,7 +36,7 @@ RowRun::RowRun(const std::string& out, bool resume, bool overwrite, const std::s
 }
 
 void RowRun::commit() {
-  out_->flush();
+  out_->keep_for_checkpoint();
   write_checkpoint(files_.checkpoint(), identity_, out_->row_counts(), save_rows_state);
 }
 

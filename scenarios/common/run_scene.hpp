@@ -89,7 +89,7 @@ double work_done(const Engine& e) {
 template <class Engine, class... Obs>
 void save_checkpoint(const std::string& config, const Engine& engine, const std::tuple<Obs...>& observers,
                      RunOutput& out, const std::string& run_id) {
-  out.flush();
+  out.keep_for_checkpoint();
   write_checkpoint(checkpoint_path_for(out.path()), config, out.row_counts(), [&](hid_t file) {
     h5::Handle root = h5::group(file, "/");
     h5::set_attribute(root.get(), "run_id", run_id);

@@ -230,7 +230,7 @@ struct Tally {
 
 // The checkpoint: the spectra and step count under /engine, the tallies under /observers.
 void save_checkpoint(const std::string& config, const NormalFormSolver& solver, const Tally& tally, RunOutput& out) {
-  out.flush();
+  out.keep_for_checkpoint();
   const std::string run_id = out.run_id();
   write_checkpoint(checkpoint_path_for(out.path()), config, out.row_counts(), [&](hid_t file) {
     h5::Handle root = h5::group(file, "/");

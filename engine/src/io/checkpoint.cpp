@@ -1,8 +1,5 @@
 #include "shaker/io/checkpoint.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -10,6 +7,7 @@
 #include "shaker/io/checkpoint_formats.hpp"
 #include "shaker/io/checkpoint_integrity.hpp"
 #include "shaker/io/checkpoint_validation.hpp"
+#include "shaker/io/durable_files.hpp"
 
 namespace shaker {
 
@@ -50,16 +48,6 @@ h5::File open_sealed(const std::string& path) {
   } catch (const std::exception& e) {
     throw CheckpointError(CheckpointError::Kind::damaged, path, e.what());
   }
-}
-
-// The rename on disk too: after a power cut the directory names the new checkpoint or the
-// old one. Best effort: not every file system syncs directories.
-void sync_directory_of(const std::string& path) {
-  const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) return;
-  ::fsync(fd);
-  ::close(fd);
 }
 
 }  // namespace

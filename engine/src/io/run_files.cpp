@@ -60,7 +60,7 @@ RunFiles RunFiles::claim(const std::string& requested, bool resume, bool overwri
   exists_as_regular_file(path, flag);
   // Another run's working files: writing a result over one destroys that run (its
   // .partial or .checkpoint, which --resume needs), live or stopped.
-  for (const char* suffix : {".partial", ".checkpoint", ".lock", ".failed"})
+  for (const char* suffix : {".partial", ".checkpoint", ".checkpoint.output", ".lock", ".failed"})
     if (out.ends_with(suffix))
       refuse(flag + " names a run's " + suffix + " file, which a result must not replace: choose another --out");
 
@@ -105,6 +105,7 @@ RunFiles RunFiles::claim(const std::string& requested, bool resume, bool overwri
   const bool has_out = exists_as_regular_file(out, flag);
   const bool has_partial = exists_as_regular_file(files.partial(), flag);
   const bool has_checkpoint = exists_as_regular_file(files.checkpoint(), flag);
+  const bool has_checkpoint_output = exists_as_regular_file(files.checkpoint_output(), flag);
   if (!resume) {
     if (has_out && !overwrite) refuse("output " + out + " exists (use --overwrite to replace it)");
     if (has_partial && !has_checkpoint && !overwrite)
@@ -115,8 +116,12 @@ RunFiles RunFiles::claim(const std::string& requested, bool resume, bool overwri
              "): continue it with --resume, or pass --overwrite to discard it");
     fs::remove(files.partial());
     fs::remove(files.checkpoint());
+    fs::remove(files.checkpoint_output());
   } else {
-    if (!has_partial) refuse("--resume: no partial output " + files.partial());
+    // The copy kept with the checkpoint is what a resume starts from; .partial only where
+    // the checkpoint has none.
+    if (!has_partial && !has_checkpoint_output)
+      refuse("--resume: no partial output " + files.partial());
     if (!has_checkpoint)
       refuse("--resume: no checkpoint " + files.checkpoint() +
              " (the run stopped before its first checkpoint; start it anew with --overwrite)");
@@ -130,10 +135,10 @@ void RunFiles::check_name_length(const std::string& out, const std::string& flag
   const fs::path path(out);
   const fs::path parent = path.parent_path().empty() ? fs::path(".") : path.parent_path();
   const long most = ::pathconf(parent.c_str(), _PC_NAME_MAX);
-  const std::string longest = path.filename().string() + ".checkpoint.tmp";
+  const std::string longest = path.filename().string() + ".checkpoint.output.tmp";
   if (most > 0 && longest.size() > std::size_t(most))
     refuse(flag_text + ": the run's files would have names of up to " + std::to_string(longest.size()) + " bytes (" +
-           path.filename().string() + ".checkpoint.tmp), beyond the " + std::to_string(most) +
+           longest + "), beyond the " + std::to_string(most) +
            " a file name may have there: choose a shorter name");
 }
 

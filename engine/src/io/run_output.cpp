@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "shaker/io/durable_files.hpp"
+
 namespace shaker {
 
 namespace {
@@ -67,6 +69,8 @@ std::unique_ptr<RunOutput> RunOutput::resume(const std::string& path, double flu
   out->path_ = path;
   out->flush_seconds_ = flush_seconds;
   out->last_flush_ = now_seconds();
+  const std::string kept = checkpoint_output_path_for(path);
+  if (std::filesystem::exists(kept)) copy_durably(kept, out->partial_path());
   out->file_ = h5::File::open_write(out->partial_path());
   return out;
 }
@@ -122,6 +126,15 @@ void RunOutput::flush() {
   last_flush_ = now_seconds();
 }
 
+void RunOutput::keep_for_checkpoint() {
+  const std::string kept = checkpoint_output_path_for(path_);
+  writing(kept, [&] {
+    file_.flush();
+    copy_durably(partial_path(), kept);
+  });
+  last_flush_ = now_seconds();
+}
+
 void RunOutput::finish() {
   if (finished_) return;
   writing(partial_path(), [&] {
@@ -133,6 +146,7 @@ void RunOutput::finish() {
   std::filesystem::rename(partial_path(), path_, ec);
   if (ec) throw OutputError("renaming " + partial_path() + " to " + path_ + " failed: " + ec.message());
   finished_ = true;
+  std::filesystem::remove(checkpoint_output_path_for(path_), ec);
 }
 
 }  // namespace shaker

@@ -1,9 +1,14 @@
 #pragma once
 // The HDF5 file of one run (layout in docs/output.md). It is written as <path>.partial and
 // renamed to <path> only when the run completes and every write, flush and close has
-// succeeded, so an existing result is never replaced by a partial or damaged one; a killed
-// run leaves the .partial file with everything flushed so far. Whether <path> may be
-// replaced, and who owns these files, is RunFiles' business (run_files.hpp).
+// succeeded, so an existing result is never replaced by a partial or damaged one. Whether
+// <path> may be replaced, and who owns these files, is RunFiles' business (run_files.hpp).
+//
+// HDF5 rewrites a file in place (a compressed chunk, an index node) and is not safe
+// against a kill in the middle of a write: a run killed while it flushes can leave a
+// .partial that no longer reads. So each checkpoint keeps a synced copy of the output as
+// it stood, <path>.checkpoint.output, and a resumed run starts from that copy; whatever
+// happened to .partial after the checkpoint is recomputed anyway.
 #include <map>
 #include <memory>
 #include <span>
@@ -12,6 +17,7 @@
 #include <vector>
 
 #include "shaker/io/h5_file.hpp"
+#include "shaker/io/run_files.hpp"
 
 namespace shaker {
 
@@ -40,7 +46,9 @@ class RunOutput {
   // Creates <path>.partial (which must not exist) for the run `run_id`; the file <path>
   // itself appears only at finish().
   RunOutput(const std::string& path, const std::string& run_id, double flush_seconds = 5);
-  // Opens a run's .partial file to continue it.
+  // Opens a stopped run's output to continue it: the copy kept with its checkpoint, put in
+  // place of .partial, or .partial itself where the checkpoint has no copy (one written
+  // before checkpoints kept one).
   static std::unique_ptr<RunOutput> resume(const std::string& path, double flush_seconds = 5);
   ~RunOutput();
 
@@ -57,8 +65,13 @@ class RunOutput {
 
   void flush_if_due();
   void flush();
-  // Flushes, closes and renames <path>.partial to <path>; throws OutputError (and leaves
-  // <path> as it was) if any of that fails.
+  // Flushes and copies the output to checkpoint_output_path_for(path()), durably: called
+  // just before a checkpoint is written, so that the copy holds at least the rows the
+  // checkpoint records (a kill between the two leaves a copy a checkpoint ahead, which
+  // truncate() cuts back).
+  void keep_for_checkpoint();
+  // Flushes, closes and renames <path>.partial to <path>, then removes the checkpoint's
+  // copy; throws OutputError (and leaves <path> as it was) if any of that fails.
   void finish();
   const std::string& path() const { return path_; }
   std::string run_id() const;
