@@ -148,3 +148,40 @@ TEST_CASE("the analysis refuses points without an error, and a sweep without poi
   // Every point of a sweep left out (their seeds collapsed): nothing to fit.
   CHECK_THROWS_AS(analyse_loop({}), std::invalid_argument);
 }
+
+TEST_CASE("a fit range leaves the sweep's far points out of the loop, and moves it when they pull") {
+  const Cubic cubic;
+  const double ws = cubic.spinodal_half_width();
+  // The cubic over 0.15-0.45, then two denser points on a steeper law (a crowded gas's
+  // pressure climbing faster than the loop's cubic): one polynomial over all of them bends.
+  std::vector<StatePoint> points = sweep(cubic, 0.15, 0.45, 16, 4, 2e-5, 7);
+  std::mt19937_64 gen(11);
+  std::normal_distribution<double> gauss(0, 2e-5);
+  for (const double n : {0.5, 0.55}) {
+    StatePoint far{n, {}};
+    for (int s = 0; s < 4; ++s) far.per_seed.push_back(cubic(n) + 40 * std::pow(n - 0.45, 2) + gauss(gen));
+    points.push_back(far);
+  }
+  LoopSettings inside;
+  inside.fit_n0_max = 0.46;
+  const LoopAnalysis pulled = analyse_loop(points), fitted = analyse_loop(points, inside);
+  REQUIRE(fitted.shape.loop);
+  std::printf("upper spinodal: all points %.5f, up to 0.46 %.5f +- %.5f (exact %.5f)\n", pulled.shape.spinodal_high,
+              fitted.spinodal_high.value, fitted.spinodal_high.error, cubic.n_m + ws);
+  CHECK(std::abs(fitted.spinodal_high.value - (cubic.n_m + ws)) < 4 * fitted.spinodal_high.error);
+  CHECK(std::abs(fitted.spinodal_low.value - (cubic.n_m - ws)) < 4 * fitted.spinodal_low.error);
+  // The points outside the range count for nothing: the same analysis as without them.
+  const LoopAnalysis alone = analyse_loop(std::vector<StatePoint>(points.begin(), points.begin() + 16));
+  CHECK(fitted.shape.spinodal_high == alone.shape.spinodal_high);
+  CHECK(fitted.coexistence_low.value == alone.coexistence_low.value);
+  CHECK(fitted.fit.dof == alone.fit.dof);
+  // The far points do pull the whole-sweep fit, by far more than its errors.
+  CHECK(!(pulled.shape.loop &&
+          std::abs(pulled.shape.spinodal_high - (cubic.n_m + ws)) < 10 * fitted.spinodal_high.error));
+  // A range that leaves too few points for the degree, or none, is refused.
+  LoopSettings narrow;
+  narrow.fit_n0_min = 0.29, narrow.fit_n0_max = 0.33;
+  CHECK_THROWS_AS(analyse_loop(points, narrow), std::invalid_argument);
+  narrow.fit_n0_min = 0.6, narrow.fit_n0_max = 0.7;
+  CHECK_THROWS_AS(analyse_loop(points, narrow), std::invalid_argument);
+}

@@ -44,6 +44,15 @@ sum_before=$(md5sum <"$dir/two.h5")
 diff <(grep -v '^output:' "$dir/two.txt") "$dir/report.txt" || { echo "FAIL: --report differs from the sweep's report"; exit 1; }
 [[ $(md5sum <"$dir/two.h5") == "$sum_before" ]] || { echo "FAIL: --report changed the file"; exit 1; }
 ok "--report gives the sweep's own report and leaves the file as it was"
+# --fit-range fits the densities inside it only: 0.1 to 0.3 holds 5 of the 8, and a
+# degree-5 fit needs 7 of them, which the report says in its line for q = 0.
+"$eos" --report "$dir/two.h5" --fit-range 0.1 0.3 --degree 2 >"$dir/range.txt"
+grep -q "^q 0: fitted over n0 from 0.1 to 0.3: 5 of its 8 densities$" "$dir/range.txt" &&
+  grep -q "^q 0: loop no" "$dir/range.txt" || { echo "FAIL: --fit-range"; cat "$dir/range.txt"; exit 1; }
+"$eos" --report "$dir/two.h5" --fit-range 0.1 0.3 >"$dir/range.txt"
+grep -q "^q 0: not analysed: .*7 points, not 5" "$dir/range.txt" ||
+  { echo "FAIL: a range too narrow for the degree"; cat "$dir/range.txt"; exit 1; }
+ok "--fit-range 0.1 0.3: $(grep -c . "$dir/range.txt") lines, the too-narrow degree said"
 # A sweep stopped after 5 points and resumed is the uninterrupted sweep, point for point.
 rc=0
 "$eos" "${sweep[@]}" --jobs 2 --max-points 5 --out "$dir/resumed.h5" 2>"$dir/stop.err" || rc=$?
@@ -54,8 +63,12 @@ rc=0
 # The stop's hint is a command that continues the sweep, lists and all.
 hint=$(sed -n 's/.*continue with: shaker-eos //p' "$dir/stop.err")
 [[ $hint == *--resume* && $hint != *--max-points* ]] || { echo "FAIL: hint: $(cat "$dir/stop.err")"; exit 1; }
+# A .partial left unreadable by a kill in the middle of a write (here cut in half): the
+# sweep continues from the copy of its rows kept with the checkpoint.
+truncate -s $(( $(stat -c %s "$dir/resumed.h5.partial") / 2 )) "$dir/resumed.h5.partial"
 eval "\"\$eos\" $hint" >"$dir/resumed.txt"
-[[ ! -e $dir/resumed.h5.checkpoint ]] || { echo "FAIL: checkpoint left after the sweep completed"; exit 1; }
+[[ ! -e $dir/resumed.h5.checkpoint && ! -e $dir/resumed.h5.checkpoint.output ]] ||
+  { echo "FAIL: checkpoint left after the sweep completed"; exit 1; }
 if "$eos" "${sweep[@]}" --out "$dir/two.h5" --resume 2>/dev/null; then
   echo "FAIL: resumed a completed sweep"; exit 1
 fi
@@ -147,6 +160,9 @@ refuse "--n0 0.05 is given twice" --q 0.01 --n0 0.05 0.1 0.05
 for bad in "--degree 0" "--degree -1" "--degree 100"; do refuse "$bad must be from 1 to 20" --q 0.01 --n0 0.1 0.2 $bad; done
 for bad in "--significance -1" "--significance 0" "--significance nan"; do
   refuse "$bad must be a positive number" --q 0.01 --n0 0.1 0.2 $bad
+done
+for bad in "0.3 0.1" "-0.1 0.2" "0.1 nan"; do
+  refuse "--fit-range $bad must be two densities" --q 0.01 --n0 0.1 0.2 --fit-range $bad
 done
 refuse "--block 1e+300 is longer than a point's measurement" --q 0.01 --n0 0.1 0.2 --block 1e300
 refuse "--block 1e-09 is shorter than the sampling interval" --q 0.01 --n0 0.1 0.2 --block 1e-9

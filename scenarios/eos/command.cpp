@@ -162,6 +162,12 @@ int eos_command(int argc, char** argv, const std::function<void(const std::strin
   app.add_option("--degree", s.loop.degree, "degree of the polynomial fitted to p_xx(n0)")->capture_default_str();
   app.add_option("--significance", s.loop.significance, "standard errors of negative slope that make a loop")
       ->capture_default_str();
+  std::vector<double> fit_range;
+  app.add_option("--fit-range", fit_range,
+                 "fit p_xx(n0) only over the densities from LO to HI (every point still runs): whether the loop "
+                 "moves when the sweep's far ends are left out")
+      ->expected(2)
+      ->type_name("LO HI");
   add_output_flags(app, o.out, overwrite, resume, quiet, "sweep")->required(false);
   add_check_flag(app, check);
   app.add_option("--report", report,
@@ -196,6 +202,7 @@ int eos_command(int argc, char** argv, const std::function<void(const std::strin
   } catch (const std::invalid_argument& e) {
     return error(e.what(), 1);
   }
+  if (fit_range.size() == 2) s.loop.fit_n0_min = fit_range[0], s.loop.fit_n0_max = fit_range[1];
   if (!report.empty()) {
     if (!ranks->lead()) return 0;
     try {

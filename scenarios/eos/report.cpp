@@ -61,6 +61,15 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
       if (out) h5::set_attribute(g.get(), name, value);
     };
     store("q", q);
+    if (!loop.fits_all()) {
+      const auto inside = std::count_if(points.begin(), points.end(), [&](const analysis::StatePoint& p) {
+        return p.n0 >= loop.fit_n0_min && p.n0 <= loop.fit_n0_max;
+      });
+      std::printf("q %g: fitted over n0 from %g to %g: %td of its %zu densities\n", q, loop.fit_n0_min,
+                  loop.fit_n0_max, inside, points.size());
+      store("fit_n0_min", loop.fit_n0_min);
+      store("fit_n0_max", loop.fit_n0_max);
+    }
     analysis::LoopAnalysis a;
     try {
       a = analysis::analyse_loop(points, loop);

@@ -55,6 +55,10 @@ void check_analysis(const analysis::LoopSettings& loop) {
   if (!(std::isfinite(loop.significance) && loop.significance > 0))
     throw std::invalid_argument("--significance " + format_number(loop.significance) +
                                 " must be a positive number of standard errors");
+  if (!(loop.fit_n0_min >= 0 && loop.fit_n0_min < loop.fit_n0_max && !std::isnan(loop.fit_n0_max)))
+    throw std::invalid_argument("--fit-range " + format_number(loop.fit_n0_min) + " " +
+                                format_number(loop.fit_n0_max) +
+                                " must be two densities, the first at least 0 and below the second");
 }
 
 namespace {

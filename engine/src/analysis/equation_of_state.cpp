@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -122,8 +123,13 @@ LoopShape loop_shape(const PolynomialFit& fit, double n_min, double n_max, doubl
   return s;
 }
 
-LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSettings& settings) {
-  if (points.empty()) throw std::invalid_argument("no state point to fit");
+LoopAnalysis analyse_loop(const std::vector<StatePoint>& all_points, const LoopSettings& settings) {
+  std::vector<StatePoint> points;
+  std::copy_if(all_points.begin(), all_points.end(), std::back_inserter(points), [&](const StatePoint& p) {
+    return p.n0 >= settings.fit_n0_min && p.n0 <= settings.fit_n0_max;
+  });
+  if (points.empty())
+    throw std::invalid_argument(all_points.empty() ? "no state point to fit" : "no state point in the fit's range of n0");
   std::vector<double> n0, mean, error;
   for (const StatePoint& p : points) {
     if (p.per_seed.size() < 2)

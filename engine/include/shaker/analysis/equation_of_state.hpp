@@ -12,6 +12,7 @@
 // the other, where d_x u vanishes, leaves integral (f(u) - P) du = 0: the coexistence
 // pressure P cuts equal areas from the loop of f against u, that is of p_xx against n0.
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +40,12 @@ struct LoopSettings {
   double significance = 3;
   int resamples = 400;     // bootstrap resamples over the seeds of each point
   std::uint64_t seed = 1;  // of the resampling
+  // Only the densities from fit_n0_min to fit_n0_max are fitted: one polynomial over the
+  // whole sweep bends to fit its far ends too (the densest points, where another model
+  // takes over), and moves the spinodals with them; a narrower range shows by how much.
+  double fit_n0_min = 0;
+  double fit_n0_max = std::numeric_limits<double>::infinity();
+  bool fits_all() const { return fit_n0_min <= 0 && fit_n0_max == std::numeric_limits<double>::infinity(); }
 };
 
 // What one fit says.
@@ -78,7 +85,8 @@ struct LoopAnalysis {
 // The shape of a fitted curve over [n_min, n_max].
 LoopShape loop_shape(const PolynomialFit& fit, double n_min, double n_max, double significance);
 
-// Throws std::invalid_argument (naming the problem) for fewer than degree + 2 points or a
+// Fits the points within the settings' range of n0 (the others are left out). Throws
+// std::invalid_argument (naming the problem) for fewer than degree + 2 points in it or a
 // point with fewer than two seeds (no error without them).
 LoopAnalysis analyse_loop(const std::vector<StatePoint>& points, const LoopSettings& settings = {});
 
