@@ -12,7 +12,7 @@ paper() { /usr/bin/python3 "$tools/paper.py" --quick --dir "$dir/runs" --report 
 
 # The set, stopped at t = 50: every scene run ends stopped there, with a checkpoint.
 paper --jobs 2 --stop-at 50 >"$dir/first.txt" 2>&1 || { fail "the set stopped at t = 50"; cat "$dir/first.txt"; }
-scenes=$(ls "$dir/report/runs" | grep -v -E '^(fig5|lever)' | wc -l)
+scenes=$(ls "$dir/report/runs" | grep -v -E '^(fig5|lever|spinodal)' | wc -l)
 stopped=$(grep -l '^end: stopped at t = 50$' "$dir/report/runs"/*.txt | wc -l)
 [[ $scenes -ge 9 && $stopped -eq $scenes ]] && ok "$stopped of $scenes scene runs recorded as stopped at t = 50" ||
   fail "$stopped of $scenes scene runs recorded as stopped at t = 50"
@@ -43,6 +43,7 @@ need = [(f, e, q) for f in ("fig3", "fig4") for e in ("ed", "dem")
         for q in ("bubble density", "dense density", "nucleation time", "bubbles at end")]
 need += [("dense", "ed", "band low"), ("dense", "ed", "band high"), ("fig5", "ed", "critical q"),
          ("fig5", "ed", "critical n0")]
+need += [("spinodal", e, "upper spinodal at q = 0.02") for e in ("ed", "dem")]
 missing = [n for n in need if n not in have]
 assert not missing, missing
 # Two event-driven seeds of each figure ran: their simulated times, read from the records.

@@ -38,7 +38,7 @@ def parse(argv):
     p.add_argument("--dir", help="where the runs' files go (default results/paper, or results/paper-quick)")
     p.add_argument("--report", help="where records, results.csv and pictures go")
     p.add_argument("--quick", action="store_true", help="every figure at t_end = 100 and a toy sweep")
-    p.add_argument("--only", help="comma-separated figures (fig3, fig4, dense, fig5, lever) or run ids (--list)")
+    p.add_argument("--only", help="comma-separated figures (fig3, fig4, dense, fig5, lever, spinodal) or run ids (--list)")
     p.add_argument("--ed-seeds", type=int, default=2, help="event-driven seeds of Figs. 3 and 4 (default 2)")
     p.add_argument("--dem-seeds", type=int, default=1, help="DEM seeds of Figs. 3, 4 and dense nucleation (default 1)")
     p.add_argument("--dense-seeds", type=int, default=1, help="event-driven seeds of each density of the dense scan (default 1)")
@@ -57,9 +57,9 @@ def parse(argv):
     a.report = a.report or (os.path.join(a.dir, "report") if a.quick else os.path.join(ROOT, "docs", "paper"))
     a.only = set(a.only.split(",")) if a.only else None
     if a.only is not None:
-        known = {"fig3", "fig4", "dense", "fig5", "lever"} | {r.id for r in the_set(a, every=True)}
+        known = {"fig3", "fig4", "dense", "fig5", "lever", "spinodal"} | {r.id for r in the_set(a, every=True)}
         if a.only - known:
-            p.error(f"--only {','.join(sorted(a.only - known))}: neither a figure (fig3, fig4, dense, fig5, lever) "
+            p.error(f"--only {','.join(sorted(a.only - known))}: neither a figure (fig3, fig4, dense, fig5, lever, spinodal) "
                     "nor a run of the set (tools/paper --list)")
     return a
 

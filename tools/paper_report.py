@@ -27,7 +27,7 @@ SCENE_QUANTITIES = ["bubble density", "dense density", "nucleation time", "first
                     "bubble edge speed", "front speed", "size oscillation period", "size oscillation damping time",
                     "merges", "evaporations", "simulated time", "wall seconds per time unit"]
 NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)(?:\s*\+-\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?))?")
-RUN_ID = re.compile(r"^(fig3|fig4)-(ed|dem)-seed(\d+)$|^dense-n([0-9.]+)-(ed|dem)-seed(\d+)$|^(fig5|lever)-(ed|dem)$")
+RUN_ID = re.compile(r"^(fig3|fig4)-(ed|dem)-seed(\d+)$|^dense-n([0-9.]+)-(ed|dem)-seed(\d+)$|^(fig5|lever|spinodal)-(ed|dem)$")
 
 
 def number(text):
@@ -154,7 +154,29 @@ def results_rows(records):
         for q, c in coexistence(r).items():
             for side, (v, e) in zip(("low", "high"), c):
                 rows.append(["lever", engine, seeds_of(r), f"coexistence {side} at q = {q:g}", fmt(v), fmt(e)])
+    for engine in ("ed", "dem"):
+        r = records.get(f"spinodal-{engine}")
+        if r is None:
+            continue
+        for q, (low, high) in spinodals(r).items():
+            rows.append(["spinodal", engine, seeds_of(r), f"upper spinodal at q = {q:g}", fmt(high[0]), fmt(high[1])])
     return rows
+
+
+def spinodals(rec):
+    """q -> ((low, error), (high, error)) of a sweep's spinodals, nan where a q has no
+    loop or a spinodal lies past the sweep's densities."""
+    out, q = {}, None
+    nan = (math.nan, math.nan)
+    for line in rec["lines"]:
+        m = re.match(r"q ([0-9.eE+-]+): loop", line)
+        if m:
+            q = float(m.group(1))
+            out[q] = (nan, nan)
+        m = re.match(r"\s+spinodals:? (.+?), (.+?)(?:; Maxwell| \(the loop runs past)", line)
+        if m and q is not None:
+            out[q] = (number(m.group(1)), number(m.group(2)))
+    return out
 
 
 def seeds_of(rec):

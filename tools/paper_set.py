@@ -76,7 +76,8 @@ def dense_run(n0, engine, seed, cores, t_end):
 def eos_runs(jobs, quick):
     """Fig. 5a-b: the narrow-box sweep of the paper's preset (the critical point), and the
     same box at the wide runs' q = 0.01 and 0.02 for the lever rule (their coexistence
-    densities beside the wide boxes' phases), with both engines."""
+    densities beside the wide boxes' phases), with both engines; and, with both, the
+    densities around the upper spinodal at q = 0.01, where Fig. 4's n0 = 0.15 lies."""
     j = ["--jobs", str(jobs)]
     box = ["--lx", "20", "--ly", "100"]
     if quick:
@@ -85,6 +86,9 @@ def eos_runs(jobs, quick):
         lever_q, lever_dem_q = ["0.02"], ["0.02"]
         points = ["--n0", "0.05", "0.1", "0.15",
                   "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100", "--pxx-error", "0"]
+        spinodal_q = "0.02"
+        near = ["--n0", "0.12", "0.14", "0.16", "0.18", "0.2",
+                "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100", "--pxx-error", "0"]
     else:
         fig5 = ["--preset", "paper", "--engine", "ed"]
         # The DEM's own equation of state at Fig. 4's q alone, at its 1% setting: where its
@@ -94,11 +98,22 @@ def eos_runs(jobs, quick):
         n0 = [f"{0.025 * k:g}" for k in range(1, 19)]  # 0.025 to 0.45: both coexisting densities at q = 0.02
         points = ["--n0", *n0, "--seeds", "4", "--collisions", "20000", "--transient", "500", "--block", "2000",
                   "--pxx-error", "0"]
+        # The upper spinodal at Fig. 4's q, from the densities around it alone: a cubic
+        # through 0.12-0.19 is not bent by the far ends of the wide sweep, whose fit moves
+        # that spinodal across n0 = 0.15 with its degree.
+        spinodal_q = "0.01"
+        near = ["--n0", *[f"{0.01 * k:g}" for k in range(12, 20)], "--seeds", "8", "--collisions", "20000",
+                "--transient", "500", "--block", "2000", "--pxx-error", "0"]
     lever = ["--engine", "ed", *box, "--q", *lever_q, *points]
     lever_dem = ["--engine", "dem", *DEM_FLAGS, *box, "--q", *lever_dem_q, *points]
+    spinodal = [*box, "--q", spinodal_q, *near, "--degree", "3"]
     return [Run("fig5-ed", "fig5", "ed", "shaker-eos", fig5 + j, cores=jobs, eos=True, particles=0),
             Run("lever-ed", "lever", "ed", "shaker-eos", lever + j, cores=jobs, eos=True, particles=0),
-            Run("lever-dem", "lever", "dem", "shaker-eos", lever_dem + j, cores=jobs, eos=True, particles=0)]
+            Run("lever-dem", "lever", "dem", "shaker-eos", lever_dem + j, cores=jobs, eos=True, particles=0),
+            Run("spinodal-ed", "spinodal", "ed", "shaker-eos", ["--engine", "ed", *spinodal] + j, cores=jobs,
+                eos=True, particles=0),
+            Run("spinodal-dem", "spinodal", "dem", "shaker-eos", ["--engine", "dem", *DEM_FLAGS, *spinodal] + j,
+                cores=jobs, eos=True, particles=0)]
 
 
 def paper_set(jobs, quick=False, ed_seeds=2, dem_seeds=1, dense_seeds=1):
