@@ -127,12 +127,12 @@ void RunOutput::flush() {
 }
 
 void RunOutput::keep_for_checkpoint() {
-  const std::string kept = checkpoint_output_path_for(path_);
-  writing(kept, [&] {
-    file_.flush();
-    copy_durably(partial_path(), kept);
-  });
-  last_flush_ = now_seconds();
+  flush();
+  try {
+    copy_durably(partial_path(), checkpoint_output_path_for(path_));
+  } catch (const std::runtime_error& e) {
+    throw OutputError(e.what());
+  }
 }
 
 void RunOutput::finish() {

@@ -42,9 +42,9 @@ class RunFiles {
   std::string lock() const { return out_ + ".lock"; }
 
   // Throws std::invalid_argument (`flag_text`: what to blame) when the longest name of the
-  // run's files on `out` (<out>.checkpoint.output.tmp, written while a checkpoint is saved) would
-  // exceed what a file name may have in its directory: the run would otherwise fail at
-  // its first checkpoint, with a raw system error.
+  // run's files on `out` (<out>.checkpoint.output.tmp, written while a checkpoint is
+  // saved) would exceed what a file name may have in its directory: the run would
+  // otherwise fail at its first checkpoint, with a raw system error.
   static void check_name_length(const std::string& out, const std::string& flag_text);
 
   // Where the run's files are for --out `out`: a symbolic link resolved, else `out`.
