@@ -135,7 +135,7 @@ def plot_run(f, run, out):
     if snapshots:
         draw_snapshot(fig.add_subplot(grid[2, :]), run, lx, float(p["ly"]))
     st.imshow(rho, aspect="auto", origin="lower", cmap="gray_r", extent=[0, lx, t_rho[0], t_rho[-1]],
-              vmin=0, vmax=np.percentile(rho, 99.5), interpolation="nearest")
+              vmin=0, vmax=np.nanpercentile(rho, 99.5), interpolation="nearest")  # a lost row: NaN, blank
     for dilute, t, left, right, fronts in region_edges(f, lx, gas_frame):
         color = "red" if dilute else "deepskyblue"
         draw_edges(st, t, left, color)
