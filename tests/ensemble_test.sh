@@ -49,11 +49,11 @@ PY
 source "$here/support/refuse.sh"
 refuse "--resume: an ensemble continues" "${run[@]}" --ensemble 2 --resume
 # A name that fits, whose members' working files would not: refused before any member runs.
-long=$(printf 'e%.0s' $(seq 236)).h5
-if "$program" "${run[@]}" --ensemble 2 --out "$long" >/dev/null 2>err; then fail "ran an ensemble on a 240-byte --out"
+long=$(printf 'e%.0s' $(seq 229)).h5
+if "$program" "${run[@]}" --ensemble 2 --out "$long" >/dev/null 2>err; then fail "ran an ensemble on a 232-byte --out"
 elif [[ $(wc -l <err) -eq 1 ]] && grep -q "names of up to 260 bytes" err && ! ls "$long"* >/dev/null 2>&1; then
   ok "$(cut -c 1-60 err)...$(cut -c 300- err)"
-else fail "240-byte --out: $(cat err)"; fi
+else fail "232-byte --out: $(cat err)"; fi
 if "$program" "${run[@]}" --seed 4 --ensemble 3 --out ens.h5 >/dev/null 2>err; then fail "replaced an existing ensemble"; fi
 grep -q "overwrite" err && ok "$(cat err)" || fail "$(cat err)"
 
