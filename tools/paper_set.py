@@ -98,9 +98,9 @@ def eos_runs(jobs, quick):
         n0 = [f"{0.025 * k:g}" for k in range(1, 19)]  # 0.025 to 0.45: both coexisting densities at q = 0.02
         points = ["--n0", *n0, "--seeds", "4", "--collisions", "20000", "--transient", "500", "--block", "2000",
                   "--pxx-error", "0"]
-        # The upper spinodal at Fig. 4's q, from the densities around it alone: a cubic
-        # through 0.12-0.19 is not bent by the far ends of the wide sweep, whose fit moves
-        # that spinodal across n0 = 0.15 with its degree.
+        # The upper spinodal at Fig. 4's q, from the densities around it alone, 8 seeds
+        # each: the wide sweep's fit moves it across n0 = 0.15 with its degree, while
+        # these points place the minimum of p_xx(n0) themselves, to within 0.01.
         spinodal_q = "0.01"
         near = ["--n0", *[f"{0.01 * k:g}" for k in range(12, 20)], "--seeds", "8", "--collisions", "20000",
                 "--transient", "500", "--block", "2000", "--pxx-error", "0"]
