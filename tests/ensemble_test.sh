@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# A scene's ensemble of seeds (--ensemble): each member is the same run as the single run
-# of its seed (same state digest); an ensemble stopped by a signal continues when the same
-# command runs again, to the same members; its file holds the members' figures; an
-# existing ensemble result is kept without --overwrite; --resume is refused in one line.
+# A scene's ensemble of seeds (--ensemble): each member is the same run as the single
+# run of its seed (same state digest); an ensemble stopped by a signal continues when
+# the same command runs again, to the same members (one whose .partial was lost among
+# them); its file holds the members' figures; an existing ensemble result is kept
+# without --overwrite; --resume is refused in one line.
 set -u
 bin=$(cd "$1" && pwd)
 here=$(cd "$(dirname "$0")" && pwd)
@@ -26,6 +27,9 @@ rc=$?
 [[ $rc -eq 130 ]] && ok "stopped ensemble exits 130" || fail "stopped ensemble exited $rc: $(cat first.err)"
 grep -q "run the same command again to continue" first.err && ok "$(tail -1 first.err)" || fail "$(cat first.err)"
 [[ ! -e ens.h5 ]] || fail "a stopped ensemble wrote its result"
+# A member whose .partial is lost (a kill in the middle of a write can leave it
+# unreadable) continues from the copy of its output kept with its checkpoint.
+[[ -e ens-seed4.h5.checkpoint.output ]] && rm ens-seed4.h5.partial || fail "member seed 4 kept no copy of its output"
 
 "$program" "${run[@]}" --seed 4 --ensemble 3 --jobs 2 --out ens.h5 >second.txt 2>second.err || fail "continue: $(cat second.err)"
 for s in 4 5 6; do

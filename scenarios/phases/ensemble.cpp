@@ -223,7 +223,8 @@ std::vector<std::string> member_args(const std::vector<std::string>& shared, con
   args.insert(args.end(), {"--ensemble", "0", "--seed", std::to_string(seed), "--out", out});
   if (o.overwrite)
     args.push_back("--overwrite");
-  else if (std::filesystem::exists(out + ".checkpoint") && std::filesystem::exists(out + ".partial"))
+  else if (std::filesystem::exists(out + ".checkpoint") &&
+           (std::filesystem::exists(out + ".partial") || std::filesystem::exists(checkpoint_output_path_for(out))))
     args.push_back("--resume");
   return args;
 }
