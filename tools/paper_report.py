@@ -163,40 +163,37 @@ def results_rows(records):
     return rows
 
 
-def spinodals(rec):
-    """q -> ((low, error), (high, error)) of a sweep's spinodals, nan where a q has no
-    loop or a spinodal lies past the sweep's densities."""
-    out, q = {}, None
-    nan = (math.nan, math.nan)
-    for line in rec["lines"]:
-        m = re.match(r"q ([0-9.eE+-]+): loop", line)
-        if m:
-            q = float(m.group(1))
-            out[q] = (nan, nan)
-        m = re.match(r"\s+spinodals:? (.+?), (.+?)(?:; Maxwell| \(the loop runs past)", line)
-        if m and q is not None:
-            out[q] = (number(m.group(1)), number(m.group(2)))
-    return out
-
-
 def seeds_of(rec):
     m = re.search(r"--seeds (\d+)", rec["command"])
     return m.group(1) if m else ("6" if "--preset paper" in rec["command"] else "")
 
 
-def coexistence(rec):
-    """q -> ((low, error), (high, error)) of a sweep's equal-area coexistence, where the
-    sweep found it; q's without it map to nan."""
+def pair_per_q(rec, pattern):
+    """q -> ((value, error), (value, error)): the two figures that `pattern` (a regex with
+    two groups) finds on a line of each q's analysis in a sweep's record; nan for a q
+    whose lines have none."""
     out, q = {}, None
     for line in rec["lines"]:
         m = re.match(r"q ([0-9.eE+-]+): loop", line)
         if m:
             q = float(m.group(1))
             out[q] = ((math.nan, math.nan), (math.nan, math.nan))
-        m = re.match(r"\s+coexistence (.+?), (.+?) at p_xx", line)
+        m = re.match(pattern, line)
         if m and q is not None:
             out[q] = (number(m.group(1)), number(m.group(2)))
     return out
+
+
+def coexistence(rec):
+    """q -> ((low, error), (high, error)) of a sweep's equal-area coexistence, where the
+    sweep found it; q's without it map to nan."""
+    return pair_per_q(rec, r"\s+coexistence (.+?), (.+?) at p_xx")
+
+
+def spinodals(rec):
+    """q -> ((low, error), (high, error)) of a sweep's spinodals, nan where a q has no
+    loop or a spinodal lies past the sweep's densities."""
+    return pair_per_q(rec, r"\s+spinodals:? (.+?), (.+?)(?:; Maxwell| \(the loop runs past)")
 
 
 def csv_text(rows):
