@@ -81,14 +81,12 @@ def eos_runs(jobs, quick):
     j = ["--jobs", str(jobs)]
     box = ["--lx", "20", "--ly", "100"]
     if quick:
-        fig5 = ["--engine", "ed", *box, "--q", "0.0032", "0.007", "--n0", "0.1", "0.15", "0.2",
-                "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100", "--pxx-error", "0"]
+        toy = ["--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100", "--pxx-error", "0"]
+        fig5 = ["--engine", "ed", *box, "--q", "0.0032", "0.007", "--n0", "0.1", "0.15", "0.2", *toy]
         lever_q, lever_dem_q = ["0.02"], ["0.02"]
-        points = ["--n0", "0.05", "0.1", "0.15",
-                  "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100", "--pxx-error", "0"]
+        points = ["--n0", "0.05", "0.1", "0.15", *toy]
         spinodal_q = "0.02"
-        near = ["--n0", "0.12", "0.14", "0.16", "0.18", "0.2",
-                "--seeds", "2", "--collisions", "200", "--transient", "50", "--block", "100", "--pxx-error", "0"]
+        near = ["--n0", "0.12", "0.14", "0.16", "0.18", "0.2", *toy]
     else:
         fig5 = ["--preset", "paper", "--engine", "ed"]
         # The DEM's own equation of state at Fig. 4's q alone, at its 1% setting: where its
@@ -96,14 +94,13 @@ def eos_runs(jobs, quick):
         # hard disks.
         lever_q, lever_dem_q = ["0.01", "0.02"], ["0.01"]
         n0 = [f"{0.025 * k:g}" for k in range(1, 19)]  # 0.025 to 0.45: both coexisting densities at q = 0.02
-        points = ["--n0", *n0, "--seeds", "4", "--collisions", "20000", "--transient", "500", "--block", "2000",
-                  "--pxx-error", "0"]
+        measure = ["--collisions", "20000", "--transient", "500", "--block", "2000", "--pxx-error", "0"]
+        points = ["--n0", *n0, "--seeds", "4", *measure]
         # The upper spinodal at Fig. 4's q, from the densities around it alone, 8 seeds
         # each: the wide sweep's fit moves it across n0 = 0.15 with its degree, while
         # these points place the minimum of p_xx(n0) themselves, to within 0.01.
         spinodal_q = "0.01"
-        near = ["--n0", *[f"{0.01 * k:g}" for k in range(12, 20)], "--seeds", "8", "--collisions", "20000",
-                "--transient", "500", "--block", "2000", "--pxx-error", "0"]
+        near = ["--n0", *[f"{0.01 * k:g}" for k in range(12, 20)], "--seeds", "8", *measure]
     lever = ["--engine", "ed", *box, "--q", *lever_q, *points]
     lever_dem = ["--engine", "dem", *DEM_FLAGS, *box, "--q", *lever_dem_q, *points]
     spinodal = [*box, "--q", spinodal_q, *near, "--degree", "3"]
