@@ -62,9 +62,8 @@ void report_analysis(std::vector<PointResult> results, const analysis::LoopSetti
     };
     store("q", q);
     if (!loop.fits_all()) {
-      const auto inside = std::count_if(points.begin(), points.end(), [&](const analysis::StatePoint& p) {
-        return p.n0 >= loop.fit_n0_min && p.n0 <= loop.fit_n0_max;
-      });
+      const auto inside = std::count_if(points.begin(), points.end(),
+                                        [&](const analysis::StatePoint& p) { return loop.fits(p.n0); });
       std::printf("q %g: fitted over n0 from %g to %g: %td of its %zu densities\n", q, loop.fit_n0_min,
                   loop.fit_n0_max, inside, points.size());
       store("fit_n0_min", loop.fit_n0_min);

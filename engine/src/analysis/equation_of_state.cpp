@@ -125,9 +125,8 @@ LoopShape loop_shape(const PolynomialFit& fit, double n_min, double n_max, doubl
 
 LoopAnalysis analyse_loop(const std::vector<StatePoint>& all_points, const LoopSettings& settings) {
   std::vector<StatePoint> points;
-  std::copy_if(all_points.begin(), all_points.end(), std::back_inserter(points), [&](const StatePoint& p) {
-    return p.n0 >= settings.fit_n0_min && p.n0 <= settings.fit_n0_max;
-  });
+  std::copy_if(all_points.begin(), all_points.end(), std::back_inserter(points),
+               [&](const StatePoint& p) { return settings.fits(p.n0); });
   if (points.empty())
     throw std::invalid_argument(all_points.empty() ? "no state point to fit" : "no state point in the fit's range of n0");
   std::vector<double> n0, mean, error;

@@ -45,6 +45,7 @@ struct LoopSettings {
   // takes over), and moves the spinodals with them; a narrower range shows by how much.
   double fit_n0_min = 0;
   double fit_n0_max = std::numeric_limits<double>::infinity();
+  bool fits(double n0) const { return n0 >= fit_n0_min && n0 <= fit_n0_max; }
   bool fits_all() const { return fit_n0_min <= 0 && fit_n0_max == std::numeric_limits<double>::infinity(); }
 };
 
